@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(SoilRig VERSION 0.1.0 LANGUAGES CXX)
+
+# SoilRig: acquisition daemon, DEM twin and technician tools for a soil-metal adhesion
+# rig. Dependency direction (DESIGN.md): common <- db, daq, sim <- tools.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(RIG_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RIG_BUILD_BENCH "Build the benchmark executables" ON)
+option(RIG_SANITIZE "Build everything with ASan+UBSan" OFF)
+option(RIG_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+
+if(RIG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(SQLiteCpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tomlplusplus REQUIRED)
+pkg_check_modules(LIBSERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+pkg_check_modules(LIBSYSTEMD IMPORTED_TARGET libsystemd)
+
+# Build identity recorded with every simulation and trial (run metadata).
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE RIG_GIT_DESCRIBE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RIG_GIT_DESCRIBE)
+  set(RIG_GIT_DESCRIBE "unknown")
+endif()
+
+if(RIG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(common)
+add_subdirectory(db)
+add_subdirectory(daq)
+add_subdirectory(sim)
+add_subdirectory(tools)
+if(RIG_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

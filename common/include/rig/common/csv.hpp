@@ -1,0 +1,29 @@
+#pragma once
+#include <initializer_list>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rig::common {
+
+// RFC 4180: fields containing comma, quote, CR or LF are quoted, quotes doubled,
+// records end in CRLF.
+std::string csv_field(std::string_view s);
+std::string csv_number(double v, int precision = 6);
+
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::ostream& os) : os_(os) {}
+  void row(const std::vector<std::string>& fields);
+  void row(std::initializer_list<std::string> fields) { row(std::vector<std::string>(fields)); }
+
+ private:
+  std::ostream& os_;
+};
+
+// Parses RFC 4180 text (CRLF or LF records, quoted fields). Throws std::runtime_error
+// with the line number on an unterminated quote.
+std::vector<std::vector<std::string>> parse_csv(std::string_view text);
+
+}  // namespace rig::common

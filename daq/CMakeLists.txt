@@ -1,0 +1,1 @@
+# rig::daq — see DESIGN.md; sources under src/, public headers under include/rig/daq/.

@@ -1,0 +1,1 @@
+# rig::db — see DESIGN.md; sources under src/, public headers under include/rig/db/.

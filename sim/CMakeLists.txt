@@ -1,0 +1,1 @@
+# rig::sim — see DESIGN.md; sources under src/, public headers under include/rig/sim/.

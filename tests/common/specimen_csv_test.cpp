@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "rig/common/csv.hpp"
+#include "rig/common/descriptive.hpp"
+#include "rig/common/specimen.hpp"
+#include "rig/common/time.hpp"
+
+using namespace rig::common;
+
+namespace {
+Specimen table8_sandy_loam_10() {
+  Specimen s;
+  s.texture = "sandy loam";
+  s.sand_pct = 73.8;
+  s.silt_pct = 11.8;
+  s.clay_pct = 14.4;
+  s.plastic_limit_pct = 9.282;
+  s.liquid_limit_pct = 25.723;
+  s.water_content_pct = 10;
+  s.dry_mass_g = 314.37;
+  s.water_mass_g = 31.44;
+  s.height_mm = 43.4;
+  return s;
+}
+}  // namespace
+
+TEST(Specimen, DerivedDensitiesFromTable8) {
+  auto s = table8_sandy_loam_10();
+  EXPECT_NO_THROW(validate(s));
+  // V = pi 4.4^2 4.34 = 263.96 cm^3 -> 1.191 g/cm^3 (Table 8 prints 1.18 +- 0.08, the mean
+  // of ten replicates' densities, not the density of the mean masses).
+  EXPECT_NEAR(s.volume_cm3(), 263.96, 0.01);
+  EXPECT_NEAR(s.dry_bulk_density_g_cm3(), 1.191, 0.001);
+  EXPECT_NEAR(s.dry_bulk_density_g_cm3(), 1.18, 0.08);
+  EXPECT_NEAR(s.wet_bulk_density_g_cm3(), 1.30, 0.08);
+  EXPECT_NEAR(s.measured_water_content_pct(), 10.0, 0.01);  // dry basis
+  EXPECT_NEAR(s.plasticity_index_pct(), 16.441, 1e-9);
+}
+
+TEST(Specimen, RejectsNonsense) {
+  auto s = table8_sandy_loam_10();
+  s.clay_pct = 40;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  s = table8_sandy_loam_10();
+  s.plastic_limit_pct = 30;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  s = table8_sandy_loam_10();
+  s.dry_mass_g = -1;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  s = table8_sandy_loam_10();
+  s.height_mm = 0;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  s = table8_sandy_loam_10();
+  s.dry_mass_g = 3143.7;  // a slipped decimal point: 11.9 g/cm^3
+  EXPECT_THROW(validate(s), std::invalid_argument);
+}
+
+TEST(Csv, Rfc4180QuotingAndParsing) {
+  std::ostringstream os;
+  CsvWriter w(os);
+  w.row({"a", "b,c", "say \"hi\"", "line\nbreak"});
+  EXPECT_EQ(os.str(), "a,\"b,c\",\"say \"\"hi\"\"\",\"line\nbreak\"\r\n");
+  auto rows = parse_csv(os.str() + "1,2,,4\n");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][1], "b,c");
+  EXPECT_EQ(rows[0][2], "say \"hi\"");
+  EXPECT_EQ(rows[0][3], "line\nbreak");
+  EXPECT_EQ(rows[1][2], "");
+  EXPECT_EQ(rows[1].size(), 4u);
+  EXPECT_THROW(parse_csv("a,\"open\n"), std::runtime_error);
+  EXPECT_EQ(csv_number(1.5), "1.5");
+}
+
+TEST(Descriptive, MeanSdCv) {
+  std::vector<double> x{2, 4, 4, 4, 5, 5, 7, 9};
+  auto s = summarize(x);
+  EXPECT_EQ(s.n, 8u);
+  EXPECT_DOUBLE_EQ(s.mean, 5.0);
+  EXPECT_NEAR(s.sd, std::sqrt(32.0 / 7.0), 1e-12);  // sample SD
+  EXPECT_NEAR(s.cv_pct, 100.0 * std::sqrt(32.0 / 7.0) / 5.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.min, 2);
+  EXPECT_DOUBLE_EQ(s.max, 9);
+  EXPECT_EQ(summarize(std::vector<double>{}).n, 0u);
+}
+
+TEST(Time, Iso8601) {
+  EXPECT_EQ(iso8601_utc_from_ns(0), "1970-01-01T00:00:00.000Z");
+  EXPECT_EQ(iso8601_utc_from_ns(1'781'244'180'123'000'000LL), "2026-06-12T06:03:00.123Z");
+}

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages SoilRig builds and tests with, if any are missing.
+# Nothing is vendored or downloaded at build time: everything comes from Debian.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libboost-dev            # Asio, Beast, Math (header-only in 1.74)
+  libserialport-dev       # serial ports (open, configure, enumerate)
+  libsqlite3-dev libsqlitecpp-dev sqlite3
+  libeigen3-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libsystemd-dev systemd  # sd_notify; systemd-analyze verify in the tests
+  clang libclang-rt-14-dev  # libFuzzer targets and sanitizer runtimes
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
