@@ -1,0 +1,13 @@
+# rig: the technician's command-line tool. Each command group lives in its own
+# cmd_<group>.cpp and registers itself (command_registry.hpp), so adding a group is
+# adding a file.
+file(GLOB RIG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(rig ${RIG_CLI_SOURCES})
+target_include_directories(rig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rig PRIVATE rig::common CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+foreach(lib rig_db rig_daq rig_sim rig_tools_support)
+  if(TARGET ${lib})
+    target_link_libraries(rig PRIVATE ${lib})
+  endif()
+endforeach()
+install(TARGETS rig RUNTIME DESTINATION bin)
