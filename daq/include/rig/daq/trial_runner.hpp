@@ -1,0 +1,111 @@
+#pragma once
+// The trial runner: the test protocol (paper §2.3, DESIGN.md "The test") as a pure,
+// event-driven state machine. It does no I/O: the daemon feeds it force frames, position
+// readings, clock ticks and faults, and executes the actions it returns (stand commands,
+// indicator zero) right away. Keeping it pure lets every safety rule be unit-tested
+// without ports, and the stop-on-fault latency is the daemon's call overhead only.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/common/method.hpp"
+#include "rig/common/phase.hpp"
+#include "rig/common/samples.hpp"
+
+namespace rig::daq {
+
+struct RunnerConfig {
+  common::TestMethod method;
+  // Absolute stand travel limits (stand coordinates: up positive). Outside = abort.
+  double soft_lower_mm = -80.0;
+  double soft_upper_mm = 80.0;
+  // No force frame for this long = abort. The daemon sets it from the measured frame
+  // period (several periods, at least 250 ms).
+  std::int64_t indicator_timeout_ns = 500'000'000;
+  // No stand reply for this long = abort.
+  std::int64_t stand_timeout_ns = 500'000'000;
+  // true: the indicator cannot zero on command (stream mode), so the runner averages
+  // `software_zero_samples` frames with the cone clear and subtracts that offset.
+  bool software_zero = true;
+  int software_zero_samples = 20;
+  std::int64_t zero_timeout_ns = 3'000'000'000;
+};
+
+enum class ActionKind { stop, set_speed, move_down, move_up, zero_indicator };
+struct Action {
+  ActionKind kind;
+  double speed_mm_min = 0.0;
+};
+
+enum class Outcome { running, completed, aborted };
+
+class TrialRunner {
+ public:
+  explicit TrialRunner(RunnerConfig cfg);
+
+  // Starts the protocol: zeroing, then approach. `now` is the host monotonic clock.
+  void start(std::int64_t now_ns);
+
+  // Inputs. Forces are the indicator's reading in N (compression positive) before the
+  // software zero; the runner applies its own offset (see zero_offset_n()).
+  void on_force(const common::ForceSample& s);
+  void on_position(const common::PositionSample& p);
+  void on_zero_result(bool ok, const std::string& why, std::int64_t now_ns);
+  void on_tick(std::int64_t now_ns);
+  void on_fault(const std::string& what, std::int64_t now_ns);
+  void abort(const std::string& reason, std::int64_t now_ns);
+
+  // Outputs, drained by the caller after every input. A stop is always first.
+  std::vector<Action> take_actions();
+  std::vector<common::PhaseEvent> take_phase_events();
+
+  common::Phase phase() const { return phase_; }
+  Outcome outcome() const { return outcome_; }
+  const std::string& abort_reason() const { return abort_reason_; }
+  bool finished() const { return outcome_ != Outcome::running; }
+  bool contact_found() const { return contact_found_; }
+  double contact_travel_mm() const { return contact_travel_mm_; }
+  std::int64_t contact_mono_ns() const { return contact_mono_ns_; }
+  double zero_offset_n() const { return zero_offset_n_; }
+  double depth_mm() const;  // below the contact point (0 before contact)
+  double last_travel_mm() const { return last_travel_mm_; }
+  double max_depth_mm() const { return max_depth_mm_; }
+  const RunnerConfig& config() const { return cfg_; }
+
+ private:
+  void enter(common::Phase p, std::int64_t now_ns);
+  void fail(const std::string& reason, std::int64_t now_ns);
+  void check_travel_limits(std::int64_t now_ns);
+  void advance_on_position(std::int64_t now_ns);
+  void push(ActionKind k, double speed = 0.0) { actions_.push_back({k, speed}); }
+
+  RunnerConfig cfg_;
+  common::Phase phase_ = common::Phase::idle;
+  Outcome outcome_ = Outcome::running;
+  std::string abort_reason_;
+  std::vector<Action> actions_;
+  std::vector<common::PhaseEvent> events_;
+
+  std::int64_t phase_start_ns_ = 0;
+  std::int64_t last_force_ns_ = 0;
+  std::int64_t last_position_ns_ = 0;
+  bool have_position_ = false;
+  double last_travel_mm_ = 0.0;
+  double approach_start_travel_mm_ = 0.0;
+  bool approach_started_ = false;
+  double zero_sum_n_ = 0.0;
+  int zero_count_ = 0;
+  double zero_offset_n_ = 0.0;
+  double last_force_n_ = 0.0;
+  bool contact_found_ = false;
+  double contact_travel_mm_ = 0.0;
+  std::int64_t contact_mono_ns_ = 0;
+  double max_depth_mm_ = 0.0;
+};
+
+// Refuses a method the indicator's frame rate cannot resolve (issue 5 §3): returns the
+// message to show (naming menu 2202), or nothing if the rate is sufficient.
+std::optional<std::string> frame_rate_problem(double measured_frames_per_s, const common::TestMethod& m);
+
+}  // namespace rig::daq

@@ -1,0 +1,234 @@
+#include "rig/daq/trial_runner.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+namespace rig::daq {
+
+using common::Phase;
+
+TrialRunner::TrialRunner(RunnerConfig cfg) : cfg_(std::move(cfg)) { common::validate(cfg_.method); }
+
+double TrialRunner::depth_mm() const {
+  return contact_found_ ? contact_travel_mm_ - last_travel_mm_ : 0.0;
+}
+
+void TrialRunner::enter(Phase p, std::int64_t now_ns) {
+  phase_ = p;
+  phase_start_ns_ = now_ns;
+  events_.push_back({now_ns, p});
+  const auto& m = cfg_.method;
+  switch (p) {
+    case Phase::zeroing:
+      zero_sum_n_ = 0.0;
+      zero_count_ = 0;
+      if (!cfg_.software_zero) push(ActionKind::zero_indicator);
+      break;
+    case Phase::approach:
+      approach_started_ = false;  // the travel at the first reading in this phase
+      push(ActionKind::set_speed, m.approach_speed_mm_min);
+      push(ActionKind::move_down);
+      break;
+    case Phase::penetration:
+      push(ActionKind::set_speed, m.penetration_speed_mm_min);
+      push(ActionKind::move_down);
+      break;
+    case Phase::hold:  // the stop was issued on reaching the depth
+      break;
+    case Phase::extraction:
+      push(ActionKind::set_speed, m.extraction_speed_mm_min);
+      push(ActionKind::move_up);
+      break;
+    case Phase::return_home:
+      push(ActionKind::set_speed, m.return_speed_mm_min);
+      push(ActionKind::move_up);
+      break;
+    case Phase::done:
+      push(ActionKind::stop);
+      outcome_ = Outcome::completed;
+      break;
+    case Phase::idle:
+      break;
+  }
+}
+
+void TrialRunner::start(std::int64_t now_ns) {
+  last_force_ns_ = now_ns;
+  last_position_ns_ = now_ns;
+  // Nothing moves before the first command; make sure the stand is stopped.
+  push(ActionKind::stop);
+  if (cfg_.method.zero_indicator) enter(Phase::zeroing, now_ns);
+  else enter(Phase::approach, now_ns);
+}
+
+void TrialRunner::fail(const std::string& reason, std::int64_t now_ns) {
+  if (finished()) return;
+  // The stop goes out before anything else queued in this call.
+  actions_.insert(actions_.begin(), Action{ActionKind::stop});
+  outcome_ = Outcome::aborted;
+  abort_reason_ = reason;
+  events_.push_back({now_ns, Phase::done});
+  phase_ = Phase::done;
+}
+
+void TrialRunner::abort(const std::string& reason, std::int64_t now_ns) { fail(reason, now_ns); }
+
+void TrialRunner::on_fault(const std::string& what, std::int64_t now_ns) { fail(what, now_ns); }
+
+void TrialRunner::on_force(const common::ForceSample& s) {
+  if (finished() || phase_ == Phase::idle) return;
+  last_force_ns_ = s.mono_ns;
+  const auto& m = cfg_.method;
+  // Safety first (issue 5 §4): an OL frame or a force above the limit stops everything.
+  if (s.overload) {
+    fail("indicator overload (OL frame)", s.mono_ns);
+    return;
+  }
+  const double f = s.force_n - zero_offset_n_;
+  last_force_n_ = f;
+  if (std::abs(f) > m.force_limit_n) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "force %.1f N beyond the limit %.1f N", f, m.force_limit_n);
+    fail(buf, s.mono_ns);
+    return;
+  }
+  switch (phase_) {
+    case Phase::zeroing:
+      if (cfg_.software_zero) {
+        zero_sum_n_ += s.force_n;
+        if (++zero_count_ >= cfg_.software_zero_samples) {
+          zero_offset_n_ = zero_sum_n_ / zero_count_;
+          enter(Phase::approach, s.mono_ns);
+        }
+      }
+      break;
+    case Phase::approach:
+      if (f >= m.contact_threshold_n) {
+        // Contact: the travel at this frame's time (latest reading; the stand moves at the
+        // slow approach speed, so the error is speed x poll period, e.g. 20 mm/min x 20 ms
+        // = 7 um).
+        contact_found_ = true;
+        contact_travel_mm_ = last_travel_mm_;
+        contact_mono_ns_ = s.mono_ns;
+        enter(Phase::penetration, s.mono_ns);
+      }
+      break;
+    case Phase::extraction:
+      // Clear when back at the contact point with the force at baseline.
+      if (depth_mm() <= 0.0 && std::abs(f) <= m.baseline_band_n) {
+        push(ActionKind::stop);
+        enter(Phase::return_home, s.mono_ns);
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+void TrialRunner::check_travel_limits(std::int64_t now_ns) {
+  if (last_travel_mm_ < cfg_.soft_lower_mm || last_travel_mm_ > cfg_.soft_upper_mm) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "travel %.2f mm outside the soft limits [%.2f, %.2f] mm", last_travel_mm_,
+                  cfg_.soft_lower_mm, cfg_.soft_upper_mm);
+    fail(buf, now_ns);
+  }
+}
+
+void TrialRunner::on_position(const common::PositionSample& p) {
+  if (finished() || phase_ == Phase::idle) return;
+  last_position_ns_ = p.mono_ns;
+  last_travel_mm_ = p.travel_mm;
+  have_position_ = true;
+  check_travel_limits(p.mono_ns);
+  if (finished()) return;
+  advance_on_position(p.mono_ns);
+}
+
+void TrialRunner::advance_on_position(std::int64_t now_ns) {
+  const auto& m = cfg_.method;
+  switch (phase_) {
+    case Phase::approach:
+      if (!approach_started_) {
+        approach_started_ = true;
+        approach_start_travel_mm_ = last_travel_mm_;
+      } else if (approach_start_travel_mm_ - last_travel_mm_ > m.max_approach_mm) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "no contact within %.1f mm of approach (threshold %.2f N)",
+                      m.max_approach_mm, m.contact_threshold_n);
+        fail(buf, now_ns);
+      }
+      break;
+    case Phase::penetration: {
+      const double d = depth_mm();
+      if (d > max_depth_mm_) max_depth_mm_ = d;
+      if (d >= m.penetration_depth_mm) {
+        push(ActionKind::stop);
+        if (m.hold_s > 0) enter(Phase::hold, now_ns);
+        else enter(Phase::extraction, now_ns);
+      }
+      break;
+    }
+    case Phase::extraction:
+      if (depth_mm() <= -m.extraction_overtravel_mm) {
+        // The force never returned to baseline within the allowed overtravel: the cone is
+        // clear of the specimen; carry on (the curve shows it), the results are unaffected.
+        push(ActionKind::stop);
+        enter(Phase::return_home, now_ns);
+      }
+      break;
+    case Phase::return_home:
+      if (last_travel_mm_ >= contact_travel_mm_ + m.return_height_mm) enter(Phase::done, now_ns);
+      break;
+    default:
+      break;
+  }
+}
+
+void TrialRunner::on_zero_result(bool ok, const std::string& why, std::int64_t now_ns) {
+  if (finished() || phase_ != Phase::zeroing || cfg_.software_zero) return;
+  if (!ok) {
+    fail("indicator zero failed: " + why, now_ns);
+    return;
+  }
+  enter(Phase::approach, now_ns);
+}
+
+void TrialRunner::on_tick(std::int64_t now_ns) {
+  if (finished() || phase_ == Phase::idle) return;
+  if (now_ns - last_force_ns_ > cfg_.indicator_timeout_ns) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "no frame from the indicator for %.0f ms", (now_ns - last_force_ns_) * 1e-6);
+    fail(buf, now_ns);
+    return;
+  }
+  if (phase_ != Phase::zeroing && now_ns - last_position_ns_ > cfg_.stand_timeout_ns) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "no answer from the stand for %.0f ms", (now_ns - last_position_ns_) * 1e-6);
+    fail(buf, now_ns);
+    return;
+  }
+  if (phase_ == Phase::zeroing && now_ns - phase_start_ns_ > cfg_.zero_timeout_ns) {
+    fail("indicator zero did not complete in time", now_ns);
+    return;
+  }
+  if (phase_ == Phase::hold && now_ns - phase_start_ns_ >= static_cast<std::int64_t>(cfg_.method.hold_s * 1e9))
+    enter(Phase::extraction, now_ns);
+}
+
+std::vector<Action> TrialRunner::take_actions() { return std::exchange(actions_, {}); }
+std::vector<common::PhaseEvent> TrialRunner::take_phase_events() { return std::exchange(events_, {}); }
+
+std::optional<std::string> frame_rate_problem(double rate, const common::TestMethod& m) {
+  const double need = m.required_sample_rate_hz();
+  if (rate >= need) return std::nullopt;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "the indicator sends %.1f frames/s but method %s needs at least %.1f (one sample per %.2f mm "
+                "at %.0f mm/min): set the transmit interval (CI-600A menu 2202) to 0 or 1 and check the "
+                "baud rate (menu 2203) and the A/D rate (menu 2102)",
+                rate, m.name.c_str(), need, 1.0 / m.min_samples_per_mm, m.penetration_speed_mm_min);
+  return std::string(buf);
+}
+
+}  // namespace rig::daq
