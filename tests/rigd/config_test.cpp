@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include "config.hpp"
+
+using rig::rigd::parse_config;
+
+namespace {
+std::string error_of(const std::string& toml) {
+  try {
+    parse_config(toml, "rigd.toml");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, ShippedReferenceConfigParses) {
+  auto c = rig::rigd::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml");
+  EXPECT_EQ(c.indicator.format, "cas22");
+  EXPECT_EQ(c.indicator.baud, 115200);
+  EXPECT_EQ(c.socket, "/run/soilrig/rigd.sock");
+  EXPECT_EQ(c.socket_mode, 0660);
+  EXPECT_EQ(c.stand.poll_interval_ms, 20);
+}
+
+TEST(Config, EmptyFileGivesEmbeddedDefaults) {
+  auto c = parse_config("", "x.toml");
+  EXPECT_EQ(c.indicator.baud, 9600);  // DESIGN.md: assume 9600 8N1
+  EXPECT_EQ(c.indicator.framing, "8N1");
+  EXPECT_EQ(c.commit_interval_ms, 100);
+  EXPECT_NE(c.database.find("soilrig.db"), std::string::npos);
+}
+
+TEST(Config, ErrorsNameTheKeyAndTheLine) {
+  auto e = error_of("[indicator]\nport = \"/dev/ttyUSB0\"\nbaud = 9601\n");
+  EXPECT_NE(e.find("rigd.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("indicator.baud"), std::string::npos) << e;
+
+  e = error_of("[stand]\nspeed = 3\n");
+  EXPECT_NE(e.find("rigd.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("stand.speed"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+
+  e = error_of("[indicator]\nformat = \"cas23\"\n");
+  EXPECT_NE(e.find("indicator.format"), std::string::npos) << e;
+  EXPECT_NE(e.find("cas22"), std::string::npos) << e;  // says what is allowed
+
+  e = error_of("[storage]\ncommit_interval_ms = 400\n");  // issue 5: <= 250 ms
+  EXPECT_NE(e.find("storage.commit_interval_ms"), std::string::npos) << e;
+
+  e = error_of("[indicator]\nbaud = \"fast\"\n");
+  EXPECT_NE(e.find("must be an integer"), std::string::npos) << e;
+
+  e = error_of("[safety]\nsoft_lower_mm = 10.0\nsoft_upper_mm = -10.0\n");
+  EXPECT_NE(e.find("safety.soft_lower_mm"), std::string::npos) << e;
+
+  e = error_of("[control]\nsocket_mode = \"rw\"\n");
+  EXPECT_NE(e.find("control.socket_mode"), std::string::npos) << e;
+
+  e = error_of("[nonsense]\n");
+  EXPECT_NE(e.find("unknown section"), std::string::npos) << e;
+
+  e = error_of("[indicator\nport = 1\n");  // TOML syntax error: line and column
+  EXPECT_NE(e.find("rigd.toml:1"), std::string::npos) << e;
+}
+
+TEST(Config, MissingFileIsAClearError) {
+  try {
+    rig::rigd::load_config("/nonexistent/rigd.toml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/rigd.toml"), std::string::npos);
+  }
+}

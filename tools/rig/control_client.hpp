@@ -1,0 +1,30 @@
+#pragma once
+// A blocking client for rigd's control socket (newline-delimited JSON).
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+namespace rig::cli {
+
+class ControlClient {
+ public:
+  // Throws std::runtime_error naming the socket and what to do if rigd is not there.
+  explicit ControlClient(const std::string& socket_path);
+  ~ControlClient();
+  ControlClient(const ControlClient&) = delete;
+  ControlClient& operator=(const ControlClient&) = delete;
+
+  nlohmann::json request(const nlohmann::json& req);  // one request, its reply
+  // The next line the daemon pushes (events after "subscribe"); nullopt on timeout/close.
+  std::optional<nlohmann::json> next(int timeout_ms);
+  bool closed() const { return closed_; }
+
+ private:
+  std::optional<std::string> read_line(int timeout_ms);
+  int fd_ = -1;
+  std::string buf_;
+  bool closed_ = false;
+  std::string path_;
+};
+
+}  // namespace rig::cli

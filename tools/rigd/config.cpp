@@ -1,0 +1,177 @@
+#include "config.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#include "rig/common/paths.hpp"
+
+namespace rig::rigd {
+
+Config default_config() {
+  Config c;
+  const std::string home = common::default_home();
+  c.database = home + "/soilrig.db";
+  c.recovery_dir = home + "/recovery";
+  c.socket = home + "/rigd.sock";
+  c.indicator.port = home + "/dev/indicator";
+  c.stand.port = home + "/dev/stand";
+  return c;
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& src, const toml::node* n, const std::string& key, const std::string& why) {
+  std::ostringstream os;
+  os << src;
+  if (n && n->source().begin.line) os << ":" << n->source().begin.line;
+  os << ": key '" << key << "': " << why;
+  throw std::runtime_error(os.str());
+}
+
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string src) : root_(root), src_(std::move(src)) {}
+
+  const toml::table* table(const std::string& name, const std::set<std::string>& keys) {
+    const toml::node* n = root_.get(name);
+    if (!n) return nullptr;
+    const auto* t = n->as_table();
+    if (!t) fail(src_, n, name, "must be a table [" + name + "]");
+    for (auto&& [k, v] : *t)
+      if (!keys.count(std::string(k.str())))
+        fail(src_, &v, name + "." + std::string(k.str()), "unknown key (known: " + join(keys) + ")");
+    return t;
+  }
+  void str(const toml::table* t, const std::string& sect, const char* key, std::string& out) {
+    if (!t) return;
+    if (const toml::node* n = t->get(key)) {
+      auto v = n->value<std::string>();
+      if (!v) fail(src_, n, sect + "." + key, "must be a string");
+      out = *v;
+    }
+  }
+  void integer(const toml::table* t, const std::string& sect, const char* key, int& out, long lo, long hi) {
+    if (!t) return;
+    if (const toml::node* n = t->get(key)) {
+      auto v = n->value<std::int64_t>();
+      if (!v || !n->is_integer()) fail(src_, n, sect + "." + key, "must be an integer");
+      if (*v < lo || *v > hi)
+        fail(src_, n, sect + "." + key, std::to_string(*v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      out = static_cast<int>(*v);
+    }
+  }
+  void number(const toml::table* t, const std::string& sect, const char* key, double& out, double lo, double hi) {
+    if (!t) return;
+    if (const toml::node* n = t->get(key)) {
+      auto v = n->value<double>();
+      if (!v) fail(src_, n, sect + "." + key, "must be a number");
+      if (*v < lo || *v > hi)
+        fail(src_, n, sect + "." + key, std::to_string(*v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      out = *v;
+    }
+  }
+  void oneof(const toml::table* t, const std::string& sect, const char* key, std::string& out,
+             const std::set<std::string>& allowed) {
+    str(t, sect, key, out);
+    if (t && t->get(key) && !allowed.count(out))
+      fail(src_, t->get(key), sect + "." + key, "'" + out + "' is not one of " + join(allowed));
+  }
+  void port(const toml::table* t, const std::string& sect, PortConfig& p) {
+    str(t, sect, "port", p.port);
+    integer(t, sect, "baud", p.baud, 0, 115200);
+    static const std::set<long> bauds{1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200};  // menu 2203
+    if (t && t->get("baud") && !bauds.count(p.baud))
+      fail(src_, t->get("baud"), sect + ".baud", std::to_string(p.baud) + " is not a CI-600A/ESM303 rate (1200..115200)");
+    oneof(t, sect, "framing", p.framing, {"8N1", "7E1", "7O1", "7O2", "8E1", "8O1"});  // menu 2204
+  }
+
+  const std::string& src() const { return src_; }
+
+ private:
+  template <class C>
+  static std::string join(const C& c) {
+    std::string s;
+    for (const auto& x : c) s += (s.empty() ? "" : ", ") + std::string(x);
+    return s;
+  }
+  const toml::table& root_;
+  std::string src_;
+};
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::string& src) {
+  toml::table root;
+  try {
+    root = toml::parse(text, src);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << src << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw std::runtime_error(os.str());
+  }
+  Config c = default_config();
+  c.source = src;
+  Reader r(root, src);
+  for (auto&& [k, v] : root) {
+    static const std::set<std::string> sections{"storage", "control", "indicator", "stand", "safety", "daemon"};
+    if (!sections.count(std::string(k.str())))
+      fail(src, &v, std::string(k.str()), "unknown section (known: storage, control, indicator, stand, safety, daemon)");
+  }
+  const auto* st = r.table("storage", {"database", "recovery_dir", "commit_interval_ms"});
+  r.str(st, "storage", "database", c.database);
+  r.str(st, "storage", "recovery_dir", c.recovery_dir);
+  r.integer(st, "storage", "commit_interval_ms", c.commit_interval_ms, 10, 250);
+
+  const auto* ct = r.table("control", {"socket", "socket_mode", "socket_group"});
+  r.str(ct, "control", "socket", c.socket);
+  std::string mode;
+  r.str(ct, "control", "socket_mode", mode);
+  if (!mode.empty()) {
+    try {
+      std::size_t used = 0;
+      c.socket_mode = std::stoi(mode, &used, 8);
+      if (used != mode.size() || c.socket_mode < 0 || c.socket_mode > 0777) throw std::invalid_argument(mode);
+    } catch (const std::exception&) {
+      fail(src, ct->get("socket_mode"), "control.socket_mode", "'" + mode + "' is not an octal mode like \"0660\"");
+    }
+  }
+  r.str(ct, "control", "socket_group", c.socket_group);
+
+  const auto* it = r.table("indicator", {"port", "baud", "framing", "format", "mode", "device_id", "poll_interval_ms"});
+  r.port(it, "indicator", c.indicator);
+  r.oneof(it, "indicator", "format", c.indicator.format, {"cas22", "cas10", "and18"});
+  r.oneof(it, "indicator", "mode", c.indicator.mode, {"stream", "command"});
+  r.integer(it, "indicator", "device_id", c.indicator.device_id, 0, 99);
+  r.integer(it, "indicator", "poll_interval_ms", c.indicator.poll_interval_ms, 1, 1000);
+
+  const auto* sd = r.table("stand", {"port", "baud", "framing", "protocol", "poll_interval_ms"});
+  r.port(sd, "stand", c.stand);
+  r.oneof(sd, "stand", "protocol", c.stand.protocol, {"esm303"});
+  r.integer(sd, "stand", "poll_interval_ms", c.stand.poll_interval_ms, 5, 1000);
+
+  const auto* sf = r.table("safety", {"soft_lower_mm", "soft_upper_mm", "indicator_timeout_ms", "stand_timeout_ms"});
+  r.number(sf, "safety", "soft_lower_mm", c.safety.soft_lower_mm, -1000, 1000);
+  r.number(sf, "safety", "soft_upper_mm", c.safety.soft_upper_mm, -1000, 1000);
+  r.integer(sf, "safety", "indicator_timeout_ms", c.safety.indicator_timeout_ms, 50, 10000);
+  r.integer(sf, "safety", "stand_timeout_ms", c.safety.stand_timeout_ms, 50, 10000);
+  if (c.safety.soft_lower_mm >= c.safety.soft_upper_mm)
+    fail(src, sf ? sf->get("soft_lower_mm") : nullptr, "safety.soft_lower_mm", "must be below safety.soft_upper_mm");
+
+  const auto* dm = r.table("daemon", {"reconnect_interval_ms", "frame_rate_window_ms"});
+  r.integer(dm, "daemon", "reconnect_interval_ms", c.reconnect_interval_ms, 50, 60000);
+  r.integer(dm, "daemon", "frame_rate_window_ms", c.frame_rate_window_ms, 200, 10000);
+  return c;
+}
+
+Config load_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the configuration file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_config(ss.str(), path);
+}
+
+}  // namespace rig::rigd

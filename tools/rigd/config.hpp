@@ -1,0 +1,55 @@
+#pragma once
+// rigd's configuration: a TOML file (systemd/rigd.toml is the annotated reference).
+// Every key is optional; the embedded defaults run on the emulators' links under
+// $RIG_HOME (see README "Where the data lives"). Errors are exceptions that name the key
+// and the line.
+#include <chrono>
+#include <string>
+
+namespace rig::rigd {
+
+struct PortConfig {
+  std::string port;            // path (/dev/ttyUSB0, a pty link) or usb:VVVV:PPPP[:SERIAL]; empty = none
+  int baud = 9600;             // CI-600A factory default not stated: DESIGN.md says assume 9600 8N1
+  std::string framing = "8N1";
+};
+
+struct IndicatorConfig : PortConfig {
+  std::string format = "cas22";  // cas22 | cas10 | and18 (menu 2206)
+  std::string mode = "stream";   // stream | command (menu 2207)
+  int device_id = 0;
+  int poll_interval_ms = 10;     // command mode: RW period
+};
+
+struct StandConfig : PortConfig {
+  std::string protocol = "esm303";
+  int poll_interval_ms = 20;     // travel query period: 0.17 mm between readings at 500 mm/min
+};
+
+struct SafetyConfig {
+  double soft_lower_mm = -80.0;  // absolute stand travel; the emulated specimen sits at -10 mm
+  double soft_upper_mm = 80.0;
+  int indicator_timeout_ms = 500;
+  int stand_timeout_ms = 500;
+};
+
+struct Config {
+  std::string source = "<embedded defaults>";
+  std::string database;          // default: $RIG_HOME/soilrig.db
+  std::string recovery_dir;      // default: $RIG_HOME/recovery
+  int commit_interval_ms = 100;  // <= 250 ms (issue 5 §5)
+  std::string socket;            // default: $RIG_HOME/rigd.sock
+  int socket_mode = 0660;        // who may control the rig: the socket's owner and group
+  std::string socket_group;      // optional group name for the socket
+  IndicatorConfig indicator;
+  StandConfig stand;
+  SafetyConfig safety;
+  int reconnect_interval_ms = 1000;
+  int frame_rate_window_ms = 1000;
+};
+
+Config default_config();
+Config load_config(const std::string& path);   // throws std::runtime_error("FILE:LINE: key 'x': ...")
+Config parse_config(const std::string& toml_text, const std::string& source_name);
+
+}  // namespace rig::rigd

@@ -1,0 +1,36 @@
+#pragma once
+// The control socket's messages: one JSON object per line (newline-delimited), at most
+// kMaxMessageBytes. Parsing is pure so it can be fuzzed (tests/fuzz) and unit-tested.
+//   {"cmd":"status"}
+//   {"cmd":"start","specimen_id":3,"method":"paper-500","operator":"kim"}
+//   {"cmd":"abort","reason":"operator"}
+//   {"cmd":"subscribe"}            live samples, phases and the end of each trial
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "rig/common/result.hpp"
+
+namespace rig::rigd {
+
+inline constexpr std::size_t kMaxMessageBytes = 4096;
+
+struct StatusRequest {};
+struct StartRequest {
+  std::int64_t specimen_id = 0;
+  std::string method;
+  std::string operator_name;
+};
+struct AbortRequest {
+  std::string reason;
+};
+struct SubscribeRequest {};
+
+using Request = std::variant<StatusRequest, StartRequest, AbortRequest, SubscribeRequest>;
+
+// Errors name what is wrong ("missing key 'method'", "message over 4096 bytes", ...).
+common::Result<Request> parse_request(std::string_view line);
+
+}  // namespace rig::rigd

@@ -1,0 +1,174 @@
+#include "control_server.hpp"
+
+#include <grp.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace rig::rigd {
+
+namespace asio = boost::asio;
+using asio::local::stream_protocol;
+
+ControlServer::ControlServer(asio::io_context& io, Handler handler) : io_(io), handler_(std::move(handler)) {}
+ControlServer::~ControlServer() { close(); }
+
+void ControlServer::listen(const std::string& path, int mode, const std::string& group) {
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  if (p.has_parent_path()) fs::create_directories(p.parent_path());
+  if (fs::exists(fs::symlink_status(p))) {
+    // A socket left by a killed daemon: refuse if another daemon still answers on it.
+    stream_protocol::socket probe(io_);
+    boost::system::error_code ec;
+    probe.connect(stream_protocol::endpoint(path), ec);
+    if (!ec) throw std::runtime_error("control socket " + path + ": another rigd is already serving it");
+    if (!fs::is_socket(fs::symlink_status(p)))
+      throw std::runtime_error("control socket " + path + ": exists and is not a socket; move it aside");
+    fs::remove(p);
+  }
+  acceptor_ = std::make_unique<stream_protocol::acceptor>(io_);
+  boost::system::error_code ec;
+  acceptor_->open(stream_protocol(), ec);
+  if (!ec) acceptor_->bind(stream_protocol::endpoint(path), ec);
+  if (!ec) acceptor_->listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) throw std::runtime_error("control socket " + path + ": " + ec.message());
+  path_ = path;
+  if (!group.empty()) {
+    struct group* g = getgrnam(group.c_str());
+    if (!g) throw std::runtime_error("control socket: [control] socket_group '" + group + "' does not exist");
+    if (chown(path.c_str(), static_cast<uid_t>(-1), g->gr_gid) != 0)
+      throw std::runtime_error("control socket " + path + ": cannot give it to group '" + group + "'");
+  }
+  if (chmod(path.c_str(), static_cast<mode_t>(mode)) != 0)
+    throw std::runtime_error("control socket " + path + ": cannot set its mode");
+  spdlog::info("control socket {} (mode {:o}{})", path, mode, group.empty() ? "" : ", group " + group);
+  accept();
+}
+
+void ControlServer::accept() {
+  acceptor_->async_accept([this](boost::system::error_code ec, stream_protocol::socket sock) {
+    if (ec) {
+      if (ec != asio::error::operation_aborted) spdlog::warn("control socket accept: {}", ec.message());
+      return;
+    }
+    auto s = std::make_shared<ControlSession>(std::move(sock), *this);
+    sessions_.insert(s);
+    s->start();
+    accept();
+  });
+}
+
+void ControlServer::close() {
+  if (acceptor_) {
+    boost::system::error_code ec;
+    acceptor_->close(ec);
+    acceptor_.reset();
+    std::filesystem::remove(path_, ec);
+  }
+  auto all = sessions_;
+  for (auto& s : all) s->close();
+  sessions_.clear();
+  subscribers_.clear();
+}
+
+void ControlServer::broadcast(const std::string& line) {
+  for (auto& s : subscribers_) s->send(line);
+}
+std::size_t ControlServer::subscriber_count() const { return subscribers_.size(); }
+
+void ControlServer::subscribe(const std::shared_ptr<ControlSession>& s) { subscribers_.insert(s); }
+
+void ControlServer::forget(ControlSession* s) {
+  for (auto it = sessions_.begin(); it != sessions_.end(); ++it)
+    if (it->get() == s) {
+      subscribers_.erase(*it);
+      sessions_.erase(it);
+      return;
+    }
+}
+
+ControlSession::ControlSession(stream_protocol::socket sock, ControlServer& server)
+    : sock_(std::move(sock)), server_(server), buf_(kMaxMessageBytes + 1) {}
+
+void ControlSession::start() {
+  ucred cred{};
+  socklen_t len = sizeof cred;
+  if (getsockopt(sock_.native_handle(), SOL_SOCKET, SO_PEERCRED, &cred, &len) == 0) {
+    uid_ = static_cast<int>(cred.uid);
+    spdlog::debug("control client pid {} uid {} gid {}", cred.pid, cred.uid, cred.gid);
+  }
+  read();
+}
+
+void ControlSession::read() {
+  auto self = shared_from_this();
+  asio::async_read_until(sock_, buf_, '\n', [this, self](boost::system::error_code ec, std::size_t n) {
+    if (closed_) return;
+    if (ec == asio::error::not_found) {  // the streambuf's max size: message too long
+      send(R"({"ok":false,"error":"message over )" + std::to_string(kMaxMessageBytes) + R"( bytes"})");
+      closed_after_write_ = true;
+      return;
+    }
+    if (ec) {
+      close();
+      return;
+    }
+    std::string line(asio::buffers_begin(buf_.data()), asio::buffers_begin(buf_.data()) + static_cast<long>(n) - 1);
+    buf_.consume(n);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    auto req = parse_request(line);
+    if (!req) {
+      nlohmann::json j{{"ok", false}, {"error", req.error().message}};
+      send(j.dump());
+    } else {
+      if (std::holds_alternative<SubscribeRequest>(*req)) server_.subscribe(self);
+      send(server_.handle(*req, *this));
+    }
+    read();
+  });
+}
+
+void ControlSession::send(const std::string& line) {
+  if (closed_) return;
+  if (out_.size() >= kMaxQueuedEvents) {
+    spdlog::warn("control client uid {} is not reading its events: dropped", uid_);
+    close();
+    return;
+  }
+  out_.push_back(line + "\n");
+  if (!writing_) write_next();
+}
+
+void ControlSession::write_next() {
+  if (out_.empty() || closed_) {
+    writing_ = false;
+    if (closed_after_write_) close();
+    return;
+  }
+  writing_ = true;
+  auto self = shared_from_this();
+  asio::async_write(sock_, asio::buffer(out_.front()), [this, self](boost::system::error_code ec, std::size_t) {
+    if (ec) {
+      close();
+      return;
+    }
+    out_.pop_front();
+    write_next();
+  });
+}
+
+void ControlSession::close() {
+  if (closed_) return;
+  closed_ = true;
+  boost::system::error_code ec;
+  sock_.shutdown(stream_protocol::socket::shutdown_both, ec);
+  sock_.close(ec);
+  server_.forget(this);
+}
+
+}  // namespace rig::rigd

@@ -1,0 +1,71 @@
+#pragma once
+// The control socket: a Unix stream socket serving newline-delimited JSON
+// (control_protocol.hpp). Who may connect is decided by the socket file's owner, group
+// and mode (config [control]); each client's credentials (SO_PEERCRED) are logged.
+// Oversized or malformed messages get an error reply; an oversized one also closes the
+// connection. Subscribers get event lines pushed; a subscriber that falls more than
+// kMaxQueuedEvents behind is dropped rather than slowing the event loop.
+#include <boost/asio.hpp>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "control_protocol.hpp"
+
+namespace rig::rigd {
+
+class ControlSession;
+
+class ControlServer {
+ public:
+  // handler returns the JSON reply line for a request (without newline).
+  using Handler = std::function<std::string(const Request&, ControlSession&)>;
+
+  ControlServer(boost::asio::io_context& io, Handler handler);
+  ~ControlServer();
+  // Binds path (removing a stale socket file), applies mode and group. Throws on failure.
+  void listen(const std::string& path, int mode, const std::string& group);
+  void close();
+  void broadcast(const std::string& event_line);  // to subscribers
+  std::size_t subscriber_count() const;
+
+  // internal
+  void subscribe(const std::shared_ptr<ControlSession>& s);
+  void forget(ControlSession* s);
+  std::string handle(const Request& r, ControlSession& s) { return handler_(r, s); }
+
+ private:
+  void accept();
+  boost::asio::io_context& io_;
+  Handler handler_;
+  std::unique_ptr<boost::asio::local::stream_protocol::acceptor> acceptor_;
+  std::string path_;
+  std::set<std::shared_ptr<ControlSession>> sessions_;
+  std::set<std::shared_ptr<ControlSession>> subscribers_;
+};
+
+class ControlSession : public std::enable_shared_from_this<ControlSession> {
+ public:
+  static constexpr std::size_t kMaxQueuedEvents = 2000;
+  ControlSession(boost::asio::local::stream_protocol::socket sock, ControlServer& server);
+  void start();
+  void send(const std::string& line);
+  void close();
+  int peer_uid() const { return uid_; }
+
+ private:
+  void read();
+  void write_next();
+  boost::asio::local::stream_protocol::socket sock_;
+  ControlServer& server_;
+  boost::asio::streambuf buf_;
+  std::deque<std::string> out_;
+  bool writing_ = false;
+  bool closed_ = false;
+  bool closed_after_write_ = false;
+  int uid_ = -1;
+};
+
+}  // namespace rig::rigd
