@@ -1,0 +1,67 @@
+#pragma once
+// One SQLite connection to the SoilRig database, opened safely (issue 5 §5, issue 4 §2).
+//
+// open() creates the file and its parent directory when missing, switches the database to
+// WAL (readers never block the writer), turns foreign keys on, sets a busy timeout and
+// synchronous=NORMAL (in WAL mode a commit is then safe against an application crash and
+// made durable against power loss at the next checkpoint; the end of a trial is made
+// durable explicitly, see SampleWriter::flush_durable). The schema is built and upgraded
+// by numbered migrations (migrations.cpp), each `BEGIN; DDL; PRAGMA user_version=N; COMMIT`.
+//
+// Refused at start-up with a DatabaseError saying which and what to do:
+//  - a file that is not an SQLite database or fails PRAGMA quick_check ("corrupt"),
+//  - an SQLite database of another application (PRAGMA application_id),
+//  - a schema newer than this build knows.
+#include <SQLiteCpp/Database.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace rig::db {
+
+class DatabaseError : public std::runtime_error {
+ public:
+  enum class Kind { corrupt, newer_schema, older_schema, foreign, missing, io };
+  DatabaseError(Kind k, const std::string& what) : std::runtime_error(what), kind_(k) {}
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+enum class OpenMode {
+  read_write,  // create / migrate as needed (the daemon, `rig specimen add`, ...)
+  read_only,   // offline readers: never creates or migrates; the file must exist and be current
+};
+
+// The schema version this build creates and understands (PRAGMA user_version).
+int schema_version_supported();
+// PRAGMA application_id of a SoilRig database: 'SoRg'.
+inline constexpr int kApplicationId = 0x536F5267;
+
+class Database {
+ public:
+  // Throws DatabaseError (see above) or SQLite::Exception for I/O failures.
+  static Database open(const std::string& path, OpenMode mode = OpenMode::read_write);
+
+  Database(Database&&) noexcept = default;
+  Database& operator=(Database&&) noexcept = default;
+  ~Database();
+
+  SQLite::Database& sql() { return *db_; }
+  const std::string& path() const { return path_; }
+  bool read_only() const { return mode_ == OpenMode::read_only; }
+  int schema_version();  // PRAGMA user_version
+
+  // PRAGMA wal_checkpoint(FULL): everything committed so far is in the main file and synced.
+  void checkpoint_full();
+
+ private:
+  Database(std::unique_ptr<SQLite::Database> db, std::string path, OpenMode mode);
+  std::unique_ptr<SQLite::Database> db_;
+  std::string path_;
+  OpenMode mode_ = OpenMode::read_write;
+};
+
+}  // namespace rig::db

@@ -1,0 +1,32 @@
+#pragma once
+// Trial export for spreadsheet users (issue 5 §8: RFC 4180, units in column names,
+// ISO 8601 timestamps, a metadata block).
+//
+// Two files, both RFC 4180 (common/csv.hpp):
+//  - FILE: one rectangular table, one row per force sample, header
+//      t_s,displacement_mm,force_n,phase,wall_time_iso8601,travel_mm,stable,overload,net,seq,mono_ns
+//    so Excel/LibreOffice/pandas/R open it without options. t_s is from the contact
+//    (t0), displacement_mm the depth below the contact point (common::align's rule),
+//    phase the trial stage at that instant ("" before the first stage event).
+//  - the metadata block as a separate key,value table next to it: FILE with its ".csv"
+//    replaced by ".meta.csv" (FILE.meta.csv if FILE does not end in .csv) - the trial,
+//    specimen, method, results and units. A leading "# key,value" block was rejected
+//    because it breaks the column detection of spreadsheets and pandas.
+#include <string>
+
+#include "rig/db/store.hpp"
+
+namespace rig::db {
+
+struct ExportPaths {
+  std::string data_csv;
+  std::string meta_csv;
+  std::size_t rows = 0;
+};
+
+std::string meta_path_for(const std::string& data_csv);
+// Writes both files (throws std::runtime_error naming the file on an I/O error) and
+// records "export.written" in the audit log (unless the database is read-only).
+ExportPaths export_trial_csv(Store& store, Id trial, const std::string& data_csv);
+
+}  // namespace rig::db

@@ -1,0 +1,115 @@
+#pragma once
+// The SoilRig store: specimens, methods, trials, raw samples, results, replicate series,
+// the audit log, and (issue 3) reference series, simulation runs and calibrations.
+//
+// One Store = one connection; use it from one thread. The daemon's sample stream goes
+// through SampleWriter (its own thread and connection), not through append_*().
+// Raw sample tables are append-only (triggers refuse UPDATE and DELETE); results are
+// derived and recomputed from the raw samples, never written into them.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/common/samples.hpp"
+#include "rig/db/database.hpp"
+#include "rig/db/records.hpp"
+
+namespace rig::db {
+
+// Raised for a logical error: unknown id, immutable record changed, invalid input.
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The OS user running this process ($USER, else the passwd entry of the effective uid).
+std::string os_user_name();
+
+class Store {
+ public:
+  explicit Store(Database db);
+  static Store open(const std::string& path, OpenMode mode = OpenMode::read_write);
+
+  Database& database() { return db_; }
+  SQLite::Database& sql() { return db_.sql(); }
+
+  // Who is recorded in the audit log (and as a trial's operator when TrialStart has none).
+  void set_operator(std::string name) { operator_ = std::move(name); }
+  const std::string& operator_name() const { return operator_; }
+
+  // ---- specimens ----
+  Id add_specimen(const common::Specimen& s);  // validate()s first; audited
+  std::optional<SpecimenRecord> specimen(Id id);
+  std::vector<SpecimenRecord> list_specimens();
+
+  // ---- methods (immutable per name+version) ----
+  // Inserts the method if (name, version) is new and returns its id; returns the existing
+  // id if the stored JSON is identical; throws StoreError if it differs.
+  Id ensure_method(const common::TestMethod& m);
+  std::optional<MethodRecord> method(Id id);
+  std::optional<MethodRecord> find_method(std::string_view name, std::optional<int> version = {});
+  std::vector<MethodRecord> list_methods();
+
+  // ---- trials ----
+  Id begin_trial(const TrialStart& t);  // status running; audited
+  // Stand travel at contact and the curve's time origin (contact), once known.
+  void set_contact(Id trial, double contact_travel_mm, std::int64_t t0_mono_ns);
+  void complete_trial(Id trial, std::int64_t ended_wall_ns = 0);  // running -> completed
+  void abort_trial(Id trial, std::string_view reason, std::int64_t ended_wall_ns = 0);  // running -> aborted
+  // Start-up recovery: every trial still `running` is aborted with `reason`. Returns how many.
+  int abort_running_trials(std::string_view reason);
+  std::optional<TrialRecord> trial(Id id);
+  std::vector<TrialRecord> list_trials();
+
+  // ---- raw samples (append-only; seq continues from what is stored) ----
+  void append_force(Id trial, std::span<const common::ForceSample> s);
+  void append_position(Id trial, std::span<const common::PositionSample> s);
+  void append_phases(Id trial, std::span<const common::PhaseEvent> s);
+  common::RawTrialData load_raw(Id trial);  // ordered by seq; throws StoreError if no trial
+
+  // ---- results (derived) ----
+  // common::analyse(common::align(load_raw(trial))) stored as kResultsAlgorithmVersion
+  // (replacing an earlier computation of the same version). Returns them.
+  common::TrialResults compute_results(Id trial);
+  std::optional<ResultsRecord> results(Id trial);  // stored, current algorithm version
+  // Stored if present, else computed in memory (works on read-only databases).
+  common::TrialResults results_or_compute(Id trial);
+
+  // ---- replicate series over completed trials ----
+  std::vector<ReplicateSeries> replicate_series();
+
+  // ---- audit ----
+  void audit(std::string_view action, std::string_view details_json = "{}",
+             std::optional<Id> trial = std::nullopt);
+  std::vector<AuditEntry> audit_log(std::size_t limit = 0);  // newest last; 0 = all
+
+  // ---- issue 3: reference series ----
+  // Idempotent: the same (source, texture, water content, speed) with the same values
+  // returns the existing id; different values throw StoreError (reference data is immutable).
+  Id add_reference_series(const ReferenceSeries& r);
+  std::vector<ReferenceSeries> list_reference_series(std::string_view source = {});
+
+  // ---- issue 3: simulation runs ----
+  Id add_simulation_run(const SimulationRun& r);  // stores r.curve as sim_curve_points
+  std::optional<SimulationRun> simulation_run(Id id, bool with_curve = true);
+  std::vector<SimulationRun> list_simulation_runs(std::optional<Id> trial = std::nullopt,
+                                                  bool with_curve = false);
+
+  // ---- issue 3: calibrations (immutable, one active) ----
+  Id add_calibration(std::string_view name, std::string_view payload_json);
+  std::optional<CalibrationRecord> calibration(std::string_view name);
+  std::vector<CalibrationRecord> list_calibrations();
+  void set_active_calibration(std::string_view name);  // throws StoreError if unknown
+  std::optional<CalibrationRecord> active_calibration();
+
+ private:
+  Database db_;
+  std::string operator_;
+  void require_trial(Id trial);
+  void audit_in_tx(std::string_view action, std::string_view details_json, std::optional<Id> trial);
+};
+
+}  // namespace rig::db

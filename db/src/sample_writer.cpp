@@ -1,0 +1,365 @@
+// SampleWriter: see sample_writer.hpp for the contract. Lock order: write_mutex_ before
+// queue_mutex_, never the other way; callbacks run with neither held.
+#include "rig/db/sample_writer.hpp"
+
+#include <SQLiteCpp/Exception.h>
+#include <SQLiteCpp/Transaction.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "rig/common/time.hpp"
+#include "rig/db/store.hpp"
+#include "sample_sql.hpp"
+#include "store_util.hpp"
+
+namespace rig::db {
+
+namespace {
+template <class T>
+void move_append(std::vector<T>& dst, std::vector<T>& src) {
+  if (dst.empty()) {
+    dst.swap(src);
+  } else {
+    dst.insert(dst.end(), std::make_move_iterator(src.begin()), std::make_move_iterator(src.end()));
+  }
+  src.clear();
+}
+}  // namespace
+
+void SampleWriter::Batch::append(Batch&& newer) {
+  move_append(force, newer.force);
+  move_append(position, newer.position);
+  move_append(phase, newer.phase);
+  move_append(contact, newer.contact);
+  move_append(finish, newer.finish);
+}
+
+void SampleWriter::Batch::clear() {
+  force.clear();
+  position.clear();
+  phase.clear();
+  contact.clear();
+  finish.clear();
+}
+
+SampleWriter::SampleWriter(const std::string& db_path, SampleWriterOptions opt, ErrorCallback on_error)
+    : opt_(std::move(opt)), on_error_(std::move(on_error)) {
+  if (opt_.max_latency.count() <= 0 || opt_.max_latency > std::chrono::milliseconds(250))
+    throw std::invalid_argument("SampleWriter: max_latency must be in (0, 250] ms (issue 5 §5), got " +
+                                std::to_string(opt_.max_latency.count()) + " ms");
+  if (opt_.retry_interval.count() <= 0)
+    throw std::invalid_argument("SampleWriter: retry_interval must be > 0 ms");
+  db_ = std::make_unique<Database>(Database::open(db_path, OpenMode::read_write));
+  thread_ = std::thread([this] { run(); });
+}
+
+SampleWriter::~SampleWriter() {
+  {
+    std::lock_guard lk(queue_mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  const std::size_t left = pending();
+  if (left > 0) {
+    if (!opt_.recovery_path.empty()) {
+      try {
+        dump_pending(opt_.recovery_path);
+        spdlog::error("sample writer: {} records could not be committed; written to {}", left, opt_.recovery_path);
+      } catch (const std::exception& e) {
+        spdlog::error("sample writer: {} records could not be committed and not dumped: {}", left, e.what());
+      }
+    } else {
+      spdlog::error("sample writer: {} records could not be committed and are lost (no recovery_path)", left);
+    }
+  }
+}
+
+void SampleWriter::enqueue(Id trial, const common::ForceSample& s, std::int64_t arrival_mono_ns) {
+  std::lock_guard lk(queue_mutex_);
+  pending_.force.push_back({trial, s, arrival_mono_ns ? arrival_mono_ns : s.mono_ns});
+}
+
+void SampleWriter::enqueue(Id trial, const common::PositionSample& s, std::int64_t arrival_mono_ns) {
+  std::lock_guard lk(queue_mutex_);
+  pending_.position.push_back({trial, s, arrival_mono_ns ? arrival_mono_ns : s.mono_ns});
+}
+
+void SampleWriter::enqueue(Id trial, const common::PhaseEvent& e) {
+  std::lock_guard lk(queue_mutex_);
+  pending_.phase.push_back({trial, e});
+}
+
+void SampleWriter::enqueue_contact(Id trial, double contact_travel_mm, std::int64_t t0_mono_ns) {
+  std::lock_guard lk(queue_mutex_);
+  pending_.contact.push_back({trial, contact_travel_mm, t0_mono_ns});
+}
+
+void SampleWriter::finish_trial(Id trial, TrialStatus status, std::string reason, std::int64_t ended_wall_ns,
+                                std::string operator_name) {
+  if (status == TrialStatus::running) throw std::invalid_argument("finish_trial: status must be completed or aborted");
+  if (ended_wall_ns == 0) ended_wall_ns = common::unix_ns_now();  // when it ended, not when it got written
+  std::lock_guard lk(queue_mutex_);
+  pending_.finish.push_back({trial, status, std::move(reason), ended_wall_ns, std::move(operator_name)});
+}
+
+bool SampleWriter::flush_durable(std::chrono::milliseconds timeout) {
+  std::unique_lock lk(queue_mutex_);
+  const std::uint64_t target = ++flush_requests_;
+  wake_.notify_all();
+  const bool done = flushed_.wait_for(lk, timeout, [&] { return flushes_done_ >= target; });
+  return done && last_flush_ok_;
+}
+
+void SampleWriter::run_on_connection(const std::function<void(SQLite::Database&)>& fn) {
+  std::exception_ptr err;
+  std::function<void(SQLite::Database&)> wrapped = [&](SQLite::Database& db) {
+    try {
+      fn(db);
+    } catch (...) {
+      err = std::current_exception();
+    }
+  };
+  std::unique_lock lk(queue_mutex_);
+  task_done_.wait(lk, [&] { return !task_; });
+  task_ = wrapped;
+  wake_.notify_all();
+  task_done_.wait(lk, [&] { return !task_; });
+  lk.unlock();
+  if (err) std::rethrow_exception(err);
+}
+
+std::size_t SampleWriter::pending() const {
+  std::lock_guard lk(queue_mutex_);
+  return pending_.size() + inflight_size_.load();
+}
+
+WriterStats SampleWriter::stats() const {
+  std::size_t p = pending();
+  std::lock_guard lk(stats_mutex_);
+  WriterStats s = stats_;
+  s.pending = p;
+  s.failing = failing_.load();
+  s.latency = latency_.summary();
+  return s;
+}
+
+void SampleWriter::reset_latency() {
+  std::lock_guard lk(stats_mutex_);
+  latency_.reset();
+}
+
+std::size_t SampleWriter::dump_pending(const std::string& path) {
+  Batch copy;
+  {
+    std::lock_guard wl(write_mutex_);  // the in-flight batch is stable while we hold this
+    std::lock_guard lk(queue_mutex_);
+    copy = inflight_;
+    Batch newer = pending_;
+    copy.append(std::move(newer));
+  }
+  std::ofstream os(path, std::ios::app);
+  if (!os) throw std::runtime_error("cannot open recovery file " + path);
+  std::size_t n = 0;
+  auto line = [&](const nlohmann::json& j) {
+    os << j.dump() << '\n';
+    ++n;
+  };
+  for (const auto& r : copy.force)
+    line({{"kind", "force"}, {"trial_id", r.trial}, {"mono_ns", r.s.mono_ns}, {"wall_ns", r.s.wall_ns},
+          {"force_n", r.s.force_n}, {"stable", r.s.stable}, {"overload", r.s.overload}, {"net", r.s.net}});
+  for (const auto& r : copy.position)
+    line({{"kind", "position"}, {"trial_id", r.trial}, {"mono_ns", r.s.mono_ns}, {"wall_ns", r.s.wall_ns},
+          {"travel_mm", r.s.travel_mm}});
+  for (const auto& r : copy.phase)
+    line({{"kind", "phase"}, {"trial_id", r.trial}, {"mono_ns", r.e.mono_ns},
+          {"phase", std::string(common::to_string(r.e.phase))}});
+  for (const auto& r : copy.contact)
+    line({{"kind", "contact"}, {"trial_id", r.trial}, {"contact_travel_mm", r.travel_mm}, {"t0_mono_ns", r.t0_mono_ns}});
+  for (const auto& r : copy.finish)
+    line({{"kind", "finish"}, {"trial_id", r.trial}, {"status", std::string(to_string(r.status))},
+          {"reason", r.reason}, {"ended_wall_ns", r.ended_wall_ns}});
+  os.flush();
+  if (!os) throw std::runtime_error("error writing recovery file " + path);
+  return n;
+}
+
+void SampleWriter::run() {
+  using clock = std::chrono::steady_clock;
+  // A sample enqueued just after a commit waits one interval plus the next commit's
+  // duration: half of max_latency leaves the other half for the commit itself.
+  const auto interval = opt_.max_latency / 2;
+  auto next = clock::now() + interval;
+  for (;;) {
+    std::function<void(SQLite::Database&)> task;
+    bool durable = false, stopping = false;
+    std::uint64_t flush_target = 0;
+    {
+      std::unique_lock lk(queue_mutex_);
+      wake_.wait_until(lk, next, [&] { return stop_ || flush_requests_ > flushes_done_ || task_; });
+      if (task_) task = task_;
+      durable = flush_requests_ > flushes_done_;
+      flush_target = flush_requests_;
+      stopping = stop_;
+      if (!task && !durable && !stopping && clock::now() < next) continue;
+    }
+    if (task) {
+      {
+        std::lock_guard wl(write_mutex_);
+        task(db_->sql());
+      }
+      std::lock_guard lk(queue_mutex_);
+      task_ = nullptr;
+      task_done_.notify_all();
+      continue;
+    }
+
+    std::optional<WriteError> error;
+    bool ok = true;
+    {
+      std::lock_guard wl(write_mutex_);
+      {
+        std::lock_guard lk(queue_mutex_);
+        inflight_.append(std::move(pending_));
+        pending_.clear();
+        inflight_size_ = inflight_.size();
+      }
+      if (!inflight_.empty()) {
+        ok = write_batch(inflight_, durable, error);
+        if (ok) inflight_.clear();
+      } else if (durable && !failing_) {
+        make_durable();
+      } else if (durable) {
+        ok = false;
+      }
+      inflight_size_ = inflight_.size();
+    }
+    if (error && on_error_) {
+      try {
+        on_error_(*error);
+      } catch (const std::exception& e) {
+        spdlog::error("sample writer: error callback threw: {}", e.what());
+      }
+    }
+    if (durable) {
+      std::lock_guard lk(queue_mutex_);
+      flushes_done_ = flush_target;
+      last_flush_ok_ = ok;
+      flushed_.notify_all();
+    }
+    if (stopping) return;
+    next = clock::now() + (ok ? interval : opt_.retry_interval);
+  }
+}
+
+void SampleWriter::make_durable() {
+  // Nothing new to commit: earlier commits (synchronous=NORMAL) are made durable by a
+  // checkpoint, which syncs the WAL before copying it into the database file.
+  try {
+    db_->checkpoint_full();
+  } catch (const SQLite::Exception& e) {
+    spdlog::warn("sample writer: checkpoint for a durable flush failed: {}", e.what());
+  }
+}
+
+bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>& error) {
+  auto& db = db_->sql();
+  // seq continues per trial from what the database holds; the maps are only updated once
+  // the transaction committed, so a rolled-back batch is retried with the same numbers.
+  auto f_seq = next_force_seq_;
+  auto p_seq = next_pos_seq_;
+  auto e_seq = next_phase_seq_;
+  std::uint64_t rejected = 0;
+  try {
+    if (durable) db.exec("PRAGMA synchronous = FULL");  // this commit fsyncs the WAL
+    SQLite::Transaction tx(db, SQLite::TransactionBehavior::IMMEDIATE);
+    std::map<Id, bool> known;
+    auto exists = [&](Id trial) {
+      auto it = known.find(trial);
+      if (it != known.end()) return it->second;
+      SQLite::Statement q(db, "SELECT 1 FROM trials WHERE id = :id");
+      q.bind(":id", trial);
+      const bool e = q.executeStep();
+      if (!e) spdlog::error("sample writer: records for unknown trial {} rejected", trial);
+      known[trial] = e;
+      return e;
+    };
+    auto seq = [&](std::map<Id, std::int64_t>& m, detail::RawTable t, Id trial) -> std::int64_t& {
+      auto it = m.find(trial);
+      if (it == m.end()) it = m.emplace(trial, detail::next_seq(db, t, trial)).first;
+      return it->second;
+    };
+    detail::SampleInserter ins(db);
+    for (const auto& r : b.force) {
+      if (!exists(r.trial)) { ++rejected; continue; }
+      ins.force(r.trial, seq(f_seq, detail::RawTable::force, r.trial)++, r.s);
+    }
+    for (const auto& r : b.position) {
+      if (!exists(r.trial)) { ++rejected; continue; }
+      ins.position(r.trial, seq(p_seq, detail::RawTable::position, r.trial)++, r.s);
+    }
+    for (const auto& r : b.phase) {
+      if (!exists(r.trial)) { ++rejected; continue; }
+      ins.phase(r.trial, seq(e_seq, detail::RawTable::phase, r.trial)++, r.e);
+    }
+    for (const auto& c : b.contact) {
+      if (!exists(c.trial)) { ++rejected; continue; }
+      detail::set_contact(db, c.trial, c.travel_mm, c.t0_mono_ns);
+    }
+    for (const auto& f : b.finish) {
+      if (!exists(f.trial)) { ++rejected; continue; }
+      try {
+        detail::finish_trial(db, f.operator_name, f.trial, f.status, f.reason, f.ended_wall_ns);
+      } catch (const StoreError& e) {  // a logic error (already finished), not a storage fault
+        spdlog::error("sample writer: trial {}: {}", f.trial, e.what());
+        ++rejected;
+      }
+    }
+    tx.commit();
+    if (durable) db.exec("PRAGMA synchronous = NORMAL");
+  } catch (const SQLite::Exception& e) {
+    if (durable) {
+      try {
+        db.exec("PRAGMA synchronous = NORMAL");
+      } catch (const SQLite::Exception&) {
+      }
+    }
+    const std::size_t pend = b.size();
+    std::string msg = std::string("committing ") + std::to_string(pend) + " records to " + db_->path() + ": " + e.what();
+    {
+      std::lock_guard lk(stats_mutex_);
+      ++stats_.failed_commits;
+      stats_.last_error = msg;
+    }
+    if (!failing_.exchange(true)) {
+      spdlog::error("sample writer: {} (keeping them in memory, retrying every {} ms)", msg,
+                    opt_.retry_interval.count());
+      std::size_t queued = 0;
+      {
+        std::lock_guard lk(queue_mutex_);
+        queued = pending_.size();
+      }
+      error = WriteError{e.getExtendedErrorCode(), msg, pend + queued};
+    }
+    return false;
+  }
+  const std::int64_t committed_ns = common::monotonic_ns_now();
+  next_force_seq_ = std::move(f_seq);
+  next_pos_seq_ = std::move(p_seq);
+  next_phase_seq_ = std::move(e_seq);
+  if (failing_.exchange(false)) spdlog::info("sample writer: committing again ({} records)", b.size());
+  std::lock_guard lk(stats_mutex_);
+  for (const auto& r : b.force) latency_.add(committed_ns - r.arrival_ns);
+  for (const auto& r : b.position) latency_.add(committed_ns - r.arrival_ns);
+  stats_.committed_force += b.force.size();
+  stats_.committed_position += b.position.size();
+  stats_.committed_phase += b.phase.size();
+  stats_.rejected += rejected;
+  ++stats_.batches;
+  return true;
+}
+
+}  // namespace rig::db

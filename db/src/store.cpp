@@ -1,0 +1,87 @@
+// Store: construction, OS user, audit log, JSON checks.
+#include "rig/db/store.hpp"
+
+#include <SQLiteCpp/Transaction.h>
+#include <pwd.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "store_util.hpp"
+
+namespace rig::db {
+
+namespace detail {
+void require_json_object(std::string_view s, std::string_view what) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(s);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw StoreError(std::string(what) + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw StoreError(std::string(what) + ": must be a JSON object");
+}
+}  // namespace detail
+
+std::string os_user_name() {
+  if (const char* u = std::getenv("USER"); u && *u) return u;
+  if (const passwd* pw = getpwuid(geteuid())) return pw->pw_name;
+  return "uid" + std::to_string(geteuid());
+}
+
+Store::Store(Database db) : db_(std::move(db)) {}
+
+Store Store::open(const std::string& path, OpenMode mode) { return Store(Database::open(path, mode)); }
+
+namespace detail {
+void insert_audit(SQLite::Database& db, const std::string& operator_name, std::string_view action,
+                  std::string_view details_json, std::optional<Id> trial) {
+  require_json_object(details_json, "audit details");
+  const auto now = stamp();
+  SQLite::Statement q(db,
+                      "INSERT INTO audit_log (wall_ns, at, operator, os_user, action, trial_id, details) "
+                      "VALUES (:wall_ns, :at, :operator, :os_user, :action, :trial_id, :details)");
+  q.bind(":wall_ns", now.wall_ns);
+  q.bind(":at", now.iso);
+  q.bind(":operator", operator_name);
+  q.bind(":os_user", os_user_name());
+  q.bind(":action", std::string(action));
+  bind_opt(q, ":trial_id", trial);
+  q.bind(":details", std::string(details_json));
+  q.exec();
+}
+}  // namespace detail
+
+void Store::audit_in_tx(std::string_view action, std::string_view details_json, std::optional<Id> trial) {
+  detail::insert_audit(sql(), operator_, action, details_json, trial);
+}
+
+void Store::audit(std::string_view action, std::string_view details_json, std::optional<Id> trial) {
+  audit_in_tx(action, details_json, trial);
+}
+
+std::vector<AuditEntry> Store::audit_log(std::size_t limit) {
+  std::string sql_text =
+      "SELECT id, wall_ns, at, operator, os_user, action, trial_id, details FROM audit_log ORDER BY id";
+  if (limit > 0)
+    sql_text = "SELECT * FROM (SELECT id, wall_ns, at, operator, os_user, action, trial_id, details "
+               "FROM audit_log ORDER BY id DESC LIMIT " + std::to_string(limit) + ") ORDER BY id";
+  SQLite::Statement q(sql(), sql_text);
+  std::vector<AuditEntry> out;
+  while (q.executeStep()) {
+    AuditEntry a;
+    a.id = q.getColumn(0).getInt64();
+    a.wall_ns = q.getColumn(1).getInt64();
+    a.at = q.getColumn(2).getString();
+    a.operator_name = q.getColumn(3).getString();
+    a.os_user = q.getColumn(4).getString();
+    a.action = q.getColumn(5).getString();
+    a.trial_id = detail::opt_int64(q.getColumn(6));
+    a.details_json = q.getColumn(7).getString();
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+}  // namespace rig::db
