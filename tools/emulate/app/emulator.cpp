@@ -1,0 +1,219 @@
+#include "emulator.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace rig::emulate {
+
+Emulator::Emulator(EmulatorConfig cfg)
+    : cfg_(std::move(cfg)),
+      faults_(cfg_.faults),
+      world_(cfg_.stand, cfg_.soil),
+      indicator_(cfg_, world_, faults_),
+      stand_(cfg_, world_, faults_) {
+  if (cfg_.control_path.empty()) cfg_.control_path = "/tmp/rig-emulate-" + std::to_string(::getpid()) + ".sock";
+}
+
+Emulator::~Emulator() {
+  if (signal_fd_ >= 0) ::close(signal_fd_);
+}
+
+double Emulator::now_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+PtyPort& Emulator::port_of(Port p) { return p == Port::indicator ? indicator_.port() : stand_.port(); }
+
+int Emulator::run() {
+  // SIGINT/SIGTERM arrive on a descriptor, so the loop ends cleanly by itself.
+  sigset_t mask;
+  sigemptyset(&mask);
+  sigaddset(&mask, SIGINT);
+  sigaddset(&mask, SIGTERM);
+  sigprocmask(SIG_BLOCK, &mask, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);
+  signal_fd_ = ::signalfd(-1, &mask, SFD_CLOEXEC | SFD_NONBLOCK);
+
+  t0_ = std::chrono::steady_clock::now();
+  control_ = std::make_unique<ControlServer>(cfg_.control_path, [this](const std::string& l) { return on_control(l); });
+  if (cfg_.indicator_absent_s <= 0.0) indicator_.port().plug();
+  if (cfg_.stand_absent_s <= 0.0) stand_.port().plug();
+
+  auto describe = [](PtyPort& p, double absent_s) {
+    const std::string pty = p.plugged() ? p.slave_path() : "absent-until-" + std::to_string(absent_s) + "s";
+    std::printf("%s pty=%s link=%s\n", p.name().c_str(), pty.c_str(), p.link().empty() ? "-" : p.link().c_str());
+  };
+  describe(indicator_.port(), cfg_.indicator_absent_s);
+  std::printf("indicator format=%s mode=%s device-id=%d baud=%d framing=%s frame-rate=%.2f/s\n",
+              std::string(to_string(cfg_.indicator.format)).c_str(), std::string(to_string(cfg_.mode)).c_str(),
+              cfg_.indicator.device_id, cfg_.baud, cfg_.framing.to_string().c_str(),
+              cfg_.mode == OutputMode::stream ? 1.0 / indicator_.stream_period_s() : 0.0);
+  describe(stand_.port(), cfg_.stand_absent_s);
+  std::printf("READY indicator=%s stand=%s control=%s\n", indicator_.port().client_path().c_str(),
+              stand_.port().client_path().c_str(), cfg_.control_path.c_str());
+  std::fflush(stdout);
+
+  std::vector<pollfd> fds;
+  for (;;) {
+    const double t = now_s();
+    if (cfg_.duration_s > 0.0 && t >= cfg_.duration_s) {
+      spdlog::info("duration of {} s reached", cfg_.duration_s);
+      break;
+    }
+    if (!indicator_.port().plugged() && cfg_.indicator_absent_s > 0.0 && t >= cfg_.indicator_absent_s) {
+      cfg_.indicator_absent_s = 0.0;  // switched on; from now on only unplug/replug
+      indicator_.port().plug();
+    }
+    if (!stand_.port().plugged() && cfg_.stand_absent_s > 0.0 && t >= cfg_.stand_absent_s) {
+      cfg_.stand_absent_s = 0.0;
+      stand_.port().plug();
+    }
+    indicator_.tick(t);
+    stand_.tick(t);
+
+    fds.clear();
+    fds.push_back({signal_fd_, POLLIN, 0});
+    // A master with nobody on the slave reports hangup all the time: leave it out and
+    // look again on the next round (at most 20 ms later).
+    const bool ind_in = indicator_.port().has_reader();
+    const bool stand_in = stand_.port().has_reader();
+    if (ind_in) fds.push_back({indicator_.port().fd(), POLLIN, 0});
+    if (stand_in) fds.push_back({stand_.port().fd(), POLLIN, 0});
+    const std::size_t control_first = fds.size();
+    control_->add_pollfds(fds);
+
+    double wait_s = std::min(0.020, indicator_.next_deadline_s() - now_s());
+    if (cfg_.duration_s > 0.0) wait_s = std::min(wait_s, cfg_.duration_s - now_s());
+    wait_s = std::max(0.0, wait_s);
+    timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
+    if (::ppoll(fds.data(), fds.size(), &ts, nullptr) < 0) {
+      if (errno == EINTR) continue;
+      spdlog::error("poll: {}", std::strerror(errno));
+      return 1;
+    }
+    if (fds[0].revents & POLLIN) {
+      signalfd_siginfo si{};
+      if (::read(signal_fd_, &si, sizeof si) > 0) spdlog::info("signal {}: exiting", si.ssi_signo);
+      break;
+    }
+    const double t_in = now_s();
+    std::size_t i = 1;
+    if (ind_in && (fds[i++].revents & POLLIN)) indicator_.on_input(t_in);
+    if (stand_in && (fds[i++].revents & POLLIN)) stand_.on_input(t_in);
+    control_->handle(std::vector<pollfd>(fds.begin() + static_cast<std::ptrdiff_t>(control_first), fds.end()));
+  }
+  indicator_.port().unplug();
+  stand_.port().unplug();
+  control_.reset();
+  return 0;
+}
+
+std::string Emulator::on_control(const std::string& line) {
+  auto parsed = parse_control_line(line);
+  if (auto* why = std::get_if<std::string>(&parsed)) return "error " + *why;
+  const ControlRequest& r = std::get<ControlRequest>(parsed);
+  const double t = now_s();
+  switch (r.verb) {
+    case ControlVerb::garbage: faults_.garbage_rate = r.number; break;
+    case ControlVerb::truncate: faults_.truncate_rate = r.number; break;
+    case ControlVerb::drop: faults_.drop_rate = r.number; break;
+    case ControlVerb::burst: faults_.burst_frames = static_cast<int>(r.number); break;
+    case ControlVerb::overload: faults_.overload = r.on; break;
+    case ControlVerb::silence: faults_.silence = r.on; break;
+    case ControlVerb::stand_mute: faults_.stand_mute = r.on; break;
+    case ControlVerb::unplug: {
+      PtyPort& p = port_of(r.port);
+      if (!p.plugged()) return "error " + p.name() + " is not plugged in";
+      p.unplug();
+      break;
+    }
+    case ControlVerb::replug: {
+      PtyPort& p = port_of(r.port);
+      if (r.port == Port::indicator) cfg_.indicator_absent_s = 0.0;
+      else cfg_.stand_absent_s = 0.0;
+      p.unplug();
+      try {
+        p.plug();
+      } catch (const std::exception& e) {
+        return std::string("error ") + e.what();
+      }
+      break;
+    }
+    case ControlVerb::set: {
+      world_.force_at(t);
+      if (r.key == "noise-steps") {
+        if (r.number < 0) return "error noise-steps must be >= 0";
+        indicator_.model().set_noise_steps(r.number);
+        break;
+      }
+      SoilLawParams p = world_.contact().params();
+      set_soil_parameter(p, r.key, r.number);
+      try {
+        world_.contact().set_params(p);
+      } catch (const std::exception& e) {
+        return std::string("error ") + e.what();
+      }
+      break;
+    }
+    case ControlVerb::status: return status_json();
+    case ControlVerb::help: return std::string(control_help());
+  }
+  spdlog::info("control: {}", line);
+  return "ok";
+}
+
+std::string Emulator::status_json() {
+  const double t = now_s();
+  const double force_n = world_.force_at(t);
+  Crosshead& ch = world_.crosshead();
+  const SoilLawParams& soil = world_.contact().params();
+  const IndicatorModel& m = indicator_.model();
+  auto port_json = [](PtyPort& p) {
+    return nlohmann::json{{"plugged", p.plugged()}, {"pty", p.plugged() ? p.slave_path() : ""},
+                          {"link", p.link()}, {"reader", p.has_reader()}};
+  };
+  const double zmax = world_.cycle_max_depth_mm();
+  nlohmann::json j{
+      {"t_s", t},
+      {"travel_mm", ch.displayed_travel_mm(t)},
+      {"absolute_travel_mm", ch.absolute_travel_mm()},
+      {"speed_mm_min", ch.speed_mm_min()},
+      {"direction", std::string(to_string(ch.direction()))},
+      {"at_limit", ch.stopped_at_limit()},
+      {"lower_limit_mm", ch.lower_limit_mm()},
+      {"upper_limit_mm", ch.upper_limit_mm()},
+      {"depth_mm", depth_mm(soil, ch.absolute_travel_mm())},
+      {"force_n", force_n},
+      {"displayed_force_n", m.displayed_force_n()},
+      {"stable", m.stable()},
+      {"net", m.net()},
+      {"frames_sent", indicator_.frames_sent()},
+      {"frames_dropped", indicator_.fault_counters().dropped},
+      {"frames_truncated", indicator_.fault_counters().truncated},
+      {"garbage_bytes", indicator_.fault_counters().garbage_bytes},
+      {"cycle", {{"max_depth_mm", zmax},
+                 {"law_compressive_peak_n", loading_force_n(soil, zmax)},
+                 {"law_adhesive_peak_n", adhesive_peak_force_n(soil, zmax)}}},
+      {"indicator", port_json(indicator_.port())},
+      {"stand", port_json(stand_.port())},
+      {"faults", {{"garbage", faults_.garbage_rate}, {"truncate", faults_.truncate_rate},
+                  {"drop", faults_.drop_rate}, {"burst_pending", faults_.burst_frames},
+                  {"overload", faults_.overload}, {"silence", faults_.silence},
+                  {"stand_mute", faults_.stand_mute}}},
+      {"soil", {{"surface-mm", soil.surface_mm}, {"compressive-n", soil.compressive_n_at_ref},
+                {"ref-depth-mm", soil.ref_depth_mm}, {"exponent", soil.exponent},
+                {"unload-mm", soil.unload_mm}, {"adhesive-n", soil.adhesive_n},
+                {"adhesion-rise-mm", soil.adhesion_rise_mm}}},
+  };
+  return j.dump();
+}
+
+}  // namespace rig::emulate

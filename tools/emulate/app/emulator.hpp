@@ -1,0 +1,41 @@
+#pragma once
+// rig-emulate's event loop: one thread, poll(2) over the two pty masters, the control
+// socket and a signalfd; the A/D and transmit deadlines set the poll timeout.
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "control_server.hpp"
+#include "indicator_device.hpp"
+#include "rig/emulate/config.hpp"
+#include "rig/emulate/control_protocol.hpp"
+#include "stand_device.hpp"
+#include "world.hpp"
+
+namespace rig::emulate {
+
+class Emulator {
+ public:
+  explicit Emulator(EmulatorConfig cfg);
+  ~Emulator();
+  // Opens the ports and the control socket, prints the port lines and READY, runs
+  // until SIGINT/SIGTERM or the duration. Returns the exit code.
+  int run();
+
+ private:
+  double now_s() const;
+  std::string on_control(const std::string& line);
+  std::string status_json();
+  PtyPort& port_of(Port p);
+
+  EmulatorConfig cfg_;
+  FaultSettings faults_;
+  World world_;
+  IndicatorDevice indicator_;
+  StandDevice stand_;
+  std::unique_ptr<ControlServer> control_;
+  std::chrono::steady_clock::time_point t0_;
+  int signal_fd_ = -1;
+};
+
+}  // namespace rig::emulate

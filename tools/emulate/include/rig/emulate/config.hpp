@@ -1,0 +1,62 @@
+#pragma once
+// Everything rig-emulate can be told at start-up. Sources, later wins: built-in
+// defaults, the TOML file given with --config, the command-line flags. The TOML keys are
+// the long flag names without their section prefix, grouped in sections:
+//
+//   indicator-link = "/tmp/rig-ind"      # top level: ports, control socket, run
+//   stand-link = "/tmp/rig-stand"
+//   control = "/tmp/rig-emulate.sock"
+//   duration = 0.0                        # s, 0 = until SIGINT/SIGTERM
+//   absent-until = 0.0                    # s, both ports appear only then
+//   seed = 1
+//   [indicator]   format mode device-id padding unit resolution interval adc-rate baud
+//                 framing noise-steps lamp-extra overload-kgf absent-until
+//   [stand]       speed lower-limit-mm upper-limit-mm absent-until
+//   [soil]        surface-mm compressive-n ref-depth-mm exponent unload-mm adhesive-n adhesion-rise-mm
+//   [faults]      garbage truncate drop overload silence stand-mute
+#include <cstdint>
+#include <string>
+
+#include "rig/emulate/crosshead.hpp"
+#include "rig/emulate/faults.hpp"
+#include "rig/emulate/indicator_model.hpp"
+#include "rig/emulate/line_timing.hpp"
+#include "rig/emulate/soil_law.hpp"
+
+namespace rig::emulate {
+
+enum class OutputMode { stream, command };  // menu 2207: stream, or command type 1
+OutputMode parse_output_mode(std::string_view s);
+std::string_view to_string(OutputMode m);
+
+struct EmulatorConfig {
+  IndicatorSettings indicator;
+  OutputMode mode = OutputMode::stream;
+  // Menu 2202. The factory default is 50 (2 frames/s); the emulator defaults to 0 (as
+  // fast as the A/D) so a 500 mm/min trial gets enough points - pass --interval 50 to
+  // play the factory setting.
+  int interval_10ms = 0;
+  int adc_rate = 100;          // menu 2102, readings/s
+  int baud = 9600;             // DESIGN.md: assume 9600 8N1
+  Framing framing{};
+  CrossheadSettings stand;
+  SoilLawParams soil;
+  FaultSettings faults;
+
+  std::string indicator_link;  // symlink to the indicator's pty slave ("" = none)
+  std::string stand_link;
+  std::string control_path;    // control socket ("" = /tmp/rig-emulate-<pid>.sock)
+  double duration_s = 0.0;     // 0 = run until SIGINT/SIGTERM
+  double indicator_absent_s = 0.0;  // the port appears only this long after start
+  double stand_absent_s = 0.0;
+  std::uint64_t seed = 1;      // noise and fault RNG
+
+  // Cross-checks everything; throws std::invalid_argument naming the key.
+  void validate() const;
+};
+
+// Applies a TOML file over `cfg`. Throws std::runtime_error naming the file, the line and
+// the key for unknown keys, wrong types and invalid values.
+void apply_toml_file(const std::string& path, EmulatorConfig& cfg);
+
+}  // namespace rig::emulate

@@ -1,0 +1,42 @@
+#pragma once
+// The control socket's line protocol (one command per line, one reply line each:
+// `ok`, `error <why>`, or for `status` a JSON object):
+//   garbage RATE | truncate RATE | drop RATE      probabilities 0-1 per frame
+//   burst N                                       next transmission: N frames back to back
+//   overload on|off | silence on|off | stand-mute on|off
+//   unplug indicator|stand | replug indicator|stand
+//   set KEY VALUE                                 soil law: surface-mm compressive-n ref-depth-mm
+//                                                 exponent unload-mm adhesive-n adhesion-rise-mm;
+//                                                 indicator: noise-steps
+//   status                                        JSON line
+//   help                                          the list above, on one line
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "rig/emulate/soil_law.hpp"
+
+namespace rig::emulate {
+
+enum class Port { indicator, stand };
+std::string_view to_string(Port p);
+
+enum class ControlVerb { garbage, truncate, drop, burst, overload, silence, stand_mute, unplug, replug, set, status, help };
+
+struct ControlRequest {
+  ControlVerb verb = ControlVerb::status;
+  double number = 0.0;  // rate, burst count, set value
+  bool on = false;      // on|off verbs
+  Port port = Port::indicator;
+  std::string key;      // set KEY
+};
+
+// A request, or the text after "error " of the reply.
+std::variant<ControlRequest, std::string> parse_control_line(std::string_view line);
+
+// Keys `set` accepts for the soil law; false when `key` is not one of them.
+bool set_soil_parameter(SoilLawParams& p, std::string_view key, double value);
+
+std::string_view control_help();
+
+}  // namespace rig::emulate

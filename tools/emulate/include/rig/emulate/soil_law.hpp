@@ -1,0 +1,91 @@
+#pragma once
+// The emulator's soil response law: the axial force on the cone as a function of where
+// the stand's crosshead has been. Pure functions plus a small history object; the
+// emulator (tools/emulate/app) evaluates it at every A/D sample of the indicator.
+//
+// Coordinates. Stand travel is positive up, negative down (Mark-10 convention, DESIGN.md
+// "Motorized stand"). The soil surface is at travel `surface_mm` measured from the
+// stand's power-on zero (the `z` command moves the displayed zero, not the soil). Depth
+// z = surface_mm - travel_mm; z > 0 means the tip is in the soil. Compression is
+// positive (what the indicator displays when the cone is pushed), tension negative.
+//
+// The law, with z_max the running maximum depth of the current penetration:
+//   z <= 0 (tip above the surface)          F = 0; z_max is reset to 0, so the next
+//                                           penetration starts fresh (a new specimen).
+//   z >= z_max (loading)                    F = Fc(z) = compressive_n_at_ref * (z / ref_depth_mm)^exponent
+//   u = z_max - z upward travel since the deepest point, ue = min(unload_mm, z_max):
+//   0 <= u <= ue (elastic unloading)        F = Fc(z_max) * (1 - u / ue)
+//   ue < u (adhesion)                       F = -adhesive_n * min(1, (u - ue) / adhesion_rise_mm,
+//                                                                 z / max(z_peak, adhesion_rise_mm))
+//                                           with z_peak = z_max - ue - adhesion_rise_mm, the
+//                                           depth at which the tension peaks: it rises
+//                                           linearly over adhesion_rise_mm, then decays
+//                                           linearly to 0 as the tip comes back to the surface.
+// Moving down again before leaving the soil retraces the same curve (elastic reload) and
+// rejoins the loading law once z passes z_max. The force is continuous in travel.
+//
+// Peaks of one full penetration-extraction cycle to depth z_max: the compressive peak is
+// exactly Fc(z_max) and, whenever z_max >= unload_mm + 2 * adhesion_rise_mm (2.3 mm with
+// the defaults), the adhesive peak is exactly -adhesive_n, reached at depth z_peak. For
+// shallower cycles the adhesive peak is smaller: adhesive_n * (z_max - ue) / (2 * rise).
+
+namespace rig::emulate {
+
+struct SoilLawParams {
+  // Stand travel at which the tip touches the soil. Default -10 mm: after zeroing the
+  // stand with the cone clear of the soil, the tip touches it 10 mm lower.
+  double surface_mm = -10.0;
+  // Loading law Fc(z) = compressive_n_at_ref * (z / ref_depth_mm)^exponent. Defaults:
+  // 60 N at 30 mm (the paper's 30 mm penetration depth, §2.3) - inside the 34-77 N range
+  // of compressive forces in the paper's Table 10 - and an exponent of 1.2 (resistance
+  // growing slightly faster than linearly with depth, as a cone's contact area does).
+  double compressive_n_at_ref = 60.0;
+  double ref_depth_mm = 30.0;
+  double exponent = 1.2;
+  // Elastic unloading: upward travel over which the compressive force falls to zero.
+  double unload_mm = 0.3;
+  // Adhesive pull-off: the peak tension (positive number; displayed as -adhesive_n).
+  // Default 1.5 N, inside the 0.1-2.2 N range of the paper's Table 10.
+  double adhesive_n = 1.5;
+  // Upward travel (after the elastic unloading) over which the tension builds to its peak.
+  double adhesion_rise_mm = 1.0;
+
+  // Throws std::invalid_argument naming the offending parameter (its CLI/TOML key).
+  void validate() const;
+};
+
+// Fc(z): the loading law; 0 for z <= 0.
+double loading_force_n(const SoilLawParams& p, double depth_mm);
+
+// depth z for a stand travel.
+inline double depth_mm(const SoilLawParams& p, double travel_mm) { return p.surface_mm - travel_mm; }
+
+// The law above as a pure function of (running maximum depth, current depth).
+// Precondition: max_depth_mm >= depth_mm (the caller keeps the running maximum).
+double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm);
+
+// Depth at which the adhesive peak of a cycle to max_depth_mm is reached, and its value
+// (negative). Used by tests and by `status`.
+double adhesive_peak_depth_mm(const SoilLawParams& p, double max_depth_mm);
+double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm);
+
+// The history the law needs: the running maximum depth. Feed it the travel at every
+// point where the motion may have reversed (each command that changes the motion, each
+// limit stop) and at every sample; between those points travel is monotone, so the
+// maximum over a segment is at one of its ends and the state is exact.
+class SoilContact {
+ public:
+  explicit SoilContact(const SoilLawParams& params);
+  // Updates the history with the crosshead at travel_mm and returns the force there.
+  double update(double travel_mm);
+  double max_depth_mm() const { return max_depth_mm_; }
+  const SoilLawParams& params() const { return params_; }
+  // New parameters (control command `set`); the history is kept.
+  void set_params(const SoilLawParams& params);
+
+ private:
+  SoilLawParams params_;
+  double max_depth_mm_ = 0.0;
+};
+
+}  // namespace rig::emulate

@@ -1,0 +1,90 @@
+#include "rig/emulate/control_protocol.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <vector>
+
+namespace rig::emulate {
+
+std::string_view to_string(Port p) { return p == Port::indicator ? "indicator" : "stand"; }
+
+std::string_view control_help() {
+  return "commands: garbage RATE | truncate RATE | drop RATE | burst N | overload on|off | "
+         "silence on|off | stand-mute on|off | unplug indicator|stand | replug indicator|stand | "
+         "set KEY VALUE (surface-mm compressive-n ref-depth-mm exponent unload-mm adhesive-n "
+         "adhesion-rise-mm noise-steps) | status | help";
+}
+
+bool set_soil_parameter(SoilLawParams& p, std::string_view key, double value) {
+  if (key == "surface-mm") p.surface_mm = value;
+  else if (key == "compressive-n") p.compressive_n_at_ref = value;
+  else if (key == "ref-depth-mm") p.ref_depth_mm = value;
+  else if (key == "exponent") p.exponent = value;
+  else if (key == "unload-mm") p.unload_mm = value;
+  else if (key == "adhesive-n") p.adhesive_n = value;
+  else if (key == "adhesion-rise-mm") p.adhesion_rise_mm = value;
+  else return false;
+  return true;
+}
+
+namespace {
+bool parse_number(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(out);
+}
+}  // namespace
+
+std::variant<ControlRequest, std::string> parse_control_line(std::string_view line) {
+  while (!line.empty() && (line.back() == '\r' || line.back() == '\n' || line.back() == ' ')) line.remove_suffix(1);
+  std::istringstream in{std::string(line)};
+  std::vector<std::string> w;
+  for (std::string t; in >> t;) w.push_back(t);
+  if (w.empty()) return std::string("empty command (try help)");
+  const std::string& verb = w[0];
+  ControlRequest r;
+  auto nargs = [&](std::size_t n) -> bool { return w.size() == n + 1; };
+
+  if (verb == "garbage" || verb == "truncate" || verb == "drop") {
+    r.verb = verb == "garbage" ? ControlVerb::garbage : verb == "truncate" ? ControlVerb::truncate : ControlVerb::drop;
+    if (!nargs(1) || !parse_number(w[1], r.number) || r.number < 0.0 || r.number > 1.0)
+      return verb + " needs a rate between 0 and 1";
+    return r;
+  }
+  if (verb == "burst") {
+    r.verb = ControlVerb::burst;
+    if (!nargs(1) || !parse_number(w[1], r.number) || r.number < 1 || r.number > 10000 ||
+        r.number != std::floor(r.number))
+      return std::string("burst needs a frame count 1-10000");
+    return r;
+  }
+  if (verb == "overload" || verb == "silence" || verb == "stand-mute") {
+    r.verb = verb == "overload" ? ControlVerb::overload : verb == "silence" ? ControlVerb::silence : ControlVerb::stand_mute;
+    if (!nargs(1) || (w[1] != "on" && w[1] != "off")) return verb + " needs on or off";
+    r.on = w[1] == "on";
+    return r;
+  }
+  if (verb == "unplug" || verb == "replug") {
+    r.verb = verb == "unplug" ? ControlVerb::unplug : ControlVerb::replug;
+    if (!nargs(1) || (w[1] != "indicator" && w[1] != "stand")) return verb + " needs indicator or stand";
+    r.port = w[1] == "indicator" ? Port::indicator : Port::stand;
+    return r;
+  }
+  if (verb == "set") {
+    r.verb = ControlVerb::set;
+    if (!nargs(2) || !parse_number(w[2], r.number)) return std::string("set needs KEY VALUE (a number)");
+    r.key = w[1];
+    SoilLawParams probe;
+    if (r.key != "noise-steps" && !set_soil_parameter(probe, r.key, r.number))
+      return "set: unknown key '" + r.key + "'";
+    return r;
+  }
+  if ((verb == "status" || verb == "help") && nargs(0)) {
+    r.verb = verb == "status" ? ControlVerb::status : ControlVerb::help;
+    return r;
+  }
+  return "unknown command '" + std::string(line) + "' (try help)";
+}
+
+}  // namespace rig::emulate

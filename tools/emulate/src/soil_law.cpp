@@ -1,0 +1,82 @@
+#include "rig/emulate/soil_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rig::emulate {
+
+namespace {
+void require(bool ok, const char* key, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("soil law: '") + key + "' " + what);
+}
+}  // namespace
+
+void SoilLawParams::validate() const {
+  require(std::isfinite(surface_mm), "surface-mm", "must be a finite number");
+  require(std::isfinite(compressive_n_at_ref) && compressive_n_at_ref >= 0.0, "compressive-n",
+          "must be >= 0 N");
+  require(std::isfinite(ref_depth_mm) && ref_depth_mm > 0.0, "ref-depth-mm", "must be > 0 mm");
+  require(std::isfinite(exponent) && exponent > 0.0, "exponent", "must be > 0");
+  require(std::isfinite(unload_mm) && unload_mm > 0.0, "unload-mm", "must be > 0 mm");
+  require(std::isfinite(adhesive_n) && adhesive_n >= 0.0, "adhesive-n", "must be >= 0 N");
+  require(std::isfinite(adhesion_rise_mm) && adhesion_rise_mm > 0.0, "adhesion-rise-mm",
+          "must be > 0 mm");
+}
+
+double loading_force_n(const SoilLawParams& p, double depth_mm) {
+  if (depth_mm <= 0.0) return 0.0;
+  return p.compressive_n_at_ref * std::pow(depth_mm / p.ref_depth_mm, p.exponent);
+}
+
+namespace {
+double effective_unload_mm(const SoilLawParams& p, double max_depth_mm) {
+  return std::min(p.unload_mm, max_depth_mm);
+}
+double decay_length_mm(const SoilLawParams& p, double max_depth_mm) {
+  return std::max(adhesive_peak_depth_mm(p, max_depth_mm), p.adhesion_rise_mm);
+}
+}  // namespace
+
+double adhesive_peak_depth_mm(const SoilLawParams& p, double max_depth_mm) {
+  return max_depth_mm - effective_unload_mm(p, max_depth_mm) - p.adhesion_rise_mm;
+}
+
+double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm) {
+  const double ue = effective_unload_mm(p, max_depth_mm);
+  if (max_depth_mm - ue <= 0.0) return 0.0;
+  if (adhesive_peak_depth_mm(p, max_depth_mm) >= p.adhesion_rise_mm) return -p.adhesive_n;
+  // Shallow cycle: the rise and the decay lines cross at z = (z_max - ue) / 2.
+  return -p.adhesive_n * (max_depth_mm - ue) / (2.0 * p.adhesion_rise_mm);
+}
+
+double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm) {
+  if (depth_mm <= 0.0) return 0.0;
+  if (depth_mm >= max_depth_mm) return loading_force_n(p, depth_mm);
+  const double u = max_depth_mm - depth_mm;
+  const double ue = effective_unload_mm(p, max_depth_mm);
+  if (u <= ue) return loading_force_n(p, max_depth_mm) * (1.0 - u / ue);
+  const double rise = (u - ue) / p.adhesion_rise_mm;
+  const double decay = depth_mm / decay_length_mm(p, max_depth_mm);
+  return -p.adhesive_n * std::min({1.0, rise, decay});
+}
+
+SoilContact::SoilContact(const SoilLawParams& params) : params_(params) { params_.validate(); }
+
+void SoilContact::set_params(const SoilLawParams& params) {
+  params.validate();
+  params_ = params;
+}
+
+double SoilContact::update(double travel_mm) {
+  const double z = depth_mm(params_, travel_mm);
+  if (z <= 0.0) {
+    max_depth_mm_ = 0.0;  // tip out of the soil: the next penetration is a fresh one
+    return 0.0;
+  }
+  max_depth_mm_ = std::max(max_depth_mm_, z);
+  return soil_force_n(params_, max_depth_mm_, z);
+}
+
+}  // namespace rig::emulate
