@@ -1,0 +1,26 @@
+# rig_report (figures, calibration search, reference data) and rig_replay (import,
+# calibrate, validate, report against the store and the twin).
+file(GLOB SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(test_report ${SRC})
+target_link_libraries(test_report PRIVATE rig::report GTest::gtest_main)
+gtest_discover_tests(test_report PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+find_program(XMLLINT xmllint)
+if(XMLLINT)
+  # An independent XML parser over a figure the unit test writes (well-formedness).
+  add_test(NAME report_svg_xmllint
+           COMMAND ${CMAKE_COMMAND} -E env RIG_SVG_OUT=${CMAKE_CURRENT_BINARY_DIR}/xmllint_check.svg
+                   $<TARGET_FILE:test_report> --gtest_filter=Svg.WritesFigureForXmllint)
+  add_test(NAME report_svg_xmllint_parse COMMAND ${XMLLINT} --noout ${CMAKE_CURRENT_BINARY_DIR}/xmllint_check.svg)
+  set_tests_properties(report_svg_xmllint PROPERTIES LABELS unit FIXTURES_SETUP svgfile)
+  set_tests_properties(report_svg_xmllint_parse PROPERTIES LABELS unit FIXTURES_REQUIRED svgfile)
+endif()
+
+if(TARGET rig_replay)
+  file(GLOB SRC_REPLAY CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp)
+  if(SRC_REPLAY)
+    add_executable(test_replay ${SRC_REPLAY})
+    target_link_libraries(test_replay PRIVATE rig::replay GTest::gtest_main nlohmann_json::nlohmann_json)
+    gtest_discover_tests(test_replay PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  endif()
+endif()
