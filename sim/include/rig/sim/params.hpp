@@ -1,0 +1,137 @@
+#pragma once
+// Every parameter of the DEM twin (paper §2.4–2.6, Tables 4–7; DESIGN.md "The DEM twin").
+// SI units inside; names carry the unit. Each default says where it comes from.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/common/cone.hpp"
+
+namespace rig::sim {
+
+// Which normal law a contact family uses.
+enum class NormalModel {
+  eepa,          // Edinburgh Elasto-Plastic Adhesion (Thakur et al. 2014), DESIGN.md branches
+  hertz_mindlin  // Hertz normal + Mindlin no-slip tangential, no adhesion (cross-checks)
+};
+
+// How the viscous normal damping is derived from the restitution coefficient e.
+enum class DampingMode {
+  // Default. The damping is solved (once, numerically, on the scale-free contact ODE) so
+  // that the complete adhesion-free normal law — plastic hysteresis included — gives e in a
+  // free head-on collision. This is the "restitution it is asked for" of DESIGN.md.
+  total,
+  // The damping alone would give e on an elastic Hertz contact (EDEM-like); EEPA plasticity
+  // then dissipates on top, so a free EEPA collision rebounds below e.
+  viscous_only,
+};
+
+// Elastic properties of one material (Table 6: Poisson's ratios; the shear modulus is not
+// in the paper, see TwinParams::soil).
+struct Material {
+  double shear_modulus_pa = 1.0e7;
+  double poisson = 0.32;
+  double density_kg_m3 = 2700.0;  // soil: only the starting value, the bed tunes it (Table 9)
+  double youngs_modulus_pa() const { return 2.0 * shear_modulus_pa * (1.0 + poisson); }
+};
+
+// One contact family (particle–particle, particle–container or particle–tool).
+struct ContactParams {
+  NormalModel model = NormalModel::eepa;
+  double restitution = 0.45;               // Table 6 soil–soil
+  double friction = 0.81;                  // μ, Table 6 soil–soil
+  double rolling_friction = 0.29;          // μr, Table 6 soil–soil
+  // EEPA (Table 5 fixed values; Δγ and f0 calibrated in the paper, §2.7 ranges).
+  double surface_energy_j_m2 = 0.1;        // Δγ >= 0; §2.7 range 0.1–1.0 J/m² (Table 12's "J/m" read as J/m²? no: see docs)
+  double pull_off_force_n = -0.01;         // f0 <= 0; §2.7 range −0.01 to −0.15 N
+  double plasticity_ratio = 0.75;          // λp in [0, 1), Table 5
+  double slope_exponent = 1.5;             // n > 0, Table 5
+  double tensile_exponent = 5.0;           // X > 0, Table 5
+  double tangential_stiffness_multiplier = 2.0 / 7.0;  // Table 5: 0.28571
+  DampingMode damping = DampingMode::total;
+};
+
+// The container (paper §2.6): flat rigid base at z = 0, inner cylinder wall about the z axis.
+struct ContainerParams {
+  // <= 0: take them from the Specimen's container (88 mm × 40 mm by default).
+  double diameter_mm = 0.0;
+  double height_mm = 0.0;
+};
+
+// Settling of a bed (paper §2.6): random non-overlapping insertion, gravity settling.
+struct BedParams {
+  double particle_radius_m = 5.0e-3;       // Table 6: radii 5 mm, monodisperse
+  double radius_spread = 0.0;              // relative uniform spread of radii (0 = monodisperse)
+  int particle_count = 0;                  // 0: chosen so the settled bed reaches the specimen height
+  double packing_fraction_guess = 0.57;    // first guess for the count (measured on default beds)
+  int count_iterations = 3;                // re-settle with a corrected count at most this often
+  double insertion_packing = 0.25;         // solid fraction of the random cloud before settling
+  double settle_ke_fraction = 0.01;        // §2.6: mean KE below 1 % of its peak ...
+  double settle_hold_s = 0.05;             // ... and staying there this long ("prescribed duration")
+  double settle_min_s = 0.1;               // §2.6: beds settled 0.1–0.2 s at least
+  double settle_max_s = 3.0;               // give up (error) after this much simulated time
+  bool tune_density = true;                // Table 9: particle density tuned to the bulk density
+  double density_tolerance = 0.02;         // ±2 % (§2.5)
+  double surface_probe_mm = 2.0;           // grid of the surface-height probes (bed height)
+};
+
+// Protocol replay (paper §2.6).
+struct ReplayParams {
+  // Opt-in quasi-static speed-up of the extraction (1 = real speed, the default). A factor
+  // s multiplies the extraction speed; see docs and the slow test that bounds its effect.
+  double extraction_speedup = 1.0;
+  double approach_gap_mm = 0.0;            // start this far above the first geometric touch
+  std::size_t curve_max_points = 4000;     // decimated curve length (min/max per bucket kept)
+  double vtk_interval_s = 0.0;             // 0: no VTK output
+  std::string vtk_dir;                     // where VTK files go (empty: none)
+  double progress_interval_s = 5.0;        // wall seconds between progress reports
+};
+
+struct NumericsParams {
+  double rayleigh_fraction = 0.2;          // §2.6: dt = 20 % of the Rayleigh time step
+  double fixed_dt_s = 0.0;                 // > 0 overrides the Rayleigh rule
+  double skin_m = 0.5e-3;                  // Verlet skin (list rebuilt when a particle moved skin/2)
+  double gravity_m_s2 = 9.80665;           // standard gravity
+};
+
+struct TwinParams {
+  std::string name = "sandy-loam";
+  Material soil;                            // shear modulus default 1e7 Pa: see docs/README
+  Material steel{7.9e10, 0.30, 7850.0};     // Table 6: ν steel 0.3; G of steel 79 GPa (E ≈ 205 GPa)
+  ContactParams particle_particle;          // soil–soil (Table 6/7)
+  ContactParams particle_container;         // soil–container wall and base (soil–steel values)
+  ContactParams particle_tool;              // soil–steel cone and cylinder: calibrated Δγ, f0
+  ContainerParams container;
+  common::ConeGeometry cone;                // Table 3 (common/cone.hpp)
+  BedParams bed;
+  ReplayParams replay;
+  NumericsParams numerics;
+
+  // Named sets: "sandy-loam" (Table 6), "cohesive" (Table 7, sandy clay loam and loam).
+  static TwinParams named(std::string_view name);
+  static std::vector<std::string> names();
+  // Overlay keys from JSON / TOML text on top of *this (unknown keys and bad values throw
+  // std::invalid_argument naming the key). A "base" key picks a named set first.
+  static TwinParams from_json(std::string_view json_text);
+  static TwinParams from_toml(std::string_view toml_text);
+  static TwinParams from_file(const std::string& path);  // .toml or .json by extension
+  void apply_json(std::string_view json_text);
+  // key=value with a dotted key, e.g. "particle_tool.surface_energy_j_m2=0.4".
+  void set(std::string_view key, std::string_view value);
+  std::string to_json() const;  // complete, pretty-printed
+  std::string to_toml() const;
+};
+
+// Throws std::invalid_argument naming the offending key and the allowed range.
+void validate(const ContactParams& c, std::string_view where);
+void validate(const TwinParams& p);
+
+// Rayleigh time step π R √(ρ/G) / (0.1631 ν + 0.8766) (DESIGN.md), s.
+double rayleigh_time_step_s(double radius_m, double density_kg_m3, double shear_modulus_pa,
+                            double poisson);
+
+std::string_view to_string(NormalModel m);
+std::string_view to_string(DampingMode m);
+
+}  // namespace rig::sim

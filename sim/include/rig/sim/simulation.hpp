@@ -1,0 +1,86 @@
+#pragma once
+// The DEM engine: spheres, a Verlet neighbour list built with linked cells (skin, rebuilt
+// when a particle has moved half the skin), per-contact history kept in a flat pair list
+// that survives rebuilds, the container's base and wall and the tool as analytic
+// surfaces, velocity-Verlet integration. One thread per simulation (seeds run in parallel).
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "rig/sim/contact_laws.hpp"
+#include "rig/sim/geometry.hpp"
+#include "rig/sim/params.hpp"
+#include "rig/sim/state.hpp"
+
+namespace rig::sim {
+
+struct SimConfig {
+  Material soil, steel;
+  ContactParams particle_particle, particle_container, particle_tool;
+  double dt_s = 1e-5;
+  double gravity_m_s2 = 9.80665;
+  double skin_m = 0.5e-3;
+  bool base = true;                 // flat base at z = 0
+  double wall_radius_m = 0.0;       // > 0: inner cylinder wall about the z axis
+  std::optional<common::ConeGeometry> tool;  // the tool, if any
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const SimConfig& cfg);
+
+  // Particles: density applies to all (the bed's tuned density).
+  void set_density(double rho_kg_m3);
+  std::size_t add_particle(double x, double y, double z, double r, double vx = 0, double vy = 0,
+                           double vz = 0);
+  void load(const Snapshot& s);
+  Snapshot snapshot() const;
+
+  // Tool kinematics: tip height and vertical velocity (m, m/s), set before each step.
+  void set_tool(double tip_z_m, double vz_m_s);
+  const ToolSurface* tool() const { return tool_ ? &*tool_ : nullptr; }
+
+  void step();
+  void run(std::uint64_t steps) { for (std::uint64_t k = 0; k < steps; ++k) step(); }
+
+  // Axial force the particles exert on the tool at the last step (+z = soil pushing it up).
+  double tool_force_z() const { return tool_fz_; }
+  double time_s() const { return time_; }
+  double dt_s() const { return cfg_.dt_s; }
+  std::uint64_t steps() const { return steps_; }
+  std::uint64_t list_builds() const { return builds_; }
+  double kinetic_energy_j() const;      // translational + rotational
+  double potential_energy_j() const;    // gravity (z = 0 reference)
+  std::size_t active_pair_contacts() const;
+
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  const std::vector<PairEntry>& pairs() const { return pairs_; }
+  const SimConfig& config() const { return cfg_; }
+  double density() const { return density_; }
+  void set_gravity(double g) { cfg_.gravity_m_s2 = g; }
+
+ private:
+  void build_list();
+  bool need_rebuild() const;
+  void compute_forces();
+  void recompute_mass(std::size_t i);
+
+  SimConfig cfg_;
+  ContactLaw law_pp_, law_pc_, law_pt_;
+  double estar_pp_, gstar_pp_, estar_pw_, gstar_pw_;
+  Particles p_;
+  double density_ = 2700.0;
+  std::vector<PairEntry> pairs_, pairs_tmp_;
+  std::vector<ContactHistory> base_h_, wall_h_, tool_h_;
+  std::vector<double> x0_, y0_, z0_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cand_;
+  std::optional<ToolSurface> tool_;
+  double tool_vz_ = 0.0, tool_fz_ = 0.0;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0, builds_ = 0;
+  bool list_valid_ = false;
+  bool forces_valid_ = false;
+};
+
+}  // namespace rig::sim

@@ -1,0 +1,294 @@
+// Protocol replay (paper §2.6): the tool follows common::MotionProfile — the same protocol
+// object the daemon runs — from the surface contact point; the axial force is recorded at
+// every step and decimated on the fly.
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "bed_internal.hpp"
+#include "curve_recorder.hpp"
+#include "rig/common/build_info.hpp"
+#include "rig/common/csv.hpp"
+#include "rig/common/motion.hpp"
+#include "rig/sim/state.hpp"
+#include "rig/sim/twin.hpp"
+#include "rig/sim/vtk.hpp"
+
+namespace rig::sim {
+
+namespace {
+using json = nlohmann::ordered_json;
+
+// Bed-defining parameters must match between the bed and the replay (only the tool, the
+// replay and the time step may differ): warn, do not refuse (a user may explore).
+void check_bed_params(const Bed& bed, const TwinParams& p) {
+  try {
+    const json b = json::parse(bed.metadata_json).at("params");
+    const json q = json::parse(p.to_json());
+    for (const char* k : {"soil", "particle_particle", "particle_container", "bed"})
+      if (b.at(k) != q.at(k))
+        spdlog::warn("twin: replay parameters '{}' differ from those the bed (seed {}) was settled with", k, bed.seed);
+  } catch (const std::exception&) {
+  }
+}
+}  // namespace
+
+TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestMethod& method_in,
+                   ProgressFn progress) {
+  validate(params);
+  if (!bed.state) throw std::invalid_argument("run_on_bed: the bed has no state (use settle_bed)");
+  check_bed_params(bed, params);
+  const auto t0 = std::chrono::steady_clock::now();
+  // Opt-in quasi-static extraction speed-up (documented; default 1 = real speed).
+  common::TestMethod method = method_in;
+  method.extraction_speed_mm_min *= params.replay.extraction_speedup;
+  const common::MotionProfile profile(method);
+
+  detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
+  double rmin = std::numeric_limits<double>::infinity();
+  for (double r : bed.state->p.r) rmin = std::min(rmin, r);
+  const double dt = detail::time_step_s(params, bed.particle_density_kg_m3, rmin);
+  Simulation sim(detail::sim_config(params, g, dt, true));
+  sim.load(*bed.state);
+
+  // Surface contact: the tool lowered along the axis first touches a particle here.
+  const ToolSurface& tool = *sim.tool();
+  const auto& P = sim.particles();
+  double z_contact = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < P.size(); ++i)
+    z_contact = std::max(z_contact, tool.first_touch_tip_z(P.x[i], P.y[i], P.z[i], P.r[i]));
+  if (!std::isfinite(z_contact)) throw std::runtime_error("no particle under the tool: empty bed?");
+
+  const double v_pen = method.penetration_speed_mm_min / 60.0;  // mm/s
+  const double t_start = -params.replay.approach_gap_mm / v_pen;
+  const double t_end = profile.extraction_end_s();
+  auto point_at = [&](double t) {
+    if (t < 0) return common::MotionPoint{v_pen * t, v_pen, common::Phase::approach};
+    return profile.at(t);
+  };
+
+  // Per-phase buckets: 45 % of the points to penetration, 10 % to the hold, 45 % to extraction.
+  detail::CurveRecorder rec;
+  const std::size_t maxp = params.replay.curve_max_points;
+  auto bucket_for = [&](double duration_s, double share) {
+    const double pts = std::max(2.0, share * static_cast<double>(maxp) / 2.0);
+    return static_cast<std::uint64_t>(std::ceil(duration_s / dt / pts));
+  };
+  const std::uint64_t b_pen = bucket_for(profile.penetration_end_s() - t_start, 0.45);
+  const std::uint64_t b_hold = bucket_for(std::max(dt, profile.hold_end_s() - profile.penetration_end_s()), 0.10);
+  const std::uint64_t b_ext = bucket_for(t_end - profile.hold_end_s(), 0.45);
+
+  const bool vtk = params.replay.vtk_interval_s > 0 && !params.replay.vtk_dir.empty();
+  int vtk_frame = 0;
+  double next_vtk = t_start;
+  if (vtk) {
+    std::filesystem::create_directories(params.replay.vtk_dir);
+    write_vtk_container(params.replay.vtk_dir + "/container.vtk", g.diameter_mm * 0.5e-3, g.height_mm * 1e-3);
+  }
+  auto write_frame = [&](double t) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%06d", vtk_frame++);
+    write_vtk_particles(params.replay.vtk_dir + "/particles_" + name + ".vtk", sim);
+    write_vtk_tool(params.replay.vtk_dir + "/tool_" + name + ".vtk", *sim.tool(), params.cone);
+    next_vtk = t + params.replay.vtk_interval_s;
+  };
+
+  double t = t_start;
+  {
+    const auto mp = point_at(t);
+    sim.set_tool(z_contact - mp.depth_mm * 1e-3, -mp.velocity_mm_s * 1e-3);
+  }
+  if (vtk) write_frame(t);
+  auto last_report = t0;
+  std::uint64_t k = 0;
+  const std::uint64_t total = static_cast<std::uint64_t>(std::ceil((t_end - t_start) / dt));
+  for (; k < total; ++k) {
+    t = t_start + static_cast<double>(k + 1) * dt;
+    const auto mp = point_at(std::min(t, t_end - 1e-12));
+    sim.set_tool(z_contact - mp.depth_mm * 1e-3, -mp.velocity_mm_s * 1e-3);
+    sim.step();
+    const double f = sim.tool_force_z();
+    if (mp.phase != common::Phase::approach) {
+      rec.set_bucket(mp.phase == common::Phase::penetration ? b_pen
+                     : mp.phase == common::Phase::hold      ? b_hold
+                                                            : b_ext);
+      rec.push({t, mp.depth_mm, f, mp.phase});
+    }
+    if (vtk && t >= next_vtk) write_frame(t);
+    if (progress && (k & 1023) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_report).count() >= params.replay.progress_interval_s) {
+        last_report = now;
+        Progress pr;
+        pr.seed = bed.seed;
+        pr.stage = std::string(common::to_string(mp.phase));
+        pr.sim_time_s = t;
+        pr.fraction = static_cast<double>(k) / static_cast<double>(total);
+        pr.depth_mm = mp.depth_mm;
+        pr.force_n = f;
+        pr.wall_s = std::chrono::duration<double>(now - t0).count();
+        progress(pr);
+      }
+    }
+  }
+  // No particle may leave the container.
+  const double rc = g.diameter_mm * 0.5e-3;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.z[i] < -P.r[i] || std::hypot(P.x[i], P.y[i]) > rc + P.r[i] || !std::isfinite(P.z[i]))
+      throw std::runtime_error("particle " + std::to_string(i) + " left the container during the replay");
+
+  TwinRun run;
+  run.seed = bed.seed;
+  run.curve = rec.finish();
+  run.peaks = common::analyse(run.curve);
+  run.dt_s = dt;
+  run.steps = sim.steps();
+  run.contact_z_mm = z_contact * 1e3;
+  run.bed = bed;
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  json j;
+  j["kind"] = "dem_twin_run";
+  j["seed"] = bed.seed;
+  j["build_id"] = std::string(common::build_id());
+  j["version"] = std::string(common::version());
+  j["method"] = json::parse(common::to_json(method_in));
+  j["extraction_speedup"] = params.replay.extraction_speedup;
+  j["dt_s"] = dt;
+  j["steps"] = run.steps;
+  j["neighbour_list_builds"] = sim.list_builds();
+  j["contact_tip_z_mm"] = run.contact_z_mm;
+  j["wall_s"] = run.wall_s;
+  j["bed_wall_s"] = bed.wall_s;
+  j["peaks"] = {{"compressive_n", run.peaks.compressive_n}, {"compressive_at_mm", run.peaks.compressive_at_mm},
+                {"adhesive_n", run.peaks.adhesive_n}, {"adhesive_at_mm", run.peaks.adhesive_at_mm},
+                {"penetration_work_j", run.peaks.penetration_work_j},
+                {"extraction_work_j", run.peaks.extraction_work_j}};
+  j["bed"] = json::parse(bed.metadata_json);
+  j["bed"].erase("params");
+  j["params"] = json::parse(params.to_json());
+  run.metadata_json = j.dump();
+  return run;
+}
+
+TwinRun run_twin(const TwinParams& params, const common::TestMethod& method, const common::Specimen& specimen,
+                 std::uint64_t seed, ProgressFn progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Bed bed = settle_bed(params, specimen, seed, progress);
+  TwinRun r = run_on_bed(bed, params, method, progress);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+// Runs job(k) for k in [0, n) on `threads` threads; each job writes only its own slot, so
+// the results do not depend on the thread count. The first exception is rethrown.
+template <class F> void parallel_for(std::size_t n, int threads, F&& job) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n, 1)));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex mu;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t k = next++;
+      if (k >= n) return;
+      try {
+        job(k);
+      } catch (...) {
+        std::lock_guard lock(mu);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+ProgressFn locked(ProgressFn p, std::mutex& mu) {
+  if (!p) return {};
+  return [p, &mu](const Progress& pr) {
+    std::lock_guard lock(mu);
+    p(pr);
+  };
+}
+}  // namespace
+
+std::vector<TwinRun> run_seeds(const TwinParams& params, const common::TestMethod& method,
+                               const common::Specimen& specimen, std::span<const std::uint64_t> seeds,
+                               int threads, ProgressFn progress) {
+  std::vector<TwinRun> out(seeds.size());
+  std::mutex mu;
+  auto pr = locked(progress, mu);
+  parallel_for(seeds.size(), threads, [&](std::size_t k) { out[k] = run_twin(params, method, specimen, seeds[k], pr); });
+  return out;
+}
+
+std::vector<Bed> settle_beds(const TwinParams& params, const common::Specimen& specimen,
+                             std::span<const std::uint64_t> seeds, int threads, ProgressFn progress) {
+  std::vector<Bed> out(seeds.size());
+  std::mutex mu;
+  auto pr = locked(progress, mu);
+  parallel_for(seeds.size(), threads, [&](std::size_t k) { out[k] = settle_bed(params, specimen, seeds[k], pr); });
+  return out;
+}
+
+std::vector<TwinRun> run_on_beds(std::span<const Bed> beds, const TwinParams& params,
+                                 const common::TestMethod& method, int threads, ProgressFn progress) {
+  std::vector<TwinRun> out(beds.size());
+  std::mutex mu;
+  auto pr = locked(progress, mu);
+  parallel_for(beds.size(), threads, [&](std::size_t k) { out[k] = run_on_bed(beds[k], params, method, pr); });
+  return out;
+}
+
+common::Specimen paper_specimen(std::string_view texture, double w) {
+  // Table 8 (dry soil mass g, water mass g, soil height cm) and Table 1 (texture, limits).
+  struct Row { const char* tex; double w, dry_g, water_g, height_cm; };
+  static const Row rows[] = {
+      {"sandy loam", 10, 314.37, 31.44, 4.34},      {"sandy loam", 15, 317.09, 47.56, 4.33},
+      {"sandy loam", 20, 321.48, 64.3, 3.95},       {"sandy loam", 25, 337.34, 84.34, 3.97},
+      {"sandy clay loam", 10, 259.79, 25.98, 4.01}, {"sandy clay loam", 15, 289.55, 43.43, 4.09},
+      {"sandy clay loam", 20, 289.77, 57.95, 3.59}, {"sandy clay loam", 25, 283.82, 70.95, 3.12},
+      {"loam", 10, 269.68, 26.97, 4.05},            {"loam", 15, 271.87, 40.78, 4.15},
+      {"loam", 20, 275.8, 55.16, 3.69},             {"loam", 25, 276.9, 69.22, 3.07}};
+  for (const auto& r : rows) {
+    if (texture != r.tex || std::abs(w - r.w) > 1e-9) continue;
+    common::Specimen s;
+    s.label = std::string("paper ") + r.tex + " " + std::to_string(static_cast<int>(w)) + " %";
+    s.texture = r.tex;
+    if (texture == "sandy loam") { s.sand_pct = 73.8; s.silt_pct = 11.8; s.clay_pct = 14.4; s.plastic_limit_pct = 9.282; s.liquid_limit_pct = 25.723; }
+    else if (texture == "sandy clay loam") { s.sand_pct = 52; s.silt_pct = 26; s.clay_pct = 22; s.plastic_limit_pct = 15.281; s.liquid_limit_pct = 27.723; }
+    else { s.sand_pct = 50; s.silt_pct = 28; s.clay_pct = 22; s.plastic_limit_pct = 16.495; s.liquid_limit_pct = 27.790; }
+    s.water_content_pct = w;
+    s.dry_mass_g = r.dry_g;
+    s.water_mass_g = r.water_g;
+    s.height_mm = r.height_cm * 10.0;
+    return s;
+  }
+  throw std::invalid_argument("no paper specimen for texture '" + std::string(texture) + "' at " +
+                              std::to_string(w) + " % (Table 8: sandy loam, sandy clay loam, loam at 10/15/20/25 %)");
+}
+
+std::string curve_csv(const common::Curve& c) {
+  std::ostringstream os;
+  common::CsvWriter w(os);
+  w.row({"t_s", "displacement_mm", "force_n", "phase"});
+  for (const auto& s : c)
+    w.row({common::csv_number(s.t_s, 9), common::csv_number(s.displacement_mm, 9), common::csv_number(s.force_n, 9),
+           std::string(common::to_string(s.phase))});
+  return os.str();
+}
+
+}  // namespace rig::sim

@@ -1,0 +1,356 @@
+#include "rig/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "contact_kernel.hpp"
+
+namespace rig::sim {
+
+void Particles::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &r, &m,
+                  &inv_m, &inv_i})
+    v->resize(n, 0.0);
+}
+
+Simulation::Simulation(const SimConfig& cfg)
+    : cfg_(cfg),
+      law_pp_(make_law(cfg.particle_particle, "particle_particle")),
+      law_pc_(make_law(cfg.particle_container, "particle_container")),
+      law_pt_(make_law(cfg.particle_tool, "particle_tool")),
+      estar_pp_(effective_youngs_pa(cfg.soil, cfg.soil)),
+      gstar_pp_(effective_shear_pa(cfg.soil, cfg.soil)),
+      estar_pw_(effective_youngs_pa(cfg.soil, cfg.steel)),
+      gstar_pw_(effective_shear_pa(cfg.soil, cfg.steel)),
+      density_(cfg.soil.density_kg_m3) {
+  if (!(cfg.dt_s > 0.0)) throw std::invalid_argument("simulation: dt must be > 0");
+  if (!(cfg.skin_m >= 0.0)) throw std::invalid_argument("numerics.skin_m: must be >= 0");
+  if (cfg.tool) tool_.emplace(*cfg.tool);
+}
+
+void Simulation::recompute_mass(std::size_t i) {
+  const double r = p_.r[i];
+  const double m = density_ * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  p_.m[i] = m;
+  p_.inv_m[i] = 1.0 / m;
+  p_.inv_i[i] = 1.0 / (0.4 * m * r * r);
+}
+
+void Simulation::set_density(double rho) {
+  if (!(rho > 0.0)) throw std::invalid_argument("particle density must be > 0 kg/m^3");
+  density_ = rho;
+  for (std::size_t i = 0; i < p_.size(); ++i) recompute_mass(i);
+}
+
+std::size_t Simulation::add_particle(double x, double y, double z, double r, double vx, double vy,
+                                     double vz) {
+  if (!(r > 0.0)) throw std::invalid_argument("particle radius must be > 0 m");
+  const std::size_t i = p_.size();
+  p_.resize(i + 1);
+  p_.x[i] = x; p_.y[i] = y; p_.z[i] = z; p_.r[i] = r;
+  p_.vx[i] = vx; p_.vy[i] = vy; p_.vz[i] = vz;
+  recompute_mass(i);
+  base_h_.resize(i + 1);
+  wall_h_.resize(i + 1);
+  tool_h_.resize(i + 1);
+  list_valid_ = false;
+  forces_valid_ = false;
+  return i;
+}
+
+void Simulation::load(const Snapshot& s) {
+  p_ = s.p;
+  density_ = s.density_kg_m3;
+  for (std::size_t i = 0; i < p_.size(); ++i) recompute_mass(i);
+  pairs_ = s.pairs;
+  base_h_ = s.base;
+  wall_h_ = s.wall;
+  tool_h_ = s.tool;
+  base_h_.resize(p_.size());
+  wall_h_.resize(p_.size());
+  tool_h_.resize(p_.size());
+  time_ = s.time_s;
+  list_valid_ = false;
+  forces_valid_ = !p_.fx.empty();  // the snapshot carries the forces of its last step
+}
+
+Snapshot Simulation::snapshot() const {
+  Snapshot s;
+  s.p = p_;
+  s.density_kg_m3 = density_;
+  for (const auto& e : pairs_)
+    if (e.h.active) s.pairs.push_back(e);
+  s.base = base_h_;
+  s.wall = wall_h_;
+  s.tool = tool_h_;
+  s.time_s = time_;
+  return s;
+}
+
+void Simulation::set_tool(double tip_z_m, double vz_m_s) {
+  if (!tool_) throw std::logic_error("simulation has no tool");
+  tool_->set_tip_z(tip_z_m);
+  tool_vz_ = vz_m_s;
+}
+
+bool Simulation::need_rebuild() const {
+  if (!list_valid_) return true;
+  const double lim2 = 0.25 * cfg_.skin_m * cfg_.skin_m;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
+    if (dx * dx + dy * dy + dz * dz > lim2) return true;
+  }
+  return false;
+}
+
+// Linked cells over the particles' bounding box; each i collects its j > i within
+// r_i + r_j + skin, sorted, so the list is ordered by (i, j). Histories of the old list
+// are carried over by a merge (both sorted).
+void Simulation::build_list() {
+  const std::size_t n = p_.size();
+  ++builds_;
+  x0_ = p_.x; y0_ = p_.y; z0_ = p_.z;
+  list_valid_ = true;
+  pairs_tmp_.clear();
+  if (n < 2) { pairs_.swap(pairs_tmp_); return; }
+  double rmax = 0, xlo = p_.x[0], xhi = xlo, ylo = p_.y[0], yhi = ylo, zlo = p_.z[0], zhi = zlo;
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p_.r[i]);
+    xlo = std::min(xlo, p_.x[i]); xhi = std::max(xhi, p_.x[i]);
+    ylo = std::min(ylo, p_.y[i]); yhi = std::max(yhi, p_.y[i]);
+    zlo = std::min(zlo, p_.z[i]); zhi = std::max(zhi, p_.z[i]);
+  }
+  const double cell = 2.0 * rmax + cfg_.skin_m;
+  auto dim = [&](double lo, double hi) {
+    return std::clamp(static_cast<long>((hi - lo) / cell) + 1, 1L, 512L);
+  };
+  const long nx = dim(xlo, xhi), ny = dim(ylo, yhi), nz = dim(zlo, zhi);
+  const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
+  auto cidx = [&](double v, double lo, long nd) {
+    return std::clamp(static_cast<long>((v - lo) / cell), 0L, nd - 1);
+  };
+  std::vector<std::uint32_t> cell_of(n);
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = (cidx(p_.z[i], zlo, nz) * ny + cidx(p_.y[i], ylo, ny)) * nx + cidx(p_.x[i], xlo, nx);
+    cell_of[i] = static_cast<std::uint32_t>(c);
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  const double skin = cfg_.skin_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = cell_of[i];
+    const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+    cand_.clear();
+    for (long dz = -1; dz <= 1; ++dz) {
+      const long z = cz + dz;
+      if (z < 0 || z >= nz) continue;
+      for (long dy = -1; dy <= 1; ++dy) {
+        const long y = cy + dy;
+        if (y < 0 || y >= ny) continue;
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long x = cx + dx;
+          if (x < 0 || x >= nx) continue;
+          const long cc = (z * ny + y) * nx + x;
+          for (std::uint32_t k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
+            const std::uint32_t j = cell_items_[k];
+            if (j <= i) continue;
+            const double ddx = p_.x[i] - p_.x[j], ddy = p_.y[i] - p_.y[j], ddz = p_.z[i] - p_.z[j];
+            const double cut = p_.r[i] + p_.r[j] + skin;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) cand_.push_back(j);
+          }
+        }
+      }
+    }
+    std::sort(cand_.begin(), cand_.end());
+    for (std::uint32_t j : cand_) {
+      PairEntry e;
+      e.i = static_cast<std::uint32_t>(i);
+      e.j = j;
+      pairs_tmp_.push_back(e);
+    }
+  }
+  // Carry histories over (both lists sorted by (i, j)).
+  std::size_t k = 0;
+  for (auto& e : pairs_tmp_) {
+    while (k < pairs_.size() && (pairs_[k].i < e.i || (pairs_[k].i == e.i && pairs_[k].j < e.j))) ++k;
+    if (k < pairs_.size() && pairs_[k].i == e.i && pairs_[k].j == e.j) e.h = pairs_[k].h;
+  }
+  pairs_.swap(pairs_tmp_);
+}
+
+void Simulation::compute_forces() {
+  const std::size_t n = p_.size();
+  const double g = cfg_.gravity_m_s2, dt = cfg_.dt_s;
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict fz = p_.fz.data();
+  double* __restrict tx = p_.tx.data();
+  double* __restrict ty = p_.ty.data();
+  double* __restrict tz = p_.tz.data();
+  const double* x = p_.x.data();
+  const double* y = p_.y.data();
+  const double* z = p_.z.data();
+  const double* vx = p_.vx.data();
+  const double* vy = p_.vy.data();
+  const double* vz = p_.vz.data();
+  const double* wx = p_.wx.data();
+  const double* wy = p_.wy.data();
+  const double* wz = p_.wz.data();
+  const double* r = p_.r.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    fx[i] = 0.0; fy[i] = 0.0; fz[i] = -g * p_.m[i];
+    tx[i] = ty[i] = tz[i] = 0.0;
+  }
+  detail::ContactInput c;
+  detail::ContactOutput o;
+  c.dt = dt;
+  // --- particle–particle
+  c.e_star = estar_pp_;
+  c.g_star = gstar_pp_;
+  for (auto& e : pairs_) {
+    const std::uint32_t i = e.i, j = e.j;
+    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+    const double rs = r[i] + r[j];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 >= rs * rs) { e.h.active = false; continue; }  // separated: history dropped
+    const double d = std::sqrt(d2);
+    const double inv_d = 1.0 / d;
+    c.nx = dx * inv_d; c.ny = dy * inv_d; c.nz = dz * inv_d;
+    c.delta = rs - d;
+    const double li = r[i] - 0.5 * c.delta, lj = r[j] - 0.5 * c.delta;
+    // contact-point velocities: v + ω × l, with l = −li n for i, +lj n for j
+    const double ax = wy[i] * c.nz - wz[i] * c.ny, ay = wz[i] * c.nx - wx[i] * c.nz,
+                 az = wx[i] * c.ny - wy[i] * c.nx;  // ω_i × n
+    const double bx = wy[j] * c.nz - wz[j] * c.ny, by = wz[j] * c.nx - wx[j] * c.nz,
+                 bz = wx[j] * c.ny - wy[j] * c.nx;  // ω_j × n
+    c.vrx = vx[i] - li * ax - vx[j] - lj * bx;
+    c.vry = vy[i] - li * ay - vy[j] - lj * by;
+    c.vrz = vz[i] - li * az - vz[j] - lj * bz;
+    c.wrx = wx[i] - wx[j]; c.wry = wy[i] - wy[j]; c.wrz = wz[i] - wz[j];
+    c.ri = r[i]; c.rj = r[j];
+    c.r_star = r[i] * r[j] / rs;
+    c.m_star = p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]);
+    c.inv_ii = p_.inv_i[i]; c.inv_ij = p_.inv_i[j];
+    detail::evaluate_contact(law_pp_, c, e.h, o);
+    fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;
+    fx[j] -= o.fx; fy[j] -= o.fy; fz[j] -= o.fz;
+    // torque = l × Ft: i: (−li n) × Ft, j: (lj n) × (−Ft) = −lj n × Ft
+    const double nxf = c.ny * o.tfz - c.nz * o.tfy, nyf = c.nz * o.tfx - c.nx * o.tfz,
+                 nzf = c.nx * o.tfy - c.ny * o.tfx;
+    tx[i] += -li * nxf + o.mrx; ty[i] += -li * nyf + o.mry; tz[i] += -li * nzf + o.mrz;
+    tx[j] += -lj * nxf + o.mjx; ty[j] += -lj * nyf + o.mjy; tz[j] += -lj * nzf + o.mjz;
+  }
+  // --- particle–surface contacts: R* = R, m* = m, E*, G* of soil and steel
+  c.e_star = estar_pw_;
+  c.g_star = gstar_pw_;
+  c.rj = 0.0;
+  c.inv_ij = 0.0;
+  auto surface = [&](std::size_t i, const ContactLaw& L, ContactHistory& h, double nx, double ny,
+                     double nz, double delta, double svx, double svy, double svz) {
+    c.nx = nx; c.ny = ny; c.nz = nz;
+    c.delta = delta;
+    const double li = r[i] - delta;
+    const double ax = wy[i] * nz - wz[i] * ny, ay = wz[i] * nx - wx[i] * nz, az = wx[i] * ny - wy[i] * nx;
+    c.vrx = vx[i] - li * ax - svx;
+    c.vry = vy[i] - li * ay - svy;
+    c.vrz = vz[i] - li * az - svz;
+    c.wrx = wx[i]; c.wry = wy[i]; c.wrz = wz[i];
+    c.ri = r[i];
+    c.r_star = r[i];
+    c.m_star = p_.m[i];
+    c.inv_ii = p_.inv_i[i];
+    detail::evaluate_contact(L, c, h, o);
+    fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;
+    const double nxf = ny * o.tfz - nz * o.tfy, nyf = nz * o.tfx - nx * o.tfz, nzf = nx * o.tfy - ny * o.tfx;
+    tx[i] += -li * nxf + o.mrx; ty[i] += -li * nyf + o.mry; tz[i] += -li * nzf + o.mrz;
+  };
+  const double rw = cfg_.wall_radius_m;
+  tool_fz_ = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cfg_.base) {
+      if (z[i] < r[i]) surface(i, law_pc_, base_h_[i], 0.0, 0.0, 1.0, r[i] - z[i], 0.0, 0.0, 0.0);
+      else base_h_[i].active = false;
+    }
+    if (rw > 0.0) {
+      const double rho2 = x[i] * x[i] + y[i] * y[i];
+      const double lim = rw - r[i];
+      if (rho2 > lim * lim && rho2 > 0.0) {
+        const double rho = std::sqrt(rho2);
+        const double inv = 1.0 / rho;
+        surface(i, law_pc_, wall_h_[i], -x[i] * inv, -y[i] * inv, 0.0, r[i] - (rw - rho), 0.0, 0.0, 0.0);
+      } else {
+        wall_h_[i].active = false;
+      }
+    }
+    if (tool_) {
+      bool touching = false;
+      if (tool_->may_touch(x[i], y[i], z[i], r[i])) {
+        const SurfacePoint s = tool_->closest(x[i], y[i], z[i]);
+        if (s.dist_m < r[i]) {
+          const double f0z = fz[i];
+          surface(i, law_pt_, tool_h_[i], s.nx, s.ny, s.nz, r[i] - s.dist_m, 0.0, 0.0, tool_vz_);
+          tool_fz_ -= fz[i] - f0z;  // reaction on the tool
+          touching = true;
+        }
+      }
+      if (!touching) tool_h_[i].active = false;
+    }
+  }
+}
+
+void Simulation::step() {
+  const std::size_t n = p_.size();
+  const double dt = cfg_.dt_s, h = 0.5 * cfg_.dt_s;
+  if (!forces_valid_) {  // first step after adding particles: forces of the start state
+    build_list();
+    compute_forces();
+    forces_valid_ = true;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = h * p_.inv_m[i], b = h * p_.inv_i[i];
+    p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
+    p_.wx[i] += b * p_.tx[i]; p_.wy[i] += b * p_.ty[i]; p_.wz[i] += b * p_.tz[i];
+    p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
+  }
+  if (need_rebuild()) build_list();
+  compute_forces();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = h * p_.inv_m[i], b = h * p_.inv_i[i];
+    p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
+    p_.wx[i] += b * p_.tx[i]; p_.wy[i] += b * p_.ty[i]; p_.wz[i] += b * p_.tz[i];
+  }
+  time_ += dt;
+  ++steps_;
+}
+
+double Simulation::kinetic_energy_j() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    e += 0.5 * p_.m[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+    e += 0.5 / p_.inv_i[i] * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+  }
+  return e;
+}
+
+double Simulation::potential_energy_j() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) e += p_.m[i] * cfg_.gravity_m_s2 * p_.z[i];
+  return e;
+}
+
+std::size_t Simulation::active_pair_contacts() const {
+  std::size_t k = 0;
+  for (const auto& e : pairs_) k += e.h.active ? 1 : 0;
+  return k;
+}
+
+}  // namespace rig::sim
