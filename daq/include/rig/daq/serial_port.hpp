@@ -1,0 +1,65 @@
+#pragma once
+// Serial transport: opening and configuring a port (libserialport; termios for
+// pseudo-terminals), and listing the ports libserialport sees. The drivers hand the
+// returned file descriptor to a boost::asio::posix::stream_descriptor.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/common/result.hpp"
+
+namespace rig::daq {
+
+struct SerialSettings {
+  // A device path ("/dev/ttyUSB0", "/dev/pts/3", a symlink to either), or
+  // "usb:VVVV:PPPP[:SERIAL]" (hex VID:PID, optional serial number) matched through
+  // libserialport's enumeration.
+  std::string port;
+  int baud = 9600;              // CI-600A menu 2203: 1200..115200; factory default not stated (DESIGN.md)
+  std::string framing = "8N1";  // CI-600A menu 2204: 8N1, 7E1, 7O1, 7O2, 8E1, 8O1
+};
+
+struct Framing {
+  int data_bits = 8;
+  char parity = 'N';  // 'N', 'E', 'O'
+  int stop_bits = 1;
+};
+// Only the six framings of CI-600A menu 2204 (the ESM303 uses 8N1).
+common::Result<Framing> parse_framing(std::string_view s);
+// The standard rates from 1200 to 115200.
+bool supported_baud(int baud);
+
+struct UsbSelector {
+  std::uint16_t vid = 0;
+  std::uint16_t pid = 0;
+  std::optional<std::string> serial;
+};
+// "usb:0403:6001" or "usb:0403:6001:A50285BI". nullopt if `port` does not start with
+// "usb:"; an error if it does but is malformed.
+std::optional<common::Result<UsbSelector>> parse_usb_selector(std::string_view port);
+
+struct PortInfo {
+  std::string path;         // /dev/ttyUSB0
+  std::string description;  // libserialport's description
+  std::string transport;    // "native", "usb", "bluetooth", "unknown"
+  int usb_vid = -1;         // -1 when not USB
+  int usb_pid = -1;
+  std::string serial_number;  // USB serial number (may be empty)
+  std::string manufacturer;
+  std::string product;
+};
+std::vector<PortInfo> list_ports();
+// "usb:VVVV:PPPP[:SERIAL]" -> the device path; a path is returned unchanged.
+common::Result<std::string> resolve_port(const std::string& port);
+
+// An open, configured port: raw mode, no flow control, O_NONBLOCK, close-on-exec.
+struct OpenPort {
+  int fd = -1;           // owned by the caller (hand it to a stream_descriptor)
+  std::string path;      // the device path actually opened
+  bool via_termios = false;  // true for pseudo-terminals (see serial_port.cpp)
+};
+common::Result<OpenPort> open_serial(const SerialSettings& s);
+
+}  // namespace rig::daq
