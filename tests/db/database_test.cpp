@@ -1,0 +1,163 @@
+// Database::open: migrations, refusals (corrupt, newer schema, foreign), read-only mode.
+#include <SQLiteCpp/Statement.h>
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "db_test_util.hpp"
+#include "rig/db/database.hpp"
+
+namespace rig::db {
+namespace {
+
+using test::TempDir;
+class DatabaseTest : public TempDir {};
+
+std::set<std::string> tables(SQLite::Database& db) {
+  std::set<std::string> t;
+  SQLite::Statement q(db, "SELECT name FROM sqlite_schema WHERE type IN ('table', 'view')");
+  while (q.executeStep()) t.insert(q.getColumn(0).getString());
+  return t;
+}
+
+TEST_F(DatabaseTest, CreatesFileAndParentDirectoryWithFullSchema) {
+  const std::string p = path("a/b/soilrig.db");
+  auto db = Database::open(p);
+  EXPECT_TRUE(std::filesystem::exists(p));
+  EXPECT_EQ(db.schema_version(), schema_version_supported());
+  EXPECT_GE(schema_version_supported(), 2);
+  const auto t = tables(db.sql());
+  for (const char* name : {"specimens", "specimen_densities", "methods", "trials", "force_samples",
+                           "position_samples", "phase_events", "results", "audit_log", "reference_series",
+                           "simulation_runs", "sim_curve_points", "calibrations", "active_calibration"})
+    EXPECT_TRUE(t.count(name)) << name;
+  EXPECT_EQ(db.sql().execAndGet("PRAGMA journal_mode").getString(), "wal");
+  EXPECT_EQ(db.sql().execAndGet("PRAGMA foreign_keys").getInt(), 1);
+  EXPECT_EQ(db.sql().execAndGet("PRAGMA synchronous").getInt(), 1);  // NORMAL
+  EXPECT_EQ(db.sql().execAndGet("PRAGMA application_id").getInt(), kApplicationId);
+}
+
+TEST_F(DatabaseTest, ReopenIsIdempotentAndKeepsData) {
+  const std::string p = path("x.db");
+  {
+    auto db = Database::open(p);
+    db.sql().exec("INSERT INTO audit_log (wall_ns, at, action) VALUES (1, 'then', 'test.marker')");
+  }
+  auto db = Database::open(p);
+  EXPECT_EQ(db.schema_version(), schema_version_supported());
+  EXPECT_EQ(db.sql().execAndGet("SELECT count(*) FROM audit_log WHERE action = 'test.marker'").getInt(), 1);
+}
+
+TEST_F(DatabaseTest, UpgradesAnOlderSchemaStepByStep) {
+  const std::string p = path("old.db");
+  {
+    // Build a v1 database by hand: run only the first migration through a fresh open,
+    // then pretend v2 never happened by dropping its tables and the version.
+    auto db = Database::open(p);
+    db.sql().exec("DROP TABLE sim_curve_points; DROP TABLE simulation_runs; DROP TABLE active_calibration; "
+                  "DROP TABLE calibrations; DROP TABLE reference_series; PRAGMA user_version = 1");
+  }
+  auto db = Database::open(p);
+  EXPECT_EQ(db.schema_version(), schema_version_supported());
+  EXPECT_TRUE(tables(db.sql()).count("calibrations"));
+}
+
+TEST_F(DatabaseTest, RefusesNewerSchemaSayingUpgrade) {
+  const std::string p = path("new.db");
+  {
+    auto db = Database::open(p);
+    db.sql().exec("PRAGMA user_version = " + std::to_string(schema_version_supported() + 7));
+  }
+  try {
+    Database::open(p);
+    FAIL() << "opened a newer schema";
+  } catch (const DatabaseError& e) {
+    EXPECT_EQ(e.kind(), DatabaseError::Kind::newer_schema);
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("schema v" + std::to_string(schema_version_supported() + 7) + " is newer"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("upgrade SoilRig"), std::string::npos) << msg;
+  }
+  EXPECT_THROW(Database::open(p, OpenMode::read_only), DatabaseError);
+}
+
+TEST_F(DatabaseTest, RefusesGarbageFileAsCorrupt) {
+  const std::string p = path("garbage.db");
+  std::string junk;
+  for (int i = 0; i < 8192; ++i) junk += static_cast<char>((i * 131 + 7) & 0xff);
+  test::write_file(p, junk);
+  try {
+    Database::open(p);
+    FAIL() << "opened garbage";
+  } catch (const DatabaseError& e) {
+    EXPECT_EQ(e.kind(), DatabaseError::Kind::corrupt);
+    EXPECT_NE(std::string(e.what()).find("restore it from a backup or move it aside"), std::string::npos) << e.what();
+  }
+  // The garbage is left as it was: refusing must not "repair" by overwriting.
+  EXPECT_EQ(test::read_file(p), junk);
+}
+
+TEST_F(DatabaseTest, RefusesDatabaseWithCorruptPages) {
+  const std::string p = path("pages.db");
+  {
+    auto db = Database::open(p);
+    db.sql().exec("PRAGMA journal_mode = DELETE");  // everything in the main file
+    db.sql().exec("CREATE TABLE filler(x)");
+    for (int i = 0; i < 200; ++i)
+      db.sql().exec("INSERT INTO audit_log (wall_ns, at, action, details) VALUES (1, 'x', 'fill', '{\"pad\":\"" +
+                    std::string(400, 'a' + i % 26) + "\"}')");
+  }
+  // Overwrite the middle of the file (b-tree pages, not the header) with garbage.
+  std::string bytes = test::read_file(p);
+  ASSERT_GT(bytes.size(), 40000u);
+  for (std::size_t i = 8192; i < 40000; ++i) bytes[i] = static_cast<char>(0xA5 ^ (i & 0xff));
+  test::write_file(p, bytes);
+  try {
+    Database::open(p);
+    FAIL() << "opened a database with corrupt pages";
+  } catch (const DatabaseError& e) {
+    EXPECT_EQ(e.kind(), DatabaseError::Kind::corrupt) << e.what();
+  }
+}
+
+TEST_F(DatabaseTest, RefusesAnotherApplicationsDatabase) {
+  const std::string p = path("other.db");
+  {
+    SQLite::Database other(p, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    other.exec("CREATE TABLE customers(id INTEGER PRIMARY KEY, name TEXT)");
+  }
+  try {
+    Database::open(p);
+    FAIL();
+  } catch (const DatabaseError& e) {
+    EXPECT_EQ(e.kind(), DatabaseError::Kind::foreign) << e.what();
+  }
+}
+
+TEST_F(DatabaseTest, ReadOnlyModeNeverCreatesAndRefusesWrites) {
+  const std::string p = path("ro.db");
+  EXPECT_THROW(Database::open(p, OpenMode::read_only), DatabaseError);
+  EXPECT_FALSE(std::filesystem::exists(p));
+  { auto rw = Database::open(p); }
+  auto ro = Database::open(p, OpenMode::read_only);
+  EXPECT_TRUE(ro.read_only());
+  EXPECT_EQ(ro.sql().execAndGet("SELECT count(*) FROM trials").getInt(), 0);
+  EXPECT_THROW(ro.sql().exec("INSERT INTO audit_log (wall_ns, at, action) VALUES (1, 'x', 'y')"), SQLite::Exception);
+}
+
+TEST_F(DatabaseTest, ReadOnlyModeRefusesOlderSchemaWithAdvice) {
+  const std::string p = path("older.db");
+  {
+    auto db = Database::open(p);
+    db.sql().exec("PRAGMA user_version = 1");
+  }
+  try {
+    Database::open(p, OpenMode::read_only);
+    FAIL();
+  } catch (const DatabaseError& e) {
+    EXPECT_EQ(e.kind(), DatabaseError::Kind::older_schema);
+    EXPECT_NE(std::string(e.what()).find("read-write"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace rig::db

@@ -1,0 +1,125 @@
+// Store, issue 3 tables: reference series, simulation runs, calibrations.
+#include <SQLiteCpp/Exception.h>
+#include <gtest/gtest.h>
+
+#include "db_test_util.hpp"
+#include "rig/db/store.hpp"
+
+namespace rig::db {
+namespace {
+
+class TwinTest : public test::TempDir {
+ protected:
+  void SetUp() override {
+    TempDir::SetUp();
+    store_ = std::make_unique<Store>(Store::open(path("t.db")));
+  }
+  Store& s() { return *store_; }
+  std::unique_ptr<Store> store_;
+};
+
+ReferenceSeries table10_sl10() {
+  ReferenceSeries r;
+  r.texture = "sandy loam";
+  r.water_content_pct = 10;
+  r.penetration_speed_mm_min = 500;
+  r.extraction_speed_mm_min = 5;
+  r.compressive_n = 47.269;  // paper Table 10
+  r.adhesive_n = 0.196;
+  r.source = "paper Table 10";
+  return r;
+}
+
+TEST_F(TwinTest, ReferenceSeriesAreImmutableAndIdempotent) {
+  const auto r = table10_sl10();
+  const Id a = s().add_reference_series(r);
+  EXPECT_EQ(s().add_reference_series(r), a);
+  auto changed = r;
+  changed.adhesive_n = 0.2;
+  EXPECT_THROW(s().add_reference_series(changed), StoreError);
+  auto with_sd = r;
+  with_sd.water_content_pct = 15;
+  with_sd.compressive_sd_n = 3.5;
+  with_sd.n = 10;
+  s().add_reference_series(with_sd);
+  const auto all = s().list_reference_series("paper Table 10");
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].kind, "reference");
+  EXPECT_DOUBLE_EQ(all[0].compressive_n, 47.269);
+  EXPECT_FALSE(all[0].compressive_sd_n);
+  EXPECT_FALSE(all[0].n);
+  EXPECT_DOUBLE_EQ(*all[1].compressive_sd_n, 3.5);
+  EXPECT_EQ(*all[1].n, 10);
+  EXPECT_TRUE(s().list_reference_series("somewhere else").empty());
+  EXPECT_EQ(s().list_reference_series().size(), 2u);
+  EXPECT_THROW(s().sql().exec("UPDATE reference_series SET adhesive_n = 9"), SQLite::Exception);
+  auto nosource = r;
+  nosource.source.clear();
+  EXPECT_THROW(s().add_reference_series(nosource), StoreError);
+}
+
+TEST_F(TwinTest, SimulationRunWithCurveRoundTrip) {
+  const Id m = s().ensure_method(*common::find_builtin_method("paper-500"));
+  const Id sp = s().add_specimen(test::sandy_loam_10());
+  const Id trial = s().begin_trial({.specimen_id = sp, .method_id = m});
+  SimulationRun r;
+  r.trial_id = trial;
+  r.purpose = "replay";
+  r.texture = "sandy loam";
+  r.water_content_pct = 10;
+  r.method_id = m;
+  r.parameters_json = R"({"surface_energy_j_m2":0.12,"pull_off_force_n":-0.02})";
+  r.seed = 0xFFFFFFFFFFFFFFF1ull;  // above INT64_MAX: stored as its bits
+  r.wall_s = 12.5;
+  r.compressive_n = 49.69;
+  r.adhesive_n = 0.184;
+  for (int i = 0; i < 50; ++i)
+    r.curve.push_back({i * 0.1, i * 0.6, i < 25 ? 2.0 * i : -0.1 * (i - 25),
+                       i < 25 ? common::Phase::penetration : common::Phase::extraction});
+  const Id id = s().add_simulation_run(r);
+  const auto back = s().simulation_run(id);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->trial_id, trial);
+  EXPECT_EQ(back->seed, r.seed);
+  EXPECT_EQ(back->purpose, "replay");
+  EXPECT_FALSE(back->build_id.empty());
+  EXPECT_DOUBLE_EQ(back->adhesive_n, 0.184);
+  ASSERT_EQ(back->curve.size(), 50u);
+  EXPECT_EQ(back->curve[49].force_n, r.curve[49].force_n);
+  EXPECT_EQ(back->curve[49].phase, common::Phase::extraction);
+  EXPECT_EQ(s().list_simulation_runs(trial).size(), 1u);
+  EXPECT_TRUE(s().list_simulation_runs(trial)[0].curve.empty());
+  EXPECT_EQ(s().list_simulation_runs(trial, true)[0].curve.size(), 50u);
+  EXPECT_TRUE(s().list_simulation_runs(trial + 1).empty());
+  // Without a trial (calibration runs) and with a bad method id.
+  r.trial_id.reset();
+  r.curve.clear();
+  s().add_simulation_run(r);
+  EXPECT_EQ(s().list_simulation_runs().size(), 2u);
+  r.method_id = 999;
+  EXPECT_THROW(s().add_simulation_run(r), SQLite::Exception);  // foreign key
+}
+
+TEST_F(TwinTest, CalibrationsAreImmutableWithOneActive) {
+  EXPECT_FALSE(s().active_calibration());
+  s().add_calibration("cal-a", R"({"conditions":[{"texture":"loam","water_content_pct":10,"surface_energy_j_m2":0.14}]})");
+  s().add_calibration("cal-b", R"({"conditions":[]})");
+  EXPECT_THROW(s().add_calibration("cal-a", R"({"conditions":[]})"), StoreError);
+  EXPECT_THROW(s().add_calibration("cal-c", "[]"), StoreError);
+  EXPECT_THROW(s().set_active_calibration("nope"), StoreError);
+  s().set_active_calibration("cal-a");
+  EXPECT_EQ(s().active_calibration()->name, "cal-a");
+  s().set_active_calibration("cal-b");
+  const auto act = s().active_calibration();
+  ASSERT_TRUE(act);
+  EXPECT_EQ(act->name, "cal-b");
+  EXPECT_TRUE(act->active);
+  const auto all = s().list_calibrations();
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_FALSE(all[0].active);
+  EXPECT_NE(all[0].payload_json.find("0.14"), std::string::npos);
+  EXPECT_THROW(s().sql().exec("UPDATE calibrations SET payload = '{}'"), SQLite::Exception);
+}
+
+}  // namespace
+}  // namespace rig::db
