@@ -1,0 +1,299 @@
+// Mark-10 ESM303/ESM301 driver (DESIGN.md "Motorized stand"): a command queue written one
+// command at a time, travel polling with at most one query outstanding, replies split by
+// LineFramer, and a stop that bypasses everything.
+#include <poll.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/write.hpp>
+#include <cerrno>
+#include <cstring>
+#include <deque>
+#include <optional>
+
+#include "io_errors.hpp"
+#include "rig/common/time.hpp"
+#include "rig/daq/esm303_protocol.hpp"
+#include "rig/daq/line_framer.hpp"
+#include "rig/daq/stand.hpp"
+
+namespace rig::daq {
+namespace {
+
+namespace asio = boost::asio;
+
+struct Command {
+  std::string bytes;
+  bool query = false;  // expects one reply line (only the travel query 'x' is queued today)
+};
+
+struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
+  asio::io_context& io;
+  StandSettings settings;
+  std::optional<asio::posix::stream_descriptor> sd;
+  std::string port_path;
+  LineFramer lines;
+  std::array<std::uint8_t, 512> rbuf{};
+  std::uint64_t gen = 0;
+  StandStats stats;
+  std::int64_t last_reply_ns = 0;
+  std::function<void(const common::PositionSample&)> position_cb;
+  std::function<void(const common::Error&)> fault_cb;
+
+  std::deque<Command> queue;
+  std::string wbuf;
+  bool writing = false;
+  std::optional<char> awaiting;  // the query whose reply line we wait for
+  std::uint64_t query_seq = 0;
+  asio::steady_timer reply_timer;
+  asio::steady_timer poll_timer;
+  bool polling = false;
+
+  Esm303Impl(asio::io_context& io_, StandSettings s)
+      : io(io_), settings(std::move(s)), reply_timer(io_), poll_timer(io_) {}
+
+  std::string name() const { return port_path.empty() ? settings.serial.port : port_path; }
+
+  common::Status open() {
+    if (sd) return common::ok_status();
+    auto p = open_serial(settings.serial);
+    if (!p) return p.error();
+    port_path = p->path;
+    boost::system::error_code ec;
+    sd.emplace(io);
+    sd->assign(p->fd, ec);
+    if (ec) {
+      ::close(p->fd);
+      sd.reset();
+      return make_error(errc::open_failed, "stand port " + port_path + ": " + ec.message());
+    }
+    ++gen;
+    lines.reset();
+    spdlog::info("stand: opened {} ({} baud {}, ESM303 protocol)", port_path, settings.serial.baud,
+                 settings.serial.framing);
+    start_read();
+    // Replies in millimetres ('i'), so that 'x' answers "12.34 mm".
+    enqueue({esm303::encode(esm303::kMillimetres), false});
+    if (polling) arm_poll(std::chrono::milliseconds(0));
+    return common::ok_status();
+  }
+
+  void close() {
+    if (!sd) return;
+    ++gen;
+    boost::system::error_code ec;
+    sd->cancel(ec);
+    sd->close(ec);
+    sd.reset();
+    writing = false;
+    awaiting.reset();
+    queue.clear();
+    reply_timer.cancel();
+    poll_timer.cancel();
+    spdlog::info("stand: closed {}", name());
+  }
+
+  void fault(const common::Error& e, bool close_port) {
+    spdlog::warn("stand: {}", e.message);
+    if (close_port) close();
+    if (fault_cb) fault_cb(e);
+  }
+
+  // ---- reading
+  void start_read() {
+    sd->async_read_some(asio::buffer(rbuf), [self = shared_from_this(), g = gen](const boost::system::error_code& ec,
+                                                                                std::size_t n) {
+      self->on_read(g, ec, n);
+    });
+  }
+
+  void on_read(std::uint64_t g, const boost::system::error_code& ec, std::size_t n) {
+    if (g != gen || !sd) return;
+    if (ec) {
+      if (ec == asio::error::operation_aborted) return;
+      fault(detail::io_fault("stand", name(), "read", ec), true);
+      return;
+    }
+    const std::int64_t mono = common::monotonic_ns_now();
+    const std::int64_t wall = common::unix_ns_now();
+    std::vector<std::string> got;
+    lines.push(Bytes(rbuf.data(), n), got);
+    for (const auto& line : got) {
+      on_line(line, mono, wall);
+      if (g != gen) return;
+    }
+    start_read();
+  }
+
+  void on_line(const std::string& line, std::int64_t mono, std::int64_t wall) {
+    if (line.empty()) return;
+    ++stats.replies;
+    last_reply_ns = mono;
+    const auto travel = esm303::parse_travel(line);
+    if (awaiting && *awaiting == esm303::kRequestTravel && !travel) {
+      ++stats.bad_lines;
+      spdlog::debug("stand: '{}' is not a travel reply", line);
+      return;
+    }
+    if (travel) {
+      if (awaiting) finish_query();
+      if (position_cb) position_cb(common::PositionSample{mono, wall, *travel});
+      return;
+    }
+    spdlog::debug("stand: unsolicited line '{}'", line);
+  }
+
+  // ---- writing
+  void enqueue(Command c) {
+    if (!sd) {
+      spdlog::debug("stand: '{}' dropped: port not open", c.bytes);
+      return;
+    }
+    queue.push_back(std::move(c));
+    pump();
+  }
+
+  void pump() {
+    if (!sd || writing || awaiting || queue.empty()) return;
+    Command c = std::move(queue.front());
+    queue.pop_front();
+    wbuf = std::move(c.bytes);
+    writing = true;
+    ++stats.commands_sent;
+    if (c.query) {
+      awaiting = wbuf[0];
+      const std::uint64_t seq = ++query_seq;
+      reply_timer.expires_after(settings.reply_timeout);
+      reply_timer.async_wait([self = shared_from_this(), g = gen, seq](const boost::system::error_code& ec) {
+        if (ec || g != self->gen || seq != self->query_seq || !self->awaiting) return;
+        self->on_timeout();
+      });
+    }
+    asio::async_write(*sd, asio::buffer(wbuf), [self = shared_from_this(), g = gen](const boost::system::error_code& ec, std::size_t) {
+      if (g != self->gen) return;
+      self->writing = false;
+      if (ec) {
+        if (ec != asio::error::operation_aborted) self->fault(detail::io_fault("stand", self->name(), "write", ec), true);
+        return;
+      }
+      self->pump();
+    });
+  }
+
+  void finish_query() {
+    awaiting.reset();
+    ++query_seq;
+    reply_timer.cancel();
+    pump();
+  }
+
+  void on_timeout() {
+    const char q = *awaiting;
+    ++stats.timeouts;
+    finish_query();
+    fault(make_error(errc::reply_timeout, "stand on " + name() + " did not answer '" + std::string(1, q) + "' within " +
+                                              std::to_string(settings.reply_timeout.count()) + " ms"),
+          false);
+  }
+
+  // ---- polling
+  void arm_poll(std::chrono::milliseconds after) {
+    poll_timer.expires_after(after);
+    poll_timer.async_wait([self = shared_from_this(), g = gen](const boost::system::error_code& ec) {
+      if (ec || g != self->gen || !self->sd || !self->polling) return;
+      const bool outstanding = self->awaiting == esm303::kRequestTravel ||
+                               std::any_of(self->queue.begin(), self->queue.end(), [](const Command& c) { return c.query; });
+      if (!outstanding) self->enqueue({esm303::encode(esm303::kRequestTravel), true});
+      self->arm_poll(self->settings.poll_interval);
+    });
+  }
+
+  // ---- safety
+  common::Status stop_now() {
+    if (!sd) return make_error(errc::not_open, "stand port " + name() + " is not open: stop not sent");
+    // No queued move may restart the stand after the stop.
+    queue.erase(std::remove_if(queue.begin(), queue.end(),
+                               [](const Command& c) {
+                                 return c.bytes.size() == 1 && (c.bytes[0] == esm303::kUp || c.bytes[0] == esm303::kDown);
+                               }),
+                queue.end());
+    const int fd = sd->native_handle();
+    const char stop = esm303::kStop;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const ssize_t n = ::write(fd, &stop, 1);
+      if (n == 1) {
+        ++stats.stops_sent;
+        return common::ok_status();
+      }
+      const int e = errno;
+      if (n < 0 && e == EINTR) continue;
+      if (n < 0 && (e == EAGAIN || e == EWOULDBLOCK) && attempt == 0) {
+        pollfd p{fd, POLLOUT, 0};
+        ::poll(&p, 1, 20);  // output buffer full: wait a little, once
+        continue;
+      }
+      const bool gone = e == EIO || e == ENXIO || e == ENODEV || e == EBADF || e == EPIPE;
+      return make_error(gone ? errc::port_vanished : errc::io_error,
+                        "stop could not be written to stand port " + name() + ": " + std::strerror(e));
+    }
+    return make_error(errc::io_error, "stop could not be written to stand port " + name() + ": output buffer full");
+  }
+};
+
+class Esm303Stand final : public Stand {
+ public:
+  Esm303Stand(asio::io_context& io, StandSettings s) : impl_(std::make_shared<Esm303Impl>(io, std::move(s))) {}
+  ~Esm303Stand() override {
+    impl_->fault_cb = nullptr;
+    impl_->position_cb = nullptr;
+    impl_->close();
+  }
+  common::Status open() override { return impl_->open(); }
+  void close() override { impl_->close(); }
+  bool is_open() const override { return impl_->sd.has_value(); }
+  void set_speed(double mm_min) override {
+    auto c = esm303::encode_set_speed(mm_min);
+    if (!c) return impl_->fault(c.error(), false);
+    impl_->enqueue({*c, false});
+  }
+  void move_down() override { impl_->enqueue({esm303::encode(esm303::kDown), false}); }
+  void move_up() override { impl_->enqueue({esm303::encode(esm303::kUp), false}); }
+  common::Status stop_now() override { return impl_->stop_now(); }
+  void zero_travel() override { impl_->enqueue({esm303::encode(esm303::kZeroTravel), false}); }
+  void set_limits(double lower_mm, double upper_mm) override {
+    auto lo = esm303::encode_lower_limit(lower_mm);
+    if (!lo) return impl_->fault(lo.error(), false);
+    auto hi = esm303::encode_upper_limit(upper_mm);
+    if (!hi) return impl_->fault(hi.error(), false);
+    impl_->enqueue({*lo, false});
+    impl_->enqueue({*hi, false});
+  }
+  void start_polling() override {
+    if (impl_->polling) return;
+    impl_->polling = true;
+    if (impl_->sd) impl_->arm_poll(std::chrono::milliseconds(0));
+  }
+  void stop_polling() override {
+    impl_->polling = false;
+    impl_->poll_timer.cancel();
+  }
+  void on_position(std::function<void(const common::PositionSample&)> cb) override { impl_->position_cb = std::move(cb); }
+  void on_fault(std::function<void(const common::Error&)> cb) override { impl_->fault_cb = std::move(cb); }
+  std::int64_t last_reply_mono_ns() const override { return impl_->last_reply_ns; }
+  const StandStats& stats() const override { return impl_->stats; }
+
+ private:
+  std::shared_ptr<Esm303Impl> impl_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stand> make_esm303_stand(asio::io_context& io, StandSettings settings) {
+  return std::make_unique<Esm303Stand>(io, std::move(settings));
+}
+
+}  // namespace rig::daq
