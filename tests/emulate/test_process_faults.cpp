@@ -40,7 +40,7 @@ TEST(EmulatorFaults, BurstOverloadSilence) {
   Serial ind(emu.indicator_link);
   ind.read_for(0.1);
   ASSERT_EQ(control_request(emu.control, "burst 20"), "ok");
-  EXPECT_GE(cas22_frames(ind.read_for(0.6)).size(), 20u);
+  EXPECT_GE(cas22_frames(ind.read_for(1.0)).size(), 20u);  // at the next transmission, <= 0.5 s away
   ASSERT_EQ(control_request(emu.control, "overload on"), "ok");
   auto frames = cas22_frames(ind.read_for(0.6));
   ASSERT_FALSE(frames.empty());

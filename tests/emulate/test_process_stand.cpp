@@ -28,10 +28,15 @@ TEST(EmulatorStand, MovesDownTenMillimetresInOneSecondAt600) {
   stand.write("e0600.0");
   EXPECT_EQ(stand.ask("a"), "0600.0\r\n");
   stand.write("d");
+  const auto t_down = Clock::now();
   EXPECT_EQ(stand.ask("p"), "DC\r\n");
-  std::this_thread::sleep_for(1000ms);
+  std::this_thread::sleep_until(t_down + 1000ms);
   stand.write("s");
-  EXPECT_NEAR(travel_of(stand.ask("x")), -10.0, 0.5);
+  // The emulator integrates between the bytes it receives; on a loaded machine the test
+  // may write `s` late, so the expectation uses the time the test actually let pass.
+  const double moved_s = seconds_since(t_down);
+  ASSERT_LT(moved_s, 1.2);
+  EXPECT_NEAR(travel_of(stand.ask("x")), -10.0 * moved_s, 0.5);
   EXPECT_EQ(stand.ask("p"), "SC\r\n");
   const std::string n = stand.ask("n");
   EXPECT_TRUE(std::regex_match(n, std::regex(R"(-\d+\.\d\d mm,-?\d+\.\d\d N\r\n)"))) << n;
