@@ -98,8 +98,12 @@ inline EepaForce eepa_spring(const ContactLaw& L, double k1, double ri, double r
     return fa > 0.0 ? fa / pow_x(L, std::pow(dmin_n, 1.0 / L.n)) : 0.0;
   };
   // Reloading from the adhesive branch: reset δp so that the k2 line passes through the
-  // current point, δp^n = δ^n + (k_adh/k2) δ^X (k_adh of the δp before the reset).
-  if (st.branch == EepaBranch::adhesive && delta > st.delta_prev) {
+  // current point, δp^n = δ^n + (k_adh/k2) δ^X (k_adh of the δp before the reset). While
+  // the overlap grows the contact then stays on that k2 line (or joins the loading curve):
+  // the adhesive branch is an unloading path only (otherwise −k_adh δ^X, which grows more
+  // tensile with δ, would pull the contact in without bound).
+  const bool reloading = delta > st.delta_prev;
+  if (st.branch == EepaBranch::adhesive && reloading) {
     const double ka = k_adh(st.delta_p, adhesion_force(st.delta_p));
     if (ka >= 0.0) st.delta_p = std::pow(dn + ka / k2 * pow_x(L, delta), 1.0 / L.n);
   }
@@ -117,7 +121,7 @@ inline EepaForce eepa_spring(const ContactLaw& L, double k1, double ri, double r
     return out;
   }
   const double f_unload = k2 * (dn - pow_n(L, st.delta_p));
-  if (f_unload < 0.0) {
+  if (f_unload < 0.0 && !reloading) {
     const double ka = k_adh(st.delta_p, fa);
     if (ka >= 0.0) {
       const double f_adh = -ka * pow_x(L, delta);

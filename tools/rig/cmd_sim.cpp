@@ -1,0 +1,247 @@
+// rig sim params|contact|bed|run: the DEM twin from the command line (issue 2).
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+#include "command_registry.hpp"
+#include "rig/common/method.hpp"
+#include "rig/common/specimen.hpp"
+#include "rig/sim/contact_laws.hpp"
+#include "rig/sim/simulation.hpp"
+#include "rig/sim/twin.hpp"
+#include "rig/sim/vtk.hpp"
+
+namespace {
+
+// Parameters: a named set, then a file, then --set key=value overrides (in that order).
+struct ParamOptions {
+  std::string set_name = "sandy-loam";
+  std::string file;
+  std::vector<std::string> overrides;
+  void add(CLI::App* c) {
+    c->add_option("--params", set_name, "named parameter set: sandy-loam (Table 6) or cohesive (Table 7)");
+    c->add_option("--params-file", file, "TOML or JSON parameter file (applied over the named set)");
+    c->add_option("--set", overrides, "override one parameter, e.g. particle_tool.surface_energy_j_m2=0.4")
+        ->take_all();
+  }
+  rig::sim::TwinParams build() const {
+    rig::sim::TwinParams p = rig::sim::TwinParams::named(set_name);
+    if (!file.empty()) {
+      const rig::sim::TwinParams f = rig::sim::TwinParams::from_file(file);
+      // from_file starts from sandy-loam unless the file says "base": re-apply over the set.
+      p.apply_json(f.to_json());
+    }
+    for (const auto& kv : overrides) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument("--set expects key=value, got '" + kv + "'");
+      p.set(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    rig::sim::validate(p);
+    return p;
+  }
+};
+
+struct SpecimenOptions {
+  std::string texture = "sandy loam";
+  double water_pct = 10.0;
+  double height_mm = 0.0;
+  double density_g_cm3 = 0.0;
+  void add(CLI::App* c) {
+    c->add_option("--texture", texture, "paper specimen texture (Table 8): sandy loam, sandy clay loam, loam");
+    c->add_option("--water", water_pct, "paper specimen water content, % (10, 15, 20, 25)");
+    c->add_option("--height-mm", height_mm, "override the specimen height, mm");
+    c->add_option("--bulk-density", density_g_cm3, "override the dry bulk density, g/cm^3");
+  }
+  rig::common::Specimen build() const {
+    rig::common::Specimen s = rig::sim::paper_specimen(texture, water_pct);
+    if (height_mm > 0) {
+      const double rho = s.dry_bulk_density_g_cm3();
+      s.height_mm = height_mm;
+      s.dry_mass_g = rho * s.volume_cm3();
+    }
+    if (density_g_cm3 > 0) s.dry_mass_g = density_g_cm3 * s.volume_cm3();
+    return s;
+  }
+};
+
+rig::common::TestMethod method_named(const std::string& name) {
+  auto m = rig::common::find_builtin_method(name);
+  if (!m) throw std::invalid_argument("no method named '" + name + "' (see `rig method list`)");
+  return *m;
+}
+
+void print_progress(const rig::sim::Progress& p) {
+  std::fprintf(stderr, "\r[seed %llu] %-11s t=%8.3f s  %5.1f %%  depth %6.2f mm  F %8.3f N  (%.0f s)   ",
+               static_cast<unsigned long long>(p.seed), p.stage.c_str(), p.sim_time_s, 100 * p.fraction,
+               p.depth_mm, p.force_n, p.wall_s);
+  std::fflush(stderr);
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  f << text;
+}
+
+void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
+  auto* sim = app.add_subcommand("sim", "DEM twin: parameters, single contacts, beds, replays");
+  sim->require_subcommand(1);
+
+  // --- rig sim params
+  {
+    auto* c = sim->add_subcommand("params", "Print a parameter set (TOML by default, --json)");
+    static ParamOptions po;
+    static bool as_json = false;
+    po.add(c);
+    c->add_flag("--json", as_json, "print JSON instead of TOML");
+    c->callback([] {
+      const auto p = po.build();
+      std::cout << (as_json ? p.to_json() + "\n" : p.to_toml());
+    });
+  }
+
+  // --- rig sim contact
+  {
+    auto* c = sim->add_subcommand("contact",
+                                  "One sphere-sphere or sphere-wall contact driven through load, unload and "
+                                  "pull-off; prints force against overlap (CSV)");
+    static ParamOptions po;
+    static std::string family = "particle_particle";
+    static double max_overlap_mm = 0.3, radius_mm = 5.0;
+    static int steps_per_leg = 200;
+    static int cycles = 1;
+    po.add(c);
+    c->add_option("--pair", family, "particle_particle, particle_container or particle_tool (walls: R* = R)");
+    c->add_option("--max-overlap-mm", max_overlap_mm, "overlap at the end of loading, mm");
+    c->add_option("--radius-mm", radius_mm, "particle radius, mm");
+    c->add_option("--points", steps_per_leg, "points per leg");
+    c->add_option("--cycles", cycles, "load-unload cycles (each reloads to a larger overlap)");
+    c->callback([] {
+      const auto p = po.build();
+      const rig::sim::ContactParams& cp = family == "particle_particle"    ? p.particle_particle
+                                          : family == "particle_container" ? p.particle_container
+                                          : family == "particle_tool"
+                                              ? p.particle_tool
+                                              : throw std::invalid_argument("--pair: unknown family '" + family + "'");
+      const bool wall = family != "particle_particle";
+      const auto law = rig::sim::make_law(cp, family);
+      const double r = radius_mm * 1e-3;
+      const double r_star = wall ? r : r / 2;
+      const double e_star = wall ? rig::sim::effective_youngs_pa(p.soil, p.steel)
+                                 : rig::sim::effective_youngs_pa(p.soil, p.soil);
+      const double k1 = rig::sim::hertz_k1(e_star, r_star);
+      rig::sim::EepaState st;
+      std::cout << "# " << family << ": k1 = " << k1 << " N/m^" << law.n << ", k2 = " << k1 * law.k2_over_k1
+                << ", f0 = " << law.f0_n << " N, surface energy = " << law.surface_energy << " J/m^2\n";
+      std::cout << "overlap_mm,force_n,branch,plastic_overlap_mm\n";
+      auto emit = [&](double d) {
+        double f;
+        const char* br;
+        if (d <= 0) {
+          f = 0;
+          br = "separated";
+          st = {};
+        } else if (law.model == rig::sim::NormalModel::eepa) {
+          f = rig::sim::eepa_spring(law, k1, r, wall ? 0.0 : r, d, st).force_n;
+          br = st.branch == rig::sim::EepaBranch::loading     ? "loading"
+               : st.branch == rig::sim::EepaBranch::unloading ? "unloading"
+                                                              : "adhesive";
+        } else {
+          f = k1 * d * std::sqrt(d);
+          br = "hertz";
+        }
+        std::printf("%.9g,%.9g,%s,%.9g\n", d * 1e3, f, br, st.delta_p * 1e3);
+      };
+      const double dmax = max_overlap_mm * 1e-3;
+      for (int cyc = 0; cyc < cycles; ++cyc) {
+        const double top = dmax * (cyc + 1) / cycles;
+        const double from = cyc == 0 ? 0.0 : st.delta_p * 0.5;
+        for (int k = 1; k <= steps_per_leg; ++k) emit(from + (top - from) * k / steps_per_leg);
+        const double bottom = cyc + 1 == cycles ? -0.02 * dmax : st.delta_p * 0.5;
+        for (int k = 1; k <= steps_per_leg; ++k) emit(top + (bottom - top) * k / steps_per_leg);
+      }
+    });
+  }
+
+  // --- rig sim bed
+  {
+    auto* c = sim->add_subcommand("bed", "Settle one bed and print its figures (JSON)");
+    static ParamOptions po;
+    static SpecimenOptions so;
+    static std::uint64_t seed = 1;
+    static std::string vtk;
+    po.add(c);
+    so.add(c);
+    c->add_option("--seed", seed, "random seed");
+    c->add_option("--vtk", vtk, "write the settled particles to this VTK file");
+    c->callback([] {
+      const auto p = po.build();
+      const auto bed = rig::sim::settle_bed(p, so.build(), seed, print_progress);
+      std::fprintf(stderr, "\n");
+      if (!vtk.empty()) {
+        rig::sim::SimConfig cfg;
+        cfg.soil = p.soil;
+        rig::sim::Simulation s(cfg);
+        s.load(*bed.state);
+        rig::sim::write_vtk_particles(vtk, s);
+      }
+      std::cout << bed.metadata_json << "\n";
+    });
+  }
+
+  // --- rig sim run
+  {
+    auto* c = sim->add_subcommand("run", "Settle beds and replay a test method on them, one per seed, in parallel");
+    static ParamOptions po;
+    static SpecimenOptions so;
+    static std::string method = "paper-500";
+    static std::uint64_t seed = 1;
+    static int seeds = 1, threads = 0;
+    static std::string out = "twin";
+    static double vtk_interval = 0;
+    po.add(c);
+    so.add(c);
+    c->add_option("--method", method, "test method (rig method list)");
+    c->add_option("--seed", seed, "first seed");
+    c->add_option("--seeds", seeds, "number of seeds (seed, seed+1, ...)");
+    c->add_option("--threads", threads, "threads (0: all cores)");
+    c->add_option("--out", out, "output prefix: <out>-<seed>.csv, <out>-<seed>.json, <out>-<seed>-vtk/");
+    c->add_option("--vtk-interval", vtk_interval, "VTK output every this many simulated seconds (0: none)");
+    c->callback([] {
+      auto p = po.build();
+      const auto spec = so.build();
+      const auto m = method_named(method);
+      std::vector<std::uint64_t> list;
+      for (int k = 0; k < seeds; ++k) list.push_back(seed + static_cast<std::uint64_t>(k));
+      std::vector<rig::sim::TwinRun> runs;
+      if (vtk_interval > 0) {
+        for (auto s : list) {
+          auto q = p;
+          q.replay.vtk_interval_s = vtk_interval;
+          q.replay.vtk_dir = out + "-" + std::to_string(s) + "-vtk";
+          runs.push_back(rig::sim::run_twin(q, m, spec, s, print_progress));
+        }
+      } else {
+        runs = rig::sim::run_seeds(p, m, spec, list, threads, print_progress);
+      }
+      std::fprintf(stderr, "\n");
+      std::printf("seed,particles,bulk_density_g_cm3,compressive_n,compressive_at_mm,adhesive_n,adhesive_at_mm,wall_s\n");
+      for (const auto& r : runs) {
+        write_file(out + "-" + std::to_string(r.seed) + ".csv", rig::sim::curve_csv(r.curve));
+        write_file(out + "-" + std::to_string(r.seed) + ".json", r.metadata_json + "\n");
+        std::printf("%llu,%zu,%.4f,%.4f,%.3f,%.4f,%.3f,%.1f\n", static_cast<unsigned long long>(r.seed),
+                    r.bed.particle_count, r.bed.bulk_density_g_cm3, r.peaks.compressive_n, r.peaks.compressive_at_mm,
+                    r.peaks.adhesive_n, r.peaks.adhesive_at_mm, r.wall_s);
+      }
+    });
+  }
+}
+
+const bool registered = rig::cli::register_group("sim", &add_sim_commands);
+
+}  // namespace
