@@ -55,6 +55,13 @@ TEST(EmulatorFaults, BurstOverloadSilence) {
   EXPECT_NE(frames.back().substr(0, 2), "OL");
 }
 
+TEST(EmulatorFaults, BurstAsStartupFlagWaitsForTheReader) {
+  EmulatorProcess emu({"--burst", "30", "--baud", "115200", "--interval", "50"});
+  std::this_thread::sleep_for(200ms);  // nobody reading yet: the burst stays pending
+  Serial ind(emu.indicator_link);
+  EXPECT_GE(cas22_frames(ind.read_for(1.0)).size(), 30u);
+}
+
 TEST(EmulatorFaults, UnplugGivesHangupAndReplugBringsTheLinkBack) {
   EmulatorProcess emu({"--baud", "115200"});
   auto ind = std::make_unique<Serial>(emu.indicator_link);

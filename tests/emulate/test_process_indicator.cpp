@@ -11,7 +11,8 @@ using namespace emu_test;
 
 TEST(EmulatorIndicator, PrintsPortsAndReady) {
   EmulatorProcess emu({});
-  ASSERT_GE(emu.lines.size(), 3u);
+  ASSERT_EQ(emu.lines.size(), 3u);  // one line per port, then READY
+  EXPECT_EQ(emu.lines[1].rfind("stand pty=/dev/pts/", 0), 0u) << emu.lines[1];
   EXPECT_EQ(emu.lines.back(), "READY indicator=" + emu.indicator_link + " stand=" + emu.stand_link +
                                   " control=" + emu.control);
   EXPECT_EQ(emu.lines[0].rfind("indicator pty=/dev/pts/", 0), 0u) << emu.lines[0];

@@ -47,16 +47,20 @@ int Emulator::run() {
   if (cfg_.indicator_absent_s <= 0.0) indicator_.port().plug();
   if (cfg_.stand_absent_s <= 0.0) stand_.port().plug();
 
+  // One line per port, then READY (machine-readable, flushed).
   auto describe = [](PtyPort& p, double absent_s) {
-    const std::string pty = p.plugged() ? p.slave_path() : "absent-until-" + std::to_string(absent_s) + "s";
-    std::printf("%s pty=%s link=%s\n", p.name().c_str(), pty.c_str(), p.link().empty() ? "-" : p.link().c_str());
+    char absent[64];
+    std::snprintf(absent, sizeof absent, "absent-until-%.3gs", absent_s);
+    return "pty=" + (p.plugged() ? p.slave_path() : std::string(absent)) + " link=" + (p.link().empty() ? "-" : p.link());
   };
-  describe(indicator_.port(), cfg_.indicator_absent_s);
-  std::printf("indicator format=%s mode=%s device-id=%d baud=%d framing=%s frame-rate=%.2f/s\n",
+  std::printf("indicator %s format=%s mode=%s device-id=%d baud=%d framing=%s frame-rate=%.2f/s\n",
+              describe(indicator_.port(), cfg_.indicator_absent_s).c_str(),
               std::string(to_string(cfg_.indicator.format)).c_str(), std::string(to_string(cfg_.mode)).c_str(),
               cfg_.indicator.device_id, cfg_.baud, cfg_.framing.to_string().c_str(),
               cfg_.mode == OutputMode::stream ? 1.0 / indicator_.stream_period_s() : 0.0);
-  describe(stand_.port(), cfg_.stand_absent_s);
+  std::printf("stand %s speed=%.1f lower-limit-mm=%.2f upper-limit-mm=%.2f surface-mm=%.2f\n",
+              describe(stand_.port(), cfg_.stand_absent_s).c_str(), cfg_.stand.programmed_speed_mm_min,
+              cfg_.stand.lower_limit_mm, cfg_.stand.upper_limit_mm, cfg_.soil.surface_mm);
   std::printf("READY indicator=%s stand=%s control=%s\n", indicator_.port().client_path().c_str(),
               stand_.port().client_path().c_str(), cfg_.control_path.c_str());
   std::fflush(stdout);

@@ -40,7 +40,8 @@ void IndicatorDevice::tick(double t_s) {
 }
 
 void IndicatorDevice::transmit_frames(double t_s) {
-  if (faults_.silence || !port_.plugged()) return;
+  // Nobody on the line: the bytes would be lost anyway; keep a pending burst for the reader.
+  if (faults_.silence || !port_.has_reader()) return;
   const int n = std::max(1, faults_.burst_frames);
   faults_.burst_frames = 0;
   const std::string frame = model_.frame();

@@ -80,6 +80,7 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
   app.add_option("--garbage", c.faults.garbage_rate, "probability per frame of random bytes before it");
   app.add_option("--truncate", c.faults.truncate_rate, "probability per frame of cutting it short");
   app.add_option("--drop", c.faults.drop_rate, "probability per frame of not sending it");
+  app.add_option("--burst", c.faults.burst_frames, "the first transmission to a reader sends this many frames back to back");
   app.add_flag("--overload", c.faults.overload, "send OL frames");
   app.add_flag("--silence", c.faults.silence, "the indicator sends and answers nothing");
   app.add_flag("--stand-mute", c.faults.stand_mute, "the stand ignores commands and answers nothing");

@@ -130,6 +130,7 @@ Table faults_table(EmulatorConfig& c) {
       {"garbage", [&f](auto& n, auto& w) { f.garbage_rate = as_double(n, w); }},
       {"truncate", [&f](auto& n, auto& w) { f.truncate_rate = as_double(n, w); }},
       {"drop", [&f](auto& n, auto& w) { f.drop_rate = as_double(n, w); }},
+      {"burst", [&f](auto& n, auto& w) { f.burst_frames = static_cast<int>(as_int(n, w)); }},
       {"overload", [&f](auto& n, auto& w) { f.overload = as_bool(n, w); }},
       {"silence", [&f](auto& n, auto& w) { f.silence = as_bool(n, w); }},
       {"stand-mute", [&f](auto& n, auto& w) { f.stand_mute = as_bool(n, w); }},

@@ -13,7 +13,7 @@
 //                 framing noise-steps lamp-extra overload-kgf absent-until
 //   [stand]       speed lower-limit-mm upper-limit-mm absent-until
 //   [soil]        surface-mm compressive-n ref-depth-mm exponent unload-mm adhesive-n adhesion-rise-mm
-//   [faults]      garbage truncate drop overload silence stand-mute
+//   [faults]      garbage truncate drop burst overload silence stand-mute
 #include <cstdint>
 #include <string>
 
