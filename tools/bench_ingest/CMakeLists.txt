@@ -1,0 +1,6 @@
+# bench_ingest: SampleWriter throughput and frame-arrival -> commit latency (issue 5,
+# "How we will check"). A benchmark that prints figures, not a test.
+if(RIG_BUILD_BENCH)
+  add_executable(bench_ingest main.cpp)
+  target_link_libraries(bench_ingest PRIVATE rig::db rig::common CLI11::CLI11 spdlog::spdlog Threads::Threads)
+endif()

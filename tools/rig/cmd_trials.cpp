@@ -1,0 +1,230 @@
+// rig trials | show | export | series | audit: offline reading of the trial database
+// (issue 5 §5, §8). They open the database read-only, except `export`, which records the
+// export in the audit log.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "command_registry.hpp"
+#include "rig/db/export.hpp"
+#include "rig/db/store.hpp"
+
+namespace {
+
+using json = nlohmann::ordered_json;
+using rig::db::Id;
+using rig::db::Store;
+
+Store open_ro(const rig::cli::GlobalOptions& g) {
+  return Store::open(rig::cli::resolve_db_path(g), rig::db::OpenMode::read_only);
+}
+
+json nullable(bool present, double v) { return present ? json(v) : json(nullptr); }
+
+// Results shown next to a trial: stored ones if computed, else computed now from the raw
+// samples (not stored: these commands are read-only).
+json trial_json(Store& store, const rig::db::TrialRecord& t) {
+  const auto stored = store.results(t.id);
+  const auto r = stored ? stored->results : store.results_or_compute(t.id);
+  json j;
+  j["id"] = t.id;
+  j["status"] = std::string(rig::db::to_string(t.status));
+  j["specimen"] = t.specimen_id;
+  j["method"] = t.method_name;
+  j["sample_count"] = t.n_force;
+  j["samples"] = t.n_force;
+  j["compressive_n"] = nullable(r.has_penetration, r.compressive_n);
+  j["adhesive_n"] = nullable(r.has_extraction, r.adhesive_n);
+  j["compressive_at_mm"] = nullable(r.has_penetration, r.compressive_at_mm);
+  j["adhesive_at_mm"] = nullable(r.has_extraction, r.adhesive_at_mm);
+  j["penetration_work_j"] = r.penetration_work_j;
+  j["extraction_work_j"] = r.extraction_work_j;
+  j["results_stored"] = stored.has_value();
+  j["specimen_label"] = t.specimen_label;
+  j["texture"] = t.texture;
+  j["water_content_pct"] = t.water_content_pct;
+  j["method_version"] = t.method_version;
+  j["abort_reason"] = t.status == rig::db::TrialStatus::aborted ? json(t.abort_reason) : json(nullptr);
+  j["started_at"] = t.started_at;
+  j["ended_at"] = t.ended_at.empty() ? json(nullptr) : json(t.ended_at);
+  j["operator"] = t.operator_name;
+  j["os_user"] = t.os_user;
+  j["build_id"] = t.build_id;
+  j["contact_travel_mm"] = t.contact_travel_mm ? json(*t.contact_travel_mm) : json(nullptr);
+  j["force_samples"] = t.n_force;
+  j["position_samples"] = t.n_position;
+  j["phase_events"] = t.n_phase;
+  return j;
+}
+
+std::string fmt(const json& v, int precision = 3) {
+  if (v.is_null()) return "-";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(precision) << v.get<double>();
+  return os.str();
+}
+
+void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
+  // rig trials [--json]
+  auto trials_json = std::make_shared<bool>(false);
+  auto* trials = app.add_subcommand("trials", "List the trials (id, status, specimen, method, samples, peaks)");
+  trials->add_flag("--json", *trials_json, "JSON array, one object per trial");
+  trials->callback([trials_json, &global] {
+    auto store = open_ro(global);
+    json all = json::array();
+    for (const auto& t : store.list_trials()) all.push_back(trial_json(store, t));
+    if (*trials_json) {
+      std::cout << all.dump(2) << "\n";
+      return;
+    }
+    std::cout << std::left << std::setw(6) << "id" << std::setw(11) << "status" << std::setw(10) << "specimen"
+              << std::setw(18) << "method" << std::setw(9) << "samples" << std::setw(15) << "compressive_N"
+              << std::setw(13) << "adhesive_N" << "started\n";
+    for (const auto& j : all)
+      std::cout << std::left << std::setw(6) << j["id"].get<Id>() << std::setw(11) << j["status"].get<std::string>()
+                << std::setw(10) << j["specimen"].get<Id>() << std::setw(18)
+                << (j["method"].get<std::string>() + " v" + std::to_string(j["method_version"].get<int>()))
+                << std::setw(9) << j["sample_count"].get<std::int64_t>() << std::setw(15) << fmt(j["compressive_n"])
+                << std::setw(13) << fmt(j["adhesive_n"]) << j["started_at"].get<std::string>() << "\n";
+  });
+
+  // rig show TRIAL [--json]
+  struct ShowArgs {
+    Id id = 0;
+    bool json = false;
+  };
+  auto sa = std::make_shared<ShowArgs>();
+  auto* show = app.add_subcommand("show", "Show one trial: metadata, abort reason, results, sample counts");
+  show->add_option("trial", sa->id, "trial id")->required();
+  show->add_flag("--json", sa->json, "as JSON");
+  show->callback([sa, &global] {
+    auto store = open_ro(global);
+    const auto t = store.trial(sa->id);
+    if (!t) throw std::runtime_error("no trial " + std::to_string(sa->id) + " (see `rig trials`)");
+    json j = trial_json(store, *t);
+    j["instrument_settings"] = json::parse(t->instrument_settings_json, nullptr, false);
+    if (auto sp = store.specimen(t->specimen_id)) {
+      const auto& s = sp->specimen;
+      j["specimen_detail"] = {{"label", s.label}, {"texture", s.texture}, {"sand_pct", s.sand_pct},
+                              {"silt_pct", s.silt_pct}, {"clay_pct", s.clay_pct},
+                              {"plastic_limit_pct", s.plastic_limit_pct}, {"liquid_limit_pct", s.liquid_limit_pct},
+                              {"water_content_pct", s.water_content_pct}, {"dry_mass_g", s.dry_mass_g},
+                              {"water_mass_g", s.water_mass_g}, {"height_mm", s.height_mm},
+                              {"dry_bulk_density_g_cm3", sp->dry_bulk_density_g_cm3()},
+                              {"wet_bulk_density_g_cm3", sp->wet_bulk_density_g_cm3()}};
+    }
+    if (auto m = store.method(t->method_id)) j["method_detail"] = json::parse(m->json);
+    if (sa->json) {
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << "trial " << t->id << ": " << j["status"].get<std::string>();
+    if (!t->abort_reason.empty()) std::cout << " (reason: " << t->abort_reason << ")";
+    std::cout << "\n  specimen   " << t->specimen_id << " " << t->specimen_label << " (" << t->texture << ", "
+              << t->water_content_pct << " % water)"
+              << "\n  method     " << t->method_name << " v" << t->method_version
+              << "\n  started    " << t->started_at << "\n  ended      " << (t->ended_at.empty() ? "-" : t->ended_at)
+              << "\n  operator   " << t->operator_name << " (OS user " << t->os_user << ")"
+              << "\n  build      " << t->build_id << "\n  contact    "
+              << (t->contact_travel_mm ? fmt(json(*t->contact_travel_mm)) + " mm stand travel" : "-")
+              << "\n  samples    " << t->n_force << " force, " << t->n_position << " position, " << t->n_phase
+              << " phase events"
+              << "\n  results    compressive " << fmt(j["compressive_n"]) << " N at " << fmt(j["compressive_at_mm"])
+              << " mm, adhesive " << fmt(j["adhesive_n"]) << " N at " << fmt(j["adhesive_at_mm"]) << " mm"
+              << "\n             work: penetration " << fmt(j["penetration_work_j"], 4) << " J, extraction "
+              << fmt(j["extraction_work_j"], 4) << " J" << (j["results_stored"].get<bool>() ? "" : " (computed now)")
+              << "\n  settings   " << t->instrument_settings_json << "\n";
+  });
+
+  // rig export TRIAL --csv FILE
+  struct ExportArgs {
+    Id id = 0;
+    std::string csv;
+  };
+  auto ea = std::make_shared<ExportArgs>();
+  auto* exp = app.add_subcommand("export", "Export a trial: FILE (one row per force sample) + FILE.meta.csv");
+  exp->add_option("trial", ea->id, "trial id")->required();
+  exp->add_option("--csv", ea->csv, "data file (RFC 4180); metadata goes to <name>.meta.csv beside it")->required();
+  exp->callback([ea, &global] {
+    auto store = Store::open(rig::cli::resolve_db_path(global));  // read-write: the export is audited
+    const auto out = rig::db::export_trial_csv(store, ea->id, ea->csv);
+    std::cout << "trial " << ea->id << ": " << out.rows << " rows -> " << out.data_csv << "\n"
+              << "metadata -> " << out.meta_csv << "\n";
+  });
+
+  // rig series [--json]
+  auto series_json = std::make_shared<bool>(false);
+  auto* series = app.add_subcommand("series", "Replicate series per condition: n, mean, SD, CV of the peaks");
+  series->add_flag("--json", *series_json, "as JSON");
+  series->callback([series_json, &global] {
+    auto store = open_ro(global);
+    json all = json::array();
+    for (const auto& s : store.replicate_series()) {
+      auto stats = [](const rig::common::Summary& x) {
+        return json{{"n", x.n}, {"mean", x.mean}, {"sd", x.sd}, {"cv_pct", x.cv_pct}, {"min", x.min}, {"max", x.max}};
+      };
+      all.push_back({{"texture", s.key.texture},
+                     {"water_content_pct", s.key.water_content_pct},
+                     {"method", s.key.method_name},
+                     {"method_version", s.key.method_version},
+                     {"penetration_speed_mm_min", s.key.penetration_speed_mm_min},
+                     {"trials", s.trial_ids},
+                     {"compressive_n", stats(s.compressive_n)},
+                     {"adhesive_n", stats(s.adhesive_n)}});
+    }
+    if (*series_json) {
+      std::cout << all.dump(2) << "\n";
+      return;
+    }
+    std::cout << std::left << std::setw(18) << "texture" << std::setw(9) << "water_%" << std::setw(16) << "method"
+              << std::setw(4) << "n" << std::setw(26) << "compressive_N mean+-SD" << std::setw(8) << "CV_%"
+              << std::setw(24) << "adhesive_N mean+-SD" << "CV_%\n";
+    for (const auto& s : all) {
+      const auto& c = s["compressive_n"];
+      const auto& a = s["adhesive_n"];
+      std::cout << std::left << std::setw(18) << s["texture"].get<std::string>() << std::setw(9)
+                << s["water_content_pct"].get<double>() << std::setw(16) << s["method"].get<std::string>()
+                << std::setw(4) << c["n"].get<std::size_t>() << std::setw(26)
+                << (fmt(c["mean"]) + " +- " + fmt(c["sd"])) << std::setw(8) << fmt(c["cv_pct"], 1) << std::setw(24)
+                << (fmt(a["mean"]) + " +- " + fmt(a["sd"])) << fmt(a["cv_pct"], 1) << "\n";
+    }
+  });
+
+  // rig audit [--limit N] [--json]
+  struct AuditArgs {
+    std::size_t limit = 50;
+    bool json = false;
+  };
+  auto aa = std::make_shared<AuditArgs>();
+  auto* audit = app.add_subcommand("audit", "The audit log: who did what and when");
+  audit->add_option("--limit", aa->limit, "newest N entries (0 = all)")->capture_default_str();
+  audit->add_flag("--json", aa->json, "as JSON");
+  audit->callback([aa, &global] {
+    auto store = open_ro(global);
+    json all = json::array();
+    for (const auto& e : store.audit_log(aa->limit))
+      all.push_back({{"id", e.id},
+                     {"at", e.at},
+                     {"operator", e.operator_name},
+                     {"os_user", e.os_user},
+                     {"action", e.action},
+                     {"trial_id", e.trial_id ? json(*e.trial_id) : json(nullptr)},
+                     {"details", json::parse(e.details_json, nullptr, false)}});
+    if (aa->json) {
+      std::cout << all.dump(2) << "\n";
+      return;
+    }
+    for (const auto& e : all) {
+      const std::string op = e["operator"].get<std::string>();
+      std::cout << e["at"].get<std::string>() << "  " << std::left << std::setw(12)
+                << (op.empty() ? e["os_user"].get<std::string>() : op) << std::setw(22)
+                << e["action"].get<std::string>() << e["details"].dump() << "\n";
+    }
+  });
+}
+
+const bool registered = rig::cli::register_group("trials", &add_trial_commands);
+
+}  // namespace
