@@ -39,7 +39,8 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
                                   "both ports appear only this many seconds after start");
   app.add_option("--indicator-absent-until", c.indicator_absent_s, "the indicator's port appears after this many s");
   app.add_option("--stand-absent-until", c.stand_absent_s, "the stand's port appears after this many s");
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off (logs go to stderr)");
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off (logs go to stderr)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
   // Indicator (CI-600A menus in brackets).
   app.add_option_function<std::string>("--format", [&ind](const std::string& s) { ind.format = rig::emulate::parse_frame_format(s); },
