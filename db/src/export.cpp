@@ -1,6 +1,9 @@
 // Trial export: data CSV + metadata CSV (see export.hpp for the layout and why).
 #include "rig/db/export.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -19,8 +22,12 @@ std::string meta_path_for(const std::string& data_csv) {
 
 namespace {
 std::ofstream open_out(const std::string& path) {
+  // Like the database: a missing export directory is created.
+  const auto parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   std::ofstream os(path, std::ios::binary | std::ios::trunc);
-  if (!os) throw std::runtime_error("cannot write " + path);
+  if (!os) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   return os;
 }
 void close_out(std::ofstream& os, const std::string& path) {

@@ -12,6 +12,7 @@
 #include "rig/common/method.hpp"
 #include "rig/common/samples.hpp"
 #include "rig/common/specimen.hpp"
+#include "rig/db/records.hpp"
 
 namespace rig::db::test {
 
@@ -30,6 +31,14 @@ class TempDir : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::filesystem::path dir_;
 };
+
+inline TrialStart start(Id specimen, Id method, std::string settings_json = "{}") {
+  TrialStart t;
+  t.specimen_id = specimen;
+  t.method_id = method;
+  t.instrument_settings_json = std::move(settings_json);
+  return t;
+}
 
 inline common::Specimen sandy_loam_10() {
   common::Specimen s;

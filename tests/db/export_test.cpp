@@ -18,7 +18,7 @@ TEST_F(ExportTest, DataAndMetadataFiles) {
   auto store = Store::open(path("e.db"));
   auto sp = test::sandy_loam_10();
   sp.notes = "sieved, 2 mm; \"dry\" bag";  // a quote and a comma: must be quoted per RFC 4180
-  const Id t = store.begin_trial({.specimen_id = store.add_specimen(sp), .method_id = store.ensure_method(*common::find_builtin_method("paper-500"))});
+  const Id t = store.begin_trial(test::start(store.add_specimen(sp), store.ensure_method(*common::find_builtin_method("paper-500"))));
   const auto syn = test::synthetic_trial();
   store.append_force(t, syn.raw.force);
   store.append_position(t, syn.raw.position);
@@ -62,7 +62,10 @@ TEST_F(ExportTest, DataAndMetadataFiles) {
   EXPECT_NEAR(std::stod(meta["compressive_n"]), 60.0, 1e-6);
   EXPECT_NEAR(std::stod(meta["adhesive_n"]), 1.5, 1e-6);
   EXPECT_EQ(store.audit_log().back().action, "export.written");
-  EXPECT_THROW(export_trial_csv(store, t, path("no/such/dir/x.csv")), std::runtime_error);
+  // A missing directory is created; an unwritable path (a directory in its place) is an error.
+  EXPECT_EQ(export_trial_csv(store, t, path("exports/x.csv")).rows, syn.raw.force.size());
+  std::filesystem::create_directories(path("taken.csv"));
+  EXPECT_THROW(export_trial_csv(store, t, path("taken.csv")), std::runtime_error);
 }
 
 }  // namespace

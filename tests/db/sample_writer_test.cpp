@@ -30,7 +30,7 @@ class WriterTest : public test::TempDir {
     store_ = std::make_unique<Store>(Store::open(db_path_));
     const Id sp = store_->add_specimen(test::sandy_loam_10());
     const Id m = store_->ensure_method(*common::find_builtin_method("paper-500"));
-    trial_ = store_->begin_trial({.specimen_id = sp, .method_id = m});
+    trial_ = store_->begin_trial(test::start(sp, m));
   }
   static common::ForceSample force_for_test(std::int64_t i) { return force(i); }
   static common::ForceSample force(std::int64_t i) {

@@ -23,7 +23,7 @@ class StoreTest : public test::TempDir {
   Id new_trial(const common::Specimen& sp = test::sandy_loam_10(), const std::string& method = "paper-500") {
     const Id spec = s().add_specimen(sp);
     const Id m = s().ensure_method(*common::find_builtin_method(method));
-    return s().begin_trial({spec, m, "", R"({"force_port":"/dev/ttyUSB0"})", "", 0});
+    return s().begin_trial(test::start(spec, m, R"({"force_port":"/dev/ttyUSB0"})"));
   }
   void store_raw(Id trial, const common::RawTrialData& raw) {
     s().append_phases(trial, raw.phases);
@@ -113,10 +113,10 @@ TEST_F(StoreTest, TrialLifecycle) {
 
 TEST_F(StoreTest, BeginTrialNeedsExistingSpecimenAndMethod) {
   const Id m = s().ensure_method(common::builtin_methods()[0]);
-  EXPECT_THROW(s().begin_trial({.specimen_id = 77, .method_id = m}), StoreError);
+  EXPECT_THROW(s().begin_trial(test::start(77, m)), StoreError);
   const Id sp = s().add_specimen(test::sandy_loam_10());
-  EXPECT_THROW(s().begin_trial({.specimen_id = sp, .method_id = 77}), StoreError);
-  EXPECT_THROW(s().begin_trial({.specimen_id = sp, .method_id = m, .instrument_settings_json = "not json"}), StoreError);
+  EXPECT_THROW(s().begin_trial(test::start(sp, 77)), StoreError);
+  EXPECT_THROW(s().begin_trial(test::start(sp, m, "not json")), StoreError);
 }
 
 TEST_F(StoreTest, AbortRunningTrialsAtStartUp) {

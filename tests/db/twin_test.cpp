@@ -61,7 +61,7 @@ TEST_F(TwinTest, ReferenceSeriesAreImmutableAndIdempotent) {
 TEST_F(TwinTest, SimulationRunWithCurveRoundTrip) {
   const Id m = s().ensure_method(*common::find_builtin_method("paper-500"));
   const Id sp = s().add_specimen(test::sandy_loam_10());
-  const Id trial = s().begin_trial({.specimen_id = sp, .method_id = m});
+  const Id trial = s().begin_trial(test::start(sp, m));
   SimulationRun r;
   r.trial_id = trial;
   r.purpose = "replay";

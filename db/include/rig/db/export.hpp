@@ -25,7 +25,7 @@ struct ExportPaths {
 };
 
 std::string meta_path_for(const std::string& data_csv);
-// Writes both files (throws std::runtime_error naming the file on an I/O error) and
+// Writes both files, creating the directory if missing (throws std::runtime_error naming the file on an I/O error) and
 // records "export.written" in the audit log (unless the database is read-only).
 ExportPaths export_trial_csv(Store& store, Id trial, const std::string& data_csv);
 
