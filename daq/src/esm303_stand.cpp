@@ -100,7 +100,8 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   void fault(const common::Error& e, bool close_port) {
     spdlog::warn("stand: {}", e.message);
     if (close_port) close();
-    if (fault_cb) fault_cb(e);
+    // A copy: the callback may destroy the Stand (and so reset fault_cb) while it runs.
+    if (auto cb = fault_cb) cb(e);
   }
 
   // ---- reading
@@ -141,7 +142,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
     }
     if (travel) {
       if (awaiting) finish_query();
-      if (position_cb) position_cb(common::PositionSample{mono, wall, *travel});
+      if (auto cb = position_cb) cb(common::PositionSample{mono, wall, *travel});
       return;
     }
     spdlog::debug("stand: unsolicited line '{}'", line);

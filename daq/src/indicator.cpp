@@ -105,7 +105,8 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   void fault(common::Error e) {
     spdlog::warn("indicator: {}", e.message);
     close();
-    if (fault_cb) fault_cb(e);
+    // A copy: the callback may destroy the Indicator (and so reset fault_cb) while it runs.
+    if (auto cb = fault_cb) cb(e);
   }
 
   void start_read() {
@@ -151,8 +152,10 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     s.net = fr.net;
     if (inflight && inflight->cmd == IndicatorCommand::request_weight) complete(common::ok_status());
     const std::uint64_t g = gen;
-    if (frame_cb) frame_cb(fr, s);
-    if (g == gen && sample_cb) sample_cb(s);
+    // Copies: a callback may close or destroy the Indicator while it runs.
+    if (auto cb = frame_cb) cb(fr, s);
+    if (g != gen) return;
+    if (auto cb = sample_cb) cb(s);
   }
 
   void on_reply(const CommandReply& r) {

@@ -249,3 +249,32 @@ TEST(IndicatorDriver, CloseAndReopen) {
   pty.write(frame("     3.0"));
   EXPECT_TRUE(run_until(io, [&] { return n == 1; }));
 }
+
+TEST(IndicatorDriver, MayBeDestroyedFromItsOwnCallbacks) {
+  // The daemon drops a faulted driver from inside on_fault, or from on_sample.
+  PtyPair pty;
+  boost::asio::io_context io;
+  auto ind = std::make_unique<Indicator>(io, settings_for(pty));
+  bool faulted = false;
+  ind->on_fault([&](const rig::common::Error&) {
+    faulted = true;
+    ind.reset();
+  });
+  ASSERT_TRUE(ind->open().ok());
+  pty.close_master();
+  ASSERT_TRUE(run_until(io, [&] { return faulted; }));
+  EXPECT_FALSE(ind);
+
+  PtyPair pty2;
+  auto ind2 = std::make_unique<Indicator>(io, settings_for(pty2));
+  int samples = 0;
+  ind2->on_sample([&](const rig::common::ForceSample&) {
+    ++samples;
+    ind2.reset();
+  });
+  ASSERT_TRUE(ind2->open().ok());
+  pty2.write(frame("     1.0") + frame("     2.0"));
+  ASSERT_TRUE(run_until(io, [&] { return samples > 0; }));
+  run_until(io, [] { return false; }, 20ms);
+  EXPECT_EQ(samples, 1);
+}

@@ -166,3 +166,19 @@ TEST(StandDriver, OutOfRangeSpeedIsNotSent) {
   ASSERT_EQ(faults.size(), 1u);
   EXPECT_EQ(faults[0].code, errc::bad_argument);
 }
+
+TEST(StandDriver, MayBeDestroyedFromItsOwnCallbacks) {
+  PtyPair pty;
+  boost::asio::io_context io;
+  auto stand = make_esm303_stand(io, settings_for(pty, 5ms, 30ms));
+  bool faulted = false;
+  stand->on_fault([&](const rig::common::Error&) {
+    faulted = true;
+    stand.reset();
+  });
+  ASSERT_TRUE(stand->open().ok());
+  stand->start_polling();
+  ASSERT_TRUE(run_until(io, [&] { return faulted; }, [&] { pty.read_available(); }));  // silent: timeout
+  EXPECT_FALSE(stand);
+  run_until(io, [] { return false; }, 50ms);
+}
