@@ -1,9 +1,12 @@
 #include "rig/daq/ci600_framer.hpp"
 
+#include <algorithm>
+#include <array>
+
 namespace rig::daq {
 
-IndicatorFramer::IndicatorFramer(FrameFormat format, WeightUnit cas10_unit, bool accept_replies)
-    : format_(format), cas10_unit_(cas10_unit), accept_replies_(accept_replies) {}
+IndicatorFramer::IndicatorFramer(FrameFormat format, WeightUnit cas10_unit, bool accept_replies, bool seven_bit_data)
+    : format_(format), cas10_unit_(cas10_unit), accept_replies_(accept_replies), seven_bit_(seven_bit_data) {}
 
 void IndicatorFramer::reset() {
   buf_.clear();
@@ -30,9 +33,17 @@ void IndicatorFramer::scan(std::vector<Event>& out) {
   const std::size_t flen = frame_length(format_);
   while (head_ < buf_.size()) {
     const Bytes view(buf_.data() + head_, buf_.size() - head_);
+    // 7-bit link: restore the lamp byte's bit 7 in a copy of the candidate (CAS 22 byte 7).
+    std::array<std::uint8_t, 22> fixed{};
+    Bytes cand = view.first(std::min(view.size(), flen));
+    if (seven_bit_ && format_ == FrameFormat::cas22 && cand.size() > 7) {
+      std::copy(cand.begin(), cand.end(), fixed.begin());
+      fixed[7] |= 0x80;
+      cand = Bytes(fixed.data(), cand.size());
+    }
     // 1. A whole frame at the head?
-    if (view.size() >= flen) {
-      if (auto fr = frame_parse(format_, view.first(flen), cas10_unit_)) {
+    if (cand.size() == flen) {
+      if (auto fr = frame_parse(format_, cand, cas10_unit_)) {
         out.emplace_back(std::move(*fr));
         ++frames_;
         head_ += flen;
@@ -56,7 +67,7 @@ void IndicatorFramer::scan(std::vector<Event>& out) {
       if (matched) continue;
     }
     // 3. Could the head still grow into a frame or a reply? Then wait for more bytes.
-    const bool frame_maybe = view.size() < flen && frame_prefix_ok(format_, view);
+    const bool frame_maybe = view.size() < flen && frame_prefix_ok(format_, cand);
     const bool reply_maybe = accept_replies_ && view.size() < kMaxReplyLength && reply_prefix_ok(view);
     if (frame_maybe || reply_maybe) break;
     // 4. Garbage (or the remains of a truncated frame): slide one byte.

@@ -49,7 +49,8 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   bool writing = false;  // wbuf is owned by an async_write until its handler runs
 
   Impl(asio::io_context& io_, IndicatorSettings s)
-      : io(io_), settings(std::move(s)), framer(settings.format, settings.cas10_unit), poll_timer(io_), reply_timer(io_) {}
+      : io(io_), settings(std::move(s)), framer(settings.format, settings.cas10_unit, true, !settings.serial.framing.empty() && settings.serial.framing[0] == '7'),
+        poll_timer(io_), reply_timer(io_) {}
 
   std::string name() const { return port_path.empty() ? settings.serial.port : port_path; }
 

@@ -125,3 +125,15 @@ TEST(IndicatorFramer, BufferStaysBounded) {
   EXPECT_LE(fr.buffered_bytes(), 22u);
   EXPECT_GE(fr.discarded_bytes(), 10000u - 22u);
 }
+
+TEST(IndicatorFramer, SevenBitFramingRestoresTheLampBit) {
+  // 7E1: bit 7 of every byte is lost on the wire, so the lamp byte 0xC5 arrives as 0x45.
+  std::string seven = cas22("    12.3", 0x2C);
+  for (auto& c : seven) c = static_cast<char>(c & 0x7F);
+  EXPECT_TRUE(frames_of(IndicatorFramer(FrameFormat::cas22).push(as_bytes(seven))).empty());
+  IndicatorFramer fr(FrameFormat::cas22, WeightUnit::kg, true, /*seven_bit_data=*/true);
+  auto f = frames_of(fr.push(as_bytes("x" + seven + seven.substr(0, 9) + seven)));
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].device_id, 0x2C);
+  EXPECT_EQ(fr.discarded_bytes(), 10u);
+}

@@ -1,4 +1,5 @@
-// Fuzzes the IndicatorFramer. Input: byte 0 picks the format, byte 1 the read size; the
+// Fuzzes the IndicatorFramer. Input: byte 0 picks the format (and bit 2 the 7-bit link
+// option), byte 1 the read size; the
 // rest is the serial stream. Invariants: chunking does not change the output (frames split
 // across reads), every byte is accounted for (frame, reply, discarded or still buffered),
 // the buffer stays bounded, and every frame it emits is valid on its own.
@@ -23,13 +24,14 @@ std::size_t event_bytes(const std::vector<IndicatorFramer::Event>& ev, FrameForm
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 2) return 0;
   const FrameFormat fmt = static_cast<FrameFormat>(data[0] % 3);
+  const bool seven = (data[0] & 4) != 0;
   const std::size_t chunk = 1 + data[1] % 32;
   const Bytes stream(data + 2, size - 2);
 
-  IndicatorFramer whole(fmt);
+  IndicatorFramer whole(fmt, WeightUnit::kg, true, seven);
   const auto ev_whole = whole.push(stream);
 
-  IndicatorFramer split(fmt);
+  IndicatorFramer split(fmt, WeightUnit::kg, true, seven);
   std::vector<IndicatorFramer::Event> ev_split;
   for (std::size_t off = 0; off < stream.size(); off += chunk) {
     split.push(stream.subspan(off, std::min(chunk, stream.size() - off)), ev_split);

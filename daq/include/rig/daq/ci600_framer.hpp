@@ -17,8 +17,11 @@ class IndicatorFramer {
  public:
   using Event = std::variant<IndicatorFrame, CommandReply>;
 
+  // `seven_bit_data`: the port runs a 7-bit framing (7E1, 7O1, 7O2). Bit 7 of the CAS
+  // 22-byte lamp byte ("bit7=1") cannot cross such a link, so the framer restores it before
+  // checking; the binary device ID likewise arrives as its low 7 bits.
   explicit IndicatorFramer(FrameFormat format, WeightUnit cas10_unit = WeightUnit::kg,
-                           bool accept_replies = true);
+                           bool accept_replies = true, bool seven_bit_data = false);
 
   // Appends the events completed by `bytes` to `out` (in stream order).
   void push(Bytes bytes, std::vector<Event>& out);
@@ -37,6 +40,7 @@ class IndicatorFramer {
   FrameFormat format_;
   WeightUnit cas10_unit_;
   bool accept_replies_;
+  bool seven_bit_;
   std::vector<std::uint8_t> buf_;
   std::size_t head_ = 0;
   std::uint64_t frames_ = 0, replies_ = 0, discarded_ = 0;
