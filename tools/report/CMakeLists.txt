@@ -22,7 +22,7 @@ add_library(rig_report ${RIG_REPORT_SOURCES} ${RIG_REFERENCE_CPP})
 add_library(rig::report ALIAS rig_report)
 target_include_directories(rig_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(rig_report PUBLIC rig::common)
+target_link_libraries(rig_report PUBLIC rig::common PRIVATE nlohmann_json::nlohmann_json)
 install(FILES ${RIG_REFERENCE_CSV} ${RIG_REFERENCE_DIR}/README.md DESTINATION share/soilrig/reference)
 
 file(GLOB RIG_REPLAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp)

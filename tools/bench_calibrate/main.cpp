@@ -1,0 +1,62 @@
+// bench_calibrate: a full calibration on a fresh temporary database (the shipped Table 10,
+// twelve conditions), printing the wall time, the number of simulations and the fit.
+//   bench_calibrate [--seeds 10] [--extraction-speedup S] [--threads N] [--db FILE]
+// The goal (issue 3): under 2 h on this 2-core machine with ten seeds per evaluation.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "rig/report/workflows.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Benchmark: full twelve-condition calibration of the twin against Table 10"};
+  rig::report::CalibrateOptions o;
+  o.seeds = 10;
+  std::string db;
+  bool keep = false;
+  app.add_option("--seeds", o.seeds, "seeds per evaluation")->capture_default_str();
+  app.add_option("--extraction-speedup", o.twin.extraction_speedup, "quasi-static extraction speed-up (1 = real)")
+      ->capture_default_str();
+  app.add_option("--threads", o.twin.threads, "threads (<= 0: all cores)")->capture_default_str();
+  app.add_option("--max-evals", o.search.max_evaluations_per_condition, "evaluations per condition at most")
+      ->capture_default_str();
+  app.add_option("--texture", o.textures, "only these textures (default: all three)");
+  app.add_option("--db", db, "database file (default: a fresh one in the temp directory, removed afterwards)");
+  app.add_flag("--keep", keep, "keep the temporary database");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::warn);
+  try {
+    const bool temp = db.empty();
+    if (temp)
+      db = (std::filesystem::temp_directory_path() / ("bench_calibrate_" + std::to_string(::getpid()) + ".db")).string();
+    auto store = rig::db::Store::open(db);
+    rig::report::import_reference(store, {}, std::cout);
+    o.name = "bench";
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto c = rig::report::run_calibration(store, o, std::cout);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("\nbench_calibrate: %zu conditions, %zu seeds/evaluation, extraction speed-up x%g, %u hardware threads\n"
+                "  wall time %.1f s (%.2f h; goal < 2 h), %zu evaluations, %zu simulations, %zu beds settled\n"
+                "  %.1f s per simulation (wall, all threads)\n"
+                "  adhesion fit R^2 = %.4f, RMSE = %.4f N (bar: R^2 >= 0.93, RMSE <= 0.1 N)\n",
+                c.conditions.size(), o.seeds, o.twin.extraction_speedup, std::thread::hardware_concurrency(), wall,
+                wall / 3600.0, c.evaluations, c.simulations, c.beds_settled,
+                c.simulations ? wall / static_cast<double>(c.simulations) : 0.0, c.adhesion_fit.r2, c.adhesion_fit.rmse);
+    if (temp && !keep) {
+      std::filesystem::remove(db);
+      std::filesystem::remove(db + "-wal");
+      std::filesystem::remove(db + "-shm");
+    } else {
+      std::printf("  database: %s\n", db.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "bench_calibrate: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,47 @@
+#pragma once
+// How the tools set up the twin for a condition (issue 3): the named parameter set of the
+// texture (paper Table 6 for sandy loam, Table 7 "cohesive" for sandy clay loam and loam),
+// the user's overlay (--params FILE, --set key=value), the calibrated particle–tool Δγ and
+// f0, and the opt-in quasi-static extraction speed-up.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/common/method.hpp"
+#include "rig/report/calibration_model.hpp"
+#include "rig/sim/params.hpp"
+
+namespace rig::report {
+
+struct TwinOptions {
+  std::string params_file;            // TOML or JSON overlay (TwinParams::from_file rules)
+  std::vector<std::string> set;       // "key=value" overlays, applied after the file
+  // TwinParams::replay.extraction_speedup: 1 = the real 5 mm/min (default, no silent
+  // speed-up). The twin's slow test bounds the adhesion-peak change of its documented factor.
+  double extraction_speedup = 1.0;
+  int threads = 0;                    // seeds in parallel; <= 0: all cores
+  std::size_t stored_curve_points = 800;  // curves stored per run (common::decimate)
+};
+
+// "sandy loam" -> "sandy-loam" (Table 6); "sandy clay loam", "loam" and anything else ->
+// "cohesive" (Table 7 is for the cohesive soils).
+std::string twin_set_for_texture(const std::string& texture);
+
+// The twin's parameters for a texture with the options applied and, if given, the tool's
+// Δγ and f0. Throws std::invalid_argument (from rig::sim) naming a bad key.
+sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o,
+                                std::optional<ToolParameters> tool = std::nullopt);
+
+// The overlay as one JSON object (for the calibration record): {"file":..., "set":[...]}.
+std::string overlay_json(const TwinOptions& o);
+TwinOptions options_from_overlay_json(const std::string& json, double extraction_speedup);
+
+// The protocol for a penetration speed: the built-in paper-<speed> if there is one, else
+// paper-500 with that speed (named "custom-<speed>").
+common::TestMethod method_for_speed(double penetration_speed_mm_min);
+
+// Seeds first_seed, first_seed + 1, ...
+std::vector<std::uint64_t> seed_list(std::size_t n, std::uint64_t first_seed = 1);
+
+}  // namespace rig::report

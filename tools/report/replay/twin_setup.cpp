@@ -1,0 +1,85 @@
+#include "rig/report/twin_setup.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <nlohmann/json.hpp>
+
+#include "rig/report/reference.hpp"
+
+namespace rig::report {
+
+std::string twin_set_for_texture(const std::string& texture) {
+  return normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive";
+}
+
+sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o, std::optional<ToolParameters> tool) {
+  sim::TwinParams p = sim::TwinParams::named(twin_set_for_texture(texture));
+  if (!o.params_file.empty()) {
+    const bool is_json = o.params_file.size() >= 5 && o.params_file.substr(o.params_file.size() - 5) == ".json";
+    if (is_json) {
+      // A JSON file overlays the texture's set key by key ("base" picks another set).
+      std::ifstream f(o.params_file);
+      if (!f) throw std::invalid_argument("twin parameters: cannot open '" + o.params_file + "'");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      try {
+        p.apply_json(ss.str());
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(o.params_file + ": " + e.what());
+      }
+    } else {
+      // TOML goes through rig::sim's reader, which starts from its default set: the file
+      // then replaces the texture's set (say "base" in it to choose).
+      p = sim::TwinParams::from_file(o.params_file);
+    }
+  }
+  for (const auto& kv : o.set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("--set '" + kv + "': expected key=value");
+    p.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  p.replay.extraction_speedup = o.extraction_speedup;
+  if (tool) {
+    p.particle_tool.surface_energy_j_m2 = tool->surface_energy_j_m2;
+    p.particle_tool.pull_off_force_n = tool->pull_off_force_n;
+  }
+  sim::validate(p);
+  return p;
+}
+
+std::string overlay_json(const TwinOptions& o) {
+  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}};
+  return j.dump();
+}
+
+TwinOptions options_from_overlay_json(const std::string& text, double extraction_speedup) {
+  TwinOptions o;
+  o.extraction_speedup = extraction_speedup;
+  const auto j = nlohmann::json::parse(text.empty() ? "{}" : text);
+  o.params_file = j.value("file", "");
+  if (j.contains("set")) o.set = j["set"].get<std::vector<std::string>>();
+  return o;
+}
+
+common::TestMethod method_for_speed(double speed) {
+  for (const auto& m : common::builtin_methods())
+    if (std::abs(m.penetration_speed_mm_min - speed) < 1e-9) return m;
+  common::TestMethod m = *common::find_builtin_method("paper-500");
+  m.penetration_speed_mm_min = speed;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "custom-%g", speed);
+  m.name = buf;
+  m.description = "paper protocol at " + std::string(buf + 7) + " mm/min penetration";
+  common::validate(m);
+  return m;
+}
+
+std::vector<std::uint64_t> seed_list(std::size_t n, std::uint64_t first_seed) {
+  std::vector<std::uint64_t> s(n);
+  for (std::size_t i = 0; i < n; ++i) s[i] = first_seed + i;
+  return s;
+}
+
+}  // namespace rig::report

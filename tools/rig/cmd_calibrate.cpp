@@ -1,0 +1,50 @@
+// rig calibrate: Δγ and f0 per texture x water content (paper eq. 6), stored as a named,
+// immutable calibration that becomes the active one.
+#include <iostream>
+#include <memory>
+
+#include "command_registry.hpp"
+#include "rig/db/store.hpp"
+#include "rig/report/workflows.hpp"
+#include "twin_cli_options.hpp"
+
+namespace {
+
+void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
+  auto* cmd = app.add_subcommand("calibrate",
+                                 "Calibrate the twin's particle-tool surface energy and pull-off force against the "
+                                 "measured adhesion (paper eq. 6)");
+  auto o = std::make_shared<rig::report::CalibrateOptions>();
+  auto no_activate = std::make_shared<bool>(false);
+  auto& b = o->search.bounds;
+  cmd->add_option("--speed", o->speed_mm_min, "calibration penetration speed, mm/min (paper: 500)")->capture_default_str();
+  cmd->add_option("--seeds", o->seeds, "beds (seeds) per condition, settled once and reused (paper: 10)")->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--first-seed", o->first_seed, "first seed")->capture_default_str();
+  cmd->add_option("--name", o->name, "calibration name (default cal-<UTC time>)");
+  cmd->add_option("--source", o->source, "measured series: auto (trials, else reference), trials, reference")->capture_default_str()
+      ->check(CLI::IsMember({"auto", "trials", "reference"}));
+  cmd->add_option("--texture", o->textures, "only these textures (repeatable)");
+  cmd->add_option("--dgamma-min", b.surface_energy_min_j_m2, "lower bound of the surface energy, J/m^2 (paper §3.2.2)")->capture_default_str();
+  cmd->add_option("--dgamma-max", b.surface_energy_max_j_m2, "upper bound of the surface energy, J/m^2")->capture_default_str();
+  cmd->add_option("--f0-min", b.pull_off_min_n, "most tensile pull-off force, N (< 0; paper: -0.15)")->capture_default_str();
+  cmd->add_option("--f0-max", b.pull_off_max_n, "least tensile pull-off force, N (< 0; paper: -0.01)")->capture_default_str();
+  cmd->add_option("--tolerance", o->search.rel_tol, "stop at this relative error of the seed-mean adhesion")->capture_default_str();
+  cmd->add_option("--noise-stop", o->search.noise_stop,
+                  "... or when the error is below this many standard errors of the seed mean")->capture_default_str();
+  cmd->add_option("--max-evals", o->search.max_evaluations_per_condition,
+                  "evaluations (each = all seeds) per condition at most")->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  cmd->add_flag("--no-activate", *no_activate, "store the calibration without making it the active one");
+  cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
+  rig::cli::add_twin_options(cmd, o->twin, true);
+  cmd->callback([o, no_activate, &global] {
+    o->activate = !*no_activate;
+    auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
+    rig::report::run_calibration(store, *o, std::cout);
+  });
+}
+
+const bool registered = rig::cli::register_group("calibrate", &add_calibrate_commands);
+
+}  // namespace

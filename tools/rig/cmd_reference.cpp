@@ -1,0 +1,32 @@
+// rig import-reference: the paper's measured values (shipped, tools/data/reference/) as
+// reference series in the database, so calibrate/validate/report work on a fresh install.
+#include <iostream>
+#include <memory>
+
+#include "command_registry.hpp"
+#include "rig/db/store.hpp"
+#include "rig/report/workflows.hpp"
+
+namespace {
+
+void add_reference_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
+  auto* cmd = app.add_subcommand("import-reference",
+                                 "Load the paper's Table 10 (shipped) and optional further force tables as reference "
+                                 "series (peak values, no curves)");
+  auto files = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--forces", *files,
+                  "more CSV tables shaped like forces_500mm_min.csv (texture,water_content_pct,"
+                  "penetration_speed_mm_min,extraction_speed_mm_min,compressive_force_N,adhesive_force_N"
+                  "[,compressive_sd_N,adhesive_sd_N,n]), e.g. held-out measurements at another speed")
+      ->check(CLI::ExistingFile);
+  cmd->callback([files, &global] {
+    auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
+    const auto n = rig::report::import_reference(store, *files, std::cout);
+    std::cout << "import-reference: " << store.list_reference_series().size() << " reference series in "
+              << rig::cli::resolve_db_path(global) << " (" << n << " from these files)\n";
+  });
+}
+
+const bool registered = rig::cli::register_group("import-reference", &add_reference_commands);
+
+}  // namespace

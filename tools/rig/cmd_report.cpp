@@ -1,0 +1,24 @@
+// rig report: CSV tables (Tables 10, 12, 13 shapes) and SVG figures (Figs. 7, 10, overlays).
+#include <iostream>
+#include <memory>
+
+#include "command_registry.hpp"
+#include "rig/db/store.hpp"
+#include "rig/report/workflows.hpp"
+
+namespace {
+
+void add_report_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
+  auto* cmd = app.add_subcommand("report", "Write the report: measured and calibrated tables (CSV), figures (SVG), index.html");
+  auto o = std::make_shared<rig::report::ReportOptions>();
+  cmd->add_option("--out", o->out_dir, "output directory (default $RIG_HOME/exports/report)");
+  cmd->add_option("--calibration", o->calibration, "calibration name (default: the active one, if any)");
+  cmd->callback([o, &global] {
+    auto store = rig::db::Store::open(rig::cli::resolve_db_path(global), rig::db::OpenMode::read_only);
+    rig::report::write_report(store, *o, std::cout);
+  });
+}
+
+const bool registered = rig::cli::register_group("report", &add_report_commands);
+
+}  // namespace

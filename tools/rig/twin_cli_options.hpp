@@ -1,0 +1,24 @@
+#pragma once
+// Twin options shared by `rig replay | calibrate | validate` (tools/report/twin_setup.hpp).
+#include <CLI/CLI.hpp>
+
+#include "rig/report/twin_setup.hpp"
+
+namespace rig::cli {
+
+// --params FILE, --set key=value (repeatable), --threads N; --extraction-speedup S only
+// when `speedup` (replay/validate take the calibration's unless given).
+inline void add_twin_options(CLI::App* cmd, rig::report::TwinOptions& t, bool speedup_option = true) {
+  cmd->add_option("--params", t.params_file,
+                  "twin parameters overlay (.json: key by key over the texture's set; .toml: replaces it)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", t.set, "twin parameter key=value, e.g. numerics.rayleigh_fraction=0.2 (repeatable)");
+  cmd->add_option("--threads", t.threads, "seeds run in parallel (default: all cores)");
+  if (speedup_option)
+    cmd->add_option("--extraction-speedup", t.extraction_speedup,
+                    "opt-in quasi-static extraction speed-up factor (1 = the real 5 mm/min; see the twin's docs "
+                    "and its 2 % test)")
+        ->check(CLI::Range(1.0, 1000.0));
+}
+
+}  // namespace rig::cli
