@@ -18,6 +18,12 @@ struct ContactInput {
   double ri, rj;         // radii (rj <= 0: surface)
   double r_star, m_star; // effective radius and mass
   double e_star, g_star; // effective moduli
+  // Precomputed by the caller (per pair, or once per family when monodisperse):
+  double sqrt_r;         // √R*
+  double k1;             // (4/3) E* √R*
+  double kt0;            // tangential stiffness / √δ (EEPA: mult·n·k1; Mindlin: 8 G* √R*)
+  double sqrt_mk1;       // √(m* k1)
+  double sqrt_mkt0;      // √(m* kt0)
   double inv_ii, inv_ij; // inverse moments of inertia (0 for a surface), rolling cap
   double dt;
 };
@@ -29,11 +35,10 @@ struct ContactOutput {
   double mjx, mjy, mjz;  // rolling torque on j
 };
 
-inline void evaluate_contact(const ContactLaw& L, const ContactInput& c, ContactHistory& h,
+[[gnu::always_inline]] inline void evaluate_contact(const ContactLaw& L, const ContactInput& c, ContactHistory& h,
                              ContactOutput& out) {
   const double sqrt_d = std::sqrt(c.delta);
-  const double sqrt_r = std::sqrt(c.r_star);
-  const double k1 = 4.0 / 3.0 * c.e_star * sqrt_r;  // (4/3) E* √R*
+  const double k1 = c.k1;  // (4/3) E* √R*
   // --- normal spring
   double f_hys, pull_off;
   if (L.model == NormalModel::eepa) {
@@ -51,32 +56,22 @@ inline void evaluate_contact(const ContactLaw& L, const ContactInput& c, Contact
   const double dpow = L.n_is_three_halves || L.model == NormalModel::hertz_mindlin
                           ? std::sqrt(sqrt_d)
                           : std::pow(c.delta, 0.5 * (L.n - 1.0));
-  const double cn = L.damping_gamma * std::sqrt(c.m_star * k1) * dpow;
+  const double cn = L.damping_gamma * c.sqrt_mk1 * dpow;
   const double fn = f_hys - cn * vn;
   // --- tangential spring (shear displacement s, kept in the tangent plane)
   const double vtx = c.vrx - vn * c.nx, vty = c.vry - vn * c.ny, vtz = c.vrz - vn * c.nz;
-  {
+  {  // rotate the spring into the current tangent plane (projection; second-order loss)
     const double sn = h.sx * c.nx + h.sy * c.ny + h.sz * c.nz;
-    if (sn != 0.0) {
-      const double s2 = h.sx * h.sx + h.sy * h.sy + h.sz * h.sz;
-      h.sx -= sn * c.nx; h.sy -= sn * c.ny; h.sz -= sn * c.nz;
-      const double s2n = h.sx * h.sx + h.sy * h.sy + h.sz * h.sz;
-      if (s2n > 0.0) {  // rotate, keeping the magnitude
-        const double k = std::sqrt(s2 / s2n);
-        h.sx *= k; h.sy *= k; h.sz *= k;
-      }
-    }
+    h.sx -= sn * c.nx; h.sy -= sn * c.ny; h.sz -= sn * c.nz;
   }
   h.sx += vtx * c.dt; h.sy += vty * c.dt; h.sz += vtz * c.dt;
-  double kt;
-  if (L.model == NormalModel::eepa) {
-    // EEPA: k_t = multiplier × tangent of the loading curve, n k1 δ^(n−1) (Thakur et al.
-    // 2014 use k_t = multiplier × k1 for n = 1, which this reduces to).
-    kt = L.kt_multiplier * L.n * k1 * (L.n_is_three_halves ? sqrt_d : std::pow(c.delta, L.n - 1.0));
-  } else {
-    kt = 8.0 * c.g_star * sqrt_r * sqrt_d;  // Mindlin no-slip: 8 G* √(R* δ)
-  }
-  const double ct = 2.0 * 0.9128709291752769 * L.tangential_beta * std::sqrt(c.m_star * kt);
+  // EEPA: k_t = multiplier × tangent of the loading curve, n k1 δ^(n−1) (Thakur et al. 2014
+  // use k_t = multiplier × k1 for n = 1, which this reduces to); Mindlin: 8 G* √(R* δ).
+  const bool half = L.n_is_three_halves || L.model == NormalModel::hertz_mindlin;
+  const double kt = c.kt0 * (half ? sqrt_d : std::pow(c.delta, L.n - 1.0));
+  // EDEM-style tangential damping 2√(5/6) β √(m* k_t).
+  const double ct = 2.0 * 0.9128709291752769 * L.tangential_beta * c.sqrt_mkt0 *
+                    (half ? dpow : std::sqrt(kt / c.kt0));
   double ftx = -kt * h.sx - ct * vtx, fty = -kt * h.sy - ct * vty, ftz = -kt * h.sz - ct * vtz;
   // Coulomb limit μ (F_n + adhesion): the spring force measured from the most tensile force
   // the contact can carry (|f0| + (3/2)πΔγa), never negative (paper eq. 4).

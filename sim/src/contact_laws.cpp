@@ -1,6 +1,8 @@
 #include "rig/sim/contact_laws.hpp"
 
 #include <cmath>
+#include <mutex>
+#include <vector>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -99,7 +101,8 @@ double free_collision_restitution(const ContactParams& c, double gamma, bool ela
     if (u <= 0.0) return 0.0;
     const double spring = L.model == NormalModel::eepa ? eepa_spring(L, 1.0, 1.0, 1.0, u, st).force_n
                                                         : u * std::sqrt(u);
-    return spring + gamma * std::pow(u, p) * v;  // v = du/dt, force resists approach
+    const double up = p == 0.25 ? std::sqrt(std::sqrt(u)) : std::pow(u, p);
+    return spring + gamma * up * v;  // v = du/dt, force resists approach
   };
   const double h = 2e-4;
   double u = 0.0, v = 1.0, f = 0.0;
@@ -113,7 +116,37 @@ double free_collision_restitution(const ContactParams& c, double gamma, bool ela
   return 0.0;  // never came out (overdamped): e = 0
 }
 
+namespace {
+double damping_gamma_uncached(const ContactParams& c);
+}
+
+// γ depends only on (model, damping mode, e, n, λp): cached, as every Simulation builds
+// three laws and a bed builds several Simulations.
 double damping_gamma(const ContactParams& c) {
+  struct Key {
+    int model, mode;
+    double e, n, lp;
+    bool operator==(const Key&) const = default;
+  };
+  static std::mutex mu;
+  static std::vector<std::pair<Key, double>> cache;
+  const Key k{static_cast<int>(c.model), static_cast<int>(c.damping), c.restitution,
+              c.model == NormalModel::eepa ? c.slope_exponent : 1.5,
+              c.model == NormalModel::eepa ? c.plasticity_ratio : 0.0};
+  {
+    std::lock_guard lock(mu);
+    for (const auto& [key, g] : cache)
+      if (key == k) return g;
+  }
+  const double g = damping_gamma_uncached(c);  // throws for unreachable e (not cached)
+  std::lock_guard lock(mu);
+  if (cache.size() > 256) cache.clear();
+  cache.emplace_back(k, g);
+  return g;
+}
+
+namespace {
+double damping_gamma_uncached(const ContactParams& c) {
   const bool elastic = c.damping == DampingMode::viscous_only || c.model == NormalModel::hertz_mindlin;
   const double e = c.restitution;
   const double e0 = free_collision_restitution(c, 0.0, elastic);
@@ -133,6 +166,7 @@ double damping_gamma(const ContactParams& c) {
   }
   return 0.5 * (lo + hi);
 }
+}  // namespace
 
 double effective_youngs_pa(const Material& a, const Material& b) {
   return 1.0 / ((1.0 - a.poisson * a.poisson) / a.youngs_modulus_pa() +

@@ -30,6 +30,12 @@ Simulation::Simulation(const SimConfig& cfg)
   if (cfg.tool) tool_.emplace(*cfg.tool);
 }
 
+void Simulation::update_uniform() {
+  uniform_ = true;
+  for (std::size_t i = 1; i < p_.size(); ++i)
+    if (p_.r[i] != p_.r[0] || p_.m[i] != p_.m[0]) { uniform_ = false; break; }
+}
+
 void Simulation::recompute_mass(std::size_t i) {
   const double r = p_.r[i];
   const double m = density_ * 4.0 / 3.0 * std::numbers::pi * r * r * r;
@@ -42,6 +48,7 @@ void Simulation::set_density(double rho) {
   if (!(rho > 0.0)) throw std::invalid_argument("particle density must be > 0 kg/m^3");
   density_ = rho;
   for (std::size_t i = 0; i < p_.size(); ++i) recompute_mass(i);
+  update_uniform();
 }
 
 std::size_t Simulation::add_particle(double x, double y, double z, double r, double vx, double vy,
@@ -52,6 +59,7 @@ std::size_t Simulation::add_particle(double x, double y, double z, double r, dou
   p_.x[i] = x; p_.y[i] = y; p_.z[i] = z; p_.r[i] = r;
   p_.vx[i] = vx; p_.vy[i] = vy; p_.vz[i] = vz;
   recompute_mass(i);
+  update_uniform();
   base_h_.resize(i + 1);
   wall_h_.resize(i + 1);
   tool_h_.resize(i + 1);
@@ -64,6 +72,7 @@ void Simulation::load(const Snapshot& s) {
   p_ = s.p;
   density_ = s.density_kg_m3;
   for (std::size_t i = 0; i < p_.size(); ++i) recompute_mass(i);
+  update_uniform();
   pairs_ = s.pairs;
   base_h_ = s.base;
   wall_h_ = s.wall;
@@ -187,6 +196,19 @@ void Simulation::build_list() {
   pairs_.swap(pairs_tmp_);
 }
 
+namespace {
+// Per-contact constants that depend only on the two bodies (radii, masses) and the family.
+inline void pair_constants(detail::ContactInput& c, const ContactLaw& L, double r_star, double m_star) {
+  c.r_star = r_star;
+  c.m_star = m_star;
+  c.sqrt_r = std::sqrt(r_star);
+  c.k1 = 4.0 / 3.0 * c.e_star * c.sqrt_r;
+  c.kt0 = L.model == NormalModel::eepa ? L.kt_multiplier * L.n * c.k1 : 8.0 * c.g_star * c.sqrt_r;
+  c.sqrt_mk1 = std::sqrt(m_star * c.k1);
+  c.sqrt_mkt0 = std::sqrt(m_star * c.kt0);
+}
+}  // namespace
+
 void Simulation::compute_forces() {
   const std::size_t n = p_.size();
   const double g = cfg_.gravity_m_s2, dt = cfg_.dt_s;
@@ -216,12 +238,18 @@ void Simulation::compute_forces() {
   // --- particle–particle
   c.e_star = estar_pp_;
   c.g_star = gstar_pp_;
+  // Monodisperse beds (the default): the pair constants are the same for every contact.
+  const bool mono = uniform_;
+  if (mono && n > 0) pair_constants(c, law_pp_, 0.5 * r[0], 0.5 * p_.m[0]);
   for (auto& e : pairs_) {
     const std::uint32_t i = e.i, j = e.j;
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
     const double rs = r[i] + r[j];
     const double d2 = dx * dx + dy * dy + dz * dz;
-    if (d2 >= rs * rs) { e.h.active = false; continue; }  // separated: history dropped
+    if (d2 >= rs * rs) {  // separated: history dropped
+      if (e.h.active) e.h.active = false;
+      continue;
+    }
     const double d = std::sqrt(d2);
     const double inv_d = 1.0 / d;
     c.nx = dx * inv_d; c.ny = dy * inv_d; c.nz = dz * inv_d;
@@ -237,8 +265,7 @@ void Simulation::compute_forces() {
     c.vrz = vz[i] - li * az - vz[j] - lj * bz;
     c.wrx = wx[i] - wx[j]; c.wry = wy[i] - wy[j]; c.wrz = wz[i] - wz[j];
     c.ri = r[i]; c.rj = r[j];
-    c.r_star = r[i] * r[j] / rs;
-    c.m_star = p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]);
+    if (!mono) pair_constants(c, law_pp_, r[i] * r[j] / rs, p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]));
     c.inv_ii = p_.inv_i[i]; c.inv_ij = p_.inv_i[j];
     detail::evaluate_contact(law_pp_, c, e.h, o);
     fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;
@@ -254,6 +281,12 @@ void Simulation::compute_forces() {
   c.g_star = gstar_pw_;
   c.rj = 0.0;
   c.inv_ij = 0.0;
+  // Surface constants per family (R* = R, m* = m): cached for monodisperse beds.
+  detail::ContactInput cpc = c, cpt = c;
+  if (mono && n > 0) {
+    pair_constants(cpc, law_pc_, r[0], p_.m[0]);
+    pair_constants(cpt, law_pt_, r[0], p_.m[0]);
+  }
   auto surface = [&](std::size_t i, const ContactLaw& L, ContactHistory& h, double nx, double ny,
                      double nz, double delta, double svx, double svy, double svz) {
     c.nx = nx; c.ny = ny; c.nz = nz;
@@ -265,8 +298,13 @@ void Simulation::compute_forces() {
     c.vrz = vz[i] - li * az - svz;
     c.wrx = wx[i]; c.wry = wy[i]; c.wrz = wz[i];
     c.ri = r[i];
-    c.r_star = r[i];
-    c.m_star = p_.m[i];
+    const detail::ContactInput& k = &L == &law_pt_ ? cpt : cpc;
+    if (mono) {
+      c.r_star = k.r_star; c.m_star = k.m_star; c.sqrt_r = k.sqrt_r; c.k1 = k.k1; c.kt0 = k.kt0;
+      c.sqrt_mk1 = k.sqrt_mk1; c.sqrt_mkt0 = k.sqrt_mkt0;
+    } else {
+      pair_constants(c, L, r[i], p_.m[i]);
+    }
     c.inv_ii = p_.inv_i[i];
     detail::evaluate_contact(L, c, h, o);
     fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;

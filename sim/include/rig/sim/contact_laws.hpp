@@ -5,6 +5,7 @@
 // ContactLaw is built (make_law).
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "rig/sim/params.hpp"
 
@@ -17,6 +18,11 @@ struct EepaState {
   double delta_p = 0.0;      // plastic overlap δp, m
   double delta_prev = 0.0;   // overlap at the previous evaluation, m (detects reloading)
   EepaBranch branch = EepaBranch::loading;
+  // Cache of quantities that change only with δp (not part of the model's state).
+  double cached_dp = -1.0;   // δp the cache belongs to
+  double cached_dp_n = 0.0;  // δp^n
+  double cached_fa = 0.0;    // (3/2)πΔγ a(δp)
+  double cached_kadh = 0.0;  // k_adh(δp) (< 0: no adhesive branch)
 };
 
 // A contact family's law with everything derived that the inner loop needs.
@@ -56,6 +62,8 @@ inline double contact_radius_m(double ri, double rj, double delta) {
   double a2;
   if (rj <= 0.0) {
     a2 = 2.0 * ri * delta - delta * delta;
+  } else if (ri == rj) {
+    a2 = ri * delta - 0.25 * delta * delta;
   } else {
     const double d = ri + rj - delta;
     const double xx = (d * d + ri * ri - rj * rj) / (2.0 * d);
@@ -79,23 +87,36 @@ struct EepaForce {
 
 // The EEPA hysteretic spring (DESIGN.md). `delta` > 0; updates `st`.
 // ri, rj: radii for the contact radius (rj <= 0: wall). k1: loading stiffness.
-inline EepaForce eepa_spring(const ContactLaw& L, double k1, double ri, double rj, double delta,
+[[gnu::always_inline]] inline EepaForce eepa_spring(const ContactLaw& L, double k1, double ri, double rj, double delta,
                              EepaState& st) {
   constexpr double kPi = 3.14159265358979323846;
   const double k2 = L.k2_over_k1 * k1;
   const double dn = pow_n(L, delta);
-  // (3/2)πΔγa at δp (a = contact radius at δp).
-  auto adhesion_force = [&](double dp) {
-    return L.surface_energy > 0.0 ? 1.5 * kPi * L.surface_energy * contact_radius_m(ri, rj, dp) : 0.0;
-  };
-  // k_adh = (3/2)πΔγa / δ_min^X with δ_min^n = δp^n − (3/2)πΔγa/k2 (DESIGN.md). Returns
-  // < 0 when there is no adhesive branch: δ_min^n <= 0, i.e. the unloading line reaches
-  // the adhesion limit only past separation, so it is followed down to δ = 0. With Δγ = 0,
+  // (3/2)πΔγa at δp (a = contact radius at δp), δp^n and k_adh: they change only with δp,
+  // so they are cached in the state.
+  // k_adh = (3/2)πΔγa / δ_min^X with δ_min^n = δp^n − (3/2)πΔγa/k2 (DESIGN.md). It is < 0
+  // when there is no adhesive branch: δ_min^n <= 0, i.e. the unloading line reaches the
+  // adhesion limit only past separation, so it is followed down to δ = 0. With Δγ = 0,
   // k_adh = 0: the adhesive branch is the constant f0 below δp.
-  auto k_adh = [&](double dp, double fa) {
-    const double dmin_n = pow_n(L, dp) - fa / k2;
-    if (dmin_n <= 0.0) return -1.0;
-    return fa > 0.0 ? fa / pow_x(L, std::pow(dmin_n, 1.0 / L.n)) : 0.0;
+  auto refresh = [&]() {
+    if (st.cached_dp == st.delta_p) return;
+    st.cached_dp = st.delta_p;
+    st.cached_dp_n = pow_n(L, st.delta_p);
+    st.cached_fa = L.surface_energy > 0.0
+                       ? 1.5 * kPi * L.surface_energy * contact_radius_m(ri, rj, st.delta_p)
+                       : 0.0;
+    st.cached_kadh = std::numeric_limits<double>::quiet_NaN();  // computed when needed
+  };
+  auto kadh = [&]() {
+    if (st.cached_kadh != st.cached_kadh) {
+      const double dmin_n = st.cached_dp_n - st.cached_fa / k2;
+      st.cached_kadh = dmin_n <= 0.0 ? -1.0
+                       : st.cached_fa > 0.0
+                           ? st.cached_fa / pow_x(L, L.n_is_three_halves ? std::cbrt(dmin_n * dmin_n)
+                                                                          : std::pow(dmin_n, 1.0 / L.n))
+                           : 0.0;
+    }
+    return st.cached_kadh;
   };
   // Reloading from the adhesive branch: reset δp so that the k2 line passes through the
   // current point, δp^n = δ^n + (k_adh/k2) δ^X (k_adh of the δp before the reset). While
@@ -104,7 +125,8 @@ inline EepaForce eepa_spring(const ContactLaw& L, double k1, double ri, double r
   // tensile with δ, would pull the contact in without bound).
   const bool reloading = delta > st.delta_prev;
   if (st.branch == EepaBranch::adhesive && reloading) {
-    const double ka = k_adh(st.delta_p, adhesion_force(st.delta_p));
+    refresh();
+    const double ka = kadh();
     if (ka >= 0.0) st.delta_p = std::pow(dn + ka / k2 * pow_x(L, delta), 1.0 / L.n);
   }
   // Loading while λp^(1/n) δ is a new maximum of the plastic overlap (there the k1 curve
@@ -113,16 +135,16 @@ inline EepaForce eepa_spring(const ContactLaw& L, double k1, double ri, double r
   if (loading) st.delta_p = L.lambda_p_root * delta;
   st.delta_prev = delta;
   EepaForce out;
-  const double fa = adhesion_force(st.delta_p);
-  out.pull_off_n = -L.f0_n + fa;
+  refresh();
+  out.pull_off_n = -L.f0_n + st.cached_fa;
   if (loading) {
     st.branch = EepaBranch::loading;
     out.force_n = L.f0_n + k1 * dn;
     return out;
   }
-  const double f_unload = k2 * (dn - pow_n(L, st.delta_p));
+  const double f_unload = k2 * (dn - st.cached_dp_n);
   if (f_unload < 0.0 && !reloading) {
-    const double ka = k_adh(st.delta_p, fa);
+    const double ka = kadh();
     if (ka >= 0.0) {
       const double f_adh = -ka * pow_x(L, delta);
       if (f_unload < f_adh) {

@@ -65,6 +65,7 @@ class Simulation {
   bool need_rebuild() const;
   void compute_forces();
   void recompute_mass(std::size_t i);
+  void update_uniform();
 
   SimConfig cfg_;
   ContactLaw law_pp_, law_pc_, law_pt_;
@@ -81,6 +82,7 @@ class Simulation {
   std::uint64_t steps_ = 0, builds_ = 0;
   bool list_valid_ = false;
   bool forces_valid_ = false;
+  bool uniform_ = true;  // all radii and masses equal: per-family contact constants
 };
 
 }  // namespace rig::sim

@@ -1,0 +1,6 @@
+# bench_sim: speed figures of the DEM twin (issue 2). Prints, never asserts.
+if(TARGET rig_sim)
+  add_executable(bench_sim main.cpp)
+  target_include_directories(bench_sim PRIVATE ${CMAKE_SOURCE_DIR}/sim/src)
+  target_link_libraries(bench_sim PRIVATE rig::sim rig::common CLI11::CLI11)
+endif()

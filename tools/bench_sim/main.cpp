@@ -1,0 +1,175 @@
+// bench_sim — particle-steps per second of the DEM twin for settling and penetration on the
+// default bed (one thread), the wall time of a full replay, peak memory, and the scaling
+// check (10× larger bed ≤ 11× slower per step). Reference (issue 2): LIGGGHTS 3.8.0, one
+// core, G = 1e7 Pa, dt = 5.56e-5 s, 215 spheres: 4.5 M particle-steps/s in penetration.
+// The machine is shared: every rate is the median of --repeat runs.
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include "bed_internal.hpp"
+#include "rig/common/method.hpp"
+#include "rig/sim/state.hpp"
+#include "rig/sim/twin.hpp"
+
+using namespace rig;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// CPU time of this thread: on a shared machine (load above the core count) wall-clock rates
+// mostly measure the other users; both are printed.
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+struct Rate {
+  double wall = 0, cpu = 0;  // particle-steps per second
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// Settling rate: fresh insertion, `steps` steps of free fall and impact.
+Rate settling_rate(const sim::TwinParams& p, const common::Specimen& s, int count, int steps) {
+  const auto g = sim::detail::geometry_of(p, s);
+  sim::Simulation simu(sim::detail::sim_config(p, g, sim::detail::time_step_s(p, p.soil.density_kg_m3, p.bed.particle_radius_m), false));
+  simu.set_density(p.soil.density_kg_m3);
+  sim::detail::insert_particles(simu, p, g, count, 99);
+  const auto t0 = Clock::now();
+  const double c0 = thread_cpu_s();
+  simu.run(steps);
+  const double w = std::chrono::duration<double>(Clock::now() - t0).count(), c = thread_cpu_s() - c0;
+  return {steps * static_cast<double>(count) / w, steps * static_cast<double>(count) / c};
+}
+
+// Penetration rate: the tool moving down into the settled bed at the method's speed.
+Rate penetration_rate(const sim::Bed& bed, const sim::TwinParams& p, double speed_mm_min, int steps) {
+  sim::detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
+  sim::Simulation simu(sim::detail::sim_config(p, g, bed.dt_s, true));
+  simu.load(*bed.state);
+  const auto& P = simu.particles();
+  double zc = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < P.size(); ++i)
+    zc = std::max(zc, simu.tool()->first_touch_tip_z(P.x[i], P.y[i], P.z[i], P.r[i]));
+  const double v = speed_mm_min / 60000.0;
+  // Warm up into the bed (5 mm), then time.
+  const int warm = static_cast<int>(0.005 / v / bed.dt_s);
+  double z = zc;
+  for (int k = 0; k < warm; ++k) { z -= v * bed.dt_s; simu.set_tool(z, -v); simu.step(); }
+  const auto t0 = Clock::now();
+  const double c0 = thread_cpu_s();
+  for (int k = 0; k < steps; ++k) { z -= v * bed.dt_s; simu.set_tool(z, -v); simu.step(); }
+  const double w = std::chrono::duration<double>(Clock::now() - t0).count(), c = thread_cpu_s() - c0;
+  return {steps * static_cast<double>(P.size()) / w, steps * static_cast<double>(P.size()) / c};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_sim: speed of the DEM twin"};
+  int repeat = 3, steps = 20000;
+  bool full = true, scaling = true;
+  std::string texture = "sandy loam";
+  double water = 10;
+  app.add_option("--repeat", repeat, "runs per figure (median reported)");
+  app.add_option("--steps", steps, "timed steps per rate measurement");
+  app.add_flag("!--no-full", full, "skip the full replay (settle, 30 mm at 500 mm/min, 30 mm out at 5 mm/min)");
+  app.add_flag("!--no-scaling", scaling, "skip the 10x bed");
+  app.add_option("--texture", texture, "paper specimen texture");
+  app.add_option("--water", water, "paper specimen water content, %");
+  CLI11_PARSE(app, argc, argv);
+
+  auto p = sim::TwinParams::named(texture == "sandy loam" ? "sandy-loam" : "cohesive");
+  const auto spec = sim::paper_specimen(texture, water);
+  std::printf("bench_sim: %s %g %% (height %.1f mm, dry bulk density %.3f g/cm3), G = %.3g Pa, params %s\n",
+              texture.c_str(), water, spec.height_mm, spec.dry_bulk_density_g_cm3(), p.soil.shear_modulus_pa,
+              p.name.c_str());
+  auto t0 = Clock::now();
+  const sim::Bed bed = sim::settle_bed(p, spec, 1);
+  const double settle_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::printf("default bed: %zu particles, dt %.4g s, settled %.3f s simulated in %.2f s wall (count + density iterations)\n",
+              bed.particle_count, bed.dt_s, bed.settle_time_s, settle_wall);
+
+  auto report = [&](const char* what, const std::vector<Rate>& v, const char* goal) {
+    std::vector<double> w, c;
+    for (const auto& r : v) { w.push_back(r.wall); c.push_back(r.cpu); }
+    std::printf("%-12s %6.2f M particle-steps/s per CPU-second, %6.2f per wall-second (medians of %zu; cpu runs:",
+                what, median(c) / 1e6, median(w) / 1e6, v.size());
+    for (double r : c) std::printf(" %.2f", r / 1e6);
+    std::printf(")%s\n", goal);
+  };
+  auto measure = [&](const sim::Bed& b, const char* label) {
+    std::vector<Rate> rs, rp;
+    for (int k = 0; k < repeat; ++k) {
+      rs.push_back(settling_rate(p, spec, static_cast<int>(b.particle_count), steps));
+      rp.push_back(penetration_rate(b, p, 500.0, steps));
+    }
+    std::printf("%s\n", label);
+    report("  settling:", rs, "");
+    report("  penetration:", rp, "  goal >= 13.5 (3 x LIGGGHTS 4.5)");
+  };
+  measure(bed, "default bed, one thread:");
+  {
+    // The LIGGGHTS reference configuration: 215 spheres, dt = 5.56e-5 s, G = 1e7 Pa.
+    auto q = p;
+    q.bed.particle_count = 215;
+    q.numerics.fixed_dt_s = 5.56e-5;
+    const sim::Bed ref = sim::settle_bed(q, spec, 1);
+    std::printf("reference bed: %zu particles, dt %.4g s, bed height %.1f mm\n", ref.particle_count, ref.dt_s, ref.height_mm);
+    measure(ref, "reference bed (215 spheres, dt 5.56e-5 s), one thread:");
+  }
+
+  if (scaling) {
+    // 10x the particles: container diameter x sqrt(10), same height and density.
+    auto big_spec = spec;
+    big_spec.container.diameter_mm *= std::sqrt(10.0);
+    big_spec.dry_mass_g *= 10.0;
+    t0 = Clock::now();
+    const sim::Bed big = sim::settle_bed(p, big_spec, 1);
+    std::printf("10x bed: %zu particles (%.0f mm container), settled in %.1f s wall\n", big.particle_count,
+                big_spec.container.diameter_mm, std::chrono::duration<double>(Clock::now() - t0).count());
+    std::vector<double> rb, rsm;
+    for (int k = 0; k < repeat; ++k) {
+      rsm.push_back(penetration_rate(bed, p, 500.0, steps).cpu);
+      rb.push_back(penetration_rate(big, p, 500.0, steps / 4).cpu);
+    }
+    const double per_step_small = bed.particle_count / median(rsm), per_step_big = big.particle_count / median(rb);
+    std::printf("scaling (CPU time): per step %.3g s (%zu particles) vs %.3g s (%zu): %.2fx slower for %.2fx particles (goal <= 11x for 10x)\n",
+                per_step_small, bed.particle_count, per_step_big, big.particle_count, per_step_big / per_step_small,
+                static_cast<double>(big.particle_count) / bed.particle_count);
+  }
+
+  if (full) {
+    const auto m = *common::find_builtin_method("paper-500");
+    t0 = Clock::now();
+    const double c0 = thread_cpu_s();
+    const auto run = sim::run_twin(p, m, spec, 1, [](const sim::Progress& pr) {
+      std::fprintf(stderr, "\r  %-11s %5.1f %%  F %7.3f N  %.0f s   ", pr.stage.c_str(), 100 * pr.fraction, pr.force_n, pr.wall_s);
+    });
+    const double w = std::chrono::duration<double>(Clock::now() - t0).count(), c = thread_cpu_s() - c0;
+    std::fprintf(stderr, "\n");
+    std::printf("full replay (settle + 30 mm at 500 mm/min + 30 mm out at 5 mm/min, real speed): %.1f s wall, %.1f s CPU, "
+                "%llu steps, %.2f M particle-steps/s per CPU-second; compressive %.3f N, adhesive %.4f N\n",
+                w, c, static_cast<unsigned long long>(run.steps), run.steps * double(run.bed.particle_count) / c / 1e6,
+                run.peaks.compressive_n, run.peaks.adhesive_n);
+  }
+  std::printf("peak memory (max RSS): %.1f MB\n", peak_rss_mb());
+  return 0;
+}
