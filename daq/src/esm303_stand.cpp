@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/asio/post.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/write.hpp>
@@ -28,8 +29,24 @@ namespace asio = boost::asio;
 
 struct Command {
   std::string bytes;
-  bool query = false;  // expects one reply line (only the travel query 'x' is queued today)
+  bool query = false;  // expects one reply line
+  // For queries other than the travel poll: gets the reply line (or the error).
+  std::function<void(common::Result<std::string>)> on_reply;
 };
+
+// Does `line` answer query `q`? (A limit reply is "like the travel" per DESIGN.md; a bare
+// number such as "-007.52" is accepted too.)
+bool answers(char q, const std::string& line) {
+  switch (q) {
+    case esm303::kRequestTravel: return esm303::parse_travel(line).has_value();
+    case esm303::kRequestStatus: return esm303::parse_status(line).has_value();
+    case esm303::kRequestSpeed: return esm303::parse_speed(line).has_value();
+    case esm303::kReadLowerLimit:
+    case esm303::kReadUpperLimit: return esm303::parse_travel(line) || esm303::parse_travel(line + " mm");
+    case esm303::kRequestTravelForce: return esm303::parse_travel_force(line).has_value();
+  }
+  return false;
+}
 
 struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   asio::io_context& io;
@@ -48,6 +65,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   std::string wbuf;
   bool writing = false;
   std::optional<char> awaiting;  // the query whose reply line we wait for
+  std::function<void(common::Result<std::string>)> awaiting_cb;
   std::uint64_t query_seq = 0;
   asio::steady_timer reply_timer;
   asio::steady_timer poll_timer;
@@ -91,7 +109,16 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
     sd.reset();
     writing = false;
     awaiting.reset();
+    std::vector<std::function<void(common::Result<std::string>)>> dropped;
+    if (awaiting_cb) dropped.push_back(std::move(awaiting_cb));
+    awaiting_cb = nullptr;
+    for (auto& c : queue)
+      if (c.on_reply) dropped.push_back(std::move(c.on_reply));
     queue.clear();
+    for (auto& cb : dropped)
+      asio::post(io, [cb = std::move(cb), n = name()] {
+        cb(make_error(errc::not_open, "stand port " + n + " closed before the query was answered"));
+      });
     reply_timer.cancel();
     poll_timer.cancel();
     spdlog::info("stand: closed {}", name());
@@ -134,13 +161,19 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
     if (line.empty()) return;
     ++stats.replies;
     last_reply_ns = mono;
-    const auto travel = esm303::parse_travel(line);
-    if (awaiting && *awaiting == esm303::kRequestTravel && !travel) {
+    if (awaiting && !answers(*awaiting, line)) {
       ++stats.bad_lines;
-      spdlog::debug("stand: '{}' is not a travel reply", line);
+      spdlog::debug("stand: '{}' does not answer '{}'", line, *awaiting);
       return;
     }
-    if (travel) {
+    if (awaiting && *awaiting != esm303::kRequestTravel) {
+      auto cb = std::move(awaiting_cb);
+      finish_query();
+      if (cb) asio::post(io, [cb = std::move(cb), line] { cb(line); });
+      return;
+    }
+    // The travel reply (or an unsolicited travel line): a position sample.
+    if (const auto travel = esm303::parse_travel(line)) {
       if (awaiting) finish_query();
       if (auto cb = position_cb) cb(common::PositionSample{mono, wall, *travel});
       return;
@@ -152,6 +185,10 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   void enqueue(Command c) {
     if (!sd) {
       spdlog::debug("stand: '{}' dropped: port not open", c.bytes);
+      if (c.on_reply)
+        asio::post(io, [cb = std::move(c.on_reply), n = name()] {
+          cb(make_error(errc::not_open, "stand port " + n + " is not open"));
+        });
       return;
     }
     queue.push_back(std::move(c));
@@ -167,6 +204,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
     ++stats.commands_sent;
     if (c.query) {
       awaiting = wbuf[0];
+      awaiting_cb = std::move(c.on_reply);
       const std::uint64_t seq = ++query_seq;
       reply_timer.expires_after(settings.reply_timeout);
       reply_timer.async_wait([self = shared_from_this(), g = gen, seq](const boost::system::error_code& ec) {
@@ -187,6 +225,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
 
   void finish_query() {
     awaiting.reset();
+    awaiting_cb = nullptr;
     ++query_seq;
     reply_timer.cancel();
     pump();
@@ -194,11 +233,13 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
 
   void on_timeout() {
     const char q = *awaiting;
+    auto cb = std::move(awaiting_cb);
     ++stats.timeouts;
     finish_query();
-    fault(make_error(errc::reply_timeout, "stand on " + name() + " did not answer '" + std::string(1, q) + "' within " +
-                                              std::to_string(settings.reply_timeout.count()) + " ms"),
-          false);
+    const auto err = make_error(errc::reply_timeout, "stand on " + name() + " did not answer '" + std::string(1, q) +
+                                                         "' within " + std::to_string(settings.reply_timeout.count()) + " ms");
+    if (cb) asio::post(io, [cb = std::move(cb), err] { cb(err); });
+    fault(err, false);
   }
 
   // ---- polling
@@ -272,6 +313,42 @@ class Esm303Stand final : public Stand {
     if (!hi) return impl_->fault(hi.error(), false);
     impl_->enqueue({*lo, false});
     impl_->enqueue({*hi, false});
+  }
+  void request_status(std::function<void(common::Result<StandState>)> done) override {
+    impl_->enqueue({esm303::encode(esm303::kRequestStatus), true, [done = std::move(done)](common::Result<std::string> r) {
+                      if (!r) return done(r.error());
+                      const auto st = *esm303::parse_status(*r);  // checked by answers()
+                      StandState s;
+                      s.motion = st.direction == esm303::Direction::up     ? StandState::Motion::up
+                                 : st.direction == esm303::Direction::down ? StandState::Motion::down
+                                                                           : StandState::Motion::stopped;
+                      s.mode = st.mode == esm303::StandMode::c ? 'C' : st.mode == esm303::StandMode::l ? 'L' : 'M';
+                      done(s);
+                    }});
+  }
+  void read_limits(std::function<void(common::Result<StandLimits>)> done) override {
+    struct Partial {
+      StandLimits limits;
+      std::optional<common::Error> error;
+    };
+    auto limits = std::make_shared<Partial>();
+    auto value = [](const std::string& line) {
+      if (auto t = esm303::parse_travel(line)) return *t;
+      if (auto t = esm303::parse_travel(line + " mm")) return *t;
+      return 0.0;
+    };
+    impl_->enqueue({esm303::encode(esm303::kReadLowerLimit), true,
+                    [limits, value](common::Result<std::string> r) {
+                      if (r) limits->limits.lower_mm = value(*r);
+                      else limits->error = r.error();
+                    }});
+    impl_->enqueue({esm303::encode(esm303::kReadUpperLimit), true,
+                    [limits, value, done = std::move(done)](common::Result<std::string> r) {
+                      if (limits->error) return done(*limits->error);
+                      if (!r) return done(r.error());
+                      limits->limits.upper_mm = value(*r);
+                      done(limits->limits);
+                    }});
   }
   void start_polling() override {
     if (impl_->polling) return;

@@ -182,3 +182,42 @@ TEST(StandDriver, MayBeDestroyedFromItsOwnCallbacks) {
   EXPECT_FALSE(stand);
   run_until(io, [] { return false; }, 50ms);
 }
+
+TEST(StandDriver, StatusAndLimitQueries) {
+  PtyPair pty;
+  boost::asio::io_context io;
+  auto stand = make_esm303_stand(io, settings_for(pty, 20ms, 300ms));
+  std::vector<rig::common::PositionSample> pos;
+  stand->on_position([&](const rig::common::PositionSample& p) { pos.push_back(p); });
+  ASSERT_TRUE(stand->open().ok());
+  std::optional<rig::common::Result<StandState>> st;
+  std::optional<rig::common::Result<StandLimits>> lim;
+  stand->request_status([&](rig::common::Result<StandState> r) { st = std::move(r); });
+  stand->read_limits([&](rig::common::Result<StandLimits> r) { lim = std::move(r); });
+  std::string log;
+  auto stand_side = [&] {
+    for (char c : pty.read_available()) {
+      log += c;
+      if (c == 'p') pty.write("junk\r\nDL\r\n");  // a line that does not answer 'p' is skipped
+      if (c == 'v') pty.write("-80.00 mm\r\n");
+      if (c == 'w') pty.write("010.70\r\n");     // bare number (as some firmware sends)
+    }
+  };
+  ASSERT_TRUE(run_until(io, [&] { return st && lim; }, stand_side));
+  EXPECT_EQ(log, "ipvw");
+  ASSERT_TRUE(st->ok());
+  EXPECT_EQ(st->value().motion, StandState::Motion::down);
+  EXPECT_EQ(st->value().mode, 'L');
+  ASSERT_TRUE(lim->ok());
+  EXPECT_DOUBLE_EQ(lim->value().lower_mm, -80.0);
+  EXPECT_DOUBLE_EQ(lim->value().upper_mm, 10.7);
+  EXPECT_TRUE(pos.empty());  // limit replies look like travel but are not positions
+  EXPECT_EQ(stand->stats().bad_lines, 1u);
+
+  // Unanswered: the callback gets the timeout.
+  std::optional<rig::common::Result<StandState>> silent;
+  stand->request_status([&](rig::common::Result<StandState> r) { silent = std::move(r); });
+  ASSERT_TRUE(run_until(io, [&] { return silent.has_value(); }, [&] { pty.read_available(); }));
+  ASSERT_FALSE(silent->ok());
+  EXPECT_EQ(silent->error().code, errc::reply_timeout);
+}

@@ -29,6 +29,18 @@ struct StandStats {
   std::uint64_t stops_sent = 0;      // stop_now() writes
 };
 
+// What a stand reports about itself (ESM303 'p': direction letter U/D/S + mode letter).
+struct StandState {
+  enum class Motion { up, down, stopped };
+  Motion motion = Motion::stopped;
+  char mode = 'C';  // the stand's own mode letter (ESM303: C, L or M), passed through
+};
+
+struct StandLimits {
+  double lower_mm = 0.0;  // travel coordinates: up positive, down negative
+  double upper_mm = 0.0;
+};
+
 class Stand {
  public:
   virtual ~Stand() = default;
@@ -48,6 +60,11 @@ class Stand {
   virtual common::Status stop_now() = 0;
   virtual void zero_travel() = 0;
   virtual void set_limits(double lower_mm, double upper_mm) = 0;
+
+  // Queued queries; the callback runs from the io_context with the parsed reply, or
+  // errc::reply_timeout / errc::not_open (a timeout also raises on_fault, as for travel).
+  virtual void request_status(std::function<void(common::Result<StandState>)> done) = 0;
+  virtual void read_limits(std::function<void(common::Result<StandLimits>)> done) = 0;
 
   virtual void start_polling() = 0;  // travel query every poll_interval, at most one outstanding
   virtual void stop_polling() = 0;
