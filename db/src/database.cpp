@@ -93,7 +93,10 @@ Database Database::open(const std::string& path, OpenMode mode) {
   } catch (const SQLite::Exception& e) {
     throw DatabaseError(DatabaseError::Kind::io, "cannot open database " + path + ": " + e.what());
   }
-  check_integrity(*db, path);
+  // quick_check reads every page (about 1 s per 100 MB): done where it matters, when a
+  // writer (the daemon, a command that adds data) opens the file. Read-only openers only
+  // get the header and schema check below; a corrupt page then fails their query.
+  if (!ro) check_integrity(*db, path);
 
   int app_id = 0, version = 0, objects = 0;
   try {

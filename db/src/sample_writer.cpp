@@ -272,7 +272,7 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
   auto f_seq = next_force_seq_;
   auto p_seq = next_pos_seq_;
   auto e_seq = next_phase_seq_;
-  std::uint64_t rejected = 0;
+  std::uint64_t rejected = 0, n_force = 0, n_pos = 0, n_phase = 0;
   try {
     if (durable) db.exec("PRAGMA synchronous = FULL");  // this commit fsyncs the WAL
     SQLite::Transaction tx(db, SQLite::TransactionBehavior::IMMEDIATE);
@@ -296,14 +296,17 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
     for (const auto& r : b.force) {
       if (!exists(r.trial)) { ++rejected; continue; }
       ins.force(r.trial, seq(f_seq, detail::RawTable::force, r.trial)++, r.s);
+      ++n_force;
     }
     for (const auto& r : b.position) {
       if (!exists(r.trial)) { ++rejected; continue; }
       ins.position(r.trial, seq(p_seq, detail::RawTable::position, r.trial)++, r.s);
+      ++n_pos;
     }
     for (const auto& r : b.phase) {
       if (!exists(r.trial)) { ++rejected; continue; }
       ins.phase(r.trial, seq(e_seq, detail::RawTable::phase, r.trial)++, r.e);
+      ++n_phase;
     }
     for (const auto& c : b.contact) {
       if (!exists(c.trial)) { ++rejected; continue; }
@@ -354,9 +357,9 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
   std::lock_guard lk(stats_mutex_);
   for (const auto& r : b.force) latency_.add(committed_ns - r.arrival_ns);
   for (const auto& r : b.position) latency_.add(committed_ns - r.arrival_ns);
-  stats_.committed_force += b.force.size();
-  stats_.committed_position += b.position.size();
-  stats_.committed_phase += b.phase.size();
+  stats_.committed_force += n_force;
+  stats_.committed_position += n_pos;
+  stats_.committed_phase += n_phase;
   stats_.rejected += rejected;
   ++stats_.batches;
   return true;

@@ -92,6 +92,12 @@ TEST_F(DatabaseTest, RefusesGarbageFileAsCorrupt) {
     EXPECT_EQ(e.kind(), DatabaseError::Kind::corrupt);
     EXPECT_NE(std::string(e.what()).find("restore it from a backup or move it aside"), std::string::npos) << e.what();
   }
+  try {
+    Database::open(p, OpenMode::read_only);
+    FAIL() << "opened garbage read-only";
+  } catch (const DatabaseError& e) {
+    EXPECT_EQ(e.kind(), DatabaseError::Kind::corrupt);
+  }
   // The garbage is left as it was: refusing must not "repair" by overwriting.
   EXPECT_EQ(test::read_file(p), junk);
 }

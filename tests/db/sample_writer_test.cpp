@@ -133,6 +133,7 @@ TEST_F(WriterTest, UnknownTrialIsRejectedNotRetriedForever) {
   w.enqueue(trial_, force(2));
   EXPECT_TRUE(w.flush_durable());
   EXPECT_EQ(w.stats().rejected, 1u);
+  EXPECT_EQ(w.stats().committed_force, 1u);
   EXPECT_EQ(stored_force(), 1);
 }
 

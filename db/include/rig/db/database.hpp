@@ -9,7 +9,9 @@
 // by numbered migrations (migrations.cpp), each `BEGIN; DDL; PRAGMA user_version=N; COMMIT`.
 //
 // Refused at start-up with a DatabaseError saying which and what to do:
-//  - a file that is not an SQLite database or fails PRAGMA quick_check ("corrupt"),
+//  - a file that is not an SQLite database or fails PRAGMA quick_check ("corrupt"; the
+//    quick_check, O(file size), runs for read_write opens only: read_only opens check the
+//    header and schema, which is what makes `rig trials` fast on a large database),
 //  - an SQLite database of another application (PRAGMA application_id),
 //  - a schema newer than this build knows.
 #include <SQLiteCpp/Database.h>

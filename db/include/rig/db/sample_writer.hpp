@@ -15,6 +15,9 @@
 // kept: nothing is dropped. The error is reported once through on_error (from the writer
 // thread: post it to your event loop) and the writer retries every retry_interval; the
 // next successful commit clears the error (a later failure is reported again).
+// The callback must not call flush_durable() or run_on_connection() (they wait for the
+// writer thread, which is running the callback); enqueue, finish_trial, dump_pending,
+// pending and stats are fine.
 // dump_pending() writes everything not yet committed to a recovery file.
 #include <atomic>
 #include <chrono>
