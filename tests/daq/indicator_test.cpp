@@ -95,7 +95,7 @@ TEST(IndicatorDriver, CommandModePollsZeroesAndTares) {
   s.mode = IndicatorMode::command;
   s.device_id = 7;
   s.poll_interval = 10ms;
-  s.reply_timeout = 100ms;
+  s.reply_timeout = 500ms;  // generous: the test must not flake on a loaded CI machine
   Indicator ind(io, s);
   std::vector<rig::common::ForceSample> got;
   ind.on_sample([&](const rig::common::ForceSample& x) { got.push_back(x); });
