@@ -95,7 +95,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
                  settings.serial.framing);
     start_read();
     // Replies in millimetres ('i'), so that 'x' answers "12.34 mm".
-    enqueue({esm303::encode(esm303::kMillimetres), false});
+    enqueue({esm303::encode(esm303::kMillimetres), false, nullptr});
     if (polling) arm_poll(std::chrono::milliseconds(0));
     return common::ok_status();
   }
@@ -249,7 +249,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
       if (ec || g != self->gen || !self->sd || !self->polling) return;
       const bool outstanding = self->awaiting == esm303::kRequestTravel ||
                                std::any_of(self->queue.begin(), self->queue.end(), [](const Command& c) { return c.query; });
-      if (!outstanding) self->enqueue({esm303::encode(esm303::kRequestTravel), true});
+      if (!outstanding) self->enqueue({esm303::encode(esm303::kRequestTravel), true, nullptr});
       self->arm_poll(self->settings.poll_interval);
     });
   }
@@ -300,19 +300,19 @@ class Esm303Stand final : public Stand {
   void set_speed(double mm_min) override {
     auto c = esm303::encode_set_speed(mm_min);
     if (!c) return impl_->fault(c.error(), false);
-    impl_->enqueue({*c, false});
+    impl_->enqueue({*c, false, nullptr});
   }
-  void move_down() override { impl_->enqueue({esm303::encode(esm303::kDown), false}); }
-  void move_up() override { impl_->enqueue({esm303::encode(esm303::kUp), false}); }
+  void move_down() override { impl_->enqueue({esm303::encode(esm303::kDown), false, nullptr}); }
+  void move_up() override { impl_->enqueue({esm303::encode(esm303::kUp), false, nullptr}); }
   common::Status stop_now() override { return impl_->stop_now(); }
-  void zero_travel() override { impl_->enqueue({esm303::encode(esm303::kZeroTravel), false}); }
+  void zero_travel() override { impl_->enqueue({esm303::encode(esm303::kZeroTravel), false, nullptr}); }
   void set_limits(double lower_mm, double upper_mm) override {
     auto lo = esm303::encode_lower_limit(lower_mm);
     if (!lo) return impl_->fault(lo.error(), false);
     auto hi = esm303::encode_upper_limit(upper_mm);
     if (!hi) return impl_->fault(hi.error(), false);
-    impl_->enqueue({*lo, false});
-    impl_->enqueue({*hi, false});
+    impl_->enqueue({*lo, false, nullptr});
+    impl_->enqueue({*hi, false, nullptr});
   }
   void request_status(std::function<void(common::Result<StandState>)> done) override {
     impl_->enqueue({esm303::encode(esm303::kRequestStatus), true, [done = std::move(done)](common::Result<std::string> r) {
