@@ -133,8 +133,12 @@ Database Database::open(const std::string& path, OpenMode mode) {
     db->exec("PRAGMA foreign_keys = ON");
     migrate(*db, version);
   } catch (const SQLite::Exception& e) {
-    throw DatabaseError(DatabaseError::Kind::io, "database " + path + ": cannot prepare it for use: " +
-                                                     e.what());
+    const bool readonly = (e.getErrorCode() & 0xff) == SQLITE_READONLY;
+    throw DatabaseError(DatabaseError::Kind::io,
+                        "database " + path + ": cannot prepare it for use: " + e.what() +
+                            (readonly ? " (the file or its directory is not writable by this user, or the "
+                                        "filesystem is read-only: fix the permissions or use a read-only command)"
+                                      : ""));
   }
   return Database(std::move(db), path, mode);
 }

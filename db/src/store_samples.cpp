@@ -13,7 +13,7 @@
 namespace rig::db {
 
 void Store::append_force(Id trial, std::span<const common::ForceSample> s) {
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   require_trial(trial);
   std::int64_t seq = detail::next_seq(sql(), detail::RawTable::force, trial);
   detail::SampleInserter ins(sql());
@@ -22,7 +22,7 @@ void Store::append_force(Id trial, std::span<const common::ForceSample> s) {
 }
 
 void Store::append_position(Id trial, std::span<const common::PositionSample> s) {
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   require_trial(trial);
   std::int64_t seq = detail::next_seq(sql(), detail::RawTable::position, trial);
   detail::SampleInserter ins(sql());
@@ -31,7 +31,7 @@ void Store::append_position(Id trial, std::span<const common::PositionSample> s)
 }
 
 void Store::append_phases(Id trial, std::span<const common::PhaseEvent> s) {
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   require_trial(trial);
   std::int64_t seq = detail::next_seq(sql(), detail::RawTable::phase, trial);
   detail::SampleInserter ins(sql());

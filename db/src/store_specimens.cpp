@@ -49,7 +49,7 @@ MethodRecord read_method(SQLite::Statement& q) {
 Id Store::add_specimen(const common::Specimen& s) {
   common::validate(s);
   const auto now = detail::stamp();
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   SQLite::Statement q(sql(),
                       "INSERT INTO specimens (label, texture, sand_pct, silt_pct, clay_pct, "
                       "plastic_limit_pct, liquid_limit_pct, water_content_pct, dry_mass_g, water_mass_g, "
@@ -98,21 +98,22 @@ std::vector<SpecimenRecord> Store::list_specimens() {
 Id Store::ensure_method(const common::TestMethod& m) {
   common::validate(m);
   const std::string json = common::to_json(m);
-  SQLite::Transaction tx(sql());
-  {
+  // Stored already? (No write lock needed, so this also works on a read-only database.)
+  auto lookup = [&]() -> std::optional<Id> {
     SQLite::Statement q(sql(), "SELECT id, json FROM methods WHERE name = :name AND version = :version");
     q.bind(":name", m.name);
     q.bind(":version", m.version);
-    if (q.executeStep()) {
-      const Id id = q.getColumn(0).getInt64();
-      // Compare parsed JSON so key order / number formatting of an older writer don't matter.
-      if (nlohmann::json::parse(q.getColumn(1).getString()) != nlohmann::json::parse(json))
-        throw StoreError("method '" + m.name + "' v" + std::to_string(m.version) +
-                         " is already stored with different content: methods are immutable, "
-                         "give the changed method a new version");
-      return id;
-    }
-  }
+    if (!q.executeStep()) return std::nullopt;
+    // Compare parsed JSON so key order / number formatting of an older writer don't matter.
+    if (nlohmann::json::parse(q.getColumn(1).getString()) != nlohmann::json::parse(json))
+      throw StoreError("method '" + m.name + "' v" + std::to_string(m.version) +
+                       " is already stored with different content: methods are immutable, "
+                       "give the changed method a new version");
+    return q.getColumn(0).getInt64();
+  };
+  if (auto id = lookup()) return *id;
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
+  if (auto id = lookup()) return *id;  // another connection inserted it meanwhile
   const auto now = detail::stamp();
   SQLite::Statement ins(sql(), "INSERT INTO methods (name, version, json, created_wall_ns, created_at) "
                                "VALUES (:name, :version, :json, :ns, :at)");

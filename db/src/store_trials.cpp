@@ -73,7 +73,7 @@ void Store::require_trial(Id trial) {
 Id Store::begin_trial(const TrialStart& t) {
   detail::require_json_object(t.instrument_settings_json, "instrument settings");
   const auto start = detail::stamp(t.started_wall_ns);
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   if (!specimen(t.specimen_id)) throw StoreError("no specimen " + std::to_string(t.specimen_id));
   if (!method(t.method_id)) throw StoreError("no method " + std::to_string(t.method_id));
   const std::string op = t.operator_name.empty() ? operator_ : t.operator_name;
@@ -102,13 +102,13 @@ void Store::set_contact(Id trial, double contact_travel_mm, std::int64_t t0_mono
 }
 
 void Store::complete_trial(Id trial, std::int64_t ended_wall_ns) {
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   detail::finish_trial(sql(), operator_, trial, TrialStatus::completed, {}, ended_wall_ns);
   tx.commit();
 }
 
 void Store::abort_trial(Id trial, std::string_view reason, std::int64_t ended_wall_ns) {
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   detail::finish_trial(sql(), operator_, trial, TrialStatus::aborted, reason, ended_wall_ns);
   tx.commit();
 }

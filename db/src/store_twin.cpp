@@ -39,7 +39,7 @@ constexpr const char* kRefCols =
 Id Store::add_reference_series(const ReferenceSeries& r) {
   if (r.source.empty()) throw StoreError("reference series: source must name where the values come from");
   if (r.texture.empty()) throw StoreError("reference series: texture must not be empty");
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   {
     SQLite::Statement q(sql(), std::string("SELECT ") + kRefCols +
                                    " FROM reference_series WHERE source = :source AND texture = :texture AND "
@@ -101,7 +101,7 @@ std::vector<ReferenceSeries> Store::list_reference_series(std::string_view sourc
 Id Store::add_simulation_run(const SimulationRun& r) {
   detail::require_json_object(r.parameters_json, "simulation parameters");
   const auto now = detail::stamp();
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   SQLite::Statement q(sql(),
                       "INSERT INTO simulation_runs (trial_id, calibration_id, purpose, texture, water_content_pct, "
                       "method_id, parameters, seed, build_id, wall_s, compressive_n, adhesive_n, created_wall_ns, "
@@ -205,7 +205,7 @@ std::vector<SimulationRun> Store::list_simulation_runs(std::optional<Id> trial, 
 Id Store::add_calibration(std::string_view name, std::string_view payload_json) {
   if (name.empty()) throw StoreError("calibration name must not be empty");
   detail::require_json_object(payload_json, "calibration payload");
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   if (calibration(name))
     throw StoreError("calibration '" + std::string(name) + "' already exists: calibrations are immutable, "
                      "store the new one under another name");
@@ -254,7 +254,7 @@ std::vector<CalibrationRecord> Store::list_calibrations() {
 }
 
 void Store::set_active_calibration(std::string_view name) {
-  SQLite::Transaction tx(sql());
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   auto c = calibration(name);
   if (!c) throw StoreError("no calibration named '" + std::string(name) + "'");
   SQLite::Statement q(sql(), "INSERT OR REPLACE INTO active_calibration (slot, calibration_id, set_wall_ns) "

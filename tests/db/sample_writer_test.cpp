@@ -236,3 +236,42 @@ TEST_F(WriterTest, DestructorDumpsWhatItCouldNotCommit) {
 
 }  // namespace
 }  // namespace rig::db
+
+namespace rig::db {
+namespace {
+
+// The daemon's Store (specimens, trials) and rig commands write while the SampleWriter
+// commits on its own connection: no SQLITE_BUSY / BUSY_SNAPSHOT escapes, readers see a
+// consistent, growing count.
+TEST_F(WriterTest, StoreWritesAndReadersAlongsideTheWriter) {
+  SampleWriterOptions o;
+  o.max_latency = std::chrono::milliseconds(10);
+  SampleWriter w(db_path_, o);
+  std::atomic<bool> done{false};
+  std::thread producer([&] {
+    for (std::int64_t i = 0; !done; ++i) {
+      w.enqueue(trial_, force(i));
+      if (i % 20 == 0) std::this_thread::sleep_for(1ms);
+    }
+  });
+  auto reader = Store::open(db_path_, OpenMode::read_only);
+  std::int64_t last = 0;
+  for (int i = 0; i < 40; ++i) {
+    auto m = *common::find_builtin_method("paper-50");
+    m.version = 100 + i;
+    const Id mid = store_->ensure_method(m);
+    const Id t = store_->begin_trial(test::start(store_->add_specimen(test::sandy_loam_10()), mid));
+    store_->abort_trial(t, "test");
+    const auto n = reader.trial(trial_)->n_force;
+    EXPECT_GE(n, last);
+    last = n;
+  }
+  done = true;
+  producer.join();
+  EXPECT_TRUE(w.flush_durable());
+  EXPECT_EQ(w.stats().failed_commits, 0u);
+  EXPECT_EQ(stored_force(), static_cast<std::int64_t>(w.stats().committed_force));
+}
+
+}  // namespace
+}  // namespace rig::db

@@ -2,7 +2,9 @@
 // The SoilRig store: specimens, methods, trials, raw samples, results, replicate series,
 // the audit log, and (issue 3) reference series, simulation runs and calibrations.
 //
-// One Store = one connection; use it from one thread. The daemon's sample stream goes
+// One Store = one connection; use it from one thread. Write transactions are BEGIN
+// IMMEDIATE (wait for the write lock up front, under the busy timeout) so that a commit by
+// the daemon's SampleWriter in between can never fail them with SQLITE_BUSY_SNAPSHOT. The daemon's sample stream goes
 // through SampleWriter (its own thread and connection), not through append_*().
 // Raw sample tables are append-only (triggers refuse UPDATE and DELETE); results are
 // derived and recomputed from the raw samples, never written into them.
