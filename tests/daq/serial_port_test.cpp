@@ -1,0 +1,79 @@
+// Serial transport: settings grammar, USB selectors, and both opening paths.
+#include <gtest/gtest.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include "pty_pair.hpp"
+#include "rig/daq/errors.hpp"
+#include "rig/daq/serial_port.hpp"
+
+using namespace rig::daq;
+
+TEST(SerialSettings, FramingsOfMenu2204) {
+  auto f = parse_framing("7O2");
+  ASSERT_TRUE(f.ok());
+  EXPECT_EQ(f->data_bits, 7);
+  EXPECT_EQ(f->parity, 'O');
+  EXPECT_EQ(f->stop_bits, 2);
+  for (auto s : {"8N1", "7E1", "7O1", "7O2", "8E1", "8O1"}) EXPECT_TRUE(parse_framing(s).ok()) << s;
+  for (auto s : {"8N2", "7N1", "8n1", "", "8N1 "}) EXPECT_FALSE(parse_framing(s).ok()) << s;
+  for (int b : {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200}) EXPECT_TRUE(supported_baud(b));
+  for (int b : {0, 300, 600, 14400, 230400}) EXPECT_FALSE(supported_baud(b));
+}
+
+TEST(SerialSettings, UsbSelectors) {
+  EXPECT_FALSE(parse_usb_selector("/dev/ttyUSB0"));
+  auto a = parse_usb_selector("usb:0403:6001");
+  ASSERT_TRUE(a && a->ok());
+  EXPECT_EQ(a->value().vid, 0x0403);
+  EXPECT_EQ(a->value().pid, 0x6001);
+  EXPECT_FALSE(a->value().serial);
+  auto b = parse_usb_selector("usb:10C4:ea60:A50285BI");
+  ASSERT_TRUE(b && b->ok());
+  EXPECT_EQ(b->value().vid, 0x10C4);
+  EXPECT_EQ(b->value().serial, "A50285BI");
+  for (auto bad : {"usb:", "usb:403:6001", "usb:0403-6001", "usb:0403:600g", "usb:0403:6001:", "usb:0403:6001x"}) {
+    auto r = parse_usb_selector(bad);
+    ASSERT_TRUE(r) << bad;
+    EXPECT_FALSE(r->ok()) << bad;
+  }
+  EXPECT_EQ(resolve_port("/dev/ttyS7").value(), "/dev/ttyS7");
+  EXPECT_EQ(resolve_port("usb:dead:beef").error().code, errc::port_not_found);
+}
+
+TEST(SerialPort, PseudoTerminalGetsRawTermios) {
+  test::PtyPair pty;
+  auto p = open_serial({pty.slave_path(), 19200, "7E1"});
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_TRUE(p->via_termios);
+  termios t{};
+  ASSERT_EQ(::tcgetattr(p->fd, &t), 0);
+  // (Linux ptys do not keep character size and parity: the kernel resets them, so only the
+  // raw mode, VMIN and the speed are checked here; the native-port test checks framing.)
+  EXPECT_FALSE(t.c_lflag & (ICANON | ECHO));
+  EXPECT_FALSE(t.c_oflag & OPOST);
+  EXPECT_EQ(t.c_cc[VMIN], 1);
+  EXPECT_EQ(::cfgetospeed(&t), static_cast<speed_t>(B19200));
+  ::close(p->fd);
+}
+
+TEST(SerialPort, NativePortThroughLibserialport) {
+  // Uses the first native port libserialport lists (a VM's /dev/ttyS0); skipped without one.
+  for (const auto& info : list_ports()) {
+    if (info.transport != "native") continue;
+    auto p = open_serial({info.path, 38400, "8O1"});
+    if (!p) GTEST_SKIP() << info.path << " cannot be opened here: " << p.error().message;
+    EXPECT_FALSE(p->via_termios);
+    termios t{};
+    ASSERT_EQ(::tcgetattr(p->fd, &t), 0);
+    EXPECT_EQ(t.c_cflag & CSIZE, static_cast<tcflag_t>(CS8));
+    EXPECT_TRUE(t.c_cflag & PARENB);
+    EXPECT_TRUE(t.c_cflag & PARODD);
+    EXPECT_FALSE(t.c_cflag & CSTOPB);
+    EXPECT_EQ(t.c_cc[VMIN], 1);  // see serial_port.cpp: VMIN=0 reads as EOF under Asio
+    EXPECT_EQ(::cfgetospeed(&t), static_cast<speed_t>(B38400));
+    ::close(p->fd);
+    return;
+  }
+  GTEST_SKIP() << "no native serial port on this machine";
+}
