@@ -35,6 +35,9 @@ void TrialRunner::enter(Phase p, std::int64_t now_ns) {
       push(ActionKind::move_down);
       break;
     case Phase::hold:  // the stop was issued on reaching the depth
+      stationary_ = false;
+      stationary_readings_ = 0;
+      have_hold_travel_ = false;
       break;
     case Phase::extraction:
       push(ActionKind::set_speed, m.extraction_speed_mm_min);
@@ -163,12 +166,27 @@ void TrialRunner::advance_on_position(std::int64_t now_ns) {
       const double d = depth_mm();
       if (d > max_depth_mm_) max_depth_mm_ = d;
       if (d >= m.penetration_depth_mm) {
+        // Stop, and stay in `hold` until the crosshead has really stopped (and hold_s has
+        // passed): the cone still goes down for the stop's latency, and the force keeps
+        // rising until it does, so those samples belong to the compressive peak.
         push(ActionKind::stop);
-        if (m.hold_s > 0) enter(Phase::hold, now_ns);
-        else enter(Phase::extraction, now_ns);
+        enter(Phase::hold, now_ns);
       }
       break;
     }
+    case Phase::hold:
+      if (have_hold_travel_ && std::abs(last_travel_mm_ - hold_travel_mm_) < kStationaryMm) {
+        if (++stationary_readings_ >= 2) stationary_ = true;
+      } else {
+        stationary_readings_ = 0;
+      }
+      hold_travel_mm_ = last_travel_mm_;
+      have_hold_travel_ = true;
+      {
+        const double d = depth_mm();
+        if (d > max_depth_mm_) max_depth_mm_ = d;
+      }
+      break;
     case Phase::extraction:
       if (depth_mm() <= -m.extraction_overtravel_mm) {
         // The force never returned to baseline within the allowed overtravel: the cone is
@@ -212,8 +230,14 @@ void TrialRunner::on_tick(std::int64_t now_ns) {
     fail("indicator zero did not complete in time", now_ns);
     return;
   }
-  if (phase_ == Phase::hold && now_ns - phase_start_ns_ >= static_cast<std::int64_t>(cfg_.method.hold_s * 1e9))
-    enter(Phase::extraction, now_ns);
+  if (phase_ == Phase::hold) {
+    const std::int64_t in_hold = now_ns - phase_start_ns_;
+    if (stationary_ && in_hold >= static_cast<std::int64_t>(cfg_.method.hold_s * 1e9)) {
+      enter(Phase::extraction, now_ns);
+    } else if (!stationary_ && in_hold > kStopTimeoutNs) {
+      fail("the stand did not stop at depth (travel still changing)", now_ns);
+    }
+  }
 }
 
 std::vector<Action> TrialRunner::take_actions() { return std::exchange(actions_, {}); }

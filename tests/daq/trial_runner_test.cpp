@@ -104,13 +104,16 @@ TEST(TrialRunner, CompletesTheProtocolInOrder) {
   events.insert(events.end(), e.begin(), e.end());
   ASSERT_EQ(r.outcome(), daq::Outcome::completed) << r.abort_reason();
   EXPECT_EQ(phases_of(events), (std::vector<Phase>{Phase::zeroing, Phase::approach, Phase::penetration,
-                                                    Phase::extraction, Phase::return_home, Phase::done}));
+                                                    Phase::hold, Phase::extraction, Phase::return_home, Phase::done}));
   EXPECT_NEAR(r.zero_offset_n(), 0.3, 1e-9);
   // Contact where the soil pushes back 0.5 N (threshold) = 0.25 mm below the surface,
   // within the approach motion between two polls (60 mm/min x 10 ms = 0.01 mm).
   EXPECT_NEAR(r.contact_travel_mm(), -5.25, 0.02);
   // Stopped at depth, with the overshoot of one poll at 500 mm/min (0.083 mm) at most.
   EXPECT_GE(r.max_depth_mm(), 10.0);
+  // The runner saw the deepest point (plant depth is below the surface, the runner's
+  // below the contact point).
+  EXPECT_NEAR(p.max_depth - (p.surface_mm - r.contact_travel_mm()), r.max_depth_mm(), 1e-9);
   EXPECT_LE(r.max_depth_mm(), 10.0 + 0.09);
   // Parked at the return height above contact, and the last command is a stop.
   EXPECT_GE(p.travel_mm, r.contact_travel_mm() + 10.0);
@@ -232,8 +235,35 @@ TEST(TrialRunner, HoldWaitsBeforeExtraction) {
     }
   });
   ASSERT_GE(hold_at, 0);
-  EXPECT_NEAR((ext_at - hold_at) * 1e-9, 0.5, 0.011);
+  EXPECT_NEAR((ext_at - hold_at) * 1e-9, 0.5, 0.011);  // the crosshead stops at once here
   EXPECT_EQ(r.outcome(), daq::Outcome::completed);
+}
+
+TEST(TrialRunner, StandThatDoesNotStopAtDepthAborts) {
+  TrialRunner r(fast_config());
+  Plant p;
+  bool ignore_stops = false;
+  std::int64_t t = 0;
+  r.start(t);
+  p.apply(r.take_actions());
+  for (; t < 60'000 * kMs && !r.finished(); t += 5 * kMs) {
+    p.step(0.005);
+    common::ForceSample f;
+    f.mono_ns = t;
+    f.force_n = std::min(p.force(), 100.0);
+    r.on_force(f);
+    auto acts = r.take_actions();
+    if (r.phase() == Phase::hold) ignore_stops = true;
+    if (!ignore_stops) p.apply(acts);
+    if (t % (10 * kMs) == 0) r.on_position({t, 0, p.travel_mm});
+    acts = r.take_actions();
+    if (r.phase() == Phase::hold) ignore_stops = true;  // the stand ignores the stop at depth
+    if (!ignore_stops) p.apply(acts);
+    r.on_tick(t);
+    r.take_actions();
+  }
+  EXPECT_EQ(r.outcome(), daq::Outcome::aborted);
+  EXPECT_NE(r.abort_reason().find("did not stop"), std::string::npos) << r.abort_reason();
 }
 
 TEST(FrameRate, RefusesTheFactoryDefaultInterval) {

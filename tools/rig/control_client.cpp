@@ -43,16 +43,22 @@ nlohmann::json ControlClient::request(const nlohmann::json& req) {
     }
     off += static_cast<std::size_t>(n);
   }
-  // Skip pushed events until the reply (replies carry "ok").
+  // Events pushed before the reply (replies carry "ok") are kept for next().
   for (;;) {
     auto l = read_line(10000);
     if (!l) throw std::runtime_error("rigd at " + path_ + " did not answer");
     auto j = nlohmann::json::parse(*l, nullptr, false);
     if (j.is_object() && j.contains("ok")) return j;
+    if (j.is_object()) events_.push_back(std::move(j));
   }
 }
 
 std::optional<nlohmann::json> ControlClient::next(int timeout_ms) {
+  if (!events_.empty()) {
+    auto j = std::move(events_.front());
+    events_.pop_front();
+    return j;
+  }
   auto l = read_line(timeout_ms);
   if (!l) return std::nullopt;
   auto j = nlohmann::json::parse(*l, nullptr, false);

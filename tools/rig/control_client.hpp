@@ -1,5 +1,6 @@
 #pragma once
 // A blocking client for rigd's control socket (newline-delimited JSON).
+#include <deque>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -23,6 +24,7 @@ class ControlClient {
   std::optional<std::string> read_line(int timeout_ms);
   int fd_ = -1;
   std::string buf_;
+  std::deque<nlohmann::json> events_;  // pushed events that arrived before a reply
   bool closed_ = false;
   std::string path_;
 };

@@ -68,7 +68,8 @@ void ControlServer::close() {
     boost::system::error_code ec;
     acceptor_->close(ec);
     acceptor_.reset();
-    std::filesystem::remove(path_, ec);
+    std::error_code fec;
+    std::filesystem::remove(path_, fec);
   }
   auto all = sessions_;
   for (auto& s : all) s->close();

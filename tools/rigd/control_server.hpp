@@ -5,6 +5,7 @@
 // Oversized or malformed messages get an error reply; an oversized one also closes the
 // connection. Subscribers get event lines pushed; a subscriber that falls more than
 // kMaxQueuedEvents behind is dropped rather than slowing the event loop.
+#include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
 #include <deque>
 #include <functional>

@@ -12,6 +12,7 @@
 #include "notify.hpp"
 #include "rig/common/build_info.hpp"
 #include "rig/common/time.hpp"
+#include "rig/daq/errors.hpp"
 
 namespace rig::rigd {
 
@@ -248,9 +249,13 @@ void Daemon::on_stand_fault(const common::Error& e) {
     execute_actions();  // the stop goes out (if the port is still there)
     finish_trial_if_done();
   }
-  stand_connected_ = false;
   stand_error_ = e.message;
-  stand_->close();
+  // A silent stand keeps its port open, so a stop can still be written to it; a vanished
+  // port is closed and reopened by the reconnect loop.
+  if (e.code != daq::errc::reply_timeout) {
+    stand_connected_ = false;
+    stand_->close();
+  }
 }
 
 void Daemon::on_storage_error(const db::WriteError& e) {

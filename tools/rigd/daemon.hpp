@@ -7,6 +7,7 @@
 // reconnect interval and `rig status` says which is connected; a trial starts only when
 // both have answered. On SIGTERM/SIGINT: abort the trial (motion stopped first), commit
 // durably, STOPPING=1, and run() returns.
+#include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
 #include <deque>
 #include <memory>

@@ -102,6 +102,12 @@ class TrialRunner {
   double contact_travel_mm_ = 0.0;
   std::int64_t contact_mono_ns_ = 0;
   double max_depth_mm_ = 0.0;
+  // Hold: the crosshead counts as stopped after two readings within kStationaryMm.
+  static constexpr double kStationaryMm = 0.005;
+  static constexpr std::int64_t kStopTimeoutNs = 2'000'000'000;
+  bool stationary_ = false, have_hold_travel_ = false;
+  int stationary_readings_ = 0;
+  double hold_travel_mm_ = 0.0;
 };
 
 // Refuses a method the indicator's frame rate cannot resolve (issue 5 §3): returns the

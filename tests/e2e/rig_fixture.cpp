@@ -1,0 +1,173 @@
+#include "rig_fixture.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <thread>
+
+#include "rig/common/specimen.hpp"
+
+namespace rig::e2e {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+common::TestMethod quick_method() {
+  auto m = *common::find_builtin_method("paper-500");
+  m.name = "e2e-quick";
+  m.version = 1;
+  m.description = "end-to-end test: 10 mm at 500 mm/min, out at 60 mm/min";
+  m.approach_speed_mm_min = 120.0;
+  m.penetration_depth_mm = 10.0;
+  m.extraction_speed_mm_min = 60.0;
+  m.extraction_overtravel_mm = 2.0;
+  m.return_speed_mm_min = 300.0;
+  m.return_height_mm = 3.0;
+  return m;
+}
+
+void RigTest::SetUp() {
+  char tmpl[] = "/tmp/rig-e2e-XXXXXX";
+  dir_ = mkdtemp(tmpl);
+  fs::create_directories(dir_ / "dev");
+  db_path_ = (dir_ / "soilrig.db").string();
+  socket_path_ = (dir_ / "rigd.sock").string();
+  emu_socket_ = (dir_ / "emulate.sock").string();
+  // rigd's embedded defaults look for the emulators' links under $RIG_HOME/dev/.
+  setenv("RIG_HOME", dir_.c_str(), 1);
+}
+
+void RigTest::TearDown() {
+  rigd_.reset();
+  emu_.reset();
+  if (!HasFailure()) fs::remove_all(dir_);
+  else std::fprintf(stderr, "e2e: logs kept in %s\n", dir_.c_str());
+}
+
+void RigTest::start_emulator(const std::string& toml) {
+  const auto cfg = dir_ / "emulate.toml";
+  std::ofstream(cfg) << "indicator-link = \"" << (dir_ / "dev/indicator").string() << "\"\n"
+                     << "stand-link = \"" << (dir_ / "dev/stand").string() << "\"\n"
+                     << "control = \"" << emu_socket_ << "\"\n"
+                     << toml << "\n";
+  emu_ = std::make_unique<Child>(std::vector<std::string>{RIG_EMULATE_BIN, "--config", cfg.string()},
+                                 (dir_ / "emulate.log").string());
+  auto ready = emu_->wait_for_line("READY", 10s);
+  ASSERT_TRUE(ready) << "rig-emulate did not print READY (see " << (dir_ / "emulate.log") << ")";
+}
+
+namespace {
+// The tests reconnect faster than the 1 s default; merged into a [daemon] table the
+// test may bring itself (TOML forbids defining a table twice).
+std::string daemon_section(const std::string& extra) {
+  const std::string fast = "reconnect_interval_ms = 200\n";
+  auto at = extra.find("[daemon]\n");
+  if (at == std::string::npos) return extra + "\n[daemon]\n" + fast;
+  std::string s = extra;
+  s.insert(at + 9, fast);
+  return s;
+}
+}  // namespace
+
+void RigTest::start_daemon(const std::string& extra) {
+  const auto cfg = dir_ / "rigd.toml";
+  std::ofstream(cfg) << "[storage]\ndatabase = \"" << db_path_ << "\"\nrecovery_dir = \""
+                     << (dir_ / "recovery").string() << "\"\n"
+                     << "[control]\nsocket = \"" << socket_path_ << "\"\n"
+                     << daemon_section(extra) << "\n";
+  rigd_ = std::make_unique<Child>(std::vector<std::string>{RIGD_BIN, "--config", cfg.string()},
+                                  (dir_ / "rigd.log").string());
+  // Serving = a connection is accepted (a killed daemon's stale socket file is not enough).
+  bool serving = false;
+  for (int i = 0; i < 200 && !serving && rigd_->running(); ++i) {
+    try {
+      cli::ControlClient probe(socket_path_);
+      serving = true;
+    } catch (const std::exception&) {
+      std::this_thread::sleep_for(25ms);
+    }
+  }
+  ASSERT_TRUE(serving) << "rigd does not serve its socket (see " << (dir_ / "rigd.log") << ")";
+}
+
+void RigTest::stop_daemon(int sig) {
+  if (!rigd_) return;
+  rigd_->signal(sig);
+  rigd_->wait(10s);
+  rigd_.reset();
+}
+
+json RigTest::status() {
+  cli::ControlClient c(socket_path_);
+  return c.request({{"cmd", "status"}});
+}
+
+json RigTest::wait_connected(std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  json s;
+  while (std::chrono::steady_clock::now() < end) {
+    s = status();
+    if (s["indicator"].value("connected", false) && s["stand"].value("connected", false) &&
+        s["indicator"].value("frame_rate_hz", 0.0) > 0.0)
+      return s;
+    std::this_thread::sleep_for(100ms);
+  }
+  ADD_FAILURE() << "instruments not connected: " << s.dump();
+  return s;
+}
+
+std::string RigTest::emu(const std::string& line) { return unix_request(emu_socket_, line); }
+
+json RigTest::emu_status() { return json::parse(emu("status")); }
+
+std::unique_ptr<db::Store> RigTest::open_store() { return std::make_unique<db::Store>(db::Store::open(db_path_)); }
+
+db::Id RigTest::add_specimen() {
+  common::Specimen s;  // paper Table 1 (field A) and Table 8, sandy loam at 20 %
+  s.label = "e2e";
+  s.texture = "sandy loam";
+  s.sand_pct = 73.8;
+  s.silt_pct = 11.8;
+  s.clay_pct = 14.4;
+  s.plastic_limit_pct = 9.282;
+  s.liquid_limit_pct = 25.723;
+  s.water_content_pct = 20;
+  s.dry_mass_g = 321.48;
+  s.water_mass_g = 64.3;
+  s.height_mm = 39.5;
+  return open_store()->add_specimen(s);
+}
+
+db::Id RigTest::add_method(const common::TestMethod& m) { return open_store()->ensure_method(m); }
+
+json RigTest::start(db::Id specimen, const std::string& method) {
+  cli::ControlClient c(socket_path_);
+  return c.request({{"cmd", "start"}, {"specimen_id", specimen}, {"method", method}});
+}
+
+json RigTest::start_and_follow(db::Id specimen, const std::string& method,
+                               const std::function<void(const json&)>& on_event, std::chrono::seconds timeout) {
+  cli::ControlClient c(socket_path_);
+  c.request({{"cmd", "subscribe"}});
+  json r = c.request({{"cmd", "start"}, {"specimen_id", specimen}, {"method", method}});
+  if (!r.value("ok", false)) {
+    ADD_FAILURE() << "start refused: " << r.dump();
+    return r;
+  }
+  const auto id = r.value("trial_id", 0L);
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    auto ev = c.next(500);
+    if (!ev) {
+      if (c.closed()) break;
+      continue;
+    }
+    if (ev->value("trial_id", 0L) != id) continue;
+    if (on_event) on_event(*ev);
+    if (ev->value("event", "") == "finished") return *ev;
+  }
+  ADD_FAILURE() << "trial " << id << " did not finish";
+  return json{{"trial_id", id}};
+}
+
+}  // namespace rig::e2e

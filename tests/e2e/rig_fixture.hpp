@@ -1,0 +1,53 @@
+#pragma once
+// End-to-end fixture: a real rig-emulate on pseudo-terminals, a real rigd on its
+// config, a real SQLite file, all in a fresh temporary directory per test.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "control_client.hpp"
+#include "process.hpp"
+#include "rig/common/method.hpp"
+#include "rig/db/store.hpp"
+
+namespace rig::e2e {
+
+// A quick protocol for the tests: the logic of paper-500 on a shorter path (10 mm at
+// 500 mm/min, out at 60 mm/min) so a whole trial takes ~15 s instead of ~7 min.
+common::TestMethod quick_method();
+
+class RigTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  // Emulator TOML (top-level keys are added by the fixture).
+  void start_emulator(const std::string& toml = "");
+  void start_daemon(const std::string& extra_toml = "");
+  void stop_daemon(int sig = SIGTERM);
+  // Waits until rigd says both instruments are connected and the frame rate is known.
+  nlohmann::json wait_connected(std::chrono::seconds timeout = std::chrono::seconds(15));
+  nlohmann::json status();
+  std::string emu(const std::string& line);  // emulator control command
+  nlohmann::json emu_status();
+
+  db::Id add_specimen();
+  db::Id add_method(const common::TestMethod& m);
+  // Starts a trial; returns the start reply.
+  nlohmann::json start(db::Id specimen, const std::string& method);
+  // Waits for the "finished" event of trial id (subscribe first: start_and_follow does).
+  nlohmann::json start_and_follow(db::Id specimen, const std::string& method,
+                                  const std::function<void(const nlohmann::json&)>& on_event = {},
+                                  std::chrono::seconds timeout = std::chrono::seconds(90));
+  std::unique_ptr<db::Store> open_store();
+
+  std::filesystem::path dir_;
+  std::string db_path_, socket_path_, emu_socket_;
+  std::unique_ptr<Child> emu_, rigd_;
+  std::string rigd_toml_extra_;
+};
+
+}  // namespace rig::e2e

@@ -1,0 +1,122 @@
+// A whole trial over real pseudo-terminals: rig-emulate <-> rigd <-> SQLite.
+#include <sqlite3.h>
+
+#include <cmath>
+
+#include "rig/common/alignment.hpp"
+#include "rig/common/analysis.hpp"
+#include "rig/common/units.hpp"
+#include "rig_fixture.hpp"
+
+using namespace rig;
+using namespace rig::e2e;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+// Soil law for these tests: 40 N at 10 mm, linear, 1.5 N adhesion; surface 3 mm below
+// the stand's zero; no noise, so the only error left is the 20 gf resolution.
+const char* kSoil =
+    "[indicator]\nbaud = 115200\nnoise-steps = 0.0\n"
+    "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n";
+}  // namespace
+
+TEST_F(RigTest, CompletesATrialWhosePeaksMatchTheEmulatorsLaw) {
+  start_emulator(kSoil);
+  start_daemon("[indicator]\nbaud = 115200\n");
+  auto st = wait_connected();
+  EXPECT_GT(st["indicator"].value("frame_rate_hz", 0.0), 60.0);  // A/D 100/s, 115200 baud
+  const auto spec = add_specimen();
+  add_method(quick_method());
+
+  std::vector<std::string> phases;
+  json fin = start_and_follow(spec, "e2e-quick", [&](const json& ev) {
+    if (ev.value("event", "") == "phase") phases.push_back(ev.value("phase", ""));
+  });
+  ASSERT_EQ(fin.value("status", ""), "completed") << fin.dump();
+  EXPECT_EQ(phases, (std::vector<std::string>{"zeroing", "approach", "penetration", "hold", "extraction", "return", "done"}));
+
+  auto store = open_store();
+  const auto id = fin.value("trial_id", 0L);
+  auto trial = store->trial(id);
+  ASSERT_TRUE(trial);
+  EXPECT_EQ(trial->status, db::TrialStatus::completed);
+  EXPECT_GT(trial->n_force, 500);
+  EXPECT_GT(trial->n_position, 300);
+
+  // The law's compressive peak is Fc(z_max) at the deepest point the cone reached. The
+  // stand's travel at the deepest reading gives z_max (the stop comes after a poll, so
+  // take the emulator's own record when it has one).
+  auto raw = store->load_raw(id);
+  double min_travel = 0;
+  for (auto& p : raw.position) min_travel = std::min(min_travel, p.travel_mm);
+  const double z_max = -3.0 - min_travel;
+  EXPECT_NEAR(z_max, 10.0, 0.3);  // stopped at the method's depth, within one poll at 500 mm/min
+  auto res = common::analyse(common::align(raw));
+  const double step = common::kIndicatorResolution_n;
+  // Fc(z) = 4 N/mm x z; the stand's last reading lags the stop by < 1 poll (20 ms x 8.3 mm/s).
+  EXPECT_NEAR(res.compressive_n, 4.0 * z_max, step + 4.0 * 0.17) << "z_max " << z_max;
+  EXPECT_NEAR(res.adhesive_n, 1.5, step);
+  EXPECT_NEAR(fin.value("compressive_n", 0.0), res.compressive_n, 1e-9);
+  EXPECT_NEAR(fin.value("adhesive_n", 0.0), res.adhesive_n, 1e-9);
+  // Contact: the 0.5 N threshold is met 0.125 mm into the soil, at travel -3.125 mm.
+  ASSERT_TRUE(trial->contact_travel_mm);
+  EXPECT_NEAR(*trial->contact_travel_mm, -3.125, 0.05);
+  // The displacement at the compressive peak is the depth below contact.
+  EXPECT_NEAR(res.compressive_at_mm, 10.0, 0.3);
+  auto stored = store->results(id);
+  ASSERT_TRUE(stored);
+  EXPECT_DOUBLE_EQ(stored->results.compressive_n, res.compressive_n);
+
+  // The emulator's own record of the cycle: the law's peaks at the deepest point the
+  // cone really reached (between two of rigd's polls).
+  auto es = emu_status();
+  const double law_c = es["cycle"].value("law_compressive_peak_n", 0.0);
+  EXPECT_NEAR(res.compressive_n, law_c, step) << es.dump();
+  EXPECT_NEAR(-res.adhesive_n, es["cycle"].value("law_adhesive_peak_n", 0.0), step) << es.dump();
+  // The stand is parked and stopped.
+  EXPECT_EQ(es.value("direction", ""), "stopped") << es.dump();
+}
+
+TEST_F(RigTest, RefusesAFrameRateTooCoarseForTheMethod) {
+  // Menu 2202's factory default: 50 x 10 ms = 2 frames/s.
+  start_emulator("[indicator]\ninterval = 50\n");
+  start_daemon("[daemon]\nframe_rate_window_ms = 3000\n");
+  wait_connected(20s);
+  const auto spec = add_specimen();
+  auto r = start(spec, "paper-500");
+  EXPECT_FALSE(r.value("ok", true));
+  const std::string err = r.value("error", "");
+  EXPECT_NE(err.find("2202"), std::string::npos) << err;
+  EXPECT_TRUE(open_store()->list_trials().empty());
+}
+
+TEST_F(RigTest, InstrumentsSwitchedOnLaterAreFoundAndTrialsWaitForThem) {
+  start_emulator(std::string("absent-until = 2.0\n") + kSoil);
+  start_daemon();
+  auto s = status();
+  EXPECT_FALSE(s["indicator"].value("connected", true));
+  const auto spec = add_specimen();
+  add_method(quick_method());
+  auto r = start(spec, "e2e-quick");
+  EXPECT_FALSE(r.value("ok", true));
+  EXPECT_NE(r.value("error", "").find("not connected"), std::string::npos) << r.dump();
+  wait_connected(15s);
+  json fin = start_and_follow(spec, "e2e-quick");
+  EXPECT_EQ(fin.value("status", ""), "completed") << fin.dump();
+}
+
+TEST_F(RigTest, CommandModeIndicatorIsPolledAndZeroedOnCommand) {
+  start_emulator(
+      "[indicator]\nbaud = 115200\nnoise-steps = 0.0\nmode = \"command\"\n"
+      "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n");
+  start_daemon("[indicator]\nmode = \"command\"\nbaud = 115200\npoll_interval_ms = 10\n");
+  wait_connected();
+  const auto spec = add_specimen();
+  add_method(quick_method());
+  json fin = start_and_follow(spec, "e2e-quick");
+  ASSERT_EQ(fin.value("status", ""), "completed") << fin.dump();
+  EXPECT_NEAR(fin.value("adhesive_n", 0.0), 1.5, common::kIndicatorResolution_n);
+  auto t = open_store()->trial(fin.value("trial_id", 0L));
+  EXPECT_NE(t->instrument_settings_json.find("ddMZ"), std::string::npos);
+}

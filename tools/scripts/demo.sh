@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The README's main command: installs what is missing, builds, then runs the main job on
+# its embedded defaults - the emulated instruments, the daemon on a local SQLite file, one
+# trial at 500 mm/min on a demo specimen, its CSV export, its replay in the DEM twin and
+# the comparison report - and prints where everything is.
+#   DEMO_METHOD=paper-500  DEMO_SEEDS=2  RIG_HOME=./var  (environment overrides)
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+"$here/install-deps.sh"
+"$here/build.sh"
+bin="$root/${RIG_BUILD_DIR:-build}/tools"
+RIG="$bin/rig/rig"
+export RIG_HOME="${RIG_HOME:-$PWD/var}"
+METHOD="${DEMO_METHOD:-paper-500}"
+SEEDS="${DEMO_SEEDS:-2}"
+mkdir -p "$RIG_HOME/dev" "$RIG_HOME/exports" "$RIG_HOME/reports" "$RIG_HOME/logs"
+
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT
+
+# 1. The emulated CI-600A and stand (no hardware configured).
+cat > "$RIG_HOME/emulate.toml" <<TOML
+indicator-link = "$RIG_HOME/dev/indicator"
+stand-link = "$RIG_HOME/dev/stand"
+control = "$RIG_HOME/emulate.sock"
+[indicator]
+baud = 115200
+TOML
+"$bin/emulate/rig-emulate" --config "$RIG_HOME/emulate.toml" > "$RIG_HOME/logs/emulate.out" 2> "$RIG_HOME/logs/emulate.log" &
+pids+=($!)
+for _ in $(seq 100); do grep -q '^READY' "$RIG_HOME/logs/emulate.out" 2>/dev/null && break; sleep 0.1; done
+grep '^READY' "$RIG_HOME/logs/emulate.out" || { echo "demo: rig-emulate did not start (see $RIG_HOME/logs/emulate.log)"; exit 1; }
+
+# 2. The daemon on its embedded defaults ($RIG_HOME/soilrig.db, $RIG_HOME/rigd.sock,
+#    the emulators' links), but at the emulator's 115200 baud.
+cat > "$RIG_HOME/rigd.toml" <<TOML
+[indicator]
+baud = 115200
+TOML
+"$bin/rigd/rigd" --config "$RIG_HOME/rigd.toml" 2> "$RIG_HOME/logs/rigd.log" &
+pids+=($!)
+for _ in $(seq 100); do "$RIG" status >/dev/null 2>&1 && break; sleep 0.2; done
+for _ in $(seq 50); do "$RIG" status --json 2>/dev/null | grep -q '"frame_rate_hz": [1-9]' && break; sleep 0.2; done
+"$RIG" status
+
+# 3. A demo specimen: sandy loam at 20 % water content (paper Tables 1 and 8).
+spec=$("$RIG" specimen add --from-reference "sandy loam" --water 20 --label demo | sed -n 's/^specimen \([0-9]*\).*/\1/p' | head -1)
+[ -n "$spec" ] || { echo "demo: could not add the demo specimen"; exit 1; }
+
+# 4. One trial.
+echo "demo: running $METHOD on specimen $spec (30 mm in, out at 5 mm/min: several minutes)"
+"$RIG" run --specimen "$spec" --method "$METHOD" --yes --json > "$RIG_HOME/logs/run.json"
+trial=$(sed -n 's/.*"trial_id":\([0-9]*\).*/\1/p' "$RIG_HOME/logs/run.json" | tail -1)
+csv="$RIG_HOME/exports/trial-$trial.csv"
+"$RIG" export "$trial" --csv "$csv"
+
+# 5. Its replay in the twin and the comparison report (issue 3), when built.
+replay_note=""
+if "$RIG" replay --help >/dev/null 2>&1; then
+  "$RIG" import-reference >/dev/null 2>&1 || true
+  if "$RIG" replay "$trial" --seeds "$SEEDS" --out "$RIG_HOME/reports/trial-$trial" > "$RIG_HOME/logs/replay.txt" 2>&1; then
+    cat "$RIG_HOME/logs/replay.txt"
+    replay_note="replay report: $RIG_HOME/reports/trial-$trial/"
+  else
+    replay_note="replay: failed (see $RIG_HOME/logs/replay.txt)"
+  fi
+fi
+
+echo
+echo "database: $RIG_HOME/soilrig.db"
+echo "CSV:      $csv"
+[ -n "$replay_note" ] && echo "$replay_note"
+"$RIG" show "$trial" | grep -Ei 'status|compressive|adhesive' || true
