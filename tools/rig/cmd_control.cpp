@@ -1,5 +1,8 @@
 // rig run | status | abort: the commands that talk to the running daemon.
+#include <pwd.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <cstdio>
 #include <iostream>
@@ -26,7 +29,12 @@ struct RunOptions {
 json run_one(ControlClient& c, const RunOptions& o, bool tty) {
   json sub = c.request({{"cmd", "subscribe"}});
   json start{{"cmd", "start"}, {"specimen_id", o.specimen}, {"method", o.method}};
-  if (!o.operator_name.empty()) start["operator"] = o.operator_name;
+  std::string who = o.operator_name;
+  if (who.empty()) {
+    if (const char* u = std::getenv("USER"); u && *u) who = u;
+    else if (const passwd* pw = getpwuid(geteuid())) who = pw->pw_name;
+  }
+  if (!who.empty()) start["operator"] = who;
   json reply = c.request(start);
   if (!reply.value("ok", false)) throw std::runtime_error("rigd refused the trial: " + reply.value("error", "?"));
   const long id = reply.value("trial_id", 0L);
