@@ -8,3 +8,12 @@ target_include_directories(rig_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(rig_sim PUBLIC rig::common
                               PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                                       spdlog::spdlog Threads::Threads)
+
+# The contact loop is arithmetic-bound: -march=native (FMA, AVX) gives ~10 % (bench_sim:
+# 12.7 -> 14.0 M particle-steps/s). The twin is built where it runs (README set-up), so it is
+# on by default; turn it off for binaries meant for other machines. Results are
+# deterministic per binary either way.
+option(RIG_SIM_NATIVE "Build rig_sim with -march=native" ON)
+if(RIG_SIM_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(rig_sim PRIVATE -march=native)
+endif()

@@ -1,6 +1,7 @@
 // TwinParams: named sets (paper Tables 6 and 7), validation, JSON/TOML (de)serialisation.
 #include "rig/sim/params.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -130,8 +131,10 @@ template <class V> void fields(BedParams& b, V&& v) {
 }
 template <class V> void fields(ReplayParams& r, V&& v) {
   v("extraction_speedup", r.extraction_speedup);
+  v("allow_unvalidated_speedup", r.allow_unvalidated_speedup);
   v("approach_gap_mm", r.approach_gap_mm);
   v("curve_max_points", r.curve_max_points);
+  v("force_average_s", r.force_average_s);
   v("vtk_interval_s", r.vtk_interval_s);
   v("vtk_dir", r.vtk_dir);
   v("progress_interval_s", r.progress_interval_s);
@@ -323,8 +326,8 @@ std::string TwinParams::to_toml() const {
     for (auto f = it->begin(); f != it->end(); ++f) {
       if (f->is_number_float()) {
         char b[64];
-        std::snprintf(b, sizeof b, "%.17g", f->get<double>());
-        std::string s = b;
+        const auto r = std::to_chars(b, b + sizeof b, f->get<double>());  // shortest round-trip
+        std::string s(b, r.ptr);
         if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
         os << f.key() << " = " << s << "\n";
       } else {
@@ -368,8 +371,12 @@ void validate(const TwinParams& p) {
   req(b.density_tolerance > 0 && b.density_tolerance < 0.5, "bed.density_tolerance", "must be in (0, 0.5)");
   req(b.surface_probe_mm > 0.05 && b.surface_probe_mm < 50, "bed.surface_probe_mm", "must be in (0.05, 50) mm");
   req(p.replay.extraction_speedup >= 1 && p.replay.extraction_speedup <= 1000, "replay.extraction_speedup", "must be in [1, 1000] (1 = real speed)");
+  req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup, "replay.extraction_speedup",
+      "a quasi-static speed-up is not validated (its adhesion peak differs from the real-speed one by more than "
+      "2 %, tests/sim/speedup_slow.cpp); set replay.allow_unvalidated_speedup = true to use it anyway");
   req(p.replay.approach_gap_mm >= 0 && p.replay.approach_gap_mm < 50, "replay.approach_gap_mm", "must be in [0, 50) mm");
   req(p.replay.curve_max_points >= 16, "replay.curve_max_points", "must be >= 16");
+  req(p.replay.force_average_s >= 0 && p.replay.force_average_s <= 1, "replay.force_average_s", "must be in [0, 1] s");
   req(p.replay.vtk_interval_s >= 0, "replay.vtk_interval_s", "must be >= 0 s");
   req(p.replay.progress_interval_s > 0, "replay.progress_interval_s", "must be > 0 s");
   req(p.numerics.rayleigh_fraction > 0 && p.numerics.rayleigh_fraction <= 1, "numerics.rayleigh_fraction", "must be in (0, 1]");

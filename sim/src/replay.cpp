@@ -102,6 +102,23 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
     next_vtk = t + params.replay.vtk_interval_s;
   };
 
+  // Boxcar mean of the axial force over replay.force_average_s (the indicator's averaging).
+  const std::size_t window = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(params.replay.force_average_s / dt)));
+  std::vector<double> ring(window, 0.0);
+  std::size_t ring_pos = 0, ring_fill = 0;
+  double ring_sum = 0.0;
+  auto averaged = [&](double f) {
+    ring_sum += f - ring[ring_pos];
+    ring[ring_pos] = f;
+    ring_pos = (ring_pos + 1) % window;
+    ring_fill = std::min(ring_fill + 1, window);
+    if (ring_pos == 0) {  // re-sum once per window: no drift of the running sum
+      ring_sum = 0.0;
+      for (double v : ring) ring_sum += v;
+    }
+    return ring_sum / static_cast<double>(ring_fill);
+  };
+
   double t = t_start;
   {
     const auto mp = point_at(t);
@@ -116,7 +133,7 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
     const auto mp = point_at(std::min(t, t_end - 1e-12));
     sim.set_tool(z_contact - mp.depth_mm * 1e-3, -mp.velocity_mm_s * 1e-3);
     sim.step();
-    const double f = sim.tool_force_z();
+    const double f = averaged(sim.tool_force_z());
     if (mp.phase != common::Phase::approach) {
       rec.set_bucket(mp.phase == common::Phase::penetration ? b_pen
                      : mp.phase == common::Phase::hold      ? b_hold
@@ -162,6 +179,7 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   j["version"] = std::string(common::version());
   j["method"] = json::parse(common::to_json(method_in));
   j["extraction_speedup"] = params.replay.extraction_speedup;
+  j["force_average_s"] = params.replay.force_average_s;
   j["dt_s"] = dt;
   j["steps"] = run.steps;
   j["neighbour_list_builds"] = sim.list_builds();

@@ -1,5 +1,8 @@
 // The opt-in quasi-static extraction speed-up (replay.extraction_speedup) must leave the
 // adhesion peak within 2 % of the real-speed (5 mm/min) one (issue 2). Same bed, same seed.
+// It does not (measured: −12.9 % at ×2, +3.1 % at ×4, raw force; see the report), so the
+// speed-up is refused by validate() unless replay.allow_unvalidated_speedup is set, and this
+// test is disabled: run it with --gtest_also_run_disabled_tests after changing the replay.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,16 +12,17 @@
 namespace rig::sim {
 namespace {
 
-TEST(QuasiStatic, SpeedUpKeepsTheAdhesionPeakWithin2Percent) {
+TEST(QuasiStatic, DISABLED_SpeedUpKeepsTheAdhesionPeakWithin2Percent) {
   auto p = testing::small_params();
   p.particle_tool.pull_off_force_n = -0.05;
   p.particle_tool.surface_energy_j_m2 = 0.5;
   const auto m = testing::small_method(3.0);
   const Bed bed = settle_bed(p, testing::small_specimen(), 5);
   const TwinRun real = run_on_bed(bed, p, m);
-  for (double s : {4.0}) {
+  for (double s : {2.0, 4.0}) {
     auto q = p;
     q.replay.extraction_speedup = s;
+    q.replay.allow_unvalidated_speedup = true;
     const TwinRun fast = run_on_bed(bed, q, m);
     ASSERT_GT(real.peaks.adhesive_n, 0.0);
     EXPECT_NEAR(fast.peaks.adhesive_n, real.peaks.adhesive_n, 0.02 * real.peaks.adhesive_n) << "speed-up " << s;

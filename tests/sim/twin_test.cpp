@@ -32,7 +32,8 @@ TEST(Bed, ReachesTheSpecimenHeightAndBulkDensity) {
 
 TEST(Replay, NoParticleLeavesTheContainerAndTheCurveIsAnalysed) {
   auto p = small_params();
-  p.replay.extraction_speedup = 50;  // fast test; the speed-up itself is checked in a slow test
+  p.replay.extraction_speedup = 50;  // fast test (the speed-up is not validated: speedup_slow.cpp)
+  p.replay.allow_unvalidated_speedup = true;
   const auto spec = small_specimen();
   const Bed bed = settle_bed(p, spec, 3);
   const TwinRun r = run_on_bed(bed, p, small_method());
@@ -61,6 +62,7 @@ bool same_bytes(const std::vector<double>& a, const std::vector<double>& b) {
 TEST(Determinism, SameSeedSameBytesAndThreadCountDoesNotMatter) {
   auto p = small_params();
   p.replay.extraction_speedup = 100;
+  p.replay.allow_unvalidated_speedup = true;
   const auto spec = small_specimen();
   const std::uint64_t seeds[] = {11, 12};
   const auto one = run_seeds(p, small_method(3.0), spec, seeds, 1);

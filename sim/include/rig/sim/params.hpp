@@ -43,7 +43,7 @@ struct ContactParams {
   double friction = 0.81;                  // μ, Table 6 soil–soil
   double rolling_friction = 0.29;          // μr, Table 6 soil–soil
   // EEPA (Table 5 fixed values; Δγ and f0 calibrated in the paper, §2.7 ranges).
-  double surface_energy_j_m2 = 0.1;        // Δγ >= 0; §2.7 range 0.1–1.0 J/m² (Table 12's "J/m" read as J/m²? no: see docs)
+  double surface_energy_j_m2 = 0.1;        // Δγ >= 0, J/m²; §2.7 range 0.1–1.0 J/m² (Table 12's "J·m⁻¹" 9–18 is not used)
   double pull_off_force_n = -0.01;         // f0 <= 0; §2.7 range −0.01 to −0.15 N
   double plasticity_ratio = 0.75;          // λp in [0, 1), Table 5
   double slope_exponent = 1.5;             // n > 0, Table 5
@@ -81,8 +81,17 @@ struct ReplayParams {
   // Opt-in quasi-static speed-up of the extraction (1 = real speed, the default). A factor
   // s multiplies the extraction speed; see docs and the slow test that bounds its effect.
   double extraction_speedup = 1.0;
+  // The speed-up is NOT validated: the slow test (tests/sim/speedup_slow.cpp) finds the
+  // adhesion peak moved by −13 % at ×2 and +3 % at ×4 on a small bed, beyond the 2 % the
+  // issue allows. validate() refuses a speed-up unless this is set (tests use it to be quick).
+  bool allow_unvalidated_speedup = false;
   double approach_gap_mm = 0.0;            // start this far above the first geometric touch
   std::size_t curve_max_points = 4000;     // decimated curve length (min/max per bucket kept)
+  // The recorded force is the mean of the per-step axial force over this window, as the
+  // CI-600A's A/D averages (menu 2102: 10–200 readings/s; 0.01 s = 100/s). Contacts on the
+  // stiff EEPA unloading lines ring at ~1 kHz with little damping; the raw per-step force
+  // is noisy at ±0.1 N and its extreme would be the noise, not the adhesion. 0 = raw.
+  double force_average_s = 0.01;
   double vtk_interval_s = 0.0;             // 0: no VTK output
   std::string vtk_dir;                     // where VTK files go (empty: none)
   double progress_interval_s = 5.0;        // wall seconds between progress reports
