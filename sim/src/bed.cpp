@@ -237,6 +237,7 @@ Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::
     if (P.z[i] < -P.r[i] || std::hypot(P.x[i], P.y[i]) > rc + P.r[i])
       throw std::runtime_error("particle " + std::to_string(i) + " left the container while settling");
 
+  sim->sort_spatially();  // locality for the replay (matters for large beds)
   Bed bed;
   bed.seed = seed;
   bed.particle_count = P.size();

@@ -370,6 +370,49 @@ void Simulation::step() {
   ++steps_;
 }
 
+void Simulation::sort_spatially() {
+  const std::size_t n = p_.size();
+  if (n < 2) return;
+  double rmax = 0, xlo = p_.x[0], ylo = p_.y[0], zlo = p_.z[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p_.r[i]);
+    xlo = std::min(xlo, p_.x[i]); ylo = std::min(ylo, p_.y[i]); zlo = std::min(zlo, p_.z[i]);
+  }
+  const double cell = 2.0 * rmax;
+  auto key = [&](std::size_t i) {
+    const auto cx = static_cast<std::uint64_t>((p_.x[i] - xlo) / cell);
+    const auto cy = static_cast<std::uint64_t>((p_.y[i] - ylo) / cell);
+    const auto cz = static_cast<std::uint64_t>((p_.z[i] - zlo) / cell);
+    return (cz << 40) | (cy << 20) | cx;
+  };
+  std::vector<std::uint32_t> order(n), rank(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  for (std::size_t k = 0; k < n; ++k) rank[order[k]] = static_cast<std::uint32_t>(k);
+  auto permute = [&](auto& v) {
+    auto old = v;
+    for (std::size_t k = 0; k < n; ++k) v[k] = old[order[k]];
+  };
+  for (auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx, &p_.fy, &p_.fz,
+                  &p_.tx, &p_.ty, &p_.tz, &p_.r, &p_.m, &p_.inv_m, &p_.inv_i})
+    permute(*v);
+  permute(base_h_);
+  permute(wall_h_);
+  permute(tool_h_);
+  for (auto& e : pairs_) {
+    std::uint32_t a = rank[e.i], b = rank[e.j];
+    if (a > b) {  // the history is symmetric except the shear spring direction (i relative to j)
+      std::swap(a, b);
+      e.h.sx = -e.h.sx; e.h.sy = -e.h.sy; e.h.sz = -e.h.sz;
+    }
+    e.i = a;
+    e.j = b;
+  }
+  std::sort(pairs_.begin(), pairs_.end(),
+            [](const PairEntry& a, const PairEntry& b) { return a.i < b.i || (a.i == b.i && a.j < b.j); });
+  list_valid_ = false;  // rebuilt (and histories merged) at the next step
+}
+
 double Simulation::kinetic_energy_j() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i) {

@@ -151,9 +151,10 @@ int main(int argc, char** argv) {
       rb.push_back(penetration_rate(big, p, 500.0, steps / 4).cpu);
     }
     const double per_step_small = bed.particle_count / median(rsm), per_step_big = big.particle_count / median(rb);
-    std::printf("scaling (CPU time): per step %.3g s (%zu particles) vs %.3g s (%zu): %.2fx slower for %.2fx particles (goal <= 11x for 10x)\n",
-                per_step_small, bed.particle_count, per_step_big, big.particle_count, per_step_big / per_step_small,
-                static_cast<double>(big.particle_count) / bed.particle_count);
+    const double ratio = per_step_big / per_step_small, np = static_cast<double>(big.particle_count) / bed.particle_count;
+    std::printf("scaling (CPU time): per step %.3g s (%zu particles) vs %.3g s (%zu): %.2fx slower for %.2fx particles, "
+                "i.e. %.2fx per 10x particles (goal <= 11x)\n",
+                per_step_small, bed.particle_count, per_step_big, big.particle_count, ratio, np, 10.0 * ratio / np);
   }
 
   if (full) {

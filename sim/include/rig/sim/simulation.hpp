@@ -40,6 +40,10 @@ class Simulation {
   void set_tool(double tip_z_m, double vz_m_s);
   const ToolSurface* tool() const { return tool_ ? &*tool_ : nullptr; }
 
+  // Renumber the particles in linked-cell order (memory locality for large beds); contact
+  // histories follow their particles.
+  void sort_spatially();
+
   void step();
   void run(std::uint64_t steps) { for (std::uint64_t k = 0; k < steps; ++k) step(); }
 
