@@ -82,7 +82,7 @@ struct ReplayParams {
   // s multiplies the extraction speed; see docs and the slow test that bounds its effect.
   double extraction_speedup = 1.0;
   // The speed-up is NOT validated: the slow test (tests/sim/speedup_slow.cpp) finds the
-  // adhesion peak moved by −13 % at ×2 and +3 % at ×4 on a small bed, beyond the 2 % the
+  // adhesion peak moved by −12 % at ×2 and +4 % at ×4 on a small bed, beyond the 2 % the
   // issue allows. validate() refuses a speed-up unless this is set (tests use it to be quick).
   bool allow_unvalidated_speedup = false;
   double approach_gap_mm = 0.0;            // start this far above the first geometric touch
