@@ -27,7 +27,7 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--texture", o->textures, "only these textures (repeatable)");
   cmd->add_option("--dgamma-min", b.surface_energy_min_j_m2, "lower bound of the surface energy, J/m^2 (paper §3.2.2)")->capture_default_str();
   cmd->add_option("--dgamma-max", b.surface_energy_max_j_m2, "upper bound of the surface energy, J/m^2")->capture_default_str();
-  cmd->add_option("--f0-min", b.pull_off_min_n, "most tensile pull-off force, N (< 0; paper: -0.15)")->capture_default_str();
+  cmd->add_option("--f0-min", b.pull_off_min_n, "most tensile pull-off force, N (< 0; paper: -0.15 for EDEM, default -1.0: see workflows.hpp)")->capture_default_str();
   cmd->add_option("--f0-max", b.pull_off_max_n, "least tensile pull-off force, N (< 0; paper: -0.01)")->capture_default_str();
   cmd->add_option("--tolerance", o->search.rel_tol, "stop at this relative error of the seed-mean adhesion")->capture_default_str();
   cmd->add_option("--noise-stop", o->search.noise_stop,
@@ -38,6 +38,11 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_flag("--no-activate", *no_activate, "store the calibration without making it the active one");
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
   rig::cli::add_twin_options(cmd, o->twin, true);
+  cmd->add_option("--apply-to", o->twin.apply_to,
+                  "contacts that get the calibrated values: soil (particle-particle and particle-tool; default, "
+                  "see tools/report/include/rig/report/twin_setup.hpp) or tool (particle-tool only)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"soil", "tool"}));
   cmd->callback([o, no_activate, &global] {
     o->activate = !*no_activate;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));

@@ -156,3 +156,29 @@ TEST(CalibrationSearch, RejectsBadBoundsAndTargets) {
   EXPECT_THROW(calibrate_search({{"x", 10, 0.0}}, SearchOptions{}, std::ref(twin)), std::invalid_argument);
   EXPECT_EQ(twin.calls, 0);
 }
+
+TEST(CalibrationSearch, RoughNonMonotoneResponseIsBracketedNotAbandoned) {
+  // What the twin does with two seeds: adhesion grows with |f0| overall but jumps ±15 %
+  // from one f0 to the next (chaotic packings), so a local secant can point backwards.
+  // The search must bracket and bisect instead of stopping, and end within 5 %.
+  const std::vector<CalibrationTarget> t{{"sandy loam", 15, 1.275}, {"sandy loam", 20, 1.765}};
+  int calls = 0;
+  auto twin = [&](const CalibrationTarget&, double dg, double f0) {
+    ++calls;
+    Evaluation e;
+    e.seeds = 2;
+    const double x = std::abs(f0);
+    e.adhesive_mean_n = 4.0 * x * (1.0 + 0.15 * std::sin(3.0e4 * x)) * (0.8 + 0.2 * dg);
+    e.adhesive_sd_n = 0.0;  // no noise stop: only the tolerance ends a condition early
+    return e;
+  };
+  SearchOptions o;
+  o.bounds.pull_off_min_n = -1.0;
+  o.rel_tol = 0.03;
+  const auto r = calibrate_search(t, o, twin);
+  for (const auto& f : r.fits) {
+    EXPECT_LE(std::abs(f.rel_error), 0.05) << f.target.water_content_pct << ": " << f.note;
+    EXPECT_EQ(f.note.find("no progress"), std::string::npos) << f.note;
+  }
+  EXPECT_EQ(r.evaluations, static_cast<std::size_t>(calls));
+}

@@ -65,6 +65,8 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
   out << "calibrate '" << name << "': " << targets.size() << " conditions at " << o.speed_mm_min
       << " mm/min (" << method.name << "), " << o.seeds << " seeds each, extraction speed-up x"
       << o.twin.extraction_speedup << (o.twin.extraction_speedup == 1.0 ? " (real 5 mm/min)" : " (quasi-static, opt-in)")
+      << "; dgamma and f0 on " << (o.twin.apply_to == "soil" ? "particle-particle and particle-tool" : "particle-tool")
+      << " contacts"
       << "\n  bounds: surface energy " << o.search.bounds.surface_energy_min_j_m2 << ".."
       << o.search.bounds.surface_energy_max_j_m2 << " J/m^2, f0 " << o.search.bounds.pull_off_min_n << ".."
       << o.search.bounds.pull_off_max_n << " N; stop at " << 100 * o.search.rel_tol << " % or "
@@ -83,8 +85,8 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
     const auto key = std::make_pair(t.texture, t.water_content_pct);
     const MeasuredCondition& m = *by_key.at(key);
     auto& b = beds[key];
+    const auto t0 = std::chrono::steady_clock::now();
     if (b.empty()) {
-      const auto t0 = std::chrono::steady_clock::now();
       b = sim::settle_beds(twin_params_for(t.texture, o.twin), m.specimen, seeds, o.twin.threads);
       beds_settled += b.size();
       settle_wall_s += seconds_since(t0);
@@ -94,9 +96,10 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
           << b.front().particle_count << " particles, bulk density within " << dens_err << " % of "
           << b.front().target_bulk_density_g_cm3 << " g/cm^3) in " << seconds_since(t0) << " s\n";
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto params = twin_params_for(t.texture, o.twin, ToolParameters{dg, f0, false});
-    const auto runs = sim::run_on_beds(b, params, method, o.twin.threads);
+    const auto t1 = std::chrono::steady_clock::now();
+    const ToolParameters tool{dg, f0, false};
+    const auto params = twin_params_for(t.texture, o.twin, tool);
+    const auto runs = run_condition(t.texture, m.specimen, method, o.twin, tool, seeds, &b);
     Evaluation e;
     e.seeds = runs.size();
     std::vector<double> adh, comp;
@@ -124,7 +127,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
     e.adhesive_sd_n = sa.sd;
     e.compressive_mean_n = sc.mean;
     e.compressive_sd_n = sc.sd;
-    e.wall_s = seconds_since(t0);
+    e.wall_s = seconds_since(t1);
     return e;
   };
 
@@ -149,6 +152,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
   c.seeds = o.seeds;
   c.extraction_speedup = o.twin.extraction_speedup;
   c.params_overlay_json = overlay_json(o.twin);
+  c.applies_to = o.twin.apply_to;
   c.surface_energy_min_j_m2 = o.search.bounds.surface_energy_min_j_m2;
   c.surface_energy_max_j_m2 = o.search.bounds.surface_energy_max_j_m2;
   c.pull_off_min_n = o.search.bounds.pull_off_min_n;

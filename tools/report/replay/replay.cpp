@@ -76,6 +76,7 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
 
   TwinOptions twin = o.twin;
   if (o.speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
+  twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
   if (twin.params_file.empty() && twin.set.empty()) {
     const auto from_cal = options_from_overlay_json(cal.params_overlay_json, twin.extraction_speedup);
     twin.params_file = from_cal.params_file;
@@ -92,7 +93,7 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
       << "; " << seeds.size() << " seeds, extraction speed-up x" << twin.extraction_speedup << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
-  const auto runs = sim::run_seeds(params, meth->method, spec->specimen, seeds, twin.threads);
+  const auto runs = run_condition(spec->specimen.texture, spec->specimen, meth->method, twin, rep.tool, seeds);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const common::Curve measured = common::align(store.load_raw(trial_id));

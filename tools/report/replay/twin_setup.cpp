@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
 
 #include "rig/report/reference.hpp"
 
@@ -41,16 +42,22 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
     p.set(kv.substr(0, eq), kv.substr(eq + 1));
   }
   p.replay.extraction_speedup = o.extraction_speedup;
+  if (o.apply_to != "soil" && o.apply_to != "tool")
+    throw std::invalid_argument("--apply-to must be 'soil' or 'tool' (got '" + o.apply_to + "')");
   if (tool) {
     p.particle_tool.surface_energy_j_m2 = tool->surface_energy_j_m2;
     p.particle_tool.pull_off_force_n = tool->pull_off_force_n;
+    if (o.apply_to == "soil") {
+      p.particle_particle.surface_energy_j_m2 = tool->surface_energy_j_m2;
+      p.particle_particle.pull_off_force_n = tool->pull_off_force_n;
+    }
   }
   sim::validate(p);
   return p;
 }
 
 std::string overlay_json(const TwinOptions& o) {
-  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}};
+  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", o.apply_to}};
   return j.dump();
 }
 
@@ -60,6 +67,7 @@ TwinOptions options_from_overlay_json(const std::string& text, double extraction
   const auto j = nlohmann::json::parse(text.empty() ? "{}" : text);
   o.params_file = j.value("file", "");
   if (j.contains("set")) o.set = j["set"].get<std::vector<std::string>>();
+  o.apply_to = j.value("apply_to", "soil");
   return o;
 }
 
@@ -74,6 +82,28 @@ common::TestMethod method_for_speed(double speed) {
   m.description = "paper protocol at " + std::string(buf + 7) + " mm/min penetration";
   common::validate(m);
   return m;
+}
+
+std::vector<sim::TwinRun> run_condition(const std::string& texture, const common::Specimen& specimen,
+                                        const common::TestMethod& method, const TwinOptions& o,
+                                        const ToolParameters& tool, const std::vector<std::uint64_t>& seeds,
+                                        std::vector<sim::Bed>* cache) {
+  std::vector<sim::Bed> local;
+  std::vector<sim::Bed>& beds = cache ? *cache : local;
+  if (beds.empty()) beds = sim::settle_beds(twin_params_for(texture, o), specimen, seeds, o.threads);
+  const auto params = twin_params_for(texture, o, tool);
+  // The beds were settled before the calibrated cohesion applies (see TwinOptions): the
+  // twin's warning that particle_particle differs from the bed's is expected.
+  const auto level = spdlog::get_level();
+  if (o.apply_to == "soil") spdlog::set_level(spdlog::level::err);
+  try {
+    auto runs = sim::run_on_beds(beds, params, method, o.threads);
+    spdlog::set_level(level);
+    return runs;
+  } catch (...) {
+    spdlog::set_level(level);
+    throw;
+  }
 }
 
 std::vector<std::uint64_t> seed_list(std::size_t n, std::uint64_t first_seed) {

@@ -41,6 +41,7 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
   rep.calibration = cal.name;
   TwinOptions twin = o.twin;
   if (o.speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
+  twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
   if (twin.params_file.empty() && twin.set.empty()) {
     const auto c = options_from_overlay_json(cal.params_overlay_json, twin.extraction_speedup);
     twin.params_file = c.params_file;
@@ -109,7 +110,7 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
       const auto params = twin_params_for(m.texture, twin, r.tool);
       const auto method = method_for_speed(m.penetration_speed_mm_min);
       const db::Id method_id = store.ensure_method(method);
-      const auto runs = sim::run_seeds(params, method, m.specimen, seeds, twin.threads);
+      const auto runs = run_condition(m.texture, m.specimen, method, twin, r.tool, seeds);
       std::vector<double> adh, comp;
       const std::string pj = params.to_json();
       for (const auto& run : runs) {

@@ -33,15 +33,21 @@ json fit_json(const common::FitMetrics& m) {
   return {{"n", m.n}, {"r2", m.r2}, {"pearson_r2", m.pearson_r2}, {"rmse", m.rmse}, {"mae", m.mae},
           {"mape_pct", m.mape_pct}, {"mean_bias", m.mean_bias}};
 }
+// JSON has no infinities: nlohmann writes a non-finite number (R² = -inf for constant
+// measurements) as null; read null back as NaN.
+double num(const json& j, const char* key) {
+  if (!j.contains(key) || j[key].is_null()) return std::nan("");
+  return j[key].get<double>();
+}
 common::FitMetrics fit_from(const json& j) {
   common::FitMetrics m;
   m.n = j.value("n", std::size_t{0});
-  m.r2 = j.value("r2", 0.0);
-  m.pearson_r2 = j.value("pearson_r2", 0.0);
-  m.rmse = j.value("rmse", 0.0);
-  m.mae = j.value("mae", 0.0);
-  m.mape_pct = j.value("mape_pct", 0.0);
-  m.mean_bias = j.value("mean_bias", 0.0);
+  m.r2 = num(j, "r2");
+  m.pearson_r2 = num(j, "pearson_r2");
+  m.rmse = num(j, "rmse");
+  m.mae = num(j, "mae");
+  m.mape_pct = num(j, "mape_pct");
+  m.mean_bias = num(j, "mean_bias");
   return m;
 }
 json quad_json(const std::optional<common::QuadraticFit>& q) {
@@ -152,6 +158,7 @@ std::string to_json(const Calibration& c) {
             {"method", c.method_name},
             {"seeds", c.seeds},
             {"extraction_speedup", c.extraction_speedup},
+            {"applies_to", c.applies_to},
             {"params_overlay", json::parse(c.params_overlay_json.empty() ? "{}" : c.params_overlay_json)},
             {"bounds",
              {{"surface_energy_min_j_m2", c.surface_energy_min_j_m2},
@@ -190,6 +197,7 @@ Calibration calibration_from_json(const std::string& text) {
     c.method_name = j.value("method", "");
     c.seeds = j.value("seeds", std::size_t{0});
     c.extraction_speedup = j.value("extraction_speedup", 1.0);
+    c.applies_to = j.value("applies_to", "soil");
     c.params_overlay_json = j.contains("params_overlay") ? j["params_overlay"].dump() : "{}";
     key = "bounds";
     if (j.contains("bounds")) {
@@ -239,6 +247,7 @@ Calibration calibration_from_json(const std::string& text) {
     c.wall_s = j.value("wall_s", 0.0);
     c.build_id = j.value("build_id", "");
     c.created_at = j.value("created_at", "");
+    key = "adhesion_fit";
     if (j.contains("adhesion_fit")) c.adhesion_fit = fit_from(j["adhesion_fit"]);
     if (j.contains("compression_fit")) c.compression_fit = fit_from(j["compression_fit"]);
     return c;

@@ -22,35 +22,52 @@ bool close_enough(const Evaluation& e, double target, const SearchOptions& o) {
   return err <= std::max(o.rel_tol * target, o.noise_stop * standard_error(e));
 }
 
-// Next x from the evaluations so far: least-squares line through the (up to) three points
-// whose adhesion is nearest the target; when that is not usable (one point, no spread in
-// x, non-increasing slope — noise or a flat response), `fallback` gives the step.
-template <typename Fallback>
-double next_x(const std::vector<Point>& pts, double target, Fallback fallback) {
-  std::vector<Point> near = pts;
-  std::sort(near.begin(), near.end(),
-            [&](const Point& l, const Point& r) { return std::abs(l.a - target) < std::abs(r.a - target); });
-  if (near.size() > 3) near.resize(3);
-  if (near.size() >= 2) {
-    double mx = 0, ma = 0;
-    for (const auto& p : near) mx += p.x, ma += p.a;
-    mx /= near.size();
-    ma /= near.size();
-    double sxx = 0, sxa = 0;
-    for (const auto& p : near) sxx += (p.x - mx) * (p.x - mx), sxa += (p.x - mx) * (p.a - ma);
-    if (sxx > 1e-30) {
-      const double q = sxa / sxx;
-      if (q > 1e-12) return mx + (target - ma) / q;
-    }
-  }
-  return fallback(near.front());
-}
-
 // A step smaller than 0.2 % of the value (or 1e-4 of the range) is a repeat: the answer
 // there is known (common random numbers make a re-run return the same numbers).
 bool already_tried(const std::vector<Point>& pts, double x, double range) {
   return std::any_of(pts.begin(), pts.end(),
                      [&](const Point& p) { return std::abs(p.x - x) <= std::max(2e-3 * std::abs(x), 1e-4 * range); });
+}
+
+// Next x from the evaluations so far (adhesion assumed to grow with x overall, but rough
+// point to point: chaotic packings):
+//  1. the least-squares line through ALL evaluations (averaging the roughness; a two-point
+//     secant would chase it), if its slope is positive and its root is a new point inside
+//     the current bracket;
+//  2. otherwise, with a bracket (an evaluation below and one above the target), bisect the
+//     tightest bracket;
+//  3. otherwise expand from the extreme evaluation in the needed direction by the
+//     proportional model (at least x1.3 / at most /1.3), clamped to [lo, hi].
+double next_x(const std::vector<Point>& pts, double target, double lo, double hi, double range,
+              bool (*tried)(const std::vector<Point>&, double, double)) {
+  double below = -1, above = -1;  // tightest bracket: largest x below target, smallest x above
+  for (const auto& p : pts) {
+    if (p.a < target && (below < 0 || p.x > below)) below = p.x;
+    if (p.a >= target && (above < 0 || p.x < above)) above = p.x;
+  }
+  const bool bracket = below >= 0 && above >= 0 && below < above;
+  if (pts.size() >= 2) {
+    double mx = 0, ma = 0;
+    for (const auto& p : pts) mx += p.x, ma += p.a;
+    mx /= pts.size();
+    ma /= pts.size();
+    double sxx = 0, sxa = 0;
+    for (const auto& p : pts) sxx += (p.x - mx) * (p.x - mx), sxa += (p.x - mx) * (p.a - ma);
+    if (sxx > 1e-30 && sxa / sxx > 1e-12) {
+      const double x = std::clamp(mx + (target - ma) / (sxa / sxx), lo, hi);
+      const bool inside = !bracket || (x > below && x < above);
+      if (inside && !tried(pts, x, range)) return x;
+    }
+  }
+  if (bracket) return 0.5 * (below + above);
+  if (below >= 0) {  // everything is below the target: go up from the largest x
+    const auto& p = *std::max_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; });
+    const double f = p.a > 0 ? std::max(target / p.a, 1.3) : 2.0;
+    return std::clamp(p.x * f, lo, hi);
+  }
+  const auto& p = *std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; });
+  const double f = p.a > 0 ? std::min(target / p.a, 1.0 / 1.3) : 0.5;
+  return std::clamp(p.x * f, lo, hi);
 }
 
 }  // namespace
@@ -164,9 +181,9 @@ SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, con
         reason = "tolerance";
         break;
       }
-      double nx = next_x(pts, t.adhesive_n, [&](const Point& p) {
-        return p.a > 0 ? p.x * t.adhesive_n / p.a : p.x * 2.0;  // proportional model through 0
-      });
+      // First step: the proportional model through 0 (adhesion ~ |f0|); then next_x.
+      double nx = pts.size() == 1 ? (e.adhesive_mean_n > 0 ? x * t.adhesive_n / e.adhesive_mean_n : 2 * x)
+                                  : next_x(pts, t.adhesive_n, x_lo, x_hi, x_hi - x_lo, &already_tried);
       nx = std::clamp(nx, x_lo, x_hi);
       if (already_tried(pts, nx, x_hi - x_lo)) {
         const double a_at = std::max_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
@@ -199,10 +216,14 @@ SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, con
             reason = "tolerance (surface energy moved, f0 at bound)";
             break;
           }
-          double ng = next_x(gp, t.adhesive_n, [&](const Point& p) {
-            // No usable slope yet: halve the remaining interval in the needed direction.
-            return p.a < t.adhesive_n ? p.x + 0.5 * (hi - p.x) : lo + 0.5 * (p.x - lo);
-          });
+          double ng;
+          if (gp.size() == 1) {
+            // No slope yet: halve the remaining interval in the needed direction.
+            const auto& p = gp.front();
+            ng = p.a < t.adhesive_n ? p.x + 0.5 * (hi - p.x) : lo + 0.5 * (p.x - lo);
+          } else {
+            ng = next_x(gp, t.adhesive_n, lo, hi, hi - lo, &already_tried);
+          }
           ng = std::clamp(ng, lo, hi);
           if (already_tried(gp, ng, hi - lo)) {
             reason = "f0 and surface energy at bounds";

@@ -50,7 +50,8 @@ struct Calibration {
   std::string method_name;             // the protocol the twin replayed ("paper-500")
   std::size_t seeds = 0;
   double extraction_speedup = 1.0;     // TwinParams::replay.extraction_speedup used
-  std::string params_overlay_json;     // extra twin parameters (--params/--set), "{}" if none
+  std::string params_overlay_json;     // extra twin parameters (--params/--set/--apply-to), "{}" if none
+  std::string applies_to = "soil";     // TwinOptions::apply_to
   double surface_energy_min_j_m2 = 0, surface_energy_max_j_m2 = 0, pull_off_min_n = 0, pull_off_max_n = 0;
   double rel_tol = 0;
   std::vector<CalibratedCondition> conditions;

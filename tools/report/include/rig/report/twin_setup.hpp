@@ -10,11 +10,25 @@
 
 #include "rig/common/method.hpp"
 #include "rig/report/calibration_model.hpp"
+#include "rig/common/specimen.hpp"
 #include "rig/sim/params.hpp"
+#include "rig/sim/twin.hpp"
 
 namespace rig::report {
 
+// Which contacts the calibrated surface energy and f0 are applied to:
+//  - soil (default): particle-tool AND particle-particle. The paper calibrates "the EEPA
+//    parameters" (Table 5) and carries the water-content dependence by the surface energy
+//    (section 2.5). In this twin the cone's adhesion during extraction is limited by how
+//    strongly the bed holds the particles that stick to the cone, so tool-only parameters
+//    saturate far below Table 10 (measured: 0.3-0.6 N at f0 = -0.15 ... -1 N on loam 25 %,
+//    target 2.16 N), while soil-wide ones reach it (1.3-1.7 N at -0.5 N, 2.5-3.8 N at -1.5 N).
+//  - tool: particle-tool only, the paper's literal wording in section 2.4.
+// Beds are always settled with the texture's base parameters (one bed per seed, reused by
+// every evaluation: common random numbers); the calibrated cohesion acts from the start
+// of the replay.
 struct TwinOptions {
+  std::string apply_to = "soil";      // soil | tool
   std::string params_file;            // TOML or JSON overlay (TwinParams::from_file rules)
   std::vector<std::string> set;       // "key=value" overlays, applied after the file
   // TwinParams::replay.extraction_speedup: 1 = the real 5 mm/min (default, no silent
@@ -36,6 +50,14 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
 // The overlay as one JSON object (for the calibration record): {"file":..., "set":[...]}.
 std::string overlay_json(const TwinOptions& o);
 TwinOptions options_from_overlay_json(const std::string& json, double extraction_speedup);
+
+// settle_beds with the base parameters (unless beds_cache already holds them), then
+// run_on_beds with the tool parameters applied (the twin's "bed parameters differ" warning
+// is expected with apply_to = soil and silenced).
+std::vector<sim::TwinRun> run_condition(const std::string& texture, const common::Specimen& specimen,
+                                        const common::TestMethod& method, const TwinOptions& o,
+                                        const ToolParameters& tool, const std::vector<std::uint64_t>& seeds,
+                                        std::vector<sim::Bed>* beds_cache = nullptr);
 
 // The protocol for a penetration speed: the built-in paper-<speed> if there is one, else
 // paper-500 with that speed (named "custom-<speed>").

@@ -49,6 +49,17 @@ std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::option
                                                    const std::string& source = "auto");
 
 // ---- calibrate ----
+// The search's defaults for this twin: the paper's Δγ range 0.1–1.0 J/m² (§3.2.2) and f0
+// from −0.01 N down to −1.0 N. The paper's f0 range stops at −0.15 N (EDEM); here f0 acts on
+// the soil's own contacts too (TwinOptions::apply_to) and this twin needs about −0.5 N for
+// 1.5 N of adhesion (loam 25 %), so −0.15 N could not reach Table 10's 1.8–2.2 N.
+// `--f0-min -0.15` restores the paper's range.
+inline SearchOptions default_calibration_search() {
+  SearchOptions s;
+  s.bounds.pull_off_min_n = -1.0;
+  return s;
+}
+
 struct CalibrateOptions {
   std::string name;                  // empty: "cal-<UTC timestamp>"
   double speed_mm_min = 500;         // calibration speed (paper §3.2.1)
@@ -56,7 +67,7 @@ struct CalibrateOptions {
   std::uint64_t first_seed = 1;
   std::string source = "auto";
   std::vector<std::string> textures; // empty: all
-  SearchOptions search;
+  SearchOptions search = default_calibration_search();
   TwinOptions twin;
   bool activate = true;
   bool store_runs = true;
