@@ -69,14 +69,23 @@ std::string daemon_section(const std::string& extra) {
 }
 }  // namespace
 
-void RigTest::start_daemon(const std::string& extra) {
+std::string RigTest::write_daemon_config(const std::string& extra) {
   const auto cfg = dir_ / "rigd.toml";
   std::ofstream(cfg) << "[storage]\ndatabase = \"" << db_path_ << "\"\nrecovery_dir = \""
                      << (dir_ / "recovery").string() << "\"\n"
                      << "[control]\nsocket = \"" << socket_path_ << "\"\n"
                      << daemon_section(extra) << "\n";
-  rigd_ = std::make_unique<Child>(std::vector<std::string>{RIGD_BIN, "--config", cfg.string()},
+  return cfg.string();
+}
+
+void RigTest::start_daemon(const std::string& extra) {
+  const auto cfg = write_daemon_config(extra);
+  rigd_ = std::make_unique<Child>(std::vector<std::string>{RIGD_BIN, "--config", cfg},
                                   (dir_ / "rigd.log").string());
+  wait_serving();
+}
+
+void RigTest::wait_serving() {
   // Serving = a connection is accepted (a killed daemon's stale socket file is not enough).
   bool serving = false;
   for (int i = 0; i < 200 && !serving && rigd_->running(); ++i) {

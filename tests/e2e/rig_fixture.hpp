@@ -27,6 +27,11 @@ class RigTest : public ::testing::Test {
   // Emulator TOML (top-level keys are added by the fixture).
   void start_emulator(const std::string& toml = "");
   void start_daemon(const std::string& extra_toml = "");
+  // The pieces of start_daemon, for tests that spawn rigd themselves (a wrapper, an
+  // environment): writes rigd.toml and returns its path; waits until rigd_ accepts a
+  // connection on the control socket.
+  std::string write_daemon_config(const std::string& extra_toml = "");
+  void wait_serving();
   void stop_daemon(int sig = SIGTERM);
   // Waits until rigd says both instruments are connected and the frame rate is known.
   nlohmann::json wait_connected(std::chrono::seconds timeout = std::chrono::seconds(15));

@@ -4,6 +4,35 @@
 # instrumentation sees them. Each target also gets a ctest entry (label "fuzz") that
 # fuzzes for RIG_FUZZ_SECONDS seconds from the seed corpus in corpus/<target>/; new inputs
 # go to the build tree, never into the source tree.
+
+# Replays of the seed corpora and of regressions/<target>/ (inputs that once crashed a
+# target, kept forever) through replay_main.cpp: ordinary tests in every build (label
+# unit), so the sanitizer preset runs them too. The wire targets link rig::daq, the rigd
+# ones rigd_core, the method one rig::common.
+set(RIG_FUZZ_REPLAY_WIRE fuzz_cas22 fuzz_cas10 fuzz_and18 fuzz_ci600_reply fuzz_indicator_framer fuzz_esm303_reply)
+set(RIG_FUZZ_REPLAY_RIGD fuzz_rigd_config fuzz_control_request)
+set(RIG_FUZZ_REPLAY_COMMON fuzz_method_json)
+function(rig_fuzz_replay t lib)
+  add_executable(${t}_replay ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
+  target_link_libraries(${t}_replay PRIVATE ${lib})
+  add_test(NAME ${t}_replay COMMAND ${t}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}
+                                                ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
+  set_tests_properties(${t}_replay PROPERTIES LABELS unit TIMEOUT 120)
+endfunction()
+if(TARGET rig_daq)
+  foreach(t ${RIG_FUZZ_REPLAY_WIRE})
+    rig_fuzz_replay(${t} rig::daq)
+  endforeach()
+endif()
+if(TARGET rigd_core)
+  foreach(t ${RIG_FUZZ_REPLAY_RIGD})
+    rig_fuzz_replay(${t} rigd_core)
+  endforeach()
+endif()
+foreach(t ${RIG_FUZZ_REPLAY_COMMON})
+  rig_fuzz_replay(${t} rig::common)
+endforeach()
+
 if(NOT RIG_FUZZ)
   return()
 endif()
@@ -22,15 +51,29 @@ target_include_directories(rig_daq_wire_fuzz PUBLIC
   ${CMAKE_SOURCE_DIR}/daq/include $<TARGET_PROPERTY:rig_common,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(rig_daq_wire_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})
 
-foreach(t ${RIG_FUZZ_TARGETS})
+# The rigd readers (config, control protocol) and the method JSON reader, likewise
+# instrumented (they are small: compiled again rather than instrumenting all of common).
+add_library(rig_readers_fuzz STATIC
+  ${CMAKE_SOURCE_DIR}/tools/rigd/config.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_protocol.cpp
+  ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/paths.cpp)
+target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rigd ${CMAKE_SOURCE_DIR}/common/include)
+target_link_libraries(rig_readers_fuzz PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_compile_options(rig_readers_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})
+set(RIG_FUZZ_READER_TARGETS fuzz_rigd_config fuzz_method_json fuzz_control_request)
+
+foreach(t ${RIG_FUZZ_TARGETS} ${RIG_FUZZ_READER_TARGETS})
   add_executable(${t} ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-  target_link_libraries(${t} PRIVATE rig_daq_wire_fuzz)
+  if(t IN_LIST RIG_FUZZ_READER_TARGETS)
+    target_link_libraries(${t} PRIVATE rig_readers_fuzz)
+  else()
+    target_link_libraries(${t} PRIVATE rig_daq_wire_fuzz)
+  endif()
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer ${RIG_FUZZ_FLAGS})
   target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${t})
   file(MAKE_DIRECTORY ${work})
   add_test(NAME ${t}
            COMMAND ${t} -max_total_time=${RIG_FUZZ_SECONDS} -print_final_stats=1
-                   ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+                   ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
   set_tests_properties(${t} PROPERTIES LABELS fuzz TIMEOUT 300)
 endforeach()

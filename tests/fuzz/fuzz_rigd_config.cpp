@@ -1,0 +1,32 @@
+// Fuzzes rigd's TOML configuration reader (tools/rigd/config.cpp, rig::rigd::parse_config).
+// Invariants: it either returns a configuration inside the documented ranges or throws a
+// std::runtime_error whose message starts with the source name (the file, and the line or
+// key after it: issue 5 §7 "clear errors naming the key and the line"). Any other
+// exception, a crash or a sanitizer report is a finding.
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "config.hpp"
+#include "fuzz_check.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const rig::rigd::Config c = rig::rigd::parse_config(text, "fuzz.toml");
+    FUZZ_CHECK(c.source == "fuzz.toml");
+    FUZZ_CHECK(c.commit_interval_ms >= 10 && c.commit_interval_ms <= 250);
+    FUZZ_CHECK(c.socket_mode >= 0 && c.socket_mode <= 0777);
+    static const std::set<int> bauds{1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200};
+    FUZZ_CHECK(bauds.count(c.indicator.baud) && bauds.count(c.stand.baud));
+    FUZZ_CHECK(c.safety.soft_lower_mm < c.safety.soft_upper_mm);
+    FUZZ_CHECK(c.safety.indicator_timeout_ms >= 50 && c.safety.stand_timeout_ms >= 50);
+    FUZZ_CHECK(c.indicator.device_id >= 0 && c.indicator.device_id <= 99);
+    FUZZ_CHECK(c.indicator.format == "cas22" || c.indicator.format == "cas10" || c.indicator.format == "and18");
+    FUZZ_CHECK(c.indicator.mode == "stream" || c.indicator.mode == "command");
+    FUZZ_CHECK(c.reconnect_interval_ms >= 50 && c.frame_rate_window_ms >= 200);
+  } catch (const std::runtime_error& e) {
+    FUZZ_CHECK(std::string(e.what()).rfind("fuzz.toml", 0) == 0);
+  }
+  return 0;
+}

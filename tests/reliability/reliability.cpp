@@ -1,0 +1,77 @@
+#include "reliability.hpp"
+
+#include <cstdlib>
+#include <ctime>
+
+namespace rig::reliability {
+
+common::TestMethod short_method() {
+  auto m = *common::find_builtin_method("paper-500");
+  m.name = "rel-short";
+  m.version = 1;
+  m.description = "reliability tests: 6 mm at 500 mm/min, out at 300 mm/min";
+  m.approach_speed_mm_min = 300.0;
+  m.penetration_depth_mm = 6.0;
+  m.extraction_speed_mm_min = 300.0;
+  m.extraction_overtravel_mm = 2.0;
+  m.return_speed_mm_min = 600.0;
+  m.return_height_mm = 2.0;
+  return m;
+}
+
+Counts read_counts(const std::string& db_path, std::int64_t trial_id) {
+  SQLite::Database db(db_path, SQLite::OPEN_READONLY, 5000);
+  SQLite::Transaction tx(db);  // one snapshot for all the counts
+  Counts c;
+  SQLite::Statement f(db, "SELECT count(*), coalesce(max(seq), -1), coalesce(max(mono_ns), 0) FROM force_samples WHERE trial_id = ?");
+  f.bind(1, trial_id);
+  f.executeStep();
+  c.force = f.getColumn(0).getInt64();
+  c.force_max_seq = f.getColumn(1).getInt64();
+  c.last_force_mono_ns = f.getColumn(2).getInt64();
+  SQLite::Statement p(db, "SELECT count(*), coalesce(max(seq), -1) FROM position_samples WHERE trial_id = ?");
+  p.bind(1, trial_id);
+  p.executeStep();
+  c.position = p.getColumn(0).getInt64();
+  c.position_max_seq = p.getColumn(1).getInt64();
+  SQLite::Statement e(db, "SELECT count(*) FROM phase_events WHERE trial_id = ?");
+  e.bind(1, trial_id);
+  e.executeStep();
+  c.phase = e.getColumn(0).getInt64();
+  SQLite::Statement t(db, "SELECT status, coalesce(abort_reason, '') FROM trials WHERE id = ?");
+  t.bind(1, trial_id);
+  if (t.executeStep()) {
+    c.status = t.getColumn(0).getString();
+    c.reason = t.getColumn(1).getString();
+  }
+  return c;
+}
+
+std::string integrity_check(const std::string& db_path) {
+  SQLite::Database db(db_path, SQLite::OPEN_READWRITE, 5000);
+  SQLite::Statement q(db, "PRAGMA integrity_check");
+  std::string out;
+  while (q.executeStep()) out += (out.empty() ? "" : "; ") + q.getColumn(0).getString();
+  return out;
+}
+
+std::string last_phase(const std::string& db_path, std::int64_t trial_id) {
+  SQLite::Database db(db_path, SQLite::OPEN_READONLY, 5000);
+  SQLite::Statement q(db, "SELECT phase FROM phase_events WHERE trial_id = ? ORDER BY seq DESC LIMIT 1");
+  q.bind(1, trial_id);
+  return q.executeStep() ? q.getColumn(0).getString() : std::string();
+}
+
+std::int64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
+}
+
+int env_int(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return fallback;
+  return std::atoi(v);
+}
+
+}  // namespace rig::reliability
