@@ -8,6 +8,16 @@ namespace {
 common::Error bad(const std::string& why) {
   return {std::make_error_code(std::errc::invalid_argument), why};
 }
+// At most max_bytes of s, cut at a character boundary: s is valid UTF-8 (the JSON parser
+// checked it) and so is the result. A cut inside a multi-byte character made the reply's
+// JSON dump throw, out of the event loop: one bad line killed rigd (tests/reliability,
+// ControlAccess; regression tests/fuzz/regressions/fuzz_control_request/).
+std::string utf8_prefix(const std::string& s, std::size_t max_bytes) {
+  if (s.size() <= max_bytes) return s;
+  std::size_t cut = max_bytes;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  return s.substr(0, cut);
+}
 }  // namespace
 
 common::Result<Request> parse_request(std::string_view line) {
@@ -25,7 +35,7 @@ common::Result<Request> parse_request(std::string_view line) {
     AbortRequest a{"rig abort"};
     if (auto r = j.find("reason"); r != j.end()) {
       if (!r->is_string()) return bad("key 'reason' must be a string");
-      a.reason = r->get<std::string>().substr(0, 200);
+      a.reason = utf8_prefix(r->get<std::string>(), 200);
     }
     return Request{a};
   }
@@ -40,11 +50,22 @@ common::Result<Request> parse_request(std::string_view line) {
     s.method = m->get<std::string>();
     if (auto o = j.find("operator"); o != j.end()) {
       if (!o->is_string()) return bad("key 'operator' must be a string");
-      s.operator_name = o->get<std::string>().substr(0, 100);
+      s.operator_name = utf8_prefix(o->get<std::string>(), 100);
     }
     return Request{s};
   }
-  return bad("unknown command '" + c.substr(0, 40) + "' (status, start, abort, subscribe)");
+  if (c == "inject") {
+    auto st = j.find("storage");
+    if (st == j.end() || !st->is_string()) return bad("missing string key 'storage'");
+    const std::string v = st->get<std::string>();
+    InjectRequest in;
+    if (v == "readonly") in.storage = InjectRequest::Storage::readonly;
+    else if (v == "full") in.storage = InjectRequest::Storage::full;
+    else if (v == "clear") in.storage = InjectRequest::Storage::clear;
+    else return bad("key 'storage' must be readonly, full or clear");
+    return Request{in};
+  }
+  return bad("unknown command '" + utf8_prefix(c, 40) + "' (status, start, abort, subscribe)");
 }
 
 }  // namespace rig::rigd

@@ -122,13 +122,22 @@ void ControlSession::read() {
     std::string line(asio::buffers_begin(buf_.data()), asio::buffers_begin(buf_.data()) + static_cast<long>(n) - 1);
     buf_.consume(n);
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    auto req = parse_request(line);
-    if (!req) {
-      nlohmann::json j{{"ok", false}, {"error", req.error().message}};
-      send(j.dump());
-    } else {
-      if (std::holds_alternative<SubscribeRequest>(*req)) server_.subscribe(self);
-      send(server_.handle(*req, *this));
+    // Nothing a client sends may take the daemon down: an exception out of this handler
+    // would leave io_context::run() and end rigd mid-trial. Replies are dumped with
+    // invalid UTF-8 replaced (a port path or a message from the system may carry any byte).
+    try {
+      auto req = parse_request(line);
+      if (!req) {
+        nlohmann::json j{{"ok", false}, {"error", req.error().message}};
+        send(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+      } else {
+        if (std::holds_alternative<SubscribeRequest>(*req)) server_.subscribe(self);
+        send(server_.handle(*req, *this));
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("control client uid {}: request failed: {}", uid_, e.what());
+      nlohmann::json j{{"ok", false}, {"error", std::string("internal error: ") + e.what()}};
+      send(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     }
     read();
   });
