@@ -56,8 +56,11 @@ class Reader {
   void integer(const toml::table* t, const std::string& sect, const char* key, int& out, long lo, long hi) {
     if (!t) return;
     if (const toml::node* n = t->get(key)) {
+      // is_integer() first: toml++'s value<int64_t>() on a float node is a bare cast,
+      // undefined behaviour for 4807E190 (fuzz_rigd_config, tests/fuzz/regressions).
+      if (!n->is_integer()) fail(src_, n, sect + "." + key, "must be an integer");
       auto v = n->value<std::int64_t>();
-      if (!v || !n->is_integer()) fail(src_, n, sect + "." + key, "must be an integer");
+      if (!v) fail(src_, n, sect + "." + key, "must be an integer");
       if (*v < lo || *v > hi)
         fail(src_, n, sect + "." + key, std::to_string(*v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       out = static_cast<int>(*v);

@@ -5,6 +5,9 @@
 //   {"cmd":"start","specimen_id":3,"method":"paper-500","operator":"kim"}
 //   {"cmd":"abort","reason":"operator"}
 //   {"cmd":"subscribe"}            live samples, phases and the end of each trial
+//   {"cmd":"inject","storage":"readonly"|"full"|"clear"}
+//                                  fault injection for the reliability tests (issue 4 §2):
+//                                  refused unless rigd runs with RIGD_FAULT_INJECTION=1
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -27,8 +30,11 @@ struct AbortRequest {
   std::string reason;
 };
 struct SubscribeRequest {};
+struct InjectRequest {
+  enum class Storage { readonly, full, clear } storage = Storage::clear;
+};
 
-using Request = std::variant<StatusRequest, StartRequest, AbortRequest, SubscribeRequest>;
+using Request = std::variant<StatusRequest, StartRequest, AbortRequest, SubscribeRequest, InjectRequest>;
 
 // Errors name what is wrong ("missing key 'method'", "message over 4096 bytes", ...).
 common::Result<Request> parse_request(std::string_view line);

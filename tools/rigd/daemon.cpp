@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <SQLiteCpp/SQLiteCpp.h>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -213,7 +215,7 @@ void Daemon::on_force(const common::ForceSample& raw) {
     json j{{"event", "sample"}, {"trial_id", t.id}, {"phase", common::to_string(t.runner.phase())},
            {"depth_mm", t.runner.depth_mm()}, {"force_n", s.force_n}, {"travel_mm", last_travel_mm_},
            {"t_s", (s.mono_ns - t.started_mono_ns) * 1e-9}};
-    control_.broadcast(j.dump());
+    control_.broadcast(j.dump(-1, ' ', false, json::error_handler_t::replace));
   }
   finish_trial_if_done();
 }
@@ -304,7 +306,7 @@ void Daemon::execute_actions() {
     if (ev.phase == common::Phase::penetration && trial_->runner.contact_found())
       writer_->enqueue_contact(trial_->id, trial_->runner.contact_travel_mm(), trial_->runner.contact_mono_ns());
     spdlog::info("trial {}: {}", trial_->id, common::to_string(ev.phase));
-    control_.broadcast(json{{"event", "phase"}, {"trial_id", trial_->id}, {"phase", common::to_string(ev.phase)}}.dump());
+    control_.broadcast(json{{"event", "phase"}, {"trial_id", trial_->id}, {"phase", common::to_string(ev.phase)}}.dump(-1, ' ', false, json::error_handler_t::replace));
   }
 }
 
@@ -316,7 +318,9 @@ void Daemon::finish_trial_if_done() {
   writer_->finish_trial(id, ok ? db::TrialStatus::completed : db::TrialStatus::aborted, r.abort_reason(), unix_ns_now());
   LastTrial lt{id, ok ? "completed" : "aborted", r.abort_reason()};
   // The end of a trial is committed durably; results are computed from the stored raw samples.
-  if (writer_->flush_durable(std::chrono::seconds(3))) {
+  // Not while the writer is failing: the flush would only hold the event loop (and the
+  // watchdog, the control socket, the other instrument) for its whole timeout.
+  if (!writer_->failing() && writer_->flush_durable(std::chrono::seconds(3))) {
     try {
       auto res = store_->compute_results(id);
       lt.compressive_n = res.compressive_n;
@@ -332,7 +336,7 @@ void Daemon::finish_trial_if_done() {
   control_.broadcast(json{{"event", "finished"}, {"trial_id", id}, {"status", lt.status}, {"reason", lt.reason},
                           {"compressive_n", lt.compressive_n}, {"adhesive_n", lt.adhesive_n},
                           {"force_samples", trial_->n_force}, {"position_samples", trial_->n_position}}
-                         .dump());
+                         .dump(-1, ' ', false, json::error_handler_t::replace));
   last_trial_ = lt;
   trial_.reset();
 }
@@ -341,20 +345,49 @@ void Daemon::finish_trial_if_done() {
 
 std::string Daemon::handle(const Request& req, ControlSession&) {
   if (std::holds_alternative<StatusRequest>(req)) return status_json();
-  if (std::holds_alternative<SubscribeRequest>(req)) return json{{"ok", true}, {"subscribed", true}}.dump();
+  if (std::holds_alternative<SubscribeRequest>(req)) return json{{"ok", true}, {"subscribed", true}}.dump(-1, ' ', false, json::error_handler_t::replace);
   if (const auto* a = std::get_if<AbortRequest>(&req)) {
-    if (!trial_) return json{{"ok", false}, {"error", "no trial is running"}}.dump();
+    if (!trial_) return json{{"ok", false}, {"error", "no trial is running"}}.dump(-1, ' ', false, json::error_handler_t::replace);
     const db::Id id = trial_->id;
     trial_->runner.abort(a->reason, monotonic_ns_now());
     execute_actions();
     finish_trial_if_done();
-    return json{{"ok", true}, {"trial_id", id}, {"aborted", true}}.dump();
+    return json{{"ok", true}, {"trial_id", id}, {"aborted", true}}.dump(-1, ' ', false, json::error_handler_t::replace);
   }
+  if (const auto* in = std::get_if<InjectRequest>(&req)) return inject(*in);
   return start_trial(std::get<StartRequest>(req));
 }
 
+// Storage fault injection on the writer's own connection, for the reliability tests
+// (tests/reliability): SQLite's PRAGMA query_only makes every write fail with
+// SQLITE_READONLY, PRAGMA max_page_count (lowered to the current size) every growth with
+// SQLITE_FULL - what a read-only remount or a full disk do, without root. Off unless the
+// daemon was started with RIGD_FAULT_INJECTION=1 in its environment.
+std::string Daemon::inject(const InjectRequest& in) {
+  const char* on = std::getenv("RIGD_FAULT_INJECTION");
+  if (!on || std::string(on) != "1")
+    return json{{"ok", false}, {"error", "fault injection is off (start rigd with RIGD_FAULT_INJECTION=1)"}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string sql;
+  switch (in.storage) {
+    case InjectRequest::Storage::readonly: sql = "PRAGMA query_only = 1"; break;
+    case InjectRequest::Storage::full: sql = "PRAGMA max_page_count = 1"; break;
+    case InjectRequest::Storage::clear: sql = "PRAGMA query_only = 0; PRAGMA max_page_count = 1073741823"; break;
+  }
+  std::string error;
+  writer_->run_on_connection([&](SQLite::Database& db) {
+    try {
+      db.exec(sql);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  spdlog::warn("fault injection: {}{}", sql, error.empty() ? "" : " failed: " + error);
+  if (!error.empty()) return json{{"ok", false}, {"error", error}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  return json{{"ok", true}, {"injected", sql}}.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 std::string Daemon::start_trial(const StartRequest& r) {
-  auto refuse = [](const std::string& why) { return json{{"ok", false}, {"error", why}}.dump(); };
+  auto refuse = [](const std::string& why) { return json{{"ok", false}, {"error", why}}.dump(-1, ' ', false, json::error_handler_t::replace); };
   if (stopping_) return refuse("the daemon is stopping");
   if (trial_) return refuse("trial " + std::to_string(trial_->id) + " is running");
   if (!indicator_->is_open()) return refuse("the indicator is not connected (" + indicator_error_ + ")");
@@ -401,7 +434,7 @@ std::string Daemon::start_trial(const StartRequest& r) {
     ts.specimen_id = r.specimen_id;
     ts.method_id = store_->ensure_method(*method);
     ts.operator_name = r.operator_name;
-    ts.instrument_settings_json = settings.dump();
+    ts.instrument_settings_json = settings.dump(-1, ' ', false, json::error_handler_t::replace);
     id = store_->begin_trial(ts);
   } catch (const std::exception& e) {
     return refuse(std::string("database: ") + e.what());
@@ -412,7 +445,7 @@ std::string Daemon::start_trial(const StartRequest& r) {
                method->name, method->version, rate);
   trial_->runner.start(now);
   execute_actions();
-  return json{{"ok", true}, {"trial_id", id}, {"frame_rate_hz", rate}}.dump();
+  return json{{"ok", true}, {"trial_id", id}, {"frame_rate_hz", rate}}.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 std::string Daemon::status_json() {
@@ -432,7 +465,7 @@ std::string Daemon::status_json() {
   if (last_trial_)
     j["last_trial"] = {{"id", last_trial_->id}, {"status", last_trial_->status}, {"reason", last_trial_->reason},
                        {"compressive_n", last_trial_->compressive_n}, {"adhesive_n", last_trial_->adhesive_n}};
-  return j.dump();
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 int rigd_main(int argc, char** argv) {

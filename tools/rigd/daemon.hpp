@@ -58,6 +58,7 @@ class Daemon {
   std::string handle(const Request& r, ControlSession& s);
   std::string status_json();
   std::string start_trial(const StartRequest& r);
+  std::string inject(const InjectRequest& in);
   double frame_rate_hz() const;
 
   Config cfg_;
