@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", o.seeds, "seeds per evaluation")->capture_default_str();
   app.add_option("--extraction-speedup", o.twin.extraction_speedup, "quasi-static extraction speed-up (1 = real)")
       ->capture_default_str();
+  app.add_flag("--allow-unvalidated-speedup", o.twin.allow_unvalidated_speedup,
+               "allow a speed-up the twin has not validated (needed for any factor > 1 today)");
   app.add_option("--threads", o.twin.threads, "threads (<= 0: all cores)")->capture_default_str();
   app.add_option("--max-evals", o.search.max_evaluations_per_condition, "evaluations per condition at most")
       ->capture_default_str();

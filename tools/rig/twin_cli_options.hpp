@@ -19,6 +19,9 @@ inline void add_twin_options(CLI::App* cmd, rig::report::TwinOptions& t, bool sp
                     "opt-in quasi-static extraction speed-up factor (1 = the real 5 mm/min; see the twin's docs "
                     "and its 2 % test)")
         ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_flag("--allow-unvalidated-speedup", t.allow_unvalidated_speedup,
+                "use an extraction speed-up although the twin has not validated it (its adhesion peak then "
+                "differs from the real-speed one by more than 2 %)");
 }
 
 }  // namespace rig::cli

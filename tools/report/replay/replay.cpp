@@ -77,6 +77,8 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
   TwinOptions twin = o.twin;
   if (o.speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
   twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
+  twin.allow_unvalidated_speedup = twin.allow_unvalidated_speedup ||
+                                   options_from_overlay_json(cal.params_overlay_json, 1.0).allow_unvalidated_speedup;
   if (twin.params_file.empty() && twin.set.empty()) {
     const auto from_cal = options_from_overlay_json(cal.params_overlay_json, twin.extraction_speedup);
     twin.params_file = from_cal.params_file;

@@ -42,6 +42,7 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
     p.set(kv.substr(0, eq), kv.substr(eq + 1));
   }
   p.replay.extraction_speedup = o.extraction_speedup;
+  if (o.allow_unvalidated_speedup) p.replay.allow_unvalidated_speedup = true;
   if (o.apply_to != "soil" && o.apply_to != "tool")
     throw std::invalid_argument("--apply-to must be 'soil' or 'tool' (got '" + o.apply_to + "')");
   if (tool) {
@@ -57,7 +58,8 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
 }
 
 std::string overlay_json(const TwinOptions& o) {
-  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", o.apply_to}};
+  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", o.apply_to},
+                      {"allow_unvalidated_speedup", o.allow_unvalidated_speedup}};
   return j.dump();
 }
 
@@ -68,6 +70,7 @@ TwinOptions options_from_overlay_json(const std::string& text, double extraction
   o.params_file = j.value("file", "");
   if (j.contains("set")) o.set = j["set"].get<std::vector<std::string>>();
   o.apply_to = j.value("apply_to", "soil");
+  o.allow_unvalidated_speedup = j.value("allow_unvalidated_speedup", false);
   return o;
 }
 

@@ -42,6 +42,8 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
   TwinOptions twin = o.twin;
   if (o.speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
   twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
+  twin.allow_unvalidated_speedup = twin.allow_unvalidated_speedup ||
+                                   options_from_overlay_json(cal.params_overlay_json, 1.0).allow_unvalidated_speedup;
   if (twin.params_file.empty() && twin.set.empty()) {
     const auto c = options_from_overlay_json(cal.params_overlay_json, twin.extraction_speedup);
     twin.params_file = c.params_file;

@@ -34,6 +34,10 @@ struct TwinOptions {
   // TwinParams::replay.extraction_speedup: 1 = the real 5 mm/min (default, no silent
   // speed-up). The twin's slow test bounds the adhesion-peak change of its documented factor.
   double extraction_speedup = 1.0;
+  // rig::sim refuses a speed-up its test has not validated (within 2 % of the real-speed
+  // adhesion peak) unless told; this is that explicit permission (stored with the
+  // calibration, so replay/validate reuse it).
+  bool allow_unvalidated_speedup = false;
   int threads = 0;                    // seeds in parallel; <= 0: all cores
   std::size_t stored_curve_points = 800;  // curves stored per run (common::decimate)
 };
