@@ -60,6 +60,7 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   auto store = rig::db::Store::open(db.string(), rig::db::OpenMode::read_only);
   const auto cal = rig::report::load_calibration(store);
   EXPECT_EQ(cal.name, "e2e");
+  EXPECT_DOUBLE_EQ(cal.pull_off_min_n, rig::report::default_calibration_search().bounds.pull_off_min_n);
   ASSERT_EQ(cal.conditions.size(), 12u);
   EXPECT_GE(cal.adhesion_fit.r2, 0.93);
   EXPECT_LE(cal.adhesion_fit.rmse, 0.1);
@@ -67,8 +68,8 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   std::map<std::string, std::map<double, double>> dg;
   for (const auto& k : cal.conditions) {
     dg[k.texture][k.water_content_pct] = k.surface_energy_j_m2;
-    EXPECT_GE(k.pull_off_force_n, -0.15);
-    EXPECT_LE(k.pull_off_force_n, -0.01);
+    EXPECT_GE(k.pull_off_force_n, cal.pull_off_min_n);  // the default bounds (workflows.hpp)
+    EXPECT_LE(k.pull_off_force_n, cal.pull_off_max_n);
     EXPECT_EQ(k.run_ids.size(), static_cast<std::size_t>(std::stoi(seeds)));
   }
   for (const auto& [tex, m] : dg) {

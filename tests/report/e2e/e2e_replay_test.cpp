@@ -84,7 +84,9 @@ TEST(EndToEnd, ReplayStoresRunsLinkedToTheTrialAndWritesTheOverlay) {
   EXPECT_EQ(runs[0].purpose, "replay");
   EXPECT_TRUE(runs[0].calibration_id.has_value());
   EXPECT_GT(runs[0].compressive_n, 0.0);
-  EXPECT_NEAR(rep.measured.compressive_n, 60.0, 1e-9);
+  // The sample at 3.6 s carries the extraction phase (an event at or before its time wins,
+  // common::align), so the penetration maximum is the one before: 2 N/mm x 30 x 359/360.
+  EXPECT_NEAR(rep.measured.compressive_n, 60.0 * 359.0 / 360.0, 1e-9);
   EXPECT_GT(rep.curve_rmse[0].points, 100u);
   EXPECT_NE(log.str().find("adhesive"), std::string::npos);
   EXPECT_TRUE(fs::exists(rep.svg_path));

@@ -67,13 +67,20 @@ void render_panel(std::ostringstream& o, const Plot& p, double ox, double oy, do
     }
   if (p.zero_line) ry.add(0.0);
   if (rx.empty()) rx = {0.0, 1.0};
+  if (rx.hi - rx.lo < 1e-12 * std::max(1.0, std::abs(rx.hi))) {  // a single x: give it width
+    const double w = rx.lo == 0.0 ? 1.0 : 0.1 * std::abs(rx.lo);
+    rx.lo -= w;
+    rx.hi += w;
+  }
   if (ry.empty()) ry = {0.0, 1.0};
   if (p.x.min) rx.lo = *p.x.min;
   if (p.x.max) rx.hi = *p.x.max;
   if (p.y.min) ry.lo = *p.y.min;
   if (p.y.max) ry.hi = *p.y.max;
   const Ticks tx = nice_ticks(rx.lo, rx.hi), ty = nice_ticks(ry.lo, ry.hi);
-  const double x0 = p.x.min ? *p.x.min : tx.lo, x1 = p.x.max ? *p.x.max : tx.hi;
+  // x: a 3 % margin around the data (markers at the ends stay whole); y: whole ticks.
+  const double xpad = 0.03 * (rx.hi - rx.lo);
+  const double x0 = p.x.min ? *p.x.min : rx.lo - xpad, x1 = p.x.max ? *p.x.max : rx.hi + xpad;
   const double y0 = p.y.min ? *p.y.min : ty.lo, y1 = p.y.max ? *p.y.max : ty.hi;
   auto X = [&](double v) { return ox + ml + (v - x0) / (x1 - x0) * pw; };
   auto Y = [&](double v) { return oy + mt + ph - (v - y0) / (y1 - y0) * ph; };
