@@ -184,9 +184,14 @@ TEST_F(SerialFault, StopToAVanishedStandIsALoggedErrorNotACrash) {
   EXPECT_EQ(fin.value("status", ""), "aborted") << fin.dump();
   EXPECT_TRUE(rigd_->running());
   EXPECT_TRUE(status().value("ok", false));
-  const std::string log = slurp(dir_ / "rigd.log");
+  // rigd logs to stdout (spdlog's console sink), the fixture's pipe: drain it.
+  std::string log = slurp(dir_ / "rigd.log");
+  while (auto l = rigd_->read_line(300ms)) log += *l + "\n";
   EXPECT_NE(log.find("stand"), std::string::npos);
   EXPECT_TRUE(log.find("stop failed") != std::string::npos || log.find("stand fault") != std::string::npos) << log;
+  for (const char* what : {"stop failed", "stand fault"})
+    if (auto at = log.find(what); at != std::string::npos)
+      std::printf("vanished stand: rigd logged: %s\n", log.substr(at, log.find('\n', at) - at).c_str());
   ASSERT_EQ(emu("replug stand"), "ok");
   wait_connected();
   json next = start_and_follow(spec_, "rel-short", {}, 60s);
