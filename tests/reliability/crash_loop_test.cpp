@@ -74,7 +74,7 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
 
   int aborted_on_restart = 0, completed_before_kill = 0, moving_at_kill = 0, told_to_stop = 0;
   std::int64_t committed_force_total = 0, lost_committed = 0;
-  std::vector<double> window_ms;
+  std::vector<double> window_ms, p99s_ms;
   std::map<std::string, int> phase_at_kill, aborted_before_kill;
   for (int k = 0; k < kills && !HasFatalFailure(); ++k) {
     // The crosshead walks down over the loop (a killed trial is left where it was): put
@@ -95,6 +95,10 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
     const std::int64_t id = r.value("trial_id", 0L);
 
     std::this_thread::sleep_for(std::chrono::milliseconds(moment_ms(rng)));
+    // rigd's own figure, frame arrival -> commit (p99 over this daemon's life): tells a
+    // slow commit from a daemon that was not scheduled to read its frames at all.
+    const double p99_ms = status()["storage"].value("commit_p99_ms", 0.0);
+    p99s_ms.push_back(p99_ms);
     const Counts before = read_counts(db_path_, id);  // committed, as an outside reader sees it
     const std::int64_t t_kill = mono_ns();
     rigd_->signal(SIGKILL);
@@ -118,7 +122,8 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
       window_ms.push_back((t_kill - after.last_force_mono_ns) * 1e-6);
       EXPECT_LE(window_ms.back(), kWindowLimitMs) << "kill " << k << ": uncommitted window";
       if (window_ms.back() > kWindowGoalMs)
-        std::printf("crash loop: kill %d: uncommitted window %.1f ms (over the goal)\n", k, window_ms.back());
+        std::printf("crash loop: kill %d: uncommitted window %.1f ms (over the goal); rigd's arrival->commit p99 "
+                    "just before: %.1f ms\n", k, window_ms.back(), p99_ms);
     }
     // A trial may also have ended before the kill: completed, or aborted by a safety
     // cause of its own (on a loaded machine the stand's reply can miss its 200 ms);
@@ -155,6 +160,10 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
               static_cast<long long>(lost_committed), static_cast<long long>(committed_force_total));
   std::printf("crash loop: uncommitted window (kill - last stored force sample), %zu kills: median %.1f ms, "
               "max %.1f ms (goal <= %.0f ms)\n", window_ms.size(), median, max, kWindowGoalMs);
+  std::sort(p99s_ms.begin(), p99s_ms.end());
+  if (!p99s_ms.empty())
+    std::printf("crash loop: rigd's arrival->commit p99 before each kill: median %.1f ms, max %.1f ms\n",
+                p99s_ms[p99s_ms.size() / 2], p99s_ms.back());
   for (const auto& [p, n] : phase_at_kill) std::printf("crash loop: killed in %s: %d\n", p.c_str(), n);
   for (const auto& [r, n] : aborted_before_kill)
     std::printf("crash loop: trial aborted by rigd itself before the kill (%d): %s\n", n, r.c_str());
