@@ -1,5 +1,6 @@
 #include "rig/daq/trial_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -108,11 +109,11 @@ void TrialRunner::on_force(const common::ForceSample& s) {
       break;
     case Phase::approach:
       if (f >= m.contact_threshold_n) {
-        // Contact: the travel at this frame's time (latest reading; the stand moves at the
-        // slow approach speed, so the error is speed x poll period, e.g. 20 mm/min x 20 ms
-        // = 7 um).
+        // Contact: the travel at this frame's time, extrapolated from the last two readings
+        // (the stand moves at a constant approach speed; without this the contact would lag
+        // by up to one poll period, e.g. 120 mm/min x 20 ms = 0.04 mm).
         contact_found_ = true;
-        contact_travel_mm_ = last_travel_mm_;
+        contact_travel_mm_ = travel_estimate_at(s.mono_ns);
         contact_mono_ns_ = s.mono_ns;
         enter(Phase::penetration, s.mono_ns);
       }
@@ -138,8 +139,21 @@ void TrialRunner::check_travel_limits(std::int64_t now_ns) {
   }
 }
 
+double TrialRunner::travel_estimate_at(std::int64_t t_ns) const {
+  if (!have_prev_position_ || last_position_ns_ <= prev_position_ns_) return last_travel_mm_;
+  const std::int64_t period = last_position_ns_ - prev_position_ns_;
+  // Extrapolate at most one poll period ahead: beyond that the reading is stale anyway.
+  const std::int64_t ahead = std::clamp<std::int64_t>(t_ns - last_position_ns_, 0, period);
+  return last_travel_mm_ + (last_travel_mm_ - prev_travel_mm_) * static_cast<double>(ahead) / static_cast<double>(period);
+}
+
 void TrialRunner::on_position(const common::PositionSample& p) {
   if (finished() || phase_ == Phase::idle) return;
+  if (have_position_) {
+    prev_position_ns_ = last_position_ns_;
+    prev_travel_mm_ = last_travel_mm_;
+    have_prev_position_ = true;
+  }
   last_position_ns_ = p.mono_ns;
   last_travel_mm_ = p.travel_mm;
   have_position_ = true;

@@ -106,9 +106,10 @@ TEST(TrialRunner, CompletesTheProtocolInOrder) {
   EXPECT_EQ(phases_of(events), (std::vector<Phase>{Phase::zeroing, Phase::approach, Phase::penetration,
                                                     Phase::hold, Phase::extraction, Phase::return_home, Phase::done}));
   EXPECT_NEAR(r.zero_offset_n(), 0.3, 1e-9);
-  // Contact where the soil pushes back 0.5 N (threshold) = 0.25 mm below the surface,
-  // within the approach motion between two polls (60 mm/min x 10 ms = 0.01 mm).
-  EXPECT_NEAR(r.contact_travel_mm(), -5.25, 0.02);
+  // Contact where the soil pushes back 0.5 N (threshold) = 0.25 mm below the surface;
+  // the travel is extrapolated to the frame's time, so only one frame of motion is left
+  // (60 mm/min x 5 ms = 0.005 mm).
+  EXPECT_NEAR(r.contact_travel_mm(), -5.25, 0.006);
   // Stopped at depth, with the overshoot of one poll at 500 mm/min (0.083 mm) at most.
   EXPECT_GE(r.max_depth_mm(), 10.0);
   // The runner saw the deepest point (plant depth is below the surface, the runner's

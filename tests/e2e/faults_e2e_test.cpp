@@ -84,7 +84,7 @@ TEST_F(FaultTest, IndicatorUnplugged) {
 
 TEST_F(FaultTest, MuteStand) {
   // The stand stops answering (and ignores commands): the trial aborts on the timeout.
-  run_fault("extraction", [&] { emu("stand-mute on"); }, "did not answer");
+  run_fault("extraction", [&] { emu("stand-mute on"); }, "no answer from the stand");
 }
 
 TEST_F(FaultTest, StandUnplugged) {

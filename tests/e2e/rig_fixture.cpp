@@ -59,12 +59,21 @@ void RigTest::start_emulator(const std::string& toml) {
 namespace {
 // The tests reconnect faster than the 1 s default; merged into a [daemon] table the
 // test may bring itself (TOML forbids defining a table twice).
-std::string daemon_section(const std::string& extra) {
-  const std::string fast = "reconnect_interval_ms = 200\n";
-  auto at = extra.find("[daemon]\n");
-  if (at == std::string::npos) return extra + "\n[daemon]\n" + fast;
+std::string merge_section(const std::string& extra, const std::string& section, const std::string& keys) {
+  const std::string header = "[" + section + "]\n";
+  auto at = extra.find(header);
+  if (at == std::string::npos) return extra + "\n" + header + keys;
   std::string s = extra;
-  s.insert(at + 9, fast);
+  s.insert(at + header.size(), keys);
+  return s;
+}
+// Faster reconnects than the 1 s default, and instrument timeouts of 1.5 s instead of
+// 0.5 s: these tests check the protocol, not how fast a loaded CI host schedules the
+// emulator (the timeout logic itself is tested in trial_runner_test and by the faults).
+std::string daemon_section(const std::string& extra) {
+  std::string s = merge_section(extra, "daemon", "reconnect_interval_ms = 200\n");
+  if (s.find("indicator_timeout_ms") == std::string::npos)
+    s = merge_section(s, "safety", "indicator_timeout_ms = 1500\nstand_timeout_ms = 1500\n");
   return s;
 }
 }  // namespace

@@ -39,7 +39,7 @@ TEST_F(RigTest, CompletesATrialWhosePeaksMatchTheEmulatorsLaw) {
   auto store = open_store();
   const auto id = fin.value("trial_id", 0L);
   auto trial = store->trial(id);
-  ASSERT_TRUE(trial);
+  ASSERT_TRUE(trial) << fin.dump() << " trials in the db: " << store->list_trials().size();
   EXPECT_EQ(trial->status, db::TrialStatus::completed);
   EXPECT_GT(trial->n_force, 500);
   EXPECT_GT(trial->n_position, 300);
@@ -59,9 +59,11 @@ TEST_F(RigTest, CompletesATrialWhosePeaksMatchTheEmulatorsLaw) {
   EXPECT_NEAR(res.adhesive_n, 1.5, step);
   EXPECT_NEAR(fin.value("compressive_n", 0.0), res.compressive_n, 1e-9);
   EXPECT_NEAR(fin.value("adhesive_n", 0.0), res.adhesive_n, 1e-9);
-  // Contact: the 0.5 N threshold is met 0.125 mm into the soil, at travel -3.125 mm.
+  // Contact: the 0.5 N threshold is met 0.125 mm into the soil, at travel -3.125 mm. The
+  // displayed force moves in 0.196 N steps (0.049 mm of this soil) and the frame and the
+  // travel reply each carry up to a few ms of pty latency (2 mm/s x 10 ms = 0.02 mm).
   ASSERT_TRUE(trial->contact_travel_mm);
-  EXPECT_NEAR(*trial->contact_travel_mm, -3.125, 0.05);
+  EXPECT_NEAR(*trial->contact_travel_mm, -3.125, 0.08);
   // The displacement at the compressive peak is the depth below contact.
   EXPECT_NEAR(res.compressive_at_mm, 10.0, 0.3);
   auto stored = store->results(id);

@@ -223,6 +223,7 @@ void Daemon::on_force(const common::ForceSample& raw) {
 void Daemon::on_position(const common::PositionSample& p) {
   last_travel_mm_ = p.travel_mm;
   have_travel_ = true;
+  stand_error_.clear();  // it answers again
   last_position_mono_ns_ = p.mono_ns;
   if (!trial_) return;
   trial_->runner.on_position(p);
@@ -245,19 +246,23 @@ void Daemon::on_indicator_fault(const common::Error& e) {
 }
 
 void Daemon::on_stand_fault(const common::Error& e) {
+  stand_error_ = e.message;
+  if (e.code == daq::errc::reply_timeout) {
+    // One unanswered query is not yet a fault: the runner aborts when the stand has been
+    // silent for [safety] stand_timeout_ms (a loaded host can delay a reply past the
+    // driver's 200 ms). The port stays open so a stop can still be written to it.
+    spdlog::warn("stand: {}", e.message);
+    return;
+  }
   spdlog::error("stand fault: {}", e.message);
   if (trial_) {
     trial_->runner.on_fault("stand: " + e.message, monotonic_ns_now());
     execute_actions();  // the stop goes out (if the port is still there)
     finish_trial_if_done();
   }
-  stand_error_ = e.message;
-  // A silent stand keeps its port open, so a stop can still be written to it; a vanished
-  // port is closed and reopened by the reconnect loop.
-  if (e.code != daq::errc::reply_timeout) {
-    stand_connected_ = false;
-    stand_->close();
-  }
+  // A vanished port is closed and reopened by the reconnect loop.
+  stand_connected_ = false;
+  stand_->close();
 }
 
 void Daemon::on_storage_error(const db::WriteError& e) {

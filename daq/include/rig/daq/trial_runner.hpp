@@ -79,6 +79,7 @@ class TrialRunner {
   void check_travel_limits(std::int64_t now_ns);
   void advance_on_position(std::int64_t now_ns);
   void push(ActionKind k, double speed = 0.0) { actions_.push_back({k, speed}); }
+  double travel_estimate_at(std::int64_t t_ns) const;
 
   RunnerConfig cfg_;
   common::Phase phase_ = common::Phase::idle;
@@ -91,6 +92,9 @@ class TrialRunner {
   std::int64_t last_force_ns_ = 0;
   std::int64_t last_position_ns_ = 0;
   bool have_position_ = false;
+  bool have_prev_position_ = false;
+  std::int64_t prev_position_ns_ = 0;
+  double prev_travel_mm_ = 0.0;
   double last_travel_mm_ = 0.0;
   double approach_start_travel_mm_ = 0.0;
   bool approach_started_ = false;
