@@ -59,17 +59,26 @@ trial=$(sed -n 's/.*"trial_id":\([0-9]*\).*/\1/p' "$RIG_HOME/logs/run.json" | ta
 csv="$RIG_HOME/exports/trial-$trial.csv"
 "$RIG" export "$trial" --csv "$csv"
 
-# 5. Its replay in the twin and the comparison report (issue 3), when built.
+# 5. Its replay in the twin and the comparison report (issue 3). The twin's Δγ and f0
+#    come from the active calibration; a fresh database has none, so the demo calibrates
+#    the demo specimen's texture against the shipped Table 10 first - cheaply (2 seeds,
+#    the extraction sped up 100x, which the calibration records: see tools/report/README.md).
 replay_note=""
-if "$RIG" replay --help >/dev/null 2>&1; then
-  "$RIG" import-reference >/dev/null 2>&1 || true
-  if "$RIG" replay "$trial" --seeds "$SEEDS" --out "$RIG_HOME/reports/trial-$trial" > "$RIG_HOME/logs/replay.txt" 2>&1; then
-    cat "$RIG_HOME/logs/replay.txt"
-    replay_note="replay report: $RIG_HOME/reports/trial-$trial/"
-  else
-    replay_note="replay: failed (see $RIG_HOME/logs/replay.txt)"
-  fi
+"$RIG" import-reference > "$RIG_HOME/logs/import.txt" 2>&1 || true
+ncal=$(sqlite3 "$RIG_HOME/soilrig.db" "SELECT count(*) FROM calibrations" 2>/dev/null || echo 0)
+if [ "${ncal:-0}" = "0" ]; then
+  echo "demo: no calibration yet: calibrating sandy loam on the paper's Table 10 (2 seeds, a few minutes)"
+  "$RIG" calibrate --texture "sandy loam" --seeds 2 --extraction-speedup 100 --allow-unvalidated-speedup \
+      --name demo-sandy-loam > "$RIG_HOME/logs/calibrate.txt" 2>&1 || echo "demo: calibration failed (see $RIG_HOME/logs/calibrate.txt)"
 fi
+if "$RIG" replay "$trial" --seeds "$SEEDS" --out "$RIG_HOME/reports/trial-$trial" > "$RIG_HOME/logs/replay.txt" 2>&1; then
+  cat "$RIG_HOME/logs/replay.txt"
+  replay_note="replay:   $RIG_HOME/reports/trial-$trial/"
+else
+  replay_note="replay:   failed (see $RIG_HOME/logs/replay.txt)"
+fi
+"$RIG" report --out "$RIG_HOME/reports" > "$RIG_HOME/logs/report.txt" 2>&1 && replay_note="$replay_note
+report:   $RIG_HOME/reports/index.html"
 
 echo
 echo "database: $RIG_HOME/soilrig.db"
