@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Benchmark (issue 5): rigd's CPU time while the indicator streams 200 frames/s (CI-600A
+# A/D 200/s, interval 0, 115200 baud), idle and during a paper-500 trial (samples stored),
+# each over BENCH_SECONDS (default 20). Prints % of one core; run it several times and
+# quote the median. Uses an existing build (RIG_BUILD_DIR, default build).
+#   tools/scripts/bench-rigd.sh
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+bin="$(cd "$root" && realpath -m "${RIG_BUILD_DIR:-build}")/tools"
+secs=${BENCH_SECONDS:-20}
+home=$(mktemp -d -t bench-rigd.XXXXXX)
+export RIG_HOME="$home"
+mkdir -p "$home/dev"
+pids=()
+trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$home"' EXIT
+cat > "$home/emulate.toml" <<TOML
+indicator-link = "$home/dev/indicator"
+stand-link = "$home/dev/stand"
+control = "$home/emulate.sock"
+[indicator]
+baud = 115200
+adc-rate = 200
+interval = 0
+TOML
+"$bin/emulate/rig-emulate" --config "$home/emulate.toml" > "$home/emulate.out" 2>/dev/null &
+pids+=($!)
+for _ in $(seq 100); do grep -q '^READY' "$home/emulate.out" 2>/dev/null && break; sleep 0.1; done
+printf '[indicator]\nbaud = 115200\n' > "$home/rigd.toml"
+"$bin/rigd/rigd" --config "$home/rigd.toml" 2> "$home/rigd.log" &
+rigd=$!
+pids+=($rigd)
+for _ in $(seq 100); do "$bin/rig/rig" status --json 2>/dev/null | grep -q '"frame_rate_hz": [1-9]' && break; sleep 0.2; done
+hz=$("$bin/rig/rig" status --json | sed -n 's/.*"frame_rate_hz": \([0-9.]*\).*/\1/p' | head -1)
+tck=$(getconf CLK_TCK)
+cpu() { awk '{print $14 + $15}' "/proc/$rigd/stat"; }
+measure() {
+  local a b
+  a=$(cpu); sleep "$secs"; b=$(cpu)
+  awk -v d=$((b - a)) -v t="$tck" -v s="$secs" 'BEGIN { printf "%.2f", 100 * d / t / s }'
+}
+idle=$(measure)
+spec=$("$bin/rig/rig" specimen add --from-reference "sandy loam" --water 20 | sed -n 's/^specimen \([0-9]*\).*/\1/p')
+"$bin/rig/rig" run --specimen "$spec" --method paper-500 --yes > "$home/run.txt" 2>&1 &
+pids+=($!)
+sleep 3
+busy=$(measure)
+"$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true
+echo "rigd CPU at ${hz} frames/s: idle ${idle} % of one core, during a trial ${busy} % (over ${secs} s each; goal < 2 %)"
