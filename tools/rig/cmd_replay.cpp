@@ -26,8 +26,6 @@ void add_replay_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--extraction-speedup", a->speedup,
                   "quasi-static extraction speed-up (default: the one the calibration used)")
       ->check(CLI::Range(1.0, 1000.0));
-  cmd->add_flag("--allow-unvalidated-speedup", a->o.twin.allow_unvalidated_speedup,
-                "use an extraction speed-up the twin has not validated (the calibration's permission is reused)");
   cmd->callback([a, &global] {
     if (a->speedup > 0) {
       a->o.twin.extraction_speedup = a->speedup;

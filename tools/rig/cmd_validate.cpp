@@ -30,8 +30,6 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   rig::cli::add_twin_options(cmd, a->o.twin, false);
   cmd->add_option("--extraction-speedup", a->speedup, "quasi-static extraction speed-up (default: the calibration's)")
       ->check(CLI::Range(1.0, 1000.0));
-  cmd->add_flag("--allow-unvalidated-speedup", a->o.twin.allow_unvalidated_speedup,
-                "use an extraction speed-up the twin has not validated (the calibration's permission is reused)");
   cmd->callback([a, &global] {
     if (a->speedup > 0) {
       a->o.twin.extraction_speedup = a->speedup;
