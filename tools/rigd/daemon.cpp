@@ -1,5 +1,6 @@
 #include "daemon.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -7,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <cstdlib>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -147,6 +149,7 @@ void Daemon::try_connect() {
       // Whatever the stand was doing before we came up (a crash mid-trial), stop it.
       if (auto s = stand_->stop_now(); !s) spdlog::error("stand: stop on connect failed: {}", s.error().message);
       stand_->start_polling();
+      if (!trial_) arm_stop_confirmation();
       spdlog::info("stand connected on {} (told to stop)", cfg_.stand.port);
     } else if (st.error().message != stand_error_) {
       stand_error_ = st.error().message;
@@ -225,12 +228,51 @@ void Daemon::on_position(const common::PositionSample& p) {
   have_travel_ = true;
   stand_error_.clear();  // it answers again
   last_position_mono_ns_ = p.mono_ns;
-  if (!trial_) return;
+  if (!trial_) {
+    if (confirm_stop_) confirm_stopped(p);
+    return;
+  }
   trial_->runner.on_position(p);
   writer_->enqueue(trial_->id, p, p.mono_ns);
   ++trial_->n_position;
   execute_actions();
   finish_trial_if_done();
+}
+
+// After a trial ends (and when the stand connects) rigd watches the travel until the
+// crosshead has been at rest for kRestNs, and repeats the stop while it still moves. A
+// stop sent while the stand did not listen (a mute stand, a cable that came back) is
+// otherwise lost and the cone keeps driving into the specimen (tests/reliability,
+// SerialChaos "mute stand"). One display digit (0.01 mm) of change counts as motion.
+void Daemon::arm_stop_confirmation() {
+  confirm_stop_ = true;
+  confirm_have_ref_ = false;
+  confirm_resends_ = 0;
+}
+
+void Daemon::confirm_stopped(const common::PositionSample& p) {
+  constexpr double kMovedMm = 0.01;
+  constexpr std::int64_t kRestNs = 1'500'000'000, kResendNs = 200'000'000;
+  if (!confirm_have_ref_) {
+    confirm_have_ref_ = true;
+    confirm_ref_mm_ = p.travel_mm;
+    confirm_ref_ns_ = p.mono_ns;
+    return;
+  }
+  if (std::abs(p.travel_mm - confirm_ref_mm_) >= kMovedMm) {
+    if (p.mono_ns - confirm_last_stop_ns_ >= kResendNs) {
+      confirm_last_stop_ns_ = p.mono_ns;
+      ++confirm_resends_;
+      spdlog::warn("stand: still moving ({:.2f} -> {:.2f} mm) with no trial running: stop sent again", confirm_ref_mm_,
+                   p.travel_mm);
+      if (auto st = stand_->stop_now(); !st) spdlog::error("stand: stop failed: {}", st.error().message);
+    }
+    confirm_ref_mm_ = p.travel_mm;
+    confirm_ref_ns_ = p.mono_ns;
+  } else if (p.mono_ns - confirm_ref_ns_ >= kRestNs) {
+    confirm_stop_ = false;
+    if (confirm_resends_ > 0) spdlog::info("stand: at rest after {} repeated stop(s)", confirm_resends_);
+  }
 }
 
 void Daemon::on_indicator_fault(const common::Error& e) {
@@ -344,6 +386,7 @@ void Daemon::finish_trial_if_done() {
                          .dump(-1, ' ', false, json::error_handler_t::replace));
   last_trial_ = lt;
   trial_.reset();
+  arm_stop_confirmation();
 }
 
 // ---- control ----
@@ -485,6 +528,8 @@ int rigd_main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // Logs go to stderr (journald under systemd); stdout stays free for --check-config.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("rigd"));
   if (verbose) spdlog::set_level(spdlog::level::debug);
   Config cfg;
   try {
