@@ -52,6 +52,8 @@ class Daemon {
   void on_indicator_fault(const common::Error& e);
   void on_stand_fault(const common::Error& e);
   void on_storage_error(const db::WriteError& e);
+  void arm_stop_confirmation();
+  void confirm_stopped(const common::PositionSample& p);
 
   void execute_actions();
   void finish_trial_if_done();
@@ -86,6 +88,11 @@ class Daemon {
     double compressive_n = 0, adhesive_n = 0;
   };
   std::optional<LastTrial> last_trial_;
+  // Stop confirmation after a trial (daemon.cpp, arm_stop_confirmation).
+  bool confirm_stop_ = false, confirm_have_ref_ = false;
+  double confirm_ref_mm_ = 0.0;
+  std::int64_t confirm_ref_ns_ = 0, confirm_last_stop_ns_ = 0;
+  int confirm_resends_ = 0;
 };
 
 // The whole of main(): parse arguments, load the config, run.
