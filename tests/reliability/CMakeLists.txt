@@ -1,7 +1,7 @@
 # Reliability suites (issue 4): the crash loop, storage faults, serial faults by kind,
 # the control socket's access rules, the systemd notifications. Real rig-emulate, real
 # rigd, real SQLite, over pseudo-terminals, with the end-to-end fixture of tests/e2e.
-# Label "reliability" (and "e2e": they spawn processes); each test is bounded in time.
+# Label "reliability" (CI runs every label); each test is bounded in time.
 if(TARGET rigd AND TARGET rig-emulate)
   file(GLOB RIG_RELIABILITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   add_executable(test_reliability reliability.cpp ${RIG_RELIABILITY_TESTS}
@@ -12,5 +12,5 @@ if(TARGET rigd AND TARGET rig-emulate)
   target_compile_definitions(test_reliability PRIVATE RIGD_BIN="$<TARGET_FILE:rigd>"
                                                       RIG_EMULATE_BIN="$<TARGET_FILE:rig-emulate>")
   add_dependencies(test_reliability rigd rig-emulate)
-  gtest_discover_tests(test_reliability PROPERTIES LABELS "reliability;e2e" TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(test_reliability PROPERTIES LABELS reliability TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 endif()
