@@ -25,6 +25,7 @@ failed=()
 for t in "${TARGETS[@]}"; do
   work="$BUILD_DIR/tests/fuzz/corpus/$t"
   art="$BUILD_DIR/artifacts/$t"
+  rm -rf "$art"
   mkdir -p "$work" "$art"
   log="$BUILD_DIR/artifacts/$t.log"
   set +e
