@@ -12,5 +12,9 @@ if(TARGET rigd AND TARGET rig-emulate)
   target_compile_definitions(test_reliability PRIVATE RIGD_BIN="$<TARGET_FILE:rigd>"
                                                       RIG_EMULATE_BIN="$<TARGET_FILE:rig-emulate>")
   add_dependencies(test_reliability rigd rig-emulate)
+  if(TARGET rig)  # `rig status` as the technician sees a storage failure
+    target_compile_definitions(test_reliability PRIVATE RIG_BIN="$<TARGET_FILE:rig>")
+    add_dependencies(test_reliability rig)
+  endif()
   gtest_discover_tests(test_reliability PROPERTIES LABELS reliability TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 endif()

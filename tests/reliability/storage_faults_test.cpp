@@ -101,6 +101,20 @@ class StorageFault : public RigTest {
     EXPECT_FALSE(st["storage"].value("error", "").empty()) << st.dump();
     EXPECT_GT(st["storage"].value("pending", 0), 0) << st.dump();
     EXPECT_EQ(st.value("state", ""), "idle") << st.dump();
+#ifdef RIG_BIN
+    // What the technician sees: `rig status` (RIG_SOCKET points it at this rigd).
+    {
+      const std::string cmd = "RIG_SOCKET='" + socket_path_ + "' '" + RIG_BIN + "' status 2>&1";
+      std::string out;
+      if (FILE* p = popen(cmd.c_str(), "r")) {
+        char buf[512];
+        while (fgets(buf, sizeof buf, p)) out += buf;
+        pclose(p);
+      }
+      EXPECT_NE(out.find("storage    FAILING: "), std::string::npos) << out;
+      std::printf("rig status while failing:\n%s", out.c_str());
+    }
+#endif
     // A new trial is refused while the database does not accept writes.
     json again = start(spec, "rel-short");
     EXPECT_FALSE(again.value("ok", true)) << again.dump();
