@@ -6,6 +6,8 @@
 //     SIGKILL) is still there after the kill and after the restart, with no gap in seq;
 //   - when rigd comes back, the interrupted trial is aborted with reason "daemon restart"
 //     and the stand, which kept moving while no daemon ran, has been told to stop;
+//   - every 5th restart is itself killed at a random moment of rigd's start-up, and the
+//     same holds after it;
 //   - the uncommitted window, kill time minus the host time of the last stored force
 //     sample, stays within 250 ms (issue 5 §5: committed no later than 250 ms after
 //     arrival) for 95 % of the kills and within 2 s for every one (see kWindowGoalMs).
@@ -64,6 +66,8 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
   std::mt19937 rng(seed);
   // Trial length with short_method(): ~0.6 s approach, 0.7 s in, 1.2+ s out, return.
   std::uniform_int_distribution<int> moment_ms(30, 2800);
+  std::uniform_int_distribution<int> startup_ms(0, 150);  // rigd is serving after ~50-100 ms
+  int startup_kills = 0;
   std::printf("crash loop: %d kills, seed %u (RIG_CRASH_KILLS, RIG_CRASH_SEED)\n", kills, seed);
 
   start_emulator(kEmulator);
@@ -132,6 +136,22 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
     else if (after.status == "aborted") ++aborted_before_kill[after.reason];
     else EXPECT_EQ(after.status, "running") << "kill " << k;
 
+    // Every 5th time, also kill the restarting daemon during its start-up (opening and
+    // checking the database, marking the trial aborted, binding the socket).
+    if (k % 5 == 4) {
+      const auto cfg = write_daemon_config(kDaemon);
+      rigd_ = std::make_unique<Child>(std::vector<std::string>{RIGD_BIN, "--config", cfg}, (dir_ / "rigd.log").string());
+      std::this_thread::sleep_for(std::chrono::milliseconds(startup_ms(rng)));
+      rigd_->signal(SIGKILL);
+      ASSERT_TRUE(rigd_->wait(5s));
+      rigd_.reset();
+      ++startup_kills;
+      EXPECT_EQ(integrity_check(db_path_), "ok") << "start-up kill after kill " << k;
+      const Counts mid = read_counts(db_path_, id);
+      EXPECT_EQ(mid.force, after.force) << "start-up kill after kill " << k;
+      EXPECT_TRUE(mid.status == "running" || mid.status == after.status ||
+                  (mid.status == "aborted" && mid.reason == "daemon restart")) << mid.status << " " << mid.reason;
+    }
     start_daemon(kDaemon);
     const Counts restarted = read_counts(db_path_, id);
     EXPECT_EQ(restarted.force, after.force) << "kill " << k;
@@ -156,6 +176,7 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
   std::printf("crash loop: %d kills survived; %d interrupted trials aborted on restart (daemon restart), "
               "%d had completed before the kill; stand moving at %d kills, stopped after every restart: %d/%d\n",
               kills, aborted_on_restart, completed_before_kill, moving_at_kill, told_to_stop, kills);
+  std::printf("crash loop: %d more SIGKILLs during the restarting daemon's start-up\n", startup_kills);
   std::printf("crash loop: committed samples lost: %lld; force samples kept over all trials: %lld\n",
               static_cast<long long>(lost_committed), static_cast<long long>(committed_force_total));
   std::printf("crash loop: uncommitted window (kill - last stored force sample), %zu kills: median %.1f ms, "
