@@ -1,6 +1,9 @@
 #include "rig/common/method.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -98,7 +101,7 @@ TestMethod method_from_json(std::string_view text) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range (406) for a number beyond a double
     throw std::invalid_argument(std::string("method JSON: ") + e.what());
   }
   if (!j.is_object()) throw std::invalid_argument("method JSON: not an object");
@@ -115,6 +118,19 @@ TestMethod method_from_json(std::string_view text) {
   }
   auto get = [&](const char* key, auto& out) {
     if (!j.contains(key)) return;
+    using T = std::decay_t<decltype(out)>;
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      // nlohmann converts a JSON float to an int with a bare cast (UB out of range, e.g.
+      // 1e99): integers only, range-checked.
+      const auto& v = j.at(key);
+      if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t{INT64_MAX}))
+        throw std::invalid_argument(std::string("method JSON: key '") + key + "' must be an integer");
+      const auto x = v.get<std::int64_t>();
+      if (x < std::numeric_limits<T>::min() || x > std::numeric_limits<T>::max())
+        throw std::invalid_argument(std::string("method JSON: key '") + key + "' is out of range");
+      out = static_cast<T>(x);
+      return;
+    }
     try {
       j.at(key).get_to(out);
     } catch (const nlohmann::json::exception&) {

@@ -86,3 +86,12 @@ TEST(Phase, NamesRoundTrip) {
     EXPECT_EQ(phase_from_string(to_string(p)), p);
   EXPECT_FALSE(phase_from_string("bogus"));
 }
+
+TEST(Method, JsonNumbersOutOfRangeAreRefusedNotUndefined) {
+  // Found by fuzz_method_json: a float version (1e99) was cast to int (UB), and a number
+  // beyond a double escaped as out_of_range.
+  EXPECT_THROW(method_from_json(R"({"name":"x","version":1e99})"), std::invalid_argument);
+  EXPECT_THROW(method_from_json(R"({"name":"x","version":1.5})"), std::invalid_argument);
+  EXPECT_THROW(method_from_json(R"({"name":"x","hold_s":8.8e80000000000})"), std::invalid_argument);
+  EXPECT_EQ(method_from_json(R"({"name":"x","version":3})").version, 3);
+}
