@@ -132,6 +132,8 @@ template <class V> void fields(BedParams& b, V&& v) {
 template <class V> void fields(ReplayParams& r, V&& v) {
   v("extraction_speedup", r.extraction_speedup);
   v("allow_unvalidated_speedup", r.allow_unvalidated_speedup);
+  v("extraction_window_mm", r.extraction_window_mm);
+  v("end_when_free_mm", r.end_when_free_mm);
   v("approach_gap_mm", r.approach_gap_mm);
   v("curve_max_points", r.curve_max_points);
   v("force_average_s", r.force_average_s);
@@ -372,8 +374,12 @@ void validate(const TwinParams& p) {
   req(b.surface_probe_mm > 0.05 && b.surface_probe_mm < 50, "bed.surface_probe_mm", "must be in (0.05, 50) mm");
   req(p.replay.extraction_speedup >= 1 && p.replay.extraction_speedup <= 1000, "replay.extraction_speedup", "must be in [1, 1000] (1 = real speed)");
   req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup, "replay.extraction_speedup",
-      "a quasi-static speed-up is not validated (its adhesion peak differs from the real-speed one by more than "
-      "2 %, tests/sim/speedup_slow.cpp); set replay.allow_unvalidated_speedup = true to use it anyway");
+      "a quasi-static speed-up is not validated (at x100 the twin's adhesion peak is about 1.7 times the "
+      "real-speed one; tests/sim/speedup_slow.cpp); set replay.allow_unvalidated_speedup = true to use it anyway");
+  req(p.replay.extraction_window_mm >= 0 && p.replay.extraction_window_mm <= 100, "replay.extraction_window_mm",
+      "must be in [0, 100] mm (0 = the whole stroke)");
+  req(p.replay.end_when_free_mm >= 0 && p.replay.end_when_free_mm <= 100, "replay.end_when_free_mm",
+      "must be in [0, 100] mm (0 = run back to the contact point)");
   req(p.replay.approach_gap_mm >= 0 && p.replay.approach_gap_mm < 50, "replay.approach_gap_mm", "must be in [0, 50) mm");
   req(p.replay.curve_max_points >= 16, "replay.curve_max_points", "must be >= 16");
   req(p.replay.force_average_s >= 0 && p.replay.force_average_s <= 1, "replay.force_average_s", "must be in [0, 1] s");

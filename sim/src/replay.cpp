@@ -40,6 +40,30 @@ void check_bed_params(const Bed& bed, const TwinParams& p) {
   } catch (const std::exception&) {
   }
 }
+
+// The extraction as replayed: at the method's speed times replay.extraction_speedup, from
+// the full depth back to the contact point, or only over the first
+// replay.extraction_window_mm of travel when that is set.
+struct ExtractionPlan {
+  double stroke_mm = 0, window_mm = 0, v_mm_s = 0;
+  double t_hold_end_s = 0, t_end_s = 0;
+  common::MotionPoint at(double t, const common::MotionProfile& profile) const {
+    if (t < t_hold_end_s) return profile.at(t);
+    if (t >= t_end_s) return {stroke_mm - window_mm, 0.0, common::Phase::done};
+    return {stroke_mm - v_mm_s * (t - t_hold_end_s), -v_mm_s, common::Phase::extraction};
+  }
+};
+
+ExtractionPlan plan_extraction(const common::TestMethod& m, const common::MotionProfile& profile,
+                               const ReplayParams& r) {
+  ExtractionPlan e;
+  e.stroke_mm = m.penetration_depth_mm;
+  e.window_mm = r.extraction_window_mm > 0 ? std::min(r.extraction_window_mm, e.stroke_mm) : e.stroke_mm;
+  e.v_mm_s = m.extraction_speed_mm_min / 60.0 * r.extraction_speedup;
+  e.t_hold_end_s = profile.hold_end_s();
+  e.t_end_s = e.t_hold_end_s + e.window_mm / e.v_mm_s;
+  return e;
+}
 }  // namespace
 
 TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestMethod& method_in,
@@ -48,10 +72,9 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   if (!bed.state) throw std::invalid_argument("run_on_bed: the bed has no state (use settle_bed)");
   check_bed_params(bed, params);
   const auto t0 = std::chrono::steady_clock::now();
-  // Opt-in quasi-static extraction speed-up (documented; default 1 = real speed).
-  common::TestMethod method = method_in;
-  method.extraction_speed_mm_min *= params.replay.extraction_speedup;
+  const common::TestMethod& method = method_in;
   const common::MotionProfile profile(method);
+  const ExtractionPlan plan = plan_extraction(method, profile, params.replay);
 
   detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
   double rmin = std::numeric_limits<double>::infinity();
@@ -70,10 +93,10 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
 
   const double v_pen = method.penetration_speed_mm_min / 60.0;  // mm/s
   const double t_start = -params.replay.approach_gap_mm / v_pen;
-  const double t_end = profile.extraction_end_s();
+  const double t_end = plan.t_end_s;
   auto point_at = [&](double t) {
     if (t < 0) return common::MotionPoint{v_pen * t, v_pen, common::Phase::approach};
-    return profile.at(t);
+    return plan.at(t, profile);
   };
 
   // Per-phase buckets: 45 % of the points to penetration, 10 % to the hold, 45 % to extraction.
@@ -126,6 +149,11 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   }
   if (vtk) write_frame(t);
   auto last_report = t0;
+  // Early end (replay.end_when_free_mm): extraction travel at the last step with a particle
+  // on the tool, and steps since then (the force average must have emptied too).
+  double last_touch_travel_mm = 0.0, travel_mm = 0.0;
+  std::uint64_t free_steps = 0;
+  bool ended_free = false;
   std::uint64_t k = 0;
   const std::uint64_t total = static_cast<std::uint64_t>(std::ceil((t_end - t_start) / dt));
   for (; k < total; ++k) {
@@ -141,6 +169,20 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
       rec.push({t, mp.depth_mm, f, mp.phase});
     }
     if (vtk && t >= next_vtk) write_frame(t);
+    if (mp.phase == common::Phase::extraction) {
+      travel_mm = plan.stroke_mm - mp.depth_mm;
+      if (sim.tool_contacts() > 0) {
+        last_touch_travel_mm = travel_mm;
+        free_steps = 0;
+      } else {
+        ++free_steps;
+      }
+      if (params.replay.end_when_free_mm > 0 && free_steps > window &&
+          travel_mm - last_touch_travel_mm >= params.replay.end_when_free_mm) {
+        ended_free = true;
+        break;
+      }
+    }
     if (progress && (k & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last_report).count() >= params.replay.progress_interval_s) {
@@ -167,6 +209,9 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   run.seed = bed.seed;
   run.curve = rec.finish();
   run.peaks = common::analyse(run.curve);
+  run.extraction_end_mm = ended_free ? travel_mm : plan.window_mm;
+  run.ended_when_free = ended_free;
+  run.extraction_window_mm = plan.window_mm;
   run.dt_s = dt;
   run.steps = sim.steps();
   run.contact_z_mm = z_contact * 1e3;
@@ -179,6 +224,9 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   j["version"] = std::string(common::version());
   j["method"] = json::parse(common::to_json(method_in));
   j["extraction_speedup"] = params.replay.extraction_speedup;
+  j["extraction_window_mm"] = plan.window_mm;
+  j["ended_when_free"] = ended_free;
+  j["extraction_end_mm"] = run.extraction_end_mm;
   j["force_average_s"] = params.replay.force_average_s;
   j["dt_s"] = dt;
   j["steps"] = run.steps;

@@ -313,6 +313,7 @@ void Simulation::compute_forces() {
   };
   const double rw = cfg_.wall_radius_m;
   tool_fz_ = 0.0;
+  std::size_t tool_contacts = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (cfg_.base) {
       if (z[i] < r[i]) surface(i, law_pc_, base_h_[i], 0.0, 0.0, 1.0, r[i] - z[i], 0.0, 0.0, 0.0);
@@ -338,11 +339,13 @@ void Simulation::compute_forces() {
           surface(i, law_pt_, tool_h_[i], s.nx, s.ny, s.nz, r[i] - s.dist_m, 0.0, 0.0, tool_vz_);
           tool_fz_ -= fz[i] - f0z;  // reaction on the tool
           touching = true;
+          ++tool_contacts;
         }
       }
       if (!touching) tool_h_[i].active = false;
     }
   }
+  tool_contacts_ = tool_contacts;
 }
 
 void Simulation::step() {

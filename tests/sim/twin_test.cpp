@@ -34,6 +34,7 @@ TEST(Replay, NoParticleLeavesTheContainerAndTheCurveIsAnalysed) {
   auto p = small_params();
   p.replay.extraction_speedup = 50;  // fast test (the speed-up is not validated: speedup_slow.cpp)
   p.replay.allow_unvalidated_speedup = true;
+  p.replay.end_when_free_mm = 0;  // run the whole stroke (the early end: extraction_end_test.cpp)
   const auto spec = small_specimen();
   const Bed bed = settle_bed(p, spec, 3);
   const TwinRun r = run_on_bed(bed, p, small_method());

@@ -1,6 +1,6 @@
 // bench_calibrate: a full calibration on a fresh temporary database (the shipped Table 10,
 // twelve conditions), printing the wall time, the number of simulations and the fit.
-//   bench_calibrate [--seeds 10] [--extraction-speedup S] [--threads N] [--db FILE]
+//   bench_calibrate [--seeds 10] [--extraction-window-mm 5] [--threads N] [--db FILE]
 // The goal (issue 3): under 2 h on this 2-core machine with ten seeds per evaluation.
 #include <spdlog/spdlog.h>
 
@@ -23,7 +23,13 @@ int main(int argc, char** argv) {
   app.add_option("--extraction-speedup", o.twin.extraction_speedup, "quasi-static extraction speed-up (1 = real)")
       ->capture_default_str();
   app.add_flag("--allow-unvalidated-speedup", o.twin.allow_unvalidated_speedup,
-               "allow a speed-up the twin has not validated (needed for any factor > 1 today)");
+               "allow a speed-up although it is not quasi-static (needed for any factor > 1)");
+  app.add_option("--extraction-window-mm", o.twin.extraction_window_mm,
+                 "replay only the first MM of the extraction (default: calibrate's 5 mm; 0 = whole stroke)");
+  app.add_option("--dgamma-max", o.search.bounds.surface_energy_max_j_m2, "upper bound of the surface energy, J/m^2")
+      ->capture_default_str();
+  app.add_option("--f0-min", o.search.bounds.pull_off_min_n, "lower bound of the pull-off force, N")
+      ->capture_default_str();
   app.add_option("--threads", o.twin.threads, "threads (<= 0: all cores)")->capture_default_str();
   app.add_option("--max-evals", o.search.max_evaluations_per_condition, "evaluations per condition at most")
       ->capture_default_str();
@@ -42,11 +48,13 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto c = rig::report::run_calibration(store, o, std::cout);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("\nbench_calibrate: %zu conditions, %zu seeds/evaluation, extraction speed-up x%g, %u hardware threads\n"
+    auto c_twin = o.twin;
+    if (c_twin.extraction_window_mm < 0) c_twin.extraction_window_mm = rig::report::kCalibrationExtractionWindowMm;
+    std::printf("\nbench_calibrate: %zu conditions, %zu seeds/evaluation, %s, %u hardware threads\n"
                 "  wall time %.1f s (%.2f h; goal < 2 h), %zu evaluations, %zu simulations, %zu beds settled\n"
                 "  %.1f s per simulation (wall, all threads)\n"
                 "  adhesion fit R^2 = %.4f, RMSE = %.4f N (bar: R^2 >= 0.93, RMSE <= 0.1 N)\n",
-                c.conditions.size(), o.seeds, o.twin.extraction_speedup, std::thread::hardware_concurrency(), wall,
+                c.conditions.size(), o.seeds, rig::report::describe_extraction(c_twin).c_str(), std::thread::hardware_concurrency(), wall,
                 wall / 3600.0, c.evaluations, c.simulations, c.beds_settled,
                 c.simulations ? wall / static_cast<double>(c.simulations) : 0.0, c.adhesion_fit.r2, c.adhesion_fit.rmse);
     if (temp && !keep) {

@@ -4,3 +4,10 @@ if(TARGET rig_sim)
   target_include_directories(bench_sim PRIVATE ${CMAKE_SOURCE_DIR}/sim/src)
   target_link_libraries(bench_sim PRIVATE rig::sim rig::common CLI11::CLI11)
 endif()
+
+# bench_extraction_window: the adhesion peak over the first X mm of the extraction vs the
+# whole stroke, at real speed over seeds (issue 3; sim/README.md "Extraction window").
+if(TARGET rig_sim)
+  add_executable(bench_extraction_window window_study.cpp)
+  target_link_libraries(bench_extraction_window PRIVATE rig::sim rig::common CLI11::CLI11)
+endif()

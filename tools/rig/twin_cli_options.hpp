@@ -16,12 +16,16 @@ inline void add_twin_options(CLI::App* cmd, rig::report::TwinOptions& t, bool sp
   cmd->add_option("--threads", t.threads, "seeds run in parallel (default: all cores)");
   if (speedup_option)
     cmd->add_option("--extraction-speedup", t.extraction_speedup,
-                    "opt-in quasi-static extraction speed-up factor (1 = the real 5 mm/min; see the twin's docs "
-                    "and its 2 % test)")
+                    "extraction speed-up factor (1 = the real 5 mm/min; > 1 needs --allow-unvalidated-speedup: "
+                    "see sim/README.md)")
         ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--extraction-window-mm", t.extraction_window_mm,
+                  "replay only the first MM of the extraction (0 = the whole stroke; default: calibrate 5 mm, "
+                  "validate the calibration's, replay the whole stroke)")
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--allow-unvalidated-speedup", t.allow_unvalidated_speedup,
-                "use an extraction speed-up although the twin has not validated it (its adhesion peak then "
-                "differs from the real-speed one by more than 2 %)");
+                "use an extraction speed-up although it is not quasi-static (at x100 the twin's adhesion "
+                "peak is about 1.7x the real-speed one)");
 }
 
 }  // namespace rig::cli

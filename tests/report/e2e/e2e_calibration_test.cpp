@@ -2,11 +2,11 @@
 //   rig import-reference && rig calibrate && rig validate && rig report
 // and the bar of issue 3: simulated adhesion matches Table 10 with R² >= 0.93 and
 // RMSE <= 0.1 N across the twelve conditions (the paper's own figures).
-// Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) and the twin's
-// opt-in quasi-static extraction speed-up RIG_E2E_SPEEDUP (default 100) instead of the
-// benchmark's ten seeds. The calibrated values belong to the twin at that factor (the
-// adhesion peak is rate-dependent in this twin: tools/report/README.md); the bar checks
-// that the search reaches Table 10 with the stored, evaluated runs.
+// Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) instead of the
+// benchmark's ten. The twin runs the real extraction speed (5 mm/min) over the first 5 mm
+// of the pull-out, `rig calibrate`'s default (sim/README.md "Extraction window": the peak
+// over that window is the whole-stroke peak on every seed measured). RIG_E2E_SPEEDUP > 1
+// opts into the unvalidated extraction speed-up instead (quicker, not the product's twin).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -49,10 +49,11 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   fs::create_directories(dir);
   const fs::path db = dir / "fresh.db", log = dir / "log.txt";
   const std::string rig = std::string(RIG_EXE) + " --db " + db.string();
-  const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "100");
+  const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "1");
+  const std::string speed_opts =
+      std::stod(speedup) > 1 ? " --extraction-speedup " + speedup + " --allow-unvalidated-speedup" : std::string();
   ASSERT_EQ(run(rig + " import-reference", log), 0) << slurp(log);
-  ASSERT_EQ(run(rig + " calibrate --speed 500 --seeds " + seeds + " --extraction-speedup " + speedup + " --allow-unvalidated-speedup --name e2e", log), 0)
-      << slurp(log);
+  ASSERT_EQ(run(rig + " calibrate --speed 500 --seeds " + seeds + speed_opts + " --name e2e", log), 0) << slurp(log);
   ASSERT_EQ(run(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << slurp(log);
   ASSERT_EQ(run(rig + " report --out " + (dir / "report").string(), log), 0) << slurp(log);
   std::cout << slurp(log);
@@ -60,6 +61,8 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   auto store = rig::db::Store::open(db.string(), rig::db::OpenMode::read_only);
   const auto cal = rig::report::load_calibration(store);
   EXPECT_EQ(cal.name, "e2e");
+  EXPECT_DOUBLE_EQ(cal.extraction_speedup, std::stod(speedup));
+  EXPECT_NE(slurp(log).find("over the first 5 mm"), std::string::npos);
   EXPECT_DOUBLE_EQ(cal.pull_off_min_n, rig::report::default_calibration_search().bounds.pull_off_min_n);
   ASSERT_EQ(cal.conditions.size(), 12u);
   EXPECT_GE(cal.adhesion_fit.r2, 0.93);

@@ -32,7 +32,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::ostream& out) {
+Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std::ostream& out) {
+  CalibrateOptions o = o_in;
+  if (o.twin.extraction_window_mm < 0) o.twin.extraction_window_mm = kCalibrationExtractionWindowMm;
   const auto t_start = std::chrono::steady_clock::now();
   if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
   auto measured = measured_conditions(store, o.speed_mm_min, o.source);
@@ -63,8 +65,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
     targets.push_back({m.texture, m.water_content_pct, m.adhesive_n.mean, m.compressive_n.mean});
 
   out << "calibrate '" << name << "': " << targets.size() << " conditions at " << o.speed_mm_min
-      << " mm/min (" << method.name << "), " << o.seeds << " seeds each, extraction speed-up x"
-      << o.twin.extraction_speedup << (o.twin.extraction_speedup == 1.0 ? " (real 5 mm/min)" : " (quasi-static, opt-in)")
+      << " mm/min (" << method.name << "), " << o.seeds << " seeds each, " << describe_extraction(o.twin)
       << "; dgamma and f0 on " << (o.twin.apply_to == "soil" ? "particle-particle and particle-tool" : "particle-tool")
       << " contacts"
       << "\n  bounds: surface energy " << o.search.bounds.surface_energy_min_j_m2 << ".."
@@ -80,6 +81,10 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
   for (const auto& m : measured) by_key[{m.texture, m.water_content_pct}] = &m;
   std::size_t beds_settled = 0;
   double settle_wall_s = 0;
+  // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
+  // window may be cutting those peaks short (sim/README.md "Extraction window").
+  std::size_t late_peaks = 0, windowed_runs = 0;
+  const double window_mm = o.twin.extraction_window_mm;
 
   Evaluate evaluate = [&](const CalibrationTarget& t, double dg, double f0) {
     const auto key = std::make_pair(t.texture, t.water_content_pct);
@@ -105,6 +110,10 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
     std::vector<double> adh, comp;
     const std::string pj = params.to_json();
     for (const auto& r : runs) {
+      if (window_mm > 0 && window_mm < method.penetration_depth_mm) {
+        ++windowed_runs;
+        if (method.penetration_depth_mm - r.peaks.adhesive_at_mm > window_mm - 1.0) ++late_peaks;
+      }
       adh.push_back(r.peaks.adhesive_n);
       comp.push_back(r.peaks.compressive_n);
       if (o.store_runs) {
@@ -207,7 +216,12 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
                 (c.adhesion_fit.r2 >= 0.93 && c.adhesion_fit.rmse <= 0.1) ? "met" : "NOT met", c.compression_fit.r2,
                 c.compression_fit.rmse, c.compression_fit.mape_pct, c.objective, c.evaluations, c.simulations,
                 c.beds_settled, settle_wall_s, c.wall_s, c.wall_s / 3600.0);
-  out << buf << "  stored calibration '" << name << "'" << (o.activate ? " (active)" : "") << "\n";
+  out << buf;
+  if (windowed_runs > 0)
+    out << "  adhesion peaks in the last 1 mm of the " << window_mm << " mm extraction window: " << late_peaks << " of "
+        << windowed_runs << " runs" << (late_peaks * 10 > windowed_runs ? " (many: widen --extraction-window-mm)" : "")
+        << "\n";
+  out << "  stored calibration '" << name << "'" << (o.activate ? " (active)" : "") << "\n";
   return c;
 }
 

@@ -74,16 +74,11 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
   rep.trial_id = trial_id;
   rep.tool = cal.at(spec->specimen.texture, spec->specimen.water_content_pct);
 
-  TwinOptions twin = o.twin;
-  if (o.speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
-  twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
-  twin.allow_unvalidated_speedup = twin.allow_unvalidated_speedup ||
-                                   options_from_overlay_json(cal.params_overlay_json, 1.0).allow_unvalidated_speedup;
-  if (twin.params_file.empty() && twin.set.empty()) {
-    const auto from_cal = options_from_overlay_json(cal.params_overlay_json, twin.extraction_speedup);
-    twin.params_file = from_cal.params_file;
-    twin.set = from_cal.set;
-  }
+  // A replay shows the whole curve side by side with the trial: the whole stroke unless
+  // told (the peak over the calibration's window is the same: sim/README.md).
+  TwinOptions given = o.twin;
+  if (given.extraction_window_mm < 0) given.extraction_window_mm = 0;
+  const TwinOptions twin = twin_options_with_calibration(cal, given, o.speedup_from_calibration);
   const auto params = twin_params_for(spec->specimen.texture, twin, rep.tool);
   const auto seeds = seed_list(o.seeds, o.first_seed);
 
@@ -92,7 +87,7 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
       << ") with calibration '" << cal.name << "': dgamma = " << rep.tool.surface_energy_j_m2
       << " J/m^2, f0 = " << rep.tool.pull_off_force_n << " N"
       << (rep.tool.clamped ? " (water content outside the calibrated range: nearest calibrated value)" : "")
-      << "; " << seeds.size() << " seeds, extraction speed-up x" << twin.extraction_speedup << "\n";
+      << "; " << seeds.size() << " seeds, " << describe_extraction(twin) << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto runs = run_condition(spec->specimen.texture, spec->specimen, meth->method, twin, rep.tool, seeds);

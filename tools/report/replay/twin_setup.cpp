@@ -1,5 +1,6 @@
 #include "rig/report/twin_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -43,6 +44,7 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
   }
   p.replay.extraction_speedup = o.extraction_speedup;
   if (o.allow_unvalidated_speedup) p.replay.allow_unvalidated_speedup = true;
+  if (o.extraction_window_mm >= 0) p.replay.extraction_window_mm = o.extraction_window_mm;
   if (o.apply_to != "soil" && o.apply_to != "tool")
     throw std::invalid_argument("--apply-to must be 'soil' or 'tool' (got '" + o.apply_to + "')");
   if (tool) {
@@ -59,7 +61,8 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
 
 std::string overlay_json(const TwinOptions& o) {
   nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", o.apply_to},
-                      {"allow_unvalidated_speedup", o.allow_unvalidated_speedup}};
+                      {"allow_unvalidated_speedup", o.allow_unvalidated_speedup},
+                      {"extraction_window_mm", std::max(0.0, o.extraction_window_mm)}};
   return j.dump();
 }
 
@@ -71,7 +74,33 @@ TwinOptions options_from_overlay_json(const std::string& text, double extraction
   if (j.contains("set")) o.set = j["set"].get<std::vector<std::string>>();
   o.apply_to = j.value("apply_to", "soil");
   o.allow_unvalidated_speedup = j.value("allow_unvalidated_speedup", false);
+  // Calibrations made before the window existed replayed the whole stroke.
+  o.extraction_window_mm = j.value("extraction_window_mm", 0.0);
   return o;
+}
+
+std::string describe_extraction(const TwinOptions& o) {
+  char buf[160];
+  const double w = std::max(0.0, o.extraction_window_mm);
+  std::string speed = o.extraction_speedup == 1.0 ? std::string("extraction at real speed")
+                                                  : "extraction sped up x" + std::to_string(o.extraction_speedup).substr(0, 6) +
+                                                        " (unvalidated)";
+  if (w > 0) std::snprintf(buf, sizeof buf, "%s over the first %g mm", speed.c_str(), w);
+  else std::snprintf(buf, sizeof buf, "%s over the whole stroke", speed.c_str());
+  return buf;
+}
+
+TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions twin, bool speedup_from_calibration) {
+  const TwinOptions from_cal = options_from_overlay_json(cal.params_overlay_json, cal.extraction_speedup);
+  if (speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
+  twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
+  twin.allow_unvalidated_speedup = twin.allow_unvalidated_speedup || from_cal.allow_unvalidated_speedup;
+  if (twin.params_file.empty() && twin.set.empty()) {
+    twin.params_file = from_cal.params_file;
+    twin.set = from_cal.set;
+  }
+  if (twin.extraction_window_mm < 0) twin.extraction_window_mm = from_cal.extraction_window_mm;
+  return twin;
 }
 
 common::TestMethod method_for_speed(double speed) {

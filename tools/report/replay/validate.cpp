@@ -39,16 +39,7 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
   const auto cal_rec = store.calibration(cal.name);
   ValidationReport rep;
   rep.calibration = cal.name;
-  TwinOptions twin = o.twin;
-  if (o.speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
-  twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
-  twin.allow_unvalidated_speedup = twin.allow_unvalidated_speedup ||
-                                   options_from_overlay_json(cal.params_overlay_json, 1.0).allow_unvalidated_speedup;
-  if (twin.params_file.empty() && twin.set.empty()) {
-    const auto c = options_from_overlay_json(cal.params_overlay_json, twin.extraction_speedup);
-    twin.params_file = c.params_file;
-    twin.set = c.set;
-  }
+  const TwinOptions twin = twin_options_with_calibration(cal, o.twin, o.speedup_from_calibration);
 
   // Held-out series: other speeds (or the ones asked for), and at the calibration speed the
   // series of a condition that the calibration did not use (other replicates).
@@ -103,7 +94,7 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
     out << "validate '" << cal.name << "': " << rep.notes.back() << "\n";
   } else {
     out << "validate '" << cal.name << "' on " << held.size() << " held-out series, " << o.seeds
-        << " new seeds each (from " << o.first_seed << "), extraction speed-up x" << twin.extraction_speedup << "\n";
+        << " new seeds each (from " << o.first_seed << "), " << describe_extraction(twin) << "\n";
     const auto seeds = seed_list(o.seeds, o.first_seed);
     for (auto& m : held) {
       const auto t0 = std::chrono::steady_clock::now();

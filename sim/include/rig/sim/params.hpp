@@ -79,12 +79,24 @@ struct BedParams {
 // Protocol replay (paper §2.6).
 struct ReplayParams {
   // Opt-in quasi-static speed-up of the extraction (1 = real speed, the default). A factor
-  // s multiplies the extraction speed; see docs and the slow test that bounds its effect.
+  // s multiplies the extraction speed. It is NOT quasi-static on these beds: at ×100 the
+  // seed-mean adhesion peak is about 1.7× the real-speed one (sim/README.md), and the slow
+  // test (tests/sim/speedup_slow.cpp) finds −12 % at ×2 and +4 % at ×4 on a small bed.
+  // validate() refuses a speed-up unless allow_unvalidated_speedup is set (quick tests).
   double extraction_speedup = 1.0;
-  // The speed-up is NOT validated: the slow test (tests/sim/speedup_slow.cpp) finds the
-  // adhesion peak moved by −12 % at ×2 and +4 % at ×4 on a small bed, beyond the 2 % the
-  // issue allows. validate() refuses a speed-up unless this is set (tests use it to be quick).
   bool allow_unvalidated_speedup = false;
+  // Replay only the first this-many mm of the extraction (0 = the whole stroke back to the
+  // contact point). The adhesion peak comes early in the pull-out (Fig. 7; in the twin at
+  // 5 mm/min within the first 1.6–3.5 mm): a window keeps the real speed and cuts the cost
+  // of a run about sixfold. Its effect on the peak is measured, not assumed:
+  // `bench_sim --window-study` (sim/README.md "Extraction window").
+  double extraction_window_mm = 0.0;
+  // End the extraction once no particle has touched the tool over this much extraction
+  // travel (0: always run back to the contact point). With no particle on it the tool
+  // force is exactly zero and the tool only moves away from the bed, so the peaks and the
+  // extraction work do not change (tests/sim/early_end_test.cpp compares with full runs);
+  // the simulated curve then ends there instead of at the contact point.
+  double end_when_free_mm = 1.0;
   double approach_gap_mm = 0.0;            // start this far above the first geometric touch
   std::size_t curve_max_points = 4000;     // decimated curve length (min/max per bucket kept)
   // The recorded force is the mean of the per-step axial force over this window, as the

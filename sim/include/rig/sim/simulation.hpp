@@ -49,6 +49,8 @@ class Simulation {
 
   // Axial force the particles exert on the tool at the last step (+z = soil pushing it up).
   double tool_force_z() const { return tool_fz_; }
+  // Particles overlapping the tool at the last step (0: the tool force is exactly zero).
+  std::size_t tool_contacts() const { return tool_contacts_; }
   double time_s() const { return time_; }
   double dt_s() const { return cfg_.dt_s; }
   std::uint64_t steps() const { return steps_; }
@@ -82,6 +84,7 @@ class Simulation {
   std::vector<std::uint32_t> cell_start_, cell_items_, cand_;
   std::optional<ToolSurface> tool_;
   double tool_vz_ = 0.0, tool_fz_ = 0.0;
+  std::size_t tool_contacts_ = 0;
   double time_ = 0.0;
   std::uint64_t steps_ = 0, builds_ = 0;
   bool list_valid_ = false;

@@ -66,6 +66,10 @@ struct TwinRun {
   std::uint64_t steps = 0;
   double contact_z_mm = 0.0;     // tool tip height at the surface contact, above the base
   Bed bed;                       // the bed it ran on (state shared, not copied)
+  // The extraction as run (ReplayParams::extraction_window_mm, end_when_free_mm).
+  double extraction_window_mm = 0.0;  // travel the extraction was to cover (the stroke, or the window)
+  double extraction_end_mm = 0.0;     // travel when it ended
+  bool ended_when_free = false;       // ended before that: no particle on the tool any more
 };
 
 // Random insertion from `seed`, gravity settling, count and density tuned to the specimen

@@ -32,12 +32,15 @@ struct TwinOptions {
   std::string params_file;            // TOML or JSON overlay (TwinParams::from_file rules)
   std::vector<std::string> set;       // "key=value" overlays, applied after the file
   // TwinParams::replay.extraction_speedup: 1 = the real 5 mm/min (default, no silent
-  // speed-up). The twin's slow test bounds the adhesion-peak change of its documented factor.
+  // speed-up). At x100 the twin's adhesion peak is about 1.7x the real-speed one.
   double extraction_speedup = 1.0;
-  // rig::sim refuses a speed-up its test has not validated (within 2 % of the real-speed
-  // adhesion peak) unless told; this is that explicit permission (stored with the
-  // calibration, so replay/validate reuse it).
+  // rig::sim refuses a speed-up unless told; this is that explicit permission (stored with
+  // the calibration, so replay/validate reuse it).
   bool allow_unvalidated_speedup = false;
+  // TwinParams::replay.extraction_window_mm: replay only the first this-many mm of the
+  // extraction (0 = the whole stroke). < 0: not given (replay/validate take the
+  // calibration's; calibrate takes CalibrateOptions' default).
+  double extraction_window_mm = -1.0;
   int threads = 0;                    // seeds in parallel; <= 0: all cores
   std::size_t stored_curve_points = 800;  // curves stored per run (common::decimate)
 };
@@ -54,6 +57,14 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
 // The overlay as one JSON object (for the calibration record): {"file":..., "set":[...]}.
 std::string overlay_json(const TwinOptions& o);
 TwinOptions options_from_overlay_json(const std::string& json, double extraction_speedup);
+
+// What a replay or validation runs the twin with: the contacts, overlay, speed-up (when
+// `speedup_from_calibration`) and extraction window the calibration was made with, unless
+// `given` (the command line) says otherwise.
+// "extraction at real speed over the first 5 mm" and the like, for the commands' headers.
+std::string describe_extraction(const TwinOptions& o);
+
+TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions given, bool speedup_from_calibration);
 
 // settle_beds with the base parameters (unless beds_cache already holds them), then
 // run_on_beds with the tool parameters applied (the twin's "bed parameters differ" warning

@@ -60,6 +60,12 @@ inline SearchOptions default_calibration_search() {
   return s;
 }
 
+// The extraction window a calibration replays unless told (TwinOptions::extraction_window_mm):
+// the twin's adhesion peak over the first 5 mm of the pull-out at the real 5 mm/min. Measured
+// with bench_extraction_window (sim/README.md "Extraction window"): on loam 20 % every one
+// of 8 seeds peaked within 3.5 mm, and a run costs about a fifth of the whole stroke.
+inline constexpr double kCalibrationExtractionWindowMm = 5.0;
+
 struct CalibrateOptions {
   std::string name;                  // empty: "cal-<UTC timestamp>"
   double speed_mm_min = 500;         // calibration speed (paper §3.2.1)

@@ -1,0 +1,138 @@
+// bench_extraction_window — what ending the replay's extraction early does to the twin's
+// adhesion peak, measured over seeds at the real extraction speed (issue 3).
+//
+// Every seed is replayed once over the whole stroke at 5 mm/min (ending only when no
+// particle touches the tool any more, which is exact: tests/sim/extraction_end_test.cpp).
+// Because a windowed run is the same simulation up to its window (same test), the peak it
+// would record is the full run's maximum tension over that much travel: every window of
+// --windows is evaluated from the one full run per seed. Optionally the same beds are also
+// replayed with the extraction sped up (--speedups), to show what that does instead.
+//
+// Prints, never asserts. Example (loam 20 %, the Δγ and f0 the ×100 calibration found):
+//   bench_extraction_window --texture loam --water 20 --seeds 8 \
+//     --set particle_tool.surface_energy_j_m2=0.836 --set particle_tool.pull_off_force_n=-0.513 \
+//     --set particle_particle.surface_energy_j_m2=0.836 --set particle_particle.pull_off_force_n=-0.513
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "rig/common/descriptive.hpp"
+#include "rig/common/method.hpp"
+#include "rig/sim/twin.hpp"
+
+using namespace rig;
+
+namespace {
+
+double tension_within(const common::Curve& c, double stroke_mm, double window_mm) {
+  double m = 0;
+  for (const auto& s : c)
+    if (s.phase == common::Phase::extraction && stroke_mm - s.displacement_mm <= window_mm) m = std::max(m, -s.force_n);
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_extraction_window: the twin's adhesion peak over the first X mm of the extraction vs the whole stroke"};
+  std::string texture = "loam", method_name = "paper-500";
+  double water = 20;
+  int n_seeds = 8, threads = 0;
+  std::uint64_t first_seed = 1;
+  std::vector<std::string> sets;
+  std::vector<double> windows{1, 2, 3, 4, 5, 6, 8, 10};
+  std::vector<double> speedups;
+  app.add_option("--texture", texture, "paper specimen texture (Table 8)");
+  app.add_option("--water", water, "water content, %");
+  app.add_option("--method", method_name, "built-in test method");
+  app.add_option("--seeds", n_seeds, "seeds")->check(CLI::Range(1, 1000));
+  app.add_option("--first-seed", first_seed, "first seed");
+  app.add_option("--threads", threads, "threads (0: all cores)");
+  app.add_option("--set", sets, "twin parameter key=value (repeatable)");
+  app.add_option("--windows", windows, "extraction windows to evaluate, mm")->delimiter(',');
+  app.add_option("--speedups", speedups, "also replay with these (unvalidated) extraction speed-ups")->delimiter(',');
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const auto spec = sim::paper_specimen(texture, water);
+    auto p = sim::TwinParams::named(texture == "sandy loam" ? "sandy-loam" : "cohesive");
+    for (const auto& kv : sets) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument("--set '" + kv + "': expected key=value");
+      p.set(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    p.replay.extraction_speedup = 1;
+    p.replay.extraction_window_mm = 0;
+    p.replay.end_when_free_mm = 1.0;
+    p.replay.progress_interval_s = 1e9;
+    sim::validate(p);
+    const auto mp = common::find_builtin_method(method_name);
+    if (!mp) throw std::invalid_argument("no built-in method '" + method_name + "'");
+    const common::TestMethod m = *mp;
+    const double stroke = m.penetration_depth_mm;
+
+    std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n_seeds));
+    for (std::size_t i = 0; i < seeds.size(); ++i) seeds[i] = first_seed + i;
+    std::printf("%s %g %%, %s, %d seeds from %llu, real extraction speed %g mm/min\n", texture.c_str(), water,
+                m.name.c_str(), n_seeds, static_cast<unsigned long long>(first_seed), m.extraction_speed_mm_min);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto beds = sim::settle_beds(p, spec, seeds, threads);
+    const auto runs = sim::run_on_beds(beds, p, m, threads);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    std::printf("\nseed  adhesion N  at travel mm  tool free at mm  steps      wall s\n");
+    std::vector<double> full;
+    for (const auto& r : runs) {
+      full.push_back(r.peaks.adhesive_n);
+      std::printf("%4llu  %10.4f  %12.3f  %15s  %9llu  %6.1f\n", static_cast<unsigned long long>(r.seed),
+                  r.peaks.adhesive_n, stroke - r.peaks.adhesive_at_mm,
+                  r.ended_when_free ? std::to_string(r.extraction_end_mm).substr(0, 6).c_str() : "never",
+                  static_cast<unsigned long long>(r.steps), r.wall_s);
+    }
+    const auto fs = common::summarize(full);
+    std::printf("full stroke: adhesion %.4f +- %.4f N (mean +- SD), standard error %.4f N (%.1f %%); %.0f s wall for "
+                "settling and %d runs\n",
+                fs.mean, fs.sd, fs.sd / std::sqrt(fs.n), 100 * fs.sd / std::sqrt(fs.n) / fs.mean, wall, n_seeds);
+
+    // Cost of a windowed run relative to the full one: steps are proportional to simulated
+    // time (penetration + hold + window at the extraction speed).
+    const double t_pen = stroke / (m.penetration_speed_mm_min / 60) + m.hold_s;
+    std::printf("\nwindow mm  seed-mean N  bias %%   worst seed %%  seeds with peak beyond  steps vs full run\n");
+    for (double w : windows) {
+      std::vector<double> v;
+      double worst = 0;
+      int beyond = 0;
+      double steps_ratio = 0;
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        const double x = tension_within(runs[i].curve, stroke, w);
+        v.push_back(x);
+        if (full[i] > 0) worst = std::min(worst, (x - full[i]) / full[i]);
+        if (stroke - runs[i].peaks.adhesive_at_mm > w + 1e-9) ++beyond;
+        const double t_full = runs[i].steps * runs[i].dt_s;
+        steps_ratio += std::min(1.0, (t_pen + std::min(w, stroke) / (m.extraction_speed_mm_min / 60)) / t_full);
+      }
+      const auto s = common::summarize(v);
+      std::printf("%9.1f  %11.4f  %+6.2f  %12.2f  %10d of %-4d  %10.3f\n", w, s.mean, 100 * (s.mean - fs.mean) / fs.mean,
+                  100 * worst, beyond, n_seeds, steps_ratio / runs.size());
+    }
+
+    for (double k : speedups) {
+      auto q = p;
+      q.replay.extraction_speedup = k;
+      q.replay.allow_unvalidated_speedup = true;
+      const auto fast = sim::run_on_beds(beds, q, m, threads);
+      std::vector<double> v;
+      for (const auto& r : fast) v.push_back(r.peaks.adhesive_n);
+      const auto s = common::summarize(v);
+      std::printf("speed-up x%g (whole extraction): adhesion %.4f +- %.4f N, %+.1f %% vs real speed\n", k, s.mean, s.sd,
+                  100 * (s.mean - fs.mean) / fs.mean);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_extraction_window: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
