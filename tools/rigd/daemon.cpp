@@ -82,7 +82,6 @@ void Daemon::start_up() {
     if (!ec) on_signal(sig);
   });
   try_connect();
-  schedule_tick();
   if (auto wd = watchdog_interval()) schedule_watchdog(*wd / 2);
   notify("READY=1\nSTATUS=serving " + cfg_.socket);
   spdlog::info("ready: database {}, control socket {}", cfg_.database, cfg_.socket);
@@ -166,16 +165,16 @@ void Daemon::schedule_reconnect() {
   });
 }
 
+// The tick drives the runner's timeouts; it runs only while a trial is on (started with
+// the trial, stops with it): an idle daemon wakes only for frames and the watchdog.
 void Daemon::schedule_tick() {
   tick_timer_.expires_after(kTick);
   tick_timer_.async_wait([this](boost::system::error_code ec) {
-    if (ec) return;
-    if (trial_) {
-      trial_->runner.on_tick(monotonic_ns_now());
-      execute_actions();
-      finish_trial_if_done();
-    }
-    schedule_tick();
+    if (ec || !trial_) return;
+    trial_->runner.on_tick(monotonic_ns_now());
+    execute_actions();
+    finish_trial_if_done();
+    if (trial_) schedule_tick();
   });
 }
 
@@ -493,6 +492,7 @@ std::string Daemon::start_trial(const StartRequest& r) {
                method->name, method->version, rate);
   trial_->runner.start(now);
   execute_actions();
+  schedule_tick();
   return json{{"ok", true}, {"trial_id", id}, {"frame_rate_hz", rate}}.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
