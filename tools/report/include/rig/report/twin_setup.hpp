@@ -21,7 +21,7 @@ namespace rig::report {
 //    parameters" (Table 5) and carries the water-content dependence by the surface energy
 //    (section 2.5). In this twin the cone's adhesion during extraction is limited by how
 //    strongly the bed holds the particles that stick to the cone, so tool-only parameters
-//    saturate far below Table 10 (measured: 0.3-0.6 N at f0 = -0.15 ... -1 N on loam 25 %,
+//    saturate far below Table 10 (measured with the extraction sped up x100: 0.3-0.6 N at f0 = -0.15 ... -1 N on loam 25 %,
 //    target 2.16 N), while soil-wide ones reach it (1.3-1.7 N at -0.5 N, 2.5-3.8 N at -1.5 N).
 //  - tool: particle-tool only, the paper's literal wording in section 2.4.
 // Beds are always settled with the texture's base parameters (one bed per seed, reused by
