@@ -305,6 +305,13 @@ void TwinParams::set(std::string_view key, std::string_view value) {
   apply_json(j.dump());
 }
 
+void TwinParams::assign(std::string_view kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string_view::npos)
+    throw std::invalid_argument("--set '" + std::string(kv) + "': expected key=value, e.g. particle_tool.surface_energy_j_m2=0.4");
+  set(kv.substr(0, eq), kv.substr(eq + 1));
+}
+
 std::string TwinParams::to_json() const {
   TwinParams p = *this;
   json j;

@@ -85,3 +85,19 @@ TEST(Params, RayleighStepOfTheBenchmarkReference) {
 
 }  // namespace
 }  // namespace rig::sim
+
+namespace rig::sim {
+namespace {
+TEST(Params, AssignTakesOneKeyEqualsValueAndRefusesOtherText) {
+  auto p = TwinParams::named("cohesive");
+  p.assign("particle_tool.surface_energy_j_m2=0.4");
+  EXPECT_DOUBLE_EQ(p.particle_tool.surface_energy_j_m2, 0.4);
+  try {
+    p.assign("particle_tool.surface_energy_j_m2");
+    FAIL() << "text without '=' was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected key=value"), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+}  // namespace rig::sim

@@ -48,8 +48,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto c = rig::report::run_calibration(store, o, std::cout);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    auto c_twin = o.twin;
-    if (c_twin.extraction_window_mm < 0) c_twin.extraction_window_mm = rig::report::kCalibrationExtractionWindowMm;
+    // The twin options as the calibration recorded them (its window default applied).
+    const auto c_twin = rig::report::options_from_overlay_json(c.params_overlay_json, c.extraction_speedup);
     std::printf("\nbench_calibrate: %zu conditions, %zu seeds/evaluation, %s, %u hardware threads\n"
                 "  wall time %.1f s (%.2f h; goal < 2 h), %zu evaluations, %zu simulations, %zu beds settled\n"
                 "  %.1f s per simulation (wall, all threads)\n"

@@ -59,11 +59,7 @@ int main(int argc, char** argv) {
   try {
     const auto spec = sim::paper_specimen(texture, water);
     auto p = sim::TwinParams::named(texture == "sandy loam" ? "sandy-loam" : "cohesive");
-    for (const auto& kv : sets) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--set '" + kv + "': expected key=value");
-      p.set(kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    for (const auto& kv : sets) p.assign(kv);
     p.replay.extraction_speedup = 1;
     p.replay.extraction_window_mm = 0;
     p.replay.end_when_free_mm = 1.0;

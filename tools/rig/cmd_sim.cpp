@@ -36,11 +36,7 @@ struct ParamOptions {
       // from_file starts from sandy-loam unless the file says "base": re-apply over the set.
       p.apply_json(f.to_json());
     }
-    for (const auto& kv : overrides) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--set expects key=value, got '" + kv + "'");
-      p.set(kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    for (const auto& kv : overrides) p.assign(kv);
     rig::sim::validate(p);
     return p;
   }

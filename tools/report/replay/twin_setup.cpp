@@ -37,11 +37,7 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
       p = sim::TwinParams::from_file(o.params_file);
     }
   }
-  for (const auto& kv : o.set) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("--set '" + kv + "': expected key=value");
-    p.set(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  for (const auto& kv : o.set) p.assign(kv);
   p.replay.extraction_speedup = o.extraction_speedup;
   if (o.allow_unvalidated_speedup) p.replay.allow_unvalidated_speedup = true;
   if (o.extraction_window_mm >= 0) p.replay.extraction_window_mm = o.extraction_window_mm;

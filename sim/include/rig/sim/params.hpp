@@ -140,6 +140,8 @@ struct TwinParams {
   void apply_json(std::string_view json_text);
   // key=value with a dotted key, e.g. "particle_tool.surface_energy_j_m2=0.4".
   void set(std::string_view key, std::string_view value);
+  // The same from one "key=value" string (a --set option); std::invalid_argument without '='.
+  void assign(std::string_view key_equals_value);
   std::string to_json() const;  // complete, pretty-printed
   std::string to_toml() const;
 };
