@@ -38,4 +38,11 @@ TrialResults analyse(const Curve& c) {
   return r;
 }
 
+double adhesive_within_travel(const Curve& c, double start_depth_mm, double travel_mm) {
+  double m = 0.0;
+  for (const auto& s : c)
+    if (s.phase == Phase::extraction && start_depth_mm - s.displacement_mm <= travel_mm) m = std::max(m, -s.force_n);
+  return m;
+}
+
 }  // namespace rig::common

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -199,11 +201,21 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
       }
     }
   }
-  // No particle may leave the container.
+  // No particle may leave the container: the run is unphysical if one did (an unstable
+  // contact or a tunnelling particle), and its forces are not to be used.
   const double rc = g.diameter_mm * 0.5e-3;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    if (P.z[i] < -P.r[i] || std::hypot(P.x[i], P.y[i]) > rc + P.r[i] || !std::isfinite(P.z[i]))
-      throw std::runtime_error("particle " + std::to_string(i) + " left the container during the replay");
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double rho = std::hypot(P.x[i], P.y[i]);
+    const bool finite = std::isfinite(P.x[i]) && std::isfinite(P.y[i]) && std::isfinite(P.z[i]);
+    if (finite && P.z[i] >= -P.r[i] && rho <= rc + P.r[i]) continue;
+    char where[200];
+    std::snprintf(where, sizeof where, " (%s; centre at r = %.2f mm, z = %.2f mm, speed %.3g m/s; container radius %.1f mm)",
+                  !finite ? "non-finite position" : P.z[i] < -P.r[i] ? "below the base" : "outside the wall",
+                  rho * 1e3, P.z[i] * 1e3, std::sqrt(P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i] + P.vz[i] * P.vz[i]),
+                  rc * 1e3);
+    throw std::runtime_error("seed " + std::to_string(bed.seed) + ": particle " + std::to_string(i) +
+                             " left the container during the replay" + where);
+  }
 
   TwinRun run;
   run.seed = bed.seed;
@@ -316,6 +328,29 @@ std::vector<TwinRun> run_on_beds(std::span<const Bed> beds, const TwinParams& pa
   std::mutex mu;
   auto pr = locked(progress, mu);
   parallel_for(beds.size(), threads, [&](std::size_t k) { out[k] = run_on_bed(beds[k], params, method, pr); });
+  return out;
+}
+
+BedRuns try_run_on_beds(std::span<const Bed> beds, const TwinParams& params, const common::TestMethod& method,
+                        int threads, ProgressFn progress) {
+  std::vector<std::optional<TwinRun>> done(beds.size());
+  std::vector<std::string> why(beds.size());
+  std::mutex mu;
+  auto pr = locked(progress, mu);
+  parallel_for(beds.size(), threads, [&](std::size_t k) {
+    try {
+      done[k] = run_on_bed(beds[k], params, method, pr);
+    } catch (const std::invalid_argument&) {
+      throw;  // a parameter or method the twin refuses: every seed would fail the same way
+    } catch (const std::exception& e) {
+      why[k] = e.what();
+    }
+  });
+  BedRuns out;
+  for (std::size_t k = 0; k < beds.size(); ++k) {
+    if (done[k]) out.runs.push_back(std::move(*done[k]));
+    else out.failed.push_back({beds[k].seed, why[k]});
+  }
   return out;
 }
 

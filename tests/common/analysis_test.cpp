@@ -52,6 +52,15 @@ TEST(Analysis, IgnoresApproachAndReturn) {
   EXPECT_DOUBLE_EQ(r.adhesive_n, 0.3);
 }
 
+TEST(Analysis, AdhesionWithinTravelIsThePeakOverThatMuchExtraction) {
+  // synthetic(): tension 1 - |z - 15|/15 during extraction from 30 mm, peak 1 N at 15 mm.
+  const Curve c = synthetic();
+  EXPECT_NEAR(adhesive_within_travel(c, 30.0, 5.0), 1.0 - 10.0 / 15.0, 1e-12);  // at z = 25 mm
+  EXPECT_NEAR(adhesive_within_travel(c, 30.0, 15.0), 1.0, 1e-12);
+  EXPECT_NEAR(adhesive_within_travel(c, 30.0, 30.0), analyse(c).adhesive_n, 1e-12);
+  EXPECT_EQ(adhesive_within_travel(c, 30.0, -1.0), 0.0);  // no sample within: no tension
+}
+
 TEST(Analysis, EmptyCurve) {
   auto r = analyse({});
   EXPECT_FALSE(r.has_penetration);

@@ -59,7 +59,7 @@ class Notify : public RigTest {
       while (!stop_rx_) {
         const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
         if (n <= 0) continue;
-        Note note{mono_ns(), std::string(buf, static_cast<std::size_t>(n))};
+        Note note{mono_ns(), std::string(buf, static_cast<std::size_t>(n)), false, {}, {}};
         if (note.text.find("READY=1") != std::string::npos) {
           try {
             cli::ControlClient probe(socket_path_);

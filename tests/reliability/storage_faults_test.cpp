@@ -189,7 +189,7 @@ class StartupRefusal : public RigTest {
     rigd_ = std::make_unique<Child>(std::vector<std::string>{RIGD_BIN, "--config", cfg}, (dir_ / "rigd.log").string());
     auto code = rigd_->wait(15s);
     EXPECT_TRUE(code) << "rigd did not exit";
-    if (code) EXPECT_EQ(*code, 2);
+    if (code) { EXPECT_EQ(*code, 2); }
     rigd_.reset();
     EXPECT_FALSE(fs::exists(socket_path_)) << "a refused start-up must not leave a socket";
     return slurp(dir_ / "rigd.log");

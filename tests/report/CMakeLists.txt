@@ -30,6 +30,8 @@ if(TARGET rig_replay)
     target_link_libraries(test_report_e2e PRIVATE rig::replay GTest::gtest_main)
     target_compile_definitions(test_report_e2e PRIVATE RIG_EXE="$<TARGET_FILE:rig>")
     add_dependencies(test_report_e2e rig)
-    gtest_discover_tests(test_report_e2e PROPERTIES LABELS "slow;e2e" TIMEOUT 1200 DISCOVERY_TIMEOUT 60)
+    # The bar test calibrates twelve conditions at the real extraction speed: about 30 min
+    # on 2 cores (tests/report/e2e/e2e_calibration_test.cpp).
+    gtest_discover_tests(test_report_e2e PROPERTIES LABELS "slow;e2e" TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
   endif()
 endif()

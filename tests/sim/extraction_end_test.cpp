@@ -26,14 +26,6 @@ TwinParams quick_params() {
   return p;
 }
 
-// Largest tension (−force) over the extraction samples within `window_mm` of travel.
-double tension_within(const common::Curve& c, double stroke_mm, double window_mm) {
-  double m = 0;
-  for (const auto& s : c)
-    if (s.phase == common::Phase::extraction && stroke_mm - s.displacement_mm <= window_mm) m = std::max(m, -s.force_n);
-  return m;
-}
-
 TEST(ExtractionEnd, EndingWhenNoParticleTouchesTheToolKeepsThePeaksExactly) {
   auto full_p = quick_params();
   full_p.replay.end_when_free_mm = 0;
@@ -65,9 +57,11 @@ TEST(ExtractionEnd, EndingWhenNoParticleTouchesTheToolKeepsThePeaksExactly) {
   EXPECT_EQ(early.peaks.compressive_n, full.peaks.compressive_n);
   EXPECT_DOUBLE_EQ(early.peaks.extraction_work_j, full.peaks.extraction_work_j);
   // The full run's force is zero from where the early one stopped.
-  for (const auto& s : full.curve)
-    if (s.phase == common::Phase::extraction && 5.0 - s.displacement_mm > early.extraction_end_mm)
+  for (const auto& s : full.curve) {
+    if (s.phase == common::Phase::extraction && 5.0 - s.displacement_mm > early.extraction_end_mm) {
       ASSERT_EQ(s.force_n, 0.0) << "force at " << s.displacement_mm << " mm after the tool came free";
+    }
+  }
 }
 
 TEST(ExtractionEnd, AWindowIsThePrefixOfTheFullRun) {
@@ -96,8 +90,8 @@ TEST(ExtractionEnd, AWindowIsThePrefixOfTheFullRun) {
   const TwinRun narrow = run_on_bed(bed, narrow_p, m);
   EXPECT_LE(narrow.peaks.adhesive_n, full.peaks.adhesive_n);
   const double bucket_mm = 5.0 / 1800.0 * 2;  // 45 % of 4000 points over the stroke, 2 per bucket
-  EXPECT_GE(narrow.peaks.adhesive_n, tension_within(full.curve, 5.0, narrow_p.replay.extraction_window_mm - bucket_mm));
-  EXPECT_LE(narrow.peaks.adhesive_n, tension_within(full.curve, 5.0, narrow_p.replay.extraction_window_mm + bucket_mm));
+  EXPECT_GE(narrow.peaks.adhesive_n, common::adhesive_within_travel(full.curve, 5.0, narrow_p.replay.extraction_window_mm - bucket_mm));
+  EXPECT_LE(narrow.peaks.adhesive_n, common::adhesive_within_travel(full.curve, 5.0, narrow_p.replay.extraction_window_mm + bucket_mm));
 }
 
 TEST(ExtractionEnd, NonsenseWindowsAreRefusedByName) {

@@ -9,8 +9,8 @@
 // replayed with the extraction sped up (--speedups), to show what that does instead.
 //
 // Prints, never asserts. Example (loam 20 %, the Δγ and f0 the ×100 calibration found):
-//   bench_extraction_window --texture loam --water 20 --seeds 8 \
-//     --set particle_tool.surface_energy_j_m2=0.836 --set particle_tool.pull_off_force_n=-0.513 \
+//   bench_extraction_window --texture loam --water 20 --seeds 8
+//     --set particle_tool.surface_energy_j_m2=0.836 --set particle_tool.pull_off_force_n=-0.513
 //     --set particle_particle.surface_energy_j_m2=0.836 --set particle_particle.pull_off_force_n=-0.513
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -21,20 +21,10 @@
 
 #include "rig/common/descriptive.hpp"
 #include "rig/common/method.hpp"
+#include "rig/common/analysis.hpp"
 #include "rig/sim/twin.hpp"
 
 using namespace rig;
-
-namespace {
-
-double tension_within(const common::Curve& c, double stroke_mm, double window_mm) {
-  double m = 0;
-  for (const auto& s : c)
-    if (s.phase == common::Phase::extraction && stroke_mm - s.displacement_mm <= window_mm) m = std::max(m, -s.force_n);
-  return m;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_extraction_window: the twin's adhesion peak over the first X mm of the extraction vs the whole stroke"};
@@ -103,7 +93,7 @@ int main(int argc, char** argv) {
       int beyond = 0;
       double steps_ratio = 0;
       for (std::size_t i = 0; i < runs.size(); ++i) {
-        const double x = tension_within(runs[i].curve, stroke, w);
+        const double x = common::adhesive_within_travel(runs[i].curve, stroke, w);
         v.push_back(x);
         if (full[i] > 0) worst = std::min(worst, (x - full[i]) / full[i]);
         if (stroke - runs[i].peaks.adhesive_at_mm > w + 1e-9) ++beyond;

@@ -27,11 +27,15 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--texture", o->textures, "only these textures (repeatable)");
   cmd->add_option("--dgamma-min", b.surface_energy_min_j_m2, "lower bound of the surface energy, J/m^2 (paper §3.2.2)")->capture_default_str();
   cmd->add_option("--dgamma-max", b.surface_energy_max_j_m2, "upper bound of the surface energy, J/m^2")->capture_default_str();
-  cmd->add_option("--f0-min", b.pull_off_min_n, "most tensile pull-off force, N (< 0; paper: -0.15 for EDEM, default -1.0: see workflows.hpp)")->capture_default_str();
+  cmd->add_option("--f0-min", b.pull_off_min_n, "most tensile pull-off force, N (< 0; paper: -0.15 for EDEM; this twin's default: see workflows.hpp)")->capture_default_str();
   cmd->add_option("--f0-max", b.pull_off_max_n, "least tensile pull-off force, N (< 0; paper: -0.01)")->capture_default_str();
   cmd->add_option("--tolerance", o->search.rel_tol, "stop at this relative error of the seed-mean adhesion")->capture_default_str();
+  cmd->add_option("--abs-tolerance", o->search.abs_tol_n, "... or at this absolute error, N")->capture_default_str();
   cmd->add_option("--noise-stop", o->search.noise_stop,
-                  "... or when the error is below this many standard errors of the seed mean")->capture_default_str();
+                  "... or when the error is below this many standard errors of the seed mean (with at least "
+                  "--noise-stop-min-seeds seeds)")->capture_default_str();
+  cmd->add_option("--noise-stop-min-seeds", o->search.noise_stop_min_seeds,
+                  "fewest seeds whose standard error the noise stop trusts")->capture_default_str();
   cmd->add_option("--max-evals", o->search.max_evaluations_per_condition,
                   "evaluations (each = all seeds) per condition at most")->capture_default_str()
       ->check(CLI::Range(1, 100));

@@ -73,7 +73,9 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
     dg[k.texture][k.water_content_pct] = k.surface_energy_j_m2;
     EXPECT_GE(k.pull_off_force_n, cal.pull_off_min_n);  // the default bounds (workflows.hpp)
     EXPECT_LE(k.pull_off_force_n, cal.pull_off_max_n);
-    EXPECT_EQ(k.run_ids.size(), static_cast<std::size_t>(std::stoi(seeds)));
+    // The chosen point's stored runs: every seed, less any that failed (left out of the mean).
+    EXPECT_GE(k.run_ids.size(), 1u);
+    EXPECT_LE(k.run_ids.size(), static_cast<std::size_t>(std::stoi(seeds)));
   }
   for (const auto& [tex, m] : dg) {
     double prev = 0;
@@ -84,7 +86,8 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
       prev = v;
     }
   }
-  EXPECT_EQ(cal.simulations, cal.evaluations * static_cast<std::size_t>(std::stoi(seeds)));
+  EXPECT_EQ(cal.simulations + cal.failed_runs, cal.evaluations * static_cast<std::size_t>(std::stoi(seeds)));
+  EXPECT_LE(cal.failed_runs * 20, cal.simulations) << "more than 5 % of the twin runs failed";
   // The runs are stored, the report has the paper-shaped tables and figures.
   EXPECT_GE(store.list_simulation_runs().size(), cal.simulations);
   for (const char* f : {"table10_measured_forces.csv", "table12_surface_energy.csv", "table13_pull_off_force.csv",

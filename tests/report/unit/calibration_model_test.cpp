@@ -66,8 +66,13 @@ TEST(CalibrationModel, FitFiguresAreThoseOfTheConditions) {
 }
 
 TEST(CalibrationModel, JsonRoundTrip) {
-  const auto c = sample();
+  auto c = sample();
+  c.failed_runs = 3;
+  c.conditions[1].failed_runs = 2;
   const auto d = calibration_from_json(to_json(c));
+  EXPECT_EQ(d.failed_runs, 3u);
+  EXPECT_EQ(d.conditions[1].failed_runs, 2u);
+  EXPECT_EQ(d.conditions[0].failed_runs, 0u);
   EXPECT_EQ(d.name, "t");
   EXPECT_EQ(d.seeds, 10u);
   EXPECT_DOUBLE_EQ(d.extraction_speedup, 30);

@@ -85,6 +85,9 @@ TEST(CalibrationSearch, ConvergesOnTable10WithFewEvaluations) {
   const auto t = table10();
   Synthetic twin;
   SearchOptions o;
+  // The search itself, to 2 % everywhere: no absolute floor, no noise stop (tested below).
+  o.abs_tol_n = 0;
+  o.noise_stop = 0;
   int progress_calls = 0;
   const auto r = calibrate_search(t, o, std::ref(twin), [&](const ConditionFit&, const Evaluation&) { ++progress_calls; });
   ASSERT_EQ(r.fits.size(), t.size());
@@ -108,6 +111,53 @@ TEST(CalibrationSearch, ConvergesOnTable10WithFewEvaluations) {
   }
   EXPECT_NEAR(r.objective, obj, 1e-12);
   expect_monotone(t, r);
+}
+
+// A twin whose seed-mean adhesion is exactly slope × |f0| with the given SD over `seeds`.
+struct Linear {
+  double slope, sd_rel;
+  std::size_t seeds;
+  int calls = 0;
+  Evaluation operator()(const CalibrationTarget&, double, double f0) {
+    ++calls;
+    Evaluation e;
+    e.seeds = seeds;
+    e.adhesive_mean_n = slope * std::abs(f0);
+    e.adhesive_sd_n = sd_rel * e.adhesive_mean_n;
+    return e;
+  }
+};
+
+TEST(CalibrationSearch, StopsAtWhatTheSeedsOrTheIndicatorCanResolve) {
+  // The first guess |f0| = A / 2.5 lands 3 % high on a twin of slope 2.5 x 1.03.
+  SearchOptions o;
+  o.bounds.pull_off_min_n = -1.5;
+  o.initial_adhesion_per_pull_off = 2.5;
+  const std::vector<CalibrationTarget> one{{"loam", 20, 1.765}};
+  // Ten seeds with SE = 0.2 / sqrt(10) = 6.3 % of the mean: a 3 % error is within one SE,
+  // so the first evaluation is the answer.
+  Linear ten{2.5 * 1.03, 0.2, 10};
+  const auto r10 = calibrate_search(one, o, std::ref(ten));
+  EXPECT_EQ(ten.calls, 1);
+  EXPECT_TRUE(r10.fits[0].converged);
+  EXPECT_NEAR(r10.fits[0].rel_error, 0.03, 1e-9);
+  // Two seeds: the same SD is not trusted (noise_stop_min_seeds 5); the search steps on
+  // to the proportional model's root, which is exact here.
+  Linear two{2.5 * 1.03, 0.2, 2};
+  const auto r2 = calibrate_search(one, o, std::ref(two));
+  EXPECT_EQ(two.calls, 2);
+  EXPECT_NEAR(r2.fits[0].rel_error, 0.0, 1e-9);
+  // A 0.098 N target 7 % high is 0.007 N off: within the 0.01 N floor, done at once ...
+  const std::vector<CalibrationTarget> small{{"loam", 10, 0.098}};
+  Linear near{2.5 * 1.07, 0.0, 2};
+  const auto rs = calibrate_search(small, o, std::ref(near));
+  EXPECT_EQ(near.calls, 1);
+  EXPECT_TRUE(rs.fits[0].converged);
+  // ... and without the floor it is chased to 2 %.
+  o.abs_tol_n = 0;
+  Linear chased{2.5 * 1.07, 0.0, 2};
+  calibrate_search(small, o, std::ref(chased));
+  EXPECT_EQ(chased.calls, 2);
 }
 
 TEST(CalibrationSearch, RaisesSurfaceEnergyWhenPullOffBoundIsReachedAndKeepsOrder) {

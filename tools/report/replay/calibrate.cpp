@@ -71,7 +71,8 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
       << "\n  bounds: surface energy " << o.search.bounds.surface_energy_min_j_m2 << ".."
       << o.search.bounds.surface_energy_max_j_m2 << " J/m^2, f0 " << o.search.bounds.pull_off_min_n << ".."
       << o.search.bounds.pull_off_max_n << " N; stop at " << 100 * o.search.rel_tol << " % or "
-      << o.search.noise_stop << " SE, at most " << o.search.max_evaluations_per_condition
+      << o.search.abs_tol_n << " N or " << o.search.noise_stop << " SE (with >= " << o.search.noise_stop_min_seeds
+      << " seeds), at most " << o.search.max_evaluations_per_condition
       << " evaluations per condition\n";
 
   // One settled bed per seed per condition, reused by every evaluation of that condition
@@ -84,6 +85,10 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
   // window may be cutting those peaks short (sim/README.md "Extraction window").
   std::size_t late_peaks = 0, windowed_runs = 0;
+  // Runs that failed (a particle left the container): reported with the evaluation that
+  // had them and left out of its seed mean, so one unstable bed does not end the search.
+  std::vector<sim::FailedRun> failures;
+  std::size_t failures_printed = 0;
   const double window_mm = o.twin.extraction_window_mm;
 
   Evaluate evaluate = [&](const CalibrationTarget& t, double dg, double f0) {
@@ -104,9 +109,12 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     const auto t1 = std::chrono::steady_clock::now();
     const ToolParameters tool{dg, f0, false};
     const auto params = twin_params_for(t.texture, o.twin, tool);
-    const auto runs = run_condition(t.texture, m.specimen, method, o.twin, tool, seeds, &b);
+    const auto batch = run_condition(t.texture, m.specimen, method, o.twin, tool, seeds, &b);
+    const auto& runs = batch.runs;
     Evaluation e;
     e.seeds = runs.size();
+    e.failed_seeds = batch.failed.size();
+    for (const auto& f : batch.failed) failures.push_back(f);
     std::vector<double> adh, comp;
     const std::string pj = params.to_json();
     for (const auto& r : runs) {
@@ -145,12 +153,16 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     char line[320];
     std::snprintf(line, sizeof line,
                   "  [%zu] %s %g %%: dgamma=%.4f J/m^2 f0=%.4f N -> adhesion %.3f +- %.3f N (target %.3f, %+.1f %%), "
-                  "compression %.2f N [%zu sims, %.1f s, total %.0f s]\n",
+                  "compression %.2f N [%zu sims%s, %.1f s, total %.0f s]\n",
                   ++done, f.target.texture.c_str(), f.target.water_content_pct, e.surface_energy_j_m2,
                   e.pull_off_force_n, e.adhesive_mean_n, e.adhesive_sd_n, f.target.adhesive_n,
                   100.0 * (e.adhesive_mean_n - f.target.adhesive_n) / f.target.adhesive_n, e.compressive_mean_n,
-                  e.seeds, e.wall_s, seconds_since(t_start));
-    out << line << std::flush;
+                  e.seeds, e.failed_seeds ? (", " + std::to_string(e.failed_seeds) + " failed").c_str() : "",
+                  e.wall_s, seconds_since(t_start));
+    out << line;
+    for (; failures_printed < failures.size(); ++failures_printed)
+      print_failures({failures[failures_printed]}, out, "      ");
+    out << std::flush;
   };
   const SearchResult sr = calibrate_search(targets, o.search, evaluate, progress);
 
@@ -185,6 +197,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     k.rel_error = f.rel_error;
     k.converged = f.converged;
     k.evaluations = static_cast<int>(f.history.size());
+    for (const auto& e : f.history) k.failed_runs += e.failed_seeds;
     k.note = f.note;
     k.run_ids = f.best.run_ids;
     c.conditions.push_back(std::move(k));
@@ -193,6 +206,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   c.evaluations = sr.evaluations;
   c.simulations = sr.simulations;
   c.beds_settled = beds_settled;
+  c.failed_runs = failures.size();
   c.objective = sr.objective;
   c.wall_s = seconds_since(t_start);
   c.build_id = std::string(common::build_id());
@@ -221,6 +235,9 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     out << "  adhesion peaks in the last 1 mm of the " << window_mm << " mm extraction window: " << late_peaks << " of "
         << windowed_runs << " runs" << (late_peaks * 10 > windowed_runs ? " (many: widen --extraction-window-mm)" : "")
         << "\n";
+  if (!failures.empty())
+    out << "  " << failures.size() << " of " << c.simulations + failures.size()
+        << " runs failed and were left out of their evaluation's seed mean (listed above)\n";
   out << "  stored calibration '" << name << "'" << (o.activate ? " (active)" : "") << "\n";
   return c;
 }

@@ -90,7 +90,9 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
       << "; " << seeds.size() << " seeds, " << describe_extraction(twin) << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
-  const auto runs = run_condition(spec->specimen.texture, spec->specimen, meth->method, twin, rep.tool, seeds);
+  const auto batch = run_condition(spec->specimen.texture, spec->specimen, meth->method, twin, rep.tool, seeds);
+  print_failures(batch.failed, out, "  ");
+  const auto& runs = batch.runs;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const common::Curve measured = common::align(store.load_raw(trial_id));

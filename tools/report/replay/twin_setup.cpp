@@ -112,10 +112,9 @@ common::TestMethod method_for_speed(double speed) {
   return m;
 }
 
-std::vector<sim::TwinRun> run_condition(const std::string& texture, const common::Specimen& specimen,
-                                        const common::TestMethod& method, const TwinOptions& o,
-                                        const ToolParameters& tool, const std::vector<std::uint64_t>& seeds,
-                                        std::vector<sim::Bed>* cache) {
+sim::BedRuns run_condition(const std::string& texture, const common::Specimen& specimen,
+                           const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
+                           const std::vector<std::uint64_t>& seeds, std::vector<sim::Bed>* cache) {
   std::vector<sim::Bed> local;
   std::vector<sim::Bed>& beds = cache ? *cache : local;
   if (beds.empty()) beds = sim::settle_beds(twin_params_for(texture, o), specimen, seeds, o.threads);
@@ -124,14 +123,27 @@ std::vector<sim::TwinRun> run_condition(const std::string& texture, const common
   // twin's warning that particle_particle differs from the bed's is expected.
   const auto level = spdlog::get_level();
   if (o.apply_to == "soil") spdlog::set_level(spdlog::level::err);
+  sim::BedRuns batch;
   try {
-    auto runs = sim::run_on_beds(beds, params, method, o.threads);
+    batch = sim::try_run_on_beds(beds, params, method, o.threads);
     spdlog::set_level(level);
-    return runs;
   } catch (...) {
     spdlog::set_level(level);
     throw;
   }
+  for (const auto& f : batch.failed) spdlog::warn("twin run failed ({} {} %): {}", texture, specimen.water_content_pct, f.error);
+  if (batch.runs.empty()) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "every one of the %zu twin runs failed for %s at %g %% water (dgamma %g J/m^2, f0 %g N): ",
+                  batch.failed.size(), texture.c_str(), specimen.water_content_pct, tool.surface_energy_j_m2,
+                  tool.pull_off_force_n);
+    throw std::runtime_error(buf + (batch.failed.empty() ? std::string("no seeds") : batch.failed.front().error));
+  }
+  return batch;
+}
+
+void print_failures(const std::vector<sim::FailedRun>& failed, std::ostream& out, const std::string& indent) {
+  for (const auto& f : failed) out << indent << "failed run, left out of the seed mean: " << f.error << "\n";
 }
 
 std::vector<std::uint64_t> seed_list(std::size_t n, std::uint64_t first_seed) {

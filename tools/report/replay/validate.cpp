@@ -103,7 +103,9 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
       const auto params = twin_params_for(m.texture, twin, r.tool);
       const auto method = method_for_speed(m.penetration_speed_mm_min);
       const db::Id method_id = store.ensure_method(method);
-      const auto runs = run_condition(m.texture, m.specimen, method, twin, r.tool, seeds);
+      const auto batch = run_condition(m.texture, m.specimen, method, twin, r.tool, seeds);
+      print_failures(batch.failed, out, "    ");
+      const auto& runs = batch.runs;
       std::vector<double> adh, comp;
       const std::string pj = params.to_json();
       for (const auto& run : runs) {

@@ -141,6 +141,7 @@ std::string to_json(const Calibration& c) {
                      {"fit_error", k.rel_error},
                      {"converged", k.converged},
                      {"evaluations", k.evaluations},
+                     {"failed_runs", k.failed_runs},
                      {"note", k.note},
                      {"run_ids", k.run_ids}});
   json mapping = json::object();
@@ -173,6 +174,7 @@ std::string to_json(const Calibration& c) {
             {"evaluations", c.evaluations},
             {"simulations", c.simulations},
             {"beds_settled", c.beds_settled},
+            {"failed_runs", c.failed_runs},
             {"eq6_objective", c.objective},
             {"wall_s", c.wall_s},
             {"build_id", c.build_id},
@@ -226,6 +228,7 @@ Calibration calibration_from_json(const std::string& text) {
       x.rel_error = k.value("fit_error", 0.0);
       x.converged = k.value("converged", false);
       x.evaluations = k.value("evaluations", 0);
+      x.failed_runs = k.value("failed_runs", std::size_t{0});  // older records: none recorded
       x.note = k.value("note", "");
       if (k.contains("run_ids")) x.run_ids = k["run_ids"].get<std::vector<long long>>();
       c.conditions.push_back(std::move(x));
@@ -243,6 +246,7 @@ Calibration calibration_from_json(const std::string& text) {
     c.evaluations = j.value("evaluations", std::size_t{0});
     c.simulations = j.value("simulations", std::size_t{0});
     c.beds_settled = j.value("beds_settled", std::size_t{0});
+    c.failed_runs = j.value("failed_runs", std::size_t{0});
     c.objective = j.value("eq6_objective", 0.0);
     c.wall_s = j.value("wall_s", 0.0);
     c.build_id = j.value("build_id", "");

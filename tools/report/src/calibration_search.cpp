@@ -19,7 +19,8 @@ double standard_error(const Evaluation& e) {
 
 bool close_enough(const Evaluation& e, double target, const SearchOptions& o) {
   const double err = std::abs(e.adhesive_mean_n - target);
-  return err <= std::max(o.rel_tol * target, o.noise_stop * standard_error(e));
+  if (err <= std::max(o.rel_tol * target, o.abs_tol_n)) return true;
+  return e.seeds >= o.noise_stop_min_seeds && err <= o.noise_stop * standard_error(e);
 }
 
 // A step smaller than 0.2 % of the value (or 1e-4 of the range) is a repeat: the answer
@@ -126,6 +127,8 @@ SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, con
   if (!(b.pull_off_min_n <= b.pull_off_max_n && b.pull_off_max_n < 0))
     throw std::invalid_argument("calibration bounds: need f0-min <= f0-max < 0 (N; f0 is a tensile pull-off force)");
   if (o.max_evaluations_per_condition < 1) throw std::invalid_argument("calibration: max evaluations must be >= 1");
+  if (!(o.rel_tol >= 0 && o.abs_tol_n >= 0 && o.noise_stop >= 0 && o.initial_adhesion_per_pull_off >= 0))
+    throw std::invalid_argument("calibration: tolerances, noise stop and initial slope must be >= 0");
   for (const auto& t : targets)
     if (!(t.adhesive_n > 0))
       throw std::invalid_argument("calibration target " + t.texture + " " + std::to_string(t.water_content_pct) +
@@ -144,7 +147,7 @@ SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, con
   });
 
   const double x_lo = -b.pull_off_max_n, x_hi = -b.pull_off_min_n;  // |f0| range
-  double slope_carry = 0;  // adhesion per |f0| (N/N) learned on the previous condition
+  double slope_carry = o.initial_adhesion_per_pull_off;  // adhesion per |f0| (N/N), then learnt
   std::map<std::string, double> dg_floor;
 
   for (std::size_t i : order) {

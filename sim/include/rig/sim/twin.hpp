@@ -104,6 +104,22 @@ std::vector<TwinRun> run_on_beds(std::span<const Bed> beds, const TwinParams& pa
                                  const common::TestMethod& method, int threads,
                                  ProgressFn progress = {});
 
+// A replay that did not complete (a particle left the container, a non-finite state): the
+// seed and what happened.
+struct FailedRun {
+  std::uint64_t seed = 0;
+  std::string error;
+};
+struct BedRuns {
+  std::vector<TwinRun> runs;       // the completed runs, in bed order
+  std::vector<FailedRun> failed;   // the others, in bed order
+};
+// run_on_beds that goes on when one bed's replay fails (std::runtime_error), so that one
+// unstable bed does not end a calibration of ten; std::invalid_argument (parameters or a
+// method the twin refuses, the same for every bed) still propagates.
+BedRuns try_run_on_beds(std::span<const Bed> beds, const TwinParams& params, const common::TestMethod& method,
+                        int threads, ProgressFn progress = {});
+
 // A specimen of the paper (Table 8 row) for "sandy loam", "sandy clay loam", "loam" at
 // 10/15/20/25 % water content; throws std::invalid_argument otherwise. Handy for tools.
 common::Specimen paper_specimen(std::string_view texture, double water_content_pct);

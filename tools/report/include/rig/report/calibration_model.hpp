@@ -24,6 +24,7 @@ struct CalibratedCondition {
   double rel_error = 0;                // (Ā_sim − A_exp) / A_exp, the eq. 6 residual
   bool converged = false;
   int evaluations = 0;
+  std::size_t failed_runs = 0;         // twin runs of this condition that failed (not in the means)
   std::string note;
   std::vector<long long> run_ids;      // the stored simulation runs of the chosen point
 };
@@ -59,6 +60,7 @@ struct Calibration {
   common::FitMetrics adhesion_fit;      // simulated vs measured adhesion over the conditions
   common::FitMetrics compression_fit;   // compression is not fitted (paper §2.7): a check
   std::size_t evaluations = 0, simulations = 0, beds_settled = 0;
+  std::size_t failed_runs = 0;          // runs that failed over the whole search (not in `simulations`)
   double objective = 0;                 // eq. 6
   double wall_s = 0;
   std::string build_id;

@@ -24,9 +24,9 @@
 // line through the evaluations nearest the target (regression, not a two-point secant that
 // amplifies noise), starting from a proportional model Ā ∝ |f0| whose slope is carried
 // over from the previous condition (first guesses land close: usually 2–3 evaluations);
-// (c) stops when the error is below rel_tol of the target or below noise_stop × the
-// standard error of the seed mean (what the seeds can resolve), or when the step repeats
-// an evaluated point, or at the budget. The answer is always an evaluated point (never a
+// (c) stops when the error is below max(rel_tol × target, abs_tol_n) or below noise_stop ×
+// the standard error of the seed mean (what the seeds can resolve), or when the step
+// repeats an evaluated point, or at the budget. The answer is always an evaluated point (never a
 // surrogate prediction), so the stored simulated values are real runs.
 #include <cstddef>
 #include <functional>
@@ -52,8 +52,19 @@ struct SearchBounds {
 struct SearchOptions {
   SearchBounds bounds;
   double rel_tol = 0.02;         // stop at 2 % relative error of the seed-mean adhesion
-  double noise_stop = 0.25;      // ... or below this many standard errors of the seed mean
+  // ... or at this absolute error, N: the 0.1 N conditions of Table 10 would otherwise chase
+  // 0.002 N, a hundredth of the CI-600A's 0.02 kgf (0.196 N) display step they were read with.
+  double abs_tol_n = 0.01;
+  // ... or below this many standard errors of the seed mean (what the seeds can resolve:
+  // a smaller error is not distinguishable from zero), when the evaluation has at least
+  // noise_stop_min_seeds seeds (an SD of fewer is too rough an estimate: with 2 seeds it
+  // has one degree of freedom).
+  double noise_stop = 1.0;
+  std::size_t noise_stop_min_seeds = 5;
   int max_evaluations_per_condition = 6;
+  // First |f0| of the first condition = A_exp / this slope (adhesion per newton of |f0|);
+  // 0: the middle of the |f0| range. Later conditions carry the slope learnt on the previous.
+  double initial_adhesion_per_pull_off = 0;
 };
 
 // The result of running the seeds of one condition at one parameter point.
@@ -64,7 +75,8 @@ struct Evaluation {
   double adhesive_sd_n = 0;
   double compressive_mean_n = 0;
   double compressive_sd_n = 0;
-  std::size_t seeds = 0;
+  std::size_t seeds = 0;             // completed runs behind the means
+  std::size_t failed_seeds = 0;      // runs that failed (left out of the means)
   double wall_s = 0;
   std::vector<long long> run_ids;  // stored simulation runs behind it (if any)
 };

@@ -5,6 +5,7 @@
 // f0, and the opt-in quasi-static extraction speed-up.
 #include <cstdint>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -67,12 +68,16 @@ std::string describe_extraction(const TwinOptions& o);
 TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions given, bool speedup_from_calibration);
 
 // settle_beds with the base parameters (unless beds_cache already holds them), then
-// run_on_beds with the tool parameters applied (the twin's "bed parameters differ" warning
-// is expected with apply_to = soil and silenced).
-std::vector<sim::TwinRun> run_condition(const std::string& texture, const common::Specimen& specimen,
-                                        const common::TestMethod& method, const TwinOptions& o,
-                                        const ToolParameters& tool, const std::vector<std::uint64_t>& seeds,
-                                        std::vector<sim::Bed>* beds_cache = nullptr);
+// try_run_on_beds with the tool parameters applied (the twin's "bed parameters differ"
+// warning is expected with apply_to = soil and silenced). A seed whose replay fails (a
+// particle left the container) is returned in `failed` and logged, and the others go on;
+// throws std::runtime_error naming the condition if every seed failed.
+sim::BedRuns run_condition(const std::string& texture, const common::Specimen& specimen,
+                           const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
+                           const std::vector<std::uint64_t>& seeds, std::vector<sim::Bed>* beds_cache = nullptr);
+
+// One line per failed run ("<indent>failed run, left out of the seed mean: seed 7: ...").
+void print_failures(const std::vector<sim::FailedRun>& failed, std::ostream& out, const std::string& indent);
 
 // The protocol for a penetration speed: the built-in paper-<speed> if there is one, else
 // paper-500 with that speed (named "custom-<speed>").

@@ -50,13 +50,16 @@ std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::option
 
 // ---- calibrate ----
 // The search's defaults for this twin: the paper's Δγ range 0.1–1.0 J/m² (§3.2.2) and f0
-// from −0.01 N down to −1.0 N. The paper's f0 range stops at −0.15 N (EDEM); here f0 acts on
-// the soil's own contacts too (TwinOptions::apply_to) and this twin needs about −0.5 N for
-// 1.5 N of adhesion (loam 25 %), so −0.15 N could not reach Table 10's 1.8–2.2 N.
-// `--f0-min -0.15` restores the paper's range.
+// from −0.01 N down to −1.5 N. The paper's f0 range stops at −0.15 N (EDEM); here f0 acts on
+// the soil's own contacts too (TwinOptions::apply_to), and at the real extraction speed
+// with ten seeds this twin needs about −1.0 N or more for loam 25 % (2.16 N): the ten-seed
+// benchmark stopped there at Δγ 1.0 J/m², f0 −1.0 N with 1.96 N (−9 %). `--f0-min -0.15`
+// restores the paper's range. The first |f0| tried is A_exp / 2.5: over the ten-seed
+// benchmark's calibrated conditions the seed-mean adhesion per newton of |f0| was 2.0–2.9.
 inline SearchOptions default_calibration_search() {
   SearchOptions s;
-  s.bounds.pull_off_min_n = -1.0;
+  s.bounds.pull_off_min_n = -1.5;
+  s.initial_adhesion_per_pull_off = 2.5;
   return s;
 }
 
