@@ -88,6 +88,48 @@ TEST(Eepa, CycleFollowsTheBranchEquations) {
   EXPECT_NEAR(h.force_n, -0.05 + k1 * std::pow(3e-4, n), 1e-9);
 }
 
+// Regression (a NaN in a ten-seed calibration, loam 20 %): a light contact whose δ_min is
+// tiny has an enormous k_adh = (3/2)πΔγa / δ_min^X. When one step of reloading from the
+// adhesive branch carries δ past δ_min, the point is no longer on that branch; resetting δp
+// from k_adh δ^X there raised δp (and the tension k2 δp^n) by (δ/δ_min)^X — here 20^5 — and
+// the wall contact of that run threw the particle out at 10^6 m/s. The force must stay
+// between the most tensile value the contact can carry, f0 − (3/2)πΔγa(δp), and loading.
+TEST(Eepa, ReloadingPastDeltaMinInOneStepKeepsTheForceBounded) {
+  const double dg = 0.5, f0 = -0.05, R = 5e-3, n = 1.5;
+  const ContactLaw L = make_law(eepa(dg, f0), "test");
+  const double k1 = hertz_k1(1.5e7, R / 2), k2 = k1 / (1 - 0.75);
+  // The loading overlap whose δp has the smallest positive δ_min (scan; closed forms above).
+  auto dmin_of = [&](double dmax) {
+    const double dp = std::pow(0.75, 1 / n) * dmax;
+    const double fa = 1.5 * std::numbers::pi * dg * std::sqrt(R * dp - dp * dp / 4);
+    const double dmin_n = std::pow(dp, n) - fa / k2;
+    return dmin_n > 0 ? std::pow(dmin_n, 1 / n) : -1.0;
+  };
+  double dmax = 0, best = 1;
+  for (double d = 1e-9; d < 1e-5; d *= 1.0001) {
+    const double m = dmin_of(d);
+    if (m > 0 && m / d < best) best = m / d, dmax = d;
+  }
+  ASSERT_GT(dmax, 0.0);
+  const double dmin = dmin_of(dmax);
+  ASSERT_LT(dmin, 0.05 * dmax) << "scan did not find a light contact";
+  EepaState st;
+  eepa_spring(L, k1, R, R, dmax, st);                  // loading
+  const double dp = st.delta_p;
+  const auto on_branch = eepa_spring(L, k1, R, R, 0.5 * dmin, st);  // unload onto the adhesive branch
+  ASSERT_EQ(st.branch, EepaBranch::adhesive);
+  const double most_tensile = f0 - (on_branch.pull_off_n + f0);     // f0 − (3/2)πΔγa(δp)
+  // One step of reloading to 20 δ_min (still below δp: unloading territory).
+  const double d = 20 * dmin;
+  ASSERT_LT(std::pow(d, n), std::pow(dp, n));
+  const auto f = eepa_spring(L, k1, R, R, d, st);
+  EXPECT_LE(st.delta_p, dp * (1 + 1e-12)) << "reloading must not raise the plastic overlap";
+  EXPECT_GE(f.force_n, most_tensile - 1e-12);
+  EXPECT_LE(f.force_n, f0 + k1 * std::pow(d, n));
+  // It is back on the k2 line of the old δp.
+  EXPECT_NEAR(f.force_n, f0 + k2 * (std::pow(d, n) - std::pow(dp, n)), 1e-12);
+}
+
 TEST(Eepa, WithoutSurfaceEnergyTheTensionIsF0Only) {
   const ContactLaw L = make_law(eepa(0.0, -0.02), "test");
   const double R = 5e-3, k1 = hertz_k1(1.5e7, R);

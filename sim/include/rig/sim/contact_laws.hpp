@@ -3,6 +3,7 @@
 // positive, δ = overlap (m), f0 <= 0. The simulation calls these from its inner loop, so
 // they are inline and free of virtual calls; parameters are validated once when a
 // ContactLaw is built (make_law).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -123,11 +124,15 @@ struct EepaForce {
   // the overlap grows the contact then stays on that k2 line (or joins the loading curve):
   // the adhesive branch is an unloading path only (otherwise −k_adh δ^X, which grows more
   // tensile with δ, would pull the contact in without bound).
+  // Only while δ is still on the adhesive branch (δ <= δ_min, where k_adh δ^X <= (3/2)πΔγa,
+  // so δp can only fall): a step that carries δ past δ_min has left the branch for the
+  // unloading line of the old δp, and k_adh δ^X there would raise δp, and the tension, by
+  // (δ/δ_min)^X without bound (tests/sim/eepa_test.cpp, "ReloadingPastDeltaMin...").
   const bool reloading = delta > st.delta_prev;
   if (st.branch == EepaBranch::adhesive && reloading) {
     refresh();
     const double ka = kadh();
-    if (ka >= 0.0) st.delta_p = std::pow(dn + ka / k2 * pow_x(L, delta), 1.0 / L.n);
+    if (ka >= 0.0) st.delta_p = std::min(st.delta_p, std::pow(dn + ka / k2 * pow_x(L, delta), 1.0 / L.n));
   }
   // Loading while λp^(1/n) δ is a new maximum of the plastic overlap (there the k1 curve
   // lies below the k2 line through δp).
