@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -125,13 +126,19 @@ void Simulation::build_list() {
   list_valid_ = true;
   pairs_tmp_.clear();
   if (n < 2) { pairs_.swap(pairs_tmp_); return; }
-  double rmax = 0, xlo = p_.x[0], xhi = xlo, ylo = p_.y[0], yhi = ylo, zlo = p_.z[0], zhi = zlo;
+  // The box of the finite positions. A particle at a non-finite position (a run that blew
+  // up; run_on_bed refuses it at the end) goes to cell 0 and meets nothing there (NaN
+  // distances compare false): no NaN may reach a float-to-integer conversion (UB).
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double rmax = 0, xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf, zlo = kInf, zhi = -kInf;
   for (std::size_t i = 0; i < n; ++i) {
     rmax = std::max(rmax, p_.r[i]);
+    if (!(std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) && std::isfinite(p_.z[i]))) continue;
     xlo = std::min(xlo, p_.x[i]); xhi = std::max(xhi, p_.x[i]);
     ylo = std::min(ylo, p_.y[i]); yhi = std::max(yhi, p_.y[i]);
     zlo = std::min(zlo, p_.z[i]); zhi = std::max(zhi, p_.z[i]);
   }
+  if (!(xlo <= xhi)) xlo = xhi = ylo = yhi = zlo = zhi = 0.0;  // no finite particle at all
   const double cell = 2.0 * rmax + cfg_.skin_m;
   auto dim = [&](double lo, double hi) {
     return std::clamp(static_cast<long>((hi - lo) / cell) + 1, 1L, 512L);
@@ -139,7 +146,10 @@ void Simulation::build_list() {
   const long nx = dim(xlo, xhi), ny = dim(ylo, yhi), nz = dim(zlo, zhi);
   const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
   auto cidx = [&](double v, double lo, long nd) {
-    return std::clamp(static_cast<long>((v - lo) / cell), 0L, nd - 1);
+    const double c = (v - lo) / cell;
+    if (!(c >= 0.0)) return 0L;  // NaN (and, never for finite v, below the box)
+    if (c >= static_cast<double>(nd - 1)) return nd - 1;
+    return static_cast<long>(c);
   };
   std::vector<std::uint32_t> cell_of(n);
   cell_start_.assign(ncell + 1, 0);
@@ -383,10 +393,12 @@ void Simulation::sort_spatially() {
   }
   const double cell = 2.0 * rmax;
   auto key = [&](std::size_t i) {
-    const auto cx = static_cast<std::uint64_t>((p_.x[i] - xlo) / cell);
-    const auto cy = static_cast<std::uint64_t>((p_.y[i] - ylo) / cell);
-    const auto cz = static_cast<std::uint64_t>((p_.z[i] - zlo) / cell);
-    return (cz << 40) | (cy << 20) | cx;
+    // Non-finite positions sort first (key 0) instead of reaching an integer conversion.
+    auto c = [&](double v, double lo) {
+      const double q = (v - lo) / cell;
+      return q >= 0.0 && q < 1048575.0 ? static_cast<std::uint64_t>(q) : std::uint64_t{0};
+    };
+    return (c(p_.z[i], zlo) << 40) | (c(p_.y[i], ylo) << 20) | c(p_.x[i], xlo);
   };
   std::vector<std::uint32_t> order(n), rank(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
