@@ -85,10 +85,6 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
   // window may be cutting those peaks short (sim/README.md "Extraction window").
   std::size_t late_peaks = 0, windowed_runs = 0;
-  // Runs that failed (a particle left the container): reported with the evaluation that
-  // had them and left out of its seed mean, so one unstable bed does not end the search.
-  std::vector<sim::FailedRun> failures;
-  std::size_t failures_printed = 0;
   const double window_mm = o.twin.extraction_window_mm;
 
   Evaluate evaluate = [&](const CalibrationTarget& t, double dg, double f0) {
@@ -113,8 +109,9 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     const auto& runs = batch.runs;
     Evaluation e;
     e.seeds = runs.size();
-    e.failed_seeds = batch.failed.size();
-    for (const auto& f : batch.failed) failures.push_back(f);
+    // Failed runs (a particle left the container) are reported with their evaluation and
+    // left out of its seed mean, so one unstable bed does not end the search.
+    for (const auto& f : batch.failed) e.failures.push_back(f.error);
     std::vector<double> adh, comp;
     const std::string pj = params.to_json();
     for (const auto& r : runs) {
@@ -157,11 +154,10 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
                   ++done, f.target.texture.c_str(), f.target.water_content_pct, e.surface_energy_j_m2,
                   e.pull_off_force_n, e.adhesive_mean_n, e.adhesive_sd_n, f.target.adhesive_n,
                   100.0 * (e.adhesive_mean_n - f.target.adhesive_n) / f.target.adhesive_n, e.compressive_mean_n,
-                  e.seeds, e.failed_seeds ? (", " + std::to_string(e.failed_seeds) + " failed").c_str() : "",
+                  e.seeds, e.failures.empty() ? "" : (", " + std::to_string(e.failures.size()) + " failed").c_str(),
                   e.wall_s, seconds_since(t_start));
     out << line;
-    for (; failures_printed < failures.size(); ++failures_printed)
-      print_failures({failures[failures_printed]}, out, "      ");
+    for (const auto& why : e.failures) out << "      failed run, left out of the seed mean: " << why << "\n";
     out << std::flush;
   };
   const SearchResult sr = calibrate_search(targets, o.search, evaluate, progress);
@@ -197,7 +193,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     k.rel_error = f.rel_error;
     k.converged = f.converged;
     k.evaluations = static_cast<int>(f.history.size());
-    for (const auto& e : f.history) k.failed_runs += e.failed_seeds;
+    for (const auto& e : f.history) k.failed_runs += e.failures.size();
     k.note = f.note;
     k.run_ids = f.best.run_ids;
     c.conditions.push_back(std::move(k));
@@ -206,7 +202,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   c.evaluations = sr.evaluations;
   c.simulations = sr.simulations;
   c.beds_settled = beds_settled;
-  c.failed_runs = failures.size();
+  for (const auto& k : c.conditions) c.failed_runs += k.failed_runs;
   c.objective = sr.objective;
   c.wall_s = seconds_since(t_start);
   c.build_id = std::string(common::build_id());
@@ -235,8 +231,8 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     out << "  adhesion peaks in the last 1 mm of the " << window_mm << " mm extraction window: " << late_peaks << " of "
         << windowed_runs << " runs" << (late_peaks * 10 > windowed_runs ? " (many: widen --extraction-window-mm)" : "")
         << "\n";
-  if (!failures.empty())
-    out << "  " << failures.size() << " of " << c.simulations + failures.size()
+  if (c.failed_runs > 0)
+    out << "  " << c.failed_runs << " of " << c.simulations + c.failed_runs
         << " runs failed and were left out of their evaluation's seed mean (listed above)\n";
   out << "  stored calibration '" << name << "'" << (o.activate ? " (active)" : "") << "\n";
   return c;

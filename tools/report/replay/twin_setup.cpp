@@ -131,7 +131,6 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
     spdlog::set_level(level);
     throw;
   }
-  for (const auto& f : batch.failed) spdlog::warn("twin run failed ({} {} %): {}", texture, specimen.water_content_pct, f.error);
   if (batch.runs.empty()) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "every one of the %zu twin runs failed for %s at %g %% water (dgamma %g J/m^2, f0 %g N): ",

@@ -76,7 +76,7 @@ struct Evaluation {
   double compressive_mean_n = 0;
   double compressive_sd_n = 0;
   std::size_t seeds = 0;             // completed runs behind the means
-  std::size_t failed_seeds = 0;      // runs that failed (left out of the means)
+  std::vector<std::string> failures; // why runs failed (they are left out of the means)
   double wall_s = 0;
   std::vector<long long> run_ids;  // stored simulation runs behind it (if any)
 };

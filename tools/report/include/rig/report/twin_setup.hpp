@@ -70,7 +70,8 @@ TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions gi
 // settle_beds with the base parameters (unless beds_cache already holds them), then
 // try_run_on_beds with the tool parameters applied (the twin's "bed parameters differ"
 // warning is expected with apply_to = soil and silenced). A seed whose replay fails (a
-// particle left the container) is returned in `failed` and logged, and the others go on;
+// particle left the container) is returned in `failed` (the caller reports it) and the
+// others go on;
 // throws std::runtime_error naming the condition if every seed failed.
 sim::BedRuns run_condition(const std::string& texture, const common::Specimen& specimen,
                            const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
