@@ -157,7 +157,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
                   e.seeds, e.failures.empty() ? "" : (", " + std::to_string(e.failures.size()) + " failed").c_str(),
                   e.wall_s, seconds_since(t_start));
     out << line;
-    for (const auto& why : e.failures) out << "      failed run, left out of the seed mean: " << why << "\n";
+    for (const auto& why : e.failures) print_failure(why, out, "      ");
     out << std::flush;
   };
   const SearchResult sr = calibrate_search(targets, o.search, evaluate, progress);

@@ -141,8 +141,12 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
   return batch;
 }
 
+void print_failure(const std::string& error, std::ostream& out, const std::string& indent) {
+  out << indent << "failed run, left out of the seed mean: " << error << "\n";
+}
+
 void print_failures(const std::vector<sim::FailedRun>& failed, std::ostream& out, const std::string& indent) {
-  for (const auto& f : failed) out << indent << "failed run, left out of the seed mean: " << f.error << "\n";
+  for (const auto& f : failed) print_failure(f.error, out, indent);
 }
 
 std::vector<std::uint64_t> seed_list(std::size_t n, std::uint64_t first_seed) {

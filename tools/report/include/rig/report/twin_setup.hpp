@@ -79,6 +79,7 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
 
 // One line per failed run ("<indent>failed run, left out of the seed mean: seed 7: ...").
 void print_failures(const std::vector<sim::FailedRun>& failed, std::ostream& out, const std::string& indent);
+void print_failure(const std::string& error, std::ostream& out, const std::string& indent);
 
 // The protocol for a penetration speed: the built-in paper-<speed> if there is one, else
 // paper-500 with that speed (named "custom-<speed>").
