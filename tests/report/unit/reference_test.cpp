@@ -36,6 +36,31 @@ TEST(Reference, SpecimensJoinTables1And8AndValidate) {
   EXPECT_THROW(reference_specimen("clay", 10), std::invalid_argument);
 }
 
+TEST(Reference, SpecimenBetweenTable8WaterContentsIsInterpolatedAndLabelled) {
+  const auto lo = reference_specimen("loam", 15), hi = reference_specimen("loam", 20);
+  const auto mid = reference_specimen_at("Loam", 17.5);
+  EXPECT_DOUBLE_EQ(mid.dry_mass_g, 0.5 * (lo.dry_mass_g + hi.dry_mass_g));
+  EXPECT_DOUBLE_EQ(mid.height_mm, 0.5 * (lo.height_mm + hi.height_mm));
+  EXPECT_DOUBLE_EQ(mid.water_mass_g, mid.dry_mass_g * 0.175);  // dry basis
+  EXPECT_NEAR(mid.measured_water_content_pct(), 17.5, 1e-12);
+  EXPECT_DOUBLE_EQ(mid.clay_pct, lo.clay_pct);
+  EXPECT_NE(mid.label.find("interpolated between 15 and 20 %"), std::string::npos) << mid.label;
+  EXPECT_NO_THROW(rig::common::validate(mid));
+  // A Table 8 row is returned as it is.
+  const auto exact = reference_specimen_at("loam", 20);
+  EXPECT_EQ(exact.label, hi.label);
+  EXPECT_DOUBLE_EQ(exact.water_mass_g, hi.water_mass_g);
+  // No extrapolation of a bed, no unknown texture.
+  try {
+    reference_specimen_at("loam", 30);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("covers 10-25 %"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(reference_specimen_at("loam", 5), std::invalid_argument);
+  EXPECT_THROW(reference_specimen_at("clay", 15), std::invalid_argument);
+}
+
 TEST(Reference, ParseErrorsNameLineAndColumn) {
   const std::string bad =
       "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,compressive_force_N,adhesive_force_N\n"

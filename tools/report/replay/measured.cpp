@@ -95,7 +95,11 @@ std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::option
       m.compressive_n = {n, r.compressive_n, r.compressive_sd_n.value_or(0.0), 0, r.compressive_n, r.compressive_n};
       m.adhesive_n = {n, r.adhesive_n, r.adhesive_sd_n.value_or(0.0), 0, r.adhesive_n, r.adhesive_n};
       m.source = r.source;
-      m.specimen = reference_specimen(m.texture, m.water_content_pct);
+      try {
+        m.specimen = reference_specimen_at(m.texture, m.water_content_pct);
+      } catch (const std::invalid_argument& e) {
+        m.specimen_error = r.source + ": " + e.what();
+      }
       const Key k{m.texture, m.water_content_pct, m.penetration_speed_mm_min};
       if (!refs.count(k)) refs[k] = std::move(m);
     }

@@ -62,6 +62,18 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
     }
     if (take) held.push_back(std::move(m));
   }
+  // Series the calibrated twin cannot predict are named and left out before any simulation
+  // runs: no Table 8 specimen for the water content, or a texture the calibration lacks.
+  // A water content outside the calibrated range takes the nearest end's values (noted).
+  std::erase_if(held, [&](const MeasuredCondition& m) {
+    std::string why = m.specimen_error;
+    if (why.empty() && !cal.covers(m.texture))
+      why = m.source + ": calibration '" + cal.name + "' has no parameters for " + m.texture;
+    if (why.empty()) return false;
+    rep.notes.push_back("left out: " + why);
+    out << "validate: left out: " << why << "\n";
+    return true;
+  });
 
   std::map<std::pair<std::string, double>, std::vector<double>> sim_adh_rep, sim_comp_rep;
   if (held.empty()) {
@@ -100,6 +112,9 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
       const auto t0 = std::chrono::steady_clock::now();
       ValidationRow r;
       r.tool = cal.at(m.texture, m.water_content_pct);
+      if (r.tool.clamped)
+        rep.notes.push_back(m.texture + " at " + wstr(m.water_content_pct) +
+                            " % is outside the calibrated water contents: the nearest calibrated values were used");
       const auto params = twin_params_for(m.texture, twin, r.tool);
       const auto method = method_for_speed(m.penetration_speed_mm_min);
       const db::Id method_id = store.ensure_method(method);

@@ -90,6 +90,11 @@ ToolParameters Calibration::at(const std::string& texture, double w) const {
                            "' (calibrated: " + (known.empty() ? "none" : known) + ")");
 }
 
+bool Calibration::covers(const std::string& texture) const {
+  const std::string t = normalize_texture(texture);
+  return std::any_of(mapping.begin(), mapping.end(), [&](const TextureMapping& m) { return m.texture == t; });
+}
+
 void finish(Calibration& c) {
   std::map<std::string, std::vector<const CalibratedCondition*>> by;
   for (const auto& k : c.conditions) by[k.texture].push_back(&k);

@@ -150,6 +150,42 @@ common::Specimen reference_specimen(std::string_view texture, double water_conte
                               std::to_string(water_content_pct) + " % water content");
 }
 
+common::Specimen reference_specimen_at(std::string_view texture, double water_content_pct) {
+  const std::string t = normalize_texture(texture);
+  std::vector<common::Specimen> rows;
+  for (auto& s : reference_specimens())
+    if (s.texture == t) rows.push_back(std::move(s));
+  if (rows.empty() || !std::isfinite(water_content_pct))
+    return reference_specimen(texture, water_content_pct);  // throws, naming the condition
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.water_content_pct < b.water_content_pct; });
+  for (const auto& s : rows)
+    if (std::abs(s.water_content_pct - water_content_pct) < 1e-6) return s;
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    const auto& lo = rows[i];
+    const auto& hi = rows[i + 1];
+    if (water_content_pct < lo.water_content_pct || water_content_pct > hi.water_content_pct) continue;
+    // Linear in water content between the two Table 8 rows around it; the water mass
+    // follows from the dry mass on a dry basis (Table 8: 31.44 g / 314.37 g = 10 %).
+    const double f = (water_content_pct - lo.water_content_pct) / (hi.water_content_pct - lo.water_content_pct);
+    common::Specimen s = lo;
+    s.water_content_pct = water_content_pct;
+    s.dry_mass_g = lo.dry_mass_g + f * (hi.dry_mass_g - lo.dry_mass_g);
+    s.water_mass_g = s.dry_mass_g * water_content_pct / 100.0;
+    s.height_mm = lo.height_mm + f * (hi.height_mm - lo.height_mm);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "paper Table 8 %s %g %% (interpolated between %g and %g %%)", t.c_str(),
+                  water_content_pct, lo.water_content_pct, hi.water_content_pct);
+    s.label = buf;
+    s.notes = "interpolated in water content from two reference specimens (Tables 1 and 8); container 88 x 40 mm";
+    return s;
+  }
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "no reference specimen (Table 8) for '%s' at %g %% water content: Table 8 covers %g-%g %%",
+                t.c_str(), water_content_pct, rows.front().water_content_pct, rows.back().water_content_pct);
+  throw std::invalid_argument(buf);
+}
+
 std::vector<PaperCalibrationRow> paper_calibration() {
   Rows rows(reference_csv("edem_calibration.csv"), "edem_calibration.csv (Tables 12, 13)");
   std::vector<PaperCalibrationRow> out;

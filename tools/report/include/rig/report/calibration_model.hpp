@@ -69,6 +69,7 @@ struct Calibration {
   // Δγ, f0 for a texture and water content from the mapping; throws std::runtime_error
   // naming the calibration and the textures it has if the texture is not calibrated.
   ToolParameters at(const std::string& texture, double water_content_pct) const;
+  bool covers(const std::string& texture) const;  // has a mapping for the texture
   const CalibratedCondition* condition(const std::string& texture, double water_content_pct) const;
 };
 

@@ -37,6 +37,12 @@ std::vector<ForceRow> parse_force_table(std::string_view csv_text, std::string_v
 std::vector<common::Specimen> reference_specimens();
 // The one for a condition; throws std::invalid_argument if there is none.
 common::Specimen reference_specimen(std::string_view texture, double water_content_pct);
+// The twin's specimen for a series between Table 8's water contents (a held-out series at,
+// say, 17.5 %): dry mass and height linear in water content between the texture's two rows
+// around it, water mass from the dry mass (dry basis), labelled "interpolated". The exact
+// row where there is one; std::invalid_argument outside the texture's range (no
+// extrapolation of a bed).
+common::Specimen reference_specimen_at(std::string_view texture, double water_content_pct);
 
 // Tables 12 and 13 (edem_calibration.csv): the paper's own calibration, for comparison.
 struct PaperCalibrationRow {

@@ -42,6 +42,10 @@ struct MeasuredCondition {
   std::vector<db::Id> trial_ids;
   std::vector<double> compressive_replicates, adhesive_replicates;  // trials only (ANOVA)
   common::Specimen specimen;
+  // A reference series with no Table 8 specimen for its water content (outside the texture's
+  // range): why; the twin cannot build its bed, so calibrate and validate leave it out and
+  // say so, while the report still tabulates its measurements.
+  std::string specimen_error;
 };
 
 // source: "auto" (trials where a condition has them, else reference), "trials", "reference".
