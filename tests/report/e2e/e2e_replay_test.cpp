@@ -15,6 +15,8 @@
 #include "rig/report/reference.hpp"
 #include "rig/report/workflows.hpp"
 
+#include "fixed_calibration.hpp"
+
 namespace fs = std::filesystem;
 using namespace rig;
 
@@ -52,21 +54,7 @@ TEST(EndToEnd, ReplayStoresRunsLinkedToTheTrialAndWritesTheOverlay) {
   store.complete_trial(trial);
 
   // A calibration record for loam, applied soil-wide, at x100.
-  report::Calibration cal;
-  cal.name = "fixed";
-  cal.extraction_speedup = 100;
-  cal.applies_to = "soil";
-  for (double w : {10.0, 25.0}) {
-    report::CalibratedCondition k;
-    k.texture = "loam";
-    k.water_content_pct = w;
-    k.surface_energy_j_m2 = w == 10 ? 0.2 : 0.6;
-    k.pull_off_force_n = w == 10 ? -0.05 : -0.45;
-    cal.conditions.push_back(k);
-  }
-  report::finish(cal);
-  store.add_calibration("fixed", report::to_json(cal));
-  store.set_active_calibration("fixed");
+  rig::test::store_fixed_loam_calibration(store);
 
   report::ReplayOptions o;
   o.seeds = 1;

@@ -14,6 +14,8 @@
 #include "rig/report/reference.hpp"
 #include "rig/report/workflows.hpp"
 
+#include "fixed_calibration.hpp"
+
 namespace fs = std::filesystem;
 using namespace rig;
 
@@ -44,23 +46,7 @@ TEST(EndToEnd, ValidateSimulatesHeldOutSeriesAtTheirSpeedAndNamesWhatItLeavesOut
   ASSERT_EQ(report::import_reference(store, {held.string()}, ilog), 12u + 4u) << ilog.str();
 
   // A calibration of loam at 500 mm/min from Table 10's 10 and 25 % (values fixed here).
-  report::Calibration cal;
-  cal.name = "fixed";
-  cal.penetration_speed_mm_min = 500;
-  cal.extraction_speedup = 100;
-  cal.applies_to = "soil";
-  for (double w : {10.0, 25.0}) {
-    report::CalibratedCondition k;
-    k.texture = "loam";
-    k.water_content_pct = w;
-    k.source = "paper Table 10";
-    k.surface_energy_j_m2 = w == 10 ? 0.2 : 0.6;
-    k.pull_off_force_n = w == 10 ? -0.05 : -0.45;
-    cal.conditions.push_back(k);
-  }
-  report::finish(cal);
-  store.add_calibration("fixed", report::to_json(cal));
-  store.set_active_calibration("fixed");
+  rig::test::store_fixed_loam_calibration(store);
 
   report::ValidateOptions o;
   o.seeds = 2;
