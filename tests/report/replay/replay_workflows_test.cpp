@@ -83,6 +83,27 @@ TEST(ImportReference, LoadsHeldOutTablesAndReportsBadOnes) {
   EXPECT_THROW(import_reference(store, {bad.string()}, log), std::runtime_error);
 }
 
+TEST(MeasuredConditions, ASeriesWithNoSpecimenForTheTwinSaysWhyAndKeepsItsMeasurements) {
+  TempDb t;
+  const auto held = t.dir / "held.csv";
+  std::ofstream(held) << "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,"
+                         "compressive_force_N,adhesive_force_N\n"
+                         "loam,30,50,5,30.5,1.70\n"
+                         "loam,17.5,50,5,31.0,1.60\n";
+  auto store = rig::db::Store::open(t.db());
+  std::ostringstream log;
+  ASSERT_EQ(import_reference(store, {held.string()}, log), 14u);
+  const auto m = measured_conditions(store, 50.0);
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_DOUBLE_EQ(m[0].water_content_pct, 17.5);
+  EXPECT_TRUE(m[0].specimen_error.empty()) << m[0].specimen_error;
+  EXPECT_NE(m[0].specimen.label.find("interpolated"), std::string::npos);
+  EXPECT_DOUBLE_EQ(m[1].adhesive_n.mean, 1.70);  // the measurements stay, for the report
+  EXPECT_NE(m[1].specimen_error.find(held.string()), std::string::npos) << m[1].specimen_error;
+  EXPECT_NE(m[1].specimen_error.find("covers 10-25 %"), std::string::npos) << m[1].specimen_error;
+  for (const auto& c : measured_conditions(store, 500.0)) EXPECT_TRUE(c.specimen_error.empty()) << c.specimen_error;
+}
+
 TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {
   TwinOptions o;
   const ToolParameters tool{0.42, -0.33, false};

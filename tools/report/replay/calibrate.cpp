@@ -46,13 +46,11 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     measured = std::move(keep);
   }
   // A series the twin has no specimen for cannot be simulated: say so, fit the others.
-  std::vector<std::string> skipped;
   std::erase_if(measured, [&](const MeasuredCondition& m) {
     if (m.specimen_error.empty()) return false;
-    skipped.push_back(m.specimen_error);
+    out << "calibrate: left out (no specimen for the twin): " << m.specimen_error << "\n";
     return true;
   });
-  for (const auto& why : skipped) out << "calibrate: left out (no specimen for the twin): " << why << "\n";
   if (measured.empty()) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", o.speed_mm_min);

@@ -67,7 +67,7 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
   // A water content outside the calibrated range takes the nearest end's values (noted).
   std::erase_if(held, [&](const MeasuredCondition& m) {
     std::string why = m.specimen_error;
-    if (why.empty() && !cal.covers(m.texture))
+    if (why.empty() && !cal.mapping_for(m.texture))
       why = m.source + ": calibration '" + cal.name + "' has no parameters for " + m.texture;
     if (why.empty()) return false;
     rep.notes.push_back("left out: " + why);

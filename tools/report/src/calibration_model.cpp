@@ -75,24 +75,24 @@ const CalibratedCondition* Calibration::condition(const std::string& texture, do
   return nullptr;
 }
 
-ToolParameters Calibration::at(const std::string& texture, double w) const {
+const TextureMapping* Calibration::mapping_for(const std::string& texture) const {
   const std::string t = normalize_texture(texture);
-  for (const auto& m : mapping) {
-    if (m.texture != t) continue;
+  for (const auto& m : mapping)
+    if (m.texture == t) return &m;
+  return nullptr;
+}
+
+ToolParameters Calibration::at(const std::string& texture, double w) const {
+  if (const TextureMapping* m = mapping_for(texture)) {
     ToolParameters p;
-    p.surface_energy_j_m2 = interp(m.water_content_pct, m.surface_energy_j_m2, w, p.clamped);
-    p.pull_off_force_n = interp(m.water_content_pct, m.pull_off_force_n, w, p.clamped);
+    p.surface_energy_j_m2 = interp(m->water_content_pct, m->surface_energy_j_m2, w, p.clamped);
+    p.pull_off_force_n = interp(m->water_content_pct, m->pull_off_force_n, w, p.clamped);
     return p;
   }
   std::string known;
   for (const auto& m : mapping) known += (known.empty() ? "" : ", ") + m.texture;
   throw std::runtime_error("calibration '" + name + "' has no parameters for texture '" + texture +
                            "' (calibrated: " + (known.empty() ? "none" : known) + ")");
-}
-
-bool Calibration::covers(const std::string& texture) const {
-  const std::string t = normalize_texture(texture);
-  return std::any_of(mapping.begin(), mapping.end(), [&](const TextureMapping& m) { return m.texture == t; });
 }
 
 void finish(Calibration& c) {

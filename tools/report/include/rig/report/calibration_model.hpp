@@ -69,7 +69,8 @@ struct Calibration {
   // Δγ, f0 for a texture and water content from the mapping; throws std::runtime_error
   // naming the calibration and the textures it has if the texture is not calibrated.
   ToolParameters at(const std::string& texture, double water_content_pct) const;
-  bool covers(const std::string& texture) const;  // has a mapping for the texture
+  // The texture's mapping, nullptr if the texture is not calibrated (`at` throws then).
+  const TextureMapping* mapping_for(const std::string& texture) const;
   const CalibratedCondition* condition(const std::string& texture, double water_content_pct) const;
 };
 
