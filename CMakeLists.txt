@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(SoilRig VERSION 0.1.0 LANGUAGES CXX)
 
 # SoilRig: acquisition daemon, DEM twin and technician tools for a soil-metal adhesion
-# rig. Dependency direction (DESIGN.md): common <- db, daq, sim <- tools.
+# rig. Dependency direction: common <- db, daq, sim, report <- calibration <- tools
+# (README.md, Layout).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -54,6 +55,8 @@ add_subdirectory(common)
 add_subdirectory(db)
 add_subdirectory(daq)
 add_subdirectory(sim)
+add_subdirectory(report)
+add_subdirectory(calibration)
 add_subdirectory(tools)
 add_subdirectory(systemd)
 if(RIG_BUILD_TESTS)

@@ -354,34 +354,6 @@ BedRuns try_run_on_beds(std::span<const Bed> beds, const TwinParams& params, con
   return out;
 }
 
-common::Specimen paper_specimen(std::string_view texture, double w) {
-  // Table 8 (dry soil mass g, water mass g, soil height cm) and Table 1 (texture, limits).
-  struct Row { const char* tex; double w, dry_g, water_g, height_cm; };
-  static const Row rows[] = {
-      {"sandy loam", 10, 314.37, 31.44, 4.34},      {"sandy loam", 15, 317.09, 47.56, 4.33},
-      {"sandy loam", 20, 321.48, 64.3, 3.95},       {"sandy loam", 25, 337.34, 84.34, 3.97},
-      {"sandy clay loam", 10, 259.79, 25.98, 4.01}, {"sandy clay loam", 15, 289.55, 43.43, 4.09},
-      {"sandy clay loam", 20, 289.77, 57.95, 3.59}, {"sandy clay loam", 25, 283.82, 70.95, 3.12},
-      {"loam", 10, 269.68, 26.97, 4.05},            {"loam", 15, 271.87, 40.78, 4.15},
-      {"loam", 20, 275.8, 55.16, 3.69},             {"loam", 25, 276.9, 69.22, 3.07}};
-  for (const auto& r : rows) {
-    if (texture != r.tex || std::abs(w - r.w) > 1e-9) continue;
-    common::Specimen s;
-    s.label = std::string("paper ") + r.tex + " " + std::to_string(static_cast<int>(w)) + " %";
-    s.texture = r.tex;
-    if (texture == "sandy loam") { s.sand_pct = 73.8; s.silt_pct = 11.8; s.clay_pct = 14.4; s.plastic_limit_pct = 9.282; s.liquid_limit_pct = 25.723; }
-    else if (texture == "sandy clay loam") { s.sand_pct = 52; s.silt_pct = 26; s.clay_pct = 22; s.plastic_limit_pct = 15.281; s.liquid_limit_pct = 27.723; }
-    else { s.sand_pct = 50; s.silt_pct = 28; s.clay_pct = 22; s.plastic_limit_pct = 16.495; s.liquid_limit_pct = 27.790; }
-    s.water_content_pct = w;
-    s.dry_mass_g = r.dry_g;
-    s.water_mass_g = r.water_g;
-    s.height_mm = r.height_cm * 10.0;
-    return s;
-  }
-  throw std::invalid_argument("no paper specimen for texture '" + std::string(texture) + "' at " +
-                              std::to_string(w) + " % (Table 8: sandy loam, sandy clay loam, loam at 10/15/20/25 %)");
-}
-
 std::string curve_csv(const common::Curve& c) {
   std::ostringstream os;
   common::CsvWriter w(os);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "rig/common/reference.hpp"
 #include "rig/sim/state.hpp"
 #include "rig/sim/twin.hpp"
 
@@ -14,7 +15,7 @@ TEST(PaperBed, SettlesToTheSpecimenAndTakesTheFullPenetration) {
   auto p = TwinParams::named("sandy-loam");
   p.replay.extraction_speedup = 100;  // extraction only to finish the run quickly
   p.replay.allow_unvalidated_speedup = true;
-  const auto spec = paper_specimen("sandy loam", 10);
+  const auto spec = common::reference_specimen("sandy loam", 10);
   const Bed bed = settle_bed(p, spec, 1);
   EXPECT_LE(std::abs(bed.bulk_density_error_pct), 2.0);
   EXPECT_NEAR(bed.height_mm, spec.height_mm, 5.0);  // within half a particle diameter

@@ -104,11 +104,5 @@ TEST(CurveRecorder, KeepsThePeaksOfEveryPhase) {
   for (std::size_t i = 1; i < dec.size(); ++i) EXPECT_LT(dec[i - 1].t_s, dec[i].t_s);
 }
 
-TEST(PaperSpecimen, Table8Rows) {
-  const auto s = paper_specimen("sandy loam", 10);
-  EXPECT_NEAR(s.dry_bulk_density_g_cm3(), 1.19, 0.01);  // Table 8 prints 1.18
-  EXPECT_THROW(paper_specimen("clay", 10), std::invalid_argument);
-}
-
 }  // namespace
 }  // namespace rig::sim

@@ -1,7 +1,6 @@
-# bench_calibrate: wall time and number of simulations of a full twelve-condition
-# calibration (issue 3 "How we will check"; goal < 2 h on 2 cores with 10 seeds).
-# rig_replay is defined in tools/report (after this folder): linked by name.
-if(RIG_BUILD_BENCH AND TARGET rig_db AND TARGET rig_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../report/replay/calibrate.cpp)
+# bench_calibrate: wall time, simulations and fit of a full twelve-condition calibration
+# (goal: under 2 h on 2 cores with 10 seeds).
+if(RIG_BUILD_BENCH)
   add_executable(bench_calibrate main.cpp)
-  target_link_libraries(bench_calibrate PRIVATE rig_replay CLI11::CLI11 spdlog::spdlog)
+  target_link_libraries(bench_calibrate PRIVATE rig::calibration CLI11::CLI11 spdlog::spdlog)
 endif()

@@ -11,11 +11,11 @@
 #include <iostream>
 #include <thread>
 
-#include "rig/report/workflows.hpp"
+#include "rig/calibration/workflows.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Benchmark: full twelve-condition calibration of the twin against Table 10"};
-  rig::report::CalibrateOptions o;
+  rig::calibration::CalibrateOptions o;
   o.seeds = 10;
   std::string db;
   bool keep = false;
@@ -43,18 +43,18 @@ int main(int argc, char** argv) {
     if (temp)
       db = (std::filesystem::temp_directory_path() / ("bench_calibrate_" + std::to_string(::getpid()) + ".db")).string();
     auto store = rig::db::Store::open(db);
-    rig::report::import_reference(store, {}, std::cout);
+    rig::calibration::import_reference(store, {}, std::cout);
     o.name = "bench";
     const auto t0 = std::chrono::steady_clock::now();
-    const auto c = rig::report::run_calibration(store, o, std::cout);
+    const auto c = rig::calibration::run_calibration(store, o, std::cout);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The twin options as the calibration recorded them (its window default applied).
-    const auto c_twin = rig::report::options_from_overlay_json(c.params_overlay_json, c.extraction_speedup);
+    const auto c_twin = rig::calibration::options_from_overlay_json(c.params_overlay_json, c.extraction_speedup);
     std::printf("\nbench_calibrate: %zu conditions, %zu seeds/evaluation, %s, %u hardware threads\n"
                 "  wall time %.1f s (%.2f h; goal < 2 h), %zu evaluations, %zu simulations, %zu beds settled\n"
                 "  %.1f s per simulation (wall, all threads)\n"
                 "  adhesion fit R^2 = %.4f, RMSE = %.4f N (bar: R^2 >= 0.93, RMSE <= 0.1 N)\n",
-                c.conditions.size(), o.seeds, rig::report::describe_extraction(c_twin).c_str(), std::thread::hardware_concurrency(), wall,
+                c.conditions.size(), o.seeds, rig::calibration::describe_extraction(c_twin).c_str(), std::thread::hardware_concurrency(), wall,
                 wall / 3600.0, c.evaluations, c.simulations, c.beds_settled,
                 c.simulations ? wall / static_cast<double>(c.simulations) : 0.0, c.adhesion_fit.r2, c.adhesion_fit.rmse);
     if (temp && !keep) {

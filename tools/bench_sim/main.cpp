@@ -14,6 +14,7 @@
 #include <numbers>
 
 #include "bed_internal.hpp"
+#include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
 #include "rig/sim/state.hpp"
 #include "rig/sim/twin.hpp"
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   auto p = sim::TwinParams::named(texture == "sandy loam" ? "sandy-loam" : "cohesive");
-  const auto spec = sim::paper_specimen(texture, water);
+  const auto spec = common::reference_specimen(texture, water);
   std::printf("bench_sim: %s %g %% (height %.1f mm, dry bulk density %.3f g/cm3), G = %.3g Pa, params %s\n",
               texture.c_str(), water, spec.height_mm, spec.dry_bulk_density_g_cm3(), p.soil.shear_modulus_pa,
               p.name.c_str());

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "rig/common/reference.hpp"
 #include "rig/common/descriptive.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/analysis.hpp"
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const auto spec = sim::paper_specimen(texture, water);
+    const auto spec = common::reference_specimen(texture, water);
     auto p = sim::TwinParams::named(texture == "sandy loam" ? "sandy-loam" : "cohesive");
     for (const auto& kv : sets) p.assign(kv);
     p.replay.extraction_speedup = 1;

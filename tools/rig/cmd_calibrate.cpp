@@ -5,7 +5,7 @@
 
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
-#include "rig/report/workflows.hpp"
+#include "rig/calibration/workflows.hpp"
 #include "twin_cli_options.hpp"
 
 namespace {
@@ -14,7 +14,7 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("calibrate",
                                  "Calibrate the twin's particle-tool surface energy and pull-off force against the "
                                  "measured adhesion (paper eq. 6)");
-  auto o = std::make_shared<rig::report::CalibrateOptions>();
+  auto o = std::make_shared<rig::calibration::CalibrateOptions>();
   auto no_activate = std::make_shared<bool>(false);
   auto& b = o->search.bounds;
   cmd->add_option("--speed", o->speed_mm_min, "calibration penetration speed, mm/min (paper: 500)")->capture_default_str();
@@ -44,13 +44,13 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   rig::cli::add_twin_options(cmd, o->twin, true);
   cmd->add_option("--apply-to", o->twin.apply_to,
                   "contacts that get the calibrated values: soil (particle-particle and particle-tool; default, "
-                  "see tools/report/include/rig/report/twin_setup.hpp) or tool (particle-tool only)")
+                  "see calibration/README.md) or tool (particle-tool only)")
       ->capture_default_str()
       ->check(CLI::IsMember({"soil", "tool"}));
   cmd->callback([o, no_activate, &global] {
     o->activate = !*no_activate;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
-    rig::report::run_calibration(store, *o, std::cout);
+    rig::calibration::run_calibration(store, *o, std::cout);
   });
 }
 

@@ -1,11 +1,11 @@
-// rig import-reference: the paper's measured values (shipped, tools/data/reference/) as
+// rig import-reference: the paper's measured values (shipped, common/reference/) as
 // reference series in the database, so calibrate/validate/report work on a fresh install.
 #include <iostream>
 #include <memory>
 
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
-#include "rig/report/workflows.hpp"
+#include "rig/calibration/workflows.hpp"
 
 namespace {
 
@@ -21,7 +21,7 @@ void add_reference_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
       ->check(CLI::ExistingFile);
   cmd->callback([files, &global] {
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
-    const auto n = rig::report::import_reference(store, *files, std::cout);
+    const auto n = rig::calibration::import_reference(store, *files, std::cout);
     std::cout << "import-reference: " << store.list_reference_series().size() << " reference series in "
               << rig::cli::resolve_db_path(global) << " (" << n << " from these files)\n";
   });

@@ -4,7 +4,7 @@
 
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
-#include "rig/report/workflows.hpp"
+#include "rig/calibration/workflows.hpp"
 #include "twin_cli_options.hpp"
 
 namespace {
@@ -13,7 +13,7 @@ void add_replay_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("replay", "Replay a stored trial in the DEM twin and compare (peaks, curve RMSE, overlay SVG)");
   struct Args {
     long long trial = 0;
-    rig::report::ReplayOptions o;
+    rig::calibration::ReplayOptions o;
     double speedup = 0;
   };
   auto a = std::make_shared<Args>();
@@ -32,7 +32,7 @@ void add_replay_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
       a->o.speedup_from_calibration = false;
     }
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
-    rig::report::replay_trial(store, a->trial, a->o, std::cout);
+    rig::calibration::replay_trial(store, a->trial, a->o, std::cout);
   });
 }
 

@@ -4,18 +4,18 @@
 
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
-#include "rig/report/workflows.hpp"
+#include "rig/calibration/workflows.hpp"
 
 namespace {
 
 void add_report_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("report", "Write the report: measured and calibrated tables (CSV), figures (SVG), index.html");
-  auto o = std::make_shared<rig::report::ReportOptions>();
+  auto o = std::make_shared<rig::calibration::ReportOptions>();
   cmd->add_option("--out", o->out_dir, "output directory (default $RIG_HOME/exports/report)");
   cmd->add_option("--calibration", o->calibration, "calibration name (default: the active one, if any)");
   cmd->callback([o, &global] {
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global), rig::db::OpenMode::read_only);
-    rig::report::write_report(store, *o, std::cout);
+    rig::calibration::write_report(store, *o, std::cout);
   });
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/specimen.hpp"
 #include "rig/sim/contact_laws.hpp"
@@ -54,7 +55,7 @@ struct SpecimenOptions {
     c->add_option("--bulk-density", density_g_cm3, "override the dry bulk density, g/cm^3");
   }
   rig::common::Specimen build() const {
-    rig::common::Specimen s = rig::sim::paper_specimen(texture, water_pct);
+    rig::common::Specimen s = rig::common::reference_specimen(texture, water_pct);
     if (height_mm > 0) {
       const double rho = s.dry_bulk_density_g_cm3();
       s.height_mm = height_mm;

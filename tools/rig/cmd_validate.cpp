@@ -4,7 +4,7 @@
 
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
-#include "rig/report/workflows.hpp"
+#include "rig/calibration/workflows.hpp"
 #include "twin_cli_options.hpp"
 
 namespace {
@@ -14,7 +14,7 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
                                  "Validate a calibration on held-out series: R^2, RMSE, MAE, MAPE, paired t-test, "
                                  "quadratic regression, two-way ANOVA");
   struct Args {
-    rig::report::ValidateOptions o;
+    rig::calibration::ValidateOptions o;
     double speedup = 0;
     bool strict = false;
   };
@@ -37,7 +37,7 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
     }
     a->o.in_sample_if_none = !a->strict;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
-    rig::report::validate_calibration(store, a->o, std::cout);
+    rig::calibration::validate_calibration(store, a->o, std::cout);
   });
 }
 

@@ -1,14 +1,14 @@
 #pragma once
-// Twin options shared by `rig replay | calibrate | validate` (tools/report/twin_setup.hpp).
+// Twin options shared by `rig replay | calibrate | validate` (calibration/include/rig/calibration/twin_setup.hpp).
 #include <CLI/CLI.hpp>
 
-#include "rig/report/twin_setup.hpp"
+#include "rig/calibration/twin_setup.hpp"
 
 namespace rig::cli {
 
 // --params FILE, --set key=value (repeatable), --threads N; --extraction-speedup S only
 // when `speedup` (replay/validate take the calibration's unless given).
-inline void add_twin_options(CLI::App* cmd, rig::report::TwinOptions& t, bool speedup_option = true) {
+inline void add_twin_options(CLI::App* cmd, rig::calibration::TwinOptions& t, bool speedup_option = true) {
   cmd->add_option("--params", t.params_file,
                   "twin parameters overlay (.json: key by key over the texture's set; .toml: replaces it)")
       ->check(CLI::ExistingFile);

@@ -120,10 +120,6 @@ struct BedRuns {
 BedRuns try_run_on_beds(std::span<const Bed> beds, const TwinParams& params, const common::TestMethod& method,
                         int threads, ProgressFn progress = {});
 
-// A specimen of the paper (Table 8 row) for "sandy loam", "sandy clay loam", "loam" at
-// 10/15/20/25 % water content; throws std::invalid_argument otherwise. Handy for tools.
-common::Specimen paper_specimen(std::string_view texture, double water_content_pct);
-
 // CSV of a curve: t_s,displacement_mm,force_n,phase (RFC 4180 via common/csv.hpp).
 std::string curve_csv(const common::Curve& c);
 

@@ -1,0 +1,84 @@
+#pragma once
+// A calibration of the twin's particle–tool Δγ and f0 (issue 3 §2) as stored in the
+// immutable `calibrations` record (rig::db): per-condition values and fit errors, the
+// per-texture mapping Δγ(w), f0(w) used to replay any trial, and how it was obtained.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/common/fit_metrics.hpp"
+#include "rig/common/regression.hpp"
+
+namespace rig::calibration {
+
+struct CalibratedCondition {
+  std::string texture;
+  double water_content_pct = 0;
+  std::string source;                  // "paper Table 10", "trials 12,13,...", ...
+  double surface_energy_j_m2 = 0;      // Δγ, particle–tool
+  double pull_off_force_n = 0;         // f0, particle–tool (< 0)
+  double adhesive_exp_n = 0, compressive_exp_n = 0;
+  double adhesive_sim_mean_n = 0, adhesive_sim_sd_n = 0;
+  double compressive_sim_mean_n = 0, compressive_sim_sd_n = 0;
+  std::size_t seeds = 0;
+  double rel_error = 0;                // (Ā_sim − A_exp) / A_exp, the eq. 6 residual
+  bool converged = false;
+  int evaluations = 0;
+  std::size_t failed_runs = 0;         // twin runs of this condition that failed (not in the means)
+  std::string note;
+  std::vector<long long> run_ids;      // the stored simulation runs of the chosen point
+};
+
+// Piecewise-linear in water content through the calibrated points, held constant
+// outside them (no extrapolation beyond the calibrated range: the value at the nearest
+// end, and `clamped` says so). Piecewise-linear keeps Δγ monotone where the points are;
+// the quadratic fits (paper §3.2.2 offers either) are stored for the report.
+struct TextureMapping {
+  std::string texture;
+  std::vector<double> water_content_pct, surface_energy_j_m2, pull_off_force_n;
+  std::optional<common::QuadraticFit> surface_energy_quadratic, pull_off_quadratic;  // >= 3 points
+};
+
+struct ToolParameters {
+  double surface_energy_j_m2 = 0;
+  double pull_off_force_n = 0;
+  bool clamped = false;  // w outside the calibrated range
+};
+
+struct Calibration {
+  std::string name;
+  double penetration_speed_mm_min = 500;
+  std::string method_name;             // the protocol the twin replayed ("paper-500")
+  std::size_t seeds = 0;
+  double extraction_speedup = 1.0;     // TwinParams::replay.extraction_speedup used
+  std::string params_overlay_json;     // extra twin parameters (--params/--set/--apply-to), "{}" if none
+  std::string applies_to = "soil";     // TwinOptions::apply_to
+  double surface_energy_min_j_m2 = 0, surface_energy_max_j_m2 = 0, pull_off_min_n = 0, pull_off_max_n = 0;
+  double rel_tol = 0;
+  std::vector<CalibratedCondition> conditions;
+  std::vector<TextureMapping> mapping;
+  common::FitMetrics adhesion_fit;      // simulated vs measured adhesion over the conditions
+  common::FitMetrics compression_fit;   // compression is not fitted (paper §2.7): a check
+  std::size_t evaluations = 0, simulations = 0, beds_settled = 0;
+  std::size_t failed_runs = 0;          // runs that failed over the whole search (not in `simulations`)
+  double objective = 0;                 // eq. 6
+  double wall_s = 0;
+  std::string build_id;
+  std::string created_at;
+
+  // Δγ, f0 for a texture and water content from the mapping; throws std::runtime_error
+  // naming the calibration and the textures it has if the texture is not calibrated.
+  ToolParameters at(const std::string& texture, double water_content_pct) const;
+  // The texture's mapping, nullptr if the texture is not calibrated (`at` throws then).
+  const TextureMapping* mapping_for(const std::string& texture) const;
+  const CalibratedCondition* condition(const std::string& texture, double water_content_pct) const;
+};
+
+// Builds `mapping`, `adhesion_fit` and `compression_fit` from `conditions`.
+void finish(Calibration& c);
+
+std::string to_json(const Calibration& c);
+// Throws std::runtime_error naming the key on a malformed payload.
+Calibration calibration_from_json(const std::string& json);
+
+}  // namespace rig::calibration

@@ -1,0 +1,164 @@
+#pragma once
+// What `rig import-reference | replay | calibrate | validate | report` do (issue 3), as
+// functions over the store (rig::db) and the twin (rig::sim), so the CLI, the benchmark
+// and the tests share them. Progress and results are written to `out` as text.
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "rig/common/analysis.hpp"
+#include "rig/common/anova.hpp"
+#include "rig/common/curve.hpp"
+#include "rig/common/descriptive.hpp"
+#include "rig/common/fit_metrics.hpp"
+#include "rig/common/hypothesis.hpp"
+#include "rig/common/regression.hpp"
+#include "rig/common/specimen.hpp"
+#include "rig/db/store.hpp"
+#include "rig/calibration/calibration_model.hpp"
+#include "rig/calibration/calibration_search.hpp"
+#include "rig/calibration/twin_setup.hpp"
+
+namespace rig::calibration {
+
+// ---- import-reference ----
+// Loads the shipped Table 10 (forces_500mm_min.csv) and, if given, further tables of the
+// same shape (held-out measurements) as reference series: peak values only, no curves,
+// kind "reference". Idempotent. Returns how many series are now stored from these files.
+std::size_t import_reference(db::Store& store, const std::vector<std::string>& extra_force_files, std::ostream& out);
+
+// ---- measured conditions ----
+// A measured condition: the replicate series of completed trials (mean, SD, n) or a
+// reference series, with the specimen the twin's bed is built for.
+struct MeasuredCondition {
+  std::string texture;
+  double water_content_pct = 0;
+  double penetration_speed_mm_min = 0;
+  common::Summary compressive_n, adhesive_n;  // n = 1 and sd 0 for a reference series without SD
+  std::string source;                          // "paper Table 10" or "trials 3,4,5"
+  bool from_trials = false;
+  std::vector<db::Id> trial_ids;
+  std::vector<double> compressive_replicates, adhesive_replicates;  // trials only (ANOVA)
+  common::Specimen specimen;
+  // A reference series with no Table 8 specimen for its water content (outside the texture's
+  // range): why; the twin cannot build its bed, so calibrate and validate leave it out and
+  // say so, while the report still tabulates its measurements.
+  std::string specimen_error;
+};
+
+// source: "auto" (trials where a condition has them, else reference), "trials", "reference".
+std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::optional<double> speed_mm_min,
+                                                   const std::string& source = "auto");
+
+// ---- calibrate ----
+// The search's defaults for this twin: the paper's Δγ range 0.1–1.0 J/m² (§3.2.2) and f0
+// from −0.01 N down to −1.5 N. The paper's f0 range stops at −0.15 N (EDEM); here f0 acts on
+// the soil's own contacts too (TwinOptions::apply_to), and at the real extraction speed
+// with ten seeds this twin needs about −1.0 N or more for loam 25 % (2.16 N): the ten-seed
+// benchmark stopped there at Δγ 1.0 J/m², f0 −1.0 N with 1.96 N (−9 %). `--f0-min -0.15`
+// restores the paper's range. The first |f0| tried is A_exp / 2.5: over the ten-seed
+// benchmark's calibrated conditions the seed-mean adhesion per newton of |f0| was 2.0–2.9.
+inline SearchOptions default_calibration_search() {
+  SearchOptions s;
+  s.bounds.pull_off_min_n = -1.5;
+  s.initial_adhesion_per_pull_off = 2.5;
+  return s;
+}
+
+// The extraction window a calibration replays unless told (TwinOptions::extraction_window_mm):
+// the twin's adhesion peak over the first 5 mm of the pull-out at the real 5 mm/min. Measured
+// with bench_extraction_window (sim/README.md "Extraction window"): on loam 20 % every one
+// of 8 seeds peaked within 3.5 mm, and a run costs about a fifth of the whole stroke.
+inline constexpr double kCalibrationExtractionWindowMm = 5.0;
+
+struct CalibrateOptions {
+  std::string name;                  // empty: "cal-<UTC timestamp>"
+  double speed_mm_min = 500;         // calibration speed (paper §3.2.1)
+  std::size_t seeds = 10;            // paper §2.6: ten beds per condition
+  std::uint64_t first_seed = 1;
+  std::string source = "auto";
+  std::vector<std::string> textures; // empty: all
+  SearchOptions search = default_calibration_search();
+  TwinOptions twin;
+  bool activate = true;
+  bool store_runs = true;
+};
+Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::ostream& out);
+
+// The calibration named, or the active one; throws std::runtime_error with what to do.
+Calibration load_calibration(db::Store& store, const std::string& name = {});
+
+// ---- replay ----
+struct ReplayOptions {
+  std::size_t seeds = 10;
+  std::uint64_t first_seed = 1;
+  std::string calibration;           // empty: the active one
+  std::string out_dir;               // overlay SVG and CSV go here ("" : $RIG_HOME/exports/replay-<id>)
+  TwinOptions twin;                  // extraction_speedup defaults to the calibration's
+  bool speedup_from_calibration = true;
+};
+struct CurveComparison {
+  double rmse_n = 0;                 // RMSE of simulated vs measured force over displacement
+  std::size_t points = 0;
+};
+struct ReplayReport {
+  db::Id trial_id = 0;
+  common::TrialResults measured;
+  std::vector<common::TrialResults> simulated;
+  std::vector<db::Id> run_ids;
+  common::Summary compressive_sim, adhesive_sim;
+  std::vector<CurveComparison> curve_rmse;  // per seed
+  common::Summary curve_rmse_n;
+  ToolParameters tool;
+  std::string svg_path, csv_path;
+};
+// Compares force against displacement phase by phase: the simulated force interpolated at
+// each measured displacement of the same phase (penetration with hold, extraction).
+CurveComparison compare_curves(const common::Curve& measured, const common::Curve& simulated);
+ReplayReport replay_trial(db::Store& store, db::Id trial, const ReplayOptions& o, std::ostream& out);
+
+// ---- validate ----
+struct ValidateOptions {
+  std::string calibration;           // empty: the active one
+  std::vector<double> speeds;        // series to validate on; empty: every speed but the calibration's
+  std::size_t seeds = 10;
+  std::uint64_t first_seed = 1001;   // other seeds than the calibration's (new beds)
+  std::string source = "auto";
+  TwinOptions twin;
+  bool speedup_from_calibration = true;
+  bool in_sample_if_none = true;     // no held-out series: report the calibration fit, labelled
+  std::string csv_out;               // optional per-condition CSV
+};
+struct ValidationRow {
+  MeasuredCondition measured;
+  common::Summary compressive_sim, adhesive_sim;
+  ToolParameters tool;
+};
+struct ValidationReport {
+  std::string calibration;
+  bool in_sample = false;
+  std::vector<ValidationRow> rows;
+  // Per texture ("" = overall) for adhesion and compression.
+  std::vector<std::pair<std::string, common::FitMetrics>> adhesion_fit, compression_fit;
+  std::optional<common::PairedTTest> adhesion_t, compression_t;
+  // Quadratic regression of force on water content per texture: measured and simulated.
+  struct Quadratic { std::string texture, quantity, which; common::QuadraticFit fit; };
+  std::vector<Quadratic> quadratics;
+  // Two-way ANOVA texture x water content with interaction.
+  struct Anova { std::string quantity, data; common::TwoWayAnova table; };
+  std::vector<Anova> anovas;
+  std::vector<std::string> notes;
+};
+ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o, std::ostream& out);
+
+// ---- report ----
+struct ReportOptions {
+  std::string out_dir;               // "" : $RIG_HOME/exports/report
+  std::string calibration;           // empty: the active one (if any)
+};
+// Writes tables (CSV) and figures (SVG) and an index.html; returns the files written.
+std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, std::ostream& out);
+
+}  // namespace rig::calibration

@@ -1,0 +1,258 @@
+#include "rig/calibration/calibration_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace rig::calibration {
+namespace {
+
+struct Point {
+  double x = 0;  // the searched variable (|f0| in N, or Δγ in J/m²)
+  double a = 0;  // seed-mean adhesion, N
+};
+
+double standard_error(const Evaluation& e) {
+  return e.seeds > 1 ? e.adhesive_sd_n / std::sqrt(static_cast<double>(e.seeds)) : 0.0;
+}
+
+bool close_enough(const Evaluation& e, double target, const SearchOptions& o) {
+  const double err = std::abs(e.adhesive_mean_n - target);
+  if (err <= std::max(o.rel_tol * target, o.abs_tol_n)) return true;
+  return e.seeds >= o.noise_stop_min_seeds && err <= o.noise_stop * standard_error(e);
+}
+
+// A step smaller than 0.2 % of the value (or 1e-4 of the range) is a repeat: the answer
+// there is known (common random numbers make a re-run return the same numbers).
+bool already_tried(const std::vector<Point>& pts, double x, double range) {
+  return std::any_of(pts.begin(), pts.end(),
+                     [&](const Point& p) { return std::abs(p.x - x) <= std::max(2e-3 * std::abs(x), 1e-4 * range); });
+}
+
+// Next x from the evaluations so far (adhesion assumed to grow with x overall, but rough
+// point to point: chaotic packings):
+//  1. the least-squares line through ALL evaluations (averaging the roughness; a two-point
+//     secant would chase it), if its slope is positive and its root is a new point inside
+//     the current bracket;
+//  2. otherwise, with a bracket (an evaluation below and one above the target), bisect the
+//     tightest bracket;
+//  3. otherwise expand from the extreme evaluation in the needed direction by the
+//     proportional model (at least x1.3 / at most /1.3), clamped to [lo, hi].
+double next_x(const std::vector<Point>& pts, double target, double lo, double hi, double range,
+              bool (*tried)(const std::vector<Point>&, double, double)) {
+  double below = -1, above = -1;  // tightest bracket: largest x below target, smallest x above
+  for (const auto& p : pts) {
+    if (p.a < target && (below < 0 || p.x > below)) below = p.x;
+    if (p.a >= target && (above < 0 || p.x < above)) above = p.x;
+  }
+  const bool bracket = below >= 0 && above >= 0 && below < above;
+  if (pts.size() >= 2) {
+    double mx = 0, ma = 0;
+    for (const auto& p : pts) mx += p.x, ma += p.a;
+    mx /= pts.size();
+    ma /= pts.size();
+    double sxx = 0, sxa = 0;
+    for (const auto& p : pts) sxx += (p.x - mx) * (p.x - mx), sxa += (p.x - mx) * (p.a - ma);
+    if (sxx > 1e-30 && sxa / sxx > 1e-12) {
+      const double x = std::clamp(mx + (target - ma) / (sxa / sxx), lo, hi);
+      const bool inside = !bracket || (x > below && x < above);
+      if (inside && !tried(pts, x, range)) return x;
+    }
+  }
+  if (bracket) return 0.5 * (below + above);
+  if (below >= 0) {  // everything is below the target: go up from the largest x
+    const auto& p = *std::max_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; });
+    const double f = p.a > 0 ? std::max(target / p.a, 1.3) : 2.0;
+    return std::clamp(p.x * f, lo, hi);
+  }
+  const auto& p = *std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; });
+  const double f = p.a > 0 ? std::min(target / p.a, 1.0 / 1.3) : 0.5;
+  return std::clamp(p.x * f, lo, hi);
+}
+
+}  // namespace
+
+std::vector<double> isotonic_non_decreasing(const std::vector<double>& y) {
+  // Pool adjacent violators: blocks of (mean, weight), merged while a block's mean is
+  // below its left neighbour's.
+  struct Block {
+    double mean;
+    double weight;
+    std::size_t count;
+  };
+  std::vector<Block> blocks;
+  for (double v : y) {
+    blocks.push_back({v, 1.0, 1});
+    while (blocks.size() > 1 && blocks[blocks.size() - 2].mean > blocks.back().mean) {
+      Block b = blocks.back();
+      blocks.pop_back();
+      Block& a = blocks.back();
+      a.mean = (a.mean * a.weight + b.mean * b.weight) / (a.weight + b.weight);
+      a.weight += b.weight;
+      a.count += b.count;
+    }
+  }
+  std::vector<double> out;
+  for (const auto& b : blocks) out.insert(out.end(), b.count, b.mean);
+  return out;
+}
+
+std::vector<double> surface_energy_trend(const std::vector<CalibrationTarget>& targets, const SearchBounds& b) {
+  double a_max = 0;
+  for (const auto& t : targets) a_max = std::max(a_max, t.adhesive_n);
+  std::vector<double> out(targets.size(), b.surface_energy_min_j_m2);
+  if (a_max <= 0) return out;
+  std::map<std::string, std::vector<std::size_t>> by_texture;
+  for (std::size_t i = 0; i < targets.size(); ++i) by_texture[targets[i].texture].push_back(i);
+  for (auto& [tex, idx] : by_texture) {
+    std::sort(idx.begin(), idx.end(),
+              [&](std::size_t l, std::size_t r) { return targets[l].water_content_pct < targets[r].water_content_pct; });
+    std::vector<double> y;
+    for (auto i : idx) y.push_back(targets[i].adhesive_n);
+    const auto iso = isotonic_non_decreasing(y);
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      out[idx[k]] = b.surface_energy_min_j_m2 +
+                    (b.surface_energy_max_j_m2 - b.surface_energy_min_j_m2) * std::clamp(iso[k] / a_max, 0.0, 1.0);
+  }
+  return out;
+}
+
+SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, const SearchOptions& o,
+                              const Evaluate& evaluate,
+                              const std::function<void(const ConditionFit&, const Evaluation&)>& progress) {
+  const auto& b = o.bounds;
+  if (!(b.surface_energy_min_j_m2 >= 0 && b.surface_energy_min_j_m2 <= b.surface_energy_max_j_m2))
+    throw std::invalid_argument("calibration bounds: need 0 <= dgamma-min <= dgamma-max (J/m^2)");
+  if (!(b.pull_off_min_n <= b.pull_off_max_n && b.pull_off_max_n < 0))
+    throw std::invalid_argument("calibration bounds: need f0-min <= f0-max < 0 (N; f0 is a tensile pull-off force)");
+  if (o.max_evaluations_per_condition < 1) throw std::invalid_argument("calibration: max evaluations must be >= 1");
+  if (!(o.rel_tol >= 0 && o.abs_tol_n >= 0 && o.noise_stop >= 0 && o.initial_adhesion_per_pull_off >= 0))
+    throw std::invalid_argument("calibration: tolerances, noise stop and initial slope must be >= 0");
+  for (const auto& t : targets)
+    if (!(t.adhesive_n > 0))
+      throw std::invalid_argument("calibration target " + t.texture + " " + std::to_string(t.water_content_pct) +
+                                  " %: measured adhesion must be > 0");
+
+  const auto trend = surface_energy_trend(targets, b);
+  SearchResult result;
+  result.fits.resize(targets.size());
+
+  // Order: per texture, increasing water content (monotonicity is enforced forward).
+  std::vector<std::size_t> order(targets.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) {
+    if (targets[l].texture != targets[r].texture) return targets[l].texture < targets[r].texture;
+    return targets[l].water_content_pct < targets[r].water_content_pct;
+  });
+
+  const double x_lo = -b.pull_off_max_n, x_hi = -b.pull_off_min_n;  // |f0| range
+  double slope_carry = o.initial_adhesion_per_pull_off;  // adhesion per |f0| (N/N), then learnt
+  std::map<std::string, double> dg_floor;
+
+  for (std::size_t i : order) {
+    const auto& t = targets[i];
+    ConditionFit fit;
+    fit.target = t;
+    const double floor = std::max(b.surface_energy_min_j_m2,
+                                  dg_floor.count(t.texture) ? dg_floor[t.texture] : b.surface_energy_min_j_m2);
+    double dg = std::clamp(trend[i], floor, b.surface_energy_max_j_m2);
+    int budget = o.max_evaluations_per_condition;
+
+    auto run = [&](double dgamma, double f0) {
+      Evaluation e = evaluate(t, dgamma, f0);
+      e.surface_energy_j_m2 = dgamma;
+      e.pull_off_force_n = f0;
+      fit.history.push_back(e);
+      ++result.evaluations;
+      result.simulations += e.seeds;
+      --budget;
+      if (progress) progress(fit, e);
+      return e;
+    };
+
+    // Phase 1: |f0| at fixed Δγ.
+    std::vector<Point> pts;
+    double x = slope_carry > 0 ? t.adhesive_n / slope_carry : 0.5 * (x_lo + x_hi);
+    x = std::clamp(x, x_lo, x_hi);
+    std::string reason;
+    int bound_side = 0;  // +1: needs more adhesion than |f0| max gives, -1: less than |f0| min
+    while (budget > 0) {
+      const Evaluation e = run(dg, -x);
+      pts.push_back({x, e.adhesive_mean_n});
+      if (close_enough(e, t.adhesive_n, o)) {
+        reason = "tolerance";
+        break;
+      }
+      // First step: the proportional model through 0 (adhesion ~ |f0|); then next_x.
+      double nx = pts.size() == 1 ? (e.adhesive_mean_n > 0 ? x * t.adhesive_n / e.adhesive_mean_n : 2 * x)
+                                  : next_x(pts, t.adhesive_n, x_lo, x_hi, x_hi - x_lo, &already_tried);
+      nx = std::clamp(nx, x_lo, x_hi);
+      if (already_tried(pts, nx, x_hi - x_lo)) {
+        const double a_at = std::max_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
+        const double a_lo = std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
+        if (nx >= x_hi * (1 - 1e-9) && a_at < t.adhesive_n) bound_side = +1;
+        else if (nx <= x_lo * (1 + 1e-9) && a_lo > t.adhesive_n) bound_side = -1;
+        reason = bound_side ? "f0 at bound" : "no progress (step repeats an evaluated point)";
+        break;
+      }
+      x = nx;
+    }
+    if (reason.empty()) reason = "budget";
+
+    // Phase 2: f0 pinned at the bound it reached, Δγ searched within [floor, max].
+    if (bound_side != 0 && budget > 0) {
+      const double f0 = bound_side > 0 ? b.pull_off_min_n : b.pull_off_max_n;
+      const double lo = floor, hi = b.surface_energy_max_j_m2;
+      std::vector<Point> gp;
+      for (const auto& e : fit.history)
+        if (e.pull_off_force_n == f0) gp.push_back({e.surface_energy_j_m2, e.adhesive_mean_n});
+      double g = bound_side > 0 ? dg + 0.5 * (hi - dg) : lo + 0.5 * (dg - lo);
+      if ((bound_side > 0 && dg >= hi) || (bound_side < 0 && dg <= lo)) {
+        reason = "f0 and surface energy at bounds";
+      } else {
+        reason.clear();
+        while (budget > 0) {
+          const Evaluation e = run(g, f0);
+          gp.push_back({g, e.adhesive_mean_n});
+          if (close_enough(e, t.adhesive_n, o)) {
+            reason = "tolerance (surface energy moved, f0 at bound)";
+            break;
+          }
+          double ng;
+          if (gp.size() == 1) {
+            // No slope yet: halve the remaining interval in the needed direction.
+            const auto& p = gp.front();
+            ng = p.a < t.adhesive_n ? p.x + 0.5 * (hi - p.x) : lo + 0.5 * (p.x - lo);
+          } else {
+            ng = next_x(gp, t.adhesive_n, lo, hi, hi - lo, &already_tried);
+          }
+          ng = std::clamp(ng, lo, hi);
+          if (already_tried(gp, ng, hi - lo)) {
+            reason = "f0 and surface energy at bounds";
+            break;
+          }
+          g = ng;
+        }
+        if (reason.empty()) reason = "budget";
+      }
+    }
+
+    // The answer: the evaluated point with the smallest error.
+    const auto best = std::min_element(fit.history.begin(), fit.history.end(), [&](const auto& l, const auto& r) {
+      return std::abs(l.adhesive_mean_n - t.adhesive_n) < std::abs(r.adhesive_mean_n - t.adhesive_n);
+    });
+    fit.best = *best;
+    fit.rel_error = (best->adhesive_mean_n - t.adhesive_n) / t.adhesive_n;
+    fit.converged = close_enough(*best, t.adhesive_n, o);
+    fit.note = reason;
+    dg_floor[t.texture] = best->surface_energy_j_m2;
+    if (best->adhesive_mean_n > 0 && best->pull_off_force_n < 0)
+      slope_carry = best->adhesive_mean_n / -best->pull_off_force_n;
+    result.objective += fit.rel_error * fit.rel_error;
+    result.fits[i] = std::move(fit);
+  }
+  return result;
+}
+
+}  // namespace rig::calibration

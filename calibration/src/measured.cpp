@@ -1,0 +1,134 @@
+// import-reference and the measured conditions (trials or reference series) the
+// calibration and the validation compare the twin against.
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "rig/common/reference.hpp"
+#include "rig/calibration/workflows.hpp"
+
+namespace rig::calibration {
+
+std::size_t import_reference(db::Store& store, const std::vector<std::string>& extra, std::ostream& out) {
+  struct Source {
+    std::string name, text;
+  };
+  std::vector<Source> sources{{"paper Table 10", std::string(common::reference_csv("forces_500mm_min.csv"))}};
+  for (const auto& path : extra) {
+    std::ifstream f(path);
+    if (!f) throw std::runtime_error("import-reference: cannot open '" + path + "'");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    sources.push_back({path, ss.str()});
+  }
+  std::size_t n = 0;
+  for (const auto& s : sources) {
+    const auto rows = common::parse_force_table(s.text, s.name);
+    for (const auto& r : rows) {
+      db::ReferenceSeries rs;
+      rs.texture = r.texture;
+      rs.water_content_pct = r.water_content_pct;
+      rs.penetration_speed_mm_min = r.penetration_speed_mm_min;
+      rs.extraction_speed_mm_min = r.extraction_speed_mm_min;
+      rs.compressive_n = r.compressive_n;
+      rs.adhesive_n = r.adhesive_n;
+      if (r.compressive_sd_n >= 0) rs.compressive_sd_n = r.compressive_sd_n;
+      if (r.adhesive_sd_n >= 0) rs.adhesive_sd_n = r.adhesive_sd_n;
+      // Table 10 gives no n; the paper ran ten replicates per condition (§2.3).
+      rs.n = r.n > 0 ? r.n : 10;
+      rs.source = s.name;
+      rs.kind = "reference";
+      store.add_reference_series(rs);
+      ++n;
+    }
+    out << "import-reference: " << rows.size() << " series from " << s.name
+        << " (peak values, no curves, kind=reference)\n";
+  }
+  return n;
+}
+
+std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::optional<double> speed,
+                                                   const std::string& source) {
+  if (source != "auto" && source != "trials" && source != "reference")
+    throw std::invalid_argument("--source must be auto, trials or reference (got '" + source + "')");
+  auto speed_ok = [&](double v) { return !speed || std::abs(v - *speed) < 1e-6; };
+  using Key = std::tuple<std::string, double, double>;  // texture, w, speed
+  std::map<Key, MeasuredCondition> trials, refs;
+  if (source != "reference") {
+    for (const auto& rs : store.replicate_series()) {
+      if (!speed_ok(rs.key.penetration_speed_mm_min) || rs.trial_ids.empty()) continue;
+      MeasuredCondition m;
+      m.texture = common::normalize_texture(rs.key.texture);
+      m.water_content_pct = rs.key.water_content_pct;
+      m.penetration_speed_mm_min = rs.key.penetration_speed_mm_min;
+      m.from_trials = true;
+      m.trial_ids = rs.trial_ids;
+      std::string ids;
+      for (auto id : rs.trial_ids) {
+        ids += (ids.empty() ? "" : ",") + std::to_string(id);
+        const auto r = store.results_or_compute(id);
+        m.compressive_replicates.push_back(r.compressive_n);
+        m.adhesive_replicates.push_back(r.adhesive_n);
+      }
+      m.compressive_n = common::summarize(m.compressive_replicates);
+      m.adhesive_n = common::summarize(m.adhesive_replicates);
+      m.source = "trials " + ids + " (" + rs.key.method_name + " v" + std::to_string(rs.key.method_version) + ")";
+      const auto t = store.trial(rs.trial_ids.front());
+      const auto sp = t ? store.specimen(t->specimen_id) : std::nullopt;
+      if (!sp) throw std::runtime_error("trial " + std::to_string(rs.trial_ids.front()) + " has no specimen");
+      m.specimen = sp->specimen;
+      const Key k{m.texture, m.water_content_pct, m.penetration_speed_mm_min};
+      // Several methods at one speed: keep the larger series.
+      if (!trials.count(k) || trials[k].trial_ids.size() < m.trial_ids.size()) trials[k] = std::move(m);
+    }
+  }
+  if (source != "trials") {
+    for (const auto& r : store.list_reference_series()) {
+      if (!speed_ok(r.penetration_speed_mm_min)) continue;
+      MeasuredCondition m;
+      m.texture = common::normalize_texture(r.texture);
+      m.water_content_pct = r.water_content_pct;
+      m.penetration_speed_mm_min = r.penetration_speed_mm_min;
+      const std::size_t n = r.n ? static_cast<std::size_t>(*r.n) : 1;
+      m.compressive_n = {n, r.compressive_n, r.compressive_sd_n.value_or(0.0), 0, r.compressive_n, r.compressive_n};
+      m.adhesive_n = {n, r.adhesive_n, r.adhesive_sd_n.value_or(0.0), 0, r.adhesive_n, r.adhesive_n};
+      m.source = r.source;
+      try {
+        m.specimen = common::reference_specimen_at(m.texture, m.water_content_pct);
+      } catch (const std::invalid_argument& e) {
+        m.specimen_error = r.source + ": " + e.what();
+      }
+      const Key k{m.texture, m.water_content_pct, m.penetration_speed_mm_min};
+      if (!refs.count(k)) refs[k] = std::move(m);
+    }
+  }
+  std::vector<MeasuredCondition> out;
+  for (auto& [k, m] : trials) out.push_back(std::move(m));
+  for (auto& [k, m] : refs)
+    if (!trials.count(k)) out.push_back(std::move(m));
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.penetration_speed_mm_min, a.texture, a.water_content_pct) <
+           std::tie(b.penetration_speed_mm_min, b.texture, b.water_content_pct);
+  });
+  return out;
+}
+
+Calibration load_calibration(db::Store& store, const std::string& name) {
+  auto rec = name.empty() ? store.active_calibration() : store.calibration(name);
+  if (!rec) {
+    if (name.empty())
+      throw std::runtime_error("no active calibration: run `rig calibrate` first (after `rig import-reference` on a "
+                               "fresh database), or pass --calibration NAME");
+    std::string known;
+    for (const auto& c : store.list_calibrations()) known += (known.empty() ? "" : ", ") + c.name;
+    throw std::runtime_error("no calibration named '" + name + "' (stored: " + (known.empty() ? "none" : known) + ")");
+  }
+  Calibration c = calibration_from_json(rec->payload_json);
+  c.name = rec->name;
+  c.created_at = rec->created_at;
+  return c;
+}
+
+}  // namespace rig::calibration

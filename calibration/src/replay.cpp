@@ -1,0 +1,179 @@
+// rig replay: a stored trial replayed in the twin with the active calibration's Δγ, f0.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "rig/common/alignment.hpp"
+#include "rig/common/csv.hpp"
+#include "rig/common/paths.hpp"
+#include "rig/report/figures.hpp"
+#include "rig/calibration/workflows.hpp"
+#include "rig/sim/twin.hpp"
+
+namespace rig::calibration {
+namespace {
+
+bool in_penetration_group(common::Phase p) {
+  return p == common::Phase::penetration || p == common::Phase::hold;
+}
+
+// (displacement, force) of one phase group, sorted by displacement.
+std::vector<std::pair<double, double>> phase_points(const common::Curve& c, bool penetration) {
+  std::vector<std::pair<double, double>> v;
+  for (const auto& s : c) {
+    if (penetration ? in_penetration_group(s.phase) : s.phase == common::Phase::extraction)
+      v.emplace_back(s.displacement_mm, s.force_n);
+  }
+  std::stable_sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  return v;
+}
+
+}  // namespace
+
+CurveComparison compare_curves(const common::Curve& measured, const common::Curve& simulated) {
+  CurveComparison r;
+  double ss = 0;
+  for (bool pen : {true, false}) {
+    const auto sim = phase_points(simulated, pen);
+    if (sim.size() < 2) continue;
+    for (const auto& s : measured) {
+      if (pen ? !in_penetration_group(s.phase) : s.phase != common::Phase::extraction) continue;
+      const double d = s.displacement_mm;
+      if (d < sim.front().first || d > sim.back().first) continue;  // outside the simulated travel
+      auto it = std::lower_bound(sim.begin(), sim.end(), d, [](const auto& p, double x) { return p.first < x; });
+      double f;
+      if (it == sim.begin()) f = it->second;
+      else {
+        const auto& a = *(it - 1);
+        const auto& b = *it;
+        f = b.first > a.first ? a.second + (d - a.first) / (b.first - a.first) * (b.second - a.second) : b.second;
+      }
+      ss += (f - s.force_n) * (f - s.force_n);
+      ++r.points;
+    }
+  }
+  r.rmse_n = r.points ? std::sqrt(ss / static_cast<double>(r.points)) : 0.0;
+  return r;
+}
+
+ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions& o, std::ostream& out) {
+  const auto trial = store.trial(trial_id);
+  if (!trial) throw std::runtime_error("no trial " + std::to_string(trial_id) + " (see `rig trial list`)");
+  if (trial->status == db::TrialStatus::running)
+    throw std::runtime_error("trial " + std::to_string(trial_id) + " is still running");
+  const auto spec = store.specimen(trial->specimen_id);
+  const auto meth = store.method(trial->method_id);
+  if (!spec || !meth) throw std::runtime_error("trial " + std::to_string(trial_id) + ": specimen or method missing");
+  const Calibration cal = load_calibration(store, o.calibration);
+  const auto cal_rec = store.calibration(cal.name);
+  ReplayReport rep;
+  rep.trial_id = trial_id;
+  rep.tool = cal.at(spec->specimen.texture, spec->specimen.water_content_pct);
+
+  // A replay shows the whole curve side by side with the trial: the whole stroke unless
+  // told (the peak over the calibration's window is the same: sim/README.md).
+  TwinOptions given = o.twin;
+  if (given.extraction_window_mm < 0) given.extraction_window_mm = 0;
+  const TwinOptions twin = twin_options_with_calibration(cal, given, o.speedup_from_calibration);
+  const auto params = twin_params_for(spec->specimen.texture, twin, rep.tool);
+  const auto seeds = seed_list(o.seeds, o.first_seed);
+
+  out << "replay trial " << trial_id << " (" << spec->specimen.label << ": " << spec->specimen.texture << ", "
+      << spec->specimen.water_content_pct << " % water; " << meth->method.name << " v" << meth->method.version
+      << ") with calibration '" << cal.name << "': dgamma = " << rep.tool.surface_energy_j_m2
+      << " J/m^2, f0 = " << rep.tool.pull_off_force_n << " N"
+      << (rep.tool.clamped ? " (water content outside the calibrated range: nearest calibrated value)" : "")
+      << "; " << seeds.size() << " seeds, " << describe_extraction(twin) << "\n";
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto batch = run_condition(spec->specimen.texture, spec->specimen, meth->method, twin, rep.tool, seeds);
+  print_failures(batch.failed, out, "  ");
+  const auto& runs = batch.runs;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const common::Curve measured = common::align(store.load_raw(trial_id));
+  rep.measured = store.results_or_compute(trial_id);
+  std::vector<double> comp, adh, rmse;
+  std::vector<common::Curve> curves;
+  const std::string pj = params.to_json();
+  for (const auto& r : runs) {
+    rep.simulated.push_back(r.peaks);
+    comp.push_back(r.peaks.compressive_n);
+    adh.push_back(r.peaks.adhesive_n);
+    const auto cmp = compare_curves(measured, r.curve);
+    rep.curve_rmse.push_back(cmp);
+    rmse.push_back(cmp.rmse_n);
+    db::SimulationRun sr;
+    sr.trial_id = trial_id;
+    if (cal_rec) sr.calibration_id = cal_rec->id;
+    sr.purpose = "replay";
+    sr.texture = spec->specimen.texture;
+    sr.water_content_pct = spec->specimen.water_content_pct;
+    sr.method_id = trial->method_id;
+    sr.parameters_json = pj;
+    sr.seed = r.seed;
+    sr.wall_s = r.wall_s;
+    sr.compressive_n = r.peaks.compressive_n;
+    sr.adhesive_n = r.peaks.adhesive_n;
+    sr.curve = common::decimate(r.curve, std::max<std::size_t>(twin.stored_curve_points, 2000));
+    rep.run_ids.push_back(store.add_simulation_run(sr));
+    curves.push_back(r.curve);
+  }
+  rep.compressive_sim = common::summarize(comp);
+  rep.adhesive_sim = common::summarize(adh);
+  rep.curve_rmse_n = common::summarize(rmse);
+
+  char buf[400];
+  auto err = [](double sim, double exp) { return exp != 0 ? 100.0 * (sim - exp) / exp : 0.0; };
+  out << "\n                     measured      simulated (mean +- SD, n=" << runs.size() << ")   error\n";
+  std::snprintf(buf, sizeof buf, "  compressive  N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
+                rep.measured.compressive_n, rep.compressive_sim.mean, rep.compressive_sim.sd,
+                rep.compressive_sim.mean - rep.measured.compressive_n,
+                err(rep.compressive_sim.mean, rep.measured.compressive_n));
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  adhesive     N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
+                rep.measured.adhesive_n, rep.adhesive_sim.mean, rep.adhesive_sim.sd,
+                rep.adhesive_sim.mean - rep.measured.adhesive_n, err(rep.adhesive_sim.mean, rep.measured.adhesive_n));
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  curve RMSE over displacement: %.3f +- %.3f N (per seed: force interpolated at each "
+                "measured displacement, phase by phase)\n  %zu simulations stored (runs %lld..%lld), wall %.1f s\n",
+                rep.curve_rmse_n.mean, rep.curve_rmse_n.sd, runs.size(),
+                rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.front()),
+                rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.back()), wall);
+  out << buf;
+
+  const std::filesystem::path dir =
+      o.out_dir.empty() ? std::filesystem::path(common::default_home()) / "exports" / ("replay-" + std::to_string(trial_id))
+                        : std::filesystem::path(o.out_dir);
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> labels;
+  for (auto s : seeds) labels.push_back("DEM seed " + std::to_string(s));
+  const auto plot = report::force_displacement_overlay(
+      "Trial " + std::to_string(trial_id) + ": " + spec->specimen.texture + ", " +
+          std::to_string(static_cast<int>(std::round(spec->specimen.water_content_pct))) + " % water, " +
+          meth->method.name,
+      &measured, curves, labels);
+  rep.svg_path = (dir / ("trial-" + std::to_string(trial_id) + "-overlay.svg")).string();
+  std::ofstream(rep.svg_path) << report::render_svg(plot, 960, 600);
+  rep.csv_path = (dir / ("trial-" + std::to_string(trial_id) + "-curves.csv")).string();
+  {
+    std::ofstream f(rep.csv_path);
+    common::CsvWriter w(f);
+    w.row({"source", "seed", "t_s", "displacement_mm", "force_n", "phase"});
+    for (const auto& s : measured)
+      w.row({"measured", "", common::csv_number(s.t_s), common::csv_number(s.displacement_mm),
+             common::csv_number(s.force_n), std::string(common::to_string(s.phase))});
+    for (std::size_t k = 0; k < curves.size(); ++k)
+      for (const auto& s : curves[k])
+        w.row({"dem", std::to_string(seeds[k]), common::csv_number(s.t_s), common::csv_number(s.displacement_mm),
+               common::csv_number(s.force_n), std::string(common::to_string(s.phase))});
+  }
+  out << "  overlay: " << rep.svg_path << "\n  curves:  " << rep.csv_path << "\n";
+  return rep;
+}
+
+}  // namespace rig::calibration

@@ -1,0 +1,231 @@
+// rig report: tables shaped like the paper's Tables 10, 12, 13 (CSV) and figures like
+// Figs. 7 and 10 plus force-displacement overlays of replayed trials (SVG), with an index.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <set>
+#include <stdexcept>
+
+#include "rig/common/alignment.hpp"
+#include "rig/common/csv.hpp"
+#include "rig/common/paths.hpp"
+#include "rig/report/figures.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/calibration/workflows.hpp"
+
+namespace rig::calibration {
+namespace {
+
+using common::csv_number;
+namespace fs = std::filesystem;
+
+std::string sd_or_blank(const common::Summary& s) { return s.n > 1 && s.sd > 0 ? csv_number(s.sd) : ""; }
+
+std::string speed_str(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// Measured vs simulated peaks per texture, one panel per texture (Figs. 7 and 10).
+std::vector<report::TexturePeaks> peaks_by_texture(
+    const std::vector<std::tuple<std::string, double, common::Summary, common::Summary>>& rows,
+    const std::string& sim_label) {
+  std::map<std::string, report::TexturePeaks> m;
+  for (const auto& [tex, w, meas, sim] : rows) {
+    auto& t = m[tex];
+    t.texture = tex;
+    t.simulated_label = sim_label;
+    t.measured.push_back({w, meas.mean, meas.n > 1 ? meas.sd : 0.0});
+    t.simulated.push_back({w, sim.mean, sim.sd});
+  }
+  std::vector<report::TexturePeaks> out;
+  for (const char* tex : {"sandy loam", "sandy clay loam", "loam"})
+    if (m.count(tex)) out.push_back(std::move(m[tex])), m.erase(tex);
+  for (auto& [k, v] : m) out.push_back(std::move(v));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, std::ostream& out) {
+  const fs::path dir = o.out_dir.empty() ? fs::path(common::default_home()) / "exports" / "report" : fs::path(o.out_dir);
+  fs::create_directories(dir);
+  std::vector<std::string> files;
+  std::vector<std::pair<std::string, std::string>> index;  // file, description
+  auto add = [&](const std::string& name, const std::string& text, const std::string& what) {
+    const auto p = dir / name;
+    std::ofstream f(p, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot write '" + p.string() + "'");
+    f << text;
+    files.push_back(p.string());
+    index.emplace_back(name, what);
+  };
+
+  // Table 10 (and 11, ...): measured forces per condition and speed.
+  const auto measured = measured_conditions(store, std::nullopt, "auto");
+  {
+    std::ostringstream s;
+    common::CsvWriter w(s);
+    w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "compressive_mean_n", "compressive_sd_n",
+           "adhesive_mean_n", "adhesive_sd_n", "n", "source"});
+    for (const auto& m : measured)
+      w.row({m.texture, csv_number(m.water_content_pct), csv_number(m.penetration_speed_mm_min),
+             csv_number(m.compressive_n.mean), sd_or_blank(m.compressive_n), csv_number(m.adhesive_n.mean),
+             sd_or_blank(m.adhesive_n), std::to_string(m.compressive_n.n), m.source});
+    add("table10_measured_forces.csv", s.str(),
+        "Measured compressive and adhesive forces per texture, water content and speed (mean, SD, n; Table 10 shape)");
+  }
+
+  std::optional<Calibration> cal;
+  try {
+    cal = load_calibration(store, o.calibration);
+  } catch (const std::runtime_error& e) {
+    if (!o.calibration.empty()) throw;
+    out << "report: " << e.what() << " -- writing the measured tables only\n";
+  }
+  if (cal) {
+    std::ostringstream t12, t13, map;
+    common::CsvWriter w12(t12), w13(t13), wm(map);
+    w12.row({"texture", "water_content_pct", "surface_energy_j_m2", "compressive_exp_n", "compressive_dem_mean_n",
+             "compressive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds"});
+    w13.row({"texture", "water_content_pct", "pull_off_force_n", "adhesive_exp_n", "adhesive_dem_mean_n",
+             "adhesive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds", "converged", "evaluations"});
+    for (const auto& k : cal->conditions) {
+      w12.row({k.texture, csv_number(k.water_content_pct), csv_number(k.surface_energy_j_m2),
+               csv_number(k.compressive_exp_n), csv_number(k.compressive_sim_mean_n), csv_number(k.compressive_sim_sd_n),
+               csv_number(std::abs(k.compressive_sim_mean_n - k.compressive_exp_n)),
+               csv_number(k.compressive_exp_n ? 100 * (k.compressive_sim_mean_n - k.compressive_exp_n) / k.compressive_exp_n : 0),
+               std::to_string(k.seeds)});
+      w13.row({k.texture, csv_number(k.water_content_pct), csv_number(k.pull_off_force_n), csv_number(k.adhesive_exp_n),
+               csv_number(k.adhesive_sim_mean_n), csv_number(k.adhesive_sim_sd_n),
+               csv_number(std::abs(k.adhesive_sim_mean_n - k.adhesive_exp_n)), csv_number(100 * k.rel_error),
+               std::to_string(k.seeds), k.converged ? "yes" : "no", std::to_string(k.evaluations)});
+    }
+    wm.row({"texture", "water_content_pct", "surface_energy_j_m2", "pull_off_force_n", "paper_surface_energy_as_printed",
+            "paper_pull_off_force_n"});
+    const auto paper = common::paper_calibration();
+    for (const auto& k : cal->conditions) {
+      std::string pdg, pf0;
+      for (const auto& p : paper)
+        if (p.texture == k.texture && std::abs(p.water_content_pct - k.water_content_pct) < 1e-6)
+          pdg = csv_number(p.surface_energy_as_printed), pf0 = csv_number(p.pull_off_force_n);
+      wm.row({k.texture, csv_number(k.water_content_pct), csv_number(k.surface_energy_j_m2),
+              csv_number(k.pull_off_force_n), pdg, pf0});
+    }
+    add("table12_surface_energy.csv", t12.str(),
+        "Calibrated surface energy (J/m^2) and compressive force, measured vs DEM (Table 12 shape; compression not fitted)");
+    add("table13_pull_off_force.csv", t13.str(),
+        "Calibrated pull-off force f0 (N) and adhesive force, measured vs DEM (Table 13 shape; fitted, eq. 6)");
+    add("calibration_vs_paper.csv", map.str(),
+        "Our calibrated values next to the paper's (Table 12's surface energy as printed, see reference README)");
+
+    std::vector<std::tuple<std::string, double, common::Summary, common::Summary>> adh, comp;
+    for (const auto& k : cal->conditions) {
+      adh.emplace_back(k.texture, k.water_content_pct, common::Summary{1, k.adhesive_exp_n},
+                       common::Summary{k.seeds, k.adhesive_sim_mean_n, k.adhesive_sim_sd_n});
+      comp.emplace_back(k.texture, k.water_content_pct, common::Summary{1, k.compressive_exp_n},
+                        common::Summary{k.seeds, k.compressive_sim_mean_n, k.compressive_sim_sd_n});
+    }
+    char sub[200];
+    std::snprintf(sub, sizeof sub, " (calibration '%s', %g mm/min: R² = %.3f, RMSE = %.3f N)", cal->name.c_str(),
+                  cal->penetration_speed_mm_min, cal->adhesion_fit.r2, cal->adhesion_fit.rmse);
+    add("fig7_adhesion_calibration.svg",
+        report::render_svg(report::peak_vs_water_figure("Adhesive force: measured vs DEM" + std::string(sub), "Adhesive force",
+                                        peaks_by_texture(adh, "DEM (seed mean ± SD)"))),
+        "Adhesive force against water content per texture, measured vs calibrated DEM (Fig. 7)");
+    add("fig_compressive_calibration.svg",
+        report::render_svg(report::peak_vs_water_figure("Compressive force: measured vs DEM at the calibration speed",
+                                        "Compressive force", peaks_by_texture(comp, "DEM (seed mean ± SD)"))),
+        "Compressive force against water content per texture, measured vs DEM (not fitted)");
+
+    // Validation runs of this calibration, grouped by speed (Fig. 10).
+    const auto rec = store.calibration(cal->name);
+    std::map<double, std::map<std::pair<std::string, double>, std::pair<std::vector<double>, std::vector<double>>>> val;
+    std::map<db::Id, double> speed_of_method;
+    for (const auto& r : store.list_simulation_runs()) {
+      if (r.purpose != "validate" || !rec || r.calibration_id != rec->id) continue;
+      if (!speed_of_method.count(r.method_id)) {
+        const auto m = store.method(r.method_id);
+        speed_of_method[r.method_id] = m ? m->method.penetration_speed_mm_min : 0.0;
+      }
+      auto& cell = val[speed_of_method[r.method_id]][{common::normalize_texture(r.texture), r.water_content_pct}];
+      cell.first.push_back(r.adhesive_n);
+      cell.second.push_back(r.compressive_n);
+    }
+    for (const auto& [speed, cells] : val) {
+      std::vector<std::tuple<std::string, double, common::Summary, common::Summary>> va, vc;
+      for (const auto& m : measured) {
+        if (std::abs(m.penetration_speed_mm_min - speed) > 1e-6) continue;
+        auto it = cells.find({m.texture, m.water_content_pct});
+        if (it == cells.end()) continue;
+        va.emplace_back(m.texture, m.water_content_pct, m.adhesive_n, common::summarize(it->second.first));
+        vc.emplace_back(m.texture, m.water_content_pct, m.compressive_n, common::summarize(it->second.second));
+      }
+      if (va.empty()) continue;
+      const std::string sp = speed_str(speed);
+      add("fig10_validation_" + sp + "mm_min_adhesive.svg",
+          report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: adhesive force", "Adhesive force",
+                                          peaks_by_texture(va, "DEM prediction (mean ± SD)"))),
+          "Validation at " + sp + " mm/min, adhesive force, measured vs predicted (Fig. 10B)");
+      add("fig10_validation_" + sp + "mm_min_compressive.svg",
+          report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: compressive force", "Compressive force",
+                                          peaks_by_texture(vc, "DEM prediction (mean ± SD)"))),
+          "Validation at " + sp + " mm/min, compressive force, measured vs predicted (Fig. 10A)");
+    }
+  }
+
+  // Overlays of every replayed trial (the latest replay's seeds).
+  std::map<db::Id, std::vector<db::SimulationRun>> replays;
+  for (auto& r : store.list_simulation_runs())
+    if (r.trial_id && r.purpose == "replay") replays[*r.trial_id].push_back(r);
+  for (auto& [trial_id, runs] : replays) {
+    std::vector<common::Curve> curves;
+    std::vector<std::string> labels;
+    // The last replay: runs are listed in id order; keep the last block of distinct seeds.
+    std::set<std::uint64_t> seen;
+    std::vector<db::SimulationRun> last;
+    for (auto it = runs.rbegin(); it != runs.rend() && seen.insert(it->seed).second; ++it) last.insert(last.begin(), *it);
+    for (const auto& r : last) {
+      auto full = store.simulation_run(r.id, true);
+      if (!full) continue;
+      curves.push_back(full->curve);
+      labels.push_back("DEM seed " + std::to_string(r.seed));
+    }
+    const common::Curve measured_curve = common::align(store.load_raw(trial_id));
+    const auto t = store.trial(trial_id);
+    const std::string title = "Trial " + std::to_string(trial_id) + (t ? ": " + t->texture + ", " +
+                              speed_str(t->water_content_pct) + " % water, " + t->method_name : "");
+    add("overlay_trial_" + std::to_string(trial_id) + ".svg",
+        report::render_svg(report::force_displacement_overlay(title, &measured_curve, curves, labels), 960, 600),
+        "Force-displacement: trial " + std::to_string(trial_id) + " and its twin's seeds");
+  }
+
+  // index.html: everything on one page (SVGs inline-referenced).
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>SoilRig report</title>\n"
+    << "<style>body{font-family:Helvetica,Arial,sans-serif;margin:2em;} img{max-width:100%;border:1px solid #ccc;"
+    << "margin:1em 0;} li{margin:.3em 0;}</style></head><body>\n<h1>SoilRig report</h1>\n";
+  if (cal)
+    h << "<p>Calibration <b>" << report::xml_escape(cal->name) << "</b> (" << cal->created_at << "): adhesion R² = "
+      << cal->adhesion_fit.r2 << ", RMSE = " << cal->adhesion_fit.rmse << " N over " << cal->conditions.size()
+      << " conditions; " << cal->simulations << " simulations, " << cal->wall_s << " s.</p>\n";
+  h << "<ul>\n";
+  for (const auto& [name, what] : index)
+    h << "<li><a href=\"" << report::xml_escape(name) << "\">" << report::xml_escape(name) << "</a> — " << report::xml_escape(what) << "</li>\n";
+  h << "</ul>\n";
+  for (const auto& [name, what] : index)
+    if (name.size() > 4 && name.substr(name.size() - 4) == ".svg")
+      h << "<h3>" << report::xml_escape(what) << "</h3>\n<img src=\"" << report::xml_escape(name) << "\" alt=\"" << report::xml_escape(what)
+        << "\">\n";
+  h << "</body></html>\n";
+  add("index.html", h.str(), "this page");
+  out << "report: " << files.size() << " files in " << dir.string() << " (open " << (dir / "index.html").string()
+      << " in a browser)\n";
+  return files;
+}
+
+}  // namespace rig::calibration

@@ -1,0 +1,158 @@
+#include "rig/calibration/twin_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "rig/common/reference.hpp"
+
+namespace rig::calibration {
+
+std::string twin_set_for_texture(const std::string& texture) {
+  return common::normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive";
+}
+
+sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o, std::optional<ToolParameters> tool) {
+  sim::TwinParams p = sim::TwinParams::named(twin_set_for_texture(texture));
+  if (!o.params_file.empty()) {
+    const bool is_json = o.params_file.size() >= 5 && o.params_file.substr(o.params_file.size() - 5) == ".json";
+    if (is_json) {
+      // A JSON file overlays the texture's set key by key ("base" picks another set).
+      std::ifstream f(o.params_file);
+      if (!f) throw std::invalid_argument("twin parameters: cannot open '" + o.params_file + "'");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      try {
+        p.apply_json(ss.str());
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(o.params_file + ": " + e.what());
+      }
+    } else {
+      // TOML goes through rig::sim's reader, which starts from its default set: the file
+      // then replaces the texture's set (say "base" in it to choose).
+      p = sim::TwinParams::from_file(o.params_file);
+    }
+  }
+  for (const auto& kv : o.set) p.assign(kv);
+  p.replay.extraction_speedup = o.extraction_speedup;
+  if (o.allow_unvalidated_speedup) p.replay.allow_unvalidated_speedup = true;
+  if (o.extraction_window_mm >= 0) p.replay.extraction_window_mm = o.extraction_window_mm;
+  if (o.apply_to != "soil" && o.apply_to != "tool")
+    throw std::invalid_argument("--apply-to must be 'soil' or 'tool' (got '" + o.apply_to + "')");
+  if (tool) {
+    p.particle_tool.surface_energy_j_m2 = tool->surface_energy_j_m2;
+    p.particle_tool.pull_off_force_n = tool->pull_off_force_n;
+    if (o.apply_to == "soil") {
+      p.particle_particle.surface_energy_j_m2 = tool->surface_energy_j_m2;
+      p.particle_particle.pull_off_force_n = tool->pull_off_force_n;
+    }
+  }
+  sim::validate(p);
+  return p;
+}
+
+std::string overlay_json(const TwinOptions& o) {
+  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", o.apply_to},
+                      {"allow_unvalidated_speedup", o.allow_unvalidated_speedup},
+                      {"extraction_window_mm", std::max(0.0, o.extraction_window_mm)}};
+  return j.dump();
+}
+
+TwinOptions options_from_overlay_json(const std::string& text, double extraction_speedup) {
+  TwinOptions o;
+  o.extraction_speedup = extraction_speedup;
+  const auto j = nlohmann::json::parse(text.empty() ? "{}" : text);
+  o.params_file = j.value("file", "");
+  if (j.contains("set")) o.set = j["set"].get<std::vector<std::string>>();
+  o.apply_to = j.value("apply_to", "soil");
+  o.allow_unvalidated_speedup = j.value("allow_unvalidated_speedup", false);
+  // Calibrations made before the window existed replayed the whole stroke.
+  o.extraction_window_mm = j.value("extraction_window_mm", 0.0);
+  return o;
+}
+
+std::string describe_extraction(const TwinOptions& o) {
+  char buf[160];
+  const double w = std::max(0.0, o.extraction_window_mm);
+  std::string speed = o.extraction_speedup == 1.0 ? std::string("extraction at real speed")
+                                                  : "extraction sped up x" + std::to_string(o.extraction_speedup).substr(0, 6) +
+                                                        " (unvalidated)";
+  if (w > 0) std::snprintf(buf, sizeof buf, "%s over the first %g mm", speed.c_str(), w);
+  else std::snprintf(buf, sizeof buf, "%s over the whole stroke", speed.c_str());
+  return buf;
+}
+
+TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions twin, bool speedup_from_calibration) {
+  const TwinOptions from_cal = options_from_overlay_json(cal.params_overlay_json, cal.extraction_speedup);
+  if (speedup_from_calibration) twin.extraction_speedup = cal.extraction_speedup;
+  twin.apply_to = cal.applies_to;  // the contacts the calibrated values belong to
+  twin.allow_unvalidated_speedup = twin.allow_unvalidated_speedup || from_cal.allow_unvalidated_speedup;
+  if (twin.params_file.empty() && twin.set.empty()) {
+    twin.params_file = from_cal.params_file;
+    twin.set = from_cal.set;
+  }
+  if (twin.extraction_window_mm < 0) twin.extraction_window_mm = from_cal.extraction_window_mm;
+  return twin;
+}
+
+common::TestMethod method_for_speed(double speed) {
+  for (const auto& m : common::builtin_methods())
+    if (std::abs(m.penetration_speed_mm_min - speed) < 1e-9) return m;
+  common::TestMethod m = *common::find_builtin_method("paper-500");
+  m.penetration_speed_mm_min = speed;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "custom-%g", speed);
+  m.name = buf;
+  m.description = "paper protocol at " + std::string(buf + 7) + " mm/min penetration";
+  common::validate(m);
+  return m;
+}
+
+sim::BedRuns run_condition(const std::string& texture, const common::Specimen& specimen,
+                           const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
+                           const std::vector<std::uint64_t>& seeds, std::vector<sim::Bed>* cache) {
+  std::vector<sim::Bed> local;
+  std::vector<sim::Bed>& beds = cache ? *cache : local;
+  if (beds.empty()) beds = sim::settle_beds(twin_params_for(texture, o), specimen, seeds, o.threads);
+  const auto params = twin_params_for(texture, o, tool);
+  // The beds were settled before the calibrated cohesion applies (see TwinOptions): the
+  // twin's warning that particle_particle differs from the bed's is expected.
+  const auto level = spdlog::get_level();
+  if (o.apply_to == "soil") spdlog::set_level(spdlog::level::err);
+  sim::BedRuns batch;
+  try {
+    batch = sim::try_run_on_beds(beds, params, method, o.threads);
+    spdlog::set_level(level);
+  } catch (...) {
+    spdlog::set_level(level);
+    throw;
+  }
+  if (batch.runs.empty()) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "every one of the %zu twin runs failed for %s at %g %% water (dgamma %g J/m^2, f0 %g N): ",
+                  batch.failed.size(), texture.c_str(), specimen.water_content_pct, tool.surface_energy_j_m2,
+                  tool.pull_off_force_n);
+    throw std::runtime_error(buf + (batch.failed.empty() ? std::string("no seeds") : batch.failed.front().error));
+  }
+  return batch;
+}
+
+void print_failure(const std::string& error, std::ostream& out, const std::string& indent) {
+  out << indent << "failed run, left out of the seed mean: " << error << "\n";
+}
+
+void print_failures(const std::vector<sim::FailedRun>& failed, std::ostream& out, const std::string& indent) {
+  for (const auto& f : failed) print_failure(f.error, out, indent);
+}
+
+std::vector<std::uint64_t> seed_list(std::size_t n, std::uint64_t first_seed) {
+  std::vector<std::uint64_t> s(n);
+  for (std::size_t i = 0; i < n; ++i) s[i] = first_seed + i;
+  return s;
+}
+
+}  // namespace rig::calibration

@@ -1,0 +1,100 @@
+// End to end on a fresh database, through the `rig` executable:
+//   rig import-reference && rig calibrate && rig validate && rig report
+// and the bar of issue 3: simulated adhesion matches Table 10 with R² >= 0.93 and
+// RMSE <= 0.1 N across the twelve conditions (the paper's own figures).
+// Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) instead of the
+// benchmark's ten. The twin runs the real extraction speed (5 mm/min) over the first 5 mm
+// of the pull-out, `rig calibrate`'s default (sim/README.md "Extraction window": the peak
+// over that window is the whole-stroke peak on every seed measured). RIG_E2E_SPEEDUP > 1
+// opts into the unvalidated extraction speed-up instead (quicker, not the product's twin).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "rig/db/store.hpp"
+#include "rig/calibration/workflows.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string env_or(const char* k, const char* d) {
+  const char* v = std::getenv(k);
+  return v && *v ? v : d;
+}
+
+int run(const std::string& cmd, const fs::path& log) {
+  const std::string full = cmd + " >>" + log.string() + " 2>&1";
+  std::ofstream(log, std::ios::app) << "\n$ " << cmd << "\n";
+  return std::system(full.c_str());
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
+  const fs::path dir = fs::temp_directory_path() / ("rig_e2e_cal_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path db = dir / "fresh.db", log = dir / "log.txt";
+  const std::string rig = std::string(RIG_EXE) + " --db " + db.string();
+  const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "1");
+  const std::string speed_opts =
+      std::stod(speedup) > 1 ? " --extraction-speedup " + speedup + " --allow-unvalidated-speedup" : std::string();
+  ASSERT_EQ(run(rig + " import-reference", log), 0) << slurp(log);
+  ASSERT_EQ(run(rig + " calibrate --speed 500 --seeds " + seeds + speed_opts + " --name e2e", log), 0) << slurp(log);
+  ASSERT_EQ(run(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << slurp(log);
+  ASSERT_EQ(run(rig + " report --out " + (dir / "report").string(), log), 0) << slurp(log);
+  std::cout << slurp(log);
+
+  auto store = rig::db::Store::open(db.string(), rig::db::OpenMode::read_only);
+  const auto cal = rig::calibration::load_calibration(store);
+  EXPECT_EQ(cal.name, "e2e");
+  EXPECT_DOUBLE_EQ(cal.extraction_speedup, std::stod(speedup));
+  EXPECT_NE(slurp(log).find("over the first 5 mm"), std::string::npos);
+  EXPECT_DOUBLE_EQ(cal.pull_off_min_n, rig::calibration::default_calibration_search().bounds.pull_off_min_n);
+  ASSERT_EQ(cal.conditions.size(), 12u);
+  EXPECT_GE(cal.adhesion_fit.r2, 0.93);
+  EXPECT_LE(cal.adhesion_fit.rmse, 0.1);
+  // Δγ monotone non-decreasing in water content per texture, within the default bounds.
+  std::map<std::string, std::map<double, double>> dg;
+  for (const auto& k : cal.conditions) {
+    dg[k.texture][k.water_content_pct] = k.surface_energy_j_m2;
+    EXPECT_GE(k.pull_off_force_n, cal.pull_off_min_n);  // the default bounds (workflows.hpp)
+    EXPECT_LE(k.pull_off_force_n, cal.pull_off_max_n);
+    // The chosen point's stored runs: every seed, less any that failed (left out of the mean).
+    EXPECT_GE(k.run_ids.size(), 1u);
+    EXPECT_LE(k.run_ids.size(), static_cast<std::size_t>(std::stoi(seeds)));
+  }
+  for (const auto& [tex, m] : dg) {
+    double prev = 0;
+    for (const auto& [w, v] : m) {
+      EXPECT_GE(v, prev) << tex << " " << w;
+      EXPECT_GE(v, 0.1);
+      EXPECT_LE(v, 1.0);
+      prev = v;
+    }
+  }
+  EXPECT_EQ(cal.simulations + cal.failed_runs, cal.evaluations * static_cast<std::size_t>(std::stoi(seeds)));
+  EXPECT_LE(cal.failed_runs * 20, cal.simulations) << "more than 5 % of the twin runs failed";
+  // The runs are stored, the report has the paper-shaped tables and figures.
+  EXPECT_GE(store.list_simulation_runs().size(), cal.simulations);
+  for (const char* f : {"table10_measured_forces.csv", "table12_surface_energy.csv", "table13_pull_off_force.csv",
+                        "fig7_adhesion_calibration.svg", "index.html"})
+    EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
+  const std::string t13 = slurp(dir / "report" / "table13_pull_off_force.csv");
+  EXPECT_NE(t13.find("sandy clay loam,20,"), std::string::npos);
+  EXPECT_NE(slurp(log).find("in-sample"), std::string::npos);  // no held-out series on a fresh database
+  fs::remove_all(dir);
+}

@@ -1,0 +1,104 @@
+// rig validate on series held out of the calibration (the path a lab takes with new
+// measurements, e.g. the paper's 50 and 250 mm/min sets): a stored calibration with known
+// values, held-out series imported as `rig import-reference --forces FILE.csv` does, new
+// seeds simulated at the held-out speed. Checks the plumbing - which series are taken,
+// which are left out and why, the interpolated parameters and specimen, what is stored -
+// not the physics (2 seeds, extraction x100 to keep it short; label slow).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rig/db/store.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/calibration/workflows.hpp"
+
+#include "fixed_calibration.hpp"
+
+namespace fs = std::filesystem;
+using namespace rig;
+
+namespace {
+bool any_note_has(const calibration::ValidationReport& rep, const std::string& s) {
+  for (const auto& n : rep.notes)
+    if (n.find(s) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST(EndToEnd, ValidateSimulatesHeldOutSeriesAtTheirSpeedAndNamesWhatItLeavesOut) {
+  const fs::path dir = fs::temp_directory_path() / ("rig_e2e_validate_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto store = db::Store::open((dir / "t.db").string());
+
+  // Held out: loam at 250 mm/min at a Table 8 water content and between two; sandy loam,
+  // which the calibration below lacks; loam at 30 %, beyond Table 8 (no specimen).
+  const auto held = dir / "held_250.csv";
+  std::ofstream(held) << "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,"
+                         "compressive_force_N,adhesive_force_N\n"
+                         "loam,15,250,5,60.0,0.9\n"
+                         "loam,17.5,250,5,65.0,1.1\n"
+                         "sandy loam,15,250,5,70.0,1.2\n"
+                         "loam,30,250,5,50.0,2.0\n";
+  std::ostringstream ilog;
+  ASSERT_EQ(calibration::import_reference(store, {held.string()}, ilog), 12u + 4u) << ilog.str();
+
+  // A calibration of loam at 500 mm/min from Table 10's 10 and 25 % (values fixed here).
+  rig::test::store_fixed_loam_calibration(store);
+
+  calibration::ValidateOptions o;
+  o.seeds = 2;
+  o.twin.allow_unvalidated_speedup = true;  // x100: plumbing test, see the header comment
+  o.csv_out = (dir / "validate.csv").string();
+  std::ostringstream log;
+  const auto rep = calibration::validate_calibration(store, o, log);
+  std::cout << log.str();
+
+  EXPECT_FALSE(rep.in_sample);
+  ASSERT_EQ(rep.rows.size(), 2u) << log.str();
+  EXPECT_TRUE(any_note_has(rep, "has no parameters for sandy loam")) << log.str();
+  EXPECT_TRUE(any_note_has(rep, "Table 8 covers 10-25 %")) << log.str();
+  for (const auto& r : rep.rows) {
+    EXPECT_EQ(r.measured.texture, "loam");
+    EXPECT_DOUBLE_EQ(r.measured.penetration_speed_mm_min, 250.0);
+    EXPECT_EQ(r.adhesive_sim.n, 2u);
+    EXPECT_GT(r.adhesive_sim.mean, 0.0);
+    EXPECT_GT(r.compressive_sim.mean, 0.0);
+    // The mapping is linear between 10 and 25 %: at w, 0.2 + 0.4 (w-10)/15 and -0.05 - 0.4 (w-10)/15.
+    const double f = (r.measured.water_content_pct - 10.0) / 15.0;
+    EXPECT_NEAR(r.tool.surface_energy_j_m2, 0.2 + 0.4 * f, 1e-12);
+    EXPECT_NEAR(r.tool.pull_off_force_n, -0.05 - 0.4 * f, 1e-12);
+    EXPECT_FALSE(r.tool.clamped);
+  }
+  const auto& between = rep.rows[1];
+  ASSERT_DOUBLE_EQ(between.measured.water_content_pct, 17.5);
+  EXPECT_NE(between.measured.specimen.label.find("interpolated"), std::string::npos);
+  EXPECT_DOUBLE_EQ(between.measured.adhesive_n.mean, 1.1);
+
+  // Fit figures per texture and overall over the two rows; the paired t-test has df 1.
+  ASSERT_EQ(rep.adhesion_fit.size(), 2u);
+  EXPECT_EQ(rep.adhesion_fit[0].first, "loam");
+  EXPECT_EQ(rep.adhesion_fit[1].second.n, 2u);
+  ASSERT_TRUE(rep.adhesion_t.has_value());
+  EXPECT_DOUBLE_EQ(rep.adhesion_t->df, 1.0);
+
+  // Four new runs stored, each linked to the calibration, at the held-out speed's method.
+  std::size_t validate_runs = 0;
+  const auto rec = store.calibration("fixed");
+  for (const auto& run : store.list_simulation_runs())
+    if (run.purpose == "validate") {
+      ++validate_runs;
+      EXPECT_EQ(run.calibration_id, rec->id);
+      EXPECT_GE(run.seed, o.first_seed);
+    }
+  EXPECT_EQ(validate_runs, 4u);
+
+  std::ifstream csv(o.csv_out);
+  std::string line;
+  std::size_t lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 3u);  // header + 2 rows
+  fs::remove_all(dir);
+}

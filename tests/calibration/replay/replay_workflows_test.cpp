@@ -1,0 +1,143 @@
+// The parts of rig::calibration that need the store but not long simulations: import-reference
+// round trip, measured conditions, the twin set-up, the curve comparison.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rig/db/store.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/calibration/workflows.hpp"
+
+namespace fs = std::filesystem;
+using namespace rig::calibration;
+
+namespace {
+
+struct TempDb {
+  fs::path dir;
+  TempDb() {
+    dir = fs::temp_directory_path() / ("rig_replay_test_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~TempDb() { fs::remove_all(dir); }
+  std::string db() const { return (dir / "t.db").string(); }
+};
+
+}  // namespace
+
+TEST(ImportReference, RoundTripsTable10AndIsIdempotent) {
+  TempDb t;
+  auto store = rig::db::Store::open(t.db());
+  std::ostringstream log;
+  EXPECT_EQ(import_reference(store, {}, log), 12u);
+  EXPECT_EQ(import_reference(store, {}, log), 12u);  // same values: no duplicates, no error
+  const auto rs = store.list_reference_series();
+  ASSERT_EQ(rs.size(), 12u);
+  const auto table = rig::common::parse_force_table(rig::common::reference_csv("forces_500mm_min.csv"), "t10");
+  for (const auto& row : table) {
+    bool found = false;
+    for (const auto& r : rs)
+      if (r.texture == row.texture && r.water_content_pct == row.water_content_pct) {
+        found = true;
+        EXPECT_DOUBLE_EQ(r.adhesive_n, row.adhesive_n);
+        EXPECT_DOUBLE_EQ(r.compressive_n, row.compressive_n);
+        EXPECT_DOUBLE_EQ(r.penetration_speed_mm_min, 500);
+        EXPECT_EQ(r.kind, "reference");
+        EXPECT_EQ(r.source, "paper Table 10");
+        EXPECT_FALSE(r.adhesive_sd_n.has_value());
+      }
+    EXPECT_TRUE(found) << row.texture << " " << row.water_content_pct;
+  }
+  // Nothing else was created: reference data are not trials.
+  EXPECT_TRUE(store.list_trials().empty());
+  const auto m = measured_conditions(store, 500.0);
+  ASSERT_EQ(m.size(), 12u);
+  for (const auto& c : m) {
+    EXPECT_FALSE(c.from_trials);
+    EXPECT_EQ(c.specimen.texture, c.texture);
+    EXPECT_DOUBLE_EQ(c.specimen.water_content_pct, c.water_content_pct);
+  }
+  EXPECT_TRUE(measured_conditions(store, 50.0).empty());
+}
+
+TEST(ImportReference, LoadsHeldOutTablesAndReportsBadOnes) {
+  TempDb t;
+  const auto held = t.dir / "held.csv";
+  std::ofstream(held) << "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,"
+                         "compressive_force_N,adhesive_force_N,adhesive_sd_N,n\n"
+                         "loam,20,50,5,30.5,1.70,0.12,10\n";
+  auto store = rig::db::Store::open(t.db());
+  std::ostringstream log;
+  EXPECT_EQ(import_reference(store, {held.string()}, log), 13u);
+  const auto m = measured_conditions(store, 50.0);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_DOUBLE_EQ(m[0].adhesive_n.sd, 0.12);
+  EXPECT_EQ(m[0].adhesive_n.n, 10u);
+  const auto bad = t.dir / "bad.csv";
+  std::ofstream(bad) << "texture,water_content_pct\nloam,x\n";
+  EXPECT_THROW(import_reference(store, {bad.string()}, log), std::runtime_error);
+}
+
+TEST(MeasuredConditions, ASeriesWithNoSpecimenForTheTwinSaysWhyAndKeepsItsMeasurements) {
+  TempDb t;
+  const auto held = t.dir / "held.csv";
+  std::ofstream(held) << "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,"
+                         "compressive_force_N,adhesive_force_N\n"
+                         "loam,30,50,5,30.5,1.70\n"
+                         "loam,17.5,50,5,31.0,1.60\n";
+  auto store = rig::db::Store::open(t.db());
+  std::ostringstream log;
+  ASSERT_EQ(import_reference(store, {held.string()}, log), 14u);
+  const auto m = measured_conditions(store, 50.0);
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_DOUBLE_EQ(m[0].water_content_pct, 17.5);
+  EXPECT_TRUE(m[0].specimen_error.empty()) << m[0].specimen_error;
+  EXPECT_NE(m[0].specimen.label.find("interpolated"), std::string::npos);
+  EXPECT_DOUBLE_EQ(m[1].adhesive_n.mean, 1.70);  // the measurements stay, for the report
+  EXPECT_NE(m[1].specimen_error.find(held.string()), std::string::npos) << m[1].specimen_error;
+  EXPECT_NE(m[1].specimen_error.find("covers 10-25 %"), std::string::npos) << m[1].specimen_error;
+  for (const auto& c : measured_conditions(store, 500.0)) EXPECT_TRUE(c.specimen_error.empty()) << c.specimen_error;
+}
+
+TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {
+  TwinOptions o;
+  const ToolParameters tool{0.42, -0.33, false};
+  auto soil = twin_params_for("loam", o, tool);
+  EXPECT_EQ(soil.name, "cohesive");
+  EXPECT_DOUBLE_EQ(soil.particle_tool.surface_energy_j_m2, 0.42);
+  EXPECT_DOUBLE_EQ(soil.particle_particle.pull_off_force_n, -0.33);
+  o.apply_to = "tool";
+  auto t = twin_params_for("sandy loam", o, tool);
+  EXPECT_EQ(t.name, "sandy-loam");
+  EXPECT_DOUBLE_EQ(t.particle_tool.pull_off_force_n, -0.33);
+  EXPECT_NE(t.particle_particle.pull_off_force_n, -0.33);
+  o.apply_to = "both";
+  EXPECT_THROW(twin_params_for("loam", o, tool), std::invalid_argument);
+  TwinOptions s;
+  s.set = {"numerics.rayleigh_fraction=0.1"};
+  EXPECT_DOUBLE_EQ(twin_params_for("loam", s).numerics.rayleigh_fraction, 0.1);
+  s.set = {"nonsense"};
+  EXPECT_THROW(twin_params_for("loam", s), std::invalid_argument);
+  EXPECT_EQ(method_for_speed(250).name, "paper-250");
+  EXPECT_EQ(method_for_speed(100).penetration_speed_mm_min, 100);
+}
+
+TEST(CompareCurves, InterpolatesPhaseByPhase) {
+  using rig::common::Phase;
+  rig::common::Curve meas, sim;
+  // Penetration: measured F = 2 d at d = 0..10; simulated F = 2 d + 1 at d = 0, 2, ..., 10.
+  for (int d = 0; d <= 10; ++d) meas.push_back({0, double(d), 2.0 * d, Phase::penetration});
+  for (int d = 0; d <= 10; d += 2) sim.push_back({0, double(d), 2.0 * d + 1, Phase::penetration});
+  // Extraction: measured -0.5 everywhere, simulated -0.5 + 0 (exact) at d = 10 .. 0.
+  for (int d = 10; d >= 0; --d) meas.push_back({0, double(d), -0.5, Phase::extraction});
+  for (int d = 10; d >= 0; d -= 5) sim.push_back({0, double(d), -0.5, Phase::extraction});
+  const auto r = compare_curves(meas, sim);
+  EXPECT_EQ(r.points, 22u);
+  // 11 penetration points off by 1 N, 11 extraction points exact: RMSE = sqrt(11/22).
+  EXPECT_NEAR(r.rmse_n, std::sqrt(0.5), 1e-12);
+}

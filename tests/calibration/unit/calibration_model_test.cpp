@@ -1,0 +1,87 @@
+// The stored calibration record: JSON round trip, mapping, fit figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "rig/calibration/calibration_model.hpp"
+
+using namespace rig::calibration;
+
+namespace {
+
+Calibration sample() {
+  Calibration c;
+  c.name = "t";
+  c.seeds = 10;
+  c.extraction_speedup = 30;
+  c.applies_to = "soil";
+  const double w[] = {10, 15, 20, 25}, dg[] = {0.1, 0.2, 0.4, 0.4}, f0[] = {-0.02, -0.05, -0.09, -0.07},
+               a[] = {0.196, 1.275, 1.765, 1.471}, s[] = {0.2, 1.25, 1.8, 1.5};
+  for (int i = 0; i < 4; ++i) {
+    CalibratedCondition k;
+    k.texture = "sandy loam";
+    k.water_content_pct = w[i];
+    k.surface_energy_j_m2 = dg[i];
+    k.pull_off_force_n = f0[i];
+    k.adhesive_exp_n = a[i];
+    k.adhesive_sim_mean_n = s[i];
+    k.compressive_exp_n = 50;
+    k.compressive_sim_mean_n = 40 + i;
+    k.run_ids = {1 + i, 5 + i};
+    k.rel_error = (s[i] - a[i]) / a[i];
+    c.conditions.push_back(k);
+  }
+  finish(c);
+  return c;
+}
+
+}  // namespace
+
+TEST(CalibrationModel, MappingInterpolatesLinearlyAndClampsOutside) {
+  const auto c = sample();
+  const auto p = c.at("Sandy Loam", 17.5);  // halfway between 15 and 20
+  EXPECT_NEAR(p.surface_energy_j_m2, 0.3, 1e-12);
+  EXPECT_NEAR(p.pull_off_force_n, -0.07, 1e-12);
+  EXPECT_FALSE(p.clamped);
+  const auto q = c.at("sandy loam", 30);
+  EXPECT_TRUE(q.clamped);
+  EXPECT_DOUBLE_EQ(q.surface_energy_j_m2, 0.4);
+  EXPECT_DOUBLE_EQ(c.at("sandy loam", 10).pull_off_force_n, -0.02);
+  try {
+    c.at("clay", 20);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("sandy loam"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CalibrationModel, FitFiguresAreThoseOfTheConditions) {
+  const auto c = sample();
+  // errors 0.004, -0.025, 0.035, 0.029 -> RMSE = sqrt((16+625+1225+841)e-6 / 4) = 0.0260048
+  EXPECT_NEAR(c.adhesion_fit.rmse, std::sqrt((16e-6 + 625e-6 + 1225e-6 + 841e-6) / 4), 1e-9);
+  EXPECT_EQ(c.adhesion_fit.n, 4u);
+  ASSERT_EQ(c.mapping.size(), 1u);
+  ASSERT_TRUE(c.mapping[0].surface_energy_quadratic.has_value());
+}
+
+TEST(CalibrationModel, JsonRoundTrip) {
+  auto c = sample();
+  c.failed_runs = 3;
+  c.conditions[1].failed_runs = 2;
+  const auto d = calibration_from_json(to_json(c));
+  EXPECT_EQ(d.failed_runs, 3u);
+  EXPECT_EQ(d.conditions[1].failed_runs, 2u);
+  EXPECT_EQ(d.conditions[0].failed_runs, 0u);
+  EXPECT_EQ(d.name, "t");
+  EXPECT_EQ(d.seeds, 10u);
+  EXPECT_DOUBLE_EQ(d.extraction_speedup, 30);
+  EXPECT_EQ(d.applies_to, "soil");
+  ASSERT_EQ(d.conditions.size(), 4u);
+  EXPECT_DOUBLE_EQ(d.conditions[2].pull_off_force_n, -0.09);
+  EXPECT_EQ(d.conditions[3].run_ids, (std::vector<long long>{4, 8}));
+  EXPECT_NEAR(d.adhesion_fit.r2, c.adhesion_fit.r2, 1e-12);
+  EXPECT_NEAR(d.at("sandy loam", 12.5).surface_energy_j_m2, 0.15, 1e-12);
+  EXPECT_THROW(calibration_from_json("not json"), std::runtime_error);
+  EXPECT_THROW(calibration_from_json("{\"conditions\":[{\"texture\":\"x\"}]}"), std::runtime_error);
+}
