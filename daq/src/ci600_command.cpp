@@ -1,4 +1,4 @@
-// CI-600A command type 1 (DESIGN.md "Command type 1 (ASCII device id dd)").
+// CI-600A command type 1 (CI-605 manual, RS-232 chapter, menu 2207; ASCII device id dd).
 #include "rig/daq/ci600_command.hpp"
 
 #include <cstdio>
@@ -12,6 +12,14 @@ constexpr std::uint8_t LF = 0x0A;
 bool digit(std::uint8_t c) { return c >= '0' && c <= '9'; }
 bool upper(std::uint8_t c) { return c >= 'A' && c <= 'Z'; }
 }  // namespace
+
+std::string_view to_string(IndicatorMode m) { return m == IndicatorMode::command ? "command" : "stream"; }
+
+std::optional<IndicatorMode> indicator_mode_from_string(std::string_view s) {
+  if (s == "stream") return IndicatorMode::stream;
+  if (s == "command") return IndicatorMode::command;
+  return std::nullopt;
+}
 
 std::string_view command_code(IndicatorCommand c) {
   switch (c) {

@@ -1,23 +1,20 @@
-// Mark-10 ESM303/ESM301 driver (DESIGN.md "Motorized stand"): a command queue written one
-// command at a time, travel polling with at most one query outstanding, replies split by
-// LineFramer, and a stop that bypasses everything.
+// Mark-10 ESM303/ESM301 driver (ESM303 PC-control command set): a command queue written
+// one command at a time through PortLink, travel polling with at most one query
+// outstanding, replies split by LineFramer, and a stop written straight to the descriptor,
+// ahead of anything queued or being written.
 #include <poll.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <boost/asio/post.hpp>
-#include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
-#include <boost/asio/write.hpp>
 #include <cerrno>
 #include <cstring>
 #include <deque>
 #include <optional>
 
-#include "io_errors.hpp"
-#include "rig/common/time.hpp"
+#include "port_link.hpp"
 #include "rig/daq/esm303_protocol.hpp"
 #include "rig/daq/line_framer.hpp"
 #include "rig/daq/stand.hpp"
@@ -34,7 +31,7 @@ struct Command {
   std::function<void(common::Result<std::string>)> on_reply;
 };
 
-// Does `line` answer query `q`? (A limit reply is "like the travel" per DESIGN.md; a bare
+// Does `line` answer query `q`? (A limit reply is formatted like the travel reply; a bare
 // number such as "-007.52" is accepted too.)
 bool answers(char q, const std::string& line) {
   switch (q) {
@@ -51,11 +48,8 @@ bool answers(char q, const std::string& line) {
 struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   asio::io_context& io;
   StandSettings settings;
-  std::optional<asio::posix::stream_descriptor> sd;
-  std::string port_path;
+  detail::PortLink link;
   LineFramer lines;
-  std::array<std::uint8_t, 512> rbuf{};
-  std::uint64_t gen = 0;
   StandStats stats;
   std::int64_t last_reply_ns = 0;
   std::function<void(const common::PositionSample&)> position_cb;
@@ -72,28 +66,22 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   bool polling = false;
 
   Esm303Impl(asio::io_context& io_, StandSettings s)
-      : io(io_), settings(std::move(s)), reply_timer(io_), poll_timer(io_) {}
+      : io(io_),
+        settings(std::move(s)),
+        link(io_, "stand", settings.serial,
+             {[this](Bytes b, std::int64_t mono, std::int64_t wall) { on_bytes(b, mono, wall); },
+              [this](const common::Error& e) { fault(e, true); }}),
+        reply_timer(io_),
+        poll_timer(io_) {}
 
-  std::string name() const { return port_path.empty() ? settings.serial.port : port_path; }
+  std::string name() const { return link.name(); }
 
   common::Status open() {
-    if (sd) return common::ok_status();
-    auto p = open_serial(settings.serial);
-    if (!p) return p.error();
-    port_path = p->path;
-    boost::system::error_code ec;
-    sd.emplace(io);
-    sd->assign(p->fd, ec);
-    if (ec) {
-      ::close(p->fd);
-      sd.reset();
-      return make_error(errc::open_failed, "stand port " + port_path + ": " + ec.message());
-    }
-    ++gen;
+    if (link.is_open()) return common::ok_status();
+    if (auto st = link.open(shared_from_this()); !st) return st;
     lines.reset();
-    spdlog::info("stand: opened {} ({} baud {}, ESM303 protocol)", port_path, settings.serial.baud,
+    spdlog::info("stand: opened {} ({} baud {}, ESM303 protocol)", name(), settings.serial.baud,
                  settings.serial.framing);
-    start_read();
     // Replies in millimetres ('i'), so that 'x' answers "12.34 mm".
     enqueue({esm303::encode(esm303::kMillimetres), false, nullptr});
     if (polling) arm_poll(std::chrono::milliseconds(0));
@@ -101,12 +89,8 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   }
 
   void close() {
-    if (!sd) return;
-    ++gen;
-    boost::system::error_code ec;
-    sd->cancel(ec);
-    sd->close(ec);
-    sd.reset();
+    if (!link.is_open()) return;
+    link.close();
     writing = false;
     awaiting.reset();
     std::vector<std::function<void(common::Result<std::string>)>> dropped;
@@ -131,30 +115,15 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
     if (auto cb = fault_cb) cb(e);
   }
 
-  // ---- reading
-  void start_read() {
-    sd->async_read_some(asio::buffer(rbuf), [self = shared_from_this(), g = gen](const boost::system::error_code& ec,
-                                                                                std::size_t n) {
-      self->on_read(g, ec, n);
-    });
-  }
-
-  void on_read(std::uint64_t g, const boost::system::error_code& ec, std::size_t n) {
-    if (g != gen || !sd) return;
-    if (ec) {
-      if (ec == asio::error::operation_aborted) return;
-      fault(detail::io_fault("stand", name(), "read", ec), true);
-      return;
-    }
-    const std::int64_t mono = common::monotonic_ns_now();
-    const std::int64_t wall = common::unix_ns_now();
+  // ---- reading: every line completed by one read gets that read's time stamps.
+  void on_bytes(Bytes bytes, std::int64_t mono, std::int64_t wall) {
+    const std::uint64_t g = link.generation();
     std::vector<std::string> got;
-    lines.push(Bytes(rbuf.data(), n), got);
+    lines.push(bytes, got);
     for (const auto& line : got) {
       on_line(line, mono, wall);
-      if (g != gen) return;
+      if (g != link.generation()) return;
     }
-    start_read();
   }
 
   void on_line(const std::string& line, std::int64_t mono, std::int64_t wall) {
@@ -183,7 +152,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
 
   // ---- writing
   void enqueue(Command c) {
-    if (!sd) {
+    if (!link.is_open()) {
       spdlog::debug("stand: '{}' dropped: port not open", c.bytes);
       if (c.on_reply)
         asio::post(io, [cb = std::move(c.on_reply), n = name()] {
@@ -196,7 +165,7 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   }
 
   void pump() {
-    if (!sd || writing || awaiting || queue.empty()) return;
+    if (!link.is_open() || writing || awaiting || queue.empty()) return;
     Command c = std::move(queue.front());
     queue.pop_front();
     wbuf = std::move(c.bytes);
@@ -207,19 +176,14 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
       awaiting_cb = std::move(c.on_reply);
       const std::uint64_t seq = ++query_seq;
       reply_timer.expires_after(settings.reply_timeout);
-      reply_timer.async_wait([self = shared_from_this(), g = gen, seq](const boost::system::error_code& ec) {
-        if (ec || g != self->gen || seq != self->query_seq || !self->awaiting) return;
+      reply_timer.async_wait([self = shared_from_this(), g = link.generation(), seq](const boost::system::error_code& ec) {
+        if (ec || g != self->link.generation() || seq != self->query_seq || !self->awaiting) return;
         self->on_timeout();
       });
     }
-    asio::async_write(*sd, asio::buffer(wbuf), [self = shared_from_this(), g = gen](const boost::system::error_code& ec, std::size_t) {
-      if (g != self->gen) return;
-      self->writing = false;
-      if (ec) {
-        if (ec != asio::error::operation_aborted) self->fault(detail::io_fault("stand", self->name(), "write", ec), true);
-        return;
-      }
-      self->pump();
+    link.write(wbuf, shared_from_this(), [this](bool ok) {
+      writing = false;
+      if (ok) pump();
     });
   }
 
@@ -245,8 +209,8 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
   // ---- polling
   void arm_poll(std::chrono::milliseconds after) {
     poll_timer.expires_after(after);
-    poll_timer.async_wait([self = shared_from_this(), g = gen](const boost::system::error_code& ec) {
-      if (ec || g != self->gen || !self->sd || !self->polling) return;
+    poll_timer.async_wait([self = shared_from_this(), g = link.generation()](const boost::system::error_code& ec) {
+      if (ec || g != self->link.generation() || !self->link.is_open() || !self->polling) return;
       const bool outstanding = self->awaiting == esm303::kRequestTravel ||
                                std::any_of(self->queue.begin(), self->queue.end(), [](const Command& c) { return c.query; });
       if (!outstanding) self->enqueue({esm303::encode(esm303::kRequestTravel), true, nullptr});
@@ -256,14 +220,14 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
 
   // ---- safety
   common::Status stop_now() {
-    if (!sd) return make_error(errc::not_open, "stand port " + name() + " is not open: stop not sent");
+    if (!link.is_open()) return make_error(errc::not_open, "stand port " + name() + " is not open: stop not sent");
     // No queued move may restart the stand after the stop.
     queue.erase(std::remove_if(queue.begin(), queue.end(),
                                [](const Command& c) {
                                  return c.bytes.size() == 1 && (c.bytes[0] == esm303::kUp || c.bytes[0] == esm303::kDown);
                                }),
                 queue.end());
-    const int fd = sd->native_handle();
+    const int fd = link.native_handle();
     const char stop = esm303::kStop;
     for (int attempt = 0; attempt < 2; ++attempt) {
       const ssize_t n = ::write(fd, &stop, 1);
@@ -296,7 +260,7 @@ class Esm303Stand final : public Stand {
   }
   common::Status open() override { return impl_->open(); }
   void close() override { impl_->close(); }
-  bool is_open() const override { return impl_->sd.has_value(); }
+  bool is_open() const override { return impl_->link.is_open(); }
   void set_speed(double mm_min) override {
     auto c = esm303::encode_set_speed(mm_min);
     if (!c) return impl_->fault(c.error(), false);
@@ -353,7 +317,7 @@ class Esm303Stand final : public Stand {
   void start_polling() override {
     if (impl_->polling) return;
     impl_->polling = true;
-    if (impl_->sd) impl_->arm_poll(std::chrono::milliseconds(0));
+    if (impl_->link.is_open()) impl_->arm_poll(std::chrono::milliseconds(0));
   }
   void stop_polling() override {
     impl_->polling = false;

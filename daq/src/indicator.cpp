@@ -1,20 +1,16 @@
-// CI-600A driver: bytes from the port -> IndicatorFramer -> ForceSamples (DESIGN.md
-// "CAS CI-600A"); command type 1 polling and zero/tare in command mode.
+// CI-600A driver: bytes from the port (PortLink) -> IndicatorFramer -> ForceSamples; in
+// command mode (CI-605 manual, RS-232 chapter, menu 2207 "command type 1") ddRW polling
+// and ddMZ / ddMT zero and tare.
 #include "rig/daq/indicator.hpp"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include <array>
-#include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
-#include <boost/asio/write.hpp>
 #include <deque>
 #include <optional>
 
-#include "io_errors.hpp"
-#include "rig/common/time.hpp"
+#include "port_link.hpp"
 #include "rig/daq/ci600_framer.hpp"
 
 namespace rig::daq {
@@ -29,11 +25,8 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
 
   asio::io_context& io;
   IndicatorSettings settings;
-  std::optional<asio::posix::stream_descriptor> sd;
-  std::string port_path;
+  detail::PortLink link;
   IndicatorFramer framer;
-  std::array<std::uint8_t, 1024> rbuf{};
-  std::uint64_t gen = 0;  // bumped by open/close: handlers of an older port do nothing
   Stats stats;
   std::function<void(const common::ForceSample&)> sample_cb;
   std::function<void(const IndicatorFrame&, const common::ForceSample&)> frame_cb;
@@ -46,47 +39,37 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   std::optional<Op> inflight;
   std::uint64_t op_seq = 0;
   std::string wbuf;
-  bool writing = false;  // wbuf is owned by an async_write until its handler runs
+  bool writing = false;  // wbuf is owned by a write until its handler runs
 
   Impl(asio::io_context& io_, IndicatorSettings s)
-      : io(io_), settings(std::move(s)), framer(settings.format, settings.cas10_unit, true, !settings.serial.framing.empty() && settings.serial.framing[0] == '7'),
-        poll_timer(io_), reply_timer(io_) {}
+      : io(io_),
+        settings(std::move(s)),
+        link(io_, "indicator", settings.serial,
+             {[this](Bytes b, std::int64_t mono, std::int64_t wall) { on_bytes(b, mono, wall); },
+              [this](const common::Error& e) { fault(e); }}),
+        framer(settings.format, settings.cas10_unit, true,
+               !settings.serial.framing.empty() && settings.serial.framing[0] == '7'),
+        poll_timer(io_),
+        reply_timer(io_) {}
 
-  std::string name() const { return port_path.empty() ? settings.serial.port : port_path; }
+  std::string name() const { return link.name(); }
 
   common::Status open() {
-    if (sd) return common::ok_status();
+    if (link.is_open()) return common::ok_status();
     if (settings.mode == IndicatorMode::command && (settings.device_id < 0 || settings.device_id > 99))
       return make_error(errc::bad_settings, "indicator device_id " + std::to_string(settings.device_id) +
                                                 " must be 0..99 in command mode (ASCII dd)");
-    auto p = open_serial(settings.serial);
-    if (!p) return p.error();
-    port_path = p->path;
-    boost::system::error_code ec;
-    sd.emplace(io);
-    sd->assign(p->fd, ec);
-    if (ec) {
-      ::close(p->fd);
-      sd.reset();
-      return make_error(errc::open_failed, "indicator port " + port_path + ": " + ec.message());
-    }
-    ++gen;
+    if (auto st = link.open(shared_from_this()); !st) return st;
     framer.reset();
-    spdlog::info("indicator: opened {} ({} baud {}, {} frames, {} mode)", port_path, settings.serial.baud,
-                 settings.serial.framing, to_string(settings.format),
-                 settings.mode == IndicatorMode::command ? "command" : "stream");
-    start_read();
+    spdlog::info("indicator: opened {} ({} baud {}, {} frames, {} mode)", name(), settings.serial.baud,
+                 settings.serial.framing, to_string(settings.format), to_string(settings.mode));
     if (settings.mode == IndicatorMode::command) arm_poll(std::chrono::milliseconds(0));
     return common::ok_status();
   }
 
   void close() {
-    if (!sd) return;
-    ++gen;
-    boost::system::error_code ec;
-    sd->cancel(ec);
-    sd->close(ec);
-    sd.reset();
+    if (!link.is_open()) return;
+    link.close();
     writing = false;
     poll_timer.cancel();
     reply_timer.cancel();
@@ -110,25 +93,11 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     if (auto cb = fault_cb) cb(e);
   }
 
-  void start_read() {
-    sd->async_read_some(asio::buffer(rbuf), [self = shared_from_this(), g = gen](const boost::system::error_code& ec,
-                                                                                std::size_t n) {
-      self->on_read(g, ec, n);
-    });
-  }
-
-  void on_read(std::uint64_t g, const boost::system::error_code& ec, std::size_t n) {
-    if (g != gen || !sd) return;
-    if (ec) {
-      if (ec == asio::error::operation_aborted) return;
-      fault(detail::io_fault("indicator", name(), "read", ec));
-      return;
-    }
-    // The frame's last byte arrived in this read: stamp every frame it completes now.
-    const std::int64_t mono = common::monotonic_ns_now();
-    const std::int64_t wall = common::unix_ns_now();
+  // Every frame completed by one read gets that read's time stamps.
+  void on_bytes(Bytes bytes, std::int64_t mono, std::int64_t wall) {
+    const std::uint64_t g = link.generation();
     std::vector<IndicatorFramer::Event> events;
-    framer.push(Bytes(rbuf.data(), n), events);
+    framer.push(bytes, events);
     stats.bad_bytes = framer.discarded_bytes();
     for (auto& ev : events) {
       if (auto* fr = std::get_if<IndicatorFrame>(&ev)) {
@@ -136,9 +105,8 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
       } else {
         on_reply(std::get<CommandReply>(ev));
       }
-      if (g != gen) return;  // a callback closed (or reopened) the port
+      if (g != link.generation()) return;  // a callback closed (or reopened) the port
     }
-    start_read();
   }
 
   void on_frame_event(const IndicatorFrame& fr, std::int64_t mono, std::int64_t wall) {
@@ -152,10 +120,10 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     s.overload = fr.overload();
     s.net = fr.net;
     if (inflight && inflight->cmd == IndicatorCommand::request_weight) complete(common::ok_status());
-    const std::uint64_t g = gen;
+    const std::uint64_t g = link.generation();
     // Copies: a callback may close or destroy the Indicator while it runs.
     if (auto cb = frame_cb) cb(fr, s);
-    if (g != gen) return;
+    if (g != link.generation()) return;
     if (auto cb = sample_cb) cb(s);
   }
 
@@ -190,8 +158,8 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   // ---- command mode
   void arm_poll(std::chrono::milliseconds after) {
     poll_timer.expires_after(after);
-    poll_timer.async_wait([self = shared_from_this(), g = gen](const boost::system::error_code& ec) {
-      if (ec || g != self->gen || !self->sd) return;
+    poll_timer.async_wait([self = shared_from_this(), g = link.generation()](const boost::system::error_code& ec) {
+      if (ec || g != self->link.generation() || !self->link.is_open()) return;
       if (!self->inflight) {
         if (!self->pending.empty()) self->send_next();
         else self->send(Op{IndicatorCommand::request_weight, nullptr});
@@ -201,7 +169,7 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   }
 
   void send_next() {
-    if (inflight || writing || pending.empty() || !sd) return;
+    if (inflight || writing || pending.empty() || !link.is_open()) return;
     Op op = std::move(pending.front());
     pending.pop_front();
     send(std::move(op));
@@ -221,18 +189,13 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     inflight = std::move(op);
     const std::uint64_t seq = ++op_seq;
     writing = true;
-    asio::async_write(*sd, asio::buffer(wbuf), [self = shared_from_this(), g = gen](const boost::system::error_code& ec, std::size_t) {
-      if (g != self->gen) return;
-      self->writing = false;
-      if (ec) {
-        if (ec != asio::error::operation_aborted) self->fault(detail::io_fault("indicator", self->name(), "write", ec));
-        return;
-      }
-      self->send_next();
+    link.write(wbuf, shared_from_this(), [this](bool ok) {
+      writing = false;
+      if (ok) send_next();
     });
     reply_timer.expires_after(settings.reply_timeout);
-    reply_timer.async_wait([self = shared_from_this(), g = gen, seq](const boost::system::error_code& ec) {
-      if (ec || g != self->gen || seq != self->op_seq || !self->inflight) return;
+    reply_timer.async_wait([self = shared_from_this(), g = link.generation(), seq](const boost::system::error_code& ec) {
+      if (ec || g != self->link.generation() || seq != self->op_seq || !self->inflight) return;
       self->on_reply_timeout();
     });
   }
@@ -262,7 +225,7 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
 
   void command(IndicatorCommand cmd, std::function<void(common::Status)> done) {
     if (!done) done = [](common::Status) {};
-    if (!sd) {
+    if (!link.is_open()) {
       asio::post(io, [done, n = name()] { done(make_error(errc::not_open, "indicator port " + n + " is not open")); });
       return;
     }
@@ -289,7 +252,7 @@ Indicator::~Indicator() {
 }
 common::Status Indicator::open() { return impl_->open(); }
 void Indicator::close() { impl_->close(); }
-bool Indicator::is_open() const { return impl_->sd.has_value(); }
+bool Indicator::is_open() const { return impl_->link.is_open(); }
 void Indicator::on_sample(std::function<void(const common::ForceSample&)> cb) { impl_->sample_cb = std::move(cb); }
 void Indicator::on_frame(std::function<void(const IndicatorFrame&, const common::ForceSample&)> cb) {
   impl_->frame_cb = std::move(cb);

@@ -1,5 +1,5 @@
 #pragma once
-// CI-600A "command type 1" (menu 2207; DESIGN.md "Command type 1"): the host sends
+// CI-600A "command type 1" (CI-605 manual, RS-232 chapter, menu 2207): the host sends
 // "dd<CMD>\r\n" with `dd` the device ID as two ASCII digits; the indicator echoes
 // "dd<CMD>\r\n" when done, "!\r\n" when it could not execute (e.g. zero while unstable),
 // "?\r\n" for an unknown command, and answers RW with one data frame.
@@ -12,6 +12,11 @@
 #include "rig/daq/ci600_frame.hpp"
 
 namespace rig::daq {
+
+// Menu 2207: the indicator streams frames, or answers "command type 1" requests.
+enum class IndicatorMode { stream, command };
+std::string_view to_string(IndicatorMode m);                                  // "stream", "command"
+std::optional<IndicatorMode> indicator_mode_from_string(std::string_view s);  // nullopt if neither
 
 enum class IndicatorCommand {
   request_weight,  // "RW": send one data frame

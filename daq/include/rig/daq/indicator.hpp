@@ -11,13 +11,13 @@
 
 #include "rig/common/result.hpp"
 #include "rig/common/samples.hpp"
+#include "rig/daq/ci600_command.hpp"  // IndicatorMode
 #include "rig/daq/ci600_frame.hpp"
 #include "rig/daq/errors.hpp"
 #include "rig/daq/serial_port.hpp"
 
 namespace rig::daq {
 
-enum class IndicatorMode { stream, command };
 
 struct IndicatorSettings {
   SerialSettings serial;
