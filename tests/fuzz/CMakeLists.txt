@@ -57,7 +57,8 @@ add_library(rig_readers_fuzz STATIC
   ${CMAKE_SOURCE_DIR}/tools/rigd/config.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_protocol.cpp
   ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/paths.cpp)
 target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rigd ${CMAKE_SOURCE_DIR}/common/include)
-target_link_libraries(rig_readers_fuzz PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+# The config parses the frame format and indicator mode with daq's wire functions.
+target_link_libraries(rig_readers_fuzz PUBLIC rig_daq_wire_fuzz tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_options(rig_readers_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})
 set(RIG_FUZZ_READER_TARGETS fuzz_rigd_config fuzz_method_json fuzz_control_request)
 

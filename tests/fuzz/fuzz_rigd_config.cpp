@@ -1,8 +1,7 @@
 // Fuzzes rigd's TOML configuration reader (tools/rigd/config.cpp, rig::rigd::parse_config).
 // Invariants: it either returns a configuration inside the documented ranges or throws a
 // std::runtime_error whose message starts with the source name (the file, and the line or
-// key after it: issue 5 §7 "clear errors naming the key and the line"). Any other
-// exception, a crash or a sanitizer report is a finding.
+// key after it). Any other exception, a crash or a sanitizer report is a finding.
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -22,8 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(c.safety.soft_lower_mm < c.safety.soft_upper_mm);
     FUZZ_CHECK(c.safety.indicator_timeout_ms >= 50 && c.safety.stand_timeout_ms >= 50);
     FUZZ_CHECK(c.indicator.device_id >= 0 && c.indicator.device_id <= 99);
-    FUZZ_CHECK(c.indicator.format == "cas22" || c.indicator.format == "cas10" || c.indicator.format == "and18");
-    FUZZ_CHECK(c.indicator.mode == "stream" || c.indicator.mode == "command");
+    FUZZ_CHECK(rig::daq::frame_format_from_string(rig::daq::to_string(c.indicator.format)) == c.indicator.format);
+    FUZZ_CHECK(rig::daq::indicator_mode_from_string(rig::daq::to_string(c.indicator.mode)) == c.indicator.mode);
     FUZZ_CHECK(c.reconnect_interval_ms >= 50 && c.frame_rate_window_ms >= 200);
   } catch (const std::runtime_error& e) {
     FUZZ_CHECK(std::string(e.what()).rfind("fuzz.toml", 0) == 0);

@@ -17,7 +17,7 @@ std::string error_of(const std::string& toml) {
 
 TEST(Config, ShippedReferenceConfigParses) {
   auto c = rig::rigd::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml");
-  EXPECT_EQ(c.indicator.format, "cas22");
+  EXPECT_EQ(c.indicator.format, rig::daq::FrameFormat::cas22);
   EXPECT_EQ(c.indicator.baud, 115200);
   EXPECT_EQ(c.socket, "/run/soilrig/rigd.sock");
   EXPECT_EQ(c.socket_mode, 0660);
@@ -26,7 +26,7 @@ TEST(Config, ShippedReferenceConfigParses) {
 
 TEST(Config, EmptyFileGivesEmbeddedDefaults) {
   auto c = parse_config("", "x.toml");
-  EXPECT_EQ(c.indicator.baud, 9600);  // DESIGN.md: assume 9600 8N1
+  EXPECT_EQ(c.indicator.baud, 9600);  // the CI-605 manual states no factory rate: 9600 8N1 assumed
   EXPECT_EQ(c.indicator.framing, "8N1");
   EXPECT_EQ(c.commit_interval_ms, 100);
   EXPECT_NE(c.database.find("soilrig.db"), std::string::npos);
@@ -46,7 +46,7 @@ TEST(Config, ErrorsNameTheKeyAndTheLine) {
   EXPECT_NE(e.find("indicator.format"), std::string::npos) << e;
   EXPECT_NE(e.find("cas22"), std::string::npos) << e;  // says what is allowed
 
-  e = error_of("[storage]\ncommit_interval_ms = 400\n");  // issue 5: <= 250 ms
+  e = error_of("[storage]\ncommit_interval_ms = 400\n");  // at most 250 ms
   EXPECT_NE(e.find("storage.commit_interval_ms"), std::string::npos) << e;
 
   e = error_of("[indicator]\nbaud = \"fast\"\n");
@@ -63,6 +63,29 @@ TEST(Config, ErrorsNameTheKeyAndTheLine) {
 
   e = error_of("[indicator\nport = 1\n");  // TOML syntax error: line and column
   EXPECT_NE(e.find("rigd.toml:1"), std::string::npos) << e;
+}
+
+TEST(Config, FrameFormatAndIndicatorModeBecomeEnumsOnce) {
+  auto c = parse_config("[indicator]\nformat = \"and18\"\nmode = \"command\"\n", "rigd.toml");
+  EXPECT_EQ(c.indicator.format, rig::daq::FrameFormat::and18);
+  EXPECT_EQ(c.indicator.mode, rig::daq::IndicatorMode::command);
+  c = parse_config("", "rigd.toml");
+  EXPECT_EQ(c.indicator.format, rig::daq::FrameFormat::cas22);
+  EXPECT_EQ(c.indicator.mode, rig::daq::IndicatorMode::stream);
+}
+
+// A wrong value is a config error with file:line:key, never a silent fallback to a default.
+TEST(Config, WrongIndicatorModeOrFormatIsAnErrorWithFileLineKey) {
+  auto e = error_of("[indicator]\nport = \"/dev/ttyUSB0\"\nmode = \"poll\"\n");
+  EXPECT_NE(e.find("rigd.toml:3: key 'indicator.mode'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'poll' is not one of command, stream"), std::string::npos) << e;
+
+  e = error_of("[indicator]\nformat = \"CAS22\"\n");  // spelling is exact: no case folding
+  EXPECT_NE(e.find("rigd.toml:2: key 'indicator.format'"), std::string::npos) << e;
+
+  e = error_of("[indicator]\nmode = 1\n");
+  EXPECT_NE(e.find("indicator.mode"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be a string"), std::string::npos) << e;
 }
 
 TEST(Config, MissingFileIsAClearError) {

@@ -82,6 +82,18 @@ class Reader {
     if (t && t->get(key) && !allowed.count(out))
       fail(src_, t->get(key), sect + "." + key, "'" + out + "' is not one of " + join(allowed));
   }
+  // A string key whose text names an enumerator: `from_string` is the one parser of that
+  // text (daq's), so rigd and the stored settings cannot disagree on the spelling.
+  template <class E, class Parse>
+  void enumerated(const toml::table* t, const std::string& sect, const char* key, E& out, Parse from_string,
+                  const char* allowed) {
+    std::string text;
+    str(t, sect, key, text);
+    if (!t || !t->get(key)) return;
+    const auto v = from_string(text);
+    if (!v) fail(src_, t->get(key), sect + "." + key, "'" + text + "' is not one of " + allowed);
+    out = *v;
+  }
   void port(const toml::table* t, const std::string& sect, PortConfig& p) {
     str(t, sect, "port", p.port);
     integer(t, sect, "baud", p.baud, 0, 115200);
@@ -145,8 +157,8 @@ Config parse_config(const std::string& text, const std::string& src) {
 
   const auto* it = r.table("indicator", {"port", "baud", "framing", "format", "mode", "device_id", "poll_interval_ms"});
   r.port(it, "indicator", c.indicator);
-  r.oneof(it, "indicator", "format", c.indicator.format, {"cas22", "cas10", "and18"});
-  r.oneof(it, "indicator", "mode", c.indicator.mode, {"stream", "command"});
+  r.enumerated(it, "indicator", "format", c.indicator.format, daq::frame_format_from_string, "and18, cas10, cas22");
+  r.enumerated(it, "indicator", "mode", c.indicator.mode, daq::indicator_mode_from_string, "command, stream");
   r.integer(it, "indicator", "device_id", c.indicator.device_id, 0, 99);
   r.integer(it, "indicator", "poll_interval_ms", c.indicator.poll_interval_ms, 1, 1000);
 

@@ -6,17 +6,20 @@
 #include <chrono>
 #include <string>
 
+#include "rig/daq/ci600_command.hpp"  // IndicatorMode
+#include "rig/daq/ci600_frame.hpp"    // FrameFormat
+
 namespace rig::rigd {
 
 struct PortConfig {
   std::string port;            // path (/dev/ttyUSB0, a pty link) or usb:VVVV:PPPP[:SERIAL]; empty = none
-  int baud = 9600;             // CI-600A factory default not stated: DESIGN.md says assume 9600 8N1
+  int baud = 9600;             // CI-600A menu 2203; the manual states no factory default: 9600 8N1 assumed
   std::string framing = "8N1";
 };
 
 struct IndicatorConfig : PortConfig {
-  std::string format = "cas22";  // cas22 | cas10 | and18 (menu 2206)
-  std::string mode = "stream";   // stream | command (menu 2207)
+  daq::FrameFormat format = daq::FrameFormat::cas22;    // "cas22" | "cas10" | "and18" (menu 2206)
+  daq::IndicatorMode mode = daq::IndicatorMode::stream;  // "stream" | "command" (menu 2207)
   int device_id = 0;
   int poll_interval_ms = 10;     // command mode: RW period
 };
@@ -37,7 +40,7 @@ struct Config {
   std::string source = "<embedded defaults>";
   std::string database;          // default: $RIG_HOME/soilrig.db
   std::string recovery_dir;      // default: $RIG_HOME/recovery
-  int commit_interval_ms = 100;  // <= 250 ms (issue 5 §5)
+  int commit_interval_ms = 100;  // <= 250 ms: at most a quarter second of samples lost in a crash
   std::string socket;            // default: $RIG_HOME/rigd.sock
   int socket_mode = 0660;        // who may control the rig: the socket's owner and group
   std::string socket_group;      // optional group name for the socket

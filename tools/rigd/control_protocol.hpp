@@ -6,7 +6,7 @@
 //   {"cmd":"abort","reason":"operator"}
 //   {"cmd":"subscribe"}            live samples, phases and the end of each trial
 //   {"cmd":"inject","storage":"readonly"|"full"|"clear"}
-//                                  fault injection for the reliability tests (issue 4 §2):
+//                                  fault injection for the reliability tests (tests/reliability):
 //                                  refused unless rigd runs with RIGD_FAULT_INJECTION=1
 #include <cstddef>
 #include <cstdint>

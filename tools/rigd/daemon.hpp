@@ -1,6 +1,6 @@
 #pragma once
 // rigd: one Boost.Asio event loop that owns the instruments, the trial runner, the
-// control socket and the database writer (DESIGN.md: the daemon is where daq meets db).
+// control socket and the database writer (the one place where daq meets db).
 // Start-up (exceptions on failure): open the database (refusing corrupt/newer ones),
 // mark trials left running by a crash as aborted ("daemon restart"), start the writer,
 // serve the control socket, READY=1. Instruments may be absent: they are retried every
@@ -10,6 +10,7 @@
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,13 +41,19 @@ class Daemon {
     std::int64_t last_live_ns = 0;
   };
 
+  // Start-up and shutdown (daemon.cpp).
   void start_up();
+  void open_storage();
+  void make_instruments();
   void on_signal(int sig);
-  void try_connect();
   void schedule_reconnect();
   void schedule_tick();
   void schedule_watchdog(std::chrono::microseconds half);
 
+  // The instruments (instruments.cpp).
+  void try_connect();
+  void connect_indicator();
+  void connect_stand();
   void on_force(const common::ForceSample& s);
   void on_position(const common::PositionSample& p);
   void on_indicator_fault(const common::Error& e);
@@ -54,14 +61,24 @@ class Daemon {
   void on_storage_error(const db::WriteError& e);
   void arm_stop_confirmation();
   void confirm_stopped(const common::PositionSample& p);
-
-  void execute_actions();
-  void finish_trial_if_done();
-  std::string handle(const Request& r, ControlSession& s);
-  std::string status_json();
-  std::string start_trial(const StartRequest& r);
-  std::string inject(const InjectRequest& in);
   double frame_rate_hz() const;
+
+  // The trial's lifecycle (trial.cpp).
+  void feed_runner(const std::function<void(daq::TrialRunner&)>& event);
+  void execute_actions();
+  void publish_phase_events();
+  void finish_trial_if_done();
+  std::string start_trial(const StartRequest& r);
+  std::optional<std::string> not_ready_to_start() const;
+  std::optional<common::TestMethod> method_for_start(const StartRequest& r, std::string& why);
+  daq::RunnerConfig runner_config(const common::TestMethod& method, double frame_rate_hz) const;
+  std::string instrument_settings_json(const daq::RunnerConfig& rc, double frame_rate_hz) const;
+
+  // Control requests (control_handlers.cpp).
+  std::string handle(const Request& r, ControlSession& s);
+  std::string abort_trial(const AbortRequest& a);
+  std::string status_json();
+  std::string inject(const InjectRequest& in);
 
   Config cfg_;
   boost::asio::io_context io_;
@@ -88,7 +105,7 @@ class Daemon {
     double compressive_n = 0, adhesive_n = 0;
   };
   std::optional<LastTrial> last_trial_;
-  // Stop confirmation after a trial (daemon.cpp, arm_stop_confirmation).
+  // Stop confirmation after a trial (instruments.cpp, arm_stop_confirmation).
   bool confirm_stop_ = false, confirm_have_ref_ = false;
   double confirm_ref_mm_ = 0.0;
   std::int64_t confirm_ref_ns_ = 0, confirm_last_stop_ns_ = 0;

@@ -1,0 +1,45 @@
+// rigd's command line: parse the arguments, load the configuration, run the daemon.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "daemon.hpp"
+
+namespace rig::rigd {
+
+int rigd_main(int argc, char** argv) {
+  CLI::App app{"rigd: the SoilRig acquisition daemon"};
+  std::string config_path;
+  bool verbose = false, print_config = false;
+  app.add_option("-c,--config", config_path, "TOML configuration (default: embedded defaults, see README)");
+  app.add_flag("-v,--verbose", verbose, "debug logging");
+  app.add_flag("--check-config", print_config, "parse the configuration, print the result and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  // Logs go to stderr (journald under systemd); stdout stays free for --check-config.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("rigd"));
+  if (verbose) spdlog::set_level(spdlog::level::debug);
+  Config cfg;
+  try {
+    cfg = config_path.empty() ? default_config() : load_config(config_path);
+  } catch (const std::exception& e) {
+    std::cerr << "rigd: configuration error: " << e.what() << "\n";
+    return 2;
+  }
+  if (print_config) {
+    std::cout << "config " << cfg.source << ": database " << cfg.database << ", socket " << cfg.socket
+              << ", indicator " << cfg.indicator.port << " " << cfg.indicator.baud << " " << cfg.indicator.framing
+              << " " << daq::to_string(cfg.indicator.format) << "/" << daq::to_string(cfg.indicator.mode) << ", stand "
+              << cfg.stand.port << "\n";
+    return 0;
+  }
+  Daemon d(std::move(cfg));
+  return d.run();
+}
+
+}  // namespace rig::rigd

@@ -1,0 +1,195 @@
+// A trial's lifecycle in rigd: starting it (checks, the runner's configuration, the
+// instrument settings stored with it), feeding the runner, carrying out its actions on the
+// instruments, and closing the trial when the runner is done.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "daemon.hpp"
+#include "json_line.hpp"
+#include "rig/common/time.hpp"
+
+namespace rig::rigd {
+
+using common::monotonic_ns_now;
+using common::unix_ns_now;
+using json = nlohmann::json;
+
+// Every event the runner sees (except a force sample, see on_force) goes through here: the
+// runner decides, its actions go out to the instruments, and the trial is closed if that
+// event ended it. Nothing happens when no trial runs.
+void Daemon::feed_runner(const std::function<void(daq::TrialRunner&)>& event) {
+  if (!trial_) return;
+  event(trial_->runner);
+  execute_actions();
+  finish_trial_if_done();
+}
+
+void Daemon::execute_actions() {
+  if (!trial_) return;
+  for (const auto& a : trial_->runner.take_actions()) {
+    switch (a.kind) {
+      case daq::ActionKind::stop:
+        if (auto st = stand_->stop_now(); !st) spdlog::error("stand: stop failed: {}", st.error().message);
+        break;
+      case daq::ActionKind::set_speed:
+        stand_->set_speed(a.speed_mm_min);
+        break;
+      case daq::ActionKind::move_down:
+        stand_->move_down();
+        break;
+      case daq::ActionKind::move_up:
+        stand_->move_up();
+        break;
+      case daq::ActionKind::zero_indicator:
+        indicator_->zero([this](common::Status st) {
+          feed_runner([&st](daq::TrialRunner& r) {
+            r.on_zero_result(st.ok(), st.ok() ? "" : st.error().message, monotonic_ns_now());
+          });
+        });
+        break;
+    }
+  }
+  publish_phase_events();
+}
+
+// Phase changes go to the database (with the contact point when penetration starts), the
+// log and the subscribers.
+void Daemon::publish_phase_events() {
+  for (const auto& ev : trial_->runner.take_phase_events()) {
+    writer_->enqueue(trial_->id, ev);
+    if (ev.phase == common::Phase::penetration && trial_->runner.contact_found())
+      writer_->enqueue_contact(trial_->id, trial_->runner.contact_travel_mm(), trial_->runner.contact_mono_ns());
+    spdlog::info("trial {}: {}", trial_->id, common::to_string(ev.phase));
+    control_.broadcast(json_line({{"event", "phase"}, {"trial_id", trial_->id}, {"phase", common::to_string(ev.phase)}}));
+  }
+}
+
+void Daemon::finish_trial_if_done() {
+  if (!trial_ || !trial_->runner.finished()) return;
+  auto& r = trial_->runner;
+  const db::Id id = trial_->id;
+  const bool ok = r.outcome() == daq::Outcome::completed;
+  writer_->finish_trial(id, ok ? db::TrialStatus::completed : db::TrialStatus::aborted, r.abort_reason(), unix_ns_now());
+  LastTrial lt{id, ok ? "completed" : "aborted", r.abort_reason()};
+  // The end of a trial is committed durably; results are computed from the stored raw samples.
+  // Not while the writer is failing: the flush would only hold the event loop (and the
+  // watchdog, the control socket, the other instrument) for its whole timeout.
+  if (!writer_->failing() && writer_->flush_durable(std::chrono::seconds(3))) {
+    try {
+      auto res = store_->compute_results(id);
+      lt.compressive_n = res.compressive_n;
+      lt.adhesive_n = res.adhesive_n;
+    } catch (const std::exception& e) {
+      spdlog::error("trial {}: results not computed: {}", id, e.what());
+    }
+  } else {
+    spdlog::error("trial {}: end of trial not committed yet (storage failing): samples are kept in memory", id);
+  }
+  if (ok) spdlog::info("trial {} completed: compressive {:.3f} N, adhesive {:.3f} N", id, lt.compressive_n, lt.adhesive_n);
+  else spdlog::warn("trial {} aborted: {} ({} force samples kept)", id, lt.reason, trial_->n_force);
+  control_.broadcast(json_line({{"event", "finished"}, {"trial_id", id}, {"status", lt.status}, {"reason", lt.reason},
+                                {"compressive_n", lt.compressive_n}, {"adhesive_n", lt.adhesive_n},
+                                {"force_samples", trial_->n_force}, {"position_samples", trial_->n_position}}));
+  last_trial_ = lt;
+  trial_.reset();
+  arm_stop_confirmation();
+}
+
+// Why a trial cannot start now, if it cannot: both instruments answering, the database
+// writable, no trial running.
+std::optional<std::string> Daemon::not_ready_to_start() const {
+  if (stopping_) return "the daemon is stopping";
+  if (trial_) return "trial " + std::to_string(trial_->id) + " is running";
+  if (!indicator_->is_open()) return "the indicator is not connected (" + indicator_error_ + ")";
+  if (!stand_->is_open() || !have_travel_ || monotonic_ns_now() - last_position_mono_ns_ > 1'000'000'000)
+    return "the stand is not answering" + (stand_error_.empty() ? std::string() : " (" + stand_error_ + ")");
+  if (writer_->failing()) return "the database is not accepting writes: " + storage_error_;
+  return std::nullopt;
+}
+
+// The method to run (built-in, else stored in the database), after checking that the
+// specimen exists; nullopt with `why` otherwise.
+std::optional<common::TestMethod> Daemon::method_for_start(const StartRequest& r, std::string& why) {
+  auto method = common::find_builtin_method(r.method);
+  try {
+    if (!method) {
+      auto rec = store_->find_method(r.method);
+      if (!rec) {
+        why = "no method named '" + r.method + "' (see `rig method list`)";
+        return std::nullopt;
+      }
+      method = rec->method;
+    }
+    if (!store_->specimen(r.specimen_id)) {
+      why = "no specimen " + std::to_string(r.specimen_id);
+      return std::nullopt;
+    }
+  } catch (const std::exception& e) {
+    why = std::string("database: ") + e.what();
+    return std::nullopt;
+  }
+  return method;
+}
+
+daq::RunnerConfig Daemon::runner_config(const common::TestMethod& method, double rate) const {
+  daq::RunnerConfig rc;
+  rc.method = method;
+  rc.soft_lower_mm = cfg_.safety.soft_lower_mm;
+  rc.soft_upper_mm = cfg_.safety.soft_upper_mm;
+  // Several frame periods of silence, never less than the configured timeout.
+  rc.indicator_timeout_ns = std::max<std::int64_t>(cfg_.safety.indicator_timeout_ms * 1'000'000LL,
+                                                   static_cast<std::int64_t>(5e9 / rate));
+  rc.stand_timeout_ns = cfg_.safety.stand_timeout_ms * 1'000'000LL;
+  rc.software_zero = cfg_.indicator.mode != daq::IndicatorMode::command;
+  return rc;
+}
+
+// Stored with the trial: what the instruments were set to and how fast the indicator sent.
+std::string Daemon::instrument_settings_json(const daq::RunnerConfig& rc, double rate) const {
+  const json settings{
+      {"indicator", {{"port", cfg_.indicator.port}, {"baud", cfg_.indicator.baud},
+                     {"framing", cfg_.indicator.framing}, {"format", std::string(daq::to_string(cfg_.indicator.format))},
+                     {"mode", std::string(daq::to_string(cfg_.indicator.mode))}, {"device_id", cfg_.indicator.device_id},
+                     {"measured_frame_rate_hz", rate}, {"zero", rc.software_zero ? "software" : "ddMZ"}}},
+      {"stand", {{"port", cfg_.stand.port}, {"protocol", cfg_.stand.protocol}, {"baud", cfg_.stand.baud},
+                 {"poll_interval_ms", cfg_.stand.poll_interval_ms}}},
+      {"safety", {{"soft_lower_mm", rc.soft_lower_mm}, {"soft_upper_mm", rc.soft_upper_mm},
+                  {"indicator_timeout_ms", rc.indicator_timeout_ns / 1'000'000},
+                  {"stand_timeout_ms", cfg_.safety.stand_timeout_ms}}}};
+  return json_line(settings);
+}
+
+std::string Daemon::start_trial(const StartRequest& r) {
+  if (auto why = not_ready_to_start()) return refusal(*why);
+  std::string why;
+  const auto method = method_for_start(r, why);
+  if (!method) return refusal(why);
+  const double rate = frame_rate_hz();
+  if (rate <= 0.0) return refusal("the indicator's frame rate is still being measured: retry in a second");
+  if (auto problem = daq::frame_rate_problem(rate, *method)) return refusal(*problem);
+
+  const daq::RunnerConfig rc = runner_config(*method, rate);
+  db::Id id = 0;
+  try {
+    db::TrialStart ts;
+    ts.specimen_id = r.specimen_id;
+    ts.method_id = store_->ensure_method(*method);
+    ts.operator_name = r.operator_name;
+    ts.instrument_settings_json = instrument_settings_json(rc, rate);
+    id = store_->begin_trial(ts);
+  } catch (const std::exception& e) {
+    return refusal(std::string("database: ") + e.what());
+  }
+  const auto now = monotonic_ns_now();
+  trial_.emplace(ActiveTrial{id, method->name, daq::TrialRunner(rc), now});
+  spdlog::info("trial {} started: specimen {}, method {} v{}, indicator {:.1f} frames/s", id, r.specimen_id,
+               method->name, method->version, rate);
+  trial_->runner.start(now);
+  execute_actions();
+  schedule_tick();
+  return json_line({{"ok", true}, {"trial_id", id}, {"frame_rate_hz", rate}});
+}
+
+}  // namespace rig::rigd
