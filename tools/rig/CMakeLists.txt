@@ -5,6 +5,8 @@ file(GLOB RIG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(rig ${RIG_CLI_SOURCES})
 target_include_directories(rig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rig PRIVATE rig::common CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+# rigd_core: `rig --config` reads rigd's TOML with rigd's own parser (tools/rigd).
+target_link_libraries(rig PRIVATE rigd_core)
 foreach(lib rig_db rig_daq rig_sim rig_report rig_replay)
   if(TARGET ${lib})
     target_link_libraries(rig PRIVATE ${lib})
