@@ -1,6 +1,6 @@
 # rig::daq — instrument wire formats (pure), serial transport (libserialport + Boost.Asio)
-# and the asynchronous drivers of the CI-600A indicator and the ESM303 stand (DESIGN.md
-# "The instruments and their wire protocols"). Depends on rig::common only.
+# and the asynchronous drivers of the CI-600A indicator and the ESM303 stand (README.md
+# here gives the wire formats). Depends on rig::common only.
 file(GLOB RIG_DAQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(rig_daq ${RIG_DAQ_SOURCES})
 add_library(rig::daq ALIAS rig_daq)

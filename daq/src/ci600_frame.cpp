@@ -1,5 +1,5 @@
-// CAS CI-600A frame grammars, byte by byte. Every check cites DESIGN.md "CAS CI-600A
-// weighing indicator" (transcribing the CI-605 manual, RS-232 chapter, menu 2206).
+// CAS CI-600A frame grammars, byte by byte, as the CI-605 manual's RS-232 chapter gives
+// them (menu 2206 selects the format); daq/README.md lists the byte layouts.
 #include "rig/daq/ci600_frame.hpp"
 
 #include "rig/common/units.hpp"
@@ -96,8 +96,8 @@ std::size_t frame_length(FrameFormat f) {
 }
 
 LampBits decode_lamp(std::uint8_t lamp) {
-  // DESIGN.md byte 7: "bit7=1, bit6 stable, bit4 hold, bit3 print, bit1 tare, bit0 zero
-  // (bit5 and bit2 differ between manuals: do not rely on them)".
+  // CI-605 manual, RS-232 chapter, byte 7: bit7=1, bit6 stable, bit4 hold, bit3 print,
+  // bit1 tare, bit0 zero (bit5 and bit2 differ between manual editions: not relied on).
   return LampBits{(lamp & 0x40) != 0, (lamp & 0x10) != 0, (lamp & 0x08) != 0, (lamp & 0x02) != 0,
                   (lamp & 0x01) != 0};
 }

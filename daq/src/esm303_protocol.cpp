@@ -1,4 +1,4 @@
-// Mark-10 ESM303/ESM301 PC-control set (DESIGN.md "Motorized stand").
+// Mark-10 ESM303/ESM301 PC-control command set (ESM303 user guide, PC control).
 #include "rig/daq/esm303_protocol.hpp"
 
 #include <cmath>

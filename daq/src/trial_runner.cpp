@@ -84,7 +84,7 @@ void TrialRunner::on_force(const common::ForceSample& s) {
   if (finished() || phase_ == Phase::idle) return;
   last_force_ns_ = s.mono_ns;
   const auto& m = cfg_.method;
-  // Safety first (issue 5 §4): an OL frame or a force above the limit stops everything.
+  // Safety first: an OL frame or a force above the limit stops everything.
   if (s.overload) {
     fail("indicator overload (OL frame)", s.mono_ns);
     return;

@@ -7,7 +7,8 @@
 namespace rig::daq {
 
 std::optional<double> parse_weight_field(std::string_view f) {
-  // DESIGN.md: "9-16 weight, 8 chars with sign and decimal point, space- or zero-padded".
+  // CI-605 manual, RS-232 chapter (menu 2206): bytes 9-16 are the weight, 8 characters
+  // with sign and decimal point, space- or zero-padded.
   if (f.size() != 8) return std::nullopt;
   std::size_t i = 0;
   while (i < f.size() && f[i] == ' ') ++i;  // space padding (leading only)
@@ -43,7 +44,8 @@ std::optional<double> parse_weight_field(std::string_view f) {
 }
 
 std::optional<WeightUnit> parse_unit_field(std::string_view f) {
-  // DESIGN.md: "18-19 unit: "kg", " g", "lb", "t "" (two bytes, space-padded).
+  // CI-605 manual, RS-232 chapter: bytes 18-19 are the unit, "kg", " g", "lb" or "t "
+  // (two bytes, space-padded).
   if (f == "kg") return WeightUnit::kg;
   if (f == " g") return WeightUnit::g;
   if (f == "lb") return WeightUnit::lb;

@@ -1,4 +1,4 @@
-// CI-600A command type 1 (DESIGN.md "Command type 1").
+// CI-600A command type 1 (CI-605 manual, RS-232 chapter, menu 2207).
 #include <gtest/gtest.h>
 
 #include "rig/daq/ci600_command.hpp"

@@ -1,4 +1,4 @@
-// CI-600A frame grammars (DESIGN.md "CAS CI-600A weighing indicator").
+// CI-600A frame grammars (CI-605 manual, RS-232 chapter, menu 2206).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,7 +17,7 @@ std::string bytes(std::initializer_list<int> v) {
   for (int b : v) s.push_back(static_cast<char>(b));
   return s;
 }
-// The real capture from DESIGN.md (device 0, no load).
+// A real capture of a CI-600A (device 0, no load).
 const std::string kCapture = bytes({0x53, 0x54, 0x2C, 0x47, 0x53, 0x2C, 0x00, 0xC5, 0x2C, 0x20, 0x20,
                                     0x20, 0x20, 0x20, 0x30, 0x2E, 0x30, 0x20, 0x6B, 0x67, 0x0D, 0x0A});
 }  // namespace

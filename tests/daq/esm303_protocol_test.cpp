@@ -1,4 +1,4 @@
-// ESM303 PC-control encoders, reply parsers and the line framer (DESIGN.md "Motorized stand").
+// ESM303 PC-control encoders, reply parsers and the line framer (ESM303 PC-control command set).
 #include <gtest/gtest.h>
 
 #include <cmath>

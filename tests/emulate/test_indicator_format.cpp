@@ -1,4 +1,4 @@
-// CI-600A frames byte by byte (DESIGN.md "CAS CI-600A weighing indicator").
+// CI-600A frames byte by byte (CI-605 manual, RS-232 chapter, menu 2206).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -8,7 +8,7 @@
 namespace re = rig::emulate;
 
 TEST(IndicatorFormat, ReproducesTheRealCapture) {
-  // DESIGN.md: device 0, no load:
+  // A real capture of a CI-600A (device 0, no load):
   // 53 54 2C 47 53 2C 00 C5 2C 20 20 20 20 20 30 2E 30 20 6B 67 0D 0A
   const unsigned char capture[] = {0x53, 0x54, 0x2C, 0x47, 0x53, 0x2C, 0x00, 0xC5, 0x2C, 0x20, 0x20,
                                    0x20, 0x20, 0x20, 0x30, 0x2E, 0x30, 0x20, 0x6B, 0x67, 0x0D, 0x0A};
@@ -65,7 +65,7 @@ TEST(IndicatorFormat, OtherFormatsAndUnits) {
   re::FrameContent c;
   c.counts = 135;
   re::FrameStyle and18{re::FrameFormat::and18, re::Padding::zero, re::WeightUnit::kg, 0.1};
-  EXPECT_EQ(re::encode_frame(and18, c), "ST,GS,000013.5kg\r\n");  // DESIGN.md's example
+  EXPECT_EQ(re::encode_frame(and18, c), "ST,GS,000013.5kg\r\n");  // the manual's AND 18 example
   re::FrameStyle cas10{re::FrameFormat::cas10, re::Padding::space, re::WeightUnit::kg, 0.1};
   EXPECT_EQ(re::encode_frame(cas10, c), "    13.5\r\n");
   re::FrameStyle grams{re::FrameFormat::cas22, re::Padding::space, re::WeightUnit::g, 20.0};

@@ -1,4 +1,4 @@
-// ESM303 command parsing, replies and crosshead kinematics (DESIGN.md "Motorized stand").
+// ESM303 command parsing, replies and crosshead kinematics (ESM303 PC-control command set).
 #include <gtest/gtest.h>
 
 #include "rig/emulate/crosshead.hpp"

@@ -1,7 +1,6 @@
 #pragma once
-// CAS CI-600A data frames (DESIGN.md "CAS CI-600A weighing indicator"; CI-605 manual,
-// RS-232 chapter, menu 2206 "frame format"). Each format is a pure pair, libsigrok
-// kern.c style:
+// CAS CI-600A data frames (CI-605 manual, RS-232 chapter, menu 2206 "frame format"; the
+// byte layouts are in daq/README.md). Each format is a pure pair, libsigrok kern.c style:
 //   *_valid(bytes)  - true iff `bytes` is exactly one well-formed frame
 //   *_parse(bytes)  - the decoded frame, or nullopt when !valid
 //   *_prefix_ok     - false as soon as the bytes seen so far cannot start such a frame

@@ -1,5 +1,5 @@
 #pragma once
-// Mark-10 ESM303 / ESM301 "PC control" command set (DESIGN.md "Motorized stand"): 8N1,
+// Mark-10 ESM303 / ESM301 "PC control" command set (ESM303 user guide): 8N1,
 // single lower-case ASCII letters, commands have no terminator; replies are CR LF
 // terminated lines (split them with LineFramer). Encoders and reply parsers are pure.
 //
@@ -37,7 +37,7 @@ inline constexpr double kMaxLimit_mm = 999.99;
 // "e0500.0": 'e', 4 integer digits, '.', 1 decimal. Outside 0.5..1100 -> bad_argument.
 common::Result<std::string> encode_set_speed(double mm_min);
 // "g-007.52" (lower) / "h010.70" (upper): a '-' for negative values, none for positive
-// (as in DESIGN.md's two examples), 3 integer digits, '.', 2 decimals.
+// (as in the command set's two examples), 3 integer digits, '.', 2 decimals.
 common::Result<std::string> encode_lower_limit(double travel_mm);
 common::Result<std::string> encode_upper_limit(double travel_mm);
 inline std::string encode(char command) { return std::string(1, command); }

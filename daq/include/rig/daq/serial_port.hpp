@@ -17,7 +17,7 @@ struct SerialSettings {
   // "usb:VVVV:PPPP[:SERIAL]" (hex VID:PID, optional serial number) matched through
   // libserialport's enumeration.
   std::string port;
-  int baud = 9600;              // CI-600A menu 2203: 1200..115200; factory default not stated (DESIGN.md)
+  int baud = 9600;              // CI-600A menu 2203: 1200..115200; the manual states no factory default
   std::string framing = "8N1";  // CI-600A menu 2204: 8N1, 7E1, 7O1, 7O2, 8E1, 8O1
 };
 

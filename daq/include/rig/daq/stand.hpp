@@ -16,7 +16,7 @@
 namespace rig::daq {
 
 struct StandSettings {
-  SerialSettings serial;                          // the ESM303 talks 8N1 (DESIGN.md)
+  SerialSettings serial;                          // the ESM303 talks 8N1 (PC-control command set)
   std::chrono::milliseconds poll_interval{20};    // travel query period while polling
   std::chrono::milliseconds reply_timeout{200};   // a query unanswered this long is a fault
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The trial runner: the test protocol (paper §2.3, DESIGN.md "The test") as a pure,
+// The trial runner: the test protocol (paper §2.3) as a pure,
 // event-driven state machine. It does no I/O: the daemon feeds it force frames, position
 // readings, clock ticks and faults, and executes the actions it returns (stand commands,
 // indicator zero) right away. Keeping it pure lets every safety rule be unit-tested
@@ -114,7 +114,7 @@ class TrialRunner {
   double hold_travel_mm_ = 0.0;
 };
 
-// Refuses a method the indicator's frame rate cannot resolve (issue 5 §3): returns the
+// Refuses a method the indicator's frame rate cannot resolve: returns the
 // message to show (naming menu 2202), or nothing if the rate is sufficient.
 std::optional<std::string> frame_rate_problem(double measured_frames_per_s, const common::TestMethod& m);
 

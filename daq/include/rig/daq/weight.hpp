@@ -1,7 +1,7 @@
 #pragma once
-// The CI-600A's weight field and unit field (DESIGN.md "CAS CI-600A", CI-605 manual
-// RS-232 chapter): 8 characters with sign and decimal point, space- or zero-padded; unit
-// "kg", " g", "lb" or "t ". Pure functions, no I/O.
+// The CI-600A's weight field and unit field (CI-605 manual, RS-232 chapter): 8
+// characters with sign and decimal point, space- or zero-padded; unit "kg", " g", "lb"
+// or "t ". Pure functions, no I/O.
 #include <optional>
 #include <string_view>
 

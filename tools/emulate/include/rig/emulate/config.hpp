@@ -37,7 +37,7 @@ struct EmulatorConfig {
   // play the factory setting.
   int interval_10ms = 0;
   int adc_rate = 100;          // menu 2102, readings/s
-  int baud = 9600;             // DESIGN.md: assume 9600 8N1
+  int baud = 9600;             // the CI-605 manual states no factory rate: 9600 8N1 assumed
   Framing framing{};
   CrossheadSettings stand;
   SoilLawParams soil;

@@ -1,5 +1,5 @@
 #pragma once
-// CI-600A command mode, type 1 (menu 2207; DESIGN.md): the host sends `dd<CMD>\r\n`
+// CI-600A command mode, type 1 (CI-605 manual, RS-232 chapter, menu 2207): the host sends `dd<CMD>\r\n`
 // with dd the two-digit ASCII device id. RW = send one frame, MZ = zero, MT = tare.
 // Zero and tare are echoed as `dd<CMD>\r\n`; `!\r\n` = could not execute (e.g. the
 // weight is unstable); `?\r\n` = unknown command. Commands addressed to another device

@@ -1,8 +1,9 @@
 #pragma once
-// CAS CI-600A output frames, encoded byte-exactly as DESIGN.md "CAS CI-600A weighing
-// indicator" (from the CI-605 manual, RS-232 chapter, menu 2206). Pure functions: the
-// emulator's I/O code only moves the bytes these return. This is an independent
-// implementation on purpose - rig::daq parses these frames and is tested against them.
+// CAS CI-600A output frames, encoded byte-exactly as the CI-605 manual's RS-232 chapter
+// gives them (menu 2206). Pure functions: the emulator's I/O code only moves the bytes
+// these return. An independent implementation on purpose, the weight field included: it
+// shares no code with rig::daq, whose parsers are tested against it - an emulator that
+// shared the parser's code could not catch a parser bug.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -33,9 +34,9 @@ double default_resolution(WeightUnit u);
 // Decimal places a division needs: 0.02 -> 2, 20 -> 0, 0.1 -> 1, 0.00002 -> 5.
 int decimals_for(double resolution);
 
-// Lamp byte (byte 7 of the 22-byte frame). DESIGN.md: bit7 always 1, bit6 stable,
-// bit4 hold, bit3 print, bit1 tare, bit0 zero; bit5 and bit2 differ between manuals.
-// The real capture in DESIGN.md (no load, stable, at zero) has 0xC5, i.e. bit2 set as
+// Lamp byte (byte 7 of the 22-byte frame). CI-605 manual: bit7 always 1, bit6 stable,
+// bit4 hold, bit3 print, bit1 tare, bit0 zero; bit5 and bit2 differ between editions.
+// A real capture of a CI-600A (no load, stable, at zero) has 0xC5, i.e. bit2 set as
 // well: `extra_bits` lets the emulator reproduce that (default 0x04).
 inline constexpr std::uint8_t kLampAlways = 0x80;
 inline constexpr std::uint8_t kLampStable = 0x40;
@@ -60,7 +61,8 @@ struct FrameStyle {
   double resolution = 0.02;  // display division in `unit`
 };
 
-// The 8-character weight field. Space padding right-aligns the number with the sign
+// The 8-character weight field, written here rather than taken from rig::daq (see the
+// top of this file). Space padding right-aligns the number with the sign
 // next to the digits ("   -1.24", "    0.00"); zero padding puts the sign in the first
 // position and fills with zeros ("-0001.24", "00001.24", like the AND example
 // "000013.5"). Values that do not fit are clamped to the largest that does.

@@ -20,7 +20,7 @@ struct IndicatorSettings {
   int device_id = 0;               // 0-99: binary in the 22-byte frame, "dd" in commands
   std::uint8_t lamp_extra_bits = 0x04;  // see indicator_format.hpp (the capture's 0xC5)
   double noise_steps = 0.5;        // load-cell noise, standard deviation in divisions
-  double overload_n = 150.0 * 9.80665;  // 150 kgf (DESIGN.md: the rig's indicator)
+  double overload_n = 150.0 * 9.80665;  // 150 kgf: the capacity of the rig's indicator
   double stable_window_s = 0.100;  // ST when the force moved less than one division in it
 
   double resolution_in_unit() const;

@@ -1,5 +1,5 @@
 #pragma once
-// How often the emulated CI-600A can send a frame. DESIGN.md: menu 2202 sets the
+// How often the emulated CI-600A can send a frame. CI-605 manual, RS-232 chapter: menu 2202 sets the
 // transmit interval in 10 ms units (0 = as fast as the A/D converter, menu 2102: 10, 15,
 // 40, 100 or 200 readings/s); menus 2203/2204 set the baud rate and framing. A pty has
 // no baud rate, so the emulator enforces the line rate itself: a frame of L bytes takes

@@ -3,8 +3,8 @@
 // the stand's crosshead has been. Pure functions plus a small history object; the
 // emulator (tools/emulate/app) evaluates it at every A/D sample of the indicator.
 //
-// Coordinates. Stand travel is positive up, negative down (Mark-10 convention, DESIGN.md
-// "Motorized stand"). The soil surface is at travel `surface_mm` measured from the
+// Coordinates. Stand travel is positive up, negative down (Mark-10 convention, ESM303
+// PC-control command set). The soil surface is at travel `surface_mm` measured from the
 // stand's power-on zero (the `z` command moves the displayed zero, not the soil). Depth
 // z = surface_mm - travel_mm; z > 0 means the tip is in the soil. Compression is
 // positive (what the indicator displays when the cone is pushed), tension negative.

@@ -1,5 +1,5 @@
 #pragma once
-// Mark-10 ESM303 PC-control command set as DESIGN.md "Motorized stand" gives it: single
+// Mark-10 ESM303 PC-control command set (ESM303 user guide): single
 // lowercase ASCII letters without terminator; `e`, `g`, `h` carry their number right
 // after the letter (`e0500.0` speed in mm/min, `g-007.52` lower and `h010.70` upper
 // travel limit in mm). An incremental parser, because the bytes may arrive split.
