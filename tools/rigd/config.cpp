@@ -116,6 +116,20 @@ class Reader {
   std::string src_;
 };
 
+// [control] socket_mode: an octal string ("0660"), as chmod takes it.
+void socket_mode(Reader& r, const toml::table* ct, int& out) {
+  std::string mode;
+  r.str(ct, "control", "socket_mode", mode);
+  if (mode.empty()) return;
+  try {
+    std::size_t used = 0;
+    out = std::stoi(mode, &used, 8);
+    if (used != mode.size() || out < 0 || out > 0777) throw std::invalid_argument(mode);
+  } catch (const std::exception&) {
+    fail(r.src(), ct->get("socket_mode"), "control.socket_mode", "'" + mode + "' is not an octal mode like \"0660\"");
+  }
+}
+
 }  // namespace
 
 Config parse_config(const std::string& text, const std::string& src) {
@@ -142,17 +156,7 @@ Config parse_config(const std::string& text, const std::string& src) {
 
   const auto* ct = r.table("control", {"socket", "socket_mode", "socket_group"});
   r.str(ct, "control", "socket", c.socket);
-  std::string mode;
-  r.str(ct, "control", "socket_mode", mode);
-  if (!mode.empty()) {
-    try {
-      std::size_t used = 0;
-      c.socket_mode = std::stoi(mode, &used, 8);
-      if (used != mode.size() || c.socket_mode < 0 || c.socket_mode > 0777) throw std::invalid_argument(mode);
-    } catch (const std::exception&) {
-      fail(src, ct->get("socket_mode"), "control.socket_mode", "'" + mode + "' is not an octal mode like \"0660\"");
-    }
-  }
+  socket_mode(r, ct, c.socket_mode);
   r.str(ct, "control", "socket_group", c.socket_group);
 
   const auto* it = r.table("indicator", {"port", "baud", "framing", "format", "mode", "device_id", "poll_interval_ms"});
