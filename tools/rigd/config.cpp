@@ -82,6 +82,18 @@ class Reader {
     if (t && t->get(key) && !allowed.count(out))
       fail(src_, t->get(key), sect + "." + key, "'" + out + "' is not one of " + join(allowed));
   }
+  // A string key whose text names an enumerator: `from_string` is the one parser of that
+  // text (daq's), so rigd and the stored settings cannot disagree on the spelling.
+  template <class E, class Parse>
+  void enumerated(const toml::table* t, const std::string& sect, const char* key, E& out, Parse from_string,
+                  const char* allowed) {
+    std::string text;
+    str(t, sect, key, text);
+    if (!t || !t->get(key)) return;
+    const auto v = from_string(text);
+    if (!v) fail(src_, t->get(key), sect + "." + key, "'" + text + "' is not one of " + allowed);
+    out = *v;
+  }
   void port(const toml::table* t, const std::string& sect, PortConfig& p) {
     str(t, sect, "port", p.port);
     integer(t, sect, "baud", p.baud, 0, 115200);
@@ -103,6 +115,20 @@ class Reader {
   const toml::table& root_;
   std::string src_;
 };
+
+// [control] socket_mode: an octal string ("0660"), as chmod takes it.
+void socket_mode(Reader& r, const toml::table* ct, int& out) {
+  std::string mode;
+  r.str(ct, "control", "socket_mode", mode);
+  if (mode.empty()) return;
+  try {
+    std::size_t used = 0;
+    out = std::stoi(mode, &used, 8);
+    if (used != mode.size() || out < 0 || out > 0777) throw std::invalid_argument(mode);
+  } catch (const std::exception&) {
+    fail(r.src(), ct->get("socket_mode"), "control.socket_mode", "'" + mode + "' is not an octal mode like \"0660\"");
+  }
+}
 
 }  // namespace
 
@@ -130,23 +156,13 @@ Config parse_config(const std::string& text, const std::string& src) {
 
   const auto* ct = r.table("control", {"socket", "socket_mode", "socket_group"});
   r.str(ct, "control", "socket", c.socket);
-  std::string mode;
-  r.str(ct, "control", "socket_mode", mode);
-  if (!mode.empty()) {
-    try {
-      std::size_t used = 0;
-      c.socket_mode = std::stoi(mode, &used, 8);
-      if (used != mode.size() || c.socket_mode < 0 || c.socket_mode > 0777) throw std::invalid_argument(mode);
-    } catch (const std::exception&) {
-      fail(src, ct->get("socket_mode"), "control.socket_mode", "'" + mode + "' is not an octal mode like \"0660\"");
-    }
-  }
+  socket_mode(r, ct, c.socket_mode);
   r.str(ct, "control", "socket_group", c.socket_group);
 
   const auto* it = r.table("indicator", {"port", "baud", "framing", "format", "mode", "device_id", "poll_interval_ms"});
   r.port(it, "indicator", c.indicator);
-  r.oneof(it, "indicator", "format", c.indicator.format, {"cas22", "cas10", "and18"});
-  r.oneof(it, "indicator", "mode", c.indicator.mode, {"stream", "command"});
+  r.enumerated(it, "indicator", "format", c.indicator.format, daq::frame_format_from_string, "and18, cas10, cas22");
+  r.enumerated(it, "indicator", "mode", c.indicator.mode, daq::indicator_mode_from_string, "command, stream");
   r.integer(it, "indicator", "device_id", c.indicator.device_id, 0, 99);
   r.integer(it, "indicator", "poll_interval_ms", c.indicator.poll_interval_ms, 1, 1000);
 
