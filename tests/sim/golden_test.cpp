@@ -1,0 +1,122 @@
+// Bit-identity regression: the twin's results must not change by a single bit when its code
+// is restructured (same binary flags, same thread count). The stored curves in
+// tests/sim/data/ were produced by this test itself (RIG_SIM_WRITE_GOLDEN=1) with the code
+// before the contact model was split into sub-models; a change of physics must regenerate
+// them deliberately, in its own commit, saying why.
+//  - Golden.ReplayCurveIsBitIdentical: a small-bed replay (seed 7), every curve sample.
+//  - Golden.GenericBranchesAreBitIdentical: a polydisperse drop with a non-default EEPA
+//    (n = 1.3, X = 4, so the general-power paths) between particles and Hertz–Mindlin on
+//    the base and wall, every particle's state after the run.
+// The figures are hex floats (%a): exact. They depend on the compiler and on -march
+// (RIG_SIM_NATIVE: FMA contraction); regenerate them for another toolchain.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rig/sim/simulation.hpp"
+#include "rig/sim/state.hpp"
+#include "small_bed.hpp"
+
+namespace rig::sim {
+namespace {
+
+std::string data_path(const char* name) { return std::string(RIG_SIM_TEST_DATA_DIR) + "/" + name; }
+
+std::string hex(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%a", v);
+  return b;
+}
+
+// Rows of hex floats, one row per line, comma-separated.
+using Table = std::vector<std::vector<double>>;
+
+std::string to_text(const std::string& header, const Table& t) {
+  std::string s = header + "\n";
+  for (const auto& row : t) {
+    for (std::size_t k = 0; k < row.size(); ++k) s += (k ? "," : "") + hex(row[k]);
+    s += "\n";
+  }
+  return s;
+}
+
+// Writes the table when RIG_SIM_WRITE_GOLDEN is set, otherwise compares it with the file.
+void check_golden(const char* name, const std::string& header, const Table& t) {
+  const std::string text = to_text(header, t);
+  if (std::getenv("RIG_SIM_WRITE_GOLDEN")) {
+    std::ofstream(data_path(name)) << text;
+    GTEST_SKIP() << "wrote " << data_path(name);
+  }
+  std::ifstream f(data_path(name));
+  ASSERT_TRUE(f) << "missing " << data_path(name);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string want = ss.str();
+  if (want == text) return;
+  // Name the first differing line (not the whole file).
+  std::istringstream a(want), b(text);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(a, la)), more_b = static_cast<bool>(std::getline(b, lb));
+    if (!more_a && !more_b) break;
+    if (!more_a) la.clear();
+    if (!more_b) lb.clear();
+    if (la != lb) FAIL() << name << " line " << line << ": stored '" << la << "', now '" << lb << "'";
+  }
+  FAIL() << name << ": differs";
+}
+
+TEST(Golden, ReplayCurveIsBitIdentical) {
+  auto p = testing::small_params();
+  p.replay.extraction_speedup = 20;  // short, not validated: what is tested is identity
+  p.replay.allow_unvalidated_speedup = true;
+  p.replay.end_when_free_mm = 0;
+  p.particle_tool.surface_energy_j_m2 = 0.3;
+  p.particle_tool.pull_off_force_n = -0.02;
+  const Bed bed = settle_bed(p, testing::small_specimen(), 7);
+  const TwinRun r = run_on_bed(bed, p, testing::small_method(4.0));
+  Table t;
+  for (const auto& s : r.curve)
+    t.push_back({s.t_s, s.displacement_mm, s.force_n, static_cast<double>(static_cast<int>(s.phase))});
+  t.push_back({r.peaks.compressive_n, r.peaks.compressive_at_mm, r.peaks.adhesive_n, r.peaks.adhesive_at_mm});
+  t.push_back({static_cast<double>(bed.particle_count), bed.particle_density_kg_m3, bed.height_mm,
+               static_cast<double>(r.steps)});
+  check_golden("golden_replay_seed7.csv", "t_s,displacement_mm,force_n,phase (last rows: peaks; bed, steps)", t);
+}
+
+TEST(Golden, GenericBranchesAreBitIdentical) {
+  SimConfig c;
+  c.particle_particle.slope_exponent = 1.3;
+  c.particle_particle.tensile_exponent = 4.0;
+  c.particle_particle.plasticity_ratio = 0.5;
+  c.particle_particle.surface_energy_j_m2 = 0.5;
+  c.particle_particle.pull_off_force_n = -0.002;
+  c.particle_container.model = NormalModel::hertz_mindlin;
+  c.particle_container.surface_energy_j_m2 = 0.0;
+  c.particle_container.pull_off_force_n = 0.0;
+  c.wall_radius_m = 0.0105;
+  c.dt_s = 2e-6;
+  Simulation s(c);
+  s.set_density(2700);
+  // A loose column of 40 spheres of radii 1.6–2.4 mm (polydisperse: per-pair constants).
+  for (int k = 0; k < 40; ++k) {
+    const double r = 1.6e-3 + 0.02e-3 * ((k * 7) % 41);
+    const double x = 6e-3 * ((k % 3) - 1) + 0.3e-3 * (k % 5), y = 6e-3 * (((k / 3) % 3) - 1);
+    s.add_particle(x, y, 3e-3 + 5e-3 * (k / 9), r, 0.01 * (k % 4) - 0.015, 0.0, -0.2);
+  }
+  s.run(40000);
+  const auto& P = s.particles();
+  Table t;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    t.push_back({P.x[i], P.y[i], P.z[i], P.vx[i], P.vy[i], P.vz[i], P.wx[i], P.wy[i], P.wz[i]});
+  t.push_back({static_cast<double>(s.active_pair_contacts()), s.kinetic_energy_j()});
+  check_golden("golden_generic_drop.csv", "x,y,z,vx,vy,vz,wx,wy,wz (last row: contacts, KE)", t);
+}
+
+}  // namespace
+}  // namespace rig::sim
