@@ -1,6 +1,6 @@
-# rig::sim — the DEM twin (DESIGN.md "The DEM twin"). Sources under src/, public headers
+# rig::sim — the DEM twin (sim/README.md). Sources under src/, public headers
 # under include/rig/sim/. Depends on rig::common only.
-file(GLOB RIG_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB RIG_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/*.cpp)
 add_library(rig_sim ${RIG_SIM_SOURCES})
 add_library(rig::sim ALIAS rig_sim)
 target_include_directories(rig_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

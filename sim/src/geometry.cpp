@@ -85,7 +85,7 @@ double ToolSurface::first_touch_tip_z(double x, double y, double z, double r) co
   if (rho >= rb_ + r) return -std::numeric_limits<double>::infinity();
   // h = z - tip_z. The signed distance to a convex set is convex in h: it falls from
   // >= r at h = -r to < r at h = hc (the cone base level), so bisection finds the first
-  // crossing (DESIGN: the tool is lowered onto the bed).
+  // crossing (the tool is lowered onto the bed, paper §2.6).
   double lo = -r, hi = hc_;
   for (int it = 0; it < 80; ++it) {
     const double mid = 0.5 * (lo + hi);

@@ -203,8 +203,8 @@ void apply_params(TwinParams& p, const json& j) {
 TwinParams TwinParams::named(std::string_view name) {
   TwinParams p;
   // Shared by both sets. Particle–container and particle–tool are soil–steel contacts
-  // (Table 6/7 "soil-steel"); the container is modelled as steel (DESIGN.md: E* from soil and
-  // steel for every wall).
+  // (Table 6/7 "soil-steel"); the container is modelled as steel (a modelling choice, sim/README.md:
+  // E* from soil and steel for every wall).
   auto soil_steel = [](ContactParams& c, double e, double mu, double mur) {
     c.restitution = e;
     c.friction = mu;

@@ -29,6 +29,7 @@ namespace rig::sim {
 
 namespace {
 using json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
 
 // Bed-defining parameters must match between the bed and the replay (only the tool, the
 // replay and the time step may differ): warn, do not refuse (a user may explore).
@@ -66,144 +67,149 @@ ExtractionPlan plan_extraction(const common::TestMethod& m, const common::Motion
   e.t_end_s = e.t_hold_end_s + e.window_mm / e.v_mm_s;
   return e;
 }
-}  // namespace
-
-TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestMethod& method_in,
-                   ProgressFn progress) {
-  validate(params);
-  if (!bed.state) throw std::invalid_argument("run_on_bed: the bed has no state (use settle_bed)");
-  check_bed_params(bed, params);
-  const auto t0 = std::chrono::steady_clock::now();
-  const common::TestMethod& method = method_in;
-  const common::MotionProfile profile(method);
-  const ExtractionPlan plan = plan_extraction(method, profile, params.replay);
-
-  detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
-  double rmin = std::numeric_limits<double>::infinity();
-  for (double r : bed.state->p.r) rmin = std::min(rmin, r);
-  const double dt = detail::time_step_s(params, bed.particle_density_kg_m3, rmin);
-  Simulation sim(detail::sim_config(params, g, dt, true));
-  sim.load(*bed.state);
-
-  // Surface contact: the tool lowered along the axis first touches a particle here.
+// Surface contact: the tool lowered along the axis first touches a particle here (tip z, m).
+double first_touch_tip_z(const Simulation& sim) {
   const ToolSurface& tool = *sim.tool();
   const auto& P = sim.particles();
   double z_contact = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < P.size(); ++i)
     z_contact = std::max(z_contact, tool.first_touch_tip_z(P.x[i], P.y[i], P.z[i], P.r[i]));
   if (!std::isfinite(z_contact)) throw std::runtime_error("no particle under the tool: empty bed?");
+  return z_contact;
+}
 
-  const double v_pen = method.penetration_speed_mm_min / 60.0;  // mm/s
-  const double t_start = -params.replay.approach_gap_mm / v_pen;
-  const double t_end = plan.t_end_s;
-  auto point_at = [&](double t) {
-    if (t < 0) return common::MotionPoint{v_pen * t, v_pen, common::Phase::approach};
+// The tool's motion from the approach (t < 0) through the extraction plan.
+struct ToolPath {
+  const common::MotionProfile& profile;
+  const ExtractionPlan& plan;
+  double v_pen_mm_s = 0, t_start_s = 0;
+  common::MotionPoint at(double t) const {
+    if (t < 0) return common::MotionPoint{v_pen_mm_s * t, v_pen_mm_s, common::Phase::approach};
     return plan.at(t, profile);
-  };
-
-  // Per-phase buckets: 45 % of the points to penetration, 10 % to the hold, 45 % to extraction.
-  detail::CurveRecorder rec;
-  const std::size_t maxp = params.replay.curve_max_points;
-  auto bucket_for = [&](double duration_s, double share) {
-    const double pts = std::max(2.0, share * static_cast<double>(maxp) / 2.0);
-    return static_cast<std::uint64_t>(std::ceil(duration_s / dt / pts));
-  };
-  const std::uint64_t b_pen = bucket_for(profile.penetration_end_s() - t_start, 0.45);
-  const std::uint64_t b_hold = bucket_for(std::max(dt, profile.hold_end_s() - profile.penetration_end_s()), 0.10);
-  const std::uint64_t b_ext = bucket_for(t_end - profile.hold_end_s(), 0.45);
-
-  const bool vtk = params.replay.vtk_interval_s > 0 && !params.replay.vtk_dir.empty();
-  int vtk_frame = 0;
-  double next_vtk = t_start;
-  if (vtk) {
-    std::filesystem::create_directories(params.replay.vtk_dir);
-    write_vtk_container(params.replay.vtk_dir + "/container.vtk", g.diameter_mm * 0.5e-3, g.height_mm * 1e-3);
   }
-  auto write_frame = [&](double t) {
-    char name[64];
-    std::snprintf(name, sizeof name, "%06d", vtk_frame++);
-    write_vtk_particles(params.replay.vtk_dir + "/particles_" + name + ".vtk", sim);
-    write_vtk_tool(params.replay.vtk_dir + "/tool_" + name + ".vtk", *sim.tool(), params.cone);
-    next_vtk = t + params.replay.vtk_interval_s;
-  };
+};
 
-  // Boxcar mean of the axial force over replay.force_average_s (the indicator's averaging).
-  const std::size_t window = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(params.replay.force_average_s / dt)));
-  std::vector<double> ring(window, 0.0);
-  std::size_t ring_pos = 0, ring_fill = 0;
-  double ring_sum = 0.0;
-  auto averaged = [&](double f) {
-    ring_sum += f - ring[ring_pos];
-    ring[ring_pos] = f;
-    ring_pos = (ring_pos + 1) % window;
-    ring_fill = std::min(ring_fill + 1, window);
-    if (ring_pos == 0) {  // re-sum once per window: no drift of the running sum
-      ring_sum = 0.0;
-      for (double v : ring) ring_sum += v;
+// Decimation buckets per phase: 45 % of the points to penetration, 10 % to the hold, 45 %
+// to extraction.
+struct PhaseBuckets {
+  std::uint64_t penetration = 1, hold = 1, extraction = 1;
+  PhaseBuckets(const ToolPath& path, double dt, std::size_t max_points) {
+    auto bucket_for = [&](double duration_s, double share) {
+      const double pts = std::max(2.0, share * static_cast<double>(max_points) / 2.0);
+      return static_cast<std::uint64_t>(std::ceil(duration_s / dt / pts));
+    };
+    const auto& pr = path.profile;
+    penetration = bucket_for(pr.penetration_end_s() - path.t_start_s, 0.45);
+    hold = bucket_for(std::max(dt, pr.hold_end_s() - pr.penetration_end_s()), 0.10);
+    extraction = bucket_for(path.plan.t_end_s - pr.hold_end_s(), 0.45);
+  }
+  std::uint64_t of(common::Phase p) const {
+    return p == common::Phase::penetration ? penetration : p == common::Phase::hold ? hold : extraction;
+  }
+};
+
+// Boxcar mean of the axial force over replay.force_average_s (the indicator's averaging).
+class BoxcarMean {
+ public:
+  explicit BoxcarMean(std::size_t window) : ring_(window, 0.0) {}
+  std::size_t window() const { return ring_.size(); }
+  double push(double f) {
+    const std::size_t window = ring_.size();
+    sum_ += f - ring_[pos_];
+    ring_[pos_] = f;
+    pos_ = (pos_ + 1) % window;
+    fill_ = std::min(fill_ + 1, window);
+    if (pos_ == 0) {  // re-sum once per window: no drift of the running sum
+      sum_ = 0.0;
+      for (double v : ring_) sum_ += v;
     }
-    return ring_sum / static_cast<double>(ring_fill);
-  };
-
-  double t = t_start;
-  {
-    const auto mp = point_at(t);
-    sim.set_tool(z_contact - mp.depth_mm * 1e-3, -mp.velocity_mm_s * 1e-3);
+    return sum_ / static_cast<double>(fill_);
   }
-  if (vtk) write_frame(t);
-  auto last_report = t0;
-  // Early end (replay.end_when_free_mm): extraction travel at the last step with a particle
-  // on the tool, and steps since then (the force average must have emptied too).
+
+ private:
+  std::vector<double> ring_;
+  std::size_t pos_ = 0, fill_ = 0;
+  double sum_ = 0.0;
+};
+
+// VTK frames every replay.vtk_interval_s of simulated time (when asked for).
+class VtkFrames {
+ public:
+  VtkFrames(const TwinParams& params, const detail::Geometry& g, double t_start) : p_(params.replay), cone_(params.cone),
+                                                                                   next_(t_start) {
+    on_ = p_.vtk_interval_s > 0 && !p_.vtk_dir.empty();
+    if (!on_) return;
+    std::filesystem::create_directories(p_.vtk_dir);
+    write_vtk_container(p_.vtk_dir + "/container.vtk", g.diameter_mm * 0.5e-3, g.height_mm * 1e-3);
+  }
+  void maybe_write(double t, const Simulation& sim) {
+    if (!on_ || t < next_) return;
+    char name[64];
+    std::snprintf(name, sizeof name, "%06d", frame_++);
+    write_vtk_particles(p_.vtk_dir + "/particles_" + name + ".vtk", sim);
+    write_vtk_tool(p_.vtk_dir + "/tool_" + name + ".vtk", *sim.tool(), cone_);
+    next_ = t + p_.vtk_interval_s;
+  }
+
+ private:
+  const ReplayParams& p_;
+  const common::ConeGeometry& cone_;
+  bool on_ = false;
+  int frame_ = 0;
+  double next_;
+};
+
+// Early end (replay.end_when_free_mm): extraction travel at the last step with a particle
+// on the tool, and steps since then (the force average must have emptied too).
+struct FreeToolWatch {
+  double end_when_free_mm = 0, stroke_mm = 0;
+  std::size_t window = 1;
   double last_touch_travel_mm = 0.0, travel_mm = 0.0;
   std::uint64_t free_steps = 0;
-  bool ended_free = false;
-  std::uint64_t k = 0;
-  const std::uint64_t total = static_cast<std::uint64_t>(std::ceil((t_end - t_start) / dt));
-  for (; k < total; ++k) {
-    t = t_start + static_cast<double>(k + 1) * dt;
-    const auto mp = point_at(std::min(t, t_end - 1e-12));
-    sim.set_tool(z_contact - mp.depth_mm * 1e-3, -mp.velocity_mm_s * 1e-3);
-    sim.step();
-    const double f = averaged(sim.tool_force_z());
-    if (mp.phase != common::Phase::approach) {
-      rec.set_bucket(mp.phase == common::Phase::penetration ? b_pen
-                     : mp.phase == common::Phase::hold      ? b_hold
-                                                            : b_ext);
-      rec.push({t, mp.depth_mm, f, mp.phase});
+  // After an extraction step: true when the run may end here.
+  bool done(double depth_mm, std::size_t tool_contacts) {
+    travel_mm = stroke_mm - depth_mm;
+    if (tool_contacts > 0) {
+      last_touch_travel_mm = travel_mm;
+      free_steps = 0;
+    } else {
+      ++free_steps;
     }
-    if (vtk && t >= next_vtk) write_frame(t);
-    if (mp.phase == common::Phase::extraction) {
-      travel_mm = plan.stroke_mm - mp.depth_mm;
-      if (sim.tool_contacts() > 0) {
-        last_touch_travel_mm = travel_mm;
-        free_steps = 0;
-      } else {
-        ++free_steps;
-      }
-      if (params.replay.end_when_free_mm > 0 && free_steps > window &&
-          travel_mm - last_touch_travel_mm >= params.replay.end_when_free_mm) {
-        ended_free = true;
-        break;
-      }
-    }
-    if (progress && (k & 1023) == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_report).count() >= params.replay.progress_interval_s) {
-        last_report = now;
-        Progress pr;
-        pr.seed = bed.seed;
-        pr.stage = std::string(common::to_string(mp.phase));
-        pr.sim_time_s = t;
-        pr.fraction = static_cast<double>(k) / static_cast<double>(total);
-        pr.depth_mm = mp.depth_mm;
-        pr.force_n = f;
-        pr.wall_s = std::chrono::duration<double>(now - t0).count();
-        progress(pr);
-      }
-    }
+    return end_when_free_mm > 0 && free_steps > window && travel_mm - last_touch_travel_mm >= end_when_free_mm;
   }
-  // No particle may leave the container: the run is unphysical if one did (an unstable
-  // contact or a tunnelling particle), and its forces are not to be used.
-  const double rc = g.diameter_mm * 0.5e-3;
+};
+
+// Progress reports about every replay.progress_interval_s of wall time.
+class ProgressReporter {
+ public:
+  ProgressReporter(const ProgressFn& fn, std::uint64_t seed, double interval_s, Clock::time_point t0)
+      : fn_(fn), seed_(seed), interval_s_(interval_s), t0_(t0), last_(t0) {}
+  void step(std::uint64_t k, std::uint64_t total, double t, const common::MotionPoint& mp, double f) {
+    if (!fn_ || (k & 1023) != 0) return;
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < interval_s_) return;
+    last_ = now;
+    Progress pr;
+    pr.seed = seed_;
+    pr.stage = std::string(common::to_string(mp.phase));
+    pr.sim_time_s = t;
+    pr.fraction = static_cast<double>(k) / static_cast<double>(total);
+    pr.depth_mm = mp.depth_mm;
+    pr.force_n = f;
+    pr.wall_s = std::chrono::duration<double>(now - t0_).count();
+    fn_(pr);
+  }
+
+ private:
+  const ProgressFn& fn_;
+  std::uint64_t seed_;
+  double interval_s_;
+  Clock::time_point t0_, last_;
+};
+
+// No particle may leave the container: the run is unphysical if one did (an unstable
+// contact or a tunnelling particle), and its forces are not to be used.
+void check_contained(const Particles& P, double rc, std::uint64_t seed) {
   for (std::size_t i = 0; i < P.size(); ++i) {
     const double rho = std::hypot(P.x[i], P.y[i]);
     const bool finite = std::isfinite(P.x[i]) && std::isfinite(P.y[i]) && std::isfinite(P.z[i]);
@@ -213,36 +219,75 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
                   !finite ? "non-finite position" : P.z[i] < -P.r[i] ? "below the base" : "outside the wall",
                   rho * 1e3, P.z[i] * 1e3, std::sqrt(P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i] + P.vz[i] * P.vz[i]),
                   rc * 1e3);
-    throw std::runtime_error("seed " + std::to_string(bed.seed) + ": particle " + std::to_string(i) +
+    throw std::runtime_error("seed " + std::to_string(seed) + ": particle " + std::to_string(i) +
                              " left the container during the replay" + where);
   }
+}
 
-  TwinRun run;
-  run.seed = bed.seed;
-  run.curve = rec.finish();
-  run.peaks = common::analyse(run.curve);
-  run.extraction_end_mm = ended_free ? travel_mm : plan.window_mm;
-  run.ended_when_free = ended_free;
-  run.extraction_window_mm = plan.window_mm;
-  run.dt_s = dt;
-  run.steps = sim.steps();
-  run.contact_z_mm = z_contact * 1e3;
-  run.bed = bed;
-  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// What the step loop hands back.
+struct ReplayOutcome {
+  common::Curve curve;
+  bool ended_free = false;
+  double travel_mm = 0.0;
+};
+
+// The step loop: move the tool, step, record the averaged axial force per phase.
+ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const ToolPath& path, double z_contact,
+                           const detail::Geometry& g, std::uint64_t seed, const ProgressFn& progress,
+                           Clock::time_point t0) {
+  const double dt = sim.dt_s();
+  const double t_start = path.t_start_s, t_end = path.plan.t_end_s;
+  const PhaseBuckets buckets(path, dt, params.replay.curve_max_points);
+  detail::CurveRecorder rec;
+  BoxcarMean mean(std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(params.replay.force_average_s / dt))));
+  VtkFrames vtk(params, g, t_start);
+  ProgressReporter report(progress, seed, params.replay.progress_interval_s, t0);
+  FreeToolWatch watch{params.replay.end_when_free_mm, path.plan.stroke_mm, mean.window()};
+  auto place_tool = [&](const common::MotionPoint& mp) {
+    sim.set_tool(z_contact - mp.depth_mm * 1e-3, -mp.velocity_mm_s * 1e-3);
+  };
+  place_tool(path.at(t_start));
+  vtk.maybe_write(t_start, sim);
+  ReplayOutcome out;
+  const std::uint64_t total = static_cast<std::uint64_t>(std::ceil((t_end - t_start) / dt));
+  for (std::uint64_t k = 0; k < total; ++k) {
+    const double t = t_start + static_cast<double>(k + 1) * dt;
+    const auto mp = path.at(std::min(t, t_end - 1e-12));
+    place_tool(mp);
+    sim.step();
+    const double f = mean.push(sim.tool_force_z());
+    if (mp.phase != common::Phase::approach) {
+      rec.set_bucket(buckets.of(mp.phase));
+      rec.push({t, mp.depth_mm, f, mp.phase});
+    }
+    vtk.maybe_write(t, sim);
+    if (mp.phase == common::Phase::extraction && watch.done(mp.depth_mm, sim.tool_contacts())) {
+      out.ended_free = true;
+      break;
+    }
+    report.step(k, total, t, mp, f);
+  }
+  out.travel_mm = watch.travel_mm;
+  out.curve = rec.finish();
+  return out;
+}
+
+std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinParams& params,
+                              const common::TestMethod& method, std::uint64_t list_builds) {
   json j;
   j["kind"] = "dem_twin_run";
   j["seed"] = bed.seed;
   j["build_id"] = std::string(common::build_id());
   j["version"] = std::string(common::version());
-  j["method"] = json::parse(common::to_json(method_in));
+  j["method"] = json::parse(common::to_json(method));
   j["extraction_speedup"] = params.replay.extraction_speedup;
-  j["extraction_window_mm"] = plan.window_mm;
-  j["ended_when_free"] = ended_free;
+  j["extraction_window_mm"] = run.extraction_window_mm;
+  j["ended_when_free"] = run.ended_when_free;
   j["extraction_end_mm"] = run.extraction_end_mm;
   j["force_average_s"] = params.replay.force_average_s;
-  j["dt_s"] = dt;
+  j["dt_s"] = run.dt_s;
   j["steps"] = run.steps;
-  j["neighbour_list_builds"] = sim.list_builds();
+  j["neighbour_list_builds"] = list_builds;
   j["contact_tip_z_mm"] = run.contact_z_mm;
   j["wall_s"] = run.wall_s;
   j["bed_wall_s"] = bed.wall_s;
@@ -253,7 +298,45 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   j["bed"] = json::parse(bed.metadata_json);
   j["bed"].erase("params");
   j["params"] = json::parse(params.to_json());
-  run.metadata_json = j.dump();
+  return j.dump();
+}
+}  // namespace
+
+TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestMethod& method,
+                   ProgressFn progress) {
+  validate(params);
+  if (!bed.state) throw std::invalid_argument("run_on_bed: the bed has no state (use settle_bed)");
+  check_bed_params(bed, params);
+  const auto t0 = Clock::now();
+  const common::MotionProfile profile(method);
+  const ExtractionPlan plan = plan_extraction(method, profile, params.replay);
+
+  const detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
+  double rmin = std::numeric_limits<double>::infinity();
+  for (double r : bed.state->p.r) rmin = std::min(rmin, r);
+  const double dt = detail::time_step_s(params, bed.particle_density_kg_m3, rmin);
+  Simulation sim(detail::sim_config(params, g, dt, true));
+  sim.load(*bed.state);
+  const double z_contact = first_touch_tip_z(sim);
+
+  const double v_pen = method.penetration_speed_mm_min / 60.0;  // mm/s
+  const ToolPath path{profile, plan, v_pen, -params.replay.approach_gap_mm / v_pen};
+  ReplayOutcome o = replay_steps(sim, params, path, z_contact, g, bed.seed, progress, t0);
+  check_contained(sim.particles(), g.diameter_mm * 0.5e-3, bed.seed);
+
+  TwinRun run;
+  run.seed = bed.seed;
+  run.curve = std::move(o.curve);
+  run.peaks = common::analyse(run.curve);
+  run.extraction_end_mm = o.ended_free ? o.travel_mm : plan.window_mm;
+  run.ended_when_free = o.ended_free;
+  run.extraction_window_mm = plan.window_mm;
+  run.dt_s = dt;
+  run.steps = sim.steps();
+  run.contact_z_mm = z_contact * 1e3;
+  run.bed = bed;
+  run.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  run.metadata_json = run_metadata_json(run, bed, params, method, sim.list_builds());
   return run;
 }
 

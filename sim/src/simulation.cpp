@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <variant>
 
 #include "contact_kernel.hpp"
 
@@ -206,51 +207,44 @@ void Simulation::build_list() {
   pairs_.swap(pairs_tmp_);
 }
 
-namespace {
-// Per-contact constants that depend only on the two bodies (radii, masses) and the family.
-inline void pair_constants(detail::ContactInput& c, const ContactLaw& L, double r_star, double m_star) {
-  c.r_star = r_star;
-  c.m_star = m_star;
-  c.sqrt_r = std::sqrt(r_star);
-  c.k1 = 4.0 / 3.0 * c.e_star * c.sqrt_r;
-  c.kt0 = L.model == NormalModel::eepa ? L.kt_multiplier * L.n * c.k1 : 8.0 * c.g_star * c.sqrt_r;
-  c.sqrt_mk1 = std::sqrt(m_star * c.k1);
-  c.sqrt_mkt0 = std::sqrt(m_star * c.kt0);
-}
-}  // namespace
-
 void Simulation::compute_forces() {
+  clear_forces();
+  std::visit([&](const auto& pp) { pair_forces(pp); }, law_pp_);
+  std::visit([&](const auto& pc, const auto& pt) { surface_forces(pc, pt); }, law_pc_, law_pt_);
+}
+
+// Gravity only; the contacts add to it.
+void Simulation::clear_forces() {
   const std::size_t n = p_.size();
-  const double g = cfg_.gravity_m_s2, dt = cfg_.dt_s;
+  const double g = cfg_.gravity_m_s2;
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.fx[i] = 0.0; p_.fy[i] = 0.0; p_.fz[i] = -g * p_.m[i];
+    p_.tx[i] = p_.ty[i] = p_.tz[i] = 0.0;
+  }
+}
+
+// Particle–particle contacts of the pair list; a separated pair drops its history.
+template <class Model>
+void Simulation::pair_forces(const Model& model) {
+  const std::size_t n = p_.size();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict fz = p_.fz.data();
   double* __restrict tx = p_.tx.data();
   double* __restrict ty = p_.ty.data();
   double* __restrict tz = p_.tz.data();
-  const double* x = p_.x.data();
-  const double* y = p_.y.data();
-  const double* z = p_.z.data();
-  const double* vx = p_.vx.data();
-  const double* vy = p_.vy.data();
-  const double* vz = p_.vz.data();
-  const double* wx = p_.wx.data();
-  const double* wy = p_.wy.data();
-  const double* wz = p_.wz.data();
+  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
+  const double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
+  const double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
   const double* r = p_.r.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    fx[i] = 0.0; fy[i] = 0.0; fz[i] = -g * p_.m[i];
-    tx[i] = ty[i] = tz[i] = 0.0;
-  }
-  detail::ContactInput c;
+  detail::ContactInput c{};  // zeroed: every field used is set below (silences -Wmaybe-uninitialized)
   detail::ContactOutput o;
-  c.dt = dt;
-  // --- particle–particle
+  c.dt = cfg_.dt_s;
   c.e_star = estar_pp_;
   c.g_star = gstar_pp_;
   // Monodisperse beds (the default): the pair constants are the same for every contact.
   const bool mono = uniform_;
-  if (mono && n > 0) pair_constants(c, law_pp_, 0.5 * r[0], 0.5 * p_.m[0]);
+  if (mono && n > 0) detail::pair_constants(c, model, 0.5 * r[0], 0.5 * p_.m[0]);
   for (auto& e : pairs_) {
     const std::uint32_t i = e.i, j = e.j;
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
@@ -275,58 +269,75 @@ void Simulation::compute_forces() {
     c.vrz = vz[i] - li * az - vz[j] - lj * bz;
     c.wrx = wx[i] - wx[j]; c.wry = wy[i] - wy[j]; c.wrz = wz[i] - wz[j];
     c.ri = r[i]; c.rj = r[j];
-    if (!mono) pair_constants(c, law_pp_, r[i] * r[j] / rs, p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]));
+    if (!mono) detail::pair_constants(c, model, r[i] * r[j] / rs, p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]));
     c.inv_ii = p_.inv_i[i]; c.inv_ij = p_.inv_i[j];
-    detail::evaluate_contact(law_pp_, c, e.h, o);
+    detail::evaluate_contact(model, c, e.h, o);
     fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;
     fx[j] -= o.fx; fy[j] -= o.fy; fz[j] -= o.fz;
     // torque = l × Ft: i: (−li n) × Ft, j: (lj n) × (−Ft) = −lj n × Ft
     const double nxf = c.ny * o.tfz - c.nz * o.tfy, nyf = c.nz * o.tfx - c.nx * o.tfz,
                  nzf = c.nx * o.tfy - c.ny * o.tfx;
-    tx[i] += -li * nxf + o.mrx; ty[i] += -li * nyf + o.mry; tz[i] += -li * nzf + o.mrz;
-    tx[j] += -lj * nxf + o.mjx; ty[j] += -lj * nyf + o.mjy; tz[j] += -lj * nzf + o.mjz;
+    tx[i] += -li * nxf + o.roll.mrx; ty[i] += -li * nyf + o.roll.mry; tz[i] += -li * nzf + o.roll.mrz;
+    tx[j] += -lj * nxf + o.roll.mjx; ty[j] += -lj * nyf + o.roll.mjy; tz[j] += -lj * nzf + o.roll.mjz;
   }
-  // --- particle–surface contacts: R* = R, m* = m, E*, G* of soil and steel
+}
+
+// One particle against a surface moving at (svx, svy, svz): R* = R, m* = m (constants `k`
+// when the bed is monodisperse), E*, G* of soil and steel already in `c`.
+template <class Model>
+[[gnu::always_inline]] inline void Simulation::surface_contact(std::size_t i, const Model& model,
+                                                               const detail::ContactInput& k, detail::ContactInput& c,
+                                                               ContactHistory& h, double nx, double ny, double nz,
+                                                               double delta, double svx, double svy, double svz) {
+  const double* r = p_.r.data();
+  const double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
+  c.nx = nx; c.ny = ny; c.nz = nz;
+  c.delta = delta;
+  const double li = r[i] - delta;
+  const double ax = wy[i] * nz - wz[i] * ny, ay = wz[i] * nx - wx[i] * nz, az = wx[i] * ny - wy[i] * nx;
+  c.vrx = p_.vx[i] - li * ax - svx;
+  c.vry = p_.vy[i] - li * ay - svy;
+  c.vrz = p_.vz[i] - li * az - svz;
+  c.wrx = wx[i]; c.wry = wy[i]; c.wrz = wz[i];
+  c.ri = r[i];
+  if (uniform_) {
+    c.r_star = k.r_star; c.m_star = k.m_star; c.sqrt_r = k.sqrt_r; c.k1 = k.k1; c.kt0 = k.kt0;
+    c.sqrt_mk1 = k.sqrt_mk1; c.sqrt_mkt0 = k.sqrt_mkt0;
+  } else {
+    detail::pair_constants(c, model, r[i], p_.m[i]);
+  }
+  c.inv_ii = p_.inv_i[i];
+  detail::ContactOutput o;
+  detail::evaluate_contact(model, c, h, o);
+  p_.fx[i] += o.fx; p_.fy[i] += o.fy; p_.fz[i] += o.fz;
+  const double nxf = ny * o.tfz - nz * o.tfy, nyf = nz * o.tfx - nx * o.tfz, nzf = nx * o.tfy - ny * o.tfx;
+  p_.tx[i] += -li * nxf + o.roll.mrx; p_.ty[i] += -li * nyf + o.roll.mry; p_.tz[i] += -li * nzf + o.roll.mrz;
+}
+
+// Base, wall (family particle_container) and tool (particle_tool), particle by particle;
+// the tool's axial reaction and contact count are summed on the way.
+template <class ContainerModel, class ToolModel>
+void Simulation::surface_forces(const ContainerModel& pc, const ToolModel& pt) {
+  const std::size_t n = p_.size();
+  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data(), *r = p_.r.data();
+  detail::ContactInput c{};  // zeroed: every field used is set below (silences -Wmaybe-uninitialized)
+  c.dt = cfg_.dt_s;
   c.e_star = estar_pw_;
   c.g_star = gstar_pw_;
   c.rj = 0.0;
   c.inv_ij = 0.0;
   // Surface constants per family (R* = R, m* = m): cached for monodisperse beds.
-  detail::ContactInput cpc = c, cpt = c;
-  if (mono && n > 0) {
-    pair_constants(cpc, law_pc_, r[0], p_.m[0]);
-    pair_constants(cpt, law_pt_, r[0], p_.m[0]);
+  detail::ContactInput kpc = c, kpt = c;
+  if (uniform_ && n > 0) {
+    detail::pair_constants(kpc, pc, r[0], p_.m[0]);
+    detail::pair_constants(kpt, pt, r[0], p_.m[0]);
   }
-  auto surface = [&](std::size_t i, const ContactLaw& L, ContactHistory& h, double nx, double ny,
-                     double nz, double delta, double svx, double svy, double svz) {
-    c.nx = nx; c.ny = ny; c.nz = nz;
-    c.delta = delta;
-    const double li = r[i] - delta;
-    const double ax = wy[i] * nz - wz[i] * ny, ay = wz[i] * nx - wx[i] * nz, az = wx[i] * ny - wy[i] * nx;
-    c.vrx = vx[i] - li * ax - svx;
-    c.vry = vy[i] - li * ay - svy;
-    c.vrz = vz[i] - li * az - svz;
-    c.wrx = wx[i]; c.wry = wy[i]; c.wrz = wz[i];
-    c.ri = r[i];
-    const detail::ContactInput& k = &L == &law_pt_ ? cpt : cpc;
-    if (mono) {
-      c.r_star = k.r_star; c.m_star = k.m_star; c.sqrt_r = k.sqrt_r; c.k1 = k.k1; c.kt0 = k.kt0;
-      c.sqrt_mk1 = k.sqrt_mk1; c.sqrt_mkt0 = k.sqrt_mkt0;
-    } else {
-      pair_constants(c, L, r[i], p_.m[i]);
-    }
-    c.inv_ii = p_.inv_i[i];
-    detail::evaluate_contact(L, c, h, o);
-    fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;
-    const double nxf = ny * o.tfz - nz * o.tfy, nyf = nz * o.tfx - nx * o.tfz, nzf = nx * o.tfy - ny * o.tfx;
-    tx[i] += -li * nxf + o.mrx; ty[i] += -li * nyf + o.mry; tz[i] += -li * nzf + o.mrz;
-  };
   const double rw = cfg_.wall_radius_m;
   tool_fz_ = 0.0;
   std::size_t tool_contacts = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (cfg_.base) {
-      if (z[i] < r[i]) surface(i, law_pc_, base_h_[i], 0.0, 0.0, 1.0, r[i] - z[i], 0.0, 0.0, 0.0);
+      if (z[i] < r[i]) surface_contact(i, pc, kpc, c, base_h_[i], 0.0, 0.0, 1.0, r[i] - z[i], 0.0, 0.0, 0.0);
       else base_h_[i].active = false;
     }
     if (rw > 0.0) {
@@ -335,7 +346,7 @@ void Simulation::compute_forces() {
       if (rho2 > lim * lim && rho2 > 0.0) {
         const double rho = std::sqrt(rho2);
         const double inv = 1.0 / rho;
-        surface(i, law_pc_, wall_h_[i], -x[i] * inv, -y[i] * inv, 0.0, r[i] - (rw - rho), 0.0, 0.0, 0.0);
+        surface_contact(i, pc, kpc, c, wall_h_[i], -x[i] * inv, -y[i] * inv, 0.0, r[i] - (rw - rho), 0.0, 0.0, 0.0);
       } else {
         wall_h_[i].active = false;
       }
@@ -345,9 +356,9 @@ void Simulation::compute_forces() {
       if (tool_->may_touch(x[i], y[i], z[i], r[i])) {
         const SurfacePoint s = tool_->closest(x[i], y[i], z[i]);
         if (s.dist_m < r[i]) {
-          const double f0z = fz[i];
-          surface(i, law_pt_, tool_h_[i], s.nx, s.ny, s.nz, r[i] - s.dist_m, 0.0, 0.0, tool_vz_);
-          tool_fz_ -= fz[i] - f0z;  // reaction on the tool
+          const double f0z = p_.fz[i];
+          surface_contact(i, pt, kpt, c, tool_h_[i], s.nx, s.ny, s.nz, r[i] - s.dist_m, 0.0, 0.0, tool_vz_);
+          tool_fz_ -= p_.fz[i] - f0z;  // reaction on the tool
           touching = true;
           ++tool_contacts;
         }
@@ -418,7 +429,7 @@ void Simulation::sort_spatially() {
     std::uint32_t a = rank[e.i], b = rank[e.j];
     if (a > b) {  // the history is symmetric except the shear spring direction (i relative to j)
       std::swap(a, b);
-      e.h.sx = -e.h.sx; e.h.sy = -e.h.sy; e.h.sz = -e.h.sz;
+      e.h.shear.sx = -e.h.shear.sx; e.h.shear.sy = -e.h.shear.sy; e.h.shear.sz = -e.h.shear.sz;
     }
     e.i = a;
     e.j = b;

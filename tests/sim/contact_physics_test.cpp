@@ -23,7 +23,7 @@ SimConfig config(NormalModel model, double e, double dgamma = 0.0, double f0 = 0
   }
   c.base = false;
   c.gravity_m_s2 = 0.0;
-  // 20 % of the Rayleigh step (DESIGN.md)
+  // 20 % of the Rayleigh step (paper §2.6)
   c.dt_s = 0.2 * rayleigh_time_step_s(kR, kRho, c.soil.shear_modulus_pa, c.soil.poisson);
   return c;
 }
@@ -68,7 +68,7 @@ TEST(Hertz, MaximumOverlapAndContactTimeMatchTheClosedForm) {
 }
 
 TEST(Restitution, HeadOnCollisionGivesTheRequestedCoefficient) {
-  // ±3 % (issue 2), at the production time step (20 % Rayleigh, ~15 steps per contact at
+  // ±3 %, at the production time step (20 % Rayleigh, ~15 steps per contact at
   // 0.5 m/s), without adhesion: the values of Tables 6 and 7.
   for (double e : {0.45, 0.40, 0.35, 0.30}) {
     const Collision r = head_on(config(NormalModel::eepa, e), 0.5);

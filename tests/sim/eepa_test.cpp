@@ -1,4 +1,5 @@
-// The EEPA spring against DESIGN.md's branch equations, evaluated independently here.
+// The EEPA normal law (contact/eepa_normal.hpp) against its branch equations (Thakur et
+// al. 2014; paper §2.4 eqs. 1–3), evaluated independently here.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +18,10 @@ ContactParams eepa(double dgamma, double f0) {
   return c;
 }
 
+EepaForce spring(const contact::EepaNormal& L, double k1, double ri, double rj, double d, EepaState& st) {
+  return L.force(k1, ri, rj, d, std::sqrt(d), st);
+}
+
 constexpr double kTol = 1e-12;  // relative: the same formulas, different evaluation order
 
 TEST(Eepa, ContactRadiusIsTheLensOfTheUndeformedBodies) {
@@ -28,14 +33,14 @@ TEST(Eepa, ContactRadiusIsTheLensOfTheUndeformedBodies) {
 
 TEST(Eepa, CycleFollowsTheBranchEquations) {
   const ContactParams c = eepa(0.5, -0.05);
-  const ContactLaw L = make_law(c, "test");
+  const contact::EepaNormal L(c, "test");
   const double R = 5e-3, k1 = hertz_k1(1.5e7, R / 2), k2 = k1 / (1 - 0.75), n = 1.5, X = 5;
   EXPECT_NEAR(L.k2_over_k1, 4.0, 1e-15);
   EepaState st;
   // Loading: f0 + k1 δ^n, δp = λp^(1/n) δ.
   double dmax = 0;
   for (double d = 1e-6; d <= 2e-4; d += 1e-6) {
-    const auto f = eepa_spring(L, k1, R, R, d, st);
+    const auto f = spring(L, k1, R, R, d, st);
     EXPECT_NEAR(f.force_n, -0.05 + k1 * std::pow(d, n), kTol * k1 * std::pow(d, n) + 1e-15);
     EXPECT_EQ(st.branch, EepaBranch::loading);
     dmax = d;
@@ -52,7 +57,7 @@ TEST(Eepa, CycleFollowsTheBranchEquations) {
   double d = dmax;
   double last_adh_d = 0;
   for (; d > 0.2 * dmin; d -= 2e-7) {
-    const auto f = eepa_spring(L, k1, R, R, d, st);
+    const auto f = spring(L, k1, R, R, d, st);
     const double unload = -0.05 + k2 * (std::pow(d, n) - std::pow(dp, n));
     const double adhesive = -0.05 - kadh * std::pow(d, X);
     if (d > dmin * (1 + 1e-9)) {
@@ -73,7 +78,7 @@ TEST(Eepa, CycleFollowsTheBranchEquations) {
   const double d_prev = st.delta_prev;
   const double f_before = -0.05 - kadh * std::pow(d_prev, X);
   const double d_up = d_prev + 1e-7;
-  const auto f = eepa_spring(L, k1, R, R, d_up, st);
+  const auto f = spring(L, k1, R, R, d_up, st);
   const double dp_new = std::pow(std::pow(d_up, n) + kadh / k2 * std::pow(d_up, X), 1 / n);
   EXPECT_NEAR(st.delta_p, dp_new, 1e-15);
   EXPECT_NEAR(f.force_n, -0.05 - kadh * std::pow(d_up, X), 1e-12);
@@ -81,9 +86,9 @@ TEST(Eepa, CycleFollowsTheBranchEquations) {
   EXPECT_EQ(st.branch, EepaBranch::unloading);
   (void)last_adh_d;
   // ... and further reloading goes up the k2 line, then joins the loading curve.
-  const auto g = eepa_spring(L, k1, R, R, d_up + 1e-6, st);
+  const auto g = spring(L, k1, R, R, d_up + 1e-6, st);
   EXPECT_NEAR(g.force_n, -0.05 + k2 * (std::pow(d_up + 1e-6, n) - std::pow(dp_new, n)), 1e-12);
-  const auto h = eepa_spring(L, k1, R, R, 3e-4, st);
+  const auto h = spring(L, k1, R, R, 3e-4, st);
   EXPECT_EQ(st.branch, EepaBranch::loading);
   EXPECT_NEAR(h.force_n, -0.05 + k1 * std::pow(3e-4, n), 1e-9);
 }
@@ -96,7 +101,7 @@ TEST(Eepa, CycleFollowsTheBranchEquations) {
 // between the most tensile value the contact can carry, f0 − (3/2)πΔγa(δp), and loading.
 TEST(Eepa, ReloadingPastDeltaMinInOneStepKeepsTheForceBounded) {
   const double dg = 0.5, f0 = -0.05, R = 5e-3, n = 1.5;
-  const ContactLaw L = make_law(eepa(dg, f0), "test");
+  const contact::EepaNormal L(eepa(dg, f0), "test");
   const double k1 = hertz_k1(1.5e7, R / 2), k2 = k1 / (1 - 0.75);
   // The loading overlap whose δp has the smallest positive δ_min (scan; closed forms above).
   auto dmin_of = [&](double dmax) {
@@ -114,15 +119,15 @@ TEST(Eepa, ReloadingPastDeltaMinInOneStepKeepsTheForceBounded) {
   const double dmin = dmin_of(dmax);
   ASSERT_LT(dmin, 0.05 * dmax) << "scan did not find a light contact";
   EepaState st;
-  eepa_spring(L, k1, R, R, dmax, st);                  // loading
+  spring(L, k1, R, R, dmax, st);                  // loading
   const double dp = st.delta_p;
-  const auto on_branch = eepa_spring(L, k1, R, R, 0.5 * dmin, st);  // unload onto the adhesive branch
+  const auto on_branch = spring(L, k1, R, R, 0.5 * dmin, st);  // unload onto the adhesive branch
   ASSERT_EQ(st.branch, EepaBranch::adhesive);
   const double most_tensile = f0 - (on_branch.pull_off_n + f0);     // f0 − (3/2)πΔγa(δp)
   // One step of reloading to 20 δ_min (still below δp: unloading territory).
   const double d = 20 * dmin;
   ASSERT_LT(std::pow(d, n), std::pow(dp, n));
-  const auto f = eepa_spring(L, k1, R, R, d, st);
+  const auto f = spring(L, k1, R, R, d, st);
   EXPECT_LE(st.delta_p, dp * (1 + 1e-12)) << "reloading must not raise the plastic overlap";
   EXPECT_GE(f.force_n, most_tensile - 1e-12);
   EXPECT_LE(f.force_n, f0 + k1 * std::pow(d, n));
@@ -131,12 +136,12 @@ TEST(Eepa, ReloadingPastDeltaMinInOneStepKeepsTheForceBounded) {
 }
 
 TEST(Eepa, WithoutSurfaceEnergyTheTensionIsF0Only) {
-  const ContactLaw L = make_law(eepa(0.0, -0.02), "test");
+  const contact::EepaNormal L(eepa(0.0, -0.02), "test");
   const double R = 5e-3, k1 = hertz_k1(1.5e7, R);
   EepaState st;
-  for (double d = 1e-6; d <= 1e-4; d += 1e-6) eepa_spring(L, k1, R, 0.0, d, st);
+  for (double d = 1e-6; d <= 1e-4; d += 1e-6) spring(L, k1, R, 0.0, d, st);
   for (double d = 1e-4; d > 0; d -= 1e-6) {
-    const auto f = eepa_spring(L, k1, R, 0.0, d, st);
+    const auto f = spring(L, k1, R, 0.0, d, st);
     EXPECT_GE(f.force_n, -0.02 - 1e-12) << d;
   }
 }

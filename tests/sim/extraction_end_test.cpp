@@ -1,4 +1,4 @@
-// How the replay's extraction may end before the contact point (issue 3: real-speed
+// How the replay's extraction may end before the contact point (real-speed
 // calibration must be affordable), and what that does to the recorded peaks:
 // - replay.end_when_free_mm: once no particle has touched the tool for that much travel the
 //   tool force is exactly zero and stays so; the peaks must be bit-identical to a full run.

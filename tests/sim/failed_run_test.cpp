@@ -1,4 +1,4 @@
-// A replay that fails on one bed must not take the other beds' runs with it (issue 3: one
+// A replay that fails on one bed must not take the other beds' runs with it (one
 // unstable bed ended a ten-seed calibration after 10 of 12 conditions). try_run_on_beds
 // returns the completed runs, identical to running those beds alone, and the failed one
 // with its seed and what happened; a parameter error still throws for every bed.

@@ -79,7 +79,7 @@ TEST(Params, ErrorsNameTheKeyOrLine) {
 
 TEST(Params, RayleighStepOfTheBenchmarkReference) {
   // G = 1e7 Pa, ρ ≈ 2700 kg/m³, R = 5 mm, ν = 0.32: 20 % of the Rayleigh step is the
-  // 5.56e-5 s of the LIGGGHTS reference run (issue 2).
+  // 5.56e-5 s of the LIGGGHTS 3.8.0 reference run (bench_sim's reference bed).
   EXPECT_NEAR(0.2 * rayleigh_time_step_s(5e-3, 2702, 1e7, 0.32), 5.56e-5, 0.01e-5);
 }
 

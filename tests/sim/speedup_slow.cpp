@@ -1,5 +1,5 @@
 // The opt-in quasi-static extraction speed-up (replay.extraction_speedup) must leave the
-// adhesion peak within 2 % of the real-speed (5 mm/min) one (issue 2). Same bed, same seed.
+// adhesion peak within 2 % of the real-speed (5 mm/min) one. Same bed, same seed.
 // It does not (measured with the 10 ms force average: −12.4 % at ×2, +4.2 % at ×4; raw force: −12.9 %, +3.1 %), so the
 // speed-up is refused by validate() unless replay.allow_unvalidated_speedup is set, and this
 // test is disabled: run it with --gtest_also_run_disabled_tests after changing the replay.

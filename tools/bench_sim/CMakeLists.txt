@@ -1,4 +1,4 @@
-# bench_sim: speed figures of the DEM twin (issue 2). Prints, never asserts.
+# bench_sim: speed figures of the DEM twin. Prints, never asserts.
 if(TARGET rig_sim)
   add_executable(bench_sim main.cpp)
   target_include_directories(bench_sim PRIVATE ${CMAKE_SOURCE_DIR}/sim/src)
@@ -6,7 +6,7 @@ if(TARGET rig_sim)
 endif()
 
 # bench_extraction_window: the adhesion peak over the first X mm of the extraction vs the
-# whole stroke, at real speed over seeds (issue 3; sim/README.md "Extraction window").
+# whole stroke, at real speed over seeds (the justification of replay.extraction_window_mm).
 if(TARGET rig_sim)
   add_executable(bench_extraction_window window_study.cpp)
   target_link_libraries(bench_extraction_window PRIVATE rig::sim rig::common CLI11::CLI11)

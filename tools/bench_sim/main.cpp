@@ -1,6 +1,6 @@
 // bench_sim — particle-steps per second of the DEM twin for settling and penetration on the
 // default bed (one thread), the wall time of a full replay, peak memory, and the scaling
-// check (10× larger bed ≤ 11× slower per step). Reference (issue 2): LIGGGHTS 3.8.0, one
+// check (10× larger bed ≤ 11× slower per step). Reference: LIGGGHTS 3.8.0, one
 // core, G = 1e7 Pa, dt = 5.56e-5 s, 215 spheres: 4.5 M particle-steps/s in penetration.
 // The machine is shared: every rate is the median of --repeat runs.
 #include <sys/resource.h>

@@ -1,5 +1,5 @@
 // bench_extraction_window — what ending the replay's extraction early does to the twin's
-// adhesion peak, measured over seeds at the real extraction speed (issue 3).
+// adhesion peak, measured over seeds at the real extraction speed.
 //
 // Every seed is replayed once over the whole stroke at 5 mm/min (ending only when no
 // particle touches the tool any more, which is exact: tests/sim/extraction_end_test.cpp).

@@ -1,4 +1,4 @@
-// rig sim params|contact|bed|run: the DEM twin from the command line (issue 2).
+// rig sim params|contact|bed|run: the DEM twin from the command line.
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numbers>
 #include <sstream>
+#include <variant>
 
 #include "command_registry.hpp"
 #include "rig/common/method.hpp"
@@ -84,6 +85,58 @@ void write_file(const std::string& path, const std::string& text) {
   f << text;
 }
 
+// Drives one contact's normal law through `cycles` load–unload legs to max_overlap_m (each
+// cycle reloads from half the plastic overlap to a larger overlap, the last one ends past
+// separation) and prints force against overlap (CSV). rj <= 0: a wall.
+struct ContactDrive {
+  double max_overlap_m = 0.3e-3;
+  int points_per_leg = 200, cycles = 1;
+};
+
+const char* branch_name(const rig::sim::contact::EepaNormal&, const rig::sim::EepaState& st) {
+  return st.branch == rig::sim::EepaBranch::loading     ? "loading"
+         : st.branch == rig::sim::EepaBranch::unloading ? "unloading"
+                                                        : "adhesive";
+}
+const char* branch_name(const rig::sim::contact::HertzNormal&, const rig::sim::EepaState&) { return "hertz"; }
+
+void print_law_header(const rig::sim::contact::EepaNormal& law, const std::string& family, double k1) {
+  std::cout << "# " << family << ": k1 = " << k1 << " N/m^" << law.n << ", k2 = " << k1 * law.k2_over_k1
+            << ", f0 = " << law.f0_n << " N, surface energy = " << law.surface_energy << " J/m^2\n";
+}
+void print_law_header(const rig::sim::contact::HertzNormal&, const std::string& family, double k1) {
+  std::cout << "# " << family << ": k1 = " << k1 << " N/m^" << 1.5 << ", k2 = " << k1 * 1.0 << ", f0 = " << 0.0
+            << " N, surface energy = " << 0.0 << " J/m^2\n";
+}
+
+template <class Normal>
+void print_contact_curve(const Normal& law, const std::string& family, double k1, double r, double rj,
+                         const ContactDrive& drive) {
+  rig::sim::EepaState st;
+  print_law_header(law, family, k1);
+  std::cout << "overlap_mm,force_n,branch,plastic_overlap_mm\n";
+  auto emit = [&](double d) {
+    double f = 0;
+    const char* br = "separated";
+    if (d <= 0) {
+      st = {};
+    } else {
+      f = law.force(k1, r, rj, d, std::sqrt(d), st).force_n;
+      br = branch_name(law, st);
+    }
+    std::printf("%.9g,%.9g,%s,%.9g\n", d * 1e3, f, br, st.delta_p * 1e3);
+  };
+  const double dmax = drive.max_overlap_m;
+  const int legs = drive.points_per_leg, cycles = drive.cycles;
+  for (int cyc = 0; cyc < cycles; ++cyc) {
+    const double top = dmax * (cyc + 1) / cycles;
+    const double from = cyc == 0 ? 0.0 : st.delta_p * 0.5;
+    for (int k = 1; k <= legs; ++k) emit(from + (top - from) * k / legs);
+    const double bottom = cyc + 1 == cycles ? -0.02 * dmax : st.delta_p * 0.5;
+    for (int k = 1; k <= legs; ++k) emit(top + (bottom - top) * k / legs);
+  }
+}
+
 void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
   auto* sim = app.add_subcommand("sim", "DEM twin: parameters, single contacts, beds, replays");
   sim->require_subcommand(1);
@@ -124,43 +177,15 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
                                           : family == "particle_tool"
                                               ? p.particle_tool
                                               : throw std::invalid_argument("--pair: unknown family '" + family + "'");
+      const ContactDrive drive{max_overlap_mm * 1e-3, steps_per_leg, cycles};
       const bool wall = family != "particle_particle";
-      const auto law = rig::sim::make_law(cp, family);
       const double r = radius_mm * 1e-3;
-      const double r_star = wall ? r : r / 2;
       const double e_star = wall ? rig::sim::effective_youngs_pa(p.soil, p.steel)
                                  : rig::sim::effective_youngs_pa(p.soil, p.soil);
-      const double k1 = rig::sim::hertz_k1(e_star, r_star);
-      rig::sim::EepaState st;
-      std::cout << "# " << family << ": k1 = " << k1 << " N/m^" << law.n << ", k2 = " << k1 * law.k2_over_k1
-                << ", f0 = " << law.f0_n << " N, surface energy = " << law.surface_energy << " J/m^2\n";
-      std::cout << "overlap_mm,force_n,branch,plastic_overlap_mm\n";
-      auto emit = [&](double d) {
-        double f;
-        const char* br;
-        if (d <= 0) {
-          f = 0;
-          br = "separated";
-          st = {};
-        } else if (law.model == rig::sim::NormalModel::eepa) {
-          f = rig::sim::eepa_spring(law, k1, r, wall ? 0.0 : r, d, st).force_n;
-          br = st.branch == rig::sim::EepaBranch::loading     ? "loading"
-               : st.branch == rig::sim::EepaBranch::unloading ? "unloading"
-                                                              : "adhesive";
-        } else {
-          f = k1 * d * std::sqrt(d);
-          br = "hertz";
-        }
-        std::printf("%.9g,%.9g,%s,%.9g\n", d * 1e3, f, br, st.delta_p * 1e3);
-      };
-      const double dmax = max_overlap_mm * 1e-3;
-      for (int cyc = 0; cyc < cycles; ++cyc) {
-        const double top = dmax * (cyc + 1) / cycles;
-        const double from = cyc == 0 ? 0.0 : st.delta_p * 0.5;
-        for (int k = 1; k <= steps_per_leg; ++k) emit(from + (top - from) * k / steps_per_leg);
-        const double bottom = cyc + 1 == cycles ? -0.02 * dmax : st.delta_p * 0.5;
-        for (int k = 1; k <= steps_per_leg; ++k) emit(top + (bottom - top) * k / steps_per_leg);
-      }
+      const double k1 = rig::sim::hertz_k1(e_star, wall ? r : r / 2);
+      // The family's normal law, the very type the simulation's kernel evaluates.
+      std::visit([&](const auto& model) { print_contact_curve(model.normal, family, k1, r, wall ? 0.0 : r, drive); },
+                 rig::sim::make_law(cp, family));
     });
   }
 

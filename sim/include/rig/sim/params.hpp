@@ -1,5 +1,5 @@
 #pragma once
-// Every parameter of the DEM twin (paper §2.4–2.6, Tables 4–7; DESIGN.md "The DEM twin").
+// Every parameter of the DEM twin (paper §2.4–2.6, Tables 4–7).
 // SI units inside; names carry the unit. Each default says where it comes from.
 #include <cstdint>
 #include <string>
@@ -12,7 +12,7 @@ namespace rig::sim {
 
 // Which normal law a contact family uses.
 enum class NormalModel {
-  eepa,          // Edinburgh Elasto-Plastic Adhesion (Thakur et al. 2014), DESIGN.md branches
+  eepa,          // Edinburgh Elasto-Plastic Adhesion (Thakur et al. 2014; contact/eepa_normal.hpp)
   hertz_mindlin  // Hertz normal + Mindlin no-slip tangential, no adhesion (cross-checks)
 };
 
@@ -20,7 +20,7 @@ enum class NormalModel {
 enum class DampingMode {
   // Default. The damping is solved (once, numerically, on the scale-free contact ODE) so
   // that the complete adhesion-free normal law — plastic hysteresis included — gives e in a
-  // free head-on collision. This is the "restitution it is asked for" of DESIGN.md.
+  // free head-on collision. The contact then rebounds with the restitution of Tables 6/7.
   total,
   // The damping alone would give e on an elastic Hertz contact (EDEM-like); EEPA plasticity
   // then dissipates on top, so a free EEPA collision rebounds below e.
@@ -80,7 +80,7 @@ struct BedParams {
 struct ReplayParams {
   // Opt-in quasi-static speed-up of the extraction (1 = real speed, the default). A factor
   // s multiplies the extraction speed. It is NOT quasi-static on these beds: at ×100 the
-  // seed-mean adhesion peak is about 1.7× the real-speed one (sim/README.md), and the slow
+  // seed-mean adhesion peak was about 1.7× the real-speed one, and the slow
   // test (tests/sim/speedup_slow.cpp) finds −12 % at ×2 and +4 % at ×4 on a small bed.
   // validate() refuses a speed-up unless allow_unvalidated_speedup is set (quick tests).
   double extraction_speedup = 1.0;
@@ -89,12 +89,12 @@ struct ReplayParams {
   // contact point). The adhesion peak comes early in the pull-out (Fig. 7; in the twin at
   // 5 mm/min within the first 1.6–3.5 mm): a window keeps the real speed and cuts the cost
   // of a run about sixfold. Its effect on the peak is measured, not assumed:
-  // `bench_sim --window-study` (sim/README.md "Extraction window").
+  // `bench_extraction_window` (tools/bench_sim/window_study.cpp).
   double extraction_window_mm = 0.0;
   // End the extraction once no particle has touched the tool over this much extraction
   // travel (0: always run back to the contact point). With no particle on it the tool
   // force is exactly zero and the tool only moves away from the bed, so the peaks and the
-  // extraction work do not change (tests/sim/early_end_test.cpp compares with full runs);
+  // extraction work do not change (tests/sim/extraction_end_test.cpp compares with full runs);
   // the simulated curve then ends there instead of at the contact point.
   double end_when_free_mm = 1.0;
   double approach_gap_mm = 0.0;            // start this far above the first geometric touch
@@ -118,7 +118,7 @@ struct NumericsParams {
 
 struct TwinParams {
   std::string name = "sandy-loam";
-  Material soil;                            // shear modulus default 1e7 Pa: see docs/README
+  Material soil;                            // shear modulus default 1e7 Pa: sim/README.md "Defaults"
   Material steel{7.9e10, 0.30, 7850.0};     // Table 6: ν steel 0.3; G of steel 79 GPa (E ≈ 205 GPa)
   ContactParams particle_particle;          // soil–soil (Table 6/7)
   ContactParams particle_container;         // soil–container wall and base (soil–steel values)
@@ -150,7 +150,7 @@ struct TwinParams {
 void validate(const ContactParams& c, std::string_view where);
 void validate(const TwinParams& p);
 
-// Rayleigh time step π R √(ρ/G) / (0.1631 ν + 0.8766) (DESIGN.md), s.
+// Rayleigh time step π R √(ρ/G) / (0.1631 ν + 0.8766) (paper §2.6: dt a fraction of it), s.
 double rayleigh_time_step_s(double radius_m, double density_kg_m3, double shear_modulus_pa,
                             double poisson);
 

@@ -14,6 +14,10 @@
 
 namespace rig::sim {
 
+namespace detail {
+struct ContactInput;  // contact_kernel.hpp
+}
+
 struct SimConfig {
   Material soil, steel;
   ContactParams particle_particle, particle_container, particle_tool;
@@ -69,7 +73,15 @@ class Simulation {
  private:
   void build_list();
   bool need_rebuild() const;
+  // Gravity plus every contact's force and torque; one step's force evaluation.
   void compute_forces();
+  void clear_forces();
+  template <class Model> void pair_forces(const Model& model);
+  template <class ContainerModel, class ToolModel> void surface_forces(const ContainerModel& pc, const ToolModel& pt);
+  template <class Model>
+  void surface_contact(std::size_t i, const Model& model, const detail::ContactInput& k, detail::ContactInput& c,
+                       ContactHistory& h, double nx, double ny, double nz, double delta, double svx, double svy,
+                       double svz);
   void recompute_mass(std::size_t i);
   void update_uniform();
 

@@ -9,8 +9,8 @@ namespace rig::sim {
 
 // Per-contact history: EEPA normal state and the tangential spring (shear displacement).
 struct ContactHistory {
-  EepaState normal;
-  double sx = 0.0, sy = 0.0, sz = 0.0;
+  EepaState normal;         // the normal law's history (EEPA; Hertz has none)
+  ShearDisplacement shear;  // the tangential spring's
   bool active = false;  // in contact at the last evaluation (dropped at separation)
 };
 
