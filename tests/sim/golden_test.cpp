@@ -1,8 +1,7 @@
 // Bit-identity regression: the twin's results must not change by a single bit when its code
 // is restructured (same binary flags, same thread count). The stored curves in
-// tests/sim/data/ were produced by this test itself (RIG_SIM_WRITE_GOLDEN=1) with the code
-// before the contact model was split into sub-models; a change of physics must regenerate
-// them deliberately, in its own commit, saying why.
+// tests/sim/data/ were produced by this test itself (RIG_SIM_WRITE_GOLDEN=1); a change that
+// alters them must regenerate them deliberately, in its own commit, saying why.
 //  - Golden.ReplayCurveIsBitIdentical: a small-bed replay (seed 7), every curve sample.
 //  - Golden.GenericBranchesAreBitIdentical: a polydisperse drop with a non-default EEPA
 //    (n = 1.3, X = 4, so the general-power paths) between particles and Hertz–Mindlin on
