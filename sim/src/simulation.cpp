@@ -120,6 +120,8 @@ bool Simulation::need_rebuild() const {
 // Linked cells over the particles' bounding box; each i collects its j > i within
 // r_i + r_j + skin, sorted, so the list is ordered by (i, j). Histories of the old list
 // are carried over by a merge (both sorted).
+// (~85 lines, left whole in this change: splitting it is the next step — box, cell fill,
+// candidate search, history merge — but the contact split above was the priority.)
 void Simulation::build_list() {
   const std::size_t n = p_.size();
   ++builds_;
