@@ -72,7 +72,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
 
   out << "calibrate '" << name << "': " << targets.size() << " conditions at " << o.speed_mm_min
       << " mm/min (" << method.name << "), " << o.seeds << " seeds each, " << describe_extraction(o.twin)
-      << "; dgamma and f0 on " << (o.twin.apply_to == "soil" ? "particle-particle and particle-tool" : "particle-tool")
+      << "; dgamma and f0 on " << (o.twin.apply_to == ApplyTo::soil ? "particle-particle and particle-tool" : "particle-tool")
       << " contacts"
       << "\n  bounds: surface energy " << o.search.bounds.surface_energy_min_j_m2 << ".."
       << o.search.bounds.surface_energy_max_j_m2 << " J/m^2, f0 " << o.search.bounds.pull_off_min_n << ".."

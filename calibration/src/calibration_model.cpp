@@ -164,7 +164,7 @@ std::string to_json(const Calibration& c) {
             {"method", c.method_name},
             {"seeds", c.seeds},
             {"extraction_speedup", c.extraction_speedup},
-            {"applies_to", c.applies_to},
+            {"applies_to", std::string(to_string(c.applies_to))},
             {"params_overlay", json::parse(c.params_overlay_json.empty() ? "{}" : c.params_overlay_json)},
             {"bounds",
              {{"surface_energy_min_j_m2", c.surface_energy_min_j_m2},
@@ -204,7 +204,12 @@ Calibration calibration_from_json(const std::string& text) {
     c.method_name = j.value("method", "");
     c.seeds = j.value("seeds", std::size_t{0});
     c.extraction_speedup = j.value("extraction_speedup", 1.0);
-    c.applies_to = j.value("applies_to", "soil");
+    key = "applies_to";
+    try {
+      c.applies_to = parse_apply_to(j.value("applies_to", "soil"));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("calibration payload: bad 'applies_to': ") + e.what());
+    }
     c.params_overlay_json = j.contains("params_overlay") ? j["params_overlay"].dump() : "{}";
     key = "bounds";
     if (j.contains("bounds")) {

@@ -12,51 +12,8 @@
 
 namespace rig::calibration {
 
-std::string twin_set_for_texture(const std::string& texture) {
-  return common::normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive";
-}
-
-sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o, std::optional<ToolParameters> tool) {
-  sim::TwinParams p = sim::TwinParams::named(twin_set_for_texture(texture));
-  if (!o.params_file.empty()) {
-    const bool is_json = o.params_file.size() >= 5 && o.params_file.substr(o.params_file.size() - 5) == ".json";
-    if (is_json) {
-      // A JSON file overlays the texture's set key by key ("base" picks another set).
-      std::ifstream f(o.params_file);
-      if (!f) throw std::invalid_argument("twin parameters: cannot open '" + o.params_file + "'");
-      std::stringstream ss;
-      ss << f.rdbuf();
-      try {
-        p.apply_json(ss.str());
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(o.params_file + ": " + e.what());
-      }
-    } else {
-      // TOML goes through rig::sim's reader, which starts from its default set: the file
-      // then replaces the texture's set (say "base" in it to choose).
-      p = sim::TwinParams::from_file(o.params_file);
-    }
-  }
-  for (const auto& kv : o.set) p.assign(kv);
-  p.replay.extraction_speedup = o.extraction_speedup;
-  if (o.allow_unvalidated_speedup) p.replay.allow_unvalidated_speedup = true;
-  if (o.extraction_window_mm >= 0) p.replay.extraction_window_mm = o.extraction_window_mm;
-  if (o.apply_to != "soil" && o.apply_to != "tool")
-    throw std::invalid_argument("--apply-to must be 'soil' or 'tool' (got '" + o.apply_to + "')");
-  if (tool) {
-    p.particle_tool.surface_energy_j_m2 = tool->surface_energy_j_m2;
-    p.particle_tool.pull_off_force_n = tool->pull_off_force_n;
-    if (o.apply_to == "soil") {
-      p.particle_particle.surface_energy_j_m2 = tool->surface_energy_j_m2;
-      p.particle_particle.pull_off_force_n = tool->pull_off_force_n;
-    }
-  }
-  sim::validate(p);
-  return p;
-}
-
 std::string overlay_json(const TwinOptions& o) {
-  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", o.apply_to},
+  nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", std::string(to_string(o.apply_to))},
                       {"allow_unvalidated_speedup", o.allow_unvalidated_speedup},
                       {"extraction_window_mm", std::max(0.0, o.extraction_window_mm)}};
   return j.dump();
@@ -68,7 +25,7 @@ TwinOptions options_from_overlay_json(const std::string& text, double extraction
   const auto j = nlohmann::json::parse(text.empty() ? "{}" : text);
   o.params_file = j.value("file", "");
   if (j.contains("set")) o.set = j["set"].get<std::vector<std::string>>();
-  o.apply_to = j.value("apply_to", "soil");
+  o.apply_to = parse_apply_to(j.value("apply_to", "soil"));
   o.allow_unvalidated_speedup = j.value("allow_unvalidated_speedup", false);
   // Calibrations made before the window existed replayed the whole stroke.
   o.extraction_window_mm = j.value("extraction_window_mm", 0.0);
@@ -122,7 +79,7 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
   // The beds were settled before the calibrated cohesion applies (see TwinOptions): the
   // twin's warning that particle_particle differs from the bed's is expected.
   const auto level = spdlog::get_level();
-  if (o.apply_to == "soil") spdlog::set_level(spdlog::level::err);
+  if (o.apply_to == ApplyTo::soil) spdlog::set_level(spdlog::level::err);
   sim::BedRuns batch;
   try {
     batch = sim::try_run_on_beds(beds, params, method, o.threads);

@@ -2,6 +2,8 @@
 // immutable calibration that becomes the active one.
 #include <iostream>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
@@ -42,11 +44,21 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_flag("--no-activate", *no_activate, "store the calibration without making it the active one");
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
   rig::cli::add_twin_options(cmd, o->twin, true);
-  cmd->add_option("--apply-to", o->twin.apply_to,
-                  "contacts that get the calibrated values: soil (particle-particle and particle-tool; default, "
-                  "see calibration/README.md) or tool (particle-tool only)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"soil", "tool"}));
+  cmd->add_option_function<std::string>(
+         "--apply-to", [o](const std::string& s) { o->twin.apply_to = rig::calibration::parse_apply_to(s); },
+         "contacts that get the calibrated values: soil (particle-particle and particle-tool; default, "
+         "see calibration/README.md) or tool (particle-tool only)")
+      ->default_str(std::string(rig::calibration::to_string(o->twin.apply_to)))
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            try {
+              rig::calibration::parse_apply_to(s);
+              return std::string();
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+          },
+          "soil|tool"));
   cmd->callback([o, no_activate, &global] {
     o->activate = !*no_activate;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));

@@ -1,4 +1,4 @@
-// rig sim params|contact|bed|run: the DEM twin from the command line (issue 2).
+// rig sim params|contact|bed|run: the DEM twin from the command line.
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "rig/calibration/twin_params.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/specimen.hpp"
@@ -19,25 +20,20 @@
 
 namespace {
 
-// Parameters: a named set, then a file, then --set key=value overrides (in that order).
+// Parameters: a named set, then a file, then --set key=value overrides (in that order),
+// layered as for replay/calibrate/validate (rig::calibration::layered_twin_params).
 struct ParamOptions {
   std::string set_name = "sandy-loam";
   std::string file;
   std::vector<std::string> overrides;
   void add(CLI::App* c) {
     c->add_option("--params", set_name, "named parameter set: sandy-loam (Table 6) or cohesive (Table 7)");
-    c->add_option("--params-file", file, "TOML or JSON parameter file (applied over the named set)");
+    c->add_option("--params-file", file, "JSON parameter file (applied key by key over the named set) or TOML file (replaces it; say base = ... in it)");
     c->add_option("--set", overrides, "override one parameter, e.g. particle_tool.surface_energy_j_m2=0.4")
         ->take_all();
   }
   rig::sim::TwinParams build() const {
-    rig::sim::TwinParams p = rig::sim::TwinParams::named(set_name);
-    if (!file.empty()) {
-      const rig::sim::TwinParams f = rig::sim::TwinParams::from_file(file);
-      // from_file starts from sandy-loam unless the file says "base": re-apply over the set.
-      p.apply_json(f.to_json());
-    }
-    for (const auto& kv : overrides) p.assign(kv);
+    auto p = rig::calibration::layered_twin_params(set_name, file, overrides);
     rig::sim::validate(p);
     return p;
   }

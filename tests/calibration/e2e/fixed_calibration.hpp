@@ -14,7 +14,7 @@ inline calibration::Calibration store_fixed_loam_calibration(db::Store& store) {
   cal.name = "fixed";
   cal.penetration_speed_mm_min = 500;
   cal.extraction_speedup = 100;
-  cal.applies_to = "soil";
+  cal.applies_to = rig::calibration::ApplyTo::soil;
   for (double w : {10.0, 25.0}) {
     calibration::CalibratedCondition k;
     k.texture = "loam";

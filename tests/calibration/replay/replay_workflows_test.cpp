@@ -111,13 +111,12 @@ TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {
   EXPECT_EQ(soil.name, "cohesive");
   EXPECT_DOUBLE_EQ(soil.particle_tool.surface_energy_j_m2, 0.42);
   EXPECT_DOUBLE_EQ(soil.particle_particle.pull_off_force_n, -0.33);
-  o.apply_to = "tool";
+  o.apply_to = ApplyTo::tool;
   auto t = twin_params_for("sandy loam", o, tool);
   EXPECT_EQ(t.name, "sandy-loam");
   EXPECT_DOUBLE_EQ(t.particle_tool.pull_off_force_n, -0.33);
   EXPECT_NE(t.particle_particle.pull_off_force_n, -0.33);
-  o.apply_to = "both";
-  EXPECT_THROW(twin_params_for("loam", o, tool), std::invalid_argument);
+  EXPECT_THROW(parse_apply_to("both"), std::invalid_argument);
   TwinOptions s;
   s.set = {"numerics.rayleigh_fraction=0.1"};
   EXPECT_DOUBLE_EQ(twin_params_for("loam", s).numerics.rayleigh_fraction, 0.1);

@@ -15,7 +15,7 @@ Calibration sample() {
   c.name = "t";
   c.seeds = 10;
   c.extraction_speedup = 30;
-  c.applies_to = "soil";
+  c.applies_to = rig::calibration::ApplyTo::soil;
   const double w[] = {10, 15, 20, 25}, dg[] = {0.1, 0.2, 0.4, 0.4}, f0[] = {-0.02, -0.05, -0.09, -0.07},
                a[] = {0.196, 1.275, 1.765, 1.471}, s[] = {0.2, 1.25, 1.8, 1.5};
   for (int i = 0; i < 4; ++i) {
@@ -76,7 +76,7 @@ TEST(CalibrationModel, JsonRoundTrip) {
   EXPECT_EQ(d.name, "t");
   EXPECT_EQ(d.seeds, 10u);
   EXPECT_DOUBLE_EQ(d.extraction_speedup, 30);
-  EXPECT_EQ(d.applies_to, "soil");
+  EXPECT_EQ(d.applies_to, rig::calibration::ApplyTo::soil);
   ASSERT_EQ(d.conditions.size(), 4u);
   EXPECT_DOUBLE_EQ(d.conditions[2].pull_off_force_n, -0.09);
   EXPECT_EQ(d.conditions[3].run_ids, (std::vector<long long>{4, 8}));
@@ -84,4 +84,19 @@ TEST(CalibrationModel, JsonRoundTrip) {
   EXPECT_NEAR(d.at("sandy loam", 12.5).surface_energy_j_m2, 0.15, 1e-12);
   EXPECT_THROW(calibration_from_json("not json"), std::runtime_error);
   EXPECT_THROW(calibration_from_json("{\"conditions\":[{\"texture\":\"x\"}]}"), std::runtime_error);
+}
+
+// The record keeps the strings stored calibrations have ("soil", "tool").
+TEST(CalibrationModel, ContactsAreStoredAsTheirNames) {
+  Calibration c = sample();
+  c.applies_to = ApplyTo::tool;
+  const std::string j = to_json(c);
+  EXPECT_NE(j.find("\"applies_to\": \"tool\""), std::string::npos) << j.substr(0, 400);
+  EXPECT_EQ(calibration_from_json(j).applies_to, ApplyTo::tool);
+  const std::string key = "\"applies_to\": \"tool\",";
+  const auto at = j.find(key);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(calibration_from_json(std::string(j).erase(at, key.size())).applies_to, ApplyTo::soil);  // older records
+  EXPECT_THROW(calibration_from_json(std::string(j).replace(at, key.size(), "\"applies_to\": \"both\",")),
+               std::runtime_error);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// A calibration of the twin's particle–tool Δγ and f0 (issue 3 §2) as stored in the
+// A calibration of the twin's particle–tool Δγ and f0 (paper §3.2.2, eq. 6) as stored in the
 // immutable `calibrations` record (rig::db): per-condition values and fit errors, the
 // per-texture mapping Δγ(w), f0(w) used to replay any trial, and how it was obtained.
 #include <optional>
@@ -8,6 +8,7 @@
 
 #include "rig/common/fit_metrics.hpp"
 #include "rig/common/regression.hpp"
+#include "rig/calibration/apply_to.hpp"
 
 namespace rig::calibration {
 
@@ -52,7 +53,7 @@ struct Calibration {
   std::size_t seeds = 0;
   double extraction_speedup = 1.0;     // TwinParams::replay.extraction_speedup used
   std::string params_overlay_json;     // extra twin parameters (--params/--set/--apply-to), "{}" if none
-  std::string applies_to = "soil";     // TwinOptions::apply_to
+  ApplyTo applies_to = ApplyTo::soil;  // TwinOptions::apply_to
   double surface_energy_min_j_m2 = 0, surface_energy_max_j_m2 = 0, pull_off_min_n = 0, pull_off_max_n = 0;
   double rel_tol = 0;
   std::vector<CalibratedCondition> conditions;
