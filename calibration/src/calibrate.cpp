@@ -11,6 +11,7 @@
 #include "rig/common/curve.hpp"
 #include "rig/common/descriptive.hpp"
 #include "rig/common/reference.hpp"
+#include "rig/calibration/stored_run.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/sim/twin.hpp"
 
@@ -128,18 +129,10 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
       adh.push_back(r.peaks.adhesive_n);
       comp.push_back(r.peaks.compressive_n);
       if (o.store_runs) {
-        db::SimulationRun sr;
-        sr.purpose = "calibrate";
-        sr.texture = t.texture;
-        sr.water_content_pct = t.water_content_pct;
-        sr.method_id = method_id;
-        sr.parameters_json = pj;
-        sr.seed = r.seed;
-        sr.wall_s = r.wall_s;
-        sr.compressive_n = r.peaks.compressive_n;
-        sr.adhesive_n = r.peaks.adhesive_n;
-        sr.curve = common::decimate(r.curve, o.twin.stored_curve_points);
-        e.run_ids.push_back(store.add_simulation_run(sr));
+        e.run_ids.push_back(store.add_simulation_run(simulation_run_record(
+            {"calibrate", t.texture, t.water_content_pct, method_id, pj, std::nullopt, std::nullopt,
+             o.twin.stored_curve_points},
+            r)));
       }
     }
     const auto sa = common::summarize(adh), sc = common::summarize(comp);

@@ -11,6 +11,7 @@
 #include "rig/common/csv.hpp"
 #include "rig/common/paths.hpp"
 #include "rig/report/figures.hpp"
+#include "rig/calibration/stored_run.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/sim/twin.hpp"
 
@@ -107,20 +108,12 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
     const auto cmp = compare_curves(measured, r.curve);
     rep.curve_rmse.push_back(cmp);
     rmse.push_back(cmp.rmse_n);
-    db::SimulationRun sr;
-    sr.trial_id = trial_id;
-    if (cal_rec) sr.calibration_id = cal_rec->id;
-    sr.purpose = "replay";
-    sr.texture = spec->specimen.texture;
-    sr.water_content_pct = spec->specimen.water_content_pct;
-    sr.method_id = trial->method_id;
-    sr.parameters_json = pj;
-    sr.seed = r.seed;
-    sr.wall_s = r.wall_s;
-    sr.compressive_n = r.peaks.compressive_n;
-    sr.adhesive_n = r.peaks.adhesive_n;
-    sr.curve = common::decimate(r.curve, std::max<std::size_t>(twin.stored_curve_points, 2000));
-    rep.run_ids.push_back(store.add_simulation_run(sr));
+    // Replays keep more of the curve than calibrate/validate: they are overlaid on the trial.
+    rep.run_ids.push_back(store.add_simulation_run(simulation_run_record(
+        {"replay", spec->specimen.texture, spec->specimen.water_content_pct, trial->method_id, pj,
+         cal_rec ? std::optional<db::Id>(cal_rec->id) : std::nullopt, trial_id,
+         std::max<std::size_t>(twin.stored_curve_points, 2000)},
+        r)));
     curves.push_back(r.curve);
   }
   rep.compressive_sim = common::summarize(comp);

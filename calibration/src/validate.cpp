@@ -11,6 +11,7 @@
 
 #include "rig/common/csv.hpp"
 #include "rig/common/reference.hpp"
+#include "rig/calibration/stored_run.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/sim/twin.hpp"
 
@@ -126,19 +127,10 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
       for (const auto& run : runs) {
         adh.push_back(run.peaks.adhesive_n);
         comp.push_back(run.peaks.compressive_n);
-        db::SimulationRun sr;
-        if (cal_rec) sr.calibration_id = cal_rec->id;
-        sr.purpose = "validate";
-        sr.texture = m.texture;
-        sr.water_content_pct = m.water_content_pct;
-        sr.method_id = method_id;
-        sr.parameters_json = pj;
-        sr.seed = run.seed;
-        sr.wall_s = run.wall_s;
-        sr.compressive_n = run.peaks.compressive_n;
-        sr.adhesive_n = run.peaks.adhesive_n;
-        sr.curve = common::decimate(run.curve, twin.stored_curve_points);
-        store.add_simulation_run(sr);
+        store.add_simulation_run(simulation_run_record(
+            {"validate", m.texture, m.water_content_pct, method_id, pj,
+             cal_rec ? std::optional<db::Id>(cal_rec->id) : std::nullopt, std::nullopt, twin.stored_curve_points},
+            run));
       }
       sim_adh_rep[{m.texture, m.water_content_pct}] = adh;
       sim_comp_rep[{m.texture, m.water_content_pct}] = comp;
