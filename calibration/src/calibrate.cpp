@@ -11,6 +11,7 @@
 #include "rig/common/curve.hpp"
 #include "rig/common/descriptive.hpp"
 #include "rig/common/reference.hpp"
+#include "rig/calibration/render.hpp"
 #include "rig/calibration/stored_run.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/sim/twin.hpp"
@@ -31,13 +32,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-}  // namespace
-
-Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std::ostream& out) {
-  CalibrateOptions o = o_in;
-  if (o.twin.extraction_window_mm < 0) o.twin.extraction_window_mm = kCalibrationExtractionWindowMm;
-  const auto t_start = std::chrono::steady_clock::now();
-  if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
+// The measured series to calibrate against: at the speed, of the textures asked for, with a
+// specimen the twin can build (the others are named and left out).
+std::vector<MeasuredCondition> calibration_series(db::Store& store, const CalibrateOptions& o, std::ostream& out) {
   auto measured = measured_conditions(store, o.speed_mm_min, o.source);
   if (!o.textures.empty()) {
     std::vector<MeasuredCondition> keep;
@@ -46,7 +43,6 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
         if (common::normalize_texture(t) == m.texture) keep.push_back(m);
     measured = std::move(keep);
   }
-  // A series the twin has no specimen for cannot be simulated: say so, fit the others.
   std::erase_if(measured, [&](const MeasuredCondition& m) {
     if (m.specimen_error.empty()) return false;
     out << "calibrate: left out (no specimen for the twin): " << m.specimen_error << "\n";
@@ -59,81 +55,72 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
                              " mm/min to calibrate against: run `rig import-reference` (the paper's Table 10) or "
                              "record trials at that speed");
   }
-  const std::string name = o.name.empty() ? "cal-" + utc_stamp() : o.name;
-  if (store.calibration(name))
-    throw std::runtime_error("a calibration named '" + name + "' exists already (calibrations are immutable): "
-                             "choose another --name");
-  const common::TestMethod method = method_for_speed(o.speed_mm_min);
-  const db::Id method_id = store.ensure_method(method);
-  const auto seeds = seed_list(o.seeds, o.first_seed);
+  return measured;
+}
 
-  std::vector<CalibrationTarget> targets;
-  for (const auto& m : measured)
-    targets.push_back({m.texture, m.water_content_pct, m.adhesive_n.mean, m.compressive_n.mean});
-
-  out << "calibrate '" << name << "': " << targets.size() << " conditions at " << o.speed_mm_min
-      << " mm/min (" << method.name << "), " << o.seeds << " seeds each, " << describe_extraction(o.twin)
-      << "; dgamma and f0 on " << (o.twin.apply_to == ApplyTo::soil ? "particle-particle and particle-tool" : "particle-tool")
-      << " contacts"
-      << "\n  bounds: surface energy " << o.search.bounds.surface_energy_min_j_m2 << ".."
-      << o.search.bounds.surface_energy_max_j_m2 << " J/m^2, f0 " << o.search.bounds.pull_off_min_n << ".."
-      << o.search.bounds.pull_off_max_n << " N; stop at " << 100 * o.search.rel_tol << " % or "
-      << o.search.abs_tol_n << " N or " << o.search.noise_stop << " SE (with >= " << o.search.noise_stop_min_seeds
-      << " seeds), at most " << o.search.max_evaluations_per_condition
-      << " evaluations per condition\n";
-
-  // One settled bed per seed per condition, reused by every evaluation of that condition
-  // (common random numbers; the bed does not depend on the tool parameters).
-  std::map<std::pair<std::string, double>, std::vector<sim::Bed>> beds;
+// The search's Evaluate over the twin: one settled bed per seed per condition, reused by
+// every evaluation of that condition (common random numbers; the bed does not depend on the
+// tool parameters); every run stored unless told not to.
+struct TwinEvaluator {
+  db::Store& store;
+  const CalibrateOptions& o;
+  const common::TestMethod& method;
+  db::Id method_id;
+  std::vector<std::uint64_t> seeds;
+  std::ostream& out;
   std::map<std::pair<std::string, double>, const MeasuredCondition*> by_key;
-  for (const auto& m : measured) by_key[{m.texture, m.water_content_pct}] = &m;
+  std::map<std::pair<std::string, double>, std::vector<sim::Bed>> beds;
   std::size_t beds_settled = 0;
   double settle_wall_s = 0;
   // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
   // window may be cutting those peaks short (sim/README.md "Extraction window").
   std::size_t late_peaks = 0, windowed_runs = 0;
-  const double window_mm = o.twin.extraction_window_mm;
 
-  Evaluate evaluate = [&](const CalibrationTarget& t, double dg, double f0) {
-    const auto key = std::make_pair(t.texture, t.water_content_pct);
-    const MeasuredCondition& m = *by_key.at(key);
-    auto& b = beds[key];
+  std::vector<sim::Bed>& beds_for(const CalibrationTarget& t, const MeasuredCondition& m) {
+    auto& b = beds[{t.texture, t.water_content_pct}];
+    if (!b.empty()) return b;
     const auto t0 = std::chrono::steady_clock::now();
-    if (b.empty()) {
-      b = sim::settle_beds(twin_params_for(t.texture, o.twin), m.specimen, seeds, o.twin.threads);
-      beds_settled += b.size();
-      settle_wall_s += seconds_since(t0);
-      double dens_err = 0;
-      for (const auto& bed : b) dens_err = std::max(dens_err, std::abs(bed.bulk_density_error_pct));
-      out << "  settled " << b.size() << " beds for " << t.texture << " " << t.water_content_pct << " % ("
-          << b.front().particle_count << " particles, bulk density within " << dens_err << " % of "
-          << b.front().target_bulk_density_g_cm3 << " g/cm^3) in " << seconds_since(t0) << " s\n";
-    }
+    b = sim::settle_beds(twin_params_for(t.texture, o.twin), m.specimen, seeds, o.twin.threads);
+    beds_settled += b.size();
+    settle_wall_s += seconds_since(t0);
+    double dens_err = 0;
+    for (const auto& bed : b) dens_err = std::max(dens_err, std::abs(bed.bulk_density_error_pct));
+    out << "  settled " << b.size() << " beds for " << t.texture << " " << t.water_content_pct << " % ("
+        << b.front().particle_count << " particles, bulk density within " << dens_err << " % of "
+        << b.front().target_bulk_density_g_cm3 << " g/cm^3) in " << seconds_since(t0) << " s\n";
+    return b;
+  }
+
+  void count_late_peak(const sim::TwinRun& r) {
+    const double window_mm = o.twin.extraction_window_mm;
+    if (!(window_mm > 0 && window_mm < method.penetration_depth_mm)) return;
+    ++windowed_runs;
+    if (method.penetration_depth_mm - r.peaks.adhesive_at_mm > window_mm - 1.0) ++late_peaks;
+  }
+
+  Evaluation operator()(const CalibrationTarget& t, double dg, double f0) {
+    const MeasuredCondition& m = *by_key.at({t.texture, t.water_content_pct});
+    auto& b = beds_for(t, m);
     const auto t1 = std::chrono::steady_clock::now();
     const ToolParameters tool{dg, f0, false};
     const auto params = twin_params_for(t.texture, o.twin, tool);
     const auto batch = run_condition(t.texture, m.specimen, method, o.twin, tool, seeds, &b);
-    const auto& runs = batch.runs;
     Evaluation e;
-    e.seeds = runs.size();
+    e.seeds = batch.runs.size();
     // Failed runs (a particle left the container) are reported with their evaluation and
     // left out of its seed mean, so one unstable bed does not end the search.
     for (const auto& f : batch.failed) e.failures.push_back(f.error);
     std::vector<double> adh, comp;
     const std::string pj = params.to_json();
-    for (const auto& r : runs) {
-      if (window_mm > 0 && window_mm < method.penetration_depth_mm) {
-        ++windowed_runs;
-        if (method.penetration_depth_mm - r.peaks.adhesive_at_mm > window_mm - 1.0) ++late_peaks;
-      }
+    for (const auto& r : batch.runs) {
+      count_late_peak(r);
       adh.push_back(r.peaks.adhesive_n);
       comp.push_back(r.peaks.compressive_n);
-      if (o.store_runs) {
+      if (o.store_runs)
         e.run_ids.push_back(store.add_simulation_run(simulation_run_record(
             {"calibrate", t.texture, t.water_content_pct, method_id, pj, std::nullopt, std::nullopt,
              o.twin.stored_curve_points},
             r)));
-      }
     }
     const auto sa = common::summarize(adh), sc = common::summarize(comp);
     e.adhesive_mean_n = sa.mean;
@@ -142,25 +129,35 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     e.compressive_sd_n = sc.sd;
     e.wall_s = seconds_since(t1);
     return e;
-  };
+  }
+};
 
-  std::size_t done = 0;
-  auto progress = [&](const ConditionFit& f, const Evaluation& e) {
-    char line[320];
-    std::snprintf(line, sizeof line,
-                  "  [%zu] %s %g %%: dgamma=%.4f J/m^2 f0=%.4f N -> adhesion %.3f +- %.3f N (target %.3f, %+.1f %%), "
-                  "compression %.2f N [%zu sims%s, %.1f s, total %.0f s]\n",
-                  ++done, f.target.texture.c_str(), f.target.water_content_pct, e.surface_energy_j_m2,
-                  e.pull_off_force_n, e.adhesive_mean_n, e.adhesive_sd_n, f.target.adhesive_n,
-                  100.0 * (e.adhesive_mean_n - f.target.adhesive_n) / f.target.adhesive_n, e.compressive_mean_n,
-                  e.seeds, e.failures.empty() ? "" : (", " + std::to_string(e.failures.size()) + " failed").c_str(),
-                  e.wall_s, seconds_since(t_start));
-    out << line;
-    for (const auto& why : e.failures) print_failure(why, out, "      ");
-    out << std::flush;
-  };
-  const SearchResult sr = calibrate_search(targets, o.search, evaluate, progress);
+CalibratedCondition calibrated_condition(const ConditionFit& f, const std::string& source) {
+  CalibratedCondition k;
+  k.texture = f.target.texture;
+  k.water_content_pct = f.target.water_content_pct;
+  k.source = source;
+  k.surface_energy_j_m2 = f.best.surface_energy_j_m2;
+  k.pull_off_force_n = f.best.pull_off_force_n;
+  k.adhesive_exp_n = f.target.adhesive_n;
+  k.compressive_exp_n = f.target.compressive_n;
+  k.adhesive_sim_mean_n = f.best.adhesive_mean_n;
+  k.adhesive_sim_sd_n = f.best.adhesive_sd_n;
+  k.compressive_sim_mean_n = f.best.compressive_mean_n;
+  k.compressive_sim_sd_n = f.best.compressive_sd_n;
+  k.seeds = f.best.seeds;
+  k.rel_error = f.rel_error;
+  k.converged = f.converged;
+  k.evaluations = static_cast<int>(f.history.size());
+  for (const auto& e : f.history) k.failed_runs += e.failures.size();
+  k.note = f.note;
+  k.run_ids = f.best.run_ids;
+  return k;
+}
 
+// The stored record of a finished search (how it was made, per condition, the fits).
+Calibration calibration_record(const std::string& name, const CalibrateOptions& o, const common::TestMethod& method,
+                               const SearchResult& sr, const std::vector<MeasuredCondition>& measured) {
   Calibration c;
   c.name = name;
   c.penetration_speed_mm_min = o.speed_mm_min;
@@ -174,62 +171,52 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   c.pull_off_min_n = o.search.bounds.pull_off_min_n;
   c.pull_off_max_n = o.search.bounds.pull_off_max_n;
   c.rel_tol = o.search.rel_tol;
-  for (std::size_t i = 0; i < sr.fits.size(); ++i) {
-    const auto& f = sr.fits[i];
-    CalibratedCondition k;
-    k.texture = f.target.texture;
-    k.water_content_pct = f.target.water_content_pct;
-    k.source = measured[i].source;
-    k.surface_energy_j_m2 = f.best.surface_energy_j_m2;
-    k.pull_off_force_n = f.best.pull_off_force_n;
-    k.adhesive_exp_n = f.target.adhesive_n;
-    k.compressive_exp_n = f.target.compressive_n;
-    k.adhesive_sim_mean_n = f.best.adhesive_mean_n;
-    k.adhesive_sim_sd_n = f.best.adhesive_sd_n;
-    k.compressive_sim_mean_n = f.best.compressive_mean_n;
-    k.compressive_sim_sd_n = f.best.compressive_sd_n;
-    k.seeds = f.best.seeds;
-    k.rel_error = f.rel_error;
-    k.converged = f.converged;
-    k.evaluations = static_cast<int>(f.history.size());
-    for (const auto& e : f.history) k.failed_runs += e.failures.size();
-    k.note = f.note;
-    k.run_ids = f.best.run_ids;
-    c.conditions.push_back(std::move(k));
-  }
+  for (std::size_t i = 0; i < sr.fits.size(); ++i) c.conditions.push_back(calibrated_condition(sr.fits[i], measured[i].source));
   finish(c);
   c.evaluations = sr.evaluations;
   c.simulations = sr.simulations;
-  c.beds_settled = beds_settled;
   for (const auto& k : c.conditions) c.failed_runs += k.failed_runs;
   c.objective = sr.objective;
-  c.wall_s = seconds_since(t_start);
   c.build_id = std::string(common::build_id());
+  return c;
+}
+
+}  // namespace
+
+Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std::ostream& out) {
+  CalibrateOptions o = o_in;
+  if (o.twin.extraction_window_mm < 0) o.twin.extraction_window_mm = kCalibrationExtractionWindowMm;
+  const auto t_start = std::chrono::steady_clock::now();
+  if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
+  const auto measured = calibration_series(store, o, out);
+  const std::string name = o.name.empty() ? "cal-" + utc_stamp() : o.name;
+  if (store.calibration(name))
+    throw std::runtime_error("a calibration named '" + name + "' exists already (calibrations are immutable): "
+                             "choose another --name");
+  const common::TestMethod method = method_for_speed(o.speed_mm_min);
+  std::vector<CalibrationTarget> targets;
+  for (const auto& m : measured)
+    targets.push_back({m.texture, m.water_content_pct, m.adhesive_n.mean, m.compressive_n.mean});
+  print_calibrate_header(name, targets.size(), o, method, out);
+
+  TwinEvaluator twin{store, o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}};
+  for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;
+  std::size_t done = 0;
+  const SearchResult sr = calibrate_search(
+      targets, o.search, [&](const CalibrationTarget& t, double dg, double f0) { return twin(t, dg, f0); },
+      [&](const ConditionFit& f, const Evaluation& e) { print_evaluation(++done, f, e, seconds_since(t_start), out); });
+
+  Calibration c = calibration_record(name, o, method, sr, measured);
+  c.beds_settled = twin.beds_settled;
+  c.wall_s = seconds_since(t_start);
   store.add_calibration(name, to_json(c));
   if (o.activate) store.set_active_calibration(name);
 
-  char buf[512];
-  out << "\n  texture          w %   dgamma J/m^2   f0 N      A_exp N  A_sim N (SD)     err %   C_exp N  C_sim N  evals\n";
-  for (const auto& k : c.conditions) {
-    std::snprintf(buf, sizeof buf, "  %-16s %4.0f   %8.4f   %8.4f   %7.3f  %7.3f (%5.3f)  %+6.2f   %7.2f  %7.2f  %d%s\n",
-                  k.texture.c_str(), k.water_content_pct, k.surface_energy_j_m2, k.pull_off_force_n, k.adhesive_exp_n,
-                  k.adhesive_sim_mean_n, k.adhesive_sim_sd_n, 100 * k.rel_error, k.compressive_exp_n,
-                  k.compressive_sim_mean_n, k.evaluations, k.converged ? "" : ("  (" + k.note + ")").c_str());
-    out << buf;
-  }
-  std::snprintf(buf, sizeof buf,
-                "\n  adhesion fit: R^2 = %.4f, RMSE = %.4f N, MAE = %.4f N, MAPE = %.2f %% (bar: R^2 >= 0.93, RMSE <= 0.1 N: %s)\n"
-                "  compression (not fitted, paper §2.7): R^2 = %.4f, RMSE = %.3f N, MAPE = %.2f %%\n"
-                "  eq. 6 objective %.5f; %zu evaluations, %zu simulations (+%zu beds settled in %.0f s); wall %.1f s (%.2f h)\n",
-                c.adhesion_fit.r2, c.adhesion_fit.rmse, c.adhesion_fit.mae, c.adhesion_fit.mape_pct,
-                (c.adhesion_fit.r2 >= 0.93 && c.adhesion_fit.rmse <= 0.1) ? "met" : "NOT met", c.compression_fit.r2,
-                c.compression_fit.rmse, c.compression_fit.mape_pct, c.objective, c.evaluations, c.simulations,
-                c.beds_settled, settle_wall_s, c.wall_s, c.wall_s / 3600.0);
-  out << buf;
-  if (windowed_runs > 0)
-    out << "  adhesion peaks in the last 1 mm of the " << window_mm << " mm extraction window: " << late_peaks << " of "
-        << windowed_runs << " runs" << (late_peaks * 10 > windowed_runs ? " (many: widen --extraction-window-mm)" : "")
-        << "\n";
+  print_calibration_summary(c, twin.settle_wall_s, out);
+  if (twin.windowed_runs > 0)
+    out << "  adhesion peaks in the last 1 mm of the " << o.twin.extraction_window_mm << " mm extraction window: "
+        << twin.late_peaks << " of " << twin.windowed_runs << " runs"
+        << (twin.late_peaks * 10 > twin.windowed_runs ? " (many: widen --extraction-window-mm)" : "") << "\n";
   if (c.failed_runs > 0)
     out << "  " << c.failed_runs << " of " << c.simulations + c.failed_runs
         << " runs failed and were left out of their evaluation's seed mean (listed above)\n";

@@ -8,9 +8,9 @@
 #include <stdexcept>
 
 #include "rig/common/alignment.hpp"
-#include "rig/common/csv.hpp"
 #include "rig/common/paths.hpp"
 #include "rig/report/figures.hpp"
+#include "rig/calibration/render.hpp"
 #include "rig/calibration/stored_run.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/sim/twin.hpp"
@@ -31,6 +31,24 @@ std::vector<std::pair<double, double>> phase_points(const common::Curve& c, bool
   }
   std::stable_sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.first < b.first; });
   return v;
+}
+
+// The overlay SVG and the curves CSV of a replay, in `out_dir` ("" : $RIG_HOME/exports/replay-<id>).
+void write_overlay_files(ReplayReport& rep, const std::string& out_dir, const std::string& title,
+                         const common::Curve& measured, const std::vector<common::Curve>& curves,
+                         const std::vector<std::uint64_t>& seeds) {
+  const std::string id = std::to_string(rep.trial_id);
+  const std::filesystem::path dir = out_dir.empty()
+                                        ? std::filesystem::path(common::default_home()) / "exports" / ("replay-" + id)
+                                        : std::filesystem::path(out_dir);
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> labels;
+  for (auto s : seeds) labels.push_back("DEM seed " + std::to_string(s));
+  const auto plot = report::force_displacement_overlay(title, &measured, curves, labels);
+  rep.svg_path = (dir / ("trial-" + id + "-overlay.svg")).string();
+  std::ofstream(rep.svg_path) << report::render_svg(plot, 960, 600);
+  rep.csv_path = (dir / ("trial-" + id + "-curves.csv")).string();
+  write_replay_curves_csv(measured, curves, seeds, rep.csv_path);
 }
 
 }  // namespace
@@ -120,51 +138,12 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
   rep.adhesive_sim = common::summarize(adh);
   rep.curve_rmse_n = common::summarize(rmse);
 
-  char buf[400];
-  auto err = [](double sim, double exp) { return exp != 0 ? 100.0 * (sim - exp) / exp : 0.0; };
-  out << "\n                     measured      simulated (mean +- SD, n=" << runs.size() << ")   error\n";
-  std::snprintf(buf, sizeof buf, "  compressive  N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
-                rep.measured.compressive_n, rep.compressive_sim.mean, rep.compressive_sim.sd,
-                rep.compressive_sim.mean - rep.measured.compressive_n,
-                err(rep.compressive_sim.mean, rep.measured.compressive_n));
-  out << buf;
-  std::snprintf(buf, sizeof buf, "  adhesive     N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
-                rep.measured.adhesive_n, rep.adhesive_sim.mean, rep.adhesive_sim.sd,
-                rep.adhesive_sim.mean - rep.measured.adhesive_n, err(rep.adhesive_sim.mean, rep.measured.adhesive_n));
-  out << buf;
-  std::snprintf(buf, sizeof buf, "  curve RMSE over displacement: %.3f +- %.3f N (per seed: force interpolated at each "
-                "measured displacement, phase by phase)\n  %zu simulations stored (runs %lld..%lld), wall %.1f s\n",
-                rep.curve_rmse_n.mean, rep.curve_rmse_n.sd, runs.size(),
-                rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.front()),
-                rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.back()), wall);
-  out << buf;
+  print_replay_summary(rep, runs.size(), wall, out);
 
-  const std::filesystem::path dir =
-      o.out_dir.empty() ? std::filesystem::path(common::default_home()) / "exports" / ("replay-" + std::to_string(trial_id))
-                        : std::filesystem::path(o.out_dir);
-  std::filesystem::create_directories(dir);
-  std::vector<std::string> labels;
-  for (auto s : seeds) labels.push_back("DEM seed " + std::to_string(s));
-  const auto plot = report::force_displacement_overlay(
-      "Trial " + std::to_string(trial_id) + ": " + spec->specimen.texture + ", " +
-          std::to_string(static_cast<int>(std::round(spec->specimen.water_content_pct))) + " % water, " +
-          meth->method.name,
-      &measured, curves, labels);
-  rep.svg_path = (dir / ("trial-" + std::to_string(trial_id) + "-overlay.svg")).string();
-  std::ofstream(rep.svg_path) << report::render_svg(plot, 960, 600);
-  rep.csv_path = (dir / ("trial-" + std::to_string(trial_id) + "-curves.csv")).string();
-  {
-    std::ofstream f(rep.csv_path);
-    common::CsvWriter w(f);
-    w.row({"source", "seed", "t_s", "displacement_mm", "force_n", "phase"});
-    for (const auto& s : measured)
-      w.row({"measured", "", common::csv_number(s.t_s), common::csv_number(s.displacement_mm),
-             common::csv_number(s.force_n), std::string(common::to_string(s.phase))});
-    for (std::size_t k = 0; k < curves.size(); ++k)
-      for (const auto& s : curves[k])
-        w.row({"dem", std::to_string(seeds[k]), common::csv_number(s.t_s), common::csv_number(s.displacement_mm),
-               common::csv_number(s.force_n), std::string(common::to_string(s.phase))});
-  }
+  const std::string title = "Trial " + std::to_string(trial_id) + ": " + spec->specimen.texture + ", " +
+                            std::to_string(static_cast<int>(std::round(spec->specimen.water_content_pct))) +
+                            " % water, " + meth->method.name;
+  write_overlay_files(rep, o.out_dir, title, measured, curves, seeds);
   out << "  overlay: " << rep.svg_path << "\n  curves:  " << rep.csv_path << "\n";
   return rep;
 }

@@ -49,136 +49,135 @@ std::vector<report::TexturePeaks> peaks_by_texture(
   return out;
 }
 
-}  // namespace
-
-std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, std::ostream& out) {
-  const fs::path dir = o.out_dir.empty() ? fs::path(common::default_home()) / "exports" / "report" : fs::path(o.out_dir);
-  fs::create_directories(dir);
+// The files of a report, written as they are added, with their descriptions for the index.
+struct ReportFiles {
+  fs::path dir;
   std::vector<std::string> files;
   std::vector<std::pair<std::string, std::string>> index;  // file, description
-  auto add = [&](const std::string& name, const std::string& text, const std::string& what) {
+  void add(const std::string& name, const std::string& text, const std::string& what) {
     const auto p = dir / name;
     std::ofstream f(p, std::ios::binary);
     if (!f) throw std::runtime_error("cannot write '" + p.string() + "'");
     f << text;
     files.push_back(p.string());
     index.emplace_back(name, what);
-  };
-
-  // Table 10 (and 11, ...): measured forces per condition and speed.
-  const auto measured = measured_conditions(store, std::nullopt, "auto");
-  {
-    std::ostringstream s;
-    common::CsvWriter w(s);
-    w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "compressive_mean_n", "compressive_sd_n",
-           "adhesive_mean_n", "adhesive_sd_n", "n", "source"});
-    for (const auto& m : measured)
-      w.row({m.texture, csv_number(m.water_content_pct), csv_number(m.penetration_speed_mm_min),
-             csv_number(m.compressive_n.mean), sd_or_blank(m.compressive_n), csv_number(m.adhesive_n.mean),
-             sd_or_blank(m.adhesive_n), std::to_string(m.compressive_n.n), m.source});
-    add("table10_measured_forces.csv", s.str(),
-        "Measured compressive and adhesive forces per texture, water content and speed (mean, SD, n; Table 10 shape)");
   }
+};
 
-  std::optional<Calibration> cal;
-  try {
-    cal = load_calibration(store, o.calibration);
-  } catch (const std::runtime_error& e) {
-    if (!o.calibration.empty()) throw;
-    out << "report: " << e.what() << " -- writing the measured tables only\n";
+// Table 10 (and 11, ...): measured forces per condition and speed.
+void add_measured_table(ReportFiles& written, const std::vector<MeasuredCondition>& measured) {
+  std::ostringstream s;
+  common::CsvWriter w(s);
+  w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "compressive_mean_n", "compressive_sd_n",
+         "adhesive_mean_n", "adhesive_sd_n", "n", "source"});
+  for (const auto& m : measured)
+    w.row({m.texture, csv_number(m.water_content_pct), csv_number(m.penetration_speed_mm_min),
+           csv_number(m.compressive_n.mean), sd_or_blank(m.compressive_n), csv_number(m.adhesive_n.mean),
+           sd_or_blank(m.adhesive_n), std::to_string(m.compressive_n.n), m.source});
+  written.add("table10_measured_forces.csv", s.str(),
+      "Measured compressive and adhesive forces per texture, water content and speed (mean, SD, n; Table 10 shape)");
+}
+
+// Tables 12 and 13 (calibrated values, measured vs DEM) and ours next to the paper's.
+void add_calibration_tables(ReportFiles& written, const Calibration& c) {
+  std::ostringstream t12, t13, map;
+  common::CsvWriter w12(t12), w13(t13), wm(map);
+  w12.row({"texture", "water_content_pct", "surface_energy_j_m2", "compressive_exp_n", "compressive_dem_mean_n",
+           "compressive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds"});
+  w13.row({"texture", "water_content_pct", "pull_off_force_n", "adhesive_exp_n", "adhesive_dem_mean_n",
+           "adhesive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds", "converged", "evaluations"});
+  for (const auto& k : c.conditions) {
+    w12.row({k.texture, csv_number(k.water_content_pct), csv_number(k.surface_energy_j_m2),
+             csv_number(k.compressive_exp_n), csv_number(k.compressive_sim_mean_n), csv_number(k.compressive_sim_sd_n),
+             csv_number(std::abs(k.compressive_sim_mean_n - k.compressive_exp_n)),
+             csv_number(k.compressive_exp_n ? 100 * (k.compressive_sim_mean_n - k.compressive_exp_n) / k.compressive_exp_n : 0),
+             std::to_string(k.seeds)});
+    w13.row({k.texture, csv_number(k.water_content_pct), csv_number(k.pull_off_force_n), csv_number(k.adhesive_exp_n),
+             csv_number(k.adhesive_sim_mean_n), csv_number(k.adhesive_sim_sd_n),
+             csv_number(std::abs(k.adhesive_sim_mean_n - k.adhesive_exp_n)), csv_number(100 * k.rel_error),
+             std::to_string(k.seeds), k.converged ? "yes" : "no", std::to_string(k.evaluations)});
   }
-  if (cal) {
-    std::ostringstream t12, t13, map;
-    common::CsvWriter w12(t12), w13(t13), wm(map);
-    w12.row({"texture", "water_content_pct", "surface_energy_j_m2", "compressive_exp_n", "compressive_dem_mean_n",
-             "compressive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds"});
-    w13.row({"texture", "water_content_pct", "pull_off_force_n", "adhesive_exp_n", "adhesive_dem_mean_n",
-             "adhesive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds", "converged", "evaluations"});
-    for (const auto& k : cal->conditions) {
-      w12.row({k.texture, csv_number(k.water_content_pct), csv_number(k.surface_energy_j_m2),
-               csv_number(k.compressive_exp_n), csv_number(k.compressive_sim_mean_n), csv_number(k.compressive_sim_sd_n),
-               csv_number(std::abs(k.compressive_sim_mean_n - k.compressive_exp_n)),
-               csv_number(k.compressive_exp_n ? 100 * (k.compressive_sim_mean_n - k.compressive_exp_n) / k.compressive_exp_n : 0),
-               std::to_string(k.seeds)});
-      w13.row({k.texture, csv_number(k.water_content_pct), csv_number(k.pull_off_force_n), csv_number(k.adhesive_exp_n),
-               csv_number(k.adhesive_sim_mean_n), csv_number(k.adhesive_sim_sd_n),
-               csv_number(std::abs(k.adhesive_sim_mean_n - k.adhesive_exp_n)), csv_number(100 * k.rel_error),
-               std::to_string(k.seeds), k.converged ? "yes" : "no", std::to_string(k.evaluations)});
-    }
-    wm.row({"texture", "water_content_pct", "surface_energy_j_m2", "pull_off_force_n", "paper_surface_energy_as_printed",
-            "paper_pull_off_force_n"});
-    const auto paper = common::paper_calibration();
-    for (const auto& k : cal->conditions) {
-      std::string pdg, pf0;
-      for (const auto& p : paper)
-        if (p.texture == k.texture && std::abs(p.water_content_pct - k.water_content_pct) < 1e-6)
-          pdg = csv_number(p.surface_energy_as_printed), pf0 = csv_number(p.pull_off_force_n);
-      wm.row({k.texture, csv_number(k.water_content_pct), csv_number(k.surface_energy_j_m2),
-              csv_number(k.pull_off_force_n), pdg, pf0});
-    }
-    add("table12_surface_energy.csv", t12.str(),
-        "Calibrated surface energy (J/m^2) and compressive force, measured vs DEM (Table 12 shape; compression not fitted)");
-    add("table13_pull_off_force.csv", t13.str(),
-        "Calibrated pull-off force f0 (N) and adhesive force, measured vs DEM (Table 13 shape; fitted, eq. 6)");
-    add("calibration_vs_paper.csv", map.str(),
-        "Our calibrated values next to the paper's (Table 12's surface energy as printed, see reference README)");
-
-    std::vector<std::tuple<std::string, double, common::Summary, common::Summary>> adh, comp;
-    for (const auto& k : cal->conditions) {
-      adh.emplace_back(k.texture, k.water_content_pct, common::Summary{1, k.adhesive_exp_n},
-                       common::Summary{k.seeds, k.adhesive_sim_mean_n, k.adhesive_sim_sd_n});
-      comp.emplace_back(k.texture, k.water_content_pct, common::Summary{1, k.compressive_exp_n},
-                        common::Summary{k.seeds, k.compressive_sim_mean_n, k.compressive_sim_sd_n});
-    }
-    char sub[200];
-    std::snprintf(sub, sizeof sub, " (calibration '%s', %g mm/min: R² = %.3f, RMSE = %.3f N)", cal->name.c_str(),
-                  cal->penetration_speed_mm_min, cal->adhesion_fit.r2, cal->adhesion_fit.rmse);
-    add("fig7_adhesion_calibration.svg",
-        report::render_svg(report::peak_vs_water_figure("Adhesive force: measured vs DEM" + std::string(sub), "Adhesive force",
-                                        peaks_by_texture(adh, "DEM (seed mean ± SD)"))),
-        "Adhesive force against water content per texture, measured vs calibrated DEM (Fig. 7)");
-    add("fig_compressive_calibration.svg",
-        report::render_svg(report::peak_vs_water_figure("Compressive force: measured vs DEM at the calibration speed",
-                                        "Compressive force", peaks_by_texture(comp, "DEM (seed mean ± SD)"))),
-        "Compressive force against water content per texture, measured vs DEM (not fitted)");
-
-    // Validation runs of this calibration, grouped by speed (Fig. 10).
-    const auto rec = store.calibration(cal->name);
-    std::map<double, std::map<std::pair<std::string, double>, std::pair<std::vector<double>, std::vector<double>>>> val;
-    std::map<db::Id, double> speed_of_method;
-    for (const auto& r : store.list_simulation_runs()) {
-      if (r.purpose != "validate" || !rec || r.calibration_id != rec->id) continue;
-      if (!speed_of_method.count(r.method_id)) {
-        const auto m = store.method(r.method_id);
-        speed_of_method[r.method_id] = m ? m->method.penetration_speed_mm_min : 0.0;
-      }
-      auto& cell = val[speed_of_method[r.method_id]][{common::normalize_texture(r.texture), r.water_content_pct}];
-      cell.first.push_back(r.adhesive_n);
-      cell.second.push_back(r.compressive_n);
-    }
-    for (const auto& [speed, cells] : val) {
-      std::vector<std::tuple<std::string, double, common::Summary, common::Summary>> va, vc;
-      for (const auto& m : measured) {
-        if (std::abs(m.penetration_speed_mm_min - speed) > 1e-6) continue;
-        auto it = cells.find({m.texture, m.water_content_pct});
-        if (it == cells.end()) continue;
-        va.emplace_back(m.texture, m.water_content_pct, m.adhesive_n, common::summarize(it->second.first));
-        vc.emplace_back(m.texture, m.water_content_pct, m.compressive_n, common::summarize(it->second.second));
-      }
-      if (va.empty()) continue;
-      const std::string sp = speed_str(speed);
-      add("fig10_validation_" + sp + "mm_min_adhesive.svg",
-          report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: adhesive force", "Adhesive force",
-                                          peaks_by_texture(va, "DEM prediction (mean ± SD)"))),
-          "Validation at " + sp + " mm/min, adhesive force, measured vs predicted (Fig. 10B)");
-      add("fig10_validation_" + sp + "mm_min_compressive.svg",
-          report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: compressive force", "Compressive force",
-                                          peaks_by_texture(vc, "DEM prediction (mean ± SD)"))),
-          "Validation at " + sp + " mm/min, compressive force, measured vs predicted (Fig. 10A)");
-    }
+  wm.row({"texture", "water_content_pct", "surface_energy_j_m2", "pull_off_force_n", "paper_surface_energy_as_printed",
+          "paper_pull_off_force_n"});
+  const auto paper = common::paper_calibration();
+  for (const auto& k : c.conditions) {
+    std::string pdg, pf0;
+    for (const auto& p : paper)
+      if (p.texture == k.texture && std::abs(p.water_content_pct - k.water_content_pct) < 1e-6)
+        pdg = csv_number(p.surface_energy_as_printed), pf0 = csv_number(p.pull_off_force_n);
+    wm.row({k.texture, csv_number(k.water_content_pct), csv_number(k.surface_energy_j_m2),
+            csv_number(k.pull_off_force_n), pdg, pf0});
   }
+  written.add("table12_surface_energy.csv", t12.str(),
+      "Calibrated surface energy (J/m^2) and compressive force, measured vs DEM (Table 12 shape; compression not fitted)");
+  written.add("table13_pull_off_force.csv", t13.str(),
+      "Calibrated pull-off force f0 (N) and adhesive force, measured vs DEM (Table 13 shape; fitted, eq. 6)");
+  written.add("calibration_vs_paper.csv", map.str(),
+      "Our calibrated values next to the paper's (Table 12's surface energy as printed, see reference README)");
+}
 
-  // Overlays of every replayed trial (the latest replay's seeds).
+// Figs. 7 and the compressive counterpart: measured vs calibrated DEM per texture.
+void add_calibration_figures(ReportFiles& written, const Calibration& c) {
+  std::vector<std::tuple<std::string, double, common::Summary, common::Summary>> adh, comp;
+  for (const auto& k : c.conditions) {
+    adh.emplace_back(k.texture, k.water_content_pct, common::Summary{1, k.adhesive_exp_n},
+                     common::Summary{k.seeds, k.adhesive_sim_mean_n, k.adhesive_sim_sd_n});
+    comp.emplace_back(k.texture, k.water_content_pct, common::Summary{1, k.compressive_exp_n},
+                      common::Summary{k.seeds, k.compressive_sim_mean_n, k.compressive_sim_sd_n});
+  }
+  char sub[200];
+  std::snprintf(sub, sizeof sub, " (calibration '%s', %g mm/min: R² = %.3f, RMSE = %.3f N)", c.name.c_str(),
+                c.penetration_speed_mm_min, c.adhesion_fit.r2, c.adhesion_fit.rmse);
+  written.add("fig7_adhesion_calibration.svg",
+      report::render_svg(report::peak_vs_water_figure("Adhesive force: measured vs DEM" + std::string(sub), "Adhesive force",
+                                      peaks_by_texture(adh, "DEM (seed mean ± SD)"))),
+      "Adhesive force against water content per texture, measured vs calibrated DEM (Fig. 7)");
+  written.add("fig_compressive_calibration.svg",
+      report::render_svg(report::peak_vs_water_figure("Compressive force: measured vs DEM at the calibration speed",
+                                      "Compressive force", peaks_by_texture(comp, "DEM (seed mean ± SD)"))),
+      "Compressive force against water content per texture, measured vs DEM (not fitted)");
+}
+
+// Validation runs of this calibration, grouped by speed (Fig. 10).
+void add_validation_figures(ReportFiles& written, db::Store& store, const Calibration& c,
+                            const std::vector<MeasuredCondition>& measured) {
+  const auto rec = store.calibration(c.name);
+  std::map<double, std::map<std::pair<std::string, double>, std::pair<std::vector<double>, std::vector<double>>>> val;
+  std::map<db::Id, double> speed_of_method;
+  for (const auto& r : store.list_simulation_runs()) {
+    if (r.purpose != "validate" || !rec || r.calibration_id != rec->id) continue;
+    if (!speed_of_method.count(r.method_id)) {
+      const auto m = store.method(r.method_id);
+      speed_of_method[r.method_id] = m ? m->method.penetration_speed_mm_min : 0.0;
+    }
+    auto& cell = val[speed_of_method[r.method_id]][{common::normalize_texture(r.texture), r.water_content_pct}];
+    cell.first.push_back(r.adhesive_n);
+    cell.second.push_back(r.compressive_n);
+  }
+  for (const auto& [speed, cells] : val) {
+    std::vector<std::tuple<std::string, double, common::Summary, common::Summary>> va, vc;
+    for (const auto& m : measured) {
+      if (std::abs(m.penetration_speed_mm_min - speed) > 1e-6) continue;
+      auto it = cells.find({m.texture, m.water_content_pct});
+      if (it == cells.end()) continue;
+      va.emplace_back(m.texture, m.water_content_pct, m.adhesive_n, common::summarize(it->second.first));
+      vc.emplace_back(m.texture, m.water_content_pct, m.compressive_n, common::summarize(it->second.second));
+    }
+    if (va.empty()) continue;
+    const std::string sp = speed_str(speed);
+    written.add("fig10_validation_" + sp + "mm_min_adhesive.svg",
+        report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: adhesive force", "Adhesive force",
+                                        peaks_by_texture(va, "DEM prediction (mean ± SD)"))),
+        "Validation at " + sp + " mm/min, adhesive force, measured vs predicted (Fig. 10B)");
+    written.add("fig10_validation_" + sp + "mm_min_compressive.svg",
+        report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: compressive force", "Compressive force",
+                                        peaks_by_texture(vc, "DEM prediction (mean ± SD)"))),
+        "Validation at " + sp + " mm/min, compressive force, measured vs predicted (Fig. 10A)");
+  }
+}
+
+// Overlays of every replayed trial (the latest replay's seeds).
+void add_replay_overlays(ReportFiles& written, db::Store& store) {
   std::map<db::Id, std::vector<db::SimulationRun>> replays;
   for (auto& r : store.list_simulation_runs())
     if (r.trial_id && r.purpose == "replay") replays[*r.trial_id].push_back(r);
@@ -199,12 +198,15 @@ std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, 
     const auto t = store.trial(trial_id);
     const std::string title = "Trial " + std::to_string(trial_id) + (t ? ": " + t->texture + ", " +
                               speed_str(t->water_content_pct) + " % water, " + t->method_name : "");
-    add("overlay_trial_" + std::to_string(trial_id) + ".svg",
+    written.add("overlay_trial_" + std::to_string(trial_id) + ".svg",
         report::render_svg(report::force_displacement_overlay(title, &measured_curve, curves, labels), 960, 600),
         "Force-displacement: trial " + std::to_string(trial_id) + " and its twin's seeds");
   }
+}
 
-  // index.html: everything on one page (SVGs inline-referenced).
+// index.html: everything on one page (SVGs inline-referenced).
+std::string index_html(const std::optional<Calibration>& cal,
+                       const std::vector<std::pair<std::string, std::string>>& index) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>SoilRig report</title>\n"
     << "<style>body{font-family:Helvetica,Arial,sans-serif;margin:2em;} img{max-width:100%;border:1px solid #ccc;"
@@ -222,10 +224,34 @@ std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, 
       h << "<h3>" << report::xml_escape(what) << "</h3>\n<img src=\"" << report::xml_escape(name) << "\" alt=\"" << report::xml_escape(what)
         << "\">\n";
   h << "</body></html>\n";
-  add("index.html", h.str(), "this page");
-  out << "report: " << files.size() << " files in " << dir.string() << " (open " << (dir / "index.html").string()
+  return h.str();
+}
+
+}  // namespace
+
+std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, std::ostream& out) {
+  const fs::path dir = o.out_dir.empty() ? fs::path(common::default_home()) / "exports" / "report" : fs::path(o.out_dir);
+  fs::create_directories(dir);
+  ReportFiles written{dir, {}, {}};
+  const auto measured = measured_conditions(store, std::nullopt, "auto");
+  add_measured_table(written, measured);
+  std::optional<Calibration> cal;
+  try {
+    cal = load_calibration(store, o.calibration);
+  } catch (const std::runtime_error& e) {
+    if (!o.calibration.empty()) throw;
+    out << "report: " << e.what() << " -- writing the measured tables only\n";
+  }
+  if (cal) {
+    add_calibration_tables(written, *cal);
+    add_calibration_figures(written, *cal);
+    add_validation_figures(written, store, *cal, measured);
+  }
+  add_replay_overlays(written, store);
+  written.add("index.html", index_html(cal, written.index), "this page");
+  out << "report: " << written.files.size() << " files in " << dir.string() << " (open " << (dir / "index.html").string()
       << " in a browser)\n";
-  return files;
+  return written.files;
 }
 
 }  // namespace rig::calibration

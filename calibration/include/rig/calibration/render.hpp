@@ -1,0 +1,35 @@
+#pragma once
+// The text and CSV the commands print and write, from the structs the use cases return
+// (workflows.hpp): the computing is in calibrate.cpp, validate.cpp, replay.cpp, the
+// rendering here (render_text.cpp, render_csv.cpp).
+#include <ostream>
+#include <string>
+
+#include "rig/calibration/workflows.hpp"
+
+namespace rig::calibration {
+
+// ---- text ----
+// validate: one held-out series as it finishes ("  loam 20 % @ 250 mm/min: adhesion ...").
+void print_validation_row(const ValidationRow& r, double wall_s, std::ostream& out);
+// validate: the agreement figures, t-tests, quadratics, ANOVA tables and notes.
+void print_validation_summary(const ValidationReport& rep, std::ostream& out);
+// calibrate: what it calibrates, how, and when the search stops.
+void print_calibrate_header(const std::string& name, std::size_t conditions, const CalibrateOptions& o,
+                            const common::TestMethod& method, std::ostream& out);
+// calibrate: one evaluation of the search as it finishes.
+void print_evaluation(std::size_t index, const ConditionFit& f, const Evaluation& e, double total_wall_s,
+                      std::ostream& out);
+// calibrate: the per-condition table and the fit figures.
+void print_calibration_summary(const Calibration& c, double settle_wall_s, std::ostream& out);
+// replay: measured against simulated peaks and the curve RMSE.
+void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out);
+
+// ---- CSV ----
+// validate --csv: one row per series.
+void write_validation_csv(const ValidationReport& rep, const std::string& path);
+// replay: the measured curve and each seed's simulated curve, long format.
+void write_replay_curves_csv(const common::Curve& measured, const std::vector<common::Curve>& curves,
+                             const std::vector<std::uint64_t>& seeds, const std::string& path);
+
+}  // namespace rig::calibration

@@ -1,0 +1,136 @@
+// The text the commands print, from the structs their use cases return.
+#include <cstdio>
+#include <string>
+
+#include "rig/calibration/render.hpp"
+
+namespace rig::calibration {
+namespace {
+
+void print_fit(std::ostream& out, const std::string& what, const std::vector<std::pair<std::string, common::FitMetrics>>& v) {
+  char buf[256];
+  for (const auto& [tex, m] : v) {
+    std::snprintf(buf, sizeof buf, "  %-11s %-16s n=%2zu  R^2 = %7.4f  RMSE = %8.4f N  MAE = %8.4f N  MAPE = %6.2f %%\n",
+                  what.c_str(), tex.empty() ? "overall" : tex.c_str(), m.n, m.r2, m.rmse, m.mae, m.mape_pct);
+    out << buf;
+  }
+}
+
+}  // namespace
+
+void print_validation_row(const ValidationRow& r, double wall_s, std::ostream& out) {
+  const auto& m = r.measured;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "  %-16s %4g %% @ %g mm/min: adhesion %.3f vs %.3f +- %.3f N, compression %.2f vs %.2f +- %.2f N "
+                "(%.0f s)\n",
+                m.texture.c_str(), m.water_content_pct, m.penetration_speed_mm_min, m.adhesive_n.mean,
+                r.adhesive_sim.mean, r.adhesive_sim.sd, m.compressive_n.mean, r.compressive_sim.mean,
+                r.compressive_sim.sd, wall_s);
+  out << buf << std::flush;
+}
+
+void print_validation_summary(const ValidationReport& rep, std::ostream& out) {
+  char buf[320];
+  out << "\n";
+  print_fit(out, "adhesion", rep.adhesion_fit);
+  print_fit(out, "compression", rep.compression_fit);
+  for (const auto& [name, t] : {std::pair{"adhesion", rep.adhesion_t}, std::pair{"compression", rep.compression_t}})
+    if (t) {
+      std::snprintf(buf, sizeof buf,
+                    "  paired t-test %-11s measured - simulated: mean %+.4f N, t = %.3f, df = %.0f, p = %.4g (%s at 5 %%)\n",
+                    name, t->mean_diff, t->t, t->df, t->p_two_sided, t->p_two_sided < 0.05 ? "different" : "no difference");
+      out << buf;
+    }
+  for (const auto& q : rep.quadratics) {
+    std::snprintf(buf, sizeof buf, "  quadratic %-11s %-9s %-16s F = %.4g %+.4g w %+.4g w^2   R^2 = %.4f\n",
+                  q.quantity.c_str(), q.which.c_str(), q.texture.c_str(), q.fit.a, q.fit.b, q.fit.c, q.fit.r2);
+    out << buf;
+  }
+  for (const auto& a : rep.anovas) {
+    out << "  two-way ANOVA of " << a.quantity << " force (" << a.data << "), Type III:\n";
+    for (const auto* t : {&a.table.a, &a.table.b, &a.table.interaction, &a.table.residual}) {
+      if (t == &a.table.residual)
+        std::snprintf(buf, sizeof buf, "    %-26s df %3.0f  SS %12.5g  MS %12.5g\n", t->name.c_str(), t->df, t->ss, t->ms);
+      else
+        std::snprintf(buf, sizeof buf, "    %-26s df %3.0f  SS %12.5g  MS %12.5g  F %10.4g  p %.4g\n", t->name.c_str(),
+                      t->df, t->ss, t->ms, t->f, t->p);
+      out << buf;
+    }
+  }
+  for (const auto& n : rep.notes) out << "  note: " << n << "\n";
+}
+
+void print_calibrate_header(const std::string& name, std::size_t conditions, const CalibrateOptions& o,
+                            const common::TestMethod& method, std::ostream& out) {
+  out << "calibrate '" << name << "': " << conditions << " conditions at " << o.speed_mm_min
+      << " mm/min (" << method.name << "), " << o.seeds << " seeds each, " << describe_extraction(o.twin)
+      << "; dgamma and f0 on " << (o.twin.apply_to == ApplyTo::soil ? "particle-particle and particle-tool" : "particle-tool")
+      << " contacts"
+      << "\n  bounds: surface energy " << o.search.bounds.surface_energy_min_j_m2 << ".."
+      << o.search.bounds.surface_energy_max_j_m2 << " J/m^2, f0 " << o.search.bounds.pull_off_min_n << ".."
+      << o.search.bounds.pull_off_max_n << " N; stop at " << 100 * o.search.rel_tol << " % or "
+      << o.search.abs_tol_n << " N or " << o.search.noise_stop << " SE (with >= " << o.search.noise_stop_min_seeds
+      << " seeds), at most " << o.search.max_evaluations_per_condition
+      << " evaluations per condition\n";
+}
+
+void print_evaluation(std::size_t index, const ConditionFit& f, const Evaluation& e, double total_wall_s,
+                      std::ostream& out) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "  [%zu] %s %g %%: dgamma=%.4f J/m^2 f0=%.4f N -> adhesion %.3f +- %.3f N (target %.3f, %+.1f %%), "
+                "compression %.2f N [%zu sims%s, %.1f s, total %.0f s]\n",
+                index, f.target.texture.c_str(), f.target.water_content_pct, e.surface_energy_j_m2,
+                e.pull_off_force_n, e.adhesive_mean_n, e.adhesive_sd_n, f.target.adhesive_n,
+                100.0 * (e.adhesive_mean_n - f.target.adhesive_n) / f.target.adhesive_n, e.compressive_mean_n,
+                e.seeds, e.failures.empty() ? "" : (", " + std::to_string(e.failures.size()) + " failed").c_str(),
+                e.wall_s, total_wall_s);
+  out << line;
+  for (const auto& why : e.failures) print_failure(why, out, "      ");
+  out << std::flush;
+}
+
+void print_calibration_summary(const Calibration& c, double settle_wall_s, std::ostream& out) {
+  char buf[512];
+  out << "\n  texture          w %   dgamma J/m^2   f0 N      A_exp N  A_sim N (SD)     err %   C_exp N  C_sim N  evals\n";
+  for (const auto& k : c.conditions) {
+    std::snprintf(buf, sizeof buf, "  %-16s %4.0f   %8.4f   %8.4f   %7.3f  %7.3f (%5.3f)  %+6.2f   %7.2f  %7.2f  %d%s\n",
+                  k.texture.c_str(), k.water_content_pct, k.surface_energy_j_m2, k.pull_off_force_n, k.adhesive_exp_n,
+                  k.adhesive_sim_mean_n, k.adhesive_sim_sd_n, 100 * k.rel_error, k.compressive_exp_n,
+                  k.compressive_sim_mean_n, k.evaluations, k.converged ? "" : ("  (" + k.note + ")").c_str());
+    out << buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "\n  adhesion fit: R^2 = %.4f, RMSE = %.4f N, MAE = %.4f N, MAPE = %.2f %% (bar: R^2 >= 0.93, RMSE <= 0.1 N: %s)\n"
+                "  compression (not fitted, paper §2.7): R^2 = %.4f, RMSE = %.3f N, MAPE = %.2f %%\n"
+                "  eq. 6 objective %.5f; %zu evaluations, %zu simulations (+%zu beds settled in %.0f s); wall %.1f s (%.2f h)\n",
+                c.adhesion_fit.r2, c.adhesion_fit.rmse, c.adhesion_fit.mae, c.adhesion_fit.mape_pct,
+                (c.adhesion_fit.r2 >= 0.93 && c.adhesion_fit.rmse <= 0.1) ? "met" : "NOT met", c.compression_fit.r2,
+                c.compression_fit.rmse, c.compression_fit.mape_pct, c.objective, c.evaluations, c.simulations,
+                c.beds_settled, settle_wall_s, c.wall_s, c.wall_s / 3600.0);
+  out << buf;
+}
+
+void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out) {
+  char buf[400];
+  auto err = [](double sim, double exp) { return exp != 0 ? 100.0 * (sim - exp) / exp : 0.0; };
+  out << "\n                     measured      simulated (mean +- SD, n=" << runs << ")   error\n";
+  std::snprintf(buf, sizeof buf, "  compressive  N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
+                rep.measured.compressive_n, rep.compressive_sim.mean, rep.compressive_sim.sd,
+                rep.compressive_sim.mean - rep.measured.compressive_n,
+                err(rep.compressive_sim.mean, rep.measured.compressive_n));
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  adhesive     N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
+                rep.measured.adhesive_n, rep.adhesive_sim.mean, rep.adhesive_sim.sd,
+                rep.adhesive_sim.mean - rep.measured.adhesive_n, err(rep.adhesive_sim.mean, rep.measured.adhesive_n));
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  curve RMSE over displacement: %.3f +- %.3f N (per seed: force interpolated at each "
+                "measured displacement, phase by phase)\n  %zu simulations stored (runs %lld..%lld), wall %.1f s\n",
+                rep.curve_rmse_n.mean, rep.curve_rmse_n.sd, runs,
+                rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.front()),
+                rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.back()), wall_s);
+  out << buf;
+}
+
+}  // namespace rig::calibration
