@@ -81,10 +81,7 @@ void write_file(const std::string& path, const std::string& text) {
   f << text;
 }
 
-void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
-  auto* sim = app.add_subcommand("sim", "DEM twin: parameters, single contacts, beds, replays");
-  sim->require_subcommand(1);
-
+void add_params_command(CLI::App* sim) {
   // --- rig sim params
   {
     auto* c = sim->add_subcommand("params", "Print a parameter set (TOML by default, --json)");
@@ -97,7 +94,9 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       std::cout << (as_json ? p.to_json() + "\n" : p.to_toml());
     });
   }
+}
 
+void add_contact_command(CLI::App* sim) {
   // --- rig sim contact
   {
     auto* c = sim->add_subcommand("contact",
@@ -160,7 +159,9 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       }
     });
   }
+}
 
+void add_bed_command(CLI::App* sim) {
   // --- rig sim bed
   {
     auto* c = sim->add_subcommand("bed", "Settle one bed and print its figures (JSON)");
@@ -186,7 +187,9 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       std::cout << bed.metadata_json << "\n";
     });
   }
+}
 
+void add_run_command(CLI::App* sim) {
   // --- rig sim run
   {
     auto* c = sim->add_subcommand("run", "Settle beds and replay a test method on them, one per seed, in parallel");
@@ -233,6 +236,15 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       }
     });
   }
+}
+
+void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
+  auto* sim = app.add_subcommand("sim", "DEM twin: parameters, single contacts, beds, replays");
+  sim->require_subcommand(1);
+  add_params_command(sim);
+  add_contact_command(sim);
+  add_bed_command(sim);
+  add_run_command(sim);
 }
 
 const bool registered = rig::cli::register_group("sim", &add_sim_commands);
