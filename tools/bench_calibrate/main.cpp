@@ -1,7 +1,7 @@
 // bench_calibrate: a full calibration on a fresh temporary database (the shipped Table 10,
 // twelve conditions), printing the wall time, the number of simulations and the fit.
 //   bench_calibrate [--seeds 10] [--extraction-window-mm 5] [--threads N] [--db FILE]
-// The goal (issue 3): under 2 h on this 2-core machine with ten seeds per evaluation.
+// The goal: a ten-seed calibration (paper §2.6: ten beds per condition) in under 2 h on two cores.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>

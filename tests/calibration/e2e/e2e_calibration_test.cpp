@@ -1,6 +1,6 @@
 // End to end on a fresh database, through the `rig` executable:
 //   rig import-reference && rig calibrate && rig validate && rig report
-// and the bar of issue 3: simulated adhesion matches Table 10 with R² >= 0.93 and
+// and the bar: simulated adhesion matches Table 10 with R² >= 0.93 and
 // RMSE <= 0.1 N across the twelve conditions (the paper's own figures).
 // Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) instead of the
 // benchmark's ten. The twin runs the real extraction speed (5 mm/min) over the first 5 mm

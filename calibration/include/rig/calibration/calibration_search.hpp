@@ -1,5 +1,5 @@
 #pragma once
-// The calibration search of issue 3 §2 (paper §3.2.2, eq. 6), independent of the twin:
+// The calibration search (paper §3.2.2, eq. 6), independent of the twin:
 // it sees the DEM only through an `Evaluate` callback that runs the seeds of one
 // condition at (Δγ, f0) and returns the seed-mean adhesion. Tested on cheap synthetic
 // objectives (tests/report/calibration_search_test.cpp).

@@ -1,5 +1,5 @@
 #pragma once
-// What `rig import-reference | replay | calibrate | validate | report` do (issue 3), as
+// What `rig import-reference | replay | calibrate | validate | report` do , as
 // functions over the store (rig::db) and the twin (rig::sim), so the CLI, the benchmark
 // and the tests share them. Progress and results are written to `out` as text.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The figures SoilRig writes (issue 3 §1, §5), built on svg_plot.hpp:
+// The figures SoilRig writes, built on svg_plot.hpp:
 //  - force-displacement overlay: a measured curve and every seed's simulated curve;
 //  - peak force against water content per texture, measured vs simulated (paper Figs. 7
 //    and 10), one panel per texture.

@@ -1,5 +1,5 @@
 #pragma once
-// A small, dependency-free SVG plotter for SoilRig's figures (issue 3 §5): x-y line and
+// A small, dependency-free SVG plotter for SoilRig's figures: x-y line and
 // marker series on linear axes with "nice" ticks, axis titles with units, a legend and
 // optional error bars. Output is standalone SVG 1.1 that browsers open directly.
 //
