@@ -128,6 +128,8 @@ void finish(Calibration& c) {
   }
 }
 
+// One JSON object literal, field after field of the record: longer than ~60 lines because
+// the record is, and splitting it would only scatter the format.
 std::string to_json(const Calibration& c) {
   json conds = json::array();
   for (const auto& k : c.conditions)
@@ -187,6 +189,8 @@ std::string to_json(const Calibration& c) {
   return j.dump(1);
 }
 
+// The inverse of to_json, key after key (each naming itself in the error): long for the same
+// reason; older records lack some keys and get the defaults noted next to them.
 Calibration calibration_from_json(const std::string& text) {
   json j;
   try {

@@ -21,12 +21,12 @@ namespace rig::calibration {
 std::string overlay_json(const TwinOptions& o);
 TwinOptions options_from_overlay_json(const std::string& json, double extraction_speedup);
 
-// What a replay or validation runs the twin with: the contacts, overlay, speed-up (when
-// `speedup_from_calibration`) and extraction window the calibration was made with, unless
-// `given` (the command line) says otherwise.
 // "extraction at real speed over the first 5 mm" and the like, for the commands' headers.
 std::string describe_extraction(const TwinOptions& o);
 
+// What a replay or validation runs the twin with: the contacts, overlay, speed-up (when
+// `speedup_from_calibration`) and extraction window the calibration was made with, unless
+// `given` (the command line) says otherwise.
 TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions given, bool speedup_from_calibration);
 
 // settle_beds with the base parameters (unless beds_cache already holds them), then
