@@ -128,6 +128,8 @@ void finish(Calibration& c) {
   }
 }
 
+// One JSON object literal, field after field of the record: longer than ~60 lines because
+// the record is, and splitting it would only scatter the format.
 std::string to_json(const Calibration& c) {
   json conds = json::array();
   for (const auto& k : c.conditions)
@@ -164,7 +166,7 @@ std::string to_json(const Calibration& c) {
             {"method", c.method_name},
             {"seeds", c.seeds},
             {"extraction_speedup", c.extraction_speedup},
-            {"applies_to", c.applies_to},
+            {"applies_to", std::string(to_string(c.applies_to))},
             {"params_overlay", json::parse(c.params_overlay_json.empty() ? "{}" : c.params_overlay_json)},
             {"bounds",
              {{"surface_energy_min_j_m2", c.surface_energy_min_j_m2},
@@ -187,6 +189,8 @@ std::string to_json(const Calibration& c) {
   return j.dump(1);
 }
 
+// The inverse of to_json, key after key (each naming itself in the error): long for the same
+// reason; older records lack some keys and get the defaults noted next to them.
 Calibration calibration_from_json(const std::string& text) {
   json j;
   try {
@@ -204,7 +208,12 @@ Calibration calibration_from_json(const std::string& text) {
     c.method_name = j.value("method", "");
     c.seeds = j.value("seeds", std::size_t{0});
     c.extraction_speedup = j.value("extraction_speedup", 1.0);
-    c.applies_to = j.value("applies_to", "soil");
+    key = "applies_to";
+    try {
+      c.applies_to = parse_apply_to(j.value("applies_to", "soil"));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("calibration payload: bad 'applies_to': ") + e.what());
+    }
     c.params_overlay_json = j.contains("params_overlay") ? j["params_overlay"].dump() : "{}";
     key = "bounds";
     if (j.contains("bounds")) {

@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "command_registry.hpp"
+#include "rig/calibration/twin_params.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/specimen.hpp"
@@ -20,25 +21,20 @@
 
 namespace {
 
-// Parameters: a named set, then a file, then --set key=value overrides (in that order).
+// Parameters: a named set, then a file, then --set key=value overrides (in that order),
+// layered as for replay/calibrate/validate (rig::calibration::layered_twin_params).
 struct ParamOptions {
   std::string set_name = "sandy-loam";
   std::string file;
   std::vector<std::string> overrides;
   void add(CLI::App* c) {
     c->add_option("--params", set_name, "named parameter set: sandy-loam (Table 6) or cohesive (Table 7)");
-    c->add_option("--params-file", file, "TOML or JSON parameter file (applied over the named set)");
+    c->add_option("--params-file", file, "JSON parameter file (applied key by key over the named set) or TOML file (replaces it; say base = ... in it)");
     c->add_option("--set", overrides, "override one parameter, e.g. particle_tool.surface_energy_j_m2=0.4")
         ->take_all();
   }
   rig::sim::TwinParams build() const {
-    rig::sim::TwinParams p = rig::sim::TwinParams::named(set_name);
-    if (!file.empty()) {
-      const rig::sim::TwinParams f = rig::sim::TwinParams::from_file(file);
-      // from_file starts from sandy-loam unless the file says "base": re-apply over the set.
-      p.apply_json(f.to_json());
-    }
-    for (const auto& kv : overrides) p.assign(kv);
+    auto p = rig::calibration::layered_twin_params(set_name, file, overrides);
     rig::sim::validate(p);
     return p;
   }
@@ -138,10 +134,7 @@ void print_contact_curve(const Normal& law, const std::string& family, double k1
   }
 }
 
-void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
-  auto* sim = app.add_subcommand("sim", "DEM twin: parameters, single contacts, beds, replays");
-  sim->require_subcommand(1);
-
+void add_params_command(CLI::App* sim) {
   // --- rig sim params
   {
     auto* c = sim->add_subcommand("params", "Print a parameter set (TOML by default, --json)");
@@ -154,7 +147,9 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       std::cout << (as_json ? p.to_json() + "\n" : p.to_toml());
     });
   }
+}
 
+void add_contact_command(CLI::App* sim) {
   // --- rig sim contact
   {
     auto* c = sim->add_subcommand("contact",
@@ -189,7 +184,9 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
                  rig::sim::make_law(cp, family));
     });
   }
+}
 
+void add_bed_command(CLI::App* sim) {
   // --- rig sim bed
   {
     auto* c = sim->add_subcommand("bed", "Settle one bed and print its figures (JSON)");
@@ -215,7 +212,9 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       std::cout << bed.metadata_json << "\n";
     });
   }
+}
 
+void add_run_command(CLI::App* sim) {
   // --- rig sim run
   {
     auto* c = sim->add_subcommand("run", "Settle beds and replay a test method on them, one per seed, in parallel");
@@ -262,6 +261,15 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       }
     });
   }
+}
+
+void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
+  auto* sim = app.add_subcommand("sim", "DEM twin: parameters, single contacts, beds, replays");
+  sim->require_subcommand(1);
+  add_params_command(sim);
+  add_contact_command(sim);
+  add_bed_command(sim);
+  add_run_command(sim);
 }
 
 const bool registered = rig::cli::register_group("sim", &add_sim_commands);
