@@ -17,3 +17,12 @@ option(RIG_SIM_NATIVE "Build rig_sim with -march=native" ON)
 if(RIG_SIM_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(rig_sim PRIVATE -march=native)
 endif()
+# No floating-point contraction (a*b+c fused into one FMA) in the twin or in code that
+# inlines its contact laws (rig sim contact, the tests): with contraction the compiler
+# decides per inlining context where to fuse, so moving a line of the force code between
+# functions changes the rounding and, over a few thousand steps of a chaotic granular
+# bed, the curve (-0.8 % on a compressive peak). Without it a seed's result depends only
+# on the source's arithmetic, which tests/sim/golden_test.cpp pins bit for bit.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(rig_sim PUBLIC -ffp-contract=off)
+endif()

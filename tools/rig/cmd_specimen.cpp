@@ -1,4 +1,4 @@
-// rig specimen add|list|show: soil specimens in the database (issue 5 §5, §8).
+// rig specimen add|list|show: soil specimens in the database (paper §2.1, §2.5, Tables 1 and 8).
 #include <iomanip>
 #include <iostream>
 #include <memory>

@@ -1,5 +1,5 @@
 // rig trials | show | export | series | audit: offline reading of the trial database
-// (issue 5 §5, §8). They open the database read-only, except `export`, which records the
+// (db/README.md). They open the database read-only, except `export`, which records the
 // export in the audit log.
 #include <iomanip>
 #include <iostream>
