@@ -1,8 +1,10 @@
-# One GoogleTest suite per library (tests/<lib>/) plus end-to-end tests (tests/e2e/).
-# Labels: "unit", "e2e", "slow" (long physics runs; CI runs them too).
+# One GoogleTest suite per library (tests/<lib>/) plus end-to-end tests (tests/e2e/) and
+# the reliability suites (tests/reliability/), on the shared fixtures of tests/support/.
+# Labels: "unit", "e2e", "reliability", "slow" (long physics runs; CI runs them too).
+add_subdirectory(support)
 file(GLOB RIG_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${RIG_TEST_DIRS})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT dir STREQUAL ${CMAKE_CURRENT_SOURCE_DIR}/support)
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -5,26 +5,14 @@
 
 #include "rig/common/csv.hpp"
 #include "rig/common/descriptive.hpp"
+#include "rig/common/reference.hpp"
 #include "rig/common/specimen.hpp"
 #include "rig/common/time.hpp"
 
 using namespace rig::common;
 
 namespace {
-Specimen table8_sandy_loam_10() {
-  Specimen s;
-  s.texture = "sandy loam";
-  s.sand_pct = 73.8;
-  s.silt_pct = 11.8;
-  s.clay_pct = 14.4;
-  s.plastic_limit_pct = 9.282;
-  s.liquid_limit_pct = 25.723;
-  s.water_content_pct = 10;
-  s.dry_mass_g = 314.37;
-  s.water_mass_g = 31.44;
-  s.height_mm = 43.4;
-  return s;
-}
+Specimen table8_sandy_loam_10() { return reference_specimen("sandy loam", 10); }
 }  // namespace
 
 TEST(Specimen, DerivedDensitiesFromTable8) {

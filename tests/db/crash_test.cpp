@@ -12,7 +12,9 @@
 #include <random>
 #include <thread>
 
-#include "db_test_util.hpp"
+#include "synthetic_trial.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/test/temp_dir.hpp"
 #include "rig/common/time.hpp"
 #include "rig/db/sample_writer.hpp"
 #include "rig/db/store.hpp"
@@ -20,7 +22,7 @@
 namespace rig::db {
 namespace {
 
-class CrashTest : public test::TempDir {};
+class CrashTest : public test::TempDirTest {};
 
 [[noreturn]] void child(const std::string& db, Id trial, int fd) {
   try {
@@ -51,7 +53,7 @@ TEST_F(CrashTest, KilledWriterLosesNothingCommitted) {
     Id trial = 0;
     {
       auto s = Store::open(db);  // closed before fork: no SQLite connection crosses it
-      const Id sp = s.add_specimen(test::sandy_loam_10());
+      const Id sp = s.add_specimen(common::reference_specimen("sandy loam", 10));
       trial = s.begin_trial(test::start(sp, s.ensure_method(*common::find_builtin_method("paper-500"))));
     }
     int fds[2];

@@ -4,14 +4,14 @@
 
 #include <set>
 
-#include "db_test_util.hpp"
+#include "rig/test/files.hpp"
+#include "rig/test/temp_dir.hpp"
 #include "rig/db/database.hpp"
 
 namespace rig::db {
 namespace {
 
-using test::TempDir;
-class DatabaseTest : public TempDir {};
+class DatabaseTest : public test::TempDirTest {};
 
 std::set<std::string> tables(SQLite::Database& db) {
   std::set<std::string> t;

@@ -6,17 +6,20 @@
 
 #include <map>
 
-#include "db_test_util.hpp"
+#include "synthetic_trial.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/test/files.hpp"
+#include "rig/test/temp_dir.hpp"
 #include "rig/common/csv.hpp"
 
 namespace rig::db {
 namespace {
 
-class ExportTest : public test::TempDir {};
+class ExportTest : public test::TempDirTest {};
 
 TEST_F(ExportTest, DataAndMetadataFiles) {
   auto store = Store::open(path("e.db"));
-  auto sp = test::sandy_loam_10();
+  auto sp = common::reference_specimen("sandy loam", 10);
   sp.notes = "sieved, 2 mm; \"dry\" bag";  // a quote and a comma: must be quoted per RFC 4180
   const Id t = store.begin_trial(test::start(store.add_specimen(sp), store.ensure_method(*common::find_builtin_method("paper-500"))));
   const auto syn = test::synthetic_trial();

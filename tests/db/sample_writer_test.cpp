@@ -13,7 +13,10 @@
 #include <sstream>
 #include <thread>
 
-#include "db_test_util.hpp"
+#include "synthetic_trial.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/test/files.hpp"
+#include "rig/test/temp_dir.hpp"
 #include "rig/common/time.hpp"
 #include "rig/db/store.hpp"
 
@@ -22,13 +25,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class WriterTest : public test::TempDir {
+class WriterTest : public test::TempDirTest {
  public:
   void SetUp() override {
-    TempDir::SetUp();
+    TempDirTest::SetUp();
     db_path_ = path("w.db");
     store_ = std::make_unique<Store>(Store::open(db_path_));
-    const Id sp = store_->add_specimen(test::sandy_loam_10());
+    const Id sp = store_->add_specimen(common::reference_specimen("sandy loam", 10));
     const Id m = store_->ensure_method(*common::find_builtin_method("paper-500"));
     trial_ = store_->begin_trial(test::start(sp, m));
   }
@@ -260,7 +263,7 @@ TEST_F(WriterTest, StoreWritesAndReadersAlongsideTheWriter) {
     auto m = *common::find_builtin_method("paper-50");
     m.version = 100 + i;
     const Id mid = store_->ensure_method(m);
-    const Id t = store_->begin_trial(test::start(store_->add_specimen(test::sandy_loam_10()), mid));
+    const Id t = store_->begin_trial(test::start(store_->add_specimen(common::reference_specimen("sandy loam", 10)), mid));
     store_->abort_trial(t, "test");
     const auto n = reader.trial(trial_)->n_force;
     EXPECT_GE(n, last);

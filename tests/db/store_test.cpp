@@ -6,21 +6,23 @@
 
 #include <nlohmann/json.hpp>
 
-#include "db_test_util.hpp"
+#include "synthetic_trial.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/test/temp_dir.hpp"
 #include "rig/common/alignment.hpp"
 
 namespace rig::db {
 namespace {
 
-class StoreTest : public test::TempDir {
+class StoreTest : public test::TempDirTest {
  protected:
   void SetUp() override {
-    TempDir::SetUp();
+    TempDirTest::SetUp();
     store_ = std::make_unique<Store>(Store::open(path("s.db")));
     store_->set_operator("kim");
   }
   Store& s() { return *store_; }
-  Id new_trial(const common::Specimen& sp = test::sandy_loam_10(), const std::string& method = "paper-500") {
+  Id new_trial(const common::Specimen& sp = common::reference_specimen("sandy loam", 10), const std::string& method = "paper-500") {
     const Id spec = s().add_specimen(sp);
     const Id m = s().ensure_method(*common::find_builtin_method(method));
     return s().begin_trial(test::start(spec, m, R"({"force_port":"/dev/ttyUSB0"})"));
@@ -35,7 +37,7 @@ class StoreTest : public test::TempDir {
 };
 
 TEST_F(StoreTest, SpecimenRoundTripWithDerivedDensities) {
-  const auto sp = test::sandy_loam_10();
+  const auto sp = common::reference_specimen("sandy loam", 10);
   const Id id = s().add_specimen(sp);
   const auto r = s().specimen(id);
   ASSERT_TRUE(r);
@@ -56,7 +58,7 @@ TEST_F(StoreTest, SpecimenRoundTripWithDerivedDensities) {
 }
 
 TEST_F(StoreTest, InvalidSpecimenIsRefusedBeforeInsert) {
-  auto sp = test::sandy_loam_10();
+  auto sp = common::reference_specimen("sandy loam", 10);
   sp.clay_pct = 40;  // fractions sum to 125 %
   EXPECT_THROW(s().add_specimen(sp), std::invalid_argument);
   EXPECT_TRUE(s().list_specimens().empty());
@@ -114,7 +116,7 @@ TEST_F(StoreTest, TrialLifecycle) {
 TEST_F(StoreTest, BeginTrialNeedsExistingSpecimenAndMethod) {
   const Id m = s().ensure_method(common::builtin_methods()[0]);
   EXPECT_THROW(s().begin_trial(test::start(77, m)), StoreError);
-  const Id sp = s().add_specimen(test::sandy_loam_10());
+  const Id sp = s().add_specimen(common::reference_specimen("sandy loam", 10));
   EXPECT_THROW(s().begin_trial(test::start(sp, 77)), StoreError);
   EXPECT_THROW(s().begin_trial(test::start(sp, m, "not json")), StoreError);
 }
@@ -179,7 +181,7 @@ TEST_F(StoreTest, ResultsAreComputedFromRawAndStoredSeparately) {
   store_raw(t, syn.raw);
   EXPECT_FALSE(s().results(t));
   const auto r = s().compute_results(t);
-  // The synthetic law's peaks, known by construction (see db_test_util.hpp).
+  // The synthetic law's peaks, known by construction (see synthetic_trial.hpp).
   EXPECT_NEAR(r.compressive_n, syn.peak_compressive_n, 1e-9);
   EXPECT_NEAR(r.compressive_at_mm, 30.0, 1e-9);
   EXPECT_NEAR(r.adhesive_n, syn.peak_adhesive_n, 1e-9);
@@ -214,10 +216,7 @@ TEST_F(StoreTest, ReplicateSeriesStatistics) {
   const Id ab = new_trial();
   store_raw(ab, test::synthetic_trial(10.0, 9.0).raw);
   s().abort_trial(ab, "test");
-  auto wet = test::sandy_loam_10();
-  wet.water_content_pct = 20;
-  wet.water_mass_g = 62.87;
-  const Id other = new_trial(wet);
+  const Id other = new_trial(common::reference_specimen("sandy loam", 20));
   store_raw(other, test::synthetic_trial(1.0, 0.5).raw);
   s().complete_trial(other);
 

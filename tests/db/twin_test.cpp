@@ -2,16 +2,18 @@
 #include <SQLiteCpp/Exception.h>
 #include <gtest/gtest.h>
 
-#include "db_test_util.hpp"
+#include "synthetic_trial.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/test/temp_dir.hpp"
 #include "rig/db/store.hpp"
 
 namespace rig::db {
 namespace {
 
-class TwinTest : public test::TempDir {
+class TwinTest : public test::TempDirTest {
  protected:
   void SetUp() override {
-    TempDir::SetUp();
+    TempDirTest::SetUp();
     store_ = std::make_unique<Store>(Store::open(path("t.db")));
   }
   Store& s() { return *store_; }
@@ -60,7 +62,7 @@ TEST_F(TwinTest, ReferenceSeriesAreImmutableAndIdempotent) {
 
 TEST_F(TwinTest, SimulationRunWithCurveRoundTrip) {
   const Id m = s().ensure_method(*common::find_builtin_method("paper-500"));
-  const Id sp = s().add_specimen(test::sandy_loam_10());
+  const Id sp = s().add_specimen(common::reference_specimen("sandy loam", 10));
   const Id trial = s().begin_trial(test::start(sp, m));
   SimulationRun r;
   r.trial_id = trial;

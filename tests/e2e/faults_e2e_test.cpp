@@ -3,10 +3,10 @@
 #include <chrono>
 #include <thread>
 
-#include "rig_fixture.hpp"
+#include "rig/test/rig_fixture.hpp"
 
 using namespace rig;
-using namespace rig::e2e;
+using namespace rig::test;
 using nlohmann::json;
 using namespace std::chrono_literals;
 

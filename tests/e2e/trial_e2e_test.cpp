@@ -6,10 +6,10 @@
 #include "rig/common/alignment.hpp"
 #include "rig/common/analysis.hpp"
 #include "rig/common/units.hpp"
-#include "rig_fixture.hpp"
+#include "rig/test/rig_fixture.hpp"
 
 using namespace rig;
-using namespace rig::e2e;
+using namespace rig::test;
 using nlohmann::json;
 using namespace std::chrono_literals;
 

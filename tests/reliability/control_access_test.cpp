@@ -18,7 +18,7 @@
 #include "reliability.hpp"
 
 using namespace rig;
-using namespace rig::e2e;
+using namespace rig::test;
 using namespace rig::reliability;
 using nlohmann::json;
 using namespace std::chrono_literals;
@@ -152,7 +152,7 @@ TEST_F(ControlAccess, MalformedAndOversizedMessagesAreRefusedAndTheDaemonServesO
 TEST_F(ControlAccess, SocketModeDecidesWhoMayConnect) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to fork a client of another uid";
   // The test directory is 0700 from mkdtemp: open it up so the socket's own mode decides.
-  std::filesystem::permissions(dir_, std::filesystem::perms(0755));
+  std::filesystem::permissions(dir_.path(), std::filesystem::perms(0755));
   start_emulator(kEmulator);
   start_daemon(kDaemon);  // [control] socket_mode default 0660: owner and group
   struct stat st {};
@@ -170,7 +170,7 @@ TEST_F(ControlAccess, SocketModeDecidesWhoMayConnect) {
 
 TEST_F(ControlAccess, OwnerOnlySocketRefusesTheGroupToo) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to fork a client of another uid";
-  std::filesystem::permissions(dir_, std::filesystem::perms(0755));
+  std::filesystem::permissions(dir_.path(), std::filesystem::perms(0755));
   start_emulator(kEmulator);
   // [control] is written by the fixture; a second table would be a TOML error, so give
   // the mode through a config of our own.

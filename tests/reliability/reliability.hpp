@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "rig_fixture.hpp"
+#include "rig/test/rig_fixture.hpp"
 
 namespace rig::reliability {
 

@@ -12,7 +12,7 @@
 #include "reliability.hpp"
 
 using namespace rig;
-using namespace rig::e2e;
+using namespace rig::test;
 using namespace rig::reliability;
 using nlohmann::json;
 using namespace std::chrono_literals;

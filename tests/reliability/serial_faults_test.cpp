@@ -13,13 +13,13 @@
 //   - the stand port vanishes mid-trial: the stop written to it fails, which is logged,
 //     not a crash.
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "reliability.hpp"
+#include "rig/test/files.hpp"
 
 using namespace rig;
-using namespace rig::e2e;
+using namespace rig::test;
 using namespace rig::reliability;
 using nlohmann::json;
 using namespace std::chrono_literals;
@@ -28,13 +28,6 @@ namespace {
 // Frames in flight when the trial starts and ends: sent by the emulator but not yet
 // (or no longer) part of a trial. 200 frames/s, a few ms each side.
 constexpr std::int64_t kEdgeFrames = 6;
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 }  // namespace
 
 class SerialFault : public RigTest {
@@ -185,7 +178,7 @@ TEST_F(SerialFault, StopToAVanishedStandIsALoggedErrorNotACrash) {
   EXPECT_TRUE(rigd_->running());
   EXPECT_TRUE(status().value("ok", false));
   // rigd logs to stdout (spdlog's console sink), the fixture's pipe: drain it.
-  std::string log = slurp(dir_ / "rigd.log");
+  std::string log = read_file(dir_ / "rigd.log");
   while (auto l = rigd_->read_line(300ms)) log += *l + "\n";
   EXPECT_NE(log.find("stand"), std::string::npos);
   EXPECT_TRUE(log.find("stop failed") != std::string::npos || log.find("stand fault") != std::string::npos) << log;

@@ -19,25 +19,19 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "reliability.hpp"
+#include "rig/test/files.hpp"
 
 using namespace rig;
-using namespace rig::e2e;
+using namespace rig::test;
 using namespace rig::reliability;
 using nlohmann::json;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 std::size_t lines_in_dir(const fs::path& dir) {
   std::size_t n = 0;
   if (!fs::exists(dir)) return 0;
@@ -192,7 +186,7 @@ class StartupRefusal : public RigTest {
     if (code) { EXPECT_EQ(*code, 2); }
     rigd_.reset();
     EXPECT_FALSE(fs::exists(socket_path_)) << "a refused start-up must not leave a socket";
-    return slurp(dir_ / "rigd.log");
+    return read_file(dir_ / "rigd.log");
   }
   void make_database() {
     add_specimen();

@@ -1,59 +1,22 @@
 #pragma once
-// Shared fixtures for the rig::db tests: a fresh temporary directory per test, a valid
-// specimen (paper Table 1 + Table 8, sandy loam at 10 %) and a synthetic trial whose
+// Shared pieces of the rig::db tests: a trial start record and a synthetic trial whose
 // peaks are known by construction.
-#include <gtest/gtest.h>
-
-#include <filesystem>
-#include <fstream>
-#include <random>
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "rig/common/method.hpp"
 #include "rig/common/samples.hpp"
-#include "rig/common/specimen.hpp"
 #include "rig/db/records.hpp"
 
-namespace rig::db::test {
+namespace rig::test {
 
-class TempDir : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = std::filesystem::temp_directory_path() /
-           ("rig-db-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
-};
-
-inline TrialStart start(Id specimen, Id method, std::string settings_json = "{}") {
-  TrialStart t;
+inline db::TrialStart start(db::Id specimen, db::Id method, std::string settings_json = "{}") {
+  db::TrialStart t;
   t.specimen_id = specimen;
   t.method_id = method;
   t.instrument_settings_json = std::move(settings_json);
   return t;
-}
-
-inline common::Specimen sandy_loam_10() {
-  common::Specimen s;
-  s.label = "SL-10-a";
-  s.texture = "sandy loam";
-  s.sand_pct = 73.8;
-  s.silt_pct = 11.8;
-  s.clay_pct = 14.4;
-  s.plastic_limit_pct = 9.282;
-  s.liquid_limit_pct = 25.723;
-  s.water_content_pct = 10;
-  s.dry_mass_g = 314.37;
-  s.water_mass_g = 31.44;
-  s.height_mm = 43.4;
-  return s;
 }
 
 // Penetration 0..30 mm with F = k * depth (peak 30 k at 30 mm), then extraction back to
@@ -92,14 +55,4 @@ inline SyntheticTrial synthetic_trial(double k_n_per_mm = 2.0, double a_n = 1.5,
   return t;
 }
 
-inline void write_file(const std::string& path, const std::string& bytes) {
-  std::ofstream os(path, std::ios::binary | std::ios::trunc);
-  os << bytes;
-}
-
-inline std::string read_file(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(is), {});
-}
-
-}  // namespace rig::db::test
+}  // namespace rig::test

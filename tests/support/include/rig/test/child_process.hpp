@@ -1,5 +1,5 @@
 #pragma once
-// A child process for end-to-end tests: spawned with its stdout on a pipe we read lines
+// A child process for the tests that run the real executables: spawned with its stdout on a pipe we read lines
 // from (stderr goes to a log file), signalled and reaped. Always killed on destruction.
 #include <sys/types.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace rig::e2e {
+namespace rig::test {
 
 class Child {
  public:
@@ -34,7 +34,4 @@ class Child {
   std::optional<int> status_;
 };
 
-// One request line to a line-protocol Unix socket (the emulator's control socket).
-std::string unix_request(const std::string& socket_path, const std::string& line);
-
-}  // namespace rig::e2e
+}  // namespace rig::test

@@ -1,6 +1,8 @@
 #pragma once
-// End-to-end fixture: a real rig-emulate on pseudo-terminals, a real rigd on its
-// config, a real SQLite file, all in a fresh temporary directory per test.
+// The rig fixture of the end-to-end and reliability suites: a real rig-emulate on
+// pseudo-terminals, a real rigd on its config, a real SQLite file, all in a fresh
+// temporary directory per test (kept when the test fails: emulate.log, rigd.log, the
+// database). RIGD_BIN and RIG_EMULATE_BIN name the executables (set by CMake).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,11 +11,12 @@
 #include <string>
 
 #include "control_client.hpp"
-#include "process.hpp"
 #include "rig/common/method.hpp"
 #include "rig/db/store.hpp"
+#include "rig/test/child_process.hpp"
+#include "rig/test/temp_dir.hpp"
 
-namespace rig::e2e {
+namespace rig::test {
 
 // A quick protocol for the tests: the logic of paper-500 on a shorter path (10 mm at
 // 500 mm/min, out at 60 mm/min) so a whole trial takes ~15 s instead of ~7 min.
@@ -22,7 +25,7 @@ common::TestMethod quick_method();
 class RigTest : public ::testing::Test {
  protected:
   void SetUp() override;
-  void TearDown() override;
+  void TearDown() override;  // stops rigd, then the emulator
 
   // Emulator TOML (top-level keys are added by the fixture).
   void start_emulator(const std::string& toml = "");
@@ -39,7 +42,7 @@ class RigTest : public ::testing::Test {
   std::string emu(const std::string& line);  // emulator control command
   nlohmann::json emu_status();
 
-  db::Id add_specimen();
+  db::Id add_specimen();  // paper Table 8, sandy loam at 20 % (common::reference_specimen)
   db::Id add_method(const common::TestMethod& m);
   // Starts a trial; returns the start reply.
   nlohmann::json start(db::Id specimen, const std::string& method);
@@ -49,10 +52,10 @@ class RigTest : public ::testing::Test {
                                   std::chrono::seconds timeout = std::chrono::seconds(90));
   std::unique_ptr<db::Store> open_store();
 
-  std::filesystem::path dir_;
+  TempDir dir_{"rig-e2e"};  // declared first: outlives the processes writing into it
   std::string db_path_, socket_path_, emu_socket_;
   std::unique_ptr<Child> emu_, rigd_;
   std::string rigd_toml_extra_;
 };
 
-}  // namespace rig::e2e
+}  // namespace rig::test

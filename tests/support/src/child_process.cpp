@@ -1,11 +1,9 @@
-#include "process.hpp"
+#include "rig/test/child_process.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,7 +13,7 @@
 
 extern char** environ;
 
-namespace rig::e2e {
+namespace rig::test {
 
 Child::Child(std::vector<std::string> argv, const std::string& stderr_log) {
   int p[2];
@@ -96,23 +94,4 @@ std::optional<int> Child::wait(std::chrono::milliseconds timeout) {
 
 bool Child::running() { return pid_ > 0 && !wait(std::chrono::milliseconds(0)); }
 
-std::string unix_request(const std::string& path, const std::string& line) {
-  int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  sockaddr_un a{};
-  a.sun_family = AF_UNIX;
-  std::strncpy(a.sun_path, path.c_str(), sizeof a.sun_path - 1);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    close(fd);
-    throw std::runtime_error("connect " + path + ": " + std::strerror(errno));
-  }
-  std::string l = line + "\n";
-  (void)!::write(fd, l.data(), l.size());
-  std::string out;
-  char c;
-  pollfd pfd{fd, POLLIN, 0};
-  while (poll(&pfd, 1, 3000) > 0 && ::read(fd, &c, 1) == 1 && c != '\n') out += c;
-  close(fd);
-  return out;
-}
-
-}  // namespace rig::e2e
+}  // namespace rig::test

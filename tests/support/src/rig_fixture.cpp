@@ -1,12 +1,13 @@
-#include "rig_fixture.hpp"
+#include "rig/test/rig_fixture.hpp"
 
 #include <cstdlib>
 #include <fstream>
 #include <thread>
 
-#include "rig/common/specimen.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/test/line_socket.hpp"
 
-namespace rig::e2e {
+namespace rig::test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -27,21 +28,17 @@ common::TestMethod quick_method() {
 }
 
 void RigTest::SetUp() {
-  char tmpl[] = "/tmp/rig-e2e-XXXXXX";
-  dir_ = mkdtemp(tmpl);
   fs::create_directories(dir_ / "dev");
   db_path_ = (dir_ / "soilrig.db").string();
   socket_path_ = (dir_ / "rigd.sock").string();
   emu_socket_ = (dir_ / "emulate.sock").string();
   // rigd's embedded defaults look for the emulators' links under $RIG_HOME/dev/.
-  setenv("RIG_HOME", dir_.c_str(), 1);
+  setenv("RIG_HOME", dir_.path().c_str(), 1);
 }
 
 void RigTest::TearDown() {
   rigd_.reset();
   emu_.reset();
-  if (!HasFailure()) fs::remove_all(dir_);
-  else std::fprintf(stderr, "e2e: logs kept in %s\n", dir_.c_str());
 }
 
 void RigTest::start_emulator(const std::string& toml) {
@@ -141,19 +138,7 @@ json RigTest::emu_status() { return json::parse(emu("status")); }
 std::unique_ptr<db::Store> RigTest::open_store() { return std::make_unique<db::Store>(db::Store::open(db_path_)); }
 
 db::Id RigTest::add_specimen() {
-  common::Specimen s;  // paper Table 1 (field A) and Table 8, sandy loam at 20 %
-  s.label = "e2e";
-  s.texture = "sandy loam";
-  s.sand_pct = 73.8;
-  s.silt_pct = 11.8;
-  s.clay_pct = 14.4;
-  s.plastic_limit_pct = 9.282;
-  s.liquid_limit_pct = 25.723;
-  s.water_content_pct = 20;
-  s.dry_mass_g = 321.48;
-  s.water_mass_g = 64.3;
-  s.height_mm = 39.5;
-  return open_store()->add_specimen(s);
+  return open_store()->add_specimen(common::reference_specimen("sandy loam", 20));
 }
 
 db::Id RigTest::add_method(const common::TestMethod& m) { return open_store()->ensure_method(m); }
@@ -188,4 +173,4 @@ json RigTest::start_and_follow(db::Id specimen, const std::string& method,
   return json{{"trial_id", id}};
 }
 
-}  // namespace rig::e2e
+}  // namespace rig::test

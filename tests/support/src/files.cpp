@@ -1,0 +1,18 @@
+#include "rig/test/files.hpp"
+
+#include <fstream>
+#include <iterator>
+
+namespace rig::test {
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream is(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(is), {});
+}
+
+void write_file(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream os(path, std::ios::binary | std::ios::trunc);
+  os << bytes;
+}
+
+}  // namespace rig::test
