@@ -24,29 +24,14 @@
 #include <thread>
 #include <vector>
 
+#include "rig/test/temp_dir.hpp"
+
 namespace emu_test {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 inline double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/rig-emu-test-XXXXXX";
-    if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
 
 // A running rig-emulate with its links and control socket in a private temp dir.
 class EmulatorProcess {
@@ -145,7 +130,7 @@ class EmulatorProcess {
     }
     return line;
   }
-  TempDir dir_;
+  rig::test::TempDir dir_{"rig-emu-test"};
   pid_t pid_ = -1;
   int stdout_fd_ = -1;
 };
