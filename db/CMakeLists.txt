@@ -1,5 +1,5 @@
-# rig::db — the SQLite store (DESIGN.md "Layout"; issue 5 §5, issue 3). Depends on
-# rig::common only. Public headers under include/rig/db/, sources under src/.
+# rig::db — the SQLite store (README.md here). Depends on rig::common only. Public
+# headers under include/rig/db/, sources under src/.
 file(GLOB RIG_DB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(rig_db ${RIG_DB_SOURCES})
 add_library(rig::db ALIAS rig_db)

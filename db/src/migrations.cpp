@@ -4,7 +4,7 @@ namespace rig::db::detail {
 
 namespace {
 
-// v1: acquisition (issue 5 §5). Times: *_wall_ns are Unix ns (UTC), *_at the same instant
+// v1: acquisition. Times: *_wall_ns are Unix ns (UTC), *_at the same instant
 // as ISO 8601 text for people reading the file with the stock sqlite3; mono_ns is the
 // host's monotonic clock (alignment, latency).
 constexpr std::string_view kV1 = R"SQL(
@@ -29,7 +29,7 @@ CREATE TABLE specimens (
   created_wall_ns       INTEGER NOT NULL,
   created_at            TEXT NOT NULL
 );
--- Bulk densities are derived, never typed (DESIGN.md "Specimen"): volume = pi (d/2)^2 h.
+-- Bulk densities are derived, never typed (paper Table 8 from masses and height): volume = pi (d/2)^2 h.
 CREATE VIEW specimen_densities AS
 SELECT s.*,
   3.141592653589793 * (container_diameter_mm / 20.0) * (container_diameter_mm / 20.0) * (height_mm / 10.0)
@@ -149,7 +149,7 @@ CREATE TRIGGER audit_log_no_delete BEFORE DELETE ON audit_log
 BEGIN SELECT RAISE(ABORT, 'the audit log is append-only'); END;
 )SQL";
 
-// v2: the twin's side (issue 3): reference series, simulation runs, calibrations.
+// v2: the twin's side: reference series, simulation runs, calibrations.
 constexpr std::string_view kV2 = R"SQL(
 CREATE TABLE reference_series (
   id                       INTEGER PRIMARY KEY,

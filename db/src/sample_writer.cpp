@@ -48,7 +48,7 @@ void SampleWriter::Batch::clear() {
 SampleWriter::SampleWriter(const std::string& db_path, SampleWriterOptions opt, ErrorCallback on_error)
     : opt_(std::move(opt)), on_error_(std::move(on_error)) {
   if (opt_.max_latency.count() <= 0 || opt_.max_latency > std::chrono::milliseconds(250))
-    throw std::invalid_argument("SampleWriter: max_latency must be in (0, 250] ms (issue 5 §5), got " +
+    throw std::invalid_argument("SampleWriter: max_latency must be in (0, 250] ms, got " +
                                 std::to_string(opt_.max_latency.count()) + " ms");
   if (opt_.retry_interval.count() <= 0)
     throw std::invalid_argument("SampleWriter: retry_interval must be > 0 ms");

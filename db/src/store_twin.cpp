@@ -1,4 +1,4 @@
-// Store, issue 3: reference series, simulation runs, calibrations.
+// Store, the twin's tables (schema v2): reference series, simulation runs, calibrations.
 #include <SQLiteCpp/Transaction.h>
 
 #include <nlohmann/json.hpp>

@@ -75,7 +75,7 @@ TEST(Motion, ProfileFollowsTheProtocol) {
 
 TEST(Cone, Table3Geometry) {
   ConeGeometry c;
-  EXPECT_NEAR(c.cone_height_mm(), 31.1, 0.05);  // DESIGN.md: 31.1 mm tall
+  EXPECT_NEAR(c.cone_height_mm(), 31.1, 0.05);  // 16 mm / tan(54.4 deg / 2) from Table 3
   EXPECT_NEAR(c.generatrix_mm(), 35.0, 0.1);    // Table 3: 35 mm generatrix
   EXPECT_NEAR(c.lateral_area_m2(), 1.759e-3, 0.005e-3);
 }

@@ -1,4 +1,5 @@
-// SIGKILL in the middle of ingest (issue 4 §1, at the storage level): a child process
+// SIGKILL in the middle of ingest (the crash loop of tests/reliability, at the storage
+// level, without rigd): a child process
 // streams samples through SampleWriter and reports how many were committed; the parent
 // kills it at a random moment. After each kill: integrity_check is ok, every sample the
 // child saw committed is there, seq is contiguous, and the trial is recovered as aborted.

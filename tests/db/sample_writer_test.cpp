@@ -48,7 +48,7 @@ class WriterTest : public test::TempDirTest {
   Id trial_ = 0;
 };
 
-TEST_F(WriterTest, RefusesLatencyAboveTheIssueBound) {
+TEST_F(WriterTest, RefusesLatencyAbove250Ms) {
   SampleWriterOptions o;
   o.max_latency = 300ms;
   EXPECT_THROW(SampleWriter(db_path_, o), std::invalid_argument);
@@ -73,7 +73,7 @@ TEST_F(WriterTest, CommitsInBatchesWithoutBeingAskedAndRecordsLatency) {
   EXPECT_LT(st.batches, static_cast<std::uint64_t>(n));
   EXPECT_EQ(st.latency.count, 2u * n);
   EXPECT_GT(st.latency.max_ms, 0.0);
-  // Loose bound (issue 5: <= 250 ms); the benchmark measures the real figure.
+  // Loose bound (the goal is <= 250 ms); tools/bench_ingest measures the real figure.
   EXPECT_LE(st.latency.p50_ms, 250.0);
   EXPECT_FALSE(st.failing);
   EXPECT_EQ(st.pending, 0u);

@@ -1,4 +1,4 @@
-// Store, issue 3 tables: reference series, simulation runs, calibrations.
+// Store, the twin's tables (schema v2): reference series, simulation runs, calibrations.
 #include <SQLiteCpp/Exception.h>
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Issue 4 §5, the control socket: malformed and oversized messages are refused (and the
+// The control socket: malformed and oversized messages are refused (and the
 // daemon keeps serving everyone else), a client without permission is refused by the
 // socket's mode (a forked child that drops to uid nobody), a member of the socket's
 // group is let in, and no request starts motion while a trial runs or while the

@@ -1,4 +1,4 @@
-// Issue 4 §1, the crash loop: a trial on the emulated instruments, rigd killed with
+// The crash loop: a trial on the emulated instruments, rigd killed with
 // SIGKILL at a random moment of it, restarted; RIG_CRASH_KILLS times (default 50, CI).
 // After each kill:
 //   - PRAGMA integrity_check is "ok";
@@ -9,8 +9,8 @@
 //   - every 5th restart is itself killed at a random moment of rigd's start-up, and the
 //     same holds after it;
 //   - the uncommitted window, kill time minus the host time of the last stored force
-//     sample, stays within 250 ms (issue 5 §5: committed no later than 250 ms after
-//     arrival) for 95 % of the kills and within 2 s for every one (see kWindowGoalMs).
+//     sample, stays within 250 ms (the store's goal: committed no later than 250 ms
+//     after arrival) for 95 % of the kills and within 2 s for every one (see kWindowGoalMs).
 //     Median and maximum are printed, and every kill over the goal.
 // RIG_CRASH_SEED picks the moments (default: a fixed seed, printed, so a failure repeats).
 #include <algorithm>

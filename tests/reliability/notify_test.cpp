@@ -1,4 +1,4 @@
-// Issue 4 §6, systemd: rigd started the way systemd starts a Type=notify service with
+// systemd: rigd started the way systemd starts a Type=notify service with
 // a watchdog (NOTIFY_SOCKET pointing at a datagram socket of ours, WATCHDOG_USEC and
 // WATCHDOG_PID = rigd's own pid), and every notification recorded with its arrival time:
 //   - READY=1 arrives once, and when it does the control socket already serves;

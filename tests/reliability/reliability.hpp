@@ -1,5 +1,5 @@
 #pragma once
-// Shared pieces of the reliability suites (issue 4): the emulator and method set-ups, and
+// Shared pieces of the reliability suites: the emulator and method set-ups, and
 // direct reads of the database file the way an outside tool (sqlite3) would see it.
 #include <SQLiteCpp/SQLiteCpp.h>
 

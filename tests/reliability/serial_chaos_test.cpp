@@ -1,4 +1,4 @@
-// Issue 4 §3, serial faults at random: RIG_CHAOS_TRIALS trials (default 12), each with
+// Serial faults at random: RIG_CHAOS_TRIALS trials (default 12), each with
 // one fault of a random kind injected at a random moment, then cleared. Whatever the
 // fault: rigd stays up; a benign one (garbage, truncation, dropped frames, a burst)
 // lets the trial complete; a dangerous one (overload, silent indicator, either port

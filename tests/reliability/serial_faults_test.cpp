@@ -1,4 +1,4 @@
-// Issue 4 §3, serial faults by kind, on the emulators over real pseudo-terminals, adding
+// Serial faults by kind, on the emulators over real pseudo-terminals, adding
 // to tests/e2e/faults_e2e_test.cpp (overload, silence, unplug + replug after a trial,
 // mute and unplugged stand, garbage/truncation at 5 %):
 //   - bursts of frames back to back: every frame the emulator sent during the trial is

@@ -1,4 +1,4 @@
-// Issue 4 §2, storage faults, on the real daemon:
+// Storage faults, on the real daemon:
 //   - the database's filesystem fills up mid-trial (a 3 MiB tmpfs, filled by another
 //     file: a real ENOSPC -> SQLITE_FULL);
 //   - the database reaches its page limit mid-trial (PRAGMA max_page_count lowered to

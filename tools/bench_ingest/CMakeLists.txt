@@ -1,5 +1,5 @@
-# bench_ingest: SampleWriter throughput and frame-arrival -> commit latency (issue 5,
-# "How we will check"). A benchmark that prints figures, not a test.
+# bench_ingest: SampleWriter throughput and frame-arrival -> commit latency (the goal:
+# committed within 250 ms). A benchmark that prints figures, not a test.
 if(RIG_BUILD_BENCH)
   add_executable(bench_ingest main.cpp)
   target_link_libraries(bench_ingest PRIVATE rig::db rig::common CLI11::CLI11 spdlog::spdlog Threads::Threads)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark (issue 5): rigd's CPU time while the indicator streams 200 frames/s (CI-600A
+# Benchmark: rigd's CPU time while the indicator streams 200 frames/s (CI-600A
 # A/D 200/s, interval 0, 115200 baud), idle and during a paper-500 trial (samples stored),
 # each over BENCH_SECONDS (default 20). Prints % of one core; run it several times and
 # quote the median. Uses an existing build (RIG_BUILD_DIR, default build).

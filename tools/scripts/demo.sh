@@ -59,7 +59,7 @@ trial=$(sed -n 's/.*"trial_id":\([0-9]*\).*/\1/p' "$RIG_HOME/logs/run.json" | ta
 csv="$RIG_HOME/exports/trial-$trial.csv"
 "$RIG" export "$trial" --csv "$csv"
 
-# 5. Its replay in the twin and the comparison report (issue 3). The twin's Δγ and f0
+# 5. Its replay in the twin and the comparison report. The twin's Δγ and f0
 #    come from the active calibration; a fresh database has none, so the demo calibrates
 #    the demo specimen's texture against the shipped Table 10 first - cheaply: 2 seeds
 #    instead of 10, the twin at the real 5 mm/min over the first 5 mm of the extraction

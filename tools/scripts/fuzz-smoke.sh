@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI piece (issue 4 §4): builds the libFuzzer targets (CMake preset "fuzz": clang,
+# CI piece (.ci/run): builds the libFuzzer targets (CMake preset "fuzz": clang,
 # -fsanitize=fuzzer,address,undefined) into build-fuzz/ (or $RIG_FUZZ_BUILD_DIR) and fuzzes
 # each for $RIG_FUZZ_SECONDS s (default 30) from its seed corpus (tests/fuzz/corpus/<t>)
 # and its regressions (tests/fuzz/regressions/<t>). New corpus entries stay in the build

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI piece (issue 4 §7): builds everything with ASan+UBSan (CMake preset "asan": clang,
+# CI piece (.ci/run): builds everything with ASan+UBSan (CMake preset "asan": clang,
 # -DRIG_SANITIZE=ON, no benchmarks) into build-asan/ (or $RIG_ASAN_BUILD_DIR) and runs the
 # whole test suite under the sanitizers, except the labels in $RIG_ASAN_EXCLUDE (default
 # "slow|fuzz": the long physics runs, which exercise no code the unit tests do not and

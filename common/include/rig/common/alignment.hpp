@@ -4,7 +4,7 @@
 
 namespace rig::common {
 
-// Force-position alignment (issue 5 §6). The CI-600A has no position channel, so each
+// Force-position alignment. The CI-600A has no position channel, so each
 // force sample gets the stand travel linearly interpolated at its host monotonic time
 // between the two position readings that bracket it (position readings are timestamped
 // when their reply line completes). Before the first / after the last reading the

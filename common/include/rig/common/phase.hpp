@@ -4,7 +4,7 @@
 
 namespace rig::common {
 
-// Stages of the cone penetration-extraction test (paper §2.3, DESIGN.md "The test").
+// Stages of the cone penetration-extraction test (paper §2.3).
 // The same names are used by the daemon's state machine, the stored samples and the twin.
 enum class Phase {
   idle,

@@ -1,5 +1,6 @@
 #pragma once
-// One SQLite connection to the SoilRig database, opened safely (issue 5 §5, issue 4 §2).
+// One SQLite connection to the SoilRig database, opened safely (SQLite documentation:
+// "Write-Ahead Logging", "How To Corrupt An SQLite Database File").
 //
 // open() creates the file and its parent directory when missing, switches the database to
 // WAL (readers never block the writer), turns foreign keys on, sets a busy timeout and

@@ -1,6 +1,6 @@
 #pragma once
-// Trial export for spreadsheet users (issue 5 §8: RFC 4180, units in column names,
-// ISO 8601 timestamps, a metadata block).
+// Trial export for spreadsheet users: RFC 4180, units in column names, ISO 8601
+// timestamps, a metadata file.
 //
 // Two files, both RFC 4180 (common/csv.hpp):
 //  - FILE: one rectangular table, one row per force sample, header

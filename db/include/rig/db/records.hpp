@@ -104,7 +104,7 @@ struct AuditEntry {
   std::string details_json;
 };
 
-// ---- issue 3: the twin's side ----
+// ---- the twin's side ----
 
 // A measured series from the literature (peak values only, no curves), e.g. the paper's
 // Table 10. kind is always "reference" so it is never mistaken for a trial.
@@ -145,7 +145,7 @@ struct SimulationRun {
   common::Curve curve;               // filled by simulation_run(id, true)
 };
 
-// A named, immutable calibration. payload_json is an object; by convention (issue 3 §2):
+// A named, immutable calibration. payload_json is an object; by convention (rig calibrate writes it):
 //   {"conditions":[{"texture":..,"water_content_pct":..,"surface_energy_j_m2":..,
 //     "pull_off_force_n":..,"fit_error":..,...}],
 //    "mapping":{"<texture>":{"surface_energy_j_m2":[coefficients or knots],...}}, ...}

@@ -1,5 +1,5 @@
 #pragma once
-// SampleWriter: the daemon's path into the database (issue 5 §5, issue 4 §1-2).
+// SampleWriter: the daemon's path into the database.
 //
 // enqueue() is called from the event-loop thread and never touches SQLite: it appends to
 // in-memory vectors under a mutex that the writer thread only holds to swap them out.
@@ -41,7 +41,7 @@ namespace rig::db {
 
 struct SampleWriterOptions {
   // Upper bound on frame-arrival -> commit, when SQLite keeps up. Must be in (0, 250] ms
-  // (issue 5 §5: committed no later than 250 ms after arrival).
+  // (the store's goal: every sample committed no later than 250 ms after it arrived).
   std::chrono::milliseconds max_latency{100};
   // After a failed commit, wait this long before trying again.
   std::chrono::milliseconds retry_interval{200};

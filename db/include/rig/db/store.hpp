@@ -1,6 +1,6 @@
 #pragma once
 // The SoilRig store: specimens, methods, trials, raw samples, results, replicate series,
-// the audit log, and (issue 3) reference series, simulation runs and calibrations.
+// the audit log, and the twin's reference series, simulation runs and calibrations.
 //
 // One Store = one connection; use it from one thread. Write transactions are BEGIN
 // IMMEDIATE (wait for the write lock up front, under the busy timeout) so that a commit by
@@ -88,19 +88,19 @@ class Store {
              std::optional<Id> trial = std::nullopt);
   std::vector<AuditEntry> audit_log(std::size_t limit = 0);  // newest last; 0 = all
 
-  // ---- issue 3: reference series ----
+  // ---- reference series ----
   // Idempotent: the same (source, texture, water content, speed) with the same values
   // returns the existing id; different values throw StoreError (reference data is immutable).
   Id add_reference_series(const ReferenceSeries& r);
   std::vector<ReferenceSeries> list_reference_series(std::string_view source = {});
 
-  // ---- issue 3: simulation runs ----
+  // ---- simulation runs ----
   Id add_simulation_run(const SimulationRun& r);  // stores r.curve as sim_curve_points
   std::optional<SimulationRun> simulation_run(Id id, bool with_curve = true);
   std::vector<SimulationRun> list_simulation_runs(std::optional<Id> trial = std::nullopt,
                                                   bool with_curve = false);
 
-  // ---- issue 3: calibrations (immutable, one active) ----
+  // ---- calibrations (immutable, one active) ----
   Id add_calibration(std::string_view name, std::string_view payload_json);
   std::optional<CalibrationRecord> calibration(std::string_view name);
   std::vector<CalibrationRecord> list_calibrations();
