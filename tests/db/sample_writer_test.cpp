@@ -13,7 +13,10 @@
 #include <sstream>
 #include <thread>
 
-#include "db_test_util.hpp"
+#include "synthetic_trial.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/test/files.hpp"
+#include "rig/test/temp_dir.hpp"
 #include "rig/common/time.hpp"
 #include "rig/db/store.hpp"
 
@@ -22,13 +25,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class WriterTest : public test::TempDir {
+class WriterTest : public test::TempDirTest {
  public:
   void SetUp() override {
-    TempDir::SetUp();
+    TempDirTest::SetUp();
     db_path_ = path("w.db");
     store_ = std::make_unique<Store>(Store::open(db_path_));
-    const Id sp = store_->add_specimen(test::sandy_loam_10());
+    const Id sp = store_->add_specimen(common::reference_specimen("sandy loam", 10));
     const Id m = store_->ensure_method(*common::find_builtin_method("paper-500"));
     trial_ = store_->begin_trial(test::start(sp, m));
   }
@@ -45,7 +48,7 @@ class WriterTest : public test::TempDir {
   Id trial_ = 0;
 };
 
-TEST_F(WriterTest, RefusesLatencyAboveTheIssueBound) {
+TEST_F(WriterTest, RefusesLatencyAbove250Ms) {
   SampleWriterOptions o;
   o.max_latency = 300ms;
   EXPECT_THROW(SampleWriter(db_path_, o), std::invalid_argument);
@@ -70,7 +73,7 @@ TEST_F(WriterTest, CommitsInBatchesWithoutBeingAskedAndRecordsLatency) {
   EXPECT_LT(st.batches, static_cast<std::uint64_t>(n));
   EXPECT_EQ(st.latency.count, 2u * n);
   EXPECT_GT(st.latency.max_ms, 0.0);
-  // Loose bound (issue 5: <= 250 ms); the benchmark measures the real figure.
+  // Loose bound (the goal is <= 250 ms); tools/bench_ingest measures the real figure.
   EXPECT_LE(st.latency.p50_ms, 250.0);
   EXPECT_FALSE(st.failing);
   EXPECT_EQ(st.pending, 0u);
@@ -260,7 +263,7 @@ TEST_F(WriterTest, StoreWritesAndReadersAlongsideTheWriter) {
     auto m = *common::find_builtin_method("paper-50");
     m.version = 100 + i;
     const Id mid = store_->ensure_method(m);
-    const Id t = store_->begin_trial(test::start(store_->add_specimen(test::sandy_loam_10()), mid));
+    const Id t = store_->begin_trial(test::start(store_->add_specimen(common::reference_specimen("sandy loam", 10)), mid));
     store_->abort_trial(t, "test");
     const auto n = reader.trial(trial_)->n_force;
     EXPECT_GE(n, last);

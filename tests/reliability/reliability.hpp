@@ -1,12 +1,12 @@
 #pragma once
-// Shared pieces of the reliability suites (issue 4): the emulator and method set-ups, and
+// Shared pieces of the reliability suites: the emulator and method set-ups, and
 // direct reads of the database file the way an outside tool (sqlite3) would see it.
 #include <SQLiteCpp/SQLiteCpp.h>
 
 #include <cstdint>
 #include <string>
 
-#include "rig_fixture.hpp"
+#include "rig/test/rig_fixture.hpp"
 
 namespace rig::reliability {
 

@@ -1,4 +1,4 @@
-// Issue 4 §2, storage faults, on the real daemon:
+// Storage faults, on the real daemon:
 //   - the database's filesystem fills up mid-trial (a 3 MiB tmpfs, filled by another
 //     file: a real ENOSPC -> SQLITE_FULL);
 //   - the database reaches its page limit mid-trial (PRAGMA max_page_count lowered to
@@ -19,25 +19,19 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "reliability.hpp"
+#include "rig/test/files.hpp"
 
 using namespace rig;
-using namespace rig::e2e;
+using namespace rig::test;
 using namespace rig::reliability;
 using nlohmann::json;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 std::size_t lines_in_dir(const fs::path& dir) {
   std::size_t n = 0;
   if (!fs::exists(dir)) return 0;
@@ -192,7 +186,7 @@ class StartupRefusal : public RigTest {
     if (code) { EXPECT_EQ(*code, 2); }
     rigd_.reset();
     EXPECT_FALSE(fs::exists(socket_path_)) << "a refused start-up must not leave a socket";
-    return slurp(dir_ / "rigd.log");
+    return read_file(dir_ / "rigd.log");
   }
   void make_database() {
     add_specimen();
