@@ -22,7 +22,7 @@ bool register_group(const std::string& name, AddCommands add);
 void add_all_groups(CLI::App& app, GlobalOptions& global);
 
 // The database path: --db, else the daemon config's [storage] path, else the default
-// (see default_paths.hpp of rig::common / README "Where the data lives").
+// (common/include/rig/common/paths.hpp; README "Where the data lives").
 std::string resolve_db_path(const GlobalOptions& g);
 std::string resolve_socket_path(const GlobalOptions& g);
 

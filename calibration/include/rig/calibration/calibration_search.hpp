@@ -2,7 +2,7 @@
 // The calibration search (paper §3.2.2, eq. 6), independent of the twin:
 // it sees the DEM only through an `Evaluate` callback that runs the seeds of one
 // condition at (Δγ, f0) and returns the seed-mean adhesion. Tested on cheap synthetic
-// objectives (tests/report/calibration_search_test.cpp).
+// objectives (tests/calibration/unit/calibration_search_test.cpp).
 //
 // Objective (eq. 6): Σ_s Σ_w [(Ā_sim(s,w; Δγ, f0) − A_exp(s,w)) / A_exp(s,w)]², subject to
 // Δγ(s,10) ≤ Δγ(s,15) ≤ Δγ(s,20) ≤ Δγ(s,25) and the bounds. The sum separates by

@@ -2,7 +2,7 @@
 // Trial export for spreadsheet users: RFC 4180, units in column names, ISO 8601
 // timestamps, a metadata file.
 //
-// Two files, both RFC 4180 (common/csv.hpp):
+// Two files, both RFC 4180 (rig/common/csv.hpp):
 //  - FILE: one rectangular table, one row per force sample, header
 //      t_s,displacement_mm,force_n,phase,wall_time_iso8601,travel_mm,stable,overload,net,seq,mono_ns
 //    so Excel/LibreOffice/pandas/R open it without options. t_s is from the contact

@@ -124,7 +124,7 @@ struct TwinParams {
   ContactParams particle_container;         // soil–container wall and base (soil–steel values)
   ContactParams particle_tool;              // soil–steel cone and cylinder: calibrated Δγ, f0
   ContainerParams container;
-  common::ConeGeometry cone;                // Table 3 (common/cone.hpp)
+  common::ConeGeometry cone;                // Table 3 (rig/common/cone.hpp)
   BedParams bed;
   ReplayParams replay;
   NumericsParams numerics;

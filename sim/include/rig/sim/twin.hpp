@@ -120,7 +120,7 @@ struct BedRuns {
 BedRuns try_run_on_beds(std::span<const Bed> beds, const TwinParams& params, const common::TestMethod& method,
                         int threads, ProgressFn progress = {});
 
-// CSV of a curve: t_s,displacement_mm,force_n,phase (RFC 4180 via common/csv.hpp).
+// CSV of a curve: t_s,displacement_mm,force_n,phase (RFC 4180 via rig/common/csv.hpp).
 std::string curve_csv(const common::Curve& c);
 
 }  // namespace rig::sim
