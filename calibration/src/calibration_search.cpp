@@ -118,9 +118,9 @@ std::vector<double> surface_energy_trend(const std::vector<CalibrationTarget>& t
   return out;
 }
 
-SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, const SearchOptions& o,
-                              const Evaluate& evaluate,
-                              const std::function<void(const ConditionFit&, const Evaluation&)>& progress) {
+namespace {
+
+void check_search_inputs(const std::vector<CalibrationTarget>& targets, const SearchOptions& o) {
   const auto& b = o.bounds;
   if (!(b.surface_energy_min_j_m2 >= 0 && b.surface_energy_min_j_m2 <= b.surface_energy_max_j_m2))
     throw std::invalid_argument("calibration bounds: need 0 <= dgamma-min <= dgamma-max (J/m^2)");
@@ -133,122 +133,173 @@ SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, con
     if (!(t.adhesive_n > 0))
       throw std::invalid_argument("calibration target " + t.texture + " " + std::to_string(t.water_content_pct) +
                                   " %: measured adhesion must be > 0");
+}
 
-  const auto trend = surface_energy_trend(targets, b);
-  SearchResult result;
-  result.fits.resize(targets.size());
-
-  // Order: per texture, increasing water content (monotonicity is enforced forward).
+// Per texture, increasing water content: Δγ's monotonicity is enforced forward.
+std::vector<std::size_t> search_order(const std::vector<CalibrationTarget>& targets) {
   std::vector<std::size_t> order(targets.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) {
     if (targets[l].texture != targets[r].texture) return targets[l].texture < targets[r].texture;
     return targets[l].water_content_pct < targets[r].water_content_pct;
   });
+  return order;
+}
 
-  const double x_lo = -b.pull_off_max_n, x_hi = -b.pull_off_min_n;  // |f0| range
-  double slope_carry = o.initial_adhesion_per_pull_off;  // adhesion per |f0| (N/N), then learnt
-  std::map<std::string, double> dg_floor;
+double smallest_x_adhesion(const std::vector<Point>& pts) {
+  return std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
+}
+double largest_x_adhesion(const std::vector<Point>& pts) {
+  return std::max_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
+}
 
-  for (std::size_t i : order) {
-    const auto& t = targets[i];
-    ConditionFit fit;
-    fit.target = t;
-    const double floor = std::max(b.surface_energy_min_j_m2,
-                                  dg_floor.count(t.texture) ? dg_floor[t.texture] : b.surface_energy_min_j_m2);
-    double dg = std::clamp(trend[i], floor, b.surface_energy_max_j_m2);
-    int budget = o.max_evaluations_per_condition;
+// One condition's search: phase 1 searches |f0| at the trend's Δγ; if f0 ends at a bound,
+// phase 2 pins it there and searches Δγ within [floor, max]. Every evaluation counts
+// against one budget and is kept in fit.history.
+class ConditionSearch {
+ public:
+  using Progress = std::function<void(const ConditionFit&, const Evaluation&)>;
+  ConditionSearch(const CalibrationTarget& t, const SearchOptions& o, const Evaluate& evaluate,
+                  const Progress& progress, SearchResult& result)
+      : t_(t), o_(o), evaluate_(evaluate), progress_(progress), result_(result),
+        budget_(o.max_evaluations_per_condition) {
+    fit_.target = t;
+  }
 
-    auto run = [&](double dgamma, double f0) {
-      Evaluation e = evaluate(t, dgamma, f0);
-      e.surface_energy_j_m2 = dgamma;
-      e.pull_off_force_n = f0;
-      fit.history.push_back(e);
-      ++result.evaluations;
-      result.simulations += e.seeds;
-      --budget;
-      if (progress) progress(fit, e);
-      return e;
-    };
+  ConditionFit run(double dg, double floor, double slope_carry) {
+    const auto& b = o_.bounds;
+    const int bound_side = search_pull_off(dg, slope_carry);
+    if (bound_side != 0 && budget_ > 0) {
+      const double f0 = bound_side > 0 ? b.pull_off_min_n : b.pull_off_max_n;
+      if ((bound_side > 0 && dg >= b.surface_energy_max_j_m2) || (bound_side < 0 && dg <= floor))
+        reason_ = "f0 and surface energy at bounds";
+      else
+        search_surface_energy(dg, floor, f0, bound_side);
+    }
+    return finish();
+  }
 
-    // Phase 1: |f0| at fixed Δγ.
+ private:
+  Evaluation evaluate(double dgamma, double f0) {
+    Evaluation e = evaluate_(t_, dgamma, f0);
+    e.surface_energy_j_m2 = dgamma;
+    e.pull_off_force_n = f0;
+    fit_.history.push_back(e);
+    ++result_.evaluations;
+    result_.simulations += e.seeds;
+    --budget_;
+    if (progress_) progress_(fit_, e);
+    return e;
+  }
+
+  // Phase 1: |f0| at fixed Δγ. Returns +1 if the target needs more adhesion than the
+  // largest |f0| gives, -1 if less than the smallest gives, 0 otherwise.
+  int search_pull_off(double dg, double slope_carry) {
+    const auto& b = o_.bounds;
+    const double x_lo = -b.pull_off_max_n, x_hi = -b.pull_off_min_n;  // |f0| range
     std::vector<Point> pts;
-    double x = slope_carry > 0 ? t.adhesive_n / slope_carry : 0.5 * (x_lo + x_hi);
+    double x = slope_carry > 0 ? t_.adhesive_n / slope_carry : 0.5 * (x_lo + x_hi);
     x = std::clamp(x, x_lo, x_hi);
-    std::string reason;
-    int bound_side = 0;  // +1: needs more adhesion than |f0| max gives, -1: less than |f0| min
-    while (budget > 0) {
-      const Evaluation e = run(dg, -x);
+    int bound_side = 0;
+    while (budget_ > 0) {
+      const Evaluation e = evaluate(dg, -x);
       pts.push_back({x, e.adhesive_mean_n});
-      if (close_enough(e, t.adhesive_n, o)) {
-        reason = "tolerance";
+      if (close_enough(e, t_.adhesive_n, o_)) {
+        reason_ = "tolerance";
         break;
       }
       // First step: the proportional model through 0 (adhesion ~ |f0|); then next_x.
-      double nx = pts.size() == 1 ? (e.adhesive_mean_n > 0 ? x * t.adhesive_n / e.adhesive_mean_n : 2 * x)
-                                  : next_x(pts, t.adhesive_n, x_lo, x_hi, x_hi - x_lo, &already_tried);
+      double nx = pts.size() == 1 ? (e.adhesive_mean_n > 0 ? x * t_.adhesive_n / e.adhesive_mean_n : 2 * x)
+                                  : next_x(pts, t_.adhesive_n, x_lo, x_hi, x_hi - x_lo, &already_tried);
       nx = std::clamp(nx, x_lo, x_hi);
       if (already_tried(pts, nx, x_hi - x_lo)) {
-        const double a_at = std::max_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
-        const double a_lo = std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
-        if (nx >= x_hi * (1 - 1e-9) && a_at < t.adhesive_n) bound_side = +1;
-        else if (nx <= x_lo * (1 + 1e-9) && a_lo > t.adhesive_n) bound_side = -1;
-        reason = bound_side ? "f0 at bound" : "no progress (step repeats an evaluated point)";
+        if (nx >= x_hi * (1 - 1e-9) && largest_x_adhesion(pts) < t_.adhesive_n) bound_side = +1;
+        else if (nx <= x_lo * (1 + 1e-9) && smallest_x_adhesion(pts) > t_.adhesive_n) bound_side = -1;
+        reason_ = bound_side ? "f0 at bound" : "no progress (step repeats an evaluated point)";
         break;
       }
       x = nx;
     }
-    if (reason.empty()) reason = "budget";
+    if (reason_.empty()) reason_ = "budget";
+    return bound_side;
+  }
 
-    // Phase 2: f0 pinned at the bound it reached, Δγ searched within [floor, max].
-    if (bound_side != 0 && budget > 0) {
-      const double f0 = bound_side > 0 ? b.pull_off_min_n : b.pull_off_max_n;
-      const double lo = floor, hi = b.surface_energy_max_j_m2;
-      std::vector<Point> gp;
-      for (const auto& e : fit.history)
-        if (e.pull_off_force_n == f0) gp.push_back({e.surface_energy_j_m2, e.adhesive_mean_n});
-      double g = bound_side > 0 ? dg + 0.5 * (hi - dg) : lo + 0.5 * (dg - lo);
-      if ((bound_side > 0 && dg >= hi) || (bound_side < 0 && dg <= lo)) {
-        reason = "f0 and surface energy at bounds";
-      } else {
-        reason.clear();
-        while (budget > 0) {
-          const Evaluation e = run(g, f0);
-          gp.push_back({g, e.adhesive_mean_n});
-          if (close_enough(e, t.adhesive_n, o)) {
-            reason = "tolerance (surface energy moved, f0 at bound)";
-            break;
-          }
-          double ng;
-          if (gp.size() == 1) {
-            // No slope yet: halve the remaining interval in the needed direction.
-            const auto& p = gp.front();
-            ng = p.a < t.adhesive_n ? p.x + 0.5 * (hi - p.x) : lo + 0.5 * (p.x - lo);
-          } else {
-            ng = next_x(gp, t.adhesive_n, lo, hi, hi - lo, &already_tried);
-          }
-          ng = std::clamp(ng, lo, hi);
-          if (already_tried(gp, ng, hi - lo)) {
-            reason = "f0 and surface energy at bounds";
-            break;
-          }
-          g = ng;
-        }
-        if (reason.empty()) reason = "budget";
+  // Phase 2: f0 pinned at the bound phase 1 reached, Δγ searched within [floor, max].
+  void search_surface_energy(double dg, double floor, double f0, int bound_side) {
+    const double lo = floor, hi = o_.bounds.surface_energy_max_j_m2;
+    std::vector<Point> gp;
+    for (const auto& e : fit_.history)
+      if (e.pull_off_force_n == f0) gp.push_back({e.surface_energy_j_m2, e.adhesive_mean_n});
+    double g = bound_side > 0 ? dg + 0.5 * (hi - dg) : lo + 0.5 * (dg - lo);
+    reason_.clear();
+    while (budget_ > 0) {
+      const Evaluation e = evaluate(g, f0);
+      gp.push_back({g, e.adhesive_mean_n});
+      if (close_enough(e, t_.adhesive_n, o_)) {
+        reason_ = "tolerance (surface energy moved, f0 at bound)";
+        break;
       }
+      double ng;
+      if (gp.size() == 1) {
+        // No slope yet: halve the remaining interval in the needed direction.
+        const auto& p = gp.front();
+        ng = p.a < t_.adhesive_n ? p.x + 0.5 * (hi - p.x) : lo + 0.5 * (p.x - lo);
+      } else {
+        ng = next_x(gp, t_.adhesive_n, lo, hi, hi - lo, &already_tried);
+      }
+      ng = std::clamp(ng, lo, hi);
+      if (already_tried(gp, ng, hi - lo)) {
+        reason_ = "f0 and surface energy at bounds";
+        break;
+      }
+      g = ng;
     }
+    if (reason_.empty()) reason_ = "budget";
+  }
 
-    // The answer: the evaluated point with the smallest error.
-    const auto best = std::min_element(fit.history.begin(), fit.history.end(), [&](const auto& l, const auto& r) {
-      return std::abs(l.adhesive_mean_n - t.adhesive_n) < std::abs(r.adhesive_mean_n - t.adhesive_n);
+  // The answer: the evaluated point with the smallest error.
+  ConditionFit finish() {
+    const auto best = std::min_element(fit_.history.begin(), fit_.history.end(), [&](const auto& l, const auto& r) {
+      return std::abs(l.adhesive_mean_n - t_.adhesive_n) < std::abs(r.adhesive_mean_n - t_.adhesive_n);
     });
-    fit.best = *best;
-    fit.rel_error = (best->adhesive_mean_n - t.adhesive_n) / t.adhesive_n;
-    fit.converged = close_enough(*best, t.adhesive_n, o);
-    fit.note = reason;
-    dg_floor[t.texture] = best->surface_energy_j_m2;
-    if (best->adhesive_mean_n > 0 && best->pull_off_force_n < 0)
-      slope_carry = best->adhesive_mean_n / -best->pull_off_force_n;
+    fit_.best = *best;
+    fit_.rel_error = (best->adhesive_mean_n - t_.adhesive_n) / t_.adhesive_n;
+    fit_.converged = close_enough(*best, t_.adhesive_n, o_);
+    fit_.note = reason_;
+    return std::move(fit_);
+  }
+
+  const CalibrationTarget& t_;
+  const SearchOptions& o_;
+  const Evaluate& evaluate_;
+  const Progress& progress_;
+  SearchResult& result_;
+  int budget_;
+  ConditionFit fit_;
+  std::string reason_;
+};
+
+}  // namespace
+
+SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, const SearchOptions& o,
+                              const Evaluate& evaluate,
+                              const std::function<void(const ConditionFit&, const Evaluation&)>& progress) {
+  check_search_inputs(targets, o);
+  const auto& b = o.bounds;
+  const auto trend = surface_energy_trend(targets, b);
+  SearchResult result;
+  result.fits.resize(targets.size());
+  double slope_carry = o.initial_adhesion_per_pull_off;  // adhesion per |f0| (N/N), then learnt
+  std::map<std::string, double> dg_floor;
+  for (std::size_t i : search_order(targets)) {
+    const auto& t = targets[i];
+    const double floor = std::max(b.surface_energy_min_j_m2,
+                                  dg_floor.count(t.texture) ? dg_floor[t.texture] : b.surface_energy_min_j_m2);
+    const double dg = std::clamp(trend[i], floor, b.surface_energy_max_j_m2);
+    ConditionFit fit = ConditionSearch(t, o, evaluate, progress, result).run(dg, floor, slope_carry);
+    dg_floor[t.texture] = fit.best.surface_energy_j_m2;
+    if (fit.best.adhesive_mean_n > 0 && fit.best.pull_off_force_n < 0)
+      slope_carry = fit.best.adhesive_mean_n / -fit.best.pull_off_force_n;
     result.objective += fit.rel_error * fit.rel_error;
     result.fits[i] = std::move(fit);
   }

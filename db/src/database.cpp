@@ -68,41 +68,37 @@ Database::Database(std::unique_ptr<SQLite::Database> db, std::string path, OpenM
 
 Database::~Database() = default;
 
-Database Database::open(const std::string& path, OpenMode mode) {
-  namespace fs = std::filesystem;
-  const bool ro = mode == OpenMode::read_only;
+namespace {
+
+namespace fs = std::filesystem;
+
+// A read-only opener needs the file; a writer gets a missing directory created.
+void prepare_path(const std::string& path, bool ro) {
   std::error_code ec;
   if (ro) {
     if (!fs::exists(path, ec))
       throw DatabaseError(DatabaseError::Kind::missing,
                           "no database at " + path +
                               " (check --db / RIG_DB, or create one with `rig specimen add`)");
-  } else {
-    const fs::path parent = fs::path(path).parent_path();
-    if (!parent.empty() && !fs::exists(parent, ec)) {
-      fs::create_directories(parent, ec);
-      if (ec)
-        throw DatabaseError(DatabaseError::Kind::io, "cannot create the directory " + parent.string() +
-                                                         " for database " + path + ": " + ec.message());
-    }
+    return;
   }
-  std::unique_ptr<SQLite::Database> db;
-  try {
-    db = std::make_unique<SQLite::Database>(
-        path, ro ? SQLite::OPEN_READONLY : (SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE), kBusyTimeoutMs);
-  } catch (const SQLite::Exception& e) {
-    throw DatabaseError(DatabaseError::Kind::io, "cannot open database " + path + ": " + e.what());
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::exists(parent, ec)) {
+    fs::create_directories(parent, ec);
+    if (ec)
+      throw DatabaseError(DatabaseError::Kind::io, "cannot create the directory " + parent.string() +
+                                                       " for database " + path + ": " + ec.message());
   }
-  // quick_check reads every page (about 1 s per 100 MB): done where it matters, when a
-  // writer (the daemon, a command that adds data) opens the file. Read-only openers only
-  // get the header and schema check below; a corrupt page then fails their query.
-  if (!ro) check_integrity(*db, path);
+}
 
+// Refuses another application's SQLite file and a schema newer than this build; returns
+// the file's schema version.
+int check_identity(SQLite::Database& db, const std::string& path) {
   int app_id = 0, version = 0, objects = 0;
   try {
-    app_id = pragma_int(*db, "application_id");
-    version = pragma_int(*db, "user_version");
-    objects = db->execAndGet("SELECT count(*) FROM sqlite_schema").getInt();
+    app_id = pragma_int(db, "application_id");
+    version = pragma_int(db, "user_version");
+    objects = db.execAndGet("SELECT count(*) FROM sqlite_schema").getInt();
   } catch (const SQLite::Exception& e) {
     corrupt(path, e.what());
   }
@@ -117,21 +113,17 @@ Database Database::open(const std::string& path, OpenMode mode) {
                         "database " + path + ": database schema v" + std::to_string(version) +
                             " is newer than this SoilRig (v" + std::to_string(supported) +
                             "): upgrade SoilRig");
-  if (ro) {
-    if (version < supported)
-      throw DatabaseError(DatabaseError::Kind::older_schema,
-                          "database " + path + ": schema v" + std::to_string(version) +
-                              " is older than this SoilRig (v" + std::to_string(supported) +
-                              "): open it read-write once (start rigd, or `rig specimen add`) to upgrade it");
-    db->exec("PRAGMA foreign_keys = ON");
-    return Database(std::move(db), path, mode);
-  }
+  return version;
+}
+
+// WAL, synchronous=NORMAL, foreign keys, and the migrations up to this build's schema.
+void prepare_for_writing(SQLite::Database& db, const std::string& path, int version) {
   try {
-    const std::string jm = db->execAndGet("PRAGMA journal_mode = WAL").getString();
+    const std::string jm = db.execAndGet("PRAGMA journal_mode = WAL").getString();
     if (jm != "wal") spdlog::warn("database {}: journal_mode is '{}', not WAL", path, jm);
-    db->exec("PRAGMA synchronous = NORMAL");
-    db->exec("PRAGMA foreign_keys = ON");
-    migrate(*db, version);
+    db.exec("PRAGMA synchronous = NORMAL");
+    db.exec("PRAGMA foreign_keys = ON");
+    migrate(db, version);
   } catch (const SQLite::Exception& e) {
     const bool readonly = (e.getErrorCode() & 0xff) == SQLITE_READONLY;
     throw DatabaseError(DatabaseError::Kind::io,
@@ -140,6 +132,36 @@ Database Database::open(const std::string& path, OpenMode mode) {
                                         "filesystem is read-only: fix the permissions or use a read-only command)"
                                       : ""));
   }
+}
+
+}  // namespace
+
+Database Database::open(const std::string& path, OpenMode mode) {
+  const bool ro = mode == OpenMode::read_only;
+  prepare_path(path, ro);
+  std::unique_ptr<SQLite::Database> db;
+  try {
+    db = std::make_unique<SQLite::Database>(
+        path, ro ? SQLite::OPEN_READONLY : (SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE), kBusyTimeoutMs);
+  } catch (const SQLite::Exception& e) {
+    throw DatabaseError(DatabaseError::Kind::io, "cannot open database " + path + ": " + e.what());
+  }
+  // quick_check reads every page (about 1 s per 100 MB): done where it matters, when a
+  // writer (the daemon, a command that adds data) opens the file. Read-only openers only
+  // get the header and schema check below; a corrupt page then fails their query.
+  if (!ro) check_integrity(*db, path);
+  const int version = check_identity(*db, path);
+  if (ro) {
+    const int supported = schema_version_supported();
+    if (version < supported)
+      throw DatabaseError(DatabaseError::Kind::older_schema,
+                          "database " + path + ": schema v" + std::to_string(version) +
+                              " is older than this SoilRig (v" + std::to_string(supported) +
+                              "): open it read-write once (start rigd, or `rig specimen add`) to upgrade it");
+    db->exec("PRAGMA foreign_keys = ON");
+    return Database(std::move(db), path, mode);
+  }
+  prepare_for_writing(*db, path, version);
   return Database(std::move(db), path, mode);
 }
 

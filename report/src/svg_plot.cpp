@@ -52,12 +52,20 @@ void check(const Series& s) {
                                 std::to_string(s.y_err.size()) + " of " + std::to_string(s.y.size()) + " points");
 }
 
-// One panel at (ox, oy) of size w x h. `uid` keeps marker ids unique per panel.
-void render_panel(std::ostringstream& o, const Plot& p, double ox, double oy, double w, double h, int uid) {
-  for (const auto& s : p.series) check(s);
-  const double ml = 72, mr = 18, mt = p.title.empty() ? 16 : 40 + 14.0 * p.notes.size(), mb = 56;
-  const double pw = std::max(w - ml - mr, 10.0), ph = std::max(h - mt - mb, 10.0);
-  Range rx, ry;
+// Where a panel's plot area is and how data map onto it.
+struct PanelFrame {
+  double ox = 0, oy = 0, ml = 72, mt = 0, pw = 0, ph = 0;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  Ticks tx, ty;
+  double X(double v) const { return ox + ml + (v - x0) / (x1 - x0) * pw; }
+  double Y(double v) const { return oy + mt + ph - (v - y0) / (y1 - y0) * ph; }
+  bool x_inside(double v) const { return v >= x0 - 1e-12 && v <= x1 + 1e-12; }
+  bool y_inside(double v) const { return v >= y0 - 1e-12 && v <= y1 + 1e-12; }
+};
+
+// The data's range (error bars included, 0 with a zero line), widened where it is empty
+// or a single value, then overridden by the axes' fixed limits.
+void data_ranges(const Plot& p, Range& rx, Range& ry) {
   for (const auto& s : p.series)
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       rx.add(s.x[i]);
@@ -77,119 +85,158 @@ void render_panel(std::ostringstream& o, const Plot& p, double ox, double oy, do
   if (p.x.max) rx.hi = *p.x.max;
   if (p.y.min) ry.lo = *p.y.min;
   if (p.y.max) ry.hi = *p.y.max;
-  const Ticks tx = nice_ticks(rx.lo, rx.hi), ty = nice_ticks(ry.lo, ry.hi);
+}
+
+PanelFrame frame_for(const Plot& p, double ox, double oy, double w, double h) {
+  PanelFrame f;
+  const double mr = 18, mb = 56;
+  f.ox = ox;
+  f.oy = oy;
+  f.mt = p.title.empty() ? 16 : 40 + 14.0 * p.notes.size();
+  f.pw = std::max(w - f.ml - mr, 10.0);
+  f.ph = std::max(h - f.mt - mb, 10.0);
+  Range rx, ry;
+  data_ranges(p, rx, ry);
+  f.tx = nice_ticks(rx.lo, rx.hi);
+  f.ty = nice_ticks(ry.lo, ry.hi);
   // x: a 3 % margin around the data (markers at the ends stay whole); y: whole ticks.
   const double xpad = 0.03 * (rx.hi - rx.lo);
-  const double x0 = p.x.min ? *p.x.min : rx.lo - xpad, x1 = p.x.max ? *p.x.max : rx.hi + xpad;
-  const double y0 = p.y.min ? *p.y.min : ty.lo, y1 = p.y.max ? *p.y.max : ty.hi;
-  auto X = [&](double v) { return ox + ml + (v - x0) / (x1 - x0) * pw; };
-  auto Y = [&](double v) { return oy + mt + ph - (v - y0) / (y1 - y0) * ph; };
+  f.x0 = p.x.min ? *p.x.min : rx.lo - xpad;
+  f.x1 = p.x.max ? *p.x.max : rx.hi + xpad;
+  f.y0 = p.y.min ? *p.y.min : f.ty.lo;
+  f.y1 = p.y.max ? *p.y.max : f.ty.hi;
+  return f;
+}
 
-  o << "<g class=\"panel\">\n";
+void draw_titles(std::ostringstream& o, const Plot& p, const PanelFrame& f) {
   if (!p.title.empty())
-    o << "<text x=\"" << num(ox + ml + pw / 2) << "\" y=\"" << num(oy + 22)
+    o << "<text x=\"" << num(f.ox + f.ml + f.pw / 2) << "\" y=\"" << num(f.oy + 22)
       << "\" text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\">" << xml_escape(p.title) << "</text>\n";
   for (std::size_t i = 0; i < p.notes.size(); ++i)
-    o << "<text x=\"" << num(ox + ml + pw / 2) << "\" y=\"" << num(oy + 38 + 14.0 * i)
+    o << "<text x=\"" << num(f.ox + f.ml + f.pw / 2) << "\" y=\"" << num(f.oy + 38 + 14.0 * i)
       << "\" text-anchor=\"middle\" font-size=\"11\" fill=\"#444\">" << xml_escape(p.notes[i]) << "</text>\n";
-  // Grid and ticks.
+}
+
+void draw_grid(std::ostringstream& o, const Plot& p, const PanelFrame& f) {
   o << "<g class=\"grid\" stroke=\"#e0e0e0\" stroke-width=\"1\">\n";
-  for (double v : tx.values)
-    if (v >= x0 - 1e-12 && v <= x1 + 1e-12)
-      o << "<line x1=\"" << num(X(v)) << "\" y1=\"" << num(Y(y0)) << "\" x2=\"" << num(X(v)) << "\" y2=\""
-        << num(Y(y1)) << "\"/>\n";
-  for (double v : ty.values)
-    if (v >= y0 - 1e-12 && v <= y1 + 1e-12)
-      o << "<line x1=\"" << num(X(x0)) << "\" y1=\"" << num(Y(v)) << "\" x2=\"" << num(X(x1)) << "\" y2=\""
-        << num(Y(v)) << "\"/>\n";
+  for (double v : f.tx.values)
+    if (f.x_inside(v))
+      o << "<line x1=\"" << num(f.X(v)) << "\" y1=\"" << num(f.Y(f.y0)) << "\" x2=\"" << num(f.X(v)) << "\" y2=\""
+        << num(f.Y(f.y1)) << "\"/>\n";
+  for (double v : f.ty.values)
+    if (f.y_inside(v))
+      o << "<line x1=\"" << num(f.X(f.x0)) << "\" y1=\"" << num(f.Y(v)) << "\" x2=\"" << num(f.X(f.x1)) << "\" y2=\""
+        << num(f.Y(v)) << "\"/>\n";
   o << "</g>\n";
-  if (p.zero_line && y0 < 0 && y1 > 0)
-    o << "<line class=\"zero\" x1=\"" << num(X(x0)) << "\" y1=\"" << num(Y(0)) << "\" x2=\"" << num(X(x1))
-      << "\" y2=\"" << num(Y(0)) << "\" stroke=\"#888\" stroke-width=\"1\"/>\n";
+  if (p.zero_line && f.y0 < 0 && f.y1 > 0)
+    o << "<line class=\"zero\" x1=\"" << num(f.X(f.x0)) << "\" y1=\"" << num(f.Y(0)) << "\" x2=\"" << num(f.X(f.x1))
+      << "\" y2=\"" << num(f.Y(0)) << "\" stroke=\"#888\" stroke-width=\"1\"/>\n";
+}
+
+void draw_axes(std::ostringstream& o, const Plot& p, const PanelFrame& f) {
   o << "<g class=\"axes\" font-size=\"12\" fill=\"#222\">\n";
-  o << "<rect x=\"" << num(ox + ml) << "\" y=\"" << num(oy + mt) << "\" width=\"" << num(pw) << "\" height=\""
-    << num(ph) << "\" fill=\"none\" stroke=\"#222\" stroke-width=\"1\"/>\n";
-  for (double v : tx.values)
-    if (v >= x0 - 1e-12 && v <= x1 + 1e-12)
-      o << "<line x1=\"" << num(X(v)) << "\" y1=\"" << num(Y(y0)) << "\" x2=\"" << num(X(v)) << "\" y2=\""
-        << num(Y(y0) + 5) << "\" stroke=\"#222\"/><text x=\"" << num(X(v)) << "\" y=\"" << num(Y(y0) + 19)
-        << "\" text-anchor=\"middle\">" << tick_label(v, tx.step) << "</text>\n";
-  for (double v : ty.values)
-    if (v >= y0 - 1e-12 && v <= y1 + 1e-12)
-      o << "<line x1=\"" << num(X(x0) - 5) << "\" y1=\"" << num(Y(v)) << "\" x2=\"" << num(X(x0)) << "\" y2=\""
-        << num(Y(v)) << "\" stroke=\"#222\"/><text x=\"" << num(X(x0) - 8) << "\" y=\"" << num(Y(v) + 4)
-        << "\" text-anchor=\"end\">" << tick_label(v, ty.step) << "</text>\n";
-  o << "<text class=\"xlabel\" x=\"" << num(ox + ml + pw / 2) << "\" y=\"" << num(oy + mt + ph + 44)
+  o << "<rect x=\"" << num(f.ox + f.ml) << "\" y=\"" << num(f.oy + f.mt) << "\" width=\"" << num(f.pw)
+    << "\" height=\"" << num(f.ph) << "\" fill=\"none\" stroke=\"#222\" stroke-width=\"1\"/>\n";
+  for (double v : f.tx.values)
+    if (f.x_inside(v))
+      o << "<line x1=\"" << num(f.X(v)) << "\" y1=\"" << num(f.Y(f.y0)) << "\" x2=\"" << num(f.X(v)) << "\" y2=\""
+        << num(f.Y(f.y0) + 5) << "\" stroke=\"#222\"/><text x=\"" << num(f.X(v)) << "\" y=\"" << num(f.Y(f.y0) + 19)
+        << "\" text-anchor=\"middle\">" << tick_label(v, f.tx.step) << "</text>\n";
+  for (double v : f.ty.values)
+    if (f.y_inside(v))
+      o << "<line x1=\"" << num(f.X(f.x0) - 5) << "\" y1=\"" << num(f.Y(v)) << "\" x2=\"" << num(f.X(f.x0))
+        << "\" y2=\"" << num(f.Y(v)) << "\" stroke=\"#222\"/><text x=\"" << num(f.X(f.x0) - 8) << "\" y=\""
+        << num(f.Y(v) + 4) << "\" text-anchor=\"end\">" << tick_label(v, f.ty.step) << "</text>\n";
+  o << "<text class=\"xlabel\" x=\"" << num(f.ox + f.ml + f.pw / 2) << "\" y=\"" << num(f.oy + f.mt + f.ph + 44)
     << "\" text-anchor=\"middle\" font-size=\"14\">" << xml_escape(p.x.label()) << "</text>\n";
-  const double lx = ox + 18, ly = oy + mt + ph / 2;
+  const double lx = f.ox + 18, ly = f.oy + f.mt + f.ph / 2;
   o << "<text class=\"ylabel\" x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" text-anchor=\"middle\" font-size=\"14\""
     << " transform=\"rotate(-90 " << num(lx) << " " << num(ly) << ")\">" << xml_escape(p.y.label()) << "</text>\n";
   o << "</g>\n";
+}
 
-  // Data, clipped to the plot area.
-  o << "<clipPath id=\"clip" << uid << "\"><rect x=\"" << num(ox + ml) << "\" y=\"" << num(oy + mt) << "\" width=\""
-    << num(pw) << "\" height=\"" << num(ph) << "\"/></clipPath>\n";
-  o << "<g clip-path=\"url(#clip" << uid << ")\">\n";
-  for (std::size_t k = 0; k < p.series.size(); ++k) {
-    const auto& s = p.series[k];
-    if (!s.y_err.empty()) {
-      o << "<path class=\"errorbar\" fill=\"none\" stroke=\"" << xml_escape(s.color) << "\" stroke-width=\"1\" d=\"";
-      for (std::size_t i = 0; i < s.y.size(); ++i) {
-        const double e = std::abs(s.y_err[i]), xx = X(s.x[i]);
-        o << "M" << num(xx) << " " << num(Y(s.y[i] - e)) << "V" << num(Y(s.y[i] + e)) << "M" << num(xx - 4) << " "
-          << num(Y(s.y[i] - e)) << "h8M" << num(xx - 4) << " " << num(Y(s.y[i] + e)) << "h8";
-      }
-      o << "\"/>\n";
-    }
-    o << "<path class=\"series\" data-label=\"" << xml_escape(s.label) << "\" fill=\"none\" stroke=\""
-      << (s.line_width_px > 0 ? xml_escape(s.color) : "none") << "\" stroke-width=\"" << num(s.line_width_px)
-      << "\" stroke-linejoin=\"round\"";
-    if (s.opacity < 1.0) o << " opacity=\"" << num(s.opacity) << "\"";
-    if (!s.dash.empty()) o << " stroke-dasharray=\"" << xml_escape(s.dash) << "\"";
-    if (s.marker != Marker::none) {
-      const std::string id = std::string("url(#m") + std::to_string(uid) + "_" + std::to_string(k) + ")";
-      o << " marker-start=\"" << id << "\" marker-mid=\"" << id << "\" marker-end=\"" << id << "\"";
-    }
-    o << " d=\"";
-    bool pen_down = false;
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
-        pen_down = false;
-        continue;
-      }
-      o << (pen_down ? "L" : "M") << num(X(s.x[i])) << " " << num(Y(s.y[i]));
-      pen_down = true;
-    }
-    o << "\"/>\n";
+void draw_error_bars(std::ostringstream& o, const Series& s, const PanelFrame& f) {
+  o << "<path class=\"errorbar\" fill=\"none\" stroke=\"" << xml_escape(s.color) << "\" stroke-width=\"1\" d=\"";
+  for (std::size_t i = 0; i < s.y.size(); ++i) {
+    const double e = std::abs(s.y_err[i]), xx = f.X(s.x[i]);
+    o << "M" << num(xx) << " " << num(f.Y(s.y[i] - e)) << "V" << num(f.Y(s.y[i] + e)) << "M" << num(xx - 4) << " "
+      << num(f.Y(s.y[i] - e)) << "h8M" << num(xx - 4) << " " << num(f.Y(s.y[i] + e)) << "h8";
   }
-  o << "</g>\n";
+  o << "\"/>\n";
+}
 
-  // Legend (top right, inside the plot area).
+// One series as one <path class="series">; a non-finite point lifts the pen.
+void draw_series(std::ostringstream& o, const Series& s, std::size_t k, const PanelFrame& f, int uid) {
+  if (!s.y_err.empty()) draw_error_bars(o, s, f);
+  o << "<path class=\"series\" data-label=\"" << xml_escape(s.label) << "\" fill=\"none\" stroke=\""
+    << (s.line_width_px > 0 ? xml_escape(s.color) : "none") << "\" stroke-width=\"" << num(s.line_width_px)
+    << "\" stroke-linejoin=\"round\"";
+  if (s.opacity < 1.0) o << " opacity=\"" << num(s.opacity) << "\"";
+  if (!s.dash.empty()) o << " stroke-dasharray=\"" << xml_escape(s.dash) << "\"";
+  if (s.marker != Marker::none) {
+    const std::string id = std::string("url(#m") + std::to_string(uid) + "_" + std::to_string(k) + ")";
+    o << " marker-start=\"" << id << "\" marker-mid=\"" << id << "\" marker-end=\"" << id << "\"";
+  }
+  o << " d=\"";
+  bool pen_down = false;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+      pen_down = false;
+      continue;
+    }
+    o << (pen_down ? "L" : "M") << num(f.X(s.x[i])) << " " << num(f.Y(s.y[i]));
+    pen_down = true;
+  }
+  o << "\"/>\n";
+}
+
+// Data, clipped to the plot area.
+void draw_data(std::ostringstream& o, const Plot& p, const PanelFrame& f, int uid) {
+  o << "<clipPath id=\"clip" << uid << "\"><rect x=\"" << num(f.ox + f.ml) << "\" y=\"" << num(f.oy + f.mt)
+    << "\" width=\"" << num(f.pw) << "\" height=\"" << num(f.ph) << "\"/></clipPath>\n";
+  o << "<g clip-path=\"url(#clip" << uid << ")\">\n";
+  for (std::size_t k = 0; k < p.series.size(); ++k) draw_series(o, p.series[k], k, f, uid);
+  o << "</g>\n";
+}
+
+// Legend (top right, inside the plot area), for the series that have a label.
+void draw_legend(std::ostringstream& o, const Plot& p, const PanelFrame& f, int uid) {
   std::vector<std::size_t> shown;
   for (std::size_t k = 0; k < p.series.size(); ++k)
     if (!p.series[k].label.empty()) shown.push_back(k);
-  if (!shown.empty()) {
-    std::size_t longest = 0;
-    for (auto k : shown) longest = std::max(longest, p.series[k].label.size());
-    const double lw = 40 + 6.6 * static_cast<double>(longest), lh = 8 + 17.0 * shown.size();
-    const double lx0 = ox + ml + pw - lw - 8, ly0 = oy + mt + 8;
-    o << "<g class=\"legend\" font-size=\"12\">\n<rect x=\"" << num(lx0) << "\" y=\"" << num(ly0) << "\" width=\""
-      << num(lw) << "\" height=\"" << num(lh) << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
-    for (std::size_t j = 0; j < shown.size(); ++j) {
-      const auto& s = p.series[shown[j]];
-      const double yy = ly0 + 14 + 17.0 * j;
-      if (s.line_width_px > 0)
-        o << "<line x1=\"" << num(lx0 + 6) << "\" y1=\"" << num(yy - 4) << "\" x2=\"" << num(lx0 + 30) << "\" y2=\""
-          << num(yy - 4) << "\" stroke=\"" << xml_escape(s.color) << "\" stroke-width=\""
-          << num(std::max(s.line_width_px, 1.5)) << "\""
-          << (s.dash.empty() ? "" : " stroke-dasharray=\"" + xml_escape(s.dash) + "\"") << "/>";
-      if (s.marker != Marker::none)
-        o << "<use xlink:href=\"#m" << uid << "_" << shown[j] << "_shape\" x=\"" << num(lx0 + 18) << "\" y=\""
-          << num(yy - 4) << "\"/>";
-      o << "<text x=\"" << num(lx0 + 36) << "\" y=\"" << num(yy) << "\">" << xml_escape(s.label) << "</text>\n";
-    }
-    o << "</g>\n";
+  if (shown.empty()) return;
+  std::size_t longest = 0;
+  for (auto k : shown) longest = std::max(longest, p.series[k].label.size());
+  const double lw = 40 + 6.6 * static_cast<double>(longest), lh = 8 + 17.0 * shown.size();
+  const double lx0 = f.ox + f.ml + f.pw - lw - 8, ly0 = f.oy + f.mt + 8;
+  o << "<g class=\"legend\" font-size=\"12\">\n<rect x=\"" << num(lx0) << "\" y=\"" << num(ly0) << "\" width=\""
+    << num(lw) << "\" height=\"" << num(lh) << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
+  for (std::size_t j = 0; j < shown.size(); ++j) {
+    const auto& s = p.series[shown[j]];
+    const double yy = ly0 + 14 + 17.0 * j;
+    if (s.line_width_px > 0)
+      o << "<line x1=\"" << num(lx0 + 6) << "\" y1=\"" << num(yy - 4) << "\" x2=\"" << num(lx0 + 30) << "\" y2=\""
+        << num(yy - 4) << "\" stroke=\"" << xml_escape(s.color) << "\" stroke-width=\""
+        << num(std::max(s.line_width_px, 1.5)) << "\""
+        << (s.dash.empty() ? "" : " stroke-dasharray=\"" + xml_escape(s.dash) + "\"") << "/>";
+    if (s.marker != Marker::none)
+      o << "<use xlink:href=\"#m" << uid << "_" << shown[j] << "_shape\" x=\"" << num(lx0 + 18) << "\" y=\""
+        << num(yy - 4) << "\"/>";
+    o << "<text x=\"" << num(lx0 + 36) << "\" y=\"" << num(yy) << "\">" << xml_escape(s.label) << "</text>\n";
   }
+  o << "</g>\n";
+}
+
+// One panel at (ox, oy) of size w x h. `uid` keeps marker ids unique per panel.
+void render_panel(std::ostringstream& o, const Plot& p, double ox, double oy, double w, double h, int uid) {
+  for (const auto& s : p.series) check(s);
+  const PanelFrame f = frame_for(p, ox, oy, w, h);
+  o << "<g class=\"panel\">\n";
+  draw_titles(o, p, f);
+  draw_grid(o, p, f);
+  draw_axes(o, p, f);
+  draw_data(o, p, f, uid);
+  draw_legend(o, p, f, uid);
   o << "</g>\n";
 }
 

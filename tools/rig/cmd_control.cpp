@@ -62,7 +62,7 @@ json run_one(ControlClient& c, const RunOptions& o, bool tty) {
   }
 }
 
-void add_control_commands(CLI::App& app, rig::cli::GlobalOptions& g) {
+void add_run_command(CLI::App& app, rig::cli::GlobalOptions& g) {
   static RunOptions ro;
   auto* run = app.add_subcommand("run", "Run trial(s) on the rig through rigd");
   run->add_option("--specimen", ro.specimen, "specimen id (rig specimen list)")->required();
@@ -92,7 +92,31 @@ void add_control_commands(CLI::App& app, rig::cli::GlobalOptions& g) {
     }
     if (failures) throw std::runtime_error(std::to_string(failures) + " trial(s) did not complete");
   });
+}
 
+// `rig status` as text: the daemon, each instrument, the storage, the trial.
+void print_status(const json& s) {
+  auto yes = [](const json& j) { return j.value("connected", false) ? "connected" : "NOT connected"; };
+  std::cout << "rigd " << s.value("version", "") << " (" << s.value("build", "") << "): " << s.value("state", "") << "\n";
+  const auto& ind = s["indicator"];
+  std::cout << "indicator  " << yes(ind) << " on " << ind.value("port", "") << ", " << ind.value("frame_rate_hz", 0.0)
+            << " frames/s, " << ind.value("force_n", 0.0) << " N"
+            << (ind.value("error", "").empty() ? "" : "  [" + ind.value("error", "") + "]") << "\n";
+  const auto& st = s["stand"];
+  std::cout << "stand      " << yes(st) << " on " << st.value("port", "") << ", travel " << st.value("travel_mm", 0.0)
+            << " mm" << (st.value("error", "").empty() ? "" : "  [" + st.value("error", "") + "]") << "\n";
+  const auto& db = s["storage"];
+  std::cout << "storage    " << (db.value("ok", false) ? "ok" : "FAILING: " + db.value("error", "")) << ", "
+            << db.value("database", "") << ", " << db.value("pending", 0) << " pending\n";
+  if (s.contains("trial"))
+    std::cout << "trial      " << s["trial"].value("id", 0) << " " << s["trial"].value("phase", "") << ", depth "
+              << s["trial"].value("depth_mm", 0.0) << " mm, force " << s["trial"].value("force_n", 0.0) << " N\n";
+  if (s.contains("last_trial"))
+    std::cout << "last trial " << s["last_trial"].value("id", 0) << " " << s["last_trial"].value("status", "") << " "
+              << s["last_trial"].value("reason", "") << "\n";
+}
+
+void add_status_command(CLI::App& app, rig::cli::GlobalOptions& g) {
   static bool status_json = false;
   auto* status = app.add_subcommand("status", "What the daemon and the instruments are doing");
   status->add_flag("--json", status_json, "raw JSON");
@@ -103,26 +127,11 @@ void add_control_commands(CLI::App& app, rig::cli::GlobalOptions& g) {
       std::cout << s.dump(2) << "\n";
       return;
     }
-    auto yes = [](const json& j) { return j.value("connected", false) ? "connected" : "NOT connected"; };
-    std::cout << "rigd " << s.value("version", "") << " (" << s.value("build", "") << "): " << s.value("state", "") << "\n";
-    const auto& ind = s["indicator"];
-    std::cout << "indicator  " << yes(ind) << " on " << ind.value("port", "") << ", " << ind.value("frame_rate_hz", 0.0)
-              << " frames/s, " << ind.value("force_n", 0.0) << " N"
-              << (ind.value("error", "").empty() ? "" : "  [" + ind.value("error", "") + "]") << "\n";
-    const auto& st = s["stand"];
-    std::cout << "stand      " << yes(st) << " on " << st.value("port", "") << ", travel " << st.value("travel_mm", 0.0)
-              << " mm" << (st.value("error", "").empty() ? "" : "  [" + st.value("error", "") + "]") << "\n";
-    const auto& db = s["storage"];
-    std::cout << "storage    " << (db.value("ok", false) ? "ok" : "FAILING: " + db.value("error", "")) << ", "
-              << db.value("database", "") << ", " << db.value("pending", 0) << " pending\n";
-    if (s.contains("trial"))
-      std::cout << "trial      " << s["trial"].value("id", 0) << " " << s["trial"].value("phase", "") << ", depth "
-                << s["trial"].value("depth_mm", 0.0) << " mm, force " << s["trial"].value("force_n", 0.0) << " N\n";
-    if (s.contains("last_trial"))
-      std::cout << "last trial " << s["last_trial"].value("id", 0) << " " << s["last_trial"].value("status", "") << " "
-                << s["last_trial"].value("reason", "") << "\n";
+    print_status(s);
   });
+}
 
+void add_abort_command(CLI::App& app, rig::cli::GlobalOptions& g) {
   static std::string abort_reason = "rig abort";
   auto* abort = app.add_subcommand("abort", "Stop the stand and abort the running trial");
   abort->add_option("--reason", abort_reason, "reason stored with the trial");
@@ -132,6 +141,12 @@ void add_control_commands(CLI::App& app, rig::cli::GlobalOptions& g) {
     if (!r.value("ok", false)) throw std::runtime_error(r.value("error", "abort refused"));
     std::cout << "trial " << r.value("trial_id", 0) << " aborted\n";
   });
+}
+
+void add_control_commands(CLI::App& app, rig::cli::GlobalOptions& g) {
+  add_run_command(app, g);
+  add_status_command(app, g);
+  add_abort_command(app, g);
 }
 
 const bool registered = rig::cli::register_group("control", &add_control_commands);

@@ -97,10 +97,7 @@ struct AddArgs {
   std::string operator_name;
 };
 
-void add_specimen_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
-  auto* spec = app.add_subcommand("specimen", "Soil specimens");
-  spec->require_subcommand(1);
-
+void add_specimen_add(CLI::App* spec, rig::cli::GlobalOptions& global) {
   auto args = std::make_shared<AddArgs>();
   auto* add = spec->add_subcommand("add", "Add a specimen (prints its id and derived bulk densities)");
   auto& s = args->s;
@@ -158,7 +155,9 @@ void add_specimen_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
               << std::fixed << std::setprecision(3) << "  dry bulk density " << rec->dry_bulk_density_g_cm3() << " g/cm3, wet bulk density "
               << rec->wet_bulk_density_g_cm3() << " g/cm3 (derived: masses / pi (d/2)^2 h)\n";
   });
+}
 
+void add_specimen_list(CLI::App* spec, rig::cli::GlobalOptions& global) {
   auto list_json = std::make_shared<bool>(false);
   auto* list = spec->add_subcommand("list", "List the specimens");
   list->add_flag("--json", *list_json, "JSON array");
@@ -183,7 +182,9 @@ void add_specimen_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
       std::cout << line.str() << "\n";
     }
   });
+}
 
+void add_specimen_show(CLI::App* spec, rig::cli::GlobalOptions& global) {
   auto show_id = std::make_shared<rig::db::Id>(0);
   auto* show = spec->add_subcommand("show", "Show one specimen as JSON");
   show->add_option("id", *show_id, "specimen id")->required();
@@ -193,6 +194,14 @@ void add_specimen_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
     if (!r) throw std::runtime_error("no specimen " + std::to_string(*show_id) + " (see `rig specimen list`)");
     std::cout << to_json(*r).dump(2) << "\n";
   });
+}
+
+void add_specimen_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
+  auto* spec = app.add_subcommand("specimen", "Soil specimens");
+  spec->require_subcommand(1);
+  add_specimen_add(spec, global);
+  add_specimen_list(spec, global);
+  add_specimen_show(spec, global);
 }
 
 const bool registered = rig::cli::register_group("specimen", &add_specimen_commands);

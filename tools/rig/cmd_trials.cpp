@@ -66,7 +66,7 @@ std::string fmt(const json& v, int precision = 3) {
   return os.str();
 }
 
-void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
+void add_trials_command(CLI::App& app, rig::cli::GlobalOptions& global) {
   // rig trials [--json]
   auto trials_json = std::make_shared<bool>(false);
   auto* trials = app.add_subcommand("trials", "List the trials (id, status, specimen, method, samples, peaks)");
@@ -89,7 +89,9 @@ void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
                 << std::setw(9) << j["sample_count"].get<std::int64_t>() << std::setw(15) << fmt(j["compressive_n"])
                 << std::setw(13) << fmt(j["adhesive_n"]) << j["started_at"].get<std::string>() << "\n";
   });
+}
 
+void add_show_command(CLI::App& app, rig::cli::GlobalOptions& global) {
   // rig show TRIAL [--json]
   struct ShowArgs {
     Id id = 0;
@@ -137,7 +139,9 @@ void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
               << fmt(j["extraction_work_j"], 4) << " J" << (j["results_stored"].get<bool>() ? "" : " (computed now)")
               << "\n  settings   " << t->instrument_settings_json << "\n";
   });
+}
 
+void add_export_command(CLI::App& app, rig::cli::GlobalOptions& global) {
   // rig export TRIAL --csv FILE
   struct ExportArgs {
     Id id = 0;
@@ -153,7 +157,9 @@ void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
     std::cout << "trial " << ea->id << ": " << out.rows << " rows -> " << out.data_csv << "\n"
               << "metadata -> " << out.meta_csv << "\n";
   });
+}
 
+void add_series_command(CLI::App& app, rig::cli::GlobalOptions& global) {
   // rig series [--json]
   auto series_json = std::make_shared<bool>(false);
   auto* series = app.add_subcommand("series", "Replicate series per condition: n, mean, SD, CV of the peaks");
@@ -191,7 +197,9 @@ void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
                 << (fmt(a["mean"]) + " +- " + fmt(a["sd"])) << fmt(a["cv_pct"], 1) << "\n";
     }
   });
+}
 
+void add_audit_command(CLI::App& app, rig::cli::GlobalOptions& global) {
   // rig audit [--limit N] [--json]
   struct AuditArgs {
     std::size_t limit = 50;
@@ -223,6 +231,14 @@ void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
                 << e["action"].get<std::string>() << e["details"].dump() << "\n";
     }
   });
+}
+
+void add_trial_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
+  add_trials_command(app, global);
+  add_show_command(app, global);
+  add_export_command(app, global);
+  add_series_command(app, global);
+  add_audit_command(app, global);
 }
 
 const bool registered = rig::cli::register_group("trials", &add_trial_commands);
