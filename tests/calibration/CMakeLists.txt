@@ -17,5 +17,7 @@ target_link_libraries(test_calibration_e2e PRIVATE rig::calibration GTest::gtest
 target_compile_definitions(test_calibration_e2e PRIVATE RIG_EXE="$<TARGET_FILE:rig>")
 add_dependencies(test_calibration_e2e rig)
 # The bar test calibrates twelve conditions at the real extraction speed: about 20 min on
-# 2 cores (e2e/e2e_calibration_test.cpp).
-gtest_discover_tests(test_calibration_e2e PROPERTIES LABELS "slow;e2e" TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
+# 2 cores (e2e/e2e_calibration_test.cpp), so it needs more than test.sh's default 1200 s.
+# One label only: a ";" list inside gtest_discover_tests' PROPERTIES is flattened into
+# key/value pairs, which silently dropped this TIMEOUT before.
+gtest_discover_tests(test_calibration_e2e PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
