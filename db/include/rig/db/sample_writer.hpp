@@ -134,13 +134,6 @@ class SampleWriter {
 
   void run();
   bool write_batch(Batch& b, bool durable, std::optional<WriteError>& error);  // true on commit
-  struct BatchCounts { std::uint64_t rejected = 0, force = 0, position = 0, phase = 0; };
-  using SeqMap = std::map<Id, std::int64_t>;
-  // The batch's inserts, inside the caller's transaction; seq maps advance as rows go in.
-  static BatchCounts insert_batch(SQLite::Database& db, const Batch& b, SeqMap& f_seq, SeqMap& p_seq, SeqMap& e_seq);
-  void note_commit_failure(std::size_t records, int extended_code, const std::string& what,
-                           std::optional<WriteError>& error);
-  void note_committed(const Batch& b, const BatchCounts& n);
   void make_durable();
 
   SampleWriterOptions opt_;
