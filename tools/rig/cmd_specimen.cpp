@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "rig/common/reference.hpp"
 #include "rig/common/specimen.hpp"
 #include "rig/db/store.hpp"
 
@@ -13,56 +14,24 @@ namespace {
 
 using rig::common::Specimen;
 
-// The paper's soils (Table 1: texture fractions and Atterberg limits of fields A, B, C)
-// and specimens (Table 8: dry soil mass, water mass and soil height per texture and water
-// content), as in ../shared/reference/soils.csv and specimens.csv. Heights: Table 8 prints
-// cm; stored in mm. Container: 88 mm x 40 mm (paper §2.1).
-struct Soil {
-  const char* texture;
-  double sand, silt, clay, pl, ll;
-};
-constexpr Soil kTable1[] = {
-    {"sandy loam", 73.8, 11.8, 14.4, 9.282, 25.723},
-    {"sandy clay loam", 52, 26, 22, 15.281, 27.723},
-    {"loam", 50, 28, 22, 16.495, 27.790},
-};
-struct Table8Row {
-  const char* texture;
-  double water_pct, dry_g, water_g, height_cm;
-};
-constexpr Table8Row kTable8[] = {
-    {"sandy loam", 10, 314.37, 31.44, 4.34},      {"sandy loam", 15, 317.09, 47.56, 4.33},
-    {"sandy loam", 20, 321.48, 64.3, 3.95},       {"sandy loam", 25, 337.34, 84.34, 3.97},
-    {"sandy clay loam", 10, 259.79, 25.98, 4.01}, {"sandy clay loam", 15, 289.55, 43.43, 4.09},
-    {"sandy clay loam", 20, 289.77, 57.95, 3.59}, {"sandy clay loam", 25, 283.82, 70.95, 3.12},
-    {"loam", 10, 269.68, 26.97, 4.05},            {"loam", 15, 271.87, 40.78, 4.15},
-    {"loam", 20, 275.8, 55.16, 3.69},             {"loam", 25, 276.9, 69.22, 3.07},
-};
-
+// A specimen of the paper: Table 1 (texture fractions, Atterberg limits) joined with the
+// Table 8 row (dry soil mass, water mass, height) of that texture and water content, from
+// the shipped reference tables (common/reference/). Container: 88 mm x 40 mm (paper §2.1).
 Specimen from_reference(const std::string& texture, double water_pct) {
-  const Soil* soil = nullptr;
-  for (const auto& s : kTable1)
-    if (texture == s.texture) soil = &s;
-  if (!soil)
+  const std::string t = rig::common::normalize_texture(texture);
+  bool known = false;
+  for (const auto& r : rig::common::reference_specimens()) {
+    if (r.texture != t) continue;
+    known = true;
+    if (std::abs(water_pct - r.water_content_pct) >= 1e-9) continue;
+    Specimen s = r;
+    s.label.clear();
+    s.notes = "from the paper: Table 1 (soil) and Table 8 (masses, height)";
+    return s;
+  }
+  if (!known)
     throw std::runtime_error("--from-reference: no soil '" + texture +
                              "' in the paper's Table 1 (sandy loam, sandy clay loam, loam)");
-  for (const auto& r : kTable8) {
-    if (texture == r.texture && std::abs(water_pct - r.water_pct) < 1e-9) {
-      Specimen s;
-      s.texture = soil->texture;
-      s.sand_pct = soil->sand;
-      s.silt_pct = soil->silt;
-      s.clay_pct = soil->clay;
-      s.plastic_limit_pct = soil->pl;
-      s.liquid_limit_pct = soil->ll;
-      s.water_content_pct = r.water_pct;
-      s.dry_mass_g = r.dry_g;
-      s.water_mass_g = r.water_g;
-      s.height_mm = r.height_cm * 10.0;
-      s.notes = "from the paper: Table 1 (soil) and Table 8 (masses, height)";
-      return s;
-    }
-  }
   std::ostringstream os;
   os << "--from-reference '" << texture << "': Table 8 has water contents 10, 15, 20 and 25 %, not " << water_pct;
   throw std::runtime_error(os.str());
