@@ -5,13 +5,14 @@
 #include <map>
 #include <stdexcept>
 
+#include "noisy_root.hpp"
+
 namespace rig::calibration {
 namespace {
 
-struct Point {
-  double x = 0;  // the searched variable (|f0| in N, or Δγ in J/m²)
-  double a = 0;  // seed-mean adhesion, N
-};
+using detail::already_tried;
+using detail::next_x;
+using detail::Point;
 
 double standard_error(const Evaluation& e) {
   return e.seeds > 1 ? e.adhesive_sd_n / std::sqrt(static_cast<double>(e.seeds)) : 0.0;
@@ -21,54 +22,6 @@ bool close_enough(const Evaluation& e, double target, const SearchOptions& o) {
   const double err = std::abs(e.adhesive_mean_n - target);
   if (err <= std::max(o.rel_tol * target, o.abs_tol_n)) return true;
   return e.seeds >= o.noise_stop_min_seeds && err <= o.noise_stop * standard_error(e);
-}
-
-// A step smaller than 0.2 % of the value (or 1e-4 of the range) is a repeat: the answer
-// there is known (common random numbers make a re-run return the same numbers).
-bool already_tried(const std::vector<Point>& pts, double x, double range) {
-  return std::any_of(pts.begin(), pts.end(),
-                     [&](const Point& p) { return std::abs(p.x - x) <= std::max(2e-3 * std::abs(x), 1e-4 * range); });
-}
-
-// Next x from the evaluations so far (adhesion assumed to grow with x overall, but rough
-// point to point: chaotic packings):
-//  1. the least-squares line through ALL evaluations (averaging the roughness; a two-point
-//     secant would chase it), if its slope is positive and its root is a new point inside
-//     the current bracket;
-//  2. otherwise, with a bracket (an evaluation below and one above the target), bisect the
-//     tightest bracket;
-//  3. otherwise expand from the extreme evaluation in the needed direction by the
-//     proportional model (at least x1.3 / at most /1.3), clamped to [lo, hi].
-double next_x(const std::vector<Point>& pts, double target, double lo, double hi, double range,
-              bool (*tried)(const std::vector<Point>&, double, double)) {
-  double below = -1, above = -1;  // tightest bracket: largest x below target, smallest x above
-  for (const auto& p : pts) {
-    if (p.a < target && (below < 0 || p.x > below)) below = p.x;
-    if (p.a >= target && (above < 0 || p.x < above)) above = p.x;
-  }
-  const bool bracket = below >= 0 && above >= 0 && below < above;
-  if (pts.size() >= 2) {
-    double mx = 0, ma = 0;
-    for (const auto& p : pts) mx += p.x, ma += p.a;
-    mx /= pts.size();
-    ma /= pts.size();
-    double sxx = 0, sxa = 0;
-    for (const auto& p : pts) sxx += (p.x - mx) * (p.x - mx), sxa += (p.x - mx) * (p.a - ma);
-    if (sxx > 1e-30 && sxa / sxx > 1e-12) {
-      const double x = std::clamp(mx + (target - ma) / (sxa / sxx), lo, hi);
-      const bool inside = !bracket || (x > below && x < above);
-      if (inside && !tried(pts, x, range)) return x;
-    }
-  }
-  if (bracket) return 0.5 * (below + above);
-  if (below >= 0) {  // everything is below the target: go up from the largest x
-    const auto& p = *std::max_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; });
-    const double f = p.a > 0 ? std::max(target / p.a, 1.3) : 2.0;
-    return std::clamp(p.x * f, lo, hi);
-  }
-  const auto& p = *std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; });
-  const double f = p.a > 0 ? std::min(target / p.a, 1.0 / 1.3) : 0.5;
-  return std::clamp(p.x * f, lo, hi);
 }
 
 }  // namespace

@@ -50,7 +50,14 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
   if (tool) {
     p.particle_tool.surface_energy_j_m2 = tool->surface_energy_j_m2;
     p.particle_tool.pull_off_force_n = tool->pull_off_force_n;
-    if (o.apply_to == ApplyTo::soil) {
+    if (tool->bed_pull_off_force_n) {
+      // A calibration that fitted the bed's cohesion gives the soil contacts their own f0;
+      // the tool's Δγ and f0 then stay on the tool (cohesion_search.hpp).
+      if (o.apply_to == ApplyTo::soil)
+        throw std::invalid_argument("twin parameters: a fitted bed cohesion (particle_particle f0) cannot be combined "
+                                    "with --apply-to soil (which puts the tool's f0 on the soil contacts)");
+      p.particle_particle.pull_off_force_n = *tool->bed_pull_off_force_n;
+    } else if (o.apply_to == ApplyTo::soil) {
       p.particle_particle.surface_energy_j_m2 = tool->surface_energy_j_m2;
       p.particle_particle.pull_off_force_n = tool->pull_off_force_n;
     }

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--f0-min", o.search.bounds.pull_off_min_n, "lower bound of the pull-off force, N")
       ->capture_default_str();
+  app.add_flag("!--no-fit-compression", o.fit_compression, "fit adhesion only (no bed cohesion)");
   app.add_option("--threads", o.twin.threads, "threads (<= 0: all cores)")->capture_default_str();
   app.add_option("--max-evals", o.search.max_evaluations_per_condition, "evaluations per condition at most")
       ->capture_default_str();
@@ -53,10 +54,18 @@ int main(int argc, char** argv) {
     std::printf("\nbench_calibrate: %zu conditions, %zu seeds/evaluation, %s, %u hardware threads\n"
                 "  wall time %.1f s (%.2f h; goal < 2 h), %zu evaluations, %zu simulations, %zu beds settled\n"
                 "  %.1f s per simulation (wall, all threads)\n"
-                "  adhesion fit R^2 = %.4f, RMSE = %.4f N (bar: R^2 >= 0.93, RMSE <= 0.1 N)\n",
+                "  adhesion fit R^2 = %.4f, RMSE = %.4f N (bar: R^2 >= 0.93, RMSE <= 0.1 N)\n"
+                "  compression fit R^2 = %.4f, RMSE = %.2f N, MAPE = %.2f %% (bar: R^2 >= 0.90, MAPE <= 8 %%)\n",
                 c.conditions.size(), o.seeds, rig::calibration::describe_extraction(c_twin).c_str(), std::thread::hardware_concurrency(), wall,
                 wall / 3600.0, c.evaluations, c.simulations, c.beds_settled,
-                c.simulations ? wall / static_cast<double>(c.simulations) : 0.0, c.adhesion_fit.r2, c.adhesion_fit.rmse);
+                c.simulations ? wall / static_cast<double>(c.simulations) : 0.0, c.adhesion_fit.r2, c.adhesion_fit.rmse,
+                c.compression_fit.r2, c.compression_fit.rmse, c.compression_fit.mape_pct);
+    // Seed-to-seed spread of the compressive peak per condition (CV over the seeds).
+    std::printf("  compressive peak CV over seeds:");
+    for (const auto& k : c.conditions)
+      std::printf(" %s %g%% %.0f%%;", k.texture.c_str(), k.water_content_pct,
+                  k.compressive_sim_mean_n > 0 ? 100.0 * k.compressive_sim_sd_n / k.compressive_sim_mean_n : 0.0);
+    std::printf("\n");
     if (temp && !keep) {
       std::filesystem::remove(db);
       std::filesystem::remove(db + "-wal");

@@ -11,3 +11,10 @@ if(TARGET rig_sim)
   add_executable(bench_extraction_window window_study.cpp)
   target_link_libraries(bench_extraction_window PRIVATE rig::sim rig::common CLI11::CLI11)
 endif()
+
+# bench_rate: compressive and adhesive peaks against the penetration speed on the same beds
+# (the twin's rate behaviour; sim/README.md "Rate behaviour").
+if(TARGET rig_sim)
+  add_executable(bench_rate rate_study.cpp)
+  target_link_libraries(bench_rate PRIVATE rig::sim rig::common rig::report CLI11::CLI11)
+endif()

@@ -14,8 +14,9 @@ namespace {
 
 void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("calibrate",
-                                 "Calibrate the twin's particle-tool surface energy and pull-off force against the "
-                                 "measured adhesion (paper eq. 6)");
+                                 "Calibrate the twin against the measured series: the bed's cohesion (particle-particle "
+                                 "f0) to the compressive peak, then the particle-tool surface energy and pull-off force "
+                                 "to the adhesion (paper eq. 6)");
   auto o = std::make_shared<rig::calibration::CalibrateOptions>();
   auto no_activate = std::make_shared<bool>(false);
   auto& b = o->search.bounds;
@@ -41,13 +42,27 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--max-evals", o->search.max_evaluations_per_condition,
                   "evaluations (each = all seeds) per condition at most")->capture_default_str()
       ->check(CLI::Range(1, 100));
+  auto& k = o->cohesion;
+  cmd->add_flag("!--no-fit-compression", o->fit_compression,
+                "fit adhesion only (the paper's §2.7): no bed cohesion; --apply-to soil then possible");
+  cmd->add_option("--bed-f0-min", k.bed_pull_off_min_n,
+                  "most tensile particle-particle pull-off force of the cohesion fit, N (< 0; "
+                  "calibration/README.md: 1 N is about 11 kPa of bed tensile strength)")->capture_default_str();
+  cmd->add_option("--bed-f0-max", k.bed_pull_off_max_n, "least tensile particle-particle pull-off force, N (< 0)")
+      ->capture_default_str();
+  cmd->add_option("--compression-tolerance", k.rel_tol, "stop the cohesion fit at this relative error of the "
+                  "seed-mean compressive peak")->capture_default_str();
+  cmd->add_option("--max-cohesion-evals", k.max_evaluations_per_condition,
+                  "cohesion-fit evaluations (each = all seeds, penetration only) per condition at most")
+      ->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_flag("--no-activate", *no_activate, "store the calibration without making it the active one");
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
   rig::cli::add_twin_options(cmd, o->twin, true);
   cmd->add_option_function<std::string>(
          "--apply-to", [o](const std::string& s) { o->twin.apply_to = rig::calibration::parse_apply_to(s); },
-         "contacts that get the calibrated values: soil (particle-particle and particle-tool; default, "
-         "see calibration/README.md) or tool (particle-tool only)")
+         "contacts that get the calibrated surface energy and f0: tool (particle-tool only; the default, the "
+         "bed's contacts get the fitted cohesion) or soil (particle-particle and particle-tool; only with "
+         "--no-fit-compression; see calibration/README.md)")
       ->default_str(std::string(rig::calibration::to_string(o->twin.apply_to)))
       ->check(CLI::Validator(
           [](std::string& s) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rig/calibration/calibration_model.hpp"
+#include "rig/calibration/twin_params.hpp"
 
 using namespace rig::calibration;
 
@@ -99,4 +100,47 @@ TEST(CalibrationModel, ContactsAreStoredAsTheirNames) {
   EXPECT_EQ(calibration_from_json(std::string(j).erase(at, key.size())).applies_to, ApplyTo::soil);  // older records
   EXPECT_THROW(calibration_from_json(std::string(j).replace(at, key.size(), "\"applies_to\": \"both\",")),
                std::runtime_error);
+}
+
+// A calibration that fitted compression carries the bed's f0_pp per condition; the mapping
+// interpolates it like the tool's values, and replays put it on the soil's contacts only.
+TEST(CalibrationModel, BedCohesionIsStoredMappedAndAppliedToTheSoilContactsOnly) {
+  Calibration c = sample();
+  c.applies_to = ApplyTo::tool;
+  c.fits_compression = true;
+  c.bed_pull_off_min_n = -20;
+  c.bed_pull_off_max_n = -0.01;
+  const double bed[] = {-9.0, -16.0, -15.0, -10.0};
+  for (int i = 0; i < 4; ++i) {
+    c.conditions[i].bed_pull_off_force_n = bed[i];
+    c.conditions[i].compressive_rel_error = 0.01 * i;
+    c.conditions[i].cohesion_evaluations = 3;
+  }
+  finish(c);
+  const auto d = calibration_from_json(to_json(c));
+  EXPECT_TRUE(d.fits_compression);
+  EXPECT_DOUBLE_EQ(d.bed_pull_off_min_n, -20);
+  ASSERT_TRUE(d.conditions[1].bed_pull_off_force_n.has_value());
+  EXPECT_DOUBLE_EQ(*d.conditions[1].bed_pull_off_force_n, -16.0);
+  EXPECT_DOUBLE_EQ(d.conditions[3].compressive_rel_error, 0.03);
+  EXPECT_EQ(d.conditions[2].cohesion_evaluations, 3);
+  const auto p = d.at("sandy loam", 17.5);
+  ASSERT_TRUE(p.bed_pull_off_force_n.has_value());
+  EXPECT_NEAR(*p.bed_pull_off_force_n, -15.5, 1e-12);
+
+  TwinOptions o;
+  o.apply_to = ApplyTo::tool;
+  const auto params = twin_params_for("sandy loam", o, p);
+  EXPECT_NEAR(params.particle_particle.pull_off_force_n, -15.5, 1e-12);
+  EXPECT_NEAR(params.particle_tool.pull_off_force_n, -0.07, 1e-12);
+  const auto base = twin_params_for("sandy loam", o);
+  EXPECT_DOUBLE_EQ(params.particle_container.pull_off_force_n, base.particle_container.pull_off_force_n);
+  EXPECT_DOUBLE_EQ(params.particle_particle.surface_energy_j_m2, base.particle_particle.surface_energy_j_m2);
+  o.apply_to = ApplyTo::soil;  // would overwrite the bed's f0 with the tool's: refused
+  EXPECT_THROW(twin_params_for("sandy loam", o, p), std::invalid_argument);
+
+  // A record of an adhesion-only calibration has no bed cohesion: replays keep the set's.
+  const auto old = calibration_from_json(to_json(sample()));
+  EXPECT_FALSE(old.fits_compression);
+  EXPECT_FALSE(old.at("sandy loam", 15).bed_pull_off_force_n.has_value());
 }

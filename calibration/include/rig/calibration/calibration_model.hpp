@@ -1,7 +1,8 @@
 #pragma once
-// A calibration of the twin's particle–tool Δγ and f0 (paper §3.2.2, eq. 6) as stored in the
+// A calibration of the twin's particle–tool Δγ and f0 (paper §3.2.2, eq. 6) and, when it fits
+// compression too, of the bed's cohesion f0_pp (cohesion_search.hpp), as stored in the
 // immutable `calibrations` record (rig::db): per-condition values and fit errors, the
-// per-texture mapping Δγ(w), f0(w) used to replay any trial, and how it was obtained.
+// per-texture mapping Δγ(w), f0(w), f0_pp(w) used to replay any trial, and how it was obtained.
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,13 @@ struct CalibratedCondition {
   std::string source;                  // "paper Table 10", "trials 12,13,...", ...
   double surface_energy_j_m2 = 0;      // Δγ, particle–tool
   double pull_off_force_n = 0;         // f0, particle–tool (< 0)
+  // f0 of the soil's own contacts (particle–particle, < 0) fitted to the compressive peak
+  // (cohesion_search.hpp); absent in calibrations that fit adhesion only.
+  std::optional<double> bed_pull_off_force_n;
+  double compressive_rel_error = 0;    // (F̄_sim − F_exp) / F_exp of the cohesion fit
+  bool compressive_converged = false;
+  int cohesion_evaluations = 0;
+  std::string cohesion_note;
   double adhesive_exp_n = 0, compressive_exp_n = 0;
   double adhesive_sim_mean_n = 0, adhesive_sim_sd_n = 0;
   double compressive_sim_mean_n = 0, compressive_sim_sd_n = 0;
@@ -37,6 +45,7 @@ struct CalibratedCondition {
 struct TextureMapping {
   std::string texture;
   std::vector<double> water_content_pct, surface_energy_j_m2, pull_off_force_n;
+  std::vector<double> bed_pull_off_force_n;  // empty unless every condition has one
   std::optional<common::QuadraticFit> surface_energy_quadratic, pull_off_quadratic;  // >= 3 points
 };
 
@@ -44,6 +53,7 @@ struct ToolParameters {
   double surface_energy_j_m2 = 0;
   double pull_off_force_n = 0;
   bool clamped = false;  // w outside the calibrated range
+  std::optional<double> bed_pull_off_force_n;  // particle–particle f0, if calibrated
 };
 
 struct Calibration {
@@ -56,10 +66,13 @@ struct Calibration {
   ApplyTo applies_to = ApplyTo::soil;  // TwinOptions::apply_to
   double surface_energy_min_j_m2 = 0, surface_energy_max_j_m2 = 0, pull_off_min_n = 0, pull_off_max_n = 0;
   double rel_tol = 0;
+  // The bed-cohesion fit (cohesion_search.hpp): on, and its f0_pp bounds.
+  bool fits_compression = false;
+  double bed_pull_off_min_n = 0, bed_pull_off_max_n = 0;
   std::vector<CalibratedCondition> conditions;
   std::vector<TextureMapping> mapping;
   common::FitMetrics adhesion_fit;      // simulated vs measured adhesion over the conditions
-  common::FitMetrics compression_fit;   // compression is not fitted (paper §2.7): a check
+  common::FitMetrics compression_fit;   // fitted when fits_compression, else a check (paper §2.7)
   std::size_t evaluations = 0, simulations = 0, beds_settled = 0;
   std::size_t failed_runs = 0;          // runs that failed over the whole search (not in `simulations`)
   double objective = 0;                 // eq. 6

@@ -19,6 +19,7 @@
 #include "rig/db/store.hpp"
 #include "rig/calibration/calibration_model.hpp"
 #include "rig/calibration/calibration_search.hpp"
+#include "rig/calibration/cohesion_search.hpp"
 #include "rig/calibration/twin_setup.hpp"
 
 namespace rig::calibration {
@@ -73,6 +74,12 @@ inline SearchOptions default_calibration_search() {
 // of 8 seeds peaked within 3.5 mm, and a run costs about a fifth of the whole stroke.
 inline constexpr double kCalibrationExtractionWindowMm = 5.0;
 
+inline TwinOptions tool_only_twin() {
+  TwinOptions t;
+  t.apply_to = ApplyTo::tool;
+  return t;
+}
+
 struct CalibrateOptions {
   std::string name;                  // empty: "cal-<UTC timestamp>"
   double speed_mm_min = 500;         // calibration speed (paper §3.2.1)
@@ -81,7 +88,14 @@ struct CalibrateOptions {
   std::string source = "auto";
   std::vector<std::string> textures; // empty: all
   SearchOptions search = default_calibration_search();
-  TwinOptions twin;
+  // Fit the bed's cohesion f0_pp to the compressive peak first (cohesion_search.hpp), then
+  // the tool's Δγ, f0 to the adhesion with that bed; the tool's values then stay on the tool
+  // (twin.apply_to must be ApplyTo::tool). Off: adhesion only, as the paper (§2.7).
+  bool fit_compression = true;
+  CohesionOptions cohesion;
+  // The cohesion phase replays the penetration, the hold and this much of the extraction.
+  double cohesion_extraction_window_mm = 0.1;
+  TwinOptions twin = tool_only_twin();
   bool activate = true;
   bool store_runs = true;
 };

@@ -1,0 +1,141 @@
+// bench_rate — the twin's rate behaviour: compressive and adhesive peaks against the
+// penetration speed (paper §3.1: measured compression about three-fold higher at 500 than at
+// 50 mm/min, adhesion within 5 %), on the same settled beds at every speed (common random
+// numbers), extraction always at the method's 5 mm/min over the first --window-mm.
+//
+// Prints a table (mean ± SD over seeds, CV, ratio to the fastest speed) and writes it as CSV
+// and as an SVG figure (two panels, error bars = 1 SD). Never asserts. Example (sandy loam
+// 15 % with a bed cohesion and tool values of the size `rig calibrate` finds):
+//   bench_rate --texture "sandy loam" --water 15 --seeds 10 --speeds 50,100,250,500
+//     --set particle_particle.pull_off_force_n=-16 --csv rate.csv --svg rate.svg
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <vector>
+
+#include "rig/common/descriptive.hpp"
+#include "rig/common/method.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/report/svg_plot.hpp"
+#include "rig/sim/twin.hpp"
+
+using namespace rig;
+
+namespace {
+
+struct SpeedRow {
+  double speed_mm_min = 0;
+  common::Summary compressive, adhesive;
+  double wall_s = 0;
+};
+
+// The paper's protocol (paper-500: 30 mm, hold, out at 5 mm/min) at another penetration speed.
+common::TestMethod method_at(double speed_mm_min) {
+  common::TestMethod m = *common::find_builtin_method("paper-500");
+  m.penetration_speed_mm_min = speed_mm_min;
+  char name[32];
+  std::snprintf(name, sizeof name, "rate-%g", speed_mm_min);
+  m.name = name;
+  common::validate(m);
+  return m;
+}
+
+SpeedRow run_speed(const std::vector<sim::Bed>& beds, const sim::TwinParams& p, double speed, int threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto runs = sim::run_on_beds(beds, p, method_at(speed), threads);
+  std::vector<double> c, a;
+  for (const auto& r : runs) c.push_back(r.peaks.compressive_n), a.push_back(r.peaks.adhesive_n);
+  return {speed, common::summarize(c), common::summarize(a),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
+
+void write_csv(const std::vector<SpeedRow>& rows, const std::string& path) {
+  std::ofstream f(path);
+  f << "penetration_speed_mm_min,seeds,compressive_mean_n,compressive_sd_n,compressive_cv_pct,adhesive_mean_n,"
+       "adhesive_sd_n,adhesive_cv_pct\n";
+  for (const auto& r : rows)
+    f << r.speed_mm_min << "," << r.compressive.n << "," << r.compressive.mean << "," << r.compressive.sd << ","
+      << 100 * r.compressive.sd / r.compressive.mean << "," << r.adhesive.mean << "," << r.adhesive.sd << ","
+      << (r.adhesive.mean > 0 ? 100 * r.adhesive.sd / r.adhesive.mean : 0.0) << "\n";
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, const std::string& path) {
+  report::Series c{"twin, mean ± SD"}, a{"twin, mean ± SD"};
+  for (const auto& r : rows) {
+    c.x.push_back(r.speed_mm_min), c.y.push_back(r.compressive.mean), c.y_err.push_back(r.compressive.sd);
+    a.x.push_back(r.speed_mm_min), a.y.push_back(r.adhesive.mean), a.y_err.push_back(r.adhesive.sd);
+  }
+  c.marker = a.marker = report::Marker::circle;
+  a.color = "#d62728";
+  report::Figure fig;
+  fig.title = title;
+  fig.columns = 2;
+  fig.panel_width_px = 480;
+  fig.panel_height_px = 360;
+  report::Plot pc{"Compressive peak", {"Penetration speed", "mm/min", 0.0}, {"Force", "N", 0.0}, {c}};
+  report::Plot pa{"Adhesive peak", {"Penetration speed", "mm/min", 0.0}, {"Force", "N", 0.0}, {a}};
+  pc.notes = pa.notes = {"extraction at 5 mm/min at every speed"};
+  fig.panels = {pc, pa};
+  std::ofstream(path) << report::render_svg(fig);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_rate: the twin's compressive and adhesive peaks against the penetration speed"};
+  std::string texture = "sandy loam", csv, svg;
+  double water = 15, window_mm = 5;
+  int n_seeds = 10, threads = 0;
+  std::uint64_t first_seed = 1;
+  std::vector<std::string> sets;
+  std::vector<double> speeds{50, 100, 250, 500};
+  app.add_option("--texture", texture, "paper specimen texture (Table 8)")->capture_default_str();
+  app.add_option("--water", water, "water content, %")->capture_default_str();
+  app.add_option("--seeds", n_seeds, "seeds")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
+  app.add_option("--threads", threads, "threads (0: all cores)");
+  app.add_option("--set", sets, "twin parameter key=value (repeatable)");
+  app.add_option("--speeds", speeds, "penetration speeds, mm/min")->delimiter(',')->capture_default_str();
+  app.add_option("--window-mm", window_mm, "extraction replayed over the first MM (0 = whole stroke)")
+      ->capture_default_str();
+  app.add_option("--csv", csv, "write the table as CSV");
+  app.add_option("--svg", svg, "write the figure as SVG");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto spec = common::reference_specimen(texture, water);
+    auto p = sim::TwinParams::named(common::normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive");
+    auto bed_params = p;  // beds are settled with the set's values, as rig calibrate does
+    for (const auto& kv : sets) p.assign(kv);
+    p.replay.extraction_window_mm = window_mm;
+    p.replay.progress_interval_s = 1e9;
+    sim::validate(p);
+    std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n_seeds));
+    for (std::size_t i = 0; i < seeds.size(); ++i) seeds[i] = first_seed + i;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto beds = sim::settle_beds(bed_params, spec, seeds, threads);
+    std::printf("%s %g %%, %d seeds from %llu, extraction over the first %g mm at 5 mm/min; beds settled in %.0f s\n",
+                texture.c_str(), water, n_seeds, static_cast<unsigned long long>(first_seed), window_mm,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    std::vector<SpeedRow> rows;
+    for (double v : speeds) rows.push_back(run_speed(beds, p, v, threads));
+    const SpeedRow& ref = rows.back();
+    std::printf("\nspeed mm/min  compressive N (SD)   CV %%   vs %g   adhesive N (SD)   CV %%   vs %g   wall s\n",
+                ref.speed_mm_min, ref.speed_mm_min);
+    for (const auto& r : rows)
+      std::printf("%12g  %8.2f (%6.2f)  %5.1f  %6.3f   %7.4f (%6.4f)  %5.1f  %6.3f  %7.0f\n", r.speed_mm_min,
+                  r.compressive.mean, r.compressive.sd, 100 * r.compressive.sd / r.compressive.mean,
+                  r.compressive.mean / ref.compressive.mean, r.adhesive.mean, r.adhesive.sd,
+                  r.adhesive.mean > 0 ? 100 * r.adhesive.sd / r.adhesive.mean : 0.0,
+                  ref.adhesive.mean > 0 ? r.adhesive.mean / ref.adhesive.mean : 0.0, r.wall_s);
+    if (!csv.empty()) write_csv(rows, csv);
+    if (!svg.empty())
+      write_svg(rows, "Twin: peaks against penetration speed, " + texture + " " + std::to_string(int(water)) + " %", svg);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_rate: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
