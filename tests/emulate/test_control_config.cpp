@@ -29,6 +29,47 @@ TEST(ControlProtocol, Parses) {
     EXPECT_TRUE(std::holds_alternative<std::string>(re::parse_control_line(bad))) << bad;
 }
 
+TEST(ControlProtocol, ParsesSpecimenWithQuotedOrBareMultiWordTexture) {
+  for (const char* line : {"specimen \"sandy loam\" 15", "specimen sandy loam 15\r\n", "specimen  \" Sandy LOAM \"  15",
+                           "specimen SANDY   loam 15.0"}) {
+    auto r = re::parse_control_line(line);
+    ASSERT_TRUE(std::holds_alternative<re::ControlRequest>(r)) << line << ": " << std::get<std::string>(r);
+    const auto& q = std::get<re::ControlRequest>(r);
+    EXPECT_EQ(q.verb, re::ControlVerb::specimen) << line;
+    EXPECT_EQ(q.key, "sandy loam") << line;
+    EXPECT_DOUBLE_EQ(q.number, 15.0) << line;
+  }
+  auto r = re::parse_control_line("specimen loam 17.5");
+  ASSERT_TRUE(std::holds_alternative<re::ControlRequest>(r));
+  EXPECT_EQ(std::get<re::ControlRequest>(r).key, "loam");
+  EXPECT_DOUBLE_EQ(std::get<re::ControlRequest>(r).number, 17.5);
+  EXPECT_NE(re::control_help().find("specimen TEXTURE WATER"), std::string_view::npos);
+}
+
+TEST(ControlProtocol, SpecimenErrorsNameTheCommandAndTheAllowedValues) {
+  struct Case {
+    const char* line;
+    const char* expect;  // in the error
+  };
+  for (const Case& c : {Case{"specimen", "specimen needs TEXTURE WATER"}, Case{"specimen loam", "specimen needs TEXTURE WATER"},
+                        Case{"specimen \"sandy loam 15", "unterminated quote"},
+                        Case{"specimen \"sandy loam\"", "specimen needs TEXTURE WATER"},
+                        Case{"specimen loam wet", "water content 'wet' is not a number"},
+                        Case{"specimen \"loam\" 15 20", "water content '15 20' is not a number"},
+                        Case{"specimen clay 15", "sandy loam, sandy clay loam, loam"},
+                        Case{"specimen \"sandy loam\" 30", "outside 10-25 %"},
+                        Case{"specimen loam 5", "outside 10-25 %"}}) {
+    auto r = re::parse_control_line(c.line);
+    ASSERT_TRUE(std::holds_alternative<std::string>(r)) << c.line;
+    const std::string& why = std::get<std::string>(r);
+    EXPECT_EQ(why.rfind("specimen", 0), 0u) << c.line << ": " << why;
+    EXPECT_NE(why.find(c.expect), std::string::npos) << c.line << ": " << why;
+  }
+  auto r = re::parse_control_line("set rate-exponent 0");
+  ASSERT_TRUE(std::holds_alternative<re::ControlRequest>(r));
+  EXPECT_EQ(std::get<re::ControlRequest>(r).key, "rate-exponent");
+}
+
 namespace {
 std::string write_temp(const std::string& text) {
   char name[] = "/tmp/rig-emu-cfg-XXXXXX";
@@ -75,4 +116,92 @@ TEST(Config, ErrorsNameFileLineAndKey) {
   std::ofstream(path) << "[indicator]\nformat = \"cas99\"\n";
   EXPECT_THROW(re::apply_toml_file(path, c), std::runtime_error);
   ::unlink(path.c_str());
+}
+
+namespace {
+// The config of a TOML file, resolved as rig-emulate does after all sources.
+re::EmulatorConfig resolved(const std::string& toml) {
+  const std::string path = write_temp(toml);
+  re::EmulatorConfig c;
+  try {
+    re::apply_toml_file(path, c);
+    c.resolve_specimen();
+  } catch (...) {
+    ::unlink(path.c_str());
+    throw;
+  }
+  ::unlink(path.c_str());
+  return c;
+}
+std::string error_of(const std::string& toml) {
+  try {
+    resolved(toml);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+}  // namespace
+
+TEST(Config, SoilSpecimenKeysSetTheLawFromTable10) {
+  const auto c = resolved("[soil]\ntexture = \" Loam\"\nwater-pct = 15\n");
+  ASSERT_TRUE(c.specimen);
+  EXPECT_EQ(c.specimen->texture, "loam");
+  EXPECT_DOUBLE_EQ(c.specimen->water_pct, 15.0);
+  EXPECT_DOUBLE_EQ(c.soil.compressive_n_at_ref, 74.337);
+  EXPECT_DOUBLE_EQ(c.soil.adhesive_n, 0.883);
+  EXPECT_DOUBLE_EQ(c.soil.rate_exponent, re::kPaperRateExponent);
+  EXPECT_NO_THROW(c.validate());
+
+  // Without a specimen the law is the built-in one, with no rate term.
+  const auto plain = resolved("[soil]\nsurface-mm = -3\n");
+  EXPECT_FALSE(plain.specimen);
+  EXPECT_DOUBLE_EQ(plain.soil.compressive_n_at_ref, 60.0);
+  EXPECT_DOUBLE_EQ(plain.soil.adhesive_n, 1.5);
+  EXPECT_EQ(plain.soil.rate_exponent, 0.0);
+}
+
+TEST(Config, ExplicitSoilKeysWinOverTheSpecimen) {
+  const auto c = resolved("[soil]\ntexture = \"sandy loam\"\nwater-pct = 20\ncompressive-n = 50\nrate-exponent = 0\n");
+  ASSERT_TRUE(c.specimen);
+  EXPECT_DOUBLE_EQ(c.soil.compressive_n_at_ref, 50.0);
+  EXPECT_DOUBLE_EQ(c.soil.adhesive_n, 1.765);  // not given: the specimen's
+  EXPECT_EQ(c.soil.rate_exponent, 0.0);
+  const auto a = resolved("[soil]\ntexture = \"sandy loam\"\nwater-pct = 20\nadhesive-n = 3\n");
+  EXPECT_DOUBLE_EQ(a.soil.compressive_n_at_ref, 74.141);
+  EXPECT_DOUBLE_EQ(a.soil.adhesive_n, 3.0);
+  EXPECT_DOUBLE_EQ(a.soil.rate_exponent, re::kPaperRateExponent);
+  // A flag given after the file (main.cpp sets the value and the *_given mark) wins too.
+  re::EmulatorConfig f;
+  f.specimen_request = {"loam", "--texture", 20.0, "--water"};
+  f.soil.adhesive_n = 0.5;
+  f.adhesive_n_given = true;
+  f.resolve_specimen();
+  EXPECT_DOUBLE_EQ(f.soil.adhesive_n, 0.5);
+  EXPECT_DOUBLE_EQ(f.soil.compressive_n_at_ref, 72.768);
+}
+
+TEST(Config, SpecimenErrorsNameTheKeyAndTheAllowedValues) {
+  std::string e = error_of("[soil]\ntexture = \"clay\"\nwater-pct = 15\n");
+  EXPECT_NE(e.find(":2: 'soil.texture'"), std::string::npos) << e;
+  EXPECT_NE(e.find("sandy loam, sandy clay loam, loam"), std::string::npos) << e;
+  e = error_of("[soil]\ntexture = \"loam\"\nwater-pct = 30\n");
+  EXPECT_NE(e.find(":3: 'soil.water-pct'"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside 10-25 %"), std::string::npos) << e;
+  e = error_of("[soil]\ntexture = \"loam\"\n");
+  EXPECT_NE(e.find("'soil.texture' needs a water content"), std::string::npos) << e;
+  e = error_of("[soil]\nwater-pct = 20\n");
+  EXPECT_NE(e.find("'soil.water-pct' needs a texture"), std::string::npos) << e;
+  e = error_of("[soil]\nrate-exponent = -1\n");
+  EXPECT_EQ(e, "no exception");  // apply + resolve do not validate; validate() does:
+  EXPECT_THROW(resolved("[soil]\nrate-exponent = -1\n").validate(), std::invalid_argument);
+  // A flag's name, when the water content came from a flag.
+  re::EmulatorConfig f;
+  f.specimen_request = {"loam", "--texture", 26.0, "--water"};
+  try {
+    f.resolve_specimen();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& x) {
+    EXPECT_EQ(std::string(x.what()).rfind("--water: water content 26 %", 0), 0u) << x.what();
+  }
 }

@@ -62,7 +62,8 @@ TEST(EmulatorStand, StopsItselfAtTheSoftLimits) {
 }
 
 TEST(EmulatorStand, SoilLawPeaksThroughTheBytes) {
-  // Surface 1 mm below zero, lower limit at -6 mm: a 5 mm penetration at 1000 mm/min,
+  // Surface 1 mm below zero, lower limit at -6 mm: a 5 mm penetration at 1000 mm/min (no
+  // specimen: no rate term, so the speed does not change the force),
   // a short hold, then extraction at 300 mm/min back above the surface.
   EmulatorProcess emu({"--surface-mm", "-1", "--lower-limit-mm", "-6", "--adc-rate", "200", "--baud", "115200"});
   Serial ind(emu.indicator_link), stand(emu.stand_link);
@@ -94,11 +95,11 @@ TEST(EmulatorStand, SoilLawPeaksThroughTheBytes) {
   law.surface_mm = -1.0;
   const double resolution_n = 0.02 * 9.80665, noise_sd_n = 0.5 * resolution_n;
   const double tol = resolution_n + 4 * noise_sd_n;
-  EXPECT_NEAR(max_n, rig::emulate::loading_force_n(law, 5.0), tol);  // 6.99 N at 5 mm
+  EXPECT_NEAR(max_n, rig::emulate::loading_force_n(law, 5.0, 1000.0), tol);  // 6.99 N at 5 mm
   EXPECT_NEAR(min_n, -law.adhesive_n, tol);
 
   const auto status = nlohmann::json::parse(control_request(emu.control, "status"));
   EXPECT_NEAR(status["cycle"]["max_depth_mm"].get<double>(), 5.0, 1e-9);
-  EXPECT_NEAR(status["cycle"]["law_compressive_peak_n"].get<double>(), rig::emulate::loading_force_n(law, 5.0), 1e-9);
+  EXPECT_NEAR(status["cycle"]["law_compressive_peak_n"].get<double>(), rig::emulate::loading_force_n(law, 5.0, 1000.0), 1e-9);
   EXPECT_DOUBLE_EQ(status["cycle"]["law_adhesive_peak_n"].get<double>(), -1.5);
 }

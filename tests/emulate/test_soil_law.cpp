@@ -15,12 +15,13 @@ struct CycleExtremes {
   double max_n = -1e9, min_n = 1e9, max_jump_n = 0.0;
 };
 // Moves the crosshead from travel 0 down to `bottom_travel_mm` and back up to 0 in steps
-// of step_mm, feeding a SoilContact like the emulator does.
-CycleExtremes run_cycle(re::SoilContact& c, double bottom_travel_mm, double step_mm) {
+// of step_mm at speed_mm_min (500 by default, Table 10's), feeding a SoilContact like the
+// emulator does.
+CycleExtremes run_cycle(re::SoilContact& c, double bottom_travel_mm, double step_mm, double speed_mm_min = 500.0) {
   CycleExtremes e;
-  double prev = c.update(0.0);
+  double prev = c.update(0.0, speed_mm_min);
   auto visit = [&](double travel) {
-    const double f = c.update(travel);
+    const double f = c.update(travel, speed_mm_min);
     e.max_n = std::max(e.max_n, f);
     e.min_n = std::min(e.min_n, f);
     e.max_jump_n = std::max(e.max_jump_n, std::fabs(f - prev));
@@ -35,27 +36,27 @@ CycleExtremes run_cycle(re::SoilContact& c, double bottom_travel_mm, double step
 
 TEST(SoilLaw, LoadingLawIsThePowerLaw) {
   const re::SoilLawParams p;
-  EXPECT_DOUBLE_EQ(re::loading_force_n(p, 30.0), 60.0);
-  EXPECT_DOUBLE_EQ(re::loading_force_n(p, 15.0), 60.0 * std::pow(0.5, 1.2));
-  EXPECT_EQ(re::loading_force_n(p, 0.0), 0.0);
-  EXPECT_EQ(re::loading_force_n(p, -3.0), 0.0);
+  EXPECT_DOUBLE_EQ(re::loading_force_n(p, 30.0, 500.0), 60.0);
+  EXPECT_DOUBLE_EQ(re::loading_force_n(p, 15.0, 500.0), 60.0 * std::pow(0.5, 1.2));
+  EXPECT_EQ(re::loading_force_n(p, 0.0, 500.0), 0.0);
+  EXPECT_EQ(re::loading_force_n(p, -3.0, 500.0), 0.0);
   EXPECT_DOUBLE_EQ(re::depth_mm(p, -25.0), 15.0);  // surface at -10 mm by default
 }
 
 TEST(SoilLaw, BranchValues) {
   const re::SoilLawParams p;  // unload 0.3, rise 1.0, adhesion 1.5
   const double zmax = 20.0;
-  const double fmax = re::loading_force_n(p, zmax);
-  EXPECT_DOUBLE_EQ(re::soil_force_n(p, zmax, zmax), fmax);
-  EXPECT_NEAR(re::soil_force_n(p, zmax, zmax - 0.15), 0.5 * fmax, 1e-12);  // halfway down the elastic line
-  EXPECT_NEAR(re::soil_force_n(p, zmax, zmax - 0.3), 0.0, 1e-12);
-  EXPECT_NEAR(re::soil_force_n(p, zmax, zmax - 0.8), -0.75, 1e-12);         // halfway up the rise
+  const double fmax = re::loading_force_n(p, zmax, 500.0);
+  EXPECT_DOUBLE_EQ(re::soil_force_n(p, zmax, zmax, 500.0), fmax);
+  EXPECT_NEAR(re::soil_force_n(p, zmax, zmax - 0.15, 500.0), 0.5 * fmax, 1e-12);  // halfway down the elastic line
+  EXPECT_NEAR(re::soil_force_n(p, zmax, zmax - 0.3, 500.0), 0.0, 1e-12);
+  EXPECT_NEAR(re::soil_force_n(p, zmax, zmax - 0.8, 500.0), -0.75, 1e-12);         // halfway up the rise
   const double zpeak = re::adhesive_peak_depth_mm(p, zmax);
   EXPECT_DOUBLE_EQ(zpeak, 18.7);
-  EXPECT_NEAR(re::soil_force_n(p, zmax, zpeak), -1.5, 1e-12);
-  EXPECT_NEAR(re::soil_force_n(p, zmax, zpeak / 2), -0.75, 1e-12);          // linear decay to the surface
-  EXPECT_NEAR(re::soil_force_n(p, zmax, 1e-9), 0.0, 1e-9);
-  EXPECT_EQ(re::soil_force_n(p, zmax, -1.0), 0.0);
+  EXPECT_NEAR(re::soil_force_n(p, zmax, zpeak, 500.0), -1.5, 1e-12);
+  EXPECT_NEAR(re::soil_force_n(p, zmax, zpeak / 2, 500.0), -0.75, 1e-12);          // linear decay to the surface
+  EXPECT_NEAR(re::soil_force_n(p, zmax, 1e-9, 500.0), 0.0, 1e-9);
+  EXPECT_EQ(re::soil_force_n(p, zmax, -1.0, 500.0), 0.0);
 }
 
 TEST(SoilLaw, FullCyclePeaksAreExactlyTheParameters) {
@@ -86,13 +87,13 @@ TEST(SoilLaw, RepenetrationRetracesThenFollowsTheLoadingLaw) {
   re::SoilLawParams p;
   p.surface_mm = 0.0;
   re::SoilContact c(p);
-  EXPECT_DOUBLE_EQ(c.update(-20.0), re::loading_force_n(p, 20.0));
-  EXPECT_NEAR(c.update(-19.5), -0.3, 1e-12);  // 0.5 mm up: 0.2 mm into the rise
-  EXPECT_DOUBLE_EQ(c.update(-20.0), re::loading_force_n(p, 20.0));  // back down: elastic reload
-  EXPECT_DOUBLE_EQ(c.update(-25.0), re::loading_force_n(p, 25.0));  // deeper: loading law
+  EXPECT_DOUBLE_EQ(c.update(-20.0, 500.0), re::loading_force_n(p, 20.0, 500.0));
+  EXPECT_NEAR(c.update(-19.5, 500.0), -0.3, 1e-12);  // 0.5 mm up: 0.2 mm into the rise
+  EXPECT_DOUBLE_EQ(c.update(-20.0, 500.0), re::loading_force_n(p, 20.0, 500.0));  // back down: elastic reload
+  EXPECT_DOUBLE_EQ(c.update(-25.0, 500.0), re::loading_force_n(p, 25.0, 500.0));  // deeper: loading law
   EXPECT_DOUBLE_EQ(c.max_depth_mm(), 25.0);
-  EXPECT_EQ(c.update(1.0), 0.0);
-  EXPECT_DOUBLE_EQ(c.update(-5.0), re::loading_force_n(p, 5.0));    // new penetration starts fresh
+  EXPECT_EQ(c.update(1.0, 500.0), 0.0);
+  EXPECT_DOUBLE_EQ(c.update(-5.0, 500.0), re::loading_force_n(p, 5.0, 500.0));    // new penetration starts fresh
 }
 
 TEST(SoilLaw, ValidationNamesTheKey) {

@@ -58,9 +58,12 @@ int Emulator::run() {
               std::string(to_string(cfg_.indicator.format)).c_str(), std::string(to_string(cfg_.mode)).c_str(),
               cfg_.indicator.device_id, cfg_.baud, cfg_.framing.to_string().c_str(),
               cfg_.mode == OutputMode::stream ? 1.0 / indicator_.stream_period_s() : 0.0);
-  std::printf("stand %s speed=%.1f lower-limit-mm=%.2f upper-limit-mm=%.2f surface-mm=%.2f\n",
+  const SoilLawParams& soil = world_.contact().params();
+  std::printf("stand %s speed=%.1f lower-limit-mm=%.2f upper-limit-mm=%.2f surface-mm=%.2f %s compressive-n=%.3f "
+              "adhesive-n=%.3f rate-exponent=%.4f\n",
               describe(stand_.port(), cfg_.stand_absent_s).c_str(), cfg_.stand.programmed_speed_mm_min,
-              cfg_.stand.lower_limit_mm, cfg_.stand.upper_limit_mm, cfg_.soil.surface_mm);
+              cfg_.stand.lower_limit_mm, cfg_.stand.upper_limit_mm, soil.surface_mm, specimen_label().c_str(),
+              soil.compressive_n_at_ref, soil.adhesive_n, soil.rate_exponent);
   std::printf("READY indicator=%s stand=%s control=%s\n", indicator_.port().client_path().c_str(),
               stand_.port().client_path().c_str(), cfg_.control_path.c_str());
   std::fflush(stdout);
@@ -165,6 +168,12 @@ std::string Emulator::on_control(const std::string& line) {
       } catch (const std::exception& e) {
         return std::string("error ") + e.what();
       }
+      if (r.key == "rate-exponent") cfg_.rate_exponent_given = true;
+      break;
+    }
+    case ControlVerb::specimen: {
+      world_.force_at(t);  // the history up to now under the old law
+      if (auto why = set_specimen(r.key, r.number)) return "error " + *why;
       break;
     }
     case ControlVerb::status: return status_json();
@@ -172,6 +181,50 @@ std::string Emulator::on_control(const std::string& line) {
   }
   spdlog::info("control: {}", line);
   return "ok";
+}
+
+std::string Emulator::specimen_label() const {
+  if (!cfg_.specimen) return "specimen=none";
+  char water[32];
+  std::snprintf(water, sizeof water, "%g", cfg_.specimen->water_pct);
+  return "specimen=\"" + cfg_.specimen->texture + "\" water-pct=" + water;
+}
+
+std::optional<std::string> Emulator::set_specimen(const std::string& texture, double water_pct) {
+  SoilSpecimen spec;
+  try {
+    spec = table10_specimen(texture, water_pct);
+  } catch (const std::invalid_argument& e) {
+    return std::string("specimen: ") + e.what();  // parse_control_line checked it already
+  }
+  // The control command is the latest word: it sets both forces even where flags had
+  // given them (`set` afterwards overrides again).
+  SoilLawParams p = world_.contact().params();
+  p.compressive_n_at_ref = spec.compressive_n;
+  p.adhesive_n = spec.adhesive_n;
+  if (!cfg_.rate_exponent_given) p.rate_exponent = kPaperRateExponent;
+  world_.contact().set_params(p);
+  cfg_.specimen = spec;
+  return std::nullopt;
+}
+
+nlohmann::json Emulator::soil_json() {
+  const SoilLawParams& soil = world_.contact().params();
+  nlohmann::json spec = nullptr;
+  if (cfg_.specimen) {
+    spec = {{"texture", cfg_.specimen->texture}, {"water_pct", cfg_.specimen->water_pct},
+            {"table10_compressive_n", cfg_.specimen->compressive_n},
+            {"table10_adhesive_n", cfg_.specimen->adhesive_n}, {"interpolated", cfg_.specimen->interpolated}};
+  }
+  // The law's compressive force at the reference depth at the speed the crosshead is set
+  // to now (what a penetration started now would reach there).
+  const double v = world_.crosshead().speed_mm_min();
+  return {{"specimen", spec},
+          {"surface-mm", soil.surface_mm}, {"compressive-n", soil.compressive_n_at_ref},
+          {"ref-depth-mm", soil.ref_depth_mm}, {"exponent", soil.exponent},
+          {"rate-exponent", soil.rate_exponent}, {"unload-mm", soil.unload_mm},
+          {"adhesive-n", soil.adhesive_n}, {"adhesion-rise-mm", soil.adhesion_rise_mm},
+          {"compressive_n_at_ref_depth_and_current_speed", loading_force_n(soil, soil.ref_depth_mm, v)}};
 }
 
 std::string Emulator::status_json() {
@@ -204,7 +257,8 @@ std::string Emulator::status_json() {
       {"frames_truncated", indicator_.fault_counters().truncated},
       {"garbage_bytes", indicator_.fault_counters().garbage_bytes},
       {"cycle", {{"max_depth_mm", zmax},
-                 {"law_compressive_peak_n", loading_force_n(soil, zmax)},
+                 {"penetration_speed_mm_min", world_.cycle_penetration_speed_mm_min()},
+                 {"law_compressive_peak_n", loading_force_n(soil, zmax, world_.cycle_penetration_speed_mm_min())},
                  {"law_adhesive_peak_n", adhesive_peak_force_n(soil, zmax)}}},
       {"indicator", port_json(indicator_.port())},
       {"stand", port_json(stand_.port())},
@@ -212,10 +266,7 @@ std::string Emulator::status_json() {
                   {"drop", faults_.drop_rate}, {"burst_pending", faults_.burst_frames},
                   {"overload", faults_.overload}, {"silence", faults_.silence},
                   {"stand_mute", faults_.stand_mute}}},
-      {"soil", {{"surface-mm", soil.surface_mm}, {"compressive-n", soil.compressive_n_at_ref},
-                {"ref-depth-mm", soil.ref_depth_mm}, {"exponent", soil.exponent},
-                {"unload-mm", soil.unload_mm}, {"adhesive-n", soil.adhesive_n},
-                {"adhesion-rise-mm", soil.adhesion_rise_mm}}},
+      {"soil", soil_json()},
   };
   return j.dump();
 }

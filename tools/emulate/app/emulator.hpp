@@ -3,6 +3,8 @@
 // socket and a signalfd; the A/D and transmit deadlines set the poll timeout.
 #include <chrono>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "control_server.hpp"
@@ -26,6 +28,10 @@ class Emulator {
   double now_s() const;
   std::string on_control(const std::string& line);
   std::string status_json();
+  nlohmann::json soil_json();
+  std::string specimen_label() const;  // `specimen="sandy loam" water-pct=20` or `specimen=none`  // the `soil` object of `status`: specimen and law parameters
+  // The `specimen` command; the reason when it cannot be applied.
+  std::optional<std::string> set_specimen(const std::string& texture, double water_pct);
   PtyPort& port_of(Port p);
 
   EmulatorConfig cfg_;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include "emulator.hpp"
@@ -69,13 +70,40 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
   app.add_option("--stand-speed", c.stand.programmed_speed_mm_min, "the stand's programmed speed, mm/min (default 100)");
   app.add_option("--lower-limit-mm", c.stand.lower_limit_mm, "lower soft travel limit, mm (default -100)");
   app.add_option("--upper-limit-mm", c.stand.upper_limit_mm, "upper soft travel limit, mm (default 100)");
-  // Soil law (soil_law.hpp).
+  // Soil law (soil_law.hpp) and the specimen it stands for (soil_specimen.hpp).
+  app.add_option_function<std::string>("--texture", [&c](const std::string& s) {
+        try {
+          c.specimen_request.texture = rig::emulate::table10_texture(s);
+        } catch (const std::invalid_argument& e) {
+          throw CLI::ValidationError("--texture", e.what());
+        }
+        c.specimen_request.texture_from = "--texture";
+      }, "specimen texture, as in the paper's Table 10 (" + rig::emulate::table10_textures() +
+         "; case-insensitive); needs --water");
+  app.add_option_function<double>("--water", [&c](double v) {
+        c.specimen_request.water_pct = v;
+        c.specimen_request.water_from = "--water";
+      }, "specimen water content, % (10-25; linear between Table 10's 10, 15, 20, 25 %); needs --texture. "
+         "Sets --compressive-n and --adhesive-n from Table 10 and --rate-exponent to log10 3");
   app.add_option("--surface-mm", c.soil.surface_mm, "travel at which the tip touches the soil (default -10)");
-  app.add_option("--compressive-n", c.soil.compressive_n_at_ref, "loading force at the reference depth, N (default 60)");
+  app.add_option_function<double>("--compressive-n", [&c](double v) {
+        c.soil.compressive_n_at_ref = v;
+        c.compressive_n_given = true;
+      }, "loading force at the reference depth and 500 mm/min, N (default 60, or the specimen's Table 10 "
+         "value; given, it overrides the specimen's)");
   app.add_option("--ref-depth-mm", c.soil.ref_depth_mm, "reference depth, mm (default 30)");
   app.add_option("--exponent", c.soil.exponent, "loading exponent (default 1.2)");
+  app.add_option_function<double>("--rate-exponent", [&c](double v) {
+        c.soil.rate_exponent = v;
+        c.rate_exponent_given = true;
+      }, "compressive force x (speed / 500 mm/min)^this (default log10 3 = 0.477 with a specimen: three-fold "
+         "from 50 to 500 mm/min, paper 3.1; 0 without one; 0 = no rate dependence)");
   app.add_option("--unload-mm", c.soil.unload_mm, "elastic unloading travel, mm (default 0.3)");
-  app.add_option("--adhesive-n", c.soil.adhesive_n, "peak adhesive (tensile) force, N (default 1.5)");
+  app.add_option_function<double>("--adhesive-n", [&c](double v) {
+        c.soil.adhesive_n = v;
+        c.adhesive_n_given = true;
+      }, "peak adhesive (tensile) force, N, speed-independent (default 1.5, or the specimen's Table 10 value; "
+         "given, it overrides the specimen's)");
   app.add_option("--adhesion-rise-mm", c.soil.adhesion_rise_mm, "travel over which the tension builds, mm (default 1.0)");
   // Faults at start-up (also at run time through the control socket).
   app.add_option("--garbage", c.faults.garbage_rate, "probability per frame of random bytes before it");
@@ -99,6 +127,7 @@ int main(int argc, char** argv) {
     if (const std::string file = find_config_arg(argc, argv); !file.empty()) rig::emulate::apply_toml_file(file, cfg);
     add_options(app, cfg, config_path, log_level);
     app.parse(argc, argv);
+    cfg.resolve_specimen();
     cfg.validate();
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

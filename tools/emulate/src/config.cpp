@@ -32,6 +32,24 @@ void EmulatorConfig::validate() const {
     throw std::invalid_argument("an absent stand needs --stand-link (the pty name is not known yet)");
 }
 
+void EmulatorConfig::resolve_specimen() {
+  const SpecimenRequest& r = specimen_request;
+  if (!r.texture && !r.water_pct) return;
+  if (!r.water_pct)
+    throw std::invalid_argument(r.texture_from + " needs a water content too (--water PCT or [soil] water-pct)");
+  if (!r.texture)
+    throw std::invalid_argument(r.water_from + " needs a texture too (--texture TEXT or [soil] texture; Table 10 has: " +
+                                table10_textures() + ")");
+  try {
+    specimen = table10_specimen(*r.texture, *r.water_pct);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(r.water_from + ": " + e.what());  // the texture was checked when it was set
+  }
+  if (!compressive_n_given) soil.compressive_n_at_ref = specimen->compressive_n;
+  if (!adhesive_n_given) soil.adhesive_n = specimen->adhesive_n;
+  if (!rate_exponent_given) soil.rate_exponent = kPaperRateExponent;
+}
+
 namespace {
 
 using Setter = std::function<void(const toml::node&)>;
@@ -41,8 +59,10 @@ struct Where {
   std::string key;
   const toml::node* node;
   [[noreturn]] void fail(const std::string& why) const {
-    throw std::runtime_error(file + ":" + std::to_string(node->source().begin.line) + ": '" + key + "' " + why);
+    throw std::runtime_error(origin() + " " + why);
   }
+  // "FILE:LINE: 'section.key'"
+  std::string origin() const { return file + ":" + std::to_string(node->source().begin.line) + ": '" + key + "'"; }
 };
 
 double as_double(const toml::node& n, const Where& w) {
@@ -115,11 +135,29 @@ Table soil_table(EmulatorConfig& c) {
   auto& p = c.soil;
   return {
       {"surface-mm", [&p](auto& n, auto& w) { p.surface_mm = as_double(n, w); }},
-      {"compressive-n", [&p](auto& n, auto& w) { p.compressive_n_at_ref = as_double(n, w); }},
+      {"compressive-n", [&c](auto& n, auto& w) {
+         c.soil.compressive_n_at_ref = as_double(n, w);
+         c.compressive_n_given = true;
+       }},
       {"ref-depth-mm", [&p](auto& n, auto& w) { p.ref_depth_mm = as_double(n, w); }},
       {"exponent", [&p](auto& n, auto& w) { p.exponent = as_double(n, w); }},
+      {"rate-exponent", [&c](auto& n, auto& w) {
+         c.soil.rate_exponent = as_double(n, w);
+         c.rate_exponent_given = true;
+       }},
       {"unload-mm", [&p](auto& n, auto& w) { p.unload_mm = as_double(n, w); }},
-      {"adhesive-n", [&p](auto& n, auto& w) { p.adhesive_n = as_double(n, w); }},
+      {"adhesive-n", [&c](auto& n, auto& w) {
+         c.soil.adhesive_n = as_double(n, w);
+         c.adhesive_n_given = true;
+       }},
+      {"texture", [&c](auto& n, auto& w) {
+         c.specimen_request.texture = table10_texture(as_string(n, w));
+         c.specimen_request.texture_from = w.origin();
+       }},
+      {"water-pct", [&c](auto& n, auto& w) {
+         c.specimen_request.water_pct = as_double(n, w);
+         c.specimen_request.water_from = w.origin();
+       }},
       {"adhesion-rise-mm", [&p](auto& n, auto& w) { p.adhesion_rise_mm = as_double(n, w); }},
   };
 }

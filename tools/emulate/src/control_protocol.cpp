@@ -5,6 +5,8 @@
 #include <sstream>
 #include <vector>
 
+#include "rig/emulate/soil_specimen.hpp"
+
 namespace rig::emulate {
 
 std::string_view to_string(Port p) { return p == Port::indicator ? "indicator" : "stand"; }
@@ -12,8 +14,8 @@ std::string_view to_string(Port p) { return p == Port::indicator ? "indicator" :
 std::string_view control_help() {
   return "commands: garbage RATE | truncate RATE | drop RATE | burst N | overload on|off | "
          "silence on|off | stand-mute on|off | unplug indicator|stand | replug indicator|stand | "
-         "set KEY VALUE (surface-mm compressive-n ref-depth-mm exponent unload-mm adhesive-n "
-         "adhesion-rise-mm noise-steps) | status | help";
+         "set KEY VALUE (surface-mm compressive-n ref-depth-mm exponent rate-exponent unload-mm adhesive-n "
+         "adhesion-rise-mm noise-steps) | specimen TEXTURE WATER (e.g. specimen \"sandy loam\" 15) | status | help";
 }
 
 bool set_soil_parameter(SoilLawParams& p, std::string_view key, double value) {
@@ -21,6 +23,7 @@ bool set_soil_parameter(SoilLawParams& p, std::string_view key, double value) {
   else if (key == "compressive-n") p.compressive_n_at_ref = value;
   else if (key == "ref-depth-mm") p.ref_depth_mm = value;
   else if (key == "exponent") p.exponent = value;
+  else if (key == "rate-exponent") p.rate_exponent = value;
   else if (key == "unload-mm") p.unload_mm = value;
   else if (key == "adhesive-n") p.adhesive_n = value;
   else if (key == "adhesion-rise-mm") p.adhesion_rise_mm = value;
@@ -34,6 +37,42 @@ bool parse_number(const std::string& s, double& out) {
   out = std::strtod(s.c_str(), &end);
   return !s.empty() && end == s.c_str() + s.size() && std::isfinite(out);
 }
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// `specimen TEXTURE WATER`, `args` being the text after the verb: a quoted texture, or
+// everything before the last word.
+std::variant<ControlRequest, std::string> parse_specimen(std::string_view args) {
+  const std::string usage = "specimen needs TEXTURE WATER (e.g. specimen \"sandy loam\" 15)";
+  args = trim(args);
+  std::string_view texture, water;
+  if (!args.empty() && args.front() == '"') {
+    const auto close = args.find('"', 1);
+    if (close == std::string_view::npos) return "specimen: unterminated quote in '" + std::string(args) + "'";
+    texture = args.substr(1, close - 1);
+    water = trim(args.substr(close + 1));
+  } else {
+    const auto space = args.find_last_of(" \t");
+    if (space == std::string_view::npos) return usage;
+    texture = trim(args.substr(0, space));
+    water = args.substr(space + 1);
+  }
+  ControlRequest r;
+  r.verb = ControlVerb::specimen;
+  if (trim(texture).empty() || water.empty()) return usage;
+  if (!parse_number(std::string(water), r.number))
+    return "specimen: water content '" + std::string(water) + "' is not a number (" + usage + ")";
+  try {
+    r.key = table10_specimen(texture, r.number).texture;
+  } catch (const std::invalid_argument& e) {
+    return std::string("specimen: ") + e.what();
+  }
+  return r;
+}
+
 }  // namespace
 
 std::variant<ControlRequest, std::string> parse_control_line(std::string_view line) {
@@ -43,6 +82,7 @@ std::variant<ControlRequest, std::string> parse_control_line(std::string_view li
   for (std::string t; in >> t;) w.push_back(t);
   if (w.empty()) return std::string("empty command (try help)");
   const std::string& verb = w[0];
+  if (verb == "specimen") return parse_specimen(trim(line).substr(verb.size()));
   ControlRequest r;
   auto nargs = [&](std::size_t n) -> bool { return w.size() == n + 1; };
 

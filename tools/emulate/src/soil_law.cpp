@@ -19,15 +19,23 @@ void SoilLawParams::validate() const {
           "must be >= 0 N");
   require(std::isfinite(ref_depth_mm) && ref_depth_mm > 0.0, "ref-depth-mm", "must be > 0 mm");
   require(std::isfinite(exponent) && exponent > 0.0, "exponent", "must be > 0");
+  require(std::isfinite(rate_exponent) && rate_exponent >= 0.0, "rate-exponent",
+          "must be >= 0 (0 = no dependence on the penetration speed)");
   require(std::isfinite(unload_mm) && unload_mm > 0.0, "unload-mm", "must be > 0 mm");
   require(std::isfinite(adhesive_n) && adhesive_n >= 0.0, "adhesive-n", "must be >= 0 N");
   require(std::isfinite(adhesion_rise_mm) && adhesion_rise_mm > 0.0, "adhesion-rise-mm",
           "must be > 0 mm");
 }
 
-double loading_force_n(const SoilLawParams& p, double depth_mm) {
+double rate_factor(const SoilLawParams& p, double penetration_speed_mm_min) {
+  if (p.rate_exponent == 0.0) return 1.0;
+  return std::pow(penetration_speed_mm_min / SoilLawParams::kRateRefSpeed_mm_min, p.rate_exponent);
+}
+
+double loading_force_n(const SoilLawParams& p, double depth_mm, double penetration_speed_mm_min) {
   if (depth_mm <= 0.0) return 0.0;
-  return p.compressive_n_at_ref * std::pow(depth_mm / p.ref_depth_mm, p.exponent);
+  return p.compressive_n_at_ref * rate_factor(p, penetration_speed_mm_min) *
+         std::pow(depth_mm / p.ref_depth_mm, p.exponent);
 }
 
 namespace {
@@ -51,12 +59,12 @@ double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm) {
   return -p.adhesive_n * (max_depth_mm - ue) / (2.0 * p.adhesion_rise_mm);
 }
 
-double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm) {
+double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm, double penetration_speed_mm_min) {
   if (depth_mm <= 0.0) return 0.0;
-  if (depth_mm >= max_depth_mm) return loading_force_n(p, depth_mm);
+  if (depth_mm >= max_depth_mm) return loading_force_n(p, depth_mm, penetration_speed_mm_min);
   const double u = max_depth_mm - depth_mm;
   const double ue = effective_unload_mm(p, max_depth_mm);
-  if (u <= ue) return loading_force_n(p, max_depth_mm) * (1.0 - u / ue);
+  if (u <= ue) return loading_force_n(p, max_depth_mm, penetration_speed_mm_min) * (1.0 - u / ue);
   const double rise = (u - ue) / p.adhesion_rise_mm;
   const double decay = depth_mm / decay_length_mm(p, max_depth_mm);
   return -p.adhesive_n * std::min({1.0, rise, decay});
@@ -69,14 +77,17 @@ void SoilContact::set_params(const SoilLawParams& params) {
   params_ = params;
 }
 
-double SoilContact::update(double travel_mm) {
+double SoilContact::update(double travel_mm, double speed_mm_min) {
   const double z = depth_mm(params_, travel_mm);
   if (z <= 0.0) {
     max_depth_mm_ = 0.0;  // tip out of the soil: the next penetration is a fresh one
     return 0.0;
   }
-  max_depth_mm_ = std::max(max_depth_mm_, z);
-  return soil_force_n(params_, max_depth_mm_, z);
+  if (z > max_depth_mm_) {
+    max_depth_mm_ = z;
+    penetration_speed_mm_min_ = speed_mm_min;  // only a downward segment gets deeper
+  }
+  return soil_force_n(params_, max_depth_mm_, z, penetration_speed_mm_min_);
 }
 
 }  // namespace rig::emulate

@@ -1,7 +1,8 @@
 #pragma once
 // Everything rig-emulate can be told at start-up. Sources, later wins: built-in
 // defaults, the TOML file given with --config, the command-line flags. The TOML keys are
-// the long flag names without their section prefix, grouped in sections:
+// the long flag names without their section prefix (except `--water`, key `water-pct`),
+// grouped in sections:
 //
 //   indicator-link = "/tmp/rig-ind"      # top level: ports, control socket, run
 //   stand-link = "/tmp/rig-stand"
@@ -12,9 +13,11 @@
 //   [indicator]   format mode device-id padding unit resolution interval adc-rate baud
 //                 framing noise-steps lamp-extra overload-kgf absent-until
 //   [stand]       speed lower-limit-mm upper-limit-mm absent-until
-//   [soil]        surface-mm compressive-n ref-depth-mm exponent unload-mm adhesive-n adhesion-rise-mm
+//   [soil]        surface-mm compressive-n ref-depth-mm exponent rate-exponent unload-mm
+//                 adhesive-n adhesion-rise-mm, and the specimen: texture water-pct
 //   [faults]      garbage truncate drop burst overload silence stand-mute
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "rig/emulate/crosshead.hpp"
@@ -22,8 +25,18 @@
 #include "rig/emulate/indicator_model.hpp"
 #include "rig/emulate/line_timing.hpp"
 #include "rig/emulate/soil_law.hpp"
+#include "rig/emulate/soil_specimen.hpp"
 
 namespace rig::emulate {
+
+// The specimen as given (--texture/--water, [soil] texture/water-pct), each with where it
+// came from ("--water", "FILE:LINE: 'soil.water-pct'") for the error messages.
+struct SpecimenRequest {
+  std::optional<std::string> texture;  // Table 10's spelling (checked when set)
+  std::string texture_from;
+  std::optional<double> water_pct;
+  std::string water_from;
+};
 
 enum class OutputMode { stream, command };  // menu 2207: stream, or command type 1
 OutputMode parse_output_mode(std::string_view s);
@@ -41,6 +54,14 @@ struct EmulatorConfig {
   Framing framing{};
   CrossheadSettings stand;
   SoilLawParams soil;
+  SpecimenRequest specimen_request;
+  // Set by resolve_specimen() when a specimen was given.
+  std::optional<SoilSpecimen> specimen;
+  // Soil-law keys given explicitly (in the file or as a flag): they win over the values a
+  // specimen brings (compressive-n, adhesive-n from Table 10; rate-exponent log10 3).
+  bool compressive_n_given = false;
+  bool adhesive_n_given = false;
+  bool rate_exponent_given = false;
   FaultSettings faults;
 
   std::string indicator_link;  // symlink to the indicator's pty slave ("" = none)
@@ -50,6 +71,12 @@ struct EmulatorConfig {
   double indicator_absent_s = 0.0;  // the port appears only this long after start
   double stand_absent_s = 0.0;
   std::uint64_t seed = 1;      // noise and fault RNG
+
+  // After all sources: looks the specimen up in Table 10 and sets the soil law's
+  // compressive-n and adhesive-n from it, and its rate-exponent to kPaperRateExponent,
+  // except where given explicitly. Without a specimen the law is left as configured
+  // (rate-exponent 0 unless given). Throws std::invalid_argument naming the input.
+  void resolve_specimen();
 
   // Cross-checks everything; throws std::invalid_argument naming the key.
   void validate() const;

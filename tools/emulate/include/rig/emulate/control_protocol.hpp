@@ -6,8 +6,16 @@
 //   overload on|off | silence on|off | stand-mute on|off
 //   unplug indicator|stand | replug indicator|stand
 //   set KEY VALUE                                 soil law: surface-mm compressive-n ref-depth-mm
-//                                                 exponent unload-mm adhesive-n adhesion-rise-mm;
-//                                                 indicator: noise-steps
+//                                                 exponent rate-exponent unload-mm adhesive-n
+//                                                 adhesion-rise-mm; indicator: noise-steps
+//   specimen TEXTURE WATER                        the soil law's compressive-n and adhesive-n from
+//                                                 the paper's Table 10 for that texture and water
+//                                                 content, % (linear between its 10, 15, 20, 25 %),
+//                                                 and rate-exponent log10 3 unless it was given
+//                                                 (flag, file or `set`). The texture may contain
+//                                                 spaces: quoted (specimen "sandy loam" 15) or
+//                                                 not (specimen sandy loam 15: the last word is
+//                                                 the water content); case-insensitive.
 //   status                                        JSON line
 //   help                                          the list above, on one line
 #include <string>
@@ -21,14 +29,14 @@ namespace rig::emulate {
 enum class Port { indicator, stand };
 std::string_view to_string(Port p);
 
-enum class ControlVerb { garbage, truncate, drop, burst, overload, silence, stand_mute, unplug, replug, set, status, help };
+enum class ControlVerb { garbage, truncate, drop, burst, overload, silence, stand_mute, unplug, replug, set, specimen, status, help };
 
 struct ControlRequest {
   ControlVerb verb = ControlVerb::status;
   double number = 0.0;  // rate, burst count, set value
   bool on = false;      // on|off verbs
   Port port = Port::indicator;
-  std::string key;      // set KEY
+  std::string key;      // set KEY; specimen TEXTURE (Table 10's spelling; number = water %)
 };
 
 // A request, or the text after "error " of the reply.

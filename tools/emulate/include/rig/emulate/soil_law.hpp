@@ -9,12 +9,18 @@
 // z = surface_mm - travel_mm; z > 0 means the tip is in the soil. Compression is
 // positive (what the indicator displays when the cone is pushed), tension negative.
 //
-// The law, with z_max the running maximum depth of the current penetration:
+// The shape is the paper's Fig. 9 (force-displacement of the cone test, §3.1): the force
+// rises with depth to the compressive peak at full depth, drops quickly on reversal, then
+// a tensile adhesion peak shortly after the pull-out starts decays to zero as the cone
+// leaves the soil. The law, with z_max the running maximum depth of the current
+// penetration and v the penetration speed at which z_max was reached (while loading, the
+// crosshead's speed):
 //   z <= 0 (tip above the surface)          F = 0; z_max is reset to 0, so the next
 //                                           penetration starts fresh (a new specimen).
-//   z >= z_max (loading)                    F = Fc(z) = compressive_n_at_ref * (z / ref_depth_mm)^exponent
+//   z >= z_max (loading)                    F = Fc(z, v) = compressive_n_at_ref * r(v) * (z / ref_depth_mm)^exponent
+//                                           r(v) = (v / 500 mm/min)^rate_exponent
 //   u = z_max - z upward travel since the deepest point, ue = min(unload_mm, z_max):
-//   0 <= u <= ue (elastic unloading)        F = Fc(z_max) * (1 - u / ue)
+//   0 <= u <= ue (elastic unloading)        F = Fc(z_max, v) * (1 - u / ue)
 //   ue < u (adhesion)                       F = -adhesive_n * min(1, (u - ue) / adhesion_rise_mm,
 //                                                                 z / max(z_peak, adhesion_rise_mm))
 //                                           with z_peak = z_max - ue - adhesion_rise_mm, the
@@ -24,8 +30,14 @@
 // Moving down again before leaving the soil retraces the same curve (elastic reload) and
 // rejoins the loading law once z passes z_max. The force is continuous in travel.
 //
+// Rate term r(v). The paper reports the compressive resistance about three-fold higher at
+// 500 than at 50 mm/min and the adhesion changing by less than 5 % (§3.1 and Discussion);
+// rate_exponent = log10(3) reproduces that ratio as a power law through 500 mm/min, the
+// speed of Table 10. It is the emulator's stand-in for the real soil, built from that
+// statement, not a measured law. Adhesion does not depend on the speed.
+//
 // Peaks of one full penetration-extraction cycle to depth z_max: the compressive peak is
-// exactly Fc(z_max) and, whenever z_max >= unload_mm + 2 * adhesion_rise_mm (2.3 mm with
+// exactly Fc(z_max, v) and, whenever z_max >= unload_mm + 2 * adhesion_rise_mm (2.3 mm with
 // the defaults), the adhesive peak is exactly -adhesive_n, reached at depth z_peak. For
 // shallower cycles the adhesive peak is smaller: adhesive_n * (z_max - ue) / (2 * rise).
 
@@ -39,13 +51,20 @@ struct SoilLawParams {
   // 60 N at 30 mm (the paper's 30 mm penetration depth, §2.3) - inside the 34-77 N range
   // of compressive forces in the paper's Table 10 - and an exponent of 1.2 (resistance
   // growing slightly faster than linearly with depth, as a cone's contact area does).
+  // compressive_n_at_ref is the force at 500 mm/min (kRateRefSpeed_mm_min), the speed of
+  // the paper's Table 10; a specimen (soil_specimen.hpp) sets it from that table.
   double compressive_n_at_ref = 60.0;
   double ref_depth_mm = 30.0;
   double exponent = 1.2;
+  // r(v) = (v / 500 mm/min)^rate_exponent. 0 (no rate dependence) keeps the law of a run
+  // without a specimen as it always was; with a specimen the configuration defaults it to
+  // kPaperRateExponent (config.hpp).
+  double rate_exponent = 0.0;
+  static constexpr double kRateRefSpeed_mm_min = 500.0;
   // Elastic unloading: upward travel over which the compressive force falls to zero.
   double unload_mm = 0.3;
   // Adhesive pull-off: the peak tension (positive number; displayed as -adhesive_n).
-  // Default 1.5 N, inside the 0.1-2.2 N range of the paper's Table 10.
+  // Default 1.5 N, inside the 0.1-2.2 N range of the paper's Table 10. Speed-independent.
   double adhesive_n = 1.5;
   // Upward travel (after the elastic unloading) over which the tension builds to its peak.
   double adhesion_rise_mm = 1.0;
@@ -54,31 +73,43 @@ struct SoilLawParams {
   void validate() const;
 };
 
-// Fc(z): the loading law; 0 for z <= 0.
-double loading_force_n(const SoilLawParams& p, double depth_mm);
+// log10(3): three-fold compressive force from 50 to 500 mm/min (paper §3.1, Discussion).
+inline constexpr double kPaperRateExponent = 0.47712125471966244;
+
+// r(v) = (v / 500 mm/min)^rate_exponent; exactly 1 when rate_exponent is 0.
+// Precondition: penetration_speed_mm_min > 0 (the stand's range is 0.5-1100 mm/min).
+double rate_factor(const SoilLawParams& p, double penetration_speed_mm_min);
+
+// Fc(z, v): the loading law; 0 for z <= 0.
+double loading_force_n(const SoilLawParams& p, double depth_mm, double penetration_speed_mm_min);
 
 // depth z for a stand travel.
 inline double depth_mm(const SoilLawParams& p, double travel_mm) { return p.surface_mm - travel_mm; }
 
-// The law above as a pure function of (running maximum depth, current depth).
-// Precondition: max_depth_mm >= depth_mm (the caller keeps the running maximum).
-double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm);
+// The law above as a pure function of (running maximum depth, current depth, speed at
+// which the maximum depth was reached). Precondition: max_depth_mm >= depth_mm (the
+// caller keeps the running maximum).
+double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm, double penetration_speed_mm_min);
 
 // Depth at which the adhesive peak of a cycle to max_depth_mm is reached, and its value
-// (negative). Used by tests and by `status`.
+// (negative; independent of the speeds). Used by tests and by `status`.
 double adhesive_peak_depth_mm(const SoilLawParams& p, double max_depth_mm);
 double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm);
 
-// The history the law needs: the running maximum depth. Feed it the travel at every
-// point where the motion may have reversed (each command that changes the motion, each
-// limit stop) and at every sample; between those points travel is monotone, so the
-// maximum over a segment is at one of its ends and the state is exact.
+// The history the law needs: the running maximum depth and the speed it was reached at.
+// Feed it the travel at every point where the motion may change (each command that changes
+// the direction or the speed, each limit stop) and at every sample; between those points
+// travel is monotone at one speed, so the maximum over a segment is at one of its ends and
+// the state is exact.
 class SoilContact {
  public:
   explicit SoilContact(const SoilLawParams& params);
-  // Updates the history with the crosshead at travel_mm and returns the force there.
-  double update(double travel_mm);
+  // Updates the history with the crosshead at travel_mm, having moved there at
+  // speed_mm_min (the segment since the previous update), and returns the force there.
+  double update(double travel_mm, double speed_mm_min);
   double max_depth_mm() const { return max_depth_mm_; }
+  // Speed at which max_depth_mm was reached (500 mm/min before any penetration).
+  double penetration_speed_mm_min() const { return penetration_speed_mm_min_; }
   const SoilLawParams& params() const { return params_; }
   // New parameters (control command `set`); the history is kept.
   void set_params(const SoilLawParams& params);
@@ -86,6 +117,7 @@ class SoilContact {
  private:
   SoilLawParams params_;
   double max_depth_mm_ = 0.0;
+  double penetration_speed_mm_min_ = SoilLawParams::kRateRefSpeed_mm_min;
 };
 
 }  // namespace rig::emulate
