@@ -23,13 +23,22 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# 1. The emulated CI-600A and stand (no hardware configured).
+# The demo specimen (step 3), which the emulated soil stands for.
+DEMO_TEXTURE="sandy loam"
+DEMO_WATER=20
+
+# 1. The emulated CI-600A and stand (no hardware configured), over the soil law of the
+#    demo specimen: its peaks at 500 mm/min are the paper's Table 10 values (74.1 N
+#    compressive, 1.765 N adhesive for sandy loam at 20 %).
 cat > "$RIG_HOME/emulate.toml" <<TOML
 indicator-link = "$RIG_HOME/dev/indicator"
 stand-link = "$RIG_HOME/dev/stand"
 control = "$RIG_HOME/emulate.sock"
 [indicator]
 baud = 115200
+[soil]
+texture = "$DEMO_TEXTURE"
+water-pct = $DEMO_WATER
 TOML
 "$bin/emulate/rig-emulate" --config "$RIG_HOME/emulate.toml" > "$RIG_HOME/logs/emulate.out" 2> "$RIG_HOME/logs/emulate.log" &
 pids+=($!)
@@ -48,8 +57,8 @@ for _ in $(seq 100); do "$RIG" status >/dev/null 2>&1 && break; sleep 0.2; done
 for _ in $(seq 50); do "$RIG" status --json 2>/dev/null | grep -q '"frame_rate_hz": [1-9]' && break; sleep 0.2; done
 "$RIG" status
 
-# 3. A demo specimen: sandy loam at 20 % water content (paper Tables 1 and 8).
-spec=$("$RIG" specimen add --from-reference "sandy loam" --water 20 --label demo | sed -n 's/^specimen \([0-9]*\).*/\1/p' | head -1)
+# 3. The demo specimen: sandy loam at 20 % water content (paper Tables 1 and 8).
+spec=$("$RIG" specimen add --from-reference "$DEMO_TEXTURE" --water "$DEMO_WATER" --label demo | sed -n 's/^specimen \([0-9]*\).*/\1/p' | head -1)
 [ -n "$spec" ] || { echo "demo: could not add the demo specimen"; exit 1; }
 
 # 4. One trial.
@@ -68,8 +77,8 @@ replay_note=""
 "$RIG" import-reference > "$RIG_HOME/logs/import.txt" 2>&1 || true
 ncal=$(sqlite3 "$RIG_HOME/soilrig.db" "SELECT count(*) FROM calibrations" 2>/dev/null || echo 0)
 if [ "${ncal:-0}" = "0" ]; then
-  echo "demo: no calibration yet: calibrating sandy loam on the paper's Table 10 (2 seeds, about 10 minutes)"
-  "$RIG" calibrate --texture "sandy loam" --seeds 2 --name demo-sandy-loam > "$RIG_HOME/logs/calibrate.txt" 2>&1 || echo "demo: calibration failed (see $RIG_HOME/logs/calibrate.txt)"
+  echo "demo: no calibration yet: calibrating $DEMO_TEXTURE on the paper's Table 10 (2 seeds, about 10 minutes)"
+  "$RIG" calibrate --texture "$DEMO_TEXTURE" --seeds 2 --name "demo-${DEMO_TEXTURE// /-}" > "$RIG_HOME/logs/calibrate.txt" 2>&1 || echo "demo: calibration failed (see $RIG_HOME/logs/calibrate.txt)"
 fi
 if "$RIG" replay "$trial" --seeds "$SEEDS" --out "$RIG_HOME/reports/trial-$trial" > "$RIG_HOME/logs/replay.txt" 2>&1; then
   cat "$RIG_HOME/logs/replay.txt"

@@ -97,7 +97,7 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
         c.soil.rate_exponent = v;
         c.rate_exponent_given = true;
       }, "compressive force x (speed / 500 mm/min)^this (default log10 3 = 0.477 with a specimen: three-fold "
-         "from 50 to 500 mm/min, paper 3.1; 0 without one; 0 = no rate dependence)");
+         "from 50 to 500 mm/min, paper §3.1; 0 without one; 0 = no rate dependence)");
   app.add_option("--unload-mm", c.soil.unload_mm, "elastic unloading travel, mm (default 0.3)");
   app.add_option_function<double>("--adhesive-n", [&c](double v) {
         c.soil.adhesive_n = v;
