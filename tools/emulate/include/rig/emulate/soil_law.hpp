@@ -28,7 +28,8 @@
 //                                           linearly over adhesion_rise_mm, then decays
 //                                           linearly to 0 as the tip comes back to the surface.
 // Moving down again before leaving the soil retraces the same curve (elastic reload) and
-// rejoins the loading law once z passes z_max. The force is continuous in travel.
+// rejoins the loading law once z passes z_max. The force is continuous in travel at one
+// speed; a change of speed while loading steps it by the rate term r(v).
 //
 // Rate term r(v). The paper reports the compressive resistance about three-fold higher at
 // 500 than at 50 mm/min and the adhesion changing by less than 5 % (§3.1 and Discussion);
