@@ -238,7 +238,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
   if (o.fit_compression && o.twin.apply_to == ApplyTo::soil)
     throw std::invalid_argument("--apply-to soil puts the tool's f0 on the soil's contacts, which the compression fit "
-                                "gives their own (bed cohesion): use --apply-to tool, or --no-fit-compression");
+                                "gives their own (bed cohesion): use --apply-to tool, or calibrate without --fit-compression");
   const auto measured = calibration_series(store, o, out);
   const std::string name = o.name.empty() ? "cal-" + utc_stamp() : o.name;
   if (store.calibration(name))

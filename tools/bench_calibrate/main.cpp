@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--f0-min", o.search.bounds.pull_off_min_n, "lower bound of the pull-off force, N")
       ->capture_default_str();
-  app.add_flag("!--no-fit-compression", o.fit_compression, "fit adhesion only (no bed cohesion)");
+  app.add_flag("--fit-compression", o.fit_compression,
+               "also fit the compressive peak by the bed's cohesion (surface energy and f0 then on the tool only)");
   app.add_option("--threads", o.twin.threads, "threads (<= 0: all cores)")->capture_default_str();
   app.add_option("--max-evals", o.search.max_evaluations_per_condition, "evaluations per condition at most")
       ->capture_default_str();
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--db", db, "database file (default: a fresh one in the temp directory, removed afterwards)");
   app.add_flag("--keep", keep, "keep the temporary database");
   CLI11_PARSE(app, argc, argv);
+  if (o.fit_compression) o.twin.apply_to = rig::calibration::ApplyTo::tool;
   spdlog::set_level(spdlog::level::warn);
   try {
     const bool temp = db.empty();

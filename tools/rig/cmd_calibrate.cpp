@@ -43,8 +43,10 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
                   "evaluations (each = all seeds) per condition at most")->capture_default_str()
       ->check(CLI::Range(1, 100));
   auto& k = o->cohesion;
-  cmd->add_flag("!--no-fit-compression", o->fit_compression,
-                "fit adhesion only (the paper's §2.7): no bed cohesion; --apply-to soil then possible");
+  auto apply_to_given = std::make_shared<bool>(false);
+  cmd->add_flag("--fit-compression", o->fit_compression,
+                "also fit the compressive peak, by the bed's cohesion (particle-particle f0) before the adhesion; "
+                "the surface energy and f0 then go to the tool only (experimental: calibration/README.md)");
   cmd->add_option("--bed-f0-min", k.bed_pull_off_min_n,
                   "most tensile particle-particle pull-off force of the cohesion fit, N (< 0; "
                   "calibration/README.md: 1 N is about 11 kPa of bed tensile strength)")->capture_default_str();
@@ -59,10 +61,13 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
   rig::cli::add_twin_options(cmd, o->twin, true);
   cmd->add_option_function<std::string>(
-         "--apply-to", [o](const std::string& s) { o->twin.apply_to = rig::calibration::parse_apply_to(s); },
-         "contacts that get the calibrated surface energy and f0: tool (particle-tool only; the default, the "
-         "bed's contacts get the fitted cohesion) or soil (particle-particle and particle-tool; only with "
-         "--no-fit-compression; see calibration/README.md)")
+         "--apply-to",
+         [o, apply_to_given](const std::string& s) {
+           o->twin.apply_to = rig::calibration::parse_apply_to(s);
+           *apply_to_given = true;
+         },
+         "contacts that get the calibrated surface energy and f0: soil (particle-particle and particle-tool; "
+         "default, see calibration/README.md) or tool (particle-tool only; the default with --fit-compression)")
       ->default_str(std::string(rig::calibration::to_string(o->twin.apply_to)))
       ->check(CLI::Validator(
           [](std::string& s) {
@@ -74,8 +79,9 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
             }
           },
           "soil|tool"));
-  cmd->callback([o, no_activate, &global] {
+  cmd->callback([o, no_activate, apply_to_given, &global] {
     o->activate = !*no_activate;
+    if (o->fit_compression && !*apply_to_given) o->twin.apply_to = rig::calibration::ApplyTo::tool;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     rig::calibration::run_calibration(store, *o, std::cout);
   });

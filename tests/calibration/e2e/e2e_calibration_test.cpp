@@ -1,8 +1,7 @@
 // End to end on a fresh database, through the `rig` executable:
 //   rig import-reference && rig calibrate && rig validate && rig report
 // and the bar: simulated adhesion matches Table 10 with R² >= 0.93 and
-// RMSE <= 0.1 N across the twelve conditions (the paper's own figures), and the simulated
-// compressive peak with R² >= 0.8 (the bed cohesion fitted to it).
+// RMSE <= 0.1 N across the twelve conditions (the paper's own figures).
 // Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) instead of the
 // benchmark's ten. The twin runs the real extraction speed (5 mm/min) over the first 5 mm
 // of the pull-out, `rig calibrate`'s default (sim/README.md "Extraction window": the peak
@@ -68,15 +67,6 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   ASSERT_EQ(cal.conditions.size(), 12u);
   EXPECT_GE(cal.adhesion_fit.r2, 0.93);
   EXPECT_LE(cal.adhesion_fit.rmse, 0.1);
-  // The penetration resistance too: the bed cohesion is fitted to the compressive peak
-  // (2 seeds here; the ten-seed benchmark's bar is R² >= 0.90, MAPE <= 8 %).
-  EXPECT_TRUE(cal.fits_compression);
-  EXPECT_GE(cal.compression_fit.r2, 0.8);
-  for (const auto& k : cal.conditions) {
-    ASSERT_TRUE(k.bed_pull_off_force_n.has_value()) << k.texture << " " << k.water_content_pct;
-    EXPECT_GE(*k.bed_pull_off_force_n, cal.bed_pull_off_min_n);
-    EXPECT_LE(*k.bed_pull_off_force_n, cal.bed_pull_off_max_n);
-  }
   // Δγ monotone non-decreasing in water content per texture, within the default bounds.
   std::map<std::string, std::map<double, double>> dg;
   for (const auto& k : cal.conditions) {

@@ -74,6 +74,7 @@ inline SearchOptions default_calibration_search() {
 // of 8 seeds peaked within 3.5 mm, and a run costs about a fifth of the whole stroke.
 inline constexpr double kCalibrationExtractionWindowMm = 5.0;
 
+// The twin options of a calibration that fits compression: Δγ and f0 on the tool only.
 inline TwinOptions tool_only_twin() {
   TwinOptions t;
   t.apply_to = ApplyTo::tool;
@@ -90,12 +91,15 @@ struct CalibrateOptions {
   SearchOptions search = default_calibration_search();
   // Fit the bed's cohesion f0_pp to the compressive peak first (cohesion_search.hpp), then
   // the tool's Δγ, f0 to the adhesion with that bed; the tool's values then stay on the tool
-  // (twin.apply_to must be ApplyTo::tool). Off: adhesion only, as the paper (§2.7).
-  bool fit_compression = true;
+  // (twin.apply_to must be ApplyTo::tool: tool_only_twin()). Off (the default): adhesion
+  // only, as the paper (§2.7). Not the default yet: with the cohesive bed the pull-out force
+  // is the bed's grip on the cone, 1.6 N on sandy loam 10 % whatever the cone's f0 (Table 10:
+  // 0.196 N), so the adhesion fit cannot reach the dry conditions (calibration/README.md).
+  bool fit_compression = false;
   CohesionOptions cohesion;
   // The cohesion phase replays the penetration, the hold and this much of the extraction.
   double cohesion_extraction_window_mm = 0.1;
-  TwinOptions twin = tool_only_twin();
+  TwinOptions twin;
   bool activate = true;
   bool store_runs = true;
 };
