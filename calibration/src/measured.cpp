@@ -1,10 +1,12 @@
 // import-reference and the measured conditions (trials or reference series) the
 // calibration and the validation compare the twin against.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "rig/common/reference.hpp"
 #include "rig/calibration/workflows.hpp"
@@ -49,37 +51,72 @@ std::size_t import_reference(db::Store& store, const std::vector<std::string>& e
   return n;
 }
 
+namespace {
+
+using ConditionKey = std::tuple<std::string, double, double>;  // texture, w, speed
+
+ConditionKey key_of(const MeasuredCondition& m) {
+  return {m.texture, m.water_content_pct, m.penetration_speed_mm_min};
+}
+
+// One replicate series of stored trials as a measured condition: each trial's peaks, the
+// specimen of its first trial.
+MeasuredCondition condition_from_trials(db::Store& store, const db::ReplicateSeries& rs) {
+  MeasuredCondition m;
+  m.texture = common::normalize_texture(rs.key.texture);
+  m.water_content_pct = rs.key.water_content_pct;
+  m.penetration_speed_mm_min = rs.key.penetration_speed_mm_min;
+  m.from_trials = true;
+  m.trial_ids = rs.trial_ids;
+  std::string ids;
+  for (auto id : rs.trial_ids) {
+    ids += (ids.empty() ? "" : ",") + std::to_string(id);
+    const auto r = store.results_or_compute(id);
+    m.compressive_replicates.push_back(r.compressive_n);
+    m.adhesive_replicates.push_back(r.adhesive_n);
+  }
+  m.compressive_n = common::summarize(m.compressive_replicates);
+  m.adhesive_n = common::summarize(m.adhesive_replicates);
+  m.source = "trials " + ids + " (" + rs.key.method_name + " v" + std::to_string(rs.key.method_version) + ")";
+  const auto t = store.trial(rs.trial_ids.front());
+  const auto sp = t ? store.specimen(t->specimen_id) : std::nullopt;
+  if (!sp) throw std::runtime_error("trial " + std::to_string(rs.trial_ids.front()) + " has no specimen");
+  m.specimen = sp->specimen;
+  return m;
+}
+
+// One imported reference series (peak means and SDs, no replicates) as a measured
+// condition, with the paper's specimen for it when there is one.
+MeasuredCondition condition_from_reference(const db::ReferenceSeries& r) {
+  MeasuredCondition m;
+  m.texture = common::normalize_texture(r.texture);
+  m.water_content_pct = r.water_content_pct;
+  m.penetration_speed_mm_min = r.penetration_speed_mm_min;
+  const std::size_t n = r.n ? static_cast<std::size_t>(*r.n) : 1;
+  m.compressive_n = {n, r.compressive_n, r.compressive_sd_n.value_or(0.0), 0, r.compressive_n, r.compressive_n};
+  m.adhesive_n = {n, r.adhesive_n, r.adhesive_sd_n.value_or(0.0), 0, r.adhesive_n, r.adhesive_n};
+  m.source = r.source;
+  try {
+    m.specimen = common::reference_specimen_at(m.texture, m.water_content_pct);
+  } catch (const std::invalid_argument& e) {
+    m.specimen_error = r.source + ": " + e.what();
+  }
+  return m;
+}
+
+}  // namespace
+
 std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::optional<double> speed,
                                                    const std::string& source) {
   if (source != "auto" && source != "trials" && source != "reference")
     throw std::invalid_argument("--source must be auto, trials or reference (got '" + source + "')");
   auto speed_ok = [&](double v) { return !speed || std::abs(v - *speed) < 1e-6; };
-  using Key = std::tuple<std::string, double, double>;  // texture, w, speed
-  std::map<Key, MeasuredCondition> trials, refs;
+  std::map<ConditionKey, MeasuredCondition> trials, refs;
   if (source != "reference") {
     for (const auto& rs : store.replicate_series()) {
       if (!speed_ok(rs.key.penetration_speed_mm_min) || rs.trial_ids.empty()) continue;
-      MeasuredCondition m;
-      m.texture = common::normalize_texture(rs.key.texture);
-      m.water_content_pct = rs.key.water_content_pct;
-      m.penetration_speed_mm_min = rs.key.penetration_speed_mm_min;
-      m.from_trials = true;
-      m.trial_ids = rs.trial_ids;
-      std::string ids;
-      for (auto id : rs.trial_ids) {
-        ids += (ids.empty() ? "" : ",") + std::to_string(id);
-        const auto r = store.results_or_compute(id);
-        m.compressive_replicates.push_back(r.compressive_n);
-        m.adhesive_replicates.push_back(r.adhesive_n);
-      }
-      m.compressive_n = common::summarize(m.compressive_replicates);
-      m.adhesive_n = common::summarize(m.adhesive_replicates);
-      m.source = "trials " + ids + " (" + rs.key.method_name + " v" + std::to_string(rs.key.method_version) + ")";
-      const auto t = store.trial(rs.trial_ids.front());
-      const auto sp = t ? store.specimen(t->specimen_id) : std::nullopt;
-      if (!sp) throw std::runtime_error("trial " + std::to_string(rs.trial_ids.front()) + " has no specimen");
-      m.specimen = sp->specimen;
-      const Key k{m.texture, m.water_content_pct, m.penetration_speed_mm_min};
+      MeasuredCondition m = condition_from_trials(store, rs);
+      const ConditionKey k = key_of(m);
       // Several methods at one speed: keep the larger series.
       if (!trials.count(k) || trials[k].trial_ids.size() < m.trial_ids.size()) trials[k] = std::move(m);
     }
@@ -87,20 +124,8 @@ std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::option
   if (source != "trials") {
     for (const auto& r : store.list_reference_series()) {
       if (!speed_ok(r.penetration_speed_mm_min)) continue;
-      MeasuredCondition m;
-      m.texture = common::normalize_texture(r.texture);
-      m.water_content_pct = r.water_content_pct;
-      m.penetration_speed_mm_min = r.penetration_speed_mm_min;
-      const std::size_t n = r.n ? static_cast<std::size_t>(*r.n) : 1;
-      m.compressive_n = {n, r.compressive_n, r.compressive_sd_n.value_or(0.0), 0, r.compressive_n, r.compressive_n};
-      m.adhesive_n = {n, r.adhesive_n, r.adhesive_sd_n.value_or(0.0), 0, r.adhesive_n, r.adhesive_n};
-      m.source = r.source;
-      try {
-        m.specimen = common::reference_specimen_at(m.texture, m.water_content_pct);
-      } catch (const std::invalid_argument& e) {
-        m.specimen_error = r.source + ": " + e.what();
-      }
-      const Key k{m.texture, m.water_content_pct, m.penetration_speed_mm_min};
+      MeasuredCondition m = condition_from_reference(r);
+      const ConditionKey k = key_of(m);
       if (!refs.count(k)) refs[k] = std::move(m);
     }
   }

@@ -51,6 +51,47 @@ void write_overlay_files(ReplayReport& rep, const std::string& out_dir, const st
   write_replay_curves_csv(measured, curves, seeds, rep.csv_path);
 }
 
+// The trial a replay is of, with its specimen and method; throws when the trial cannot be
+// replayed (unknown, still running, or its specimen or method missing).
+struct ReplaySubject {
+  db::TrialRecord trial;
+  db::SpecimenRecord spec;
+  db::MethodRecord meth;
+};
+
+ReplaySubject load_subject(db::Store& store, db::Id trial_id) {
+  const auto trial = store.trial(trial_id);
+  if (!trial) throw std::runtime_error("no trial " + std::to_string(trial_id) + " (see `rig trial list`)");
+  if (trial->status == db::TrialStatus::running)
+    throw std::runtime_error("trial " + std::to_string(trial_id) + " is still running");
+  const auto spec = store.specimen(trial->specimen_id);
+  const auto meth = store.method(trial->method_id);
+  if (!spec || !meth) throw std::runtime_error("trial " + std::to_string(trial_id) + ": specimen or method missing");
+  return {*trial, *spec, *meth};
+}
+
+// Stores every seed's run and puts its peaks and its curve's distance from the measured
+// curve into `rep`; returns the simulated curves (for the overlay).
+std::vector<common::Curve> record_runs(db::Store& store, const RunContext& ctx, const std::vector<sim::TwinRun>& runs,
+                                       const common::Curve& measured, ReplayReport& rep) {
+  std::vector<double> comp, adh, rmse;
+  std::vector<common::Curve> curves;
+  for (const auto& r : runs) {
+    rep.simulated.push_back(r.peaks);
+    comp.push_back(r.peaks.compressive_n);
+    adh.push_back(r.peaks.adhesive_n);
+    const auto cmp = compare_curves(measured, r.curve);
+    rep.curve_rmse.push_back(cmp);
+    rmse.push_back(cmp.rmse_n);
+    rep.run_ids.push_back(store.add_simulation_run(simulation_run_record(ctx, r)));
+    curves.push_back(r.curve);
+  }
+  rep.compressive_sim = common::summarize(comp);
+  rep.adhesive_sim = common::summarize(adh);
+  rep.curve_rmse_n = common::summarize(rmse);
+  return curves;
+}
+
 }  // namespace
 
 CurveComparison compare_curves(const common::Curve& measured, const common::Curve& simulated) {
@@ -80,69 +121,47 @@ CurveComparison compare_curves(const common::Curve& measured, const common::Curv
 }
 
 ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions& o, std::ostream& out) {
-  const auto trial = store.trial(trial_id);
-  if (!trial) throw std::runtime_error("no trial " + std::to_string(trial_id) + " (see `rig trial list`)");
-  if (trial->status == db::TrialStatus::running)
-    throw std::runtime_error("trial " + std::to_string(trial_id) + " is still running");
-  const auto spec = store.specimen(trial->specimen_id);
-  const auto meth = store.method(trial->method_id);
-  if (!spec || !meth) throw std::runtime_error("trial " + std::to_string(trial_id) + ": specimen or method missing");
+  const auto [trial, spec, meth] = load_subject(store, trial_id);
   const Calibration cal = load_calibration(store, o.calibration);
   const auto cal_rec = store.calibration(cal.name);
   ReplayReport rep;
   rep.trial_id = trial_id;
-  rep.tool = cal.at(spec->specimen.texture, spec->specimen.water_content_pct);
+  rep.tool = cal.at(spec.specimen.texture, spec.specimen.water_content_pct);
 
   // A replay shows the whole curve side by side with the trial: the whole stroke unless
   // told (the peak over the calibration's window is the same: sim/README.md).
   TwinOptions given = o.twin;
   if (given.extraction_window_mm < 0) given.extraction_window_mm = 0;
   const TwinOptions twin = twin_options_with_calibration(cal, given, o.speedup_from_calibration);
-  const auto params = twin_params_for(spec->specimen.texture, twin, rep.tool);
+  const auto params = twin_params_for(spec.specimen.texture, twin, rep.tool);
   const auto seeds = seed_list(o.seeds, o.first_seed);
 
-  out << "replay trial " << trial_id << " (" << spec->specimen.label << ": " << spec->specimen.texture << ", "
-      << spec->specimen.water_content_pct << " % water; " << meth->method.name << " v" << meth->method.version
+  out << "replay trial " << trial_id << " (" << spec.specimen.label << ": " << spec.specimen.texture << ", "
+      << spec.specimen.water_content_pct << " % water; " << meth.method.name << " v" << meth.method.version
       << ") with calibration '" << cal.name << "': dgamma = " << rep.tool.surface_energy_j_m2
       << " J/m^2, f0 = " << rep.tool.pull_off_force_n << " N"
       << (rep.tool.clamped ? " (water content outside the calibrated range: nearest calibrated value)" : "")
       << "; " << seeds.size() << " seeds, " << describe_extraction(twin) << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
-  const auto batch = run_condition(spec->specimen.texture, spec->specimen, meth->method, twin, rep.tool, seeds);
+  const auto batch = run_condition(spec.specimen.texture, spec.specimen, meth.method, twin, rep.tool, seeds);
   print_failures(batch.failed, out, "  ");
   const auto& runs = batch.runs;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const common::Curve measured = common::align(store.load_raw(trial_id));
   rep.measured = store.results_or_compute(trial_id);
-  std::vector<double> comp, adh, rmse;
-  std::vector<common::Curve> curves;
-  const std::string pj = params.to_json();
-  for (const auto& r : runs) {
-    rep.simulated.push_back(r.peaks);
-    comp.push_back(r.peaks.compressive_n);
-    adh.push_back(r.peaks.adhesive_n);
-    const auto cmp = compare_curves(measured, r.curve);
-    rep.curve_rmse.push_back(cmp);
-    rmse.push_back(cmp.rmse_n);
-    // Replays keep more of the curve than calibrate/validate: they are overlaid on the trial.
-    rep.run_ids.push_back(store.add_simulation_run(simulation_run_record(
-        {"replay", spec->specimen.texture, spec->specimen.water_content_pct, trial->method_id, pj,
-         cal_rec ? std::optional<db::Id>(cal_rec->id) : std::nullopt, trial_id,
-         std::max<std::size_t>(twin.stored_curve_points, 2000)},
-        r)));
-    curves.push_back(r.curve);
-  }
-  rep.compressive_sim = common::summarize(comp);
-  rep.adhesive_sim = common::summarize(adh);
-  rep.curve_rmse_n = common::summarize(rmse);
+  // Replays keep more of the curve than calibrate/validate: they are overlaid on the trial.
+  const RunContext ctx{"replay", spec.specimen.texture, spec.specimen.water_content_pct, trial.method_id,
+                       params.to_json(), cal_rec ? std::optional<db::Id>(cal_rec->id) : std::nullopt, trial_id,
+                       std::max<std::size_t>(twin.stored_curve_points, 2000)};
+  const auto curves = record_runs(store, ctx, runs, measured, rep);
 
   print_replay_summary(rep, runs.size(), wall, out);
 
-  const std::string title = "Trial " + std::to_string(trial_id) + ": " + spec->specimen.texture + ", " +
-                            std::to_string(static_cast<int>(std::round(spec->specimen.water_content_pct))) +
-                            " % water, " + meth->method.name;
+  const std::string title = "Trial " + std::to_string(trial_id) + ": " + spec.specimen.texture + ", " +
+                            std::to_string(static_cast<int>(std::round(spec.specimen.water_content_pct))) +
+                            " % water, " + meth.method.name;
   write_overlay_files(rep, o.out_dir, title, measured, curves, seeds);
   out << "  overlay: " << rep.svg_path << "\n  curves:  " << rep.csv_path << "\n";
   return rep;
