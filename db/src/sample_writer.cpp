@@ -187,6 +187,8 @@ std::size_t SampleWriter::dump_pending(const std::string& path) {
   return n;
 }
 
+// One function on purpose: the writer thread's loop, whose order is the durability contract
+// (take the queue under write_mutex_, commit, report the error, then release flush waiters).
 void SampleWriter::run() {
   using clock = std::chrono::steady_clock;
   // A sample enqueued just after a commit waits one interval plus the next commit's
