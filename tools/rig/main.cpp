@@ -7,6 +7,7 @@
 
 #include "command_registry.hpp"
 #include "config.hpp"  // rigd's configuration (tools/rigd, rigd_core)
+#include "rig/common/build_info.hpp"
 
 namespace {
 
@@ -30,11 +31,29 @@ void take_paths_from_rigd_config(const std::string& path, rig::cli::GlobalOption
   if (global.socket_path.empty()) global.socket_path = cfg.socket;
 }
 
+// Exit status and environment, the footer of `rig --help` (README "Running a trial").
+constexpr const char* kHelpFooter =
+    "Exit status: 0 done; 1 the command failed; 2 usage or configuration error (an unknown option\n"
+    "or command, a bad value, a missing or wrong --config file).\n"
+    "Environment:\n"
+    "  RIG_HOME    data directory (default ./var): soilrig.db, rigd.sock, exports/\n"
+    "  RIG_DB      database file when neither --db nor --config names one\n"
+    "  RIG_SOCKET  rigd control socket when neither --socket nor --config names one\n"
+    "  USER        rig run's default --operator, and the OS user stored with a trial";
+
+// Every message rig prints about a failure starts "rig: ", CLI11's own included.
+std::string prefixed_failure(const CLI::App* app, const CLI::Error& e) {
+  return "rig: " + CLI::FailureMessage::simple(app, e);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"SoilRig: soil-metal adhesion rig and its DEM twin"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", rig::common::version_line("rig"));
+  app.footer(kHelpFooter);
+  app.failure_message(prefixed_failure);
   rig::cli::GlobalOptions global;
   app.add_option("--db", global.db_path, "SQLite database to use directly (offline commands)");
   app.add_option("--socket", global.socket_path, "rigd control socket");
@@ -46,7 +65,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are ParseErrors with exit code 0; every other one is a usage
+    // error (CLI11's own codes 101-116 are not documented to the user): 2.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const ConfigFileError& e) {
     std::cerr << "rig: configuration error: " << e.what() << "\n";
     return 2;

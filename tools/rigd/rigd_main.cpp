@@ -6,11 +6,17 @@
 #include <iostream>
 
 #include "daemon.hpp"
+#include "rig/common/build_info.hpp"
 
 namespace rig::rigd {
 
 int rigd_main(int argc, char** argv) {
   CLI::App app{"rigd: the SoilRig acquisition daemon"};
+  app.set_version_flag("--version", common::version_line("rigd"));
+  app.footer("Exit status: 0 stopped (SIGTERM, SIGINT); 2 usage or configuration error, or start-up failed (the unit's\n"
+             "RestartPreventExitStatus=2: restarting would fail the same way).");
+  app.failure_message(
+      [](const CLI::App* a, const CLI::Error& e) { return "rigd: " + CLI::FailureMessage::simple(a, e); });
   std::string config_path;
   bool verbose = false, print_config = false;
   app.add_option("-c,--config", config_path, "TOML configuration (default: embedded defaults, see README)");
@@ -19,7 +25,7 @@ int rigd_main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 2;  // --help, --version: 0; a usage error: 2, as a bad config
   }
   // Logs go to stderr (journald under systemd); stdout stays free for --check-config.
   spdlog::set_default_logger(spdlog::stderr_color_mt("rigd"));
