@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The unit against what the build installs and what rigd does:
+#  - every Documentation= file:///usr/local/... is installed by `cmake --install`
+#    (component systemd) at that place under the prefix;
+#  - rigd exits 2 on a configuration error and on an unknown option, the status the unit
+#    names in RestartPreventExitStatus= (so it is not restarted every RestartSec).
+# usage: unit_contract.sh CMAKE BUILD_DIR SYSTEMD_DIR RIGD_BINARY WORK_DIR
+set -euo pipefail
+cmake=$1 build=$2 src=$3 rigd=$4 work=$5
+unit="$src/soilrig-rigd.service"
+rm -rf "$work" && mkdir -p "$work"
+"$cmake" --install "$build" --component systemd --prefix "$work/prefix" >/dev/null
+
+docs=$(sed -n 's/^Documentation=//p' "$unit" | tr ' ' '\n' | grep -v '^$')
+[ -n "$docs" ] || { echo "no Documentation= in $unit"; exit 1; }
+for uri in $docs; do
+  case "$uri" in
+    file:///usr/local/*) f="$work/prefix/${uri#file:///usr/local/}"
+                         [ -f "$f" ] || { echo "$uri is not installed (no $f)"; exit 1; } ;;
+    *) echo "$uri: not a file the install rules ship"; exit 1 ;;
+  esac
+done
+
+grep -qx 'RestartPreventExitStatus=2' "$unit" || { echo "no RestartPreventExitStatus=2 in $unit"; exit 1; }
+rc=0; "$rigd" --config "$work/missing.toml" --check-config >/dev/null 2>&1 || rc=$?
+[ "$rc" -eq 2 ] || { echo "rigd with a missing config exited $rc, want 2"; exit 1; }
+rc=0; "$rigd" --no-such-option >/dev/null 2>&1 || rc=$?
+[ "$rc" -eq 2 ] || { echo "rigd with an unknown option exited $rc, want 2"; exit 1; }
+echo "unit contract ok"
