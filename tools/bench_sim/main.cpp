@@ -81,97 +81,110 @@ Rate penetration_rate(const sim::Bed& bed, const sim::TwinParams& p, double spee
   return {steps * static_cast<double>(P.size()) / w, steps * static_cast<double>(P.size()) / c};
 }
 
-}  // namespace
+// The report line of one rate: medians of the CPU and wall rates, then every CPU run.
+void print_rates(const char* what, const std::vector<Rate>& v, const char* goal) {
+  std::vector<double> w, c;
+  for (const auto& r : v) { w.push_back(r.wall); c.push_back(r.cpu); }
+  std::printf("%-12s %6.2f M particle-steps/s per CPU-second, %6.2f per wall-second (medians of %zu; cpu runs:",
+              what, median(c) / 1e6, median(w) / 1e6, v.size());
+  for (double r : c) std::printf(" %.2f", r / 1e6);
+  std::printf(")%s\n", goal);
+}
 
-int main(int argc, char** argv) {
-  CLI::App app{"bench_sim: speed of the DEM twin"};
+struct BenchOptions {
   int repeat = 3, steps = 20000;
   bool full = true, scaling = true;
   std::string texture = "sandy loam";
   double water = 10;
-  app.add_option("--repeat", repeat, "runs per figure (median reported)");
-  app.add_option("--steps", steps, "timed steps per rate measurement");
-  app.add_flag("!--no-full", full, "skip the full replay (settle, 30 mm at 500 mm/min, 30 mm out at 5 mm/min)");
-  app.add_flag("!--no-scaling", scaling, "skip the 10x bed");
-  app.add_option("--texture", texture, "paper specimen texture");
-  app.add_option("--water", water, "paper specimen water content, %");
+};
+
+// Settling and penetration rates on one bed, `repeat` runs each.
+void measure_bed(const sim::TwinParams& p, const common::Specimen& spec, const sim::Bed& b, const char* label,
+                 const BenchOptions& o) {
+  std::vector<Rate> rs, rp;
+  for (int k = 0; k < o.repeat; ++k) {
+    rs.push_back(settling_rate(p, spec, static_cast<int>(b.particle_count), o.steps));
+    rp.push_back(penetration_rate(b, p, 500.0, o.steps));
+  }
+  std::printf("%s\n", label);
+  print_rates("  settling:", rs, "");
+  print_rates("  penetration:", rp, "  goal >= 13.5 (3 x LIGGGHTS 4.5)");
+}
+
+// The LIGGGHTS reference configuration: 215 spheres, dt = 5.56e-5 s, G = 1e7 Pa.
+void measure_reference_bed(const sim::TwinParams& p, const common::Specimen& spec, const BenchOptions& o) {
+  auto q = p;
+  q.bed.particle_count = 215;
+  q.numerics.fixed_dt_s = 5.56e-5;
+  const sim::Bed ref = sim::settle_bed(q, spec, 1);
+  std::printf("reference bed: %zu particles, dt %.4g s, bed height %.1f mm\n", ref.particle_count, ref.dt_s, ref.height_mm);
+  measure_bed(p, spec, ref, "reference bed (215 spheres, dt 5.56e-5 s), one thread:", o);
+}
+
+// 10x the particles: container diameter x sqrt(10), same height and density.
+void measure_scaling(const sim::TwinParams& p, const common::Specimen& spec, const sim::Bed& bed, const BenchOptions& o) {
+  auto big_spec = spec;
+  big_spec.container.diameter_mm *= std::sqrt(10.0);
+  big_spec.dry_mass_g *= 10.0;
+  const auto t0 = Clock::now();
+  const sim::Bed big = sim::settle_bed(p, big_spec, 1);
+  std::printf("10x bed: %zu particles (%.0f mm container), settled in %.1f s wall\n", big.particle_count,
+              big_spec.container.diameter_mm, std::chrono::duration<double>(Clock::now() - t0).count());
+  std::vector<double> rb, rsm;
+  for (int k = 0; k < o.repeat; ++k) {
+    rsm.push_back(penetration_rate(bed, p, 500.0, o.steps).cpu);
+    rb.push_back(penetration_rate(big, p, 500.0, o.steps / 4).cpu);
+  }
+  const double per_step_small = bed.particle_count / median(rsm), per_step_big = big.particle_count / median(rb);
+  const double ratio = per_step_big / per_step_small, np = static_cast<double>(big.particle_count) / bed.particle_count;
+  std::printf("scaling (CPU time): per step %.3g s (%zu particles) vs %.3g s (%zu): %.2fx slower for %.2fx particles, "
+              "i.e. %.2fx per 10x particles (goal <= 11x)\n",
+              per_step_small, bed.particle_count, per_step_big, big.particle_count, ratio, np, 10.0 * ratio / np);
+}
+
+// One whole replay of the paper-500 method at real speed, progress on stderr.
+void measure_full_replay(const sim::TwinParams& p, const common::Specimen& spec) {
+  const auto m = *common::find_builtin_method("paper-500");
+  const auto t0 = Clock::now();
+  const double c0 = thread_cpu_s();
+  const auto run = sim::run_twin(p, m, spec, 1, [](const sim::Progress& pr) {
+    std::fprintf(stderr, "\r  %-11s %5.1f %%  F %7.3f N  %.0f s   ", pr.stage.c_str(), 100 * pr.fraction, pr.force_n, pr.wall_s);
+  });
+  const double w = std::chrono::duration<double>(Clock::now() - t0).count(), c = thread_cpu_s() - c0;
+  std::fprintf(stderr, "\n");
+  std::printf("full replay (settle + 30 mm at 500 mm/min + 30 mm out at 5 mm/min, real speed): %.1f s wall, %.1f s CPU, "
+              "%llu steps, %.2f M particle-steps/s per CPU-second; compressive %.3f N, adhesive %.4f N\n",
+              w, c, static_cast<unsigned long long>(run.steps), run.steps * double(run.bed.particle_count) / c / 1e6,
+              run.peaks.compressive_n, run.peaks.adhesive_n);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_sim: speed of the DEM twin"};
+  BenchOptions o;
+  app.add_option("--repeat", o.repeat, "runs per figure (median reported)");
+  app.add_option("--steps", o.steps, "timed steps per rate measurement");
+  app.add_flag("!--no-full", o.full, "skip the full replay (settle, 30 mm at 500 mm/min, 30 mm out at 5 mm/min)");
+  app.add_flag("!--no-scaling", o.scaling, "skip the 10x bed");
+  app.add_option("--texture", o.texture, "paper specimen texture");
+  app.add_option("--water", o.water, "paper specimen water content, %");
   CLI11_PARSE(app, argc, argv);
 
-  auto p = sim::TwinParams::named(texture == "sandy loam" ? "sandy-loam" : "cohesive");
-  const auto spec = common::reference_specimen(texture, water);
+  auto p = sim::TwinParams::named(o.texture == "sandy loam" ? "sandy-loam" : "cohesive");
+  const auto spec = common::reference_specimen(o.texture, o.water);
   std::printf("bench_sim: %s %g %% (height %.1f mm, dry bulk density %.3f g/cm3), G = %.3g Pa, params %s\n",
-              texture.c_str(), water, spec.height_mm, spec.dry_bulk_density_g_cm3(), p.soil.shear_modulus_pa,
+              o.texture.c_str(), o.water, spec.height_mm, spec.dry_bulk_density_g_cm3(), p.soil.shear_modulus_pa,
               p.name.c_str());
-  auto t0 = Clock::now();
+  const auto t0 = Clock::now();
   const sim::Bed bed = sim::settle_bed(p, spec, 1);
   const double settle_wall = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("default bed: %zu particles, dt %.4g s, settled %.3f s simulated in %.2f s wall (count + density iterations)\n",
               bed.particle_count, bed.dt_s, bed.settle_time_s, settle_wall);
-
-  auto report = [&](const char* what, const std::vector<Rate>& v, const char* goal) {
-    std::vector<double> w, c;
-    for (const auto& r : v) { w.push_back(r.wall); c.push_back(r.cpu); }
-    std::printf("%-12s %6.2f M particle-steps/s per CPU-second, %6.2f per wall-second (medians of %zu; cpu runs:",
-                what, median(c) / 1e6, median(w) / 1e6, v.size());
-    for (double r : c) std::printf(" %.2f", r / 1e6);
-    std::printf(")%s\n", goal);
-  };
-  auto measure = [&](const sim::Bed& b, const char* label) {
-    std::vector<Rate> rs, rp;
-    for (int k = 0; k < repeat; ++k) {
-      rs.push_back(settling_rate(p, spec, static_cast<int>(b.particle_count), steps));
-      rp.push_back(penetration_rate(b, p, 500.0, steps));
-    }
-    std::printf("%s\n", label);
-    report("  settling:", rs, "");
-    report("  penetration:", rp, "  goal >= 13.5 (3 x LIGGGHTS 4.5)");
-  };
-  measure(bed, "default bed, one thread:");
-  {
-    // The LIGGGHTS reference configuration: 215 spheres, dt = 5.56e-5 s, G = 1e7 Pa.
-    auto q = p;
-    q.bed.particle_count = 215;
-    q.numerics.fixed_dt_s = 5.56e-5;
-    const sim::Bed ref = sim::settle_bed(q, spec, 1);
-    std::printf("reference bed: %zu particles, dt %.4g s, bed height %.1f mm\n", ref.particle_count, ref.dt_s, ref.height_mm);
-    measure(ref, "reference bed (215 spheres, dt 5.56e-5 s), one thread:");
-  }
-
-  if (scaling) {
-    // 10x the particles: container diameter x sqrt(10), same height and density.
-    auto big_spec = spec;
-    big_spec.container.diameter_mm *= std::sqrt(10.0);
-    big_spec.dry_mass_g *= 10.0;
-    t0 = Clock::now();
-    const sim::Bed big = sim::settle_bed(p, big_spec, 1);
-    std::printf("10x bed: %zu particles (%.0f mm container), settled in %.1f s wall\n", big.particle_count,
-                big_spec.container.diameter_mm, std::chrono::duration<double>(Clock::now() - t0).count());
-    std::vector<double> rb, rsm;
-    for (int k = 0; k < repeat; ++k) {
-      rsm.push_back(penetration_rate(bed, p, 500.0, steps).cpu);
-      rb.push_back(penetration_rate(big, p, 500.0, steps / 4).cpu);
-    }
-    const double per_step_small = bed.particle_count / median(rsm), per_step_big = big.particle_count / median(rb);
-    const double ratio = per_step_big / per_step_small, np = static_cast<double>(big.particle_count) / bed.particle_count;
-    std::printf("scaling (CPU time): per step %.3g s (%zu particles) vs %.3g s (%zu): %.2fx slower for %.2fx particles, "
-                "i.e. %.2fx per 10x particles (goal <= 11x)\n",
-                per_step_small, bed.particle_count, per_step_big, big.particle_count, ratio, np, 10.0 * ratio / np);
-  }
-
-  if (full) {
-    const auto m = *common::find_builtin_method("paper-500");
-    t0 = Clock::now();
-    const double c0 = thread_cpu_s();
-    const auto run = sim::run_twin(p, m, spec, 1, [](const sim::Progress& pr) {
-      std::fprintf(stderr, "\r  %-11s %5.1f %%  F %7.3f N  %.0f s   ", pr.stage.c_str(), 100 * pr.fraction, pr.force_n, pr.wall_s);
-    });
-    const double w = std::chrono::duration<double>(Clock::now() - t0).count(), c = thread_cpu_s() - c0;
-    std::fprintf(stderr, "\n");
-    std::printf("full replay (settle + 30 mm at 500 mm/min + 30 mm out at 5 mm/min, real speed): %.1f s wall, %.1f s CPU, "
-                "%llu steps, %.2f M particle-steps/s per CPU-second; compressive %.3f N, adhesive %.4f N\n",
-                w, c, static_cast<unsigned long long>(run.steps), run.steps * double(run.bed.particle_count) / c / 1e6,
-                run.peaks.compressive_n, run.peaks.adhesive_n);
-  }
+  measure_bed(p, spec, bed, "default bed, one thread:", o);
+  measure_reference_bed(p, spec, o);
+  if (o.scaling) measure_scaling(p, spec, bed, o);
+  if (o.full) measure_full_replay(p, spec);
   std::printf("peak memory (max RSS): %.1f MB\n", peak_rss_mb());
   return 0;
 }
