@@ -10,7 +10,11 @@ namespace rig::calibration {
 void write_validation_csv(const ValidationReport& rep, const std::string& path) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write '" + path + "'");
-  common::CsvWriter w(f);
+  write_validation_csv(rep, f);
+}
+
+void write_validation_csv(const ValidationReport& rep, std::ostream& os) {
+  common::CsvWriter w(os);
   w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "source", "surface_energy_j_m2",
          "pull_off_force_n", "adhesive_exp_n", "adhesive_sim_mean_n", "adhesive_sim_sd_n", "compressive_exp_n",
          "compressive_sim_mean_n", "compressive_sim_sd_n", "in_sample"});

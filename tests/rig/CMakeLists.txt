@@ -4,3 +4,10 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_cli_test.sh $<TARGET_FILE:rig> ${PROJECT_VERSION})
   set_tests_properties(RigCli.VersionExitStatusAndMessages PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# rig validate --csv -: runs a one-seed calibration first (about 10 s of CPU).
+if(TARGET rig)
+  add_test(NAME RigCli.ValidateCsvToStdout
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_validate_csv_test.sh $<TARGET_FILE:rig>)
+  set_tests_properties(RigCli.ValidateCsvToStdout PROPERTIES LABELS e2e TIMEOUT 300)
+endif()

@@ -4,6 +4,7 @@
 
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
+#include "rig/calibration/render.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "twin_cli_options.hpp"
 
@@ -25,7 +26,7 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--first-seed", a->o.first_seed, "first seed (default differs from the calibration's)")->capture_default_str();
   cmd->add_option("--source", a->o.source, "auto, trials or reference")->capture_default_str()
       ->check(CLI::IsMember({"auto", "trials", "reference"}));
-  cmd->add_option("--csv", a->o.csv_out, "write the per-condition comparison as CSV");
+  cmd->add_option("--csv", a->o.csv_out, "write the per-condition comparison as CSV (-: to stdout, the report to stderr)");
   cmd->add_flag("--held-out-only", a->strict, "fail if there is no held-out series (instead of in-sample figures)");
   rig::cli::add_twin_options(cmd, a->o.twin, false);
   cmd->add_option("--extraction-speedup", a->speedup, "quasi-static extraction speed-up (default: the calibration's)")
@@ -36,8 +37,12 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
       a->o.speedup_from_calibration = false;
     }
     a->o.in_sample_if_none = !a->strict;
+    // --csv -: the CSV alone on stdout, for a pipe; the report goes to stderr instead.
+    const bool csv_to_stdout = a->o.csv_out == "-";
+    if (csv_to_stdout) a->o.csv_out.clear();
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
-    rig::calibration::validate_calibration(store, a->o, std::cout);
+    const auto rep = rig::calibration::validate_calibration(store, a->o, csv_to_stdout ? std::cerr : std::cout);
+    if (csv_to_stdout) rig::calibration::write_validation_csv(rep, std::cout);
   });
 }
 

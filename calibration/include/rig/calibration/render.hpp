@@ -26,8 +26,9 @@ void print_calibration_summary(const Calibration& c, double settle_wall_s, std::
 void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out);
 
 // ---- CSV ----
-// validate --csv: one row per series.
+// validate --csv: one row per series (to a file, or to a stream for `--csv -`).
 void write_validation_csv(const ValidationReport& rep, const std::string& path);
+void write_validation_csv(const ValidationReport& rep, std::ostream& os);
 // replay: the measured curve and each seed's simulated curve, long format.
 void write_replay_curves_csv(const common::Curve& measured, const std::vector<common::Curve>& curves,
                              const std::vector<std::uint64_t>& seeds, const std::string& path);
