@@ -1,7 +1,9 @@
 // Fuzzes rigd's TOML configuration reader (tools/rigd/config.cpp, rig::rigd::parse_config).
-// Invariants: it either returns a configuration inside the documented ranges or throws a
+// Invariants: it either returns a configuration inside the documented ranges (every float
+// finite: TOML's nan/inf literals are refused) or throws a
 // std::runtime_error whose message starts with the source name (the file, and the line or
 // key after it). Any other exception, a crash or a sanitizer report is a finding.
+#include <cmath>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -18,6 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(c.socket_mode >= 0 && c.socket_mode <= 0777);
     static const std::set<int> bauds{1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200};
     FUZZ_CHECK(bauds.count(c.indicator.baud) && bauds.count(c.stand.baud));
+    FUZZ_CHECK(std::isfinite(c.safety.soft_lower_mm) && std::isfinite(c.safety.soft_upper_mm));
     FUZZ_CHECK(c.safety.soft_lower_mm < c.safety.soft_upper_mm);
     FUZZ_CHECK(c.safety.indicator_timeout_ms >= 50 && c.safety.stand_timeout_ms >= 50);
     FUZZ_CHECK(c.indicator.device_id >= 0 && c.indicator.device_id <= 99);

@@ -96,3 +96,15 @@ TEST(Config, MissingFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/rigd.toml"), std::string::npos);
   }
 }
+
+// TOML accepts nan and inf literals; a NaN soft limit passes every comparison and so
+// disables the limit. Every float key refuses a non-finite value with file:line:key.
+TEST(Config, NonFiniteNumbersAreErrorsWithFileLineKey) {
+  for (const char* key : {"soft_lower_mm", "soft_upper_mm"})
+    for (const char* value : {"nan", "+nan", "-nan", "inf", "+inf", "-inf"}) {
+      const std::string toml = std::string("[safety]\n") + key + " = " + value + "\n";
+      const auto e = error_of(toml);
+      EXPECT_NE(e.find("rigd.toml:2: key 'safety." + std::string(key) + "'"), std::string::npos) << toml << e;
+      EXPECT_NE(e.find("finite"), std::string::npos) << toml << e;
+    }
+}

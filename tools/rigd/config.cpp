@@ -1,5 +1,6 @@
 #include "config.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -71,6 +72,11 @@ class Reader {
     if (const toml::node* n = t->get(key)) {
       auto v = n->value<double>();
       if (!v) fail(src_, n, sect + "." + key, "must be a number");
+      // TOML has nan and inf literals; a NaN passes every comparison below (a NaN soft
+      // limit would disable the limit), so a non-finite value is refused first.
+      if (!std::isfinite(*v))
+        fail(src_, n, sect + "." + key,
+             "must be a finite number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (not nan or inf)");
       if (*v < lo || *v > hi)
         fail(src_, n, sect + "." + key, std::to_string(*v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       out = *v;
