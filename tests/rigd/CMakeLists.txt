@@ -9,3 +9,11 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_config_test.sh $<TARGET_FILE:rig>)
   set_tests_properties(RigConfig.PathsComeFromRigdToml PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# The control socket server against real Unix-socket clients. control_server.cpp is
+# compiled in (it belongs to the rigd executable, not to rigd_core).
+add_executable(test_rigd_control_server control_server_test.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_server.cpp)
+target_include_directories(test_rigd_control_server PRIVATE ${CMAKE_SOURCE_DIR}/tools/rigd)
+target_link_libraries(test_rigd_control_server PRIVATE rigd_core spdlog::spdlog nlohmann_json::nlohmann_json
+                      Threads::Threads GTest::gtest_main)
+gtest_discover_tests(test_rigd_control_server PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)

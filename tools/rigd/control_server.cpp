@@ -14,7 +14,8 @@ namespace rig::rigd {
 namespace asio = boost::asio;
 using asio::local::stream_protocol;
 
-ControlServer::ControlServer(asio::io_context& io, Handler handler) : io_(io), handler_(std::move(handler)) {}
+ControlServer::ControlServer(asio::io_context& io, Handler handler, ControlLimits limits)
+    : io_(io), handler_(std::move(handler)), limits_(limits) {}
 ControlServer::~ControlServer() { close(); }
 
 void ControlServer::listen(const std::string& path, int mode, const std::string& group) {
@@ -78,7 +79,11 @@ void ControlServer::close() {
 }
 
 void ControlServer::broadcast(const std::string& line) {
-  for (auto& s : subscribers_) s->send(line);
+  // A copy: send() may drop a subscriber that is not reading (close() -> forget() erases
+  // it from subscribers_), and the copy's shared_ptrs keep every session alive until the
+  // loop is done.
+  const auto subscribers = subscribers_;
+  for (const auto& s : subscribers) s->send(line);
 }
 std::size_t ControlServer::subscriber_count() const { return subscribers_.size(); }
 
@@ -145,7 +150,7 @@ void ControlSession::read() {
 
 void ControlSession::send(const std::string& line) {
   if (closed_) return;
-  if (out_.size() >= kMaxQueuedEvents) {
+  if (out_.size() >= server_.limits().max_queued_events) {
     spdlog::warn("control client uid {} is not reading its events: dropped", uid_);
     close();
     return;
@@ -178,7 +183,11 @@ void ControlSession::close() {
   boost::system::error_code ec;
   sock_.shutdown(stream_protocol::socket::shutdown_both, ec);
   sock_.close(ec);
+  // forget() drops the server's references; the last one is released after this
+  // function returns (posted), never while the session is inside its own member function.
+  auto self = shared_from_this();
   server_.forget(this);
+  asio::post(sock_.get_executor(), [self] {});
 }
 
 }  // namespace rig::rigd

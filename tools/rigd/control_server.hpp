@@ -4,7 +4,7 @@
 // and mode (config [control]); each client's credentials (SO_PEERCRED) are logged.
 // Oversized or malformed messages get an error reply; an oversized one also closes the
 // connection. Subscribers get event lines pushed; a subscriber that falls more than
-// kMaxQueuedEvents behind is dropped rather than slowing the event loop.
+// ControlLimits::max_queued_events behind is dropped rather than slowing the event loop.
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
 #include <deque>
@@ -19,12 +19,16 @@ namespace rig::rigd {
 
 class ControlSession;
 
+struct ControlLimits {
+  std::size_t max_queued_events = 2000;  // per subscriber: 2000 events is ~20 s of frames
+};
+
 class ControlServer {
  public:
   // handler returns the JSON reply line for a request (without newline).
   using Handler = std::function<std::string(const Request&, ControlSession&)>;
 
-  ControlServer(boost::asio::io_context& io, Handler handler);
+  ControlServer(boost::asio::io_context& io, Handler handler, ControlLimits limits = {});
   ~ControlServer();
   // Binds path (removing a stale socket file), applies mode and group. Throws on failure.
   void listen(const std::string& path, int mode, const std::string& group);
@@ -36,11 +40,13 @@ class ControlServer {
   void subscribe(const std::shared_ptr<ControlSession>& s);
   void forget(ControlSession* s);
   std::string handle(const Request& r, ControlSession& s) { return handler_(r, s); }
+  const ControlLimits& limits() const { return limits_; }
 
  private:
   void accept();
   boost::asio::io_context& io_;
   Handler handler_;
+  ControlLimits limits_;
   std::unique_ptr<boost::asio::local::stream_protocol::acceptor> acceptor_;
   std::string path_;
   std::set<std::shared_ptr<ControlSession>> sessions_;
@@ -49,7 +55,6 @@ class ControlServer {
 
 class ControlSession : public std::enable_shared_from_this<ControlSession> {
  public:
-  static constexpr std::size_t kMaxQueuedEvents = 2000;
   ControlSession(boost::asio::local::stream_protocol::socket sock, ControlServer& server);
   void start();
   void send(const std::string& line);
