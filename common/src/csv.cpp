@@ -24,6 +24,12 @@ std::string csv_number(double v, int precision) {
   return buf;
 }
 
+std::string csv_text(std::string_view s) {
+  if (!s.empty() && std::string_view("=+-@\t\r").find(s.front()) != std::string_view::npos)
+    return "'" + std::string(s);
+  return std::string(s);
+}
+
 void CsvWriter::row(const std::vector<std::string>& fields) {
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (i) os_ << ',';

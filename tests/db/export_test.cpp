@@ -71,5 +71,103 @@ TEST_F(ExportTest, DataAndMetadataFiles) {
   EXPECT_THROW(export_trial_csv(store, t, path("taken.csv")), std::runtime_error);
 }
 
+// A stored completed trial with the given specimen label and operator (text a spreadsheet
+// would run as a formula if it began with = + - @).
+Id trial_with_text(Store& store, const std::string& label, const std::string& operator_name) {
+  auto sp = common::reference_specimen("sandy loam", 10);
+  sp.label = label;
+  auto start = test::start(store.add_specimen(sp), store.ensure_method(*common::find_builtin_method("paper-500")));
+  start.operator_name = operator_name;
+  const Id t = store.begin_trial(start);
+  const auto syn = test::synthetic_trial();
+  store.append_force(t, syn.raw.force);
+  store.append_position(t, syn.raw.position);
+  store.append_phases(t, syn.raw.phases);
+  store.set_contact(t, syn.raw.contact_travel_mm, syn.raw.t0_mono_ns);
+  store.complete_trial(t);
+  return t;
+}
+
+std::map<std::string, std::string> meta_of(const std::string& file) {
+  std::map<std::string, std::string> meta;
+  for (const auto& m : common::parse_csv(test::read_file(file)))
+    if (m.size() == 2) meta[m[0]] = m[1];
+  return meta;
+}
+
+// OWASP CSV injection: text fields starting with = + - @ TAB CR get a leading quote;
+// numbers (a negative force) stay numbers.
+TEST_F(ExportTest, FormulaTextIsNeutralisedNumbersAreNot) {
+  auto store = Store::open(path("e.db"));
+  const Id t = trial_with_text(store, "=HYPERLINK(\"http://x\",\"y\")", "@SUM(A1)");
+  const auto out = export_trial_csv(store, t, path("t.csv"));
+  auto meta = meta_of(out.meta_csv);
+  EXPECT_EQ(meta["specimen_label"], "'=HYPERLINK(\"http://x\",\"y\")");
+  EXPECT_EQ(meta["operator"], "'@SUM(A1)");
+  EXPECT_EQ(meta["texture"], "sandy loam");  // plain text unchanged
+  const auto rows = common::parse_csv(test::read_file(out.data_csv));
+  bool negative_force = false;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    if (rows[i][2].rfind('-', 0) == 0) {
+      negative_force = true;
+      EXPECT_LT(std::stod(rows[i][2]), 0.0) << rows[i][2];
+    }
+  EXPECT_TRUE(negative_force);  // the extraction's tensile forces are written as numbers
+  EXPECT_EQ(common::csv_text("-1.25"), "'-1.25");  // as text it would be neutralised
+  for (const char* s : {"+x", "-x", "@x", "\tx", "\rx"}) EXPECT_EQ(common::csv_text(s), std::string("'") + s);
+}
+
+std::string error_of_export(Store& store, Id t, const std::string& file, ExportOptions o = {}) {
+  try {
+    export_trial_csv(store, t, file, o);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(ExportTest, ExistingFileIsReplacedOnlyWithForce) {
+  auto store = Store::open(path("e.db"));
+  const Id t = trial_with_text(store, "s", "o");
+  test::write_file(path("old.csv"), "keep me");
+  auto e = error_of_export(store, t, path("old.csv"));
+  EXPECT_NE(e.find("--force"), std::string::npos) << e;
+  EXPECT_EQ(test::read_file(path("old.csv")), "keep me");
+  EXPECT_FALSE(std::filesystem::exists(path("old.meta.csv")));  // nothing half-written
+  const auto out = export_trial_csv(store, t, path("old.csv"), ExportOptions{.force = true});
+  EXPECT_EQ(test::read_file(out.data_csv).rfind("t_s,", 0), 0u);
+  // An existing metadata file alone is refused too.
+  test::write_file(path("m.meta.csv"), "keep me");
+  e = error_of_export(store, t, path("m.csv"));
+  EXPECT_NE(e.find("m.meta.csv"), std::string::npos) << e;
+  EXPECT_FALSE(std::filesystem::exists(path("m.csv")));
+  // No temporary file is left beside the exports.
+  for (const auto& f : std::filesystem::directory_iterator(path("")))
+    EXPECT_EQ(f.path().filename().string().find(".tmp"), std::string::npos) << f.path();
+}
+
+TEST_F(ExportTest, SymlinkAtTheDestinationIsRefusedEvenWithForce) {
+  auto store = Store::open(path("e.db"));
+  const Id t = trial_with_text(store, "s", "o");
+  test::write_file(path("victim"), "precious");
+  std::filesystem::create_symlink(path("victim"), path("link.csv"));
+  for (bool force : {false, true}) {
+    const auto e = error_of_export(store, t, path("link.csv"), ExportOptions{.force = force});
+    EXPECT_NE(e.find("symbolic link"), std::string::npos) << e;
+  }
+  EXPECT_EQ(test::read_file(path("victim")), "precious");
+}
+
+TEST_F(ExportTest, ExportOntoTheDatabaseIsRefused) {
+  auto store = Store::open(path("e.db"));
+  const Id t = trial_with_text(store, "s", "o");
+  for (const auto& target : {path("e.db"), path("./e.db"), path("e.db-wal")}) {
+    const auto e = error_of_export(store, t, target, ExportOptions{.force = true});
+    EXPECT_NE(e.find("database"), std::string::npos) << target << ": " << e;
+  }
+  // The database still opens and holds the trial.
+  EXPECT_TRUE(Store::open(path("e.db")).trial(t).has_value());
+}
+
 }  // namespace
 }  // namespace rig::db

@@ -142,18 +142,20 @@ void add_show_command(CLI::App& app, rig::cli::GlobalOptions& global) {
 }
 
 void add_export_command(CLI::App& app, rig::cli::GlobalOptions& global) {
-  // rig export TRIAL --csv FILE
+  // rig export TRIAL --csv FILE [--force]
   struct ExportArgs {
     Id id = 0;
     std::string csv;
+    bool force = false;
   };
   auto ea = std::make_shared<ExportArgs>();
   auto* exp = app.add_subcommand("export", "Export a trial: FILE (one row per force sample) + FILE.meta.csv");
   exp->add_option("trial", ea->id, "trial id")->required();
   exp->add_option("--csv", ea->csv, "data file (RFC 4180); metadata goes to <name>.meta.csv beside it")->required();
+  exp->add_flag("--force", ea->force, "replace existing export files (never the database, never through a symlink)");
   exp->callback([ea, &global] {
     auto store = Store::open(rig::cli::resolve_db_path(global));  // read-write: the export is audited
-    const auto out = rig::db::export_trial_csv(store, ea->id, ea->csv);
+    const auto out = rig::db::export_trial_csv(store, ea->id, ea->csv, rig::db::ExportOptions{.force = ea->force});
     std::cout << "trial " << ea->id << ": " << out.rows << " rows -> " << out.data_csv << "\n"
               << "metadata -> " << out.meta_csv << "\n";
   });

@@ -11,6 +11,11 @@ namespace rig::common {
 // records end in CRLF.
 std::string csv_field(std::string_view s);
 std::string csv_number(double v, int precision = 6);
+// A text field for a spreadsheet (OWASP "CSV injection"): text starting with = + - @ TAB or
+// CR would be run as a formula by Excel/LibreOffice, so it gets a leading single quote.
+// For text fields only (labels, notes, names): numbers go through csv_number unchanged,
+// so a negative force stays a number.
+std::string csv_text(std::string_view s);
 
 class CsvWriter {
  public:

@@ -24,9 +24,18 @@ struct ExportPaths {
   std::size_t rows = 0;
 };
 
+struct ExportOptions {
+  bool force = false;  // replace existing files (rig export --force)
+};
+
 std::string meta_path_for(const std::string& data_csv);
-// Writes both files, creating the directory if missing (throws std::runtime_error naming the file on an I/O error) and
-// records "export.written" in the audit log (unless the database is read-only).
-ExportPaths export_trial_csv(Store& store, Id trial, const std::string& data_csv);
+// Writes both files, creating the directory if missing, and records "export.written" in
+// the audit log (unless the database is read-only). Text fields starting with = + - @ TAB
+// CR get a leading ' (common::csv_text); numbers are written as numbers. Each file is
+// written to a temporary file beside it, fsync'ed and renamed into place. Refused
+// (std::runtime_error naming the file, nothing written): a destination that is the
+// database or its journal, a symbolic link, anything but a regular file, or an existing
+// file without options.force. I/O errors throw std::runtime_error naming the file.
+ExportPaths export_trial_csv(Store& store, Id trial, const std::string& data_csv, const ExportOptions& options = {});
 
 }  // namespace rig::db
