@@ -38,12 +38,23 @@ void CsvWriter::row(const std::vector<std::string>& fields) {
   os_ << "\r\n";
 }
 
-std::vector<std::vector<std::string>> parse_csv(std::string_view text) {
+std::vector<std::vector<std::string>> parse_csv(std::string_view text, std::vector<std::size_t>& record_lines) {
   std::vector<std::vector<std::string>> rows;
+  record_lines.clear();
   std::vector<std::string> row;
   std::string field;
   bool quoted = false, any = false;
-  std::size_t line = 1, quote_line = 0;
+  std::size_t line = 1, quote_line = 0, record_line = 1;
+  auto end_record = [&] {
+    if (any || !field.empty()) {
+      row.push_back(std::move(field));
+      rows.push_back(std::move(row));
+      record_lines.push_back(record_line);
+    }
+    field.clear();
+    row.clear();
+    any = false;
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     char c = text[i];
     if (quoted) {
@@ -71,24 +82,21 @@ std::vector<std::vector<std::string>> parse_csv(std::string_view text) {
     } else if (c == '\r' || c == '\n') {
       if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
       ++line;
-      if (any || !field.empty()) {
-        row.push_back(std::move(field));
-        rows.push_back(std::move(row));
-      }
-      field.clear();
-      row.clear();
-      any = false;
+      end_record();
+      record_line = line;
     } else {
       field += c;
       any = true;
     }
   }
   if (quoted) throw std::runtime_error("CSV: unterminated quote opened on line " + std::to_string(quote_line));
-  if (any || !field.empty()) {
-    row.push_back(std::move(field));
-    rows.push_back(std::move(row));
-  }
+  end_record();
   return rows;
+}
+
+std::vector<std::vector<std::string>> parse_csv(std::string_view text) {
+  std::vector<std::size_t> lines;
+  return parse_csv(text, lines);
 }
 
 }  // namespace rig::common

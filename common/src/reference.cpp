@@ -21,16 +21,30 @@ namespace {
 using Table = std::vector<std::vector<std::string>>;
 
 // Header-indexed access to a parsed CSV, with errors that name file, line and column.
+// Numbers are strict: the whole field (surrounding spaces aside) must be one number for
+// std::from_chars, finite, and inside the column's range; "3N", "12,5" and 1e400 are errors.
 class Rows {
  public:
   Rows(std::string_view text, std::string_view where) : where_(where) {
-    table_ = common::parse_csv(text);
-    // Drop blank records (a trailing newline gives one).
-    table_.erase(std::remove_if(table_.begin(), table_.end(),
-                                [](const auto& r) { return r.empty() || (r.size() == 1 && r[0].empty()); }),
-                 table_.end());
+    std::vector<std::size_t> lines;
+    Table all;
+    try {
+      all = common::parse_csv(text, lines);
+    } catch (const std::runtime_error& e) {  // an unterminated quote: name the file too
+      throw std::runtime_error(std::string(where_) + ": " + e.what());
+    }
+    // Drop blank records (a trailing newline gives one); keep each record's file line.
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all[i].empty() || (all[i].size() == 1 && all[i][0].empty())) continue;
+      table_.push_back(all[i]);
+      lines_.push_back(lines[i]);
+    }
     if (table_.empty()) throw std::runtime_error(std::string(where_) + ": empty table");
     for (std::size_t i = 0; i < table_[0].size(); ++i) cols_[table_[0][i]] = i;
+    for (std::size_t r = 1; r < table_.size(); ++r)
+      if (table_[r].size() > table_[0].size())
+        throw std::runtime_error(at(r - 1) + ": " + std::to_string(table_[r].size()) + " fields, the header has " +
+                                 std::to_string(table_[0].size()) + " (a decimal comma? write 12.5)");
   }
   std::size_t size() const { return table_.size() - 1; }
   bool has(const std::string& col) const { return cols_.count(col) > 0; }
@@ -38,25 +52,35 @@ class Rows {
     auto it = cols_.find(col);
     if (it == cols_.end()) throw std::runtime_error(std::string(where_) + ": no column '" + col + "'");
     const auto& r = table_[row + 1];
-    if (it->second >= r.size())
-      throw std::runtime_error(std::string(where_) + " line " + std::to_string(row + 2) + ": missing '" + col + "'");
+    if (it->second >= r.size()) throw std::runtime_error(at(row) + ": missing '" + col + "'");
     return r[it->second];
   }
-  double number(std::size_t row, const std::string& col) const {
+  // A finite number in [lo, hi] (lo itself excluded if lo_open).
+  double number(std::size_t row, const std::string& col, double lo = -HUGE_VAL, double hi = HUGE_VAL,
+                bool lo_open = false) const {
     const std::string& s = text(row, col);
-    double v = 0;
     const char* b = s.data();
-    while (b < s.data() + s.size() && *b == ' ') ++b;
-    auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
-    if (ec != std::errc() || p == b || !std::isfinite(v))
-      throw std::runtime_error(std::string(where_) + " line " + std::to_string(row + 2) + ", column '" + col +
-                               "': not a number: '" + s + "'");
+    const char* e = s.data() + s.size();
+    while (b < e && *b == ' ') ++b;
+    while (e > b && e[-1] == ' ') --e;
+    double v = 0;
+    auto [p, ec] = std::from_chars(b, e, v);
+    if (ec != std::errc() || p != e || b == e || !std::isfinite(v))
+      throw std::runtime_error(at(row) + ", column '" + col + "': not a number: '" + s + "'");
+    if (v < lo || v > hi || (lo_open && v == lo)) {
+      char range[96];
+      std::snprintf(range, sizeof range, "%s%g, %g]", lo_open ? "(" : "[", lo, hi);
+      throw std::runtime_error(at(row) + ", column '" + col + "': " + s + " is outside " + range);
+    }
     return v;
   }
+  // "FILE line N" of data row `row` (0-based, after the header).
+  std::string at(std::size_t row) const { return std::string(where_) + " line " + std::to_string(lines_[row + 1]); }
 
  private:
   std::string where_;
   Table table_;
+  std::vector<std::size_t> lines_;
   std::map<std::string, std::size_t> cols_;
 };
 
@@ -97,17 +121,22 @@ std::vector<ForceRow> parse_force_table(std::string_view csv_text, std::string_v
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ForceRow r;
     r.texture = normalize_texture(rows.text(i, "texture"));
-    r.water_content_pct = rows.number(i, "water_content_pct");
-    r.penetration_speed_mm_min = rows.number(i, "penetration_speed_mm_min");
-    r.extraction_speed_mm_min = rows.number(i, "extraction_speed_mm_min");
-    r.compressive_n = rows.number(i, "compressive_force_N");
-    r.adhesive_n = std::abs(rows.number(i, "adhesive_force_N"));
-    auto opt = [&](const char* col) {
-      return rows.has(col) && !rows.text(i, col).empty() ? rows.number(i, col) : -1.0;
+    // Ranges: water content 0-200 % (dry basis; Table 8 goes to 25 %), speeds > 0, peak
+    // forces and their SDs >= 0, the adhesive force read as a magnitude (analysis.hpp).
+    constexpr double kMaxForceN = HUGE_VAL, kMaxSpeed = HUGE_VAL;  // finite is checked
+    r.water_content_pct = rows.number(i, "water_content_pct", 0, 200);
+    r.penetration_speed_mm_min = rows.number(i, "penetration_speed_mm_min", 0, kMaxSpeed, true);
+    r.extraction_speed_mm_min = rows.number(i, "extraction_speed_mm_min", 0, kMaxSpeed, true);
+    r.compressive_n = rows.number(i, "compressive_force_N", 0, kMaxForceN);
+    r.adhesive_n = std::abs(rows.number(i, "adhesive_force_N", -kMaxForceN, kMaxForceN));
+    auto opt = [&](const char* col, double hi) {
+      return rows.has(col) && !rows.text(i, col).empty() ? rows.number(i, col, 0, hi) : -1.0;
     };
-    r.compressive_sd_n = opt("compressive_sd_N");
-    r.adhesive_sd_n = opt("adhesive_sd_N");
-    const double n = opt("n");
+    r.compressive_sd_n = opt("compressive_sd_N", kMaxForceN);
+    r.adhesive_sd_n = opt("adhesive_sd_N", kMaxForceN);
+    const double n = opt("n", 1e6);  // replicates: a whole number, so the cast to int is defined
+    if (n >= 0 && n != std::floor(n))
+      throw std::runtime_error(rows.at(i) + ", column 'n': " + rows.text(i, "n") + " is not a whole number");
     r.n = n > 0 ? static_cast<int>(n) : 0;
     out.push_back(std::move(r));
   }

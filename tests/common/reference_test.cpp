@@ -77,6 +77,58 @@ TEST(Reference, ParseErrorsNameLineAndColumn) {
   EXPECT_THROW(reference_csv("nope.csv"), std::invalid_argument);
 }
 
+namespace {
+const std::string kForceHeader =
+    "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,compressive_force_N,adhesive_force_N\n";
+std::string force_table_error(const std::string& rows) {
+  try {
+    parse_force_table(kForceHeader + rows, "held-out.csv");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// A number is the whole field (std::from_chars, nothing after it), finite and in range;
+// the error names the file, the line and the column.
+TEST(Reference, NumbersAreStrictAndRangeChecked) {
+  auto e = force_table_error("loam,10,50,5,3N,0.1\n");  // was read as 3
+  EXPECT_NE(e.find("held-out.csv line 2, column 'compressive_force_N'"), std::string::npos) << e;
+  EXPECT_NE(e.find("3N"), std::string::npos) << e;
+  e = force_table_error("loam,10,50,5,\"12,5\",0.1\n");  // decimal comma, quoted: was read as 12
+  EXPECT_NE(e.find("line 2, column 'compressive_force_N'"), std::string::npos) << e;
+  e = force_table_error("loam,10,50,5,12,5,0.1\n");  // decimal comma, unquoted: one field too many
+  EXPECT_NE(e.find("held-out.csv line 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("7 fields"), std::string::npos) << e;
+  e = force_table_error("loam,10,50,5,1e400,0.1\n");
+  EXPECT_NE(e.find("line 2, column 'compressive_force_N'"), std::string::npos) << e;
+  e = force_table_error("loam,10,50,5,nan,0.1\n");
+  EXPECT_NE(e.find("column 'compressive_force_N'"), std::string::npos) << e;
+  e = force_table_error("loam,10,50,5,-1,0.1\n");  // a peak compressive force is >= 0
+  EXPECT_NE(e.find("column 'compressive_force_N'"), std::string::npos) << e;
+  e = force_table_error("loam,10,0,5,1,0.1\n");  // speeds > 0
+  EXPECT_NE(e.find("column 'penetration_speed_mm_min'"), std::string::npos) << e;
+  e = force_table_error("loam,10,50,-5,1,0.1\n");
+  EXPECT_NE(e.find("column 'extraction_speed_mm_min'"), std::string::npos) << e;
+  e = force_table_error("loam,250,50,5,1,0.1\n");  // water content 0-200 %
+  EXPECT_NE(e.find("column 'water_content_pct'"), std::string::npos) << e;
+  // An optional replicate count: a whole number; 1e300 was cast to int (undefined behaviour).
+  e = force_table_error("loam,10,50,5,1,0.1\n").empty() ? "" : "unexpected";
+  EXPECT_EQ(e, "");
+  try {
+    parse_force_table(kForceHeader.substr(0, kForceHeader.size() - 1) + ",n\nloam,10,50,5,1,0.1,1e300\n", "f.csv");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& err) {
+    EXPECT_NE(std::string(err.what()).find("f.csv line 2, column 'n'"), std::string::npos) << err.what();
+  }
+  // The line is the file's line, past blank lines.
+  e = force_table_error("loam,10,50,5,1,0.1\n\nloam,15,50,5,x,0.1\n");
+  EXPECT_NE(e.find("held-out.csv line 4"), std::string::npos) << e;
+  // The adhesive force is read as a magnitude (Table 10 prints it positive, some tables negative).
+  EXPECT_DOUBLE_EQ(parse_force_table(kForceHeader + "loam,10,50,5,1,-0.25\n", "x.csv").at(0).adhesive_n, 0.25);
+}
+
 TEST(Reference, PaperCalibrationKeepsPrintedValues) {
   const auto p = paper_calibration();
   ASSERT_EQ(p.size(), 12u);

@@ -8,10 +8,10 @@
 # Replays of the seed corpora and of regressions/<target>/ (inputs that once crashed a
 # target, kept forever) through replay_main.cpp: ordinary tests in every build (label
 # unit), so the sanitizer preset runs them too. The wire targets link rig::daq, the rigd
-# ones rigd_core, the method one rig::common.
+# ones rigd_core, the method and force-table ones rig::common.
 set(RIG_FUZZ_REPLAY_WIRE fuzz_cas22 fuzz_cas10 fuzz_and18 fuzz_ci600_reply fuzz_indicator_framer fuzz_esm303_reply)
 set(RIG_FUZZ_REPLAY_RIGD fuzz_rigd_config fuzz_control_request)
-set(RIG_FUZZ_REPLAY_COMMON fuzz_method_json)
+set(RIG_FUZZ_REPLAY_COMMON fuzz_method_json fuzz_force_table)
 function(rig_fuzz_replay t lib)
   add_executable(${t}_replay ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
   target_link_libraries(${t}_replay PRIVATE ${lib})
@@ -61,10 +61,18 @@ target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rig
 target_link_libraries(rig_readers_fuzz PUBLIC rig_daq_wire_fuzz tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_options(rig_readers_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})
 set(RIG_FUZZ_READER_TARGETS fuzz_rigd_config fuzz_method_json fuzz_control_request)
+# The CSV reader and the force-table parser (rig import-reference --forces), instrumented;
+# the embedded reference tables and the specimen code come from rig::common.
+add_library(rig_reference_fuzz STATIC ${CMAKE_SOURCE_DIR}/common/src/csv.cpp ${CMAKE_SOURCE_DIR}/common/src/reference.cpp)
+target_link_libraries(rig_reference_fuzz PUBLIC rig::common)
+target_compile_options(rig_reference_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})
+set(RIG_FUZZ_COMMON_TARGETS fuzz_force_table)
 
-foreach(t ${RIG_FUZZ_TARGETS} ${RIG_FUZZ_READER_TARGETS})
+foreach(t ${RIG_FUZZ_TARGETS} ${RIG_FUZZ_READER_TARGETS} ${RIG_FUZZ_COMMON_TARGETS})
   add_executable(${t} ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-  if(t IN_LIST RIG_FUZZ_READER_TARGETS)
+  if(t IN_LIST RIG_FUZZ_COMMON_TARGETS)
+    target_link_libraries(${t} PRIVATE rig_reference_fuzz)
+  elseif(t IN_LIST RIG_FUZZ_READER_TARGETS)
     target_link_libraries(${t} PRIVATE rig_readers_fuzz)
   else()
     target_link_libraries(${t} PRIVATE rig_daq_wire_fuzz)

@@ -1,9 +1,13 @@
 // rig import-reference: the paper's measured values (shipped, common/reference/) as
 // reference series in the database, so calibrate/validate/report work on a fresh install.
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 
 #include "command_registry.hpp"
+#include "rig/common/reference.hpp"
 #include "rig/db/store.hpp"
 #include "rig/calibration/workflows.hpp"
 
@@ -20,6 +24,16 @@ void add_reference_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
                   "[,compressive_sd_N,adhesive_sd_N,n]), e.g. held-out measurements at another speed")
       ->check(CLI::ExistingFile);
   cmd->callback([files, &global] {
+    // All rows or none: every file is parsed and checked before the store is opened, so a
+    // bad row anywhere (the error names file, line and column) stores nothing, not even
+    // the shipped Table 10. import_reference parses them again when it stores them.
+    for (const auto& path : *files) {
+      std::ifstream in(path);
+      if (!in) throw std::runtime_error("import-reference: cannot open '" + path + "'");
+      std::stringstream text;
+      text << in.rdbuf();
+      rig::common::parse_force_table(text.str(), path);
+    }
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     const auto n = rig::calibration::import_reference(store, *files, std::cout);
     std::cout << "import-reference: " << store.list_reference_series().size() << " reference series in "

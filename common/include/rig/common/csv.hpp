@@ -30,5 +30,8 @@ class CsvWriter {
 // Parses RFC 4180 text (CRLF or LF records, quoted fields). Throws std::runtime_error
 // with the line number on an unterminated quote.
 std::vector<std::vector<std::string>> parse_csv(std::string_view text);
+// The same, with the line each record starts on (1-based; blank lines are skipped, a
+// quoted field may span lines) in record_lines, for errors that name the file's line.
+std::vector<std::vector<std::string>> parse_csv(std::string_view text, std::vector<std::size_t>& record_lines);
 
 }  // namespace rig::common
