@@ -3,8 +3,11 @@
 // The server runs on this thread's io_context; clients are plain blocking sockets.
 #include <gtest/gtest.h>
 #include <poll.h>
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -13,6 +16,7 @@
 #include <functional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "control_server.hpp"
 
@@ -130,6 +134,106 @@ TEST(ControlServer, SubscriberThatStopsReadingIsDroppedOthersStillGetEvents) {
   EXPECT_EQ(received, 100);
   EXPECT_EQ(server.subscriber_count(), 1u);  // the stuck one was dropped
   server.close();
+}
+
+// Out of file descriptors (EMFILE) the accept fails; the server keeps accepting once
+// descriptors are free again. The server runs in a forked child with RLIMIT_NOFILE
+// lowered, exhausts it, frees it after 600 ms; the client (this process) must be answered.
+TEST(ControlServer, AcceptResumesAfterFileDescriptorsRunOut) {
+  const auto path = socket_path("emfile.sock");
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::close(ready[0]);
+    asio::io_context io;
+    rig::rigd::ControlLimits limits;
+    limits.accept_retry = 50ms;
+    ControlServer server(io, ok_reply, limits);
+    server.listen(path, 0600, "");
+    const rlimit rl{64, 64};
+    if (::setrlimit(RLIMIT_NOFILE, &rl) != 0) ::_exit(3);
+    std::vector<int> hog;
+    for (int fd; (fd = ::open("/dev/null", O_RDONLY)) >= 0;) hog.push_back(fd);
+    if (errno != EMFILE) ::_exit(4);
+    if (::write(ready[1], "r", 1) != 1) ::_exit(5);
+    io.run_for(600ms);  // the client's connection waits in the backlog; accept fails
+    for (int fd : hog) ::close(fd);
+    io.run_for(3s);
+    ::_exit(0);
+  }
+  ::close(ready[1]);
+  char c = 0;
+  ASSERT_EQ(::read(ready[0], &c, 1), 1);
+  ::close(ready[0]);
+  const auto t0 = std::chrono::steady_clock::now();
+  Client client(path);
+  ASSERT_TRUE(client.connected());
+  client.send_line(R"({"cmd":"status"})");
+  EXPECT_EQ(client.read_line(3s), R"({"ok":true})");
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 500ms);  // answered only once fds were free
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+}
+
+// Over the client cap a new client gets one JSON error line and is closed; when a client
+// leaves, a new one is served again.
+TEST(ControlServer, ClientsOverTheCapGetAnErrorLineAndAreClosed) {
+  asio::io_context io;
+  rig::rigd::ControlLimits limits;
+  limits.max_clients = 2;
+  ControlServer server(io, ok_reply, limits);
+  const auto path = socket_path("cap.sock");
+  server.listen(path, 0600, "");
+  auto pump = [&] { io.run_for(1ms); };
+  auto a = std::make_unique<Client>(path);
+  Client b(path);
+  for (Client* c : {a.get(), &b}) {
+    c->send_line(R"({"cmd":"status"})");
+    ASSERT_EQ(c->read_line(5s, pump), R"({"ok":true})");
+  }
+  Client extra(path);
+  const auto line = extra.read_line(5s, pump);
+  EXPECT_NE(line.find(R"("ok":false)"), std::string::npos) << line;
+  EXPECT_NE(line.find("too many"), std::string::npos) << line;
+  EXPECT_EQ(extra.read_line(5s, pump), "");  // then closed
+  a.reset();  // one leaves
+  io.run_for(50ms);
+  Client next(path);
+  next.send_line(R"({"cmd":"status"})");
+  EXPECT_EQ(next.read_line(5s, pump), R"({"ok":true})");
+}
+
+// A client that sends nothing is closed after the idle bound; one that keeps asking, and a
+// subscriber that reads its events, are not.
+TEST(ControlServer, IdleClientsAreClosedActiveOnesAndReadingSubscribersAreNot) {
+  asio::io_context io;
+  rig::rigd::ControlLimits limits;
+  limits.idle_timeout = 300ms;
+  ControlServer server(io, ok_reply, limits);
+  const auto path = socket_path("idle.sock");
+  server.listen(path, 0600, "");
+  auto pump = [&] { io.run_for(1ms); };
+  Client idle(path), active(path), subscriber(path);
+  subscriber.send_line(R"({"cmd":"subscribe"})");
+  ASSERT_EQ(subscriber.read_line(5s, pump), R"({"ok":true})");
+  const auto end = std::chrono::steady_clock::now() + 1200ms;
+  int answers = 0, events = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    active.send_line(R"({"cmd":"status"})");
+    if (active.read_line(2s, pump) == R"({"ok":true})") ++answers;
+    server.broadcast(R"({"event":"tick"})");
+    if (subscriber.read_line(2s, pump) == R"({"event":"tick"})") ++events;
+    io.run_for(100ms);
+  }
+  EXPECT_EQ(idle.read_line(100ms, pump), "");  // closed: EOF
+  EXPECT_GE(answers, 5);
+  EXPECT_EQ(events, answers);
+  EXPECT_EQ(server.subscriber_count(), 1u);
+  active.send_line(R"({"cmd":"status"})");
+  EXPECT_EQ(active.read_line(2s, pump), R"({"ok":true})");
 }
 
 }  // namespace

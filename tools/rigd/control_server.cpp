@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -15,7 +16,7 @@ namespace asio = boost::asio;
 using asio::local::stream_protocol;
 
 ControlServer::ControlServer(asio::io_context& io, Handler handler, ControlLimits limits)
-    : io_(io), handler_(std::move(handler)), limits_(limits) {}
+    : io_(io), handler_(std::move(handler)), limits_(limits), accept_retry_timer_(io) {}
 ControlServer::~ControlServer() { close(); }
 
 void ControlServer::listen(const std::string& path, int mode, const std::string& group) {
@@ -52,19 +53,57 @@ void ControlServer::listen(const std::string& path, int mode, const std::string&
 }
 
 void ControlServer::accept() {
+  if (!acceptor_) return;
   acceptor_->async_accept([this](boost::system::error_code ec, stream_protocol::socket sock) {
+    if (ec == asio::error::operation_aborted || !acceptor_) return;  // close()
     if (ec) {
-      if (ec != asio::error::operation_aborted) spdlog::warn("control socket accept: {}", ec.message());
+      accept_failed(ec);
       return;
     }
-    auto s = std::make_shared<ControlSession>(std::move(sock), *this);
-    sessions_.insert(s);
-    s->start();
+    if (accept_failing_) spdlog::info("control socket: accepting clients again");
+    accept_failing_ = false;
+    if (sessions_.size() >= limits_.max_clients) {
+      refuse(std::move(sock));
+    } else {
+      refusing_ = false;
+      auto s = std::make_shared<ControlSession>(std::move(sock), *this);
+      sessions_.insert(s);
+      s->start();
+    }
     accept();
   });
 }
 
+// Out of descriptors (EMFILE, ENFILE) or buffers, the pending connection stays in the
+// listen backlog and the socket stays readable: accepting again at once would spin, never
+// accepting again would leave rigd without a control socket until restarted. So: pause,
+// then accept again; one warning per burst.
+void ControlServer::accept_failed(const boost::system::error_code& ec) {
+  if (!accept_failing_)
+    spdlog::warn("control socket accept: {} (retrying every {} ms)", ec.message(), limits_.accept_retry.count());
+  accept_failing_ = true;
+  accept_retry_timer_.expires_after(limits_.accept_retry);
+  accept_retry_timer_.async_wait([this](boost::system::error_code wec) {
+    if (!wec) accept();
+  });
+}
+
+// Over the cap: one error line (a fresh socket's buffer takes it without blocking), close.
+void ControlServer::refuse(stream_protocol::socket sock) {
+  if (!refusing_)
+    spdlog::warn("control socket: {} clients connected (the maximum): refusing new ones", sessions_.size());
+  refusing_ = true;
+  const std::string line = R"({"ok":false,"error":"too many control clients (at most )" +
+                           std::to_string(limits_.max_clients) + R"(): try again later"})" "\n";
+  boost::system::error_code ec;
+  sock.non_blocking(true, ec);
+  asio::write(sock, asio::buffer(line), ec);
+  sock.shutdown(stream_protocol::socket::shutdown_both, ec);
+  sock.close(ec);
+}
+
 void ControlServer::close() {
+  accept_retry_timer_.cancel();
   if (acceptor_) {
     boost::system::error_code ec;
     acceptor_->close(ec);
@@ -99,7 +138,7 @@ void ControlServer::forget(ControlSession* s) {
 }
 
 ControlSession::ControlSession(stream_protocol::socket sock, ControlServer& server)
-    : sock_(std::move(sock)), server_(server), buf_(kMaxMessageBytes + 1) {}
+    : sock_(std::move(sock)), server_(server), idle_timer_(sock_.get_executor()), buf_(kMaxMessageBytes + 1) {}
 
 void ControlSession::start() {
   ucred cred{};
@@ -108,7 +147,31 @@ void ControlSession::start() {
     uid_ = static_cast<int>(cred.uid);
     spdlog::debug("control client pid {} uid {} gid {}", cred.pid, cred.uid, cred.gid);
   }
+  last_activity_ = std::chrono::steady_clock::now();
+  arm_idle_timer();
   read();
+}
+
+// Idle: nothing read from the client and nothing written to it for idle_timeout. A
+// subscriber with no events queued is waiting, not idle; one whose queued events do not
+// move is.
+void ControlSession::arm_idle_timer() {
+  const auto idle = server_.limits().idle_timeout;
+  if (idle.count() <= 0) return;
+  const auto now = std::chrono::steady_clock::now();
+  idle_timer_.expires_at(std::max(last_activity_ + idle, now + std::chrono::milliseconds(1)));
+  auto self = shared_from_this();
+  idle_timer_.async_wait([this, self, idle](boost::system::error_code ec) {
+    if (ec || closed_) return;
+    const bool waiting_for_events = subscriber_ && out_.empty();
+    if (waiting_for_events) last_activity_ = std::chrono::steady_clock::now();
+    if (!waiting_for_events && std::chrono::steady_clock::now() - last_activity_ >= idle) {
+      spdlog::info("control client uid {}: idle for {} ms: closed", uid_, idle.count());
+      close();
+      return;
+    }
+    arm_idle_timer();
+  });
 }
 
 void ControlSession::read() {
@@ -124,6 +187,7 @@ void ControlSession::read() {
       close();
       return;
     }
+    last_activity_ = std::chrono::steady_clock::now();
     std::string line(asio::buffers_begin(buf_.data()), asio::buffers_begin(buf_.data()) + static_cast<long>(n) - 1);
     buf_.consume(n);
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -136,7 +200,10 @@ void ControlSession::read() {
         nlohmann::json j{{"ok", false}, {"error", req.error().message}};
         send(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
       } else {
-        if (std::holds_alternative<SubscribeRequest>(*req)) server_.subscribe(self);
+        if (std::holds_alternative<SubscribeRequest>(*req)) {
+          subscriber_ = true;
+          server_.subscribe(self);
+        }
         send(server_.handle(*req, *this));
       }
     } catch (const std::exception& e) {
@@ -172,6 +239,7 @@ void ControlSession::write_next() {
       close();
       return;
     }
+    last_activity_ = std::chrono::steady_clock::now();
     out_.pop_front();
     write_next();
   });
@@ -183,6 +251,7 @@ void ControlSession::close() {
   boost::system::error_code ec;
   sock_.shutdown(stream_protocol::socket::shutdown_both, ec);
   sock_.close(ec);
+  idle_timer_.cancel();
   // forget() drops the server's references; the last one is released after this
   // function returns (posted), never while the session is inside its own member function.
   auto self = shared_from_this();

@@ -5,8 +5,12 @@
 // Oversized or malformed messages get an error reply; an oversized one also closes the
 // connection. Subscribers get event lines pushed; a subscriber that falls more than
 // ControlLimits::max_queued_events behind is dropped rather than slowing the event loop.
+// The socket keeps accepting after an accept error (out of descriptors: it pauses
+// accept_retry and tries again, logging once per burst); past max_clients a new client
+// gets one JSON error line and is closed; idle clients are closed after idle_timeout.
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
+#include <chrono>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -21,6 +25,13 @@ class ControlSession;
 
 struct ControlLimits {
   std::size_t max_queued_events = 2000;  // per subscriber: 2000 events is ~20 s of frames
+  // More get {"ok":false,"error":"too many control clients ..."} and are closed. Well
+  // above what a lab uses (rig commands, a dashboard, tests holding 100 idle clients).
+  std::size_t max_clients = 128;
+  // A client that sends nothing and reads nothing for this long is closed; a subscriber
+  // waiting for events is not idle, one whose events are not read for this long is. 0: never.
+  std::chrono::milliseconds idle_timeout{std::chrono::minutes(5)};
+  std::chrono::milliseconds accept_retry{100};  // pause after an accept error (EMFILE, ENFILE)
 };
 
 class ControlServer {
@@ -44,11 +55,16 @@ class ControlServer {
 
  private:
   void accept();
+  void accept_failed(const boost::system::error_code& ec);
+  void refuse(boost::asio::local::stream_protocol::socket sock);
   boost::asio::io_context& io_;
   Handler handler_;
   ControlLimits limits_;
   std::unique_ptr<boost::asio::local::stream_protocol::acceptor> acceptor_;
   std::string path_;
+  boost::asio::steady_timer accept_retry_timer_;
+  bool accept_failing_ = false;  // in a burst of accept errors: logged once
+  bool refusing_ = false;        // in a burst of clients over the cap: logged once
   std::set<std::shared_ptr<ControlSession>> sessions_;
   std::set<std::shared_ptr<ControlSession>> subscribers_;
 };
@@ -64,8 +80,12 @@ class ControlSession : public std::enable_shared_from_this<ControlSession> {
  private:
   void read();
   void write_next();
+  void arm_idle_timer();
   boost::asio::local::stream_protocol::socket sock_;
   ControlServer& server_;
+  boost::asio::steady_timer idle_timer_;
+  std::chrono::steady_clock::time_point last_activity_;  // last request read or event written
+  bool subscriber_ = false;
   boost::asio::streambuf buf_;
   std::deque<std::string> out_;
   bool writing_ = false;
