@@ -4,9 +4,13 @@
 // and mode (config [control]); each client's credentials (SO_PEERCRED) are logged.
 // Oversized or malformed messages get an error reply; an oversized one also closes the
 // connection. Subscribers get event lines pushed; a subscriber that falls more than
-// kMaxQueuedEvents behind is dropped rather than slowing the event loop.
+// ControlLimits::max_queued_events behind is dropped rather than slowing the event loop.
+// The socket keeps accepting after an accept error (out of descriptors: it pauses
+// accept_retry and tries again, logging once per burst); past max_clients a new client
+// gets one JSON error line and is closed; idle clients are closed after idle_timeout.
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
+#include <chrono>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -19,12 +23,23 @@ namespace rig::rigd {
 
 class ControlSession;
 
+struct ControlLimits {
+  std::size_t max_queued_events = 2000;  // per subscriber: 2000 events is ~20 s of frames
+  // More get {"ok":false,"error":"too many control clients ..."} and are closed. Well
+  // above what a lab uses (rig commands, a dashboard, tests holding 100 idle clients).
+  std::size_t max_clients = 128;
+  // A client that sends nothing and reads nothing for this long is closed; a subscriber
+  // waiting for events is not idle, one whose events are not read for this long is. 0: never.
+  std::chrono::milliseconds idle_timeout{std::chrono::minutes(5)};
+  std::chrono::milliseconds accept_retry{100};  // pause after an accept error (EMFILE, ENFILE)
+};
+
 class ControlServer {
  public:
   // handler returns the JSON reply line for a request (without newline).
   using Handler = std::function<std::string(const Request&, ControlSession&)>;
 
-  ControlServer(boost::asio::io_context& io, Handler handler);
+  ControlServer(boost::asio::io_context& io, Handler handler, ControlLimits limits = {});
   ~ControlServer();
   // Binds path (removing a stale socket file), applies mode and group. Throws on failure.
   void listen(const std::string& path, int mode, const std::string& group);
@@ -36,20 +51,26 @@ class ControlServer {
   void subscribe(const std::shared_ptr<ControlSession>& s);
   void forget(ControlSession* s);
   std::string handle(const Request& r, ControlSession& s) { return handler_(r, s); }
+  const ControlLimits& limits() const { return limits_; }
 
  private:
   void accept();
+  void accept_failed(const boost::system::error_code& ec);
+  void refuse(boost::asio::local::stream_protocol::socket sock);
   boost::asio::io_context& io_;
   Handler handler_;
+  ControlLimits limits_;
   std::unique_ptr<boost::asio::local::stream_protocol::acceptor> acceptor_;
   std::string path_;
+  boost::asio::steady_timer accept_retry_timer_;
+  bool accept_failing_ = false;  // in a burst of accept errors: logged once
+  bool refusing_ = false;        // in a burst of clients over the cap: logged once
   std::set<std::shared_ptr<ControlSession>> sessions_;
   std::set<std::shared_ptr<ControlSession>> subscribers_;
 };
 
 class ControlSession : public std::enable_shared_from_this<ControlSession> {
  public:
-  static constexpr std::size_t kMaxQueuedEvents = 2000;
   ControlSession(boost::asio::local::stream_protocol::socket sock, ControlServer& server);
   void start();
   void send(const std::string& line);
@@ -59,8 +80,12 @@ class ControlSession : public std::enable_shared_from_this<ControlSession> {
  private:
   void read();
   void write_next();
+  void arm_idle_timer();
   boost::asio::local::stream_protocol::socket sock_;
   ControlServer& server_;
+  boost::asio::steady_timer idle_timer_;
+  std::chrono::steady_clock::time_point last_activity_;  // last request read or event written
+  bool subscriber_ = false;
   boost::asio::streambuf buf_;
   std::deque<std::string> out_;
   bool writing_ = false;
