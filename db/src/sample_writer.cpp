@@ -267,6 +267,10 @@ void SampleWriter::make_durable() {
   }
 }
 
+// One function on purpose (~100 lines): insert, failure handling and commit bookkeeping of one
+// batch. A split by those jobs made WriterTest.StoreWritesAndReadersAlongsideTheWriter end in
+// std::terminate under ASan (a store transaction's BEGIN IMMEDIATE failed; cause not found),
+// so the acquisition path keeps the code CI has passed until that is understood.
 bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>& error) {
   auto& db = db_->sql();
   // seq continues per trial from what the database holds; the maps are only updated once

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "cell_grid.hpp"
 #include "contact_kernel.hpp"
 
 namespace rig::sim {
@@ -117,11 +118,9 @@ bool Simulation::need_rebuild() const {
   return false;
 }
 
-// Linked cells over the particles' bounding box; each i collects its j > i within
-// r_i + r_j + skin, sorted, so the list is ordered by (i, j). Histories of the old list
-// are carried over by a merge (both sorted).
-// (~85 lines, left whole in this change: splitting it is the next step — box, cell fill,
-// candidate search, history merge — but the contact split above was the priority.)
+// Linked cells over the particles' bounding box (cell_grid.hpp); each i collects its j > i
+// within r_i + r_j + skin, sorted, so the list is ordered by (i, j). Histories of the old
+// list are carried over by a merge (both sorted).
 void Simulation::build_list() {
   const std::size_t n = p_.size();
   ++builds_;
@@ -129,84 +128,72 @@ void Simulation::build_list() {
   list_valid_ = true;
   pairs_tmp_.clear();
   if (n < 2) { pairs_.swap(pairs_tmp_); return; }
-  // The box of the finite positions. A particle at a non-finite position (a run that blew
-  // up; run_on_bed refuses it at the end) goes to cell 0 and meets nothing there (NaN
-  // distances compare false): no NaN may reach a float-to-integer conversion (UB).
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double rmax = 0, xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf, zlo = kInf, zhi = -kInf;
-  for (std::size_t i = 0; i < n; ++i) {
-    rmax = std::max(rmax, p_.r[i]);
-    if (!(std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) && std::isfinite(p_.z[i]))) continue;
-    xlo = std::min(xlo, p_.x[i]); xhi = std::max(xhi, p_.x[i]);
-    ylo = std::min(ylo, p_.y[i]); yhi = std::max(yhi, p_.y[i]);
-    zlo = std::min(zlo, p_.z[i]); zhi = std::max(zhi, p_.z[i]);
-  }
-  if (!(xlo <= xhi)) xlo = xhi = ylo = yhi = zlo = zhi = 0.0;  // no finite particle at all
-  const double cell = 2.0 * rmax + cfg_.skin_m;
-  auto dim = [&](double lo, double hi) {
-    return std::clamp(static_cast<long>((hi - lo) / cell) + 1, 1L, 512L);
-  };
-  const long nx = dim(xlo, xhi), ny = dim(ylo, yhi), nz = dim(zlo, zhi);
-  const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
-  auto cidx = [&](double v, double lo, long nd) {
-    const double c = (v - lo) / cell;
-    if (!(c >= 0.0)) return 0L;  // NaN (and, never for finite v, below the box)
-    if (c >= static_cast<double>(nd - 1)) return nd - 1;
-    return static_cast<long>(c);
-  };
+  const detail::CellGrid grid = detail::cell_grid_over(p_, cfg_.skin_m);
   std::vector<std::uint32_t> cell_of(n);
+  fill_cells(grid, cell_of);
+  for (std::size_t i = 0; i < n; ++i) collect_pairs_of(i, grid, cell_of[i]);
+  carry_histories();
+  pairs_.swap(pairs_tmp_);
+}
+
+// cell_start_ (offsets per cell) and cell_items_ (particle indices, by cell, ascending).
+void Simulation::fill_cells(const detail::CellGrid& grid, std::vector<std::uint32_t>& cell_of) {
+  const std::size_t n = p_.size(), ncell = grid.count();
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const long c = (cidx(p_.z[i], zlo, nz) * ny + cidx(p_.y[i], ylo, ny)) * nx + cidx(p_.x[i], xlo, nx);
+    const long c = grid.of(p_.x[i], p_.y[i], p_.z[i]);
     cell_of[i] = static_cast<std::uint32_t>(c);
     ++cell_start_[c + 1];
   }
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+// i's partners j > i within r_i + r_j + skin in the 27 cells around i's, appended to
+// pairs_tmp_ in increasing j.
+void Simulation::collect_pairs_of(std::size_t i, const detail::CellGrid& grid, long c) {
+  const long nx = grid.nx, ny = grid.ny, nz = grid.nz;
+  const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
   const double skin = cfg_.skin_m;
-  for (std::size_t i = 0; i < n; ++i) {
-    const long c = cell_of[i];
-    const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
-    cand_.clear();
-    for (long dz = -1; dz <= 1; ++dz) {
-      const long z = cz + dz;
-      if (z < 0 || z >= nz) continue;
-      for (long dy = -1; dy <= 1; ++dy) {
-        const long y = cy + dy;
-        if (y < 0 || y >= ny) continue;
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long x = cx + dx;
-          if (x < 0 || x >= nx) continue;
-          const long cc = (z * ny + y) * nx + x;
-          for (std::uint32_t k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
-            const std::uint32_t j = cell_items_[k];
-            if (j <= i) continue;
-            const double ddx = p_.x[i] - p_.x[j], ddy = p_.y[i] - p_.y[j], ddz = p_.z[i] - p_.z[j];
-            const double cut = p_.r[i] + p_.r[j] + skin;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) cand_.push_back(j);
-          }
+  cand_.clear();
+  for (long dz = -1; dz <= 1; ++dz) {
+    const long z = cz + dz;
+    if (z < 0 || z >= nz) continue;
+    for (long dy = -1; dy <= 1; ++dy) {
+      const long y = cy + dy;
+      if (y < 0 || y >= ny) continue;
+      for (long dx = -1; dx <= 1; ++dx) {
+        const long x = cx + dx;
+        if (x < 0 || x >= nx) continue;
+        const long cc = (z * ny + y) * nx + x;
+        for (std::uint32_t k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
+          const std::uint32_t j = cell_items_[k];
+          if (j <= i) continue;
+          const double ddx = p_.x[i] - p_.x[j], ddy = p_.y[i] - p_.y[j], ddz = p_.z[i] - p_.z[j];
+          const double cut = p_.r[i] + p_.r[j] + skin;
+          if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) cand_.push_back(j);
         }
       }
     }
-    std::sort(cand_.begin(), cand_.end());
-    for (std::uint32_t j : cand_) {
-      PairEntry e;
-      e.i = static_cast<std::uint32_t>(i);
-      e.j = j;
-      pairs_tmp_.push_back(e);
-    }
   }
-  // Carry histories over (both lists sorted by (i, j)).
+  std::sort(cand_.begin(), cand_.end());
+  for (std::uint32_t j : cand_) {
+    PairEntry e;
+    e.i = static_cast<std::uint32_t>(i);
+    e.j = j;
+    pairs_tmp_.push_back(e);
+  }
+}
+
+// The new list's pairs take their history from the old list (both sorted by (i, j)).
+void Simulation::carry_histories() {
   std::size_t k = 0;
   for (auto& e : pairs_tmp_) {
     while (k < pairs_.size() && (pairs_[k].i < e.i || (pairs_[k].i == e.i && pairs_[k].j < e.j))) ++k;
     if (k < pairs_.size() && pairs_[k].i == e.i && pairs_[k].j == e.j) e.h = pairs_[k].h;
   }
-  pairs_.swap(pairs_tmp_);
 }
 
 void Simulation::compute_forces() {

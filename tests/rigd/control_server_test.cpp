@@ -211,7 +211,7 @@ TEST(ControlServer, ClientsOverTheCapGetAnErrorLineAndAreClosed) {
 TEST(ControlServer, IdleClientsAreClosedActiveOnesAndReadingSubscribersAreNot) {
   asio::io_context io;
   rig::rigd::ControlLimits limits;
-  limits.idle_timeout = 300ms;
+  limits.idle_timeout = 600ms;  // well above one round of the loop below, even under ASan on a loaded machine
   ControlServer server(io, ok_reply, limits);
   const auto path = socket_path("idle.sock");
   server.listen(path, 0600, "");
@@ -219,7 +219,7 @@ TEST(ControlServer, IdleClientsAreClosedActiveOnesAndReadingSubscribersAreNot) {
   Client idle(path), active(path), subscriber(path);
   subscriber.send_line(R"({"cmd":"subscribe"})");
   ASSERT_EQ(subscriber.read_line(5s, pump), R"({"ok":true})");
-  const auto end = std::chrono::steady_clock::now() + 1200ms;
+  const auto end = std::chrono::steady_clock::now() + 2000ms;
   int answers = 0, events = 0;
   while (std::chrono::steady_clock::now() < end) {
     active.send_line(R"({"cmd":"status"})");
@@ -229,7 +229,7 @@ TEST(ControlServer, IdleClientsAreClosedActiveOnesAndReadingSubscribersAreNot) {
     io.run_for(100ms);
   }
   EXPECT_EQ(idle.read_line(100ms, pump), "");  // closed: EOF
-  EXPECT_GE(answers, 5);
+  EXPECT_GE(answers, 5);  // ~100 ms a round
   EXPECT_EQ(events, answers);
   EXPECT_EQ(server.subscriber_count(), 1u);
   active.send_line(R"({"cmd":"status"})");

@@ -13,6 +13,7 @@
 
 #include "rig/calibration/workflows.hpp"
 
+// Options, one run, one printed summary (~70 lines): a benchmark's main read top to bottom.
 int main(int argc, char** argv) {
   CLI::App app{"Benchmark: full twelve-condition calibration of the twin against Table 10"};
   rig::calibration::CalibrateOptions o;

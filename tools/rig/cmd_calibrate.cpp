@@ -12,6 +12,8 @@
 
 namespace {
 
+// A flat list of option registrations and the callback (~75 lines): one place to read every
+// flag of `rig calibrate`.
 void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("calibrate",
                                  "Calibrate the twin against the measured series: the bed's cohesion (particle-particle "

@@ -32,8 +32,8 @@ double Emulator::now_s() const {
 
 PtyPort& Emulator::port_of(Port p) { return p == Port::indicator ? indicator_.port() : stand_.port(); }
 
-int Emulator::run() {
-  // SIGINT/SIGTERM arrive on a descriptor, so the loop ends cleanly by itself.
+// SIGINT/SIGTERM arrive on a descriptor, so the loop ends cleanly by itself.
+void Emulator::block_signals_into_fd() {
   sigset_t mask;
   sigemptyset(&mask);
   sigaddset(&mask, SIGINT);
@@ -41,13 +41,10 @@ int Emulator::run() {
   sigprocmask(SIG_BLOCK, &mask, nullptr);
   ::signal(SIGPIPE, SIG_IGN);
   signal_fd_ = ::signalfd(-1, &mask, SFD_CLOEXEC | SFD_NONBLOCK);
+}
 
-  t0_ = std::chrono::steady_clock::now();
-  control_ = std::make_unique<ControlServer>(cfg_.control_path, [this](const std::string& l) { return on_control(l); });
-  if (cfg_.indicator_absent_s <= 0.0) indicator_.port().plug();
-  if (cfg_.stand_absent_s <= 0.0) stand_.port().plug();
-
-  // One line per port, then READY (machine-readable, flushed).
+// One line per port, then READY (machine-readable, flushed).
+void Emulator::print_ports() {
   auto describe = [](PtyPort& p, double absent_s) {
     char absent[64];
     std::snprintf(absent, sizeof absent, "absent-until-%.3gs", absent_s);
@@ -67,6 +64,64 @@ int Emulator::run() {
   std::printf("READY indicator=%s stand=%s control=%s\n", indicator_.port().client_path().c_str(),
               stand_.port().client_path().c_str(), cfg_.control_path.c_str());
   std::fflush(stdout);
+}
+
+// A port given --absent-until appears once its time has come (switched on); from then on
+// only unplug/replug commands change it.
+void Emulator::plug_ports_due(double t) {
+  if (!indicator_.port().plugged() && cfg_.indicator_absent_s > 0.0 && t >= cfg_.indicator_absent_s) {
+    cfg_.indicator_absent_s = 0.0;
+    indicator_.port().plug();
+  }
+  if (!stand_.port().plugged() && cfg_.stand_absent_s > 0.0 && t >= cfg_.stand_absent_s) {
+    cfg_.stand_absent_s = 0.0;
+    stand_.port().plug();
+  }
+}
+
+// One poll round over the signalfd, the pty masters with a reader and the control socket;
+// the wait ends at the indicator's next deadline (at most 20 ms) or the duration.
+Emulator::Round Emulator::poll_once(std::vector<pollfd>& fds) {
+  fds.clear();
+  fds.push_back({signal_fd_, POLLIN, 0});
+  // A master with nobody on the slave reports hangup all the time: leave it out and
+  // look again on the next round (at most 20 ms later).
+  const bool ind_in = indicator_.port().has_reader();
+  const bool stand_in = stand_.port().has_reader();
+  if (ind_in) fds.push_back({indicator_.port().fd(), POLLIN, 0});
+  if (stand_in) fds.push_back({stand_.port().fd(), POLLIN, 0});
+  const std::size_t control_first = fds.size();
+  control_->add_pollfds(fds);
+
+  double wait_s = std::min(0.020, indicator_.next_deadline_s() - now_s());
+  if (cfg_.duration_s > 0.0) wait_s = std::min(wait_s, cfg_.duration_s - now_s());
+  wait_s = std::max(0.0, wait_s);
+  timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
+  if (::ppoll(fds.data(), fds.size(), &ts, nullptr) < 0) {
+    if (errno == EINTR) return Round::go_on;
+    spdlog::error("poll: {}", std::strerror(errno));
+    return Round::failed;
+  }
+  if (fds[0].revents & POLLIN) {
+    signalfd_siginfo si{};
+    if (::read(signal_fd_, &si, sizeof si) > 0) spdlog::info("signal {}: exiting", si.ssi_signo);
+    return Round::stop;
+  }
+  const double t_in = now_s();
+  std::size_t i = 1;
+  if (ind_in && (fds[i++].revents & POLLIN)) indicator_.on_input(t_in);
+  if (stand_in && (fds[i++].revents & POLLIN)) stand_.on_input(t_in);
+  control_->handle(std::vector<pollfd>(fds.begin() + static_cast<std::ptrdiff_t>(control_first), fds.end()));
+  return Round::go_on;
+}
+
+int Emulator::run() {
+  block_signals_into_fd();
+  t0_ = std::chrono::steady_clock::now();
+  control_ = std::make_unique<ControlServer>(cfg_.control_path, [this](const std::string& l) { return on_control(l); });
+  if (cfg_.indicator_absent_s <= 0.0) indicator_.port().plug();
+  if (cfg_.stand_absent_s <= 0.0) stand_.port().plug();
+  print_ports();
 
   std::vector<pollfd> fds;
   for (;;) {
@@ -75,47 +130,12 @@ int Emulator::run() {
       spdlog::info("duration of {} s reached", cfg_.duration_s);
       break;
     }
-    if (!indicator_.port().plugged() && cfg_.indicator_absent_s > 0.0 && t >= cfg_.indicator_absent_s) {
-      cfg_.indicator_absent_s = 0.0;  // switched on; from now on only unplug/replug
-      indicator_.port().plug();
-    }
-    if (!stand_.port().plugged() && cfg_.stand_absent_s > 0.0 && t >= cfg_.stand_absent_s) {
-      cfg_.stand_absent_s = 0.0;
-      stand_.port().plug();
-    }
+    plug_ports_due(t);
     indicator_.tick(t);
     stand_.tick(t);
-
-    fds.clear();
-    fds.push_back({signal_fd_, POLLIN, 0});
-    // A master with nobody on the slave reports hangup all the time: leave it out and
-    // look again on the next round (at most 20 ms later).
-    const bool ind_in = indicator_.port().has_reader();
-    const bool stand_in = stand_.port().has_reader();
-    if (ind_in) fds.push_back({indicator_.port().fd(), POLLIN, 0});
-    if (stand_in) fds.push_back({stand_.port().fd(), POLLIN, 0});
-    const std::size_t control_first = fds.size();
-    control_->add_pollfds(fds);
-
-    double wait_s = std::min(0.020, indicator_.next_deadline_s() - now_s());
-    if (cfg_.duration_s > 0.0) wait_s = std::min(wait_s, cfg_.duration_s - now_s());
-    wait_s = std::max(0.0, wait_s);
-    timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
-    if (::ppoll(fds.data(), fds.size(), &ts, nullptr) < 0) {
-      if (errno == EINTR) continue;
-      spdlog::error("poll: {}", std::strerror(errno));
-      return 1;
-    }
-    if (fds[0].revents & POLLIN) {
-      signalfd_siginfo si{};
-      if (::read(signal_fd_, &si, sizeof si) > 0) spdlog::info("signal {}: exiting", si.ssi_signo);
-      break;
-    }
-    const double t_in = now_s();
-    std::size_t i = 1;
-    if (ind_in && (fds[i++].revents & POLLIN)) indicator_.on_input(t_in);
-    if (stand_in && (fds[i++].revents & POLLIN)) stand_.on_input(t_in);
-    control_->handle(std::vector<pollfd>(fds.begin() + static_cast<std::ptrdiff_t>(control_first), fds.end()));
+    const Round r = poll_once(fds);
+    if (r == Round::failed) return 1;
+    if (r == Round::stop) break;
   }
   indicator_.port().unplug();
   stand_.port().unplug();

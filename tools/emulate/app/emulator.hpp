@@ -6,6 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <poll.h>
 
 #include "control_server.hpp"
 #include "indicator_device.hpp"
@@ -25,11 +28,16 @@ class Emulator {
   int run();
 
  private:
+  enum class Round { go_on, stop, failed };
+  void block_signals_into_fd();
+  void print_ports();
+  void plug_ports_due(double t);
+  Round poll_once(std::vector<pollfd>& fds);
   double now_s() const;
   std::string on_control(const std::string& line);
   std::string status_json();
-  nlohmann::json soil_json();
-  std::string specimen_label() const;  // `specimen="sandy loam" water-pct=20` or `specimen=none`  // the `soil` object of `status`: specimen and law parameters
+  nlohmann::json soil_json();  // the `soil` object of `status`: specimen and law parameters
+  std::string specimen_label() const;  // `specimen="sandy loam" water-pct=20` or `specimen=none`
   // The `specimen` command; the reason when it cannot be applied.
   std::optional<std::string> set_specimen(const std::string& texture, double water_pct);
   PtyPort& port_of(Port p);

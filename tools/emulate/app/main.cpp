@@ -28,6 +28,8 @@ std::string find_config_arg(int argc, char** argv) {
   return {};
 }
 
+// A flat list of option registrations (~85 lines): one place to read every flag; splitting
+// it would only scatter the command line's reference.
 void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std::string& log_level) {
   auto& ind = c.indicator;
   app.add_option("--config", config_path, "TOML file with the settings (flags override it)");

@@ -16,6 +16,7 @@ namespace rig::sim {
 
 namespace detail {
 struct ContactInput;  // contact_kernel.hpp
+struct CellGrid;      // cell_grid.hpp
 }
 
 struct SimConfig {
@@ -72,6 +73,9 @@ class Simulation {
 
  private:
   void build_list();
+  void fill_cells(const detail::CellGrid& grid, std::vector<std::uint32_t>& cell_of);
+  void collect_pairs_of(std::size_t i, const detail::CellGrid& grid, long cell);
+  void carry_histories();
   bool need_rebuild() const;
   // Gravity plus every contact's force and torque; one step's force evaluation.
   void compute_forces();
