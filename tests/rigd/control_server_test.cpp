@@ -152,6 +152,13 @@ TEST(ControlServer, AcceptResumesAfterFileDescriptorsRunOut) {
     limits.accept_retry = 50ms;
     ControlServer server(io, ok_reply, limits);
     server.listen(path, 0600, "");
+    // One timer round before the descriptors run out: under UBSan the first check of a
+    // polymorphic call (here the timer queue's, which the accept retry uses) reads
+    // /proc/self/maps, which fails with EMFILE and is then reported as an "invalid vptr".
+    // A checked call is cached, so the retry timer's calls below are checked without a file.
+    asio::steady_timer warm(io, 1ms);
+    warm.async_wait([](boost::system::error_code) {});
+    io.run_for(20ms);
     const rlimit rl{64, 64};
     if (::setrlimit(RLIMIT_NOFILE, &rl) != 0) ::_exit(3);
     std::vector<int> hog;
