@@ -1,6 +1,7 @@
-// rig calibrate: per texture x water content, the bed's cohesion f0_pp to the compressive
-// peak (cohesion_search.hpp), then Δγ and f0 of the particle–tool contact to the adhesion
-// (paper §3.2.2, eq. 6) with the search of calibration_search.hpp, over the twin.
+// rig calibrate: per texture x water content, Δγ and f0 of the particle–tool contact to the
+// adhesion (paper §3.2.2, eq. 6) with the search of calibration_search.hpp, over the twin;
+// with CalibrateOptions::fit_compression, the bed's cohesion f0_pp to the compressive peak
+// first (cohesion_search.hpp).
 #include <chrono>
 #include <cmath>
 #include <cstdio>

@@ -16,9 +16,9 @@ namespace {
 // flag of `rig calibrate`.
 void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("calibrate",
-                                 "Calibrate the twin against the measured series: the bed's cohesion (particle-particle "
-                                 "f0) to the compressive peak, then the particle-tool surface energy and pull-off force "
-                                 "to the adhesion (paper eq. 6)");
+                                 "Calibrate the twin's surface energy and pull-off force against the measured adhesion "
+                                 "(paper eq. 6); with --fit-compression the bed's cohesion (particle-particle f0) to the "
+                                 "compressive peak first");
   auto o = std::make_shared<rig::calibration::CalibrateOptions>();
   auto no_activate = std::make_shared<bool>(false);
   auto& b = o->search.bounds;
