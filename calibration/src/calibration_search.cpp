@@ -88,17 +88,6 @@ void check_search_inputs(const std::vector<CalibrationTarget>& targets, const Se
                                   " %: measured adhesion must be > 0");
 }
 
-// Per texture, increasing water content: Δγ's monotonicity is enforced forward.
-std::vector<std::size_t> search_order(const std::vector<CalibrationTarget>& targets) {
-  std::vector<std::size_t> order(targets.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) {
-    if (targets[l].texture != targets[r].texture) return targets[l].texture < targets[r].texture;
-    return targets[l].water_content_pct < targets[r].water_content_pct;
-  });
-  return order;
-}
-
 double smallest_x_adhesion(const std::vector<Point>& pts) {
   return std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; })->a;
 }
@@ -233,6 +222,16 @@ class ConditionSearch {
 };
 
 }  // namespace
+
+std::vector<std::size_t> search_order(const std::vector<CalibrationTarget>& targets) {
+  std::vector<std::size_t> order(targets.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) {
+    if (targets[l].texture != targets[r].texture) return targets[l].texture < targets[r].texture;
+    return targets[l].water_content_pct < targets[r].water_content_pct;
+  });
+  return order;
+}
 
 SearchResult calibrate_search(const std::vector<CalibrationTarget>& targets, const SearchOptions& o,
                               const Evaluate& evaluate,

@@ -93,18 +93,9 @@ class OneCondition {
 
 // Slope dF/d|f0_pp| of a finished fit (least squares over its history), or 0 if undefined.
 double fitted_slope(const CohesionFit& f) {
-  if (f.history.size() < 2) return 0;
-  double mx = 0, my = 0;
-  for (const auto& e : f.history) mx += -e.bed_pull_off_force_n, my += e.compressive_mean_n;
-  mx /= f.history.size();
-  my /= f.history.size();
-  double sxx = 0, sxy = 0;
-  for (const auto& e : f.history) {
-    const double dx = -e.bed_pull_off_force_n - mx;
-    sxx += dx * dx;
-    sxy += dx * (e.compressive_mean_n - my);
-  }
-  return sxx > 1e-30 ? sxy / sxx : 0;
+  std::vector<Point> pts;
+  for (const auto& e : f.history) pts.push_back({-e.bed_pull_off_force_n, e.compressive_mean_n});
+  return detail::least_squares(pts).slope();
 }
 
 }  // namespace
@@ -113,16 +104,10 @@ std::vector<CohesionFit> cohesion_search(
     const std::vector<CalibrationTarget>& targets, const CohesionOptions& o, const EvaluateCompression& evaluate,
     const std::function<void(const CohesionFit&, const CompressionEvaluation&)>& progress) {
   check_inputs(targets, o);
-  std::vector<std::size_t> order(targets.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) {
-    if (targets[l].texture != targets[r].texture) return targets[l].texture < targets[r].texture;
-    return targets[l].water_content_pct < targets[r].water_content_pct;
-  });
   std::vector<CohesionFit> fits(targets.size());
   double slope = o.initial_compression_per_pull_off;
   double x_prev = -o.first_pull_off_n, f_prev = -1;  // the previous answer (none yet: f_prev < 0)
-  for (std::size_t i : order) {
+  for (std::size_t i : search_order(targets)) {
     // Start from the previous condition's answer moved along the carried slope to this
     // target (the previous water content's bed is the nearest evidence).
     const double x_start = f_prev < 0 ? x_prev : x_prev + (targets[i].compressive_n - f_prev) / slope;

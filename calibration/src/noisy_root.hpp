@@ -21,6 +21,22 @@ inline bool already_tried(const std::vector<Point>& pts, double x, double range)
                      [&](const Point& p) { return std::abs(p.x - x) <= std::max(2e-3 * std::abs(x), 1e-4 * range); });
 }
 
+// The least-squares line through the points: their means and centred sums.
+struct LineFit {
+  double mx = 0, ma = 0, sxx = 0, sxa = 0;
+  bool defined() const { return sxx > 1e-30; }
+  double slope() const { return defined() ? sxa / sxx : 0.0; }
+};
+inline LineFit least_squares(const std::vector<Point>& pts) {
+  LineFit l;
+  if (pts.empty()) return l;
+  for (const auto& p : pts) l.mx += p.x, l.ma += p.a;
+  l.mx /= pts.size();
+  l.ma /= pts.size();
+  for (const auto& p : pts) l.sxx += (p.x - l.mx) * (p.x - l.mx), l.sxa += (p.x - l.mx) * (p.a - l.ma);
+  return l;
+}
+
 // Next x from the evaluations so far (adhesion assumed to grow with x overall, but rough
 // point to point: chaotic packings):
 //  1. the least-squares line through ALL evaluations (averaging the roughness; a two-point
@@ -39,14 +55,9 @@ inline double next_x(const std::vector<Point>& pts, double target, double lo, do
   }
   const bool bracket = below >= 0 && above >= 0 && below < above;
   if (pts.size() >= 2) {
-    double mx = 0, ma = 0;
-    for (const auto& p : pts) mx += p.x, ma += p.a;
-    mx /= pts.size();
-    ma /= pts.size();
-    double sxx = 0, sxa = 0;
-    for (const auto& p : pts) sxx += (p.x - mx) * (p.x - mx), sxa += (p.x - mx) * (p.a - ma);
-    if (sxx > 1e-30 && sxa / sxx > 1e-12) {
-      const double x = std::clamp(mx + (target - ma) / (sxa / sxx), lo, hi);
+    const LineFit l = least_squares(pts);
+    if (l.defined() && l.sxa / l.sxx > 1e-12) {
+      const double x = std::clamp(l.mx + (target - l.ma) / (l.sxa / l.sxx), lo, hi);
       const bool inside = !bracket || (x > below && x < above);
       if (inside && !tried(pts, x, range)) return x;
     }

@@ -103,6 +103,10 @@ struct SearchResult {
 // Δγ trend of step 1 for every target (same order).
 std::vector<double> surface_energy_trend(const std::vector<CalibrationTarget>& targets, const SearchBounds& b);
 
+// The order both searches visit the conditions in: per texture, increasing water content
+// (Δγ's monotonicity is enforced forward; the cohesion search carries its slope forward).
+std::vector<std::size_t> search_order(const std::vector<CalibrationTarget>& targets);
+
 // Isotonic (non-decreasing) least-squares regression of y in the given order (PAVA).
 std::vector<double> isotonic_non_decreasing(const std::vector<double>& y);
 
