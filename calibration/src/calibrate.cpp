@@ -106,7 +106,7 @@ struct TwinEvaluator {
     const MeasuredCondition& m = *by_key.at({t.texture, t.water_content_pct});
     auto& b = beds_for(t, m);
     const auto t1 = std::chrono::steady_clock::now();
-    ToolParameters tool{dg, f0, false};
+    ToolParameters tool{dg, f0, false, std::nullopt};
     if (auto it = bed_pull_off.find({t.texture, t.water_content_pct}); it != bed_pull_off.end())
       tool.bed_pull_off_force_n = it->second;
     const auto params = twin_params_for(t.texture, o.twin, tool);

@@ -106,7 +106,7 @@ TEST(MeasuredConditions, ASeriesWithNoSpecimenForTheTwinSaysWhyAndKeepsItsMeasur
 
 TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {
   TwinOptions o;
-  const ToolParameters tool{0.42, -0.33, false};
+  const ToolParameters tool{0.42, -0.33, false, std::nullopt};
   auto soil = twin_params_for("loam", o, tool);
   EXPECT_EQ(soil.name, "cohesive");
   EXPECT_DOUBLE_EQ(soil.particle_tool.surface_energy_j_m2, 0.42);
