@@ -13,7 +13,7 @@ gtest_discover_tests(test_replay PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 file(GLOB SRC_E2E CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
 add_executable(test_calibration_e2e ${SRC_E2E})
-target_link_libraries(test_calibration_e2e PRIVATE rig::calibration GTest::gtest_main)
+target_link_libraries(test_calibration_e2e PRIVATE rig::calibration rig::test_support GTest::gtest_main)
 target_compile_definitions(test_calibration_e2e PRIVATE RIG_EXE="$<TARGET_FILE:rig>")
 add_dependencies(test_calibration_e2e rig)
 # The bar test calibrates twelve conditions at the real extraction speed: about 20 min on

@@ -10,35 +10,24 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <iostream>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 
 #include "rig/db/store.hpp"
+#include "rig/test/files.hpp"
 #include "rig/calibration/workflows.hpp"
 
 namespace fs = std::filesystem;
+using rig::test::read_file;
+using rig::test::run_logged;
 
 namespace {
 
 std::string env_or(const char* k, const char* d) {
   const char* v = std::getenv(k);
   return v && *v ? v : d;
-}
-
-int run(const std::string& cmd, const fs::path& log) {
-  const std::string full = cmd + " >>" + log.string() + " 2>&1";
-  std::ofstream(log, std::ios::app) << "\n$ " << cmd << "\n";
-  return std::system(full.c_str());
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 }  // namespace
@@ -52,17 +41,17 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "1");
   const std::string speed_opts =
       std::stod(speedup) > 1 ? " --extraction-speedup " + speedup + " --allow-unvalidated-speedup" : std::string();
-  ASSERT_EQ(run(rig + " import-reference", log), 0) << slurp(log);
-  ASSERT_EQ(run(rig + " calibrate --speed 500 --seeds " + seeds + speed_opts + " --name e2e", log), 0) << slurp(log);
-  ASSERT_EQ(run(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << slurp(log);
-  ASSERT_EQ(run(rig + " report --out " + (dir / "report").string(), log), 0) << slurp(log);
-  std::cout << slurp(log);
+  ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
+  ASSERT_EQ(run_logged(rig + " calibrate --speed 500 --seeds " + seeds + speed_opts + " --name e2e", log), 0) << read_file(log);
+  ASSERT_EQ(run_logged(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);
+  ASSERT_EQ(run_logged(rig + " report --out " + (dir / "report").string(), log), 0) << read_file(log);
+  std::cout << read_file(log);
 
   auto store = rig::db::Store::open(db.string(), rig::db::OpenMode::read_only);
   const auto cal = rig::calibration::load_calibration(store);
   EXPECT_EQ(cal.name, "e2e");
   EXPECT_DOUBLE_EQ(cal.extraction_speedup, std::stod(speedup));
-  EXPECT_NE(slurp(log).find("over the first 5 mm"), std::string::npos);
+  EXPECT_NE(read_file(log).find("over the first 5 mm"), std::string::npos);
   EXPECT_DOUBLE_EQ(cal.pull_off_min_n, rig::calibration::default_calibration_search().bounds.pull_off_min_n);
   ASSERT_EQ(cal.conditions.size(), 12u);
   EXPECT_GE(cal.adhesion_fit.r2, 0.93);
@@ -93,8 +82,8 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   for (const char* f : {"table10_measured_forces.csv", "table12_surface_energy.csv", "table13_pull_off_force.csv",
                         "fig7_adhesion_calibration.svg", "index.html"})
     EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
-  const std::string t13 = slurp(dir / "report" / "table13_pull_off_force.csv");
+  const std::string t13 = read_file(dir / "report" / "table13_pull_off_force.csv");
   EXPECT_NE(t13.find("sandy clay loam,20,"), std::string::npos);
-  EXPECT_NE(slurp(log).find("in-sample"), std::string::npos);  // no held-out series on a fresh database
+  EXPECT_NE(read_file(log).find("in-sample"), std::string::npos);  // no held-out series on a fresh database
   fs::remove_all(dir);
 }

@@ -4,31 +4,19 @@
 // content, and the cone's Δγ and f0 stay on the tool.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "rig/calibration/twin_params.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/db/store.hpp"
+#include "rig/test/files.hpp"
 
 namespace fs = std::filesystem;
+using rig::test::read_file;
+using rig::test::run_logged;
 
 namespace {
-
-int run(const std::string& cmd, const fs::path& log) {
-  std::ofstream(log, std::ios::app) << "\n$ " << cmd << "\n";
-  return std::system((cmd + " >>" + log.string() + " 2>&1").c_str());
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 
@@ -38,17 +26,17 @@ TEST(EndToEnd, FitCompressionStoresTheBedCohesionPerConditionAndKeepsTheConesVal
   fs::create_directories(dir);
   const fs::path db = dir / "fresh.db", log = dir / "log.txt";
   const std::string rig = std::string(RIG_EXE) + " --db " + db.string();
-  ASSERT_EQ(run(rig + " import-reference", log), 0) << slurp(log);
+  ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
   // --apply-to soil contradicts the fit (the soil contacts get the bed's own f0): refused.
-  EXPECT_EQ(run(rig + " calibrate --fit-compression --apply-to soil --texture loam --seeds 1 --name bad", log) != 0,
+  EXPECT_EQ(run_logged(rig + " calibrate --fit-compression --apply-to soil --texture loam --seeds 1 --name bad", log) != 0,
             true);
-  EXPECT_NE(slurp(log).find("--apply-to tool"), std::string::npos) << slurp(log);
-  ASSERT_EQ(run(rig + " calibrate --fit-compression --texture loam --seeds 1 --max-evals 1 --max-cohesion-evals 2 "
+  EXPECT_NE(read_file(log).find("--apply-to tool"), std::string::npos) << read_file(log);
+  ASSERT_EQ(run_logged(rig + " calibrate --fit-compression --texture loam --seeds 1 --max-evals 1 --max-cohesion-evals 2 "
                       "--extraction-window-mm 1 --bed-f0-min -12 --name fitc",
                 log),
             0)
-      << slurp(log);
-  const std::string out = slurp(log);
+      << read_file(log);
+  const std::string out = read_file(log);
   EXPECT_NE(out.find("bed cohesion first"), std::string::npos) << out;
   EXPECT_NE(out.find("compression (fitted by the bed cohesion)"), std::string::npos) << out;
 

@@ -1,5 +1,6 @@
 #include "rig/test/files.hpp"
 
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 
@@ -13,6 +14,11 @@ std::string read_file(const std::filesystem::path& path) {
 void write_file(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream os(path, std::ios::binary | std::ios::trunc);
   os << bytes;
+}
+
+int run_logged(const std::string& command, const std::filesystem::path& log) {
+  std::ofstream(log, std::ios::app) << "\n$ " << command << "\n";
+  return std::system((command + " >>" + log.string() + " 2>&1").c_str());
 }
 
 }  // namespace rig::test
