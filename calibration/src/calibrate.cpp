@@ -245,7 +245,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   if (store.calibration(name))
     throw std::runtime_error("a calibration named '" + name + "' exists already (calibrations are immutable): "
                              "choose another --name");
-  const common::TestMethod method = method_for_speed(o.speed_mm_min);
+  const common::TestMethod method = common::paper_method_at_speed(o.speed_mm_min);
   std::vector<CalibrationTarget> targets;
   for (const auto& m : measured)
     targets.push_back({m.texture, m.water_content_pct, m.adhesive_n.mean, m.compressive_n.mean});

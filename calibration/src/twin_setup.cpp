@@ -56,19 +56,6 @@ TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions tw
   return twin;
 }
 
-common::TestMethod method_for_speed(double speed) {
-  for (const auto& m : common::builtin_methods())
-    if (std::abs(m.penetration_speed_mm_min - speed) < 1e-9) return m;
-  common::TestMethod m = *common::find_builtin_method("paper-500");
-  m.penetration_speed_mm_min = speed;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "custom-%g", speed);
-  m.name = buf;
-  m.description = "paper protocol at " + std::string(buf + 7) + " mm/min penetration";
-  common::validate(m);
-  return m;
-}
-
 sim::BedRuns run_condition(const std::string& texture, const common::Specimen& specimen,
                            const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
                            const std::vector<std::uint64_t>& seeds, std::vector<sim::Bed>* cache) {

@@ -108,7 +108,7 @@ ValidationRow simulate_series(db::Store& store, const Calibration& cal, const Tw
     rep.notes.push_back(m.texture + " at " + wstr(m.water_content_pct) +
                         " % is outside the calibrated water contents: the nearest calibrated values were used");
   const auto params = twin_params_for(m.texture, twin, r.tool);
-  const auto method = method_for_speed(m.penetration_speed_mm_min);
+  const auto method = common::paper_method_at_speed(m.penetration_speed_mm_min);
   const db::Id method_id = store.ensure_method(method);
   const auto batch = run_condition(m.texture, m.specimen, method, twin, r.tool, seeds);
   print_failures(batch.failed, out, "    ");

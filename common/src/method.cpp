@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <type_traits>
 #include <nlohmann/json.hpp>
@@ -143,6 +144,19 @@ TestMethod method_from_json(std::string_view text) {
 #define X(f) get(#f, m.f);
   RIG_METHOD_FIELDS(X)
 #undef X
+  validate(m);
+  return m;
+}
+
+TestMethod paper_method_at_speed(double speed) {
+  for (const auto& m : builtin_methods())
+    if (std::abs(m.penetration_speed_mm_min - speed) < 1e-9) return m;
+  TestMethod m = *find_builtin_method("paper-500");
+  m.penetration_speed_mm_min = speed;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "custom-%g", speed);
+  m.name = buf;
+  m.description = "paper protocol at " + std::string(buf + 7) + " mm/min penetration";
   validate(m);
   return m;
 }

@@ -31,20 +31,9 @@ struct SpeedRow {
   double wall_s = 0;
 };
 
-// The paper's protocol (paper-500: 30 mm, hold, out at 5 mm/min) at another penetration speed.
-common::TestMethod method_at(double speed_mm_min) {
-  common::TestMethod m = *common::find_builtin_method("paper-500");
-  m.penetration_speed_mm_min = speed_mm_min;
-  char name[32];
-  std::snprintf(name, sizeof name, "rate-%g", speed_mm_min);
-  m.name = name;
-  common::validate(m);
-  return m;
-}
-
 SpeedRow run_speed(const std::vector<sim::Bed>& beds, const sim::TwinParams& p, double speed, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto runs = sim::run_on_beds(beds, p, method_at(speed), threads);
+  const auto runs = sim::run_on_beds(beds, p, common::paper_method_at_speed(speed), threads);
   std::vector<double> c, a;
   for (const auto& r : runs) c.push_back(r.peaks.compressive_n), a.push_back(r.peaks.adhesive_n);
   return {speed, common::summarize(c), common::summarize(a),

@@ -122,8 +122,8 @@ TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {
   EXPECT_DOUBLE_EQ(twin_params_for("loam", s).numerics.rayleigh_fraction, 0.1);
   s.set = {"nonsense"};
   EXPECT_THROW(twin_params_for("loam", s), std::invalid_argument);
-  EXPECT_EQ(method_for_speed(250).name, "paper-250");
-  EXPECT_EQ(method_for_speed(100).penetration_speed_mm_min, 100);
+  EXPECT_EQ(rig::common::paper_method_at_speed(250).name, "paper-250");
+  EXPECT_EQ(rig::common::paper_method_at_speed(100).penetration_speed_mm_min, 100);
 }
 
 TEST(CompareCurves, InterpolatesPhaseByPhase) {

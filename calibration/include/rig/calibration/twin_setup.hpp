@@ -43,10 +43,6 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
 void print_failures(const std::vector<sim::FailedRun>& failed, std::ostream& out, const std::string& indent);
 void print_failure(const std::string& error, std::ostream& out, const std::string& indent);
 
-// The protocol for a penetration speed: the built-in paper-<speed> if there is one, else
-// paper-500 with that speed (named "custom-<speed>").
-common::TestMethod method_for_speed(double penetration_speed_mm_min);
-
 // Seeds first_seed, first_seed + 1, ...
 std::vector<std::uint64_t> seed_list(std::size_t n, std::uint64_t first_seed = 1);
 

@@ -43,6 +43,9 @@ void validate(const TestMethod& m);
 // 30 mm depth. Named "paper-50", "paper-250", "paper-500".
 const std::vector<TestMethod>& builtin_methods();
 std::optional<TestMethod> find_builtin_method(std::string_view name);
+// The protocol for a penetration speed: the built-in paper-<speed> if there is one, else
+// paper-500 with that speed (named "custom-<speed>"); validated.
+TestMethod paper_method_at_speed(double penetration_speed_mm_min);
 
 // JSON (de)serialisation for storage and the control socket. from_json throws
 // std::invalid_argument naming the offending key.
