@@ -52,7 +52,8 @@ void write_csv(const std::vector<SpeedRow>& rows, const std::string& path) {
 }
 
 void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, const std::string& path) {
-  report::Series c{"twin, mean ± SD"}, a{"twin, mean ± SD"};
+  report::Series c, a;
+  c.label = a.label = "twin, mean ± SD";
   for (const auto& r : rows) {
     c.x.push_back(r.speed_mm_min), c.y.push_back(r.compressive.mean), c.y_err.push_back(r.compressive.sd);
     a.x.push_back(r.speed_mm_min), a.y.push_back(r.adhesive.mean), a.y_err.push_back(r.adhesive.sd);
@@ -64,10 +65,16 @@ void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, cons
   fig.columns = 2;
   fig.panel_width_px = 480;
   fig.panel_height_px = 360;
-  report::Plot pc{"Compressive peak", {"Penetration speed", "mm/min", 0.0}, {"Force", "N", 0.0}, {c}};
-  report::Plot pa{"Adhesive peak", {"Penetration speed", "mm/min", 0.0}, {"Force", "N", 0.0}, {a}};
-  pc.notes = pa.notes = {"extraction at 5 mm/min at every speed"};
-  fig.panels = {pc, pa};
+  auto panel = [](const std::string& title, const report::Series& s) {
+    report::Plot p;
+    p.title = title;
+    p.x = {"Penetration speed", "mm/min", 0.0, std::nullopt};
+    p.y = {"Force", "N", 0.0, std::nullopt};
+    p.series = {s};
+    p.notes = {"extraction at 5 mm/min at every speed"};
+    return p;
+  };
+  fig.panels = {panel("Compressive peak", c), panel("Adhesive peak", a)};
   std::ofstream(path) << report::render_svg(fig);
 }
 
