@@ -21,6 +21,7 @@ class DaqCategory final : public std::error_category {
       case errc::unknown_command: return "instrument did not understand the command";
       case errc::not_supported: return "not supported in this mode";
       case errc::bad_argument: return "value cannot be sent in this wire format";
+      case errc::port_busy: return "serial port is in use by another process";
     }
     return "unknown rig.daq error";
   }

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "port_claim.hpp"
 #include "rig/daq/errors.hpp"
 
 namespace rig::daq {
@@ -63,9 +64,15 @@ speed_t termios_speed(int baud) {
 
 common::Result<OpenPort> open_pty(const std::string& path, int baud, Framing fr) {
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0 && errno == EBUSY) return detail::port_busy(path);
   if (fd < 0)
     return make_error(errno == ENOENT ? errc::port_not_found : errc::open_failed,
                       "cannot open " + path + ": " + std::strerror(errno));
+  // Claimed before it is configured: a port another rigd holds is left as it is.
+  if (auto claimed = detail::claim_port(fd, path, false); !claimed) {
+    ::close(fd);
+    return claimed.error();
+  }
   termios t{};
   if (::tcgetattr(fd, &t) != 0) {
     const int e = errno;
@@ -101,6 +108,10 @@ common::Result<OpenPort> open_libserialport(const std::string& path, int baud, F
     return make_error(code, msg);
   };
   if (sp_open(port, SP_MODE_READ_WRITE) != SP_OK) {
+    if (sp_last_error_code() == EBUSY) {  // TIOCEXCL of the process holding it
+      sp_free_port(port);
+      return detail::port_busy(path);
+    }
     const std::string msg = "cannot open " + path + ": " + sp_err();
     sp_free_port(port);
     return make_error(errc::open_failed, msg);
@@ -119,6 +130,10 @@ common::Result<OpenPort> open_libserialport(const std::string& path, int baud, F
   if (fd < 0) return fail(errc::open_failed, std::string("dup: ") + std::strerror(errno));
   sp_close(port);
   sp_free_port(port);
+  if (auto claimed = detail::claim_port(fd, path, true); !claimed) {
+    ::close(fd);
+    return claimed.error();
+  }
   const int flags = ::fcntl(fd, F_GETFL);
   ::fcntl(fd, F_SETFL, flags | O_NONBLOCK);
   // libserialport leaves VMIN=0 (see set_blocking_read_semantics).

@@ -77,3 +77,19 @@ TEST(SerialPort, NativePortThroughLibserialport) {
   }
   GTEST_SKIP() << "no native serial port on this machine";
 }
+
+// One process per port: a second open while the first descriptor is open is refused,
+// naming the holder; once the first is closed the port opens again.
+TEST(SerialPort, SecondOpenOfAHeldPortIsRefusedNamingTheHolder) {
+  test::PtyPair pty;
+  auto first = open_serial({pty.slave_path(), 9600, "8N1"});
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  auto second = open_serial({pty.slave_path(), 9600, "8N1"});
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.error().code, errc::port_busy);
+  EXPECT_NE(second.error().message.find("pid " + std::to_string(::getpid())), std::string::npos) << second.error().message;
+  ::close(first->fd);
+  auto again = open_serial({pty.slave_path(), 9600, "8N1"});
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  ::close(again->fd);
+}

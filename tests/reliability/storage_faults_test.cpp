@@ -10,8 +10,9 @@
 // stays up and `status` says the storage is failing, the records that could not be
 // written go to a recovery file, and once the database accepts writes again every
 // sample rigd received is committed: nothing is dropped silently.
-// And at start-up: a corrupt database and one of a newer schema are refused with a
-// message saying which and what to do.
+// And at start-up: a corrupt database, one of a newer schema and a socket group that does
+// not exist are refused with a message saying which and what to do, after the stand was
+// told to stop.
 #include <fcntl.h>
 #include <sys/mount.h>
 #include <unistd.h>
@@ -177,15 +178,28 @@ TEST_F(StorageFault, DatabaseTurnsReadOnlyMidTrial) {
 
 class StartupRefusal : public RigTest {
  protected:
-  // rigd must exit (code 2) at start-up; returns its log.
-  std::string expect_refused() {
+  // rigd must exit (code 2) at start-up, having stopped the stand a crashed daemon left
+  // moving (the emulated crosshead is driving down when rigd starts); returns its log.
+  // `control_keys` go into the [control] table.
+  std::string expect_refused(const std::string& control_keys = "") {
+    start_emulator(kEmulator);
+    EXPECT_EQ(emu("move down"), "ok");
     const auto cfg = write_daemon_config(kDaemon);
+    if (!control_keys.empty()) {
+      std::string text = read_file(cfg);
+      text.insert(text.find("[control]\n") + 10, control_keys);
+      std::ofstream(cfg) << text;
+    }
     rigd_ = std::make_unique<Child>(std::vector<std::string>{RIGD_BIN, "--config", cfg}, (dir_ / "rigd.log").string());
     auto code = rigd_->wait(15s);
     EXPECT_TRUE(code) << "rigd did not exit";
     if (code) { EXPECT_EQ(*code, 2); }
     rigd_.reset();
     EXPECT_FALSE(fs::exists(socket_path_)) << "a refused start-up must not leave a socket";
+    std::string direction;
+    for (int i = 0; i < 50 && direction != "stopped"; ++i, std::this_thread::sleep_for(20ms))
+      direction = emu_status().value("direction", "");
+    EXPECT_EQ(direction, "stopped") << "refused start-up left the stand moving";
     return read_file(dir_ / "rigd.log");
   }
   void make_database() {
@@ -229,4 +243,9 @@ TEST_F(StartupRefusal, NewerSchemaIsRefusedWithWhatToDo) {
   // Refused means untouched: the version is still the newer one.
   SQLite::Database db(db_path_, SQLite::OPEN_READONLY);
   EXPECT_EQ(db.execAndGet("PRAGMA user_version").getInt(), 999);
+}
+
+TEST_F(StartupRefusal, BadSocketGroupIsRefusedAfterTheStop) {
+  const std::string log = expect_refused("socket_group = \"no-such-group-soilrig\"\n");
+  EXPECT_NE(log.find("socket_group 'no-such-group-soilrig' does not exist"), std::string::npos) << log;
 }

@@ -196,6 +196,13 @@ std::string Emulator::on_control(const std::string& line) {
       if (auto why = set_specimen(r.key, r.number)) return "error " + *why;
       break;
     }
+    case ControlVerb::move: {
+      world_.force_at(t);  // the history up to now at the old motion
+      const Direction d = r.direction == 'u' ? Direction::up : r.direction == 'd' ? Direction::down : Direction::stopped;
+      world_.crosshead().move(d, t);
+      break;
+    }
+    case ControlVerb::ignore_stops: faults_.ignore_stops = static_cast<int>(r.number); break;
     case ControlVerb::status: return status_json();
     case ControlVerb::help: return std::string(control_help());
   }
@@ -285,7 +292,9 @@ std::string Emulator::status_json() {
       {"faults", {{"garbage", faults_.garbage_rate}, {"truncate", faults_.truncate_rate},
                   {"drop", faults_.drop_rate}, {"burst_pending", faults_.burst_frames},
                   {"overload", faults_.overload}, {"silence", faults_.silence},
-                  {"stand_mute", faults_.stand_mute}}},
+                  {"stand_mute", faults_.stand_mute}, {"ignore_stops_pending", faults_.ignore_stops}}},
+      {"stops_received", stand_.stops_received()},
+      {"stops_ignored", stand_.stops_ignored()},
       {"soil", soil_json()},
   };
   return j.dump();

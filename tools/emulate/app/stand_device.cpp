@@ -21,7 +21,16 @@ void StandDevice::execute(const StandCommand& c, double t_s) {
   switch (c.kind) {
     case StandCommandKind::up: ch.move(Direction::up, t_s); break;
     case StandCommandKind::down: ch.move(Direction::down, t_s); break;
-    case StandCommandKind::stop: ch.move(Direction::stopped, t_s); break;
+    case StandCommandKind::stop:
+      ++stops_received_;
+      if (faults_.ignore_stops > 0) {  // a stop lost on the line (control: ignore-stops N)
+        --faults_.ignore_stops;
+        ++stops_ignored_;
+        spdlog::info("stand: stop ignored ({} more to ignore)", faults_.ignore_stops);
+        break;
+      }
+      ch.move(Direction::stopped, t_s);
+      break;
     case StandCommandKind::set_speed: ch.set_speed_mm_min(c.value, t_s); break;
     case StandCommandKind::programmed_speed: ch.use_programmed_speed(t_s); break;
     case StandCommandKind::zero: ch.zero_travel(t_s); break;

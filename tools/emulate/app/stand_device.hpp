@@ -1,6 +1,8 @@
 #pragma once
 // The emulated ESM303 stand on its pty: executes the command set on the shared world
 // and answers the queries (stand_protocol.hpp).
+#include <cstdint>
+
 #include "pty_port.hpp"
 #include "rig/emulate/config.hpp"
 #include "rig/emulate/faults.hpp"
@@ -11,21 +13,24 @@ namespace rig::emulate {
 
 class StandDevice {
  public:
-  StandDevice(const EmulatorConfig& cfg, World& world, const FaultSettings& faults)
+  StandDevice(const EmulatorConfig& cfg, World& world, FaultSettings& faults)
       : world_(world), faults_(faults), port_("stand", cfg.stand_link) {}
 
   PtyPort& port() { return port_; }
   void on_input(double t_s);
   // The stand stops itself at a soft limit even when nobody talks to it.
   void tick(double t_s) { world_.force_at(t_s); }
+  std::uint64_t stops_received() const { return stops_received_; }  // 's' commands, ignored ones included
+  std::uint64_t stops_ignored() const { return stops_ignored_; }
 
  private:
   void execute(const StandCommand& c, double t_s);
 
   World& world_;
-  const FaultSettings& faults_;
+  FaultSettings& faults_;  // ignore_stops counts down here
   PtyPort port_;
   StandParser parser_;
+  std::uint64_t stops_received_ = 0, stops_ignored_ = 0;
 };
 
 }  // namespace rig::emulate

@@ -15,7 +15,7 @@ std::string_view control_help() {
   return "commands: garbage RATE | truncate RATE | drop RATE | burst N | overload on|off | "
          "silence on|off | stand-mute on|off | unplug indicator|stand | replug indicator|stand | "
          "set KEY VALUE (surface-mm compressive-n ref-depth-mm exponent rate-exponent unload-mm adhesive-n "
-         "adhesion-rise-mm noise-steps) | specimen TEXTURE WATER (e.g. specimen \"sandy loam\" 15) | status | help";
+         "adhesion-rise-mm noise-steps) | specimen TEXTURE WATER (e.g. specimen \"sandy loam\" 15) | move up|down|stop | ignore-stops N | status | help";
 }
 
 bool set_soil_parameter(SoilLawParams& p, std::string_view key, double value) {
@@ -118,6 +118,18 @@ std::variant<ControlRequest, std::string> parse_control_line(std::string_view li
     SoilLawParams probe;
     if (r.key != "noise-steps" && !set_soil_parameter(probe, r.key, r.number))
       return "set: unknown key '" + r.key + "'";
+    return r;
+  }
+  if (verb == "move") {
+    r.verb = ControlVerb::move;
+    if (!nargs(1) || (w[1] != "up" && w[1] != "down" && w[1] != "stop")) return std::string("move needs up, down or stop");
+    r.direction = w[1][0];
+    return r;
+  }
+  if (verb == "ignore-stops") {
+    r.verb = ControlVerb::ignore_stops;
+    if (!nargs(1) || !parse_number(w[1], r.number) || r.number < 0 || r.number > 1000 || r.number != std::floor(r.number))
+      return std::string("ignore-stops needs a count 0-1000");
     return r;
   }
   if ((verb == "status" || verb == "help") && nargs(0)) {

@@ -23,6 +23,7 @@ enum class errc {
   unknown_command,      // CI-600A answered '?' (command not understood / wrong mode)
   not_supported,        // e.g. zero/tare while the indicator streams (no command channel)
   bad_argument,         // value outside what the wire format can carry
+  port_busy,            // another process holds the port (flock), e.g. a second rigd
 };
 
 const std::error_category& daq_category() noexcept;

@@ -16,6 +16,9 @@
 //                                                 spaces: quoted (specimen "sandy loam" 15) or
 //                                                 not (specimen sandy loam 15: the last word is
 //                                                 the water content); case-insensitive.
+//   move up|down|stop                             the crosshead moves (or stops) as if its own
+//                                                 keypad was used: motion rigd did not command
+//   ignore-stops N                                the stand ignores the next N stop commands ('s')
 //   status                                        JSON line
 //   help                                          the list above, on one line
 #include <string>
@@ -29,13 +32,14 @@ namespace rig::emulate {
 enum class Port { indicator, stand };
 std::string_view to_string(Port p);
 
-enum class ControlVerb { garbage, truncate, drop, burst, overload, silence, stand_mute, unplug, replug, set, specimen, status, help };
+enum class ControlVerb { garbage, truncate, drop, burst, overload, silence, stand_mute, unplug, replug, set, specimen, move, ignore_stops, status, help };
 
 struct ControlRequest {
   ControlVerb verb = ControlVerb::status;
   double number = 0.0;  // rate, burst count, set value
   bool on = false;      // on|off verbs
   Port port = Port::indicator;
+  char direction = 's';  // move: 'u', 'd' or 's'
   std::string key;      // set KEY; specimen TEXTURE (Table 10's spelling; number = water %)
 };
 

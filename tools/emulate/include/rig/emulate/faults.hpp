@@ -17,6 +17,7 @@ struct FaultSettings {
   bool overload = false;       // frames say OL
   bool silence = false;        // the indicator sends nothing (and answers nothing)
   bool stand_mute = false;     // the stand ignores commands and answers nothing; keeps moving
+  int ignore_stops = 0;        // pending: the stand ignores this many more stop commands
   void validate() const;       // throws std::invalid_argument naming the key
 };
 
