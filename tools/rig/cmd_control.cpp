@@ -133,13 +133,14 @@ void add_status_command(CLI::App& app, rig::cli::GlobalOptions& g) {
 
 void add_abort_command(CLI::App& app, rig::cli::GlobalOptions& g) {
   static std::string abort_reason = "rig abort";
-  auto* abort = app.add_subcommand("abort", "Stop the stand and abort the running trial");
+  auto* abort = app.add_subcommand("abort", "Stop the stand and abort the running trial (with no trial: stop the stand)");
   abort->add_option("--reason", abort_reason, "reason stored with the trial");
   abort->callback([&g] {
     ControlClient c(rig::cli::resolve_socket_path(g));
     json r = c.request({{"cmd", "abort"}, {"reason", abort_reason}});
     if (!r.value("ok", false)) throw std::runtime_error(r.value("error", "abort refused"));
-    std::cout << "trial " << r.value("trial_id", 0) << " aborted\n";
+    if (r.contains("trial_id")) std::cout << "trial " << r.value("trial_id", 0) << " aborted\n";
+    else std::cout << "no trial running: stand told to stop\n";
   });
 }
 

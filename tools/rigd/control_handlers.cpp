@@ -25,7 +25,14 @@ std::string Daemon::handle(const Request& req, ControlSession&) {
 }
 
 std::string Daemon::abort_trial(const AbortRequest& a) {
-  if (!trial_) return refusal("no trial is running");
+  if (!trial_) {
+    // Nothing to abort, but the operator wants the crosshead stopped: stop it anyway.
+    if (!stand_->is_open()) return refusal("no trial is running and the stand is not connected: stop not sent");
+    if (auto st = stand_->stop_now(); !st) return refusal(st.error().message);
+    arm_stop_confirmation();
+    spdlog::warn("abort with no trial running ({}): stand told to stop", a.reason);
+    return json_line({{"ok", true}, {"aborted", false}, {"stopped", true}});
+  }
   const db::Id id = trial_->id;
   feed_runner([&a](daq::TrialRunner& r) { r.abort(a.reason, monotonic_ns_now()); });
   return json_line({{"ok", true}, {"trial_id", id}, {"aborted", true}});

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "notify.hpp"
+#include "rig/daq/errors.hpp"
 #include "rig/common/build_info.hpp"
 #include "rig/common/time.hpp"
 
@@ -24,29 +25,42 @@ constexpr auto kTick = std::chrono::milliseconds(10);  // timeout checks; well u
 
 Daemon::Daemon(Config cfg)
     : cfg_(std::move(cfg)),
-      signals_(io_, SIGINT, SIGTERM),
+      signals_(io_, SIGINT, SIGTERM, SIGHUP),
       reconnect_timer_(io_),
       tick_timer_(io_),
       watchdog_timer_(io_),
+      shutdown_timer_(io_),
       control_(io_, [this](const Request& r, ControlSession& s) { return handle(r, s); }) {}
 
 Daemon::~Daemon() = default;
 
+// Motion first: the lock (cheap, and it keeps a second rigd off this one's stand), then
+// the stand's port and its stop, and only then what can be slow (quick_check of a large
+// database) or fail (a corrupt database, a bad socket group): whatever fails after the stop,
+// a stand left moving by a crashed daemon has been told to stop.
 void Daemon::start_up() {
   spdlog::info("rigd {} ({}) config {}", common::version(), common::build_id(), cfg_.source);
-  open_storage();
+  lock_ = std::make_unique<InstanceLock>(cfg_.database, cfg_.socket);
   make_instruments();
+  stop_stand_first();
+  open_storage();
   control_.listen(cfg_.socket, cfg_.socket_mode, cfg_.socket_group);
-  signals_.async_wait([this](boost::system::error_code ec, int sig) {
-    if (!ec) on_signal(sig);
-  });
+  wait_signal();
   try_connect();
   if (auto wd = watchdog_interval()) schedule_watchdog(*wd / 2);
   notify("READY=1\nSTATUS=serving " + cfg_.socket);
   spdlog::info("ready: database {}, control socket {}", cfg_.database, cfg_.socket);
 }
 
-// The database first: a corrupt or newer database stops start-up with its own message.
+// An absent stand is retried by try_connect; one held by another process (a second rigd
+// on the same port) is a refusal: that stand is the other daemon's to stop, not ours.
+void Daemon::stop_stand_first() {
+  auto st = connect_stand();
+  if (!st && st.error().code == daq::errc::port_busy)
+    throw std::runtime_error("stand: " + st.error().message + ": is another rigd driving it? Stop that one first");
+}
+
+// A corrupt or newer database stops start-up with its own message.
 void Daemon::open_storage() {
   store_ = std::make_unique<db::Store>(db::Store::open(cfg_.database));
   store_->set_operator("rigd");
@@ -92,7 +106,18 @@ int Daemon::run() {
   return 0;
 }
 
+void Daemon::wait_signal() {
+  signals_.async_wait([this](boost::system::error_code ec, int sig) {
+    if (!ec) on_signal(sig);
+  });
+}
+
 void Daemon::on_signal(int sig) {
+  if (sig == SIGHUP) {
+    // No reload: a config change mid-trial would change the limits under a moving stand.
+    spdlog::warn("SIGHUP: reload not supported, ignored (restart rigd to apply a new config)");
+    return wait_signal();
+  }
   spdlog::info("signal {}: stopping", sig);
   stopping_ = true;
   if (trial_) {
@@ -113,6 +138,34 @@ void Daemon::on_signal(int sig) {
   watchdog_timer_.cancel();
   control_.close();
   indicator_->close();
+  confirm_rest_then_exit(monotonic_ns_now() + 1'000'000'000);
+}
+
+// The port is not closed on a stop that may have been lost on the line: rigd asks the stand
+// whether it moves (ESM303 'p': U/D/S) and repeats the stop until it answers S, for at most
+// 1 s (well inside the unit's TimeoutStopSec).
+void Daemon::confirm_rest_then_exit(std::int64_t deadline_ns) {
+  if (!stand_->is_open()) return finish_shutdown();
+  stand_->request_status([this, deadline_ns](common::Result<daq::StandState> st) {
+    if (st && st->motion == daq::StandState::Motion::stopped) {
+      spdlog::info("stand: at rest");
+      return finish_shutdown();
+    }
+    if (monotonic_ns_now() >= deadline_ns) {
+      spdlog::error("stand: not confirmed at rest within 1 s of the stop ({}): closing it anyway",
+                    st ? "it reports motion" : st.error().message);
+      return finish_shutdown();
+    }
+    if (st) spdlog::warn("stand: still moving after the stop: stop sent again");
+    if (!stand_->is_open()) return finish_shutdown();
+    if (auto s = stand_->stop_now(); !s) spdlog::error("stand: stop failed: {}", s.error().message);
+    shutdown_timer_.expires_after(std::chrono::milliseconds(20));
+    shutdown_timer_.async_wait([this, deadline_ns](boost::system::error_code) { confirm_rest_then_exit(deadline_ns); });
+  });
+}
+
+void Daemon::finish_shutdown() {
+  shutdown_timer_.cancel();
   stand_->close();
   io_.stop();
 }

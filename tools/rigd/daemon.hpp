@@ -1,12 +1,17 @@
 #pragma once
 // rigd: one Boost.Asio event loop that owns the instruments, the trial runner, the
 // control socket and the database writer (the one place where daq meets db).
-// Start-up (exceptions on failure): open the database (refusing corrupt/newer ones),
-// mark trials left running by a crash as aborted ("daemon restart"), start the writer,
-// serve the control socket, READY=1. Instruments may be absent: they are retried every
-// reconnect interval and `rig status` says which is connected; a trial starts only when
-// both have answered. On SIGTERM/SIGINT: abort the trial (motion stopped first), commit
-// durably, STOPPING=1, and run() returns.
+// Start-up (exceptions on failure), motion first: take the database's instance lock (one
+// rigd per database), open the stand's port (exclusively: one rigd per port) and send it
+// the stop (a stand left moving by a crashed daemon stops before any slow or failing step),
+// then open the database (refusing corrupt/newer ones), mark trials left running by a crash
+// as aborted ("daemon restart"), start the writer, serve the control socket, READY=1.
+// Instruments may be absent: they are retried every reconnect interval and `rig status`
+// says which is connected; a trial starts only when both have answered. Motion rigd did
+// not command while no trial runs is stopped and watched until at rest. On SIGTERM/SIGINT:
+// abort the trial (motion stopped first), commit durably, STOPPING=1, confirm the stand at
+// rest (status query, stop repeated, at most 1 s), and run() returns. SIGHUP is logged and
+// ignored (no reload: restart rigd to apply a new config).
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
 #include <deque>
@@ -17,6 +22,7 @@
 
 #include "config.hpp"
 #include "control_server.hpp"
+#include "instance_lock.hpp"
 #include "rig/daq/indicator.hpp"
 #include "rig/daq/stand.hpp"
 #include "rig/daq/trial_runner.hpp"
@@ -45,7 +51,11 @@ class Daemon {
   void start_up();
   void open_storage();
   void make_instruments();
+  void stop_stand_first();
+  void wait_signal();
   void on_signal(int sig);
+  void confirm_rest_then_exit(std::int64_t deadline_ns);
+  void finish_shutdown();
   void schedule_reconnect();
   void schedule_tick();
   void schedule_watchdog(std::chrono::microseconds half);
@@ -53,7 +63,7 @@ class Daemon {
   // The instruments (instruments.cpp).
   void try_connect();
   void connect_indicator();
-  void connect_stand();
+  common::Status connect_stand();
   void on_force(const common::ForceSample& s);
   void on_position(const common::PositionSample& p);
   void on_indicator_fault(const common::Error& e);
@@ -61,6 +71,7 @@ class Daemon {
   void on_storage_error(const db::WriteError& e);
   void arm_stop_confirmation();
   void confirm_stopped(const common::PositionSample& p);
+  void watch_idle_motion(const common::PositionSample& p);
   double frame_rate_hz() const;
 
   // The trial's lifecycle (trial.cpp).
@@ -81,9 +92,10 @@ class Daemon {
   std::string inject(const InjectRequest& in);
 
   Config cfg_;
+  std::unique_ptr<InstanceLock> lock_;  // held from start-up to exit
   boost::asio::io_context io_;
   boost::asio::signal_set signals_;
-  boost::asio::steady_timer reconnect_timer_, tick_timer_, watchdog_timer_;
+  boost::asio::steady_timer reconnect_timer_, tick_timer_, watchdog_timer_, shutdown_timer_;
   std::unique_ptr<db::Store> store_;
   std::unique_ptr<db::SampleWriter> writer_;
   std::unique_ptr<daq::Indicator> indicator_;
@@ -105,8 +117,11 @@ class Daemon {
     double compressive_n = 0, adhesive_n = 0;
   };
   std::optional<LastTrial> last_trial_;
-  // Stop confirmation after a trial (instruments.cpp, arm_stop_confirmation).
+  // Stop confirmation after a trial or any motion seen with no trial (instruments.cpp,
+  // arm_stop_confirmation, watch_idle_motion).
   bool confirm_stop_ = false, confirm_have_ref_ = false;
+  bool idle_have_ref_ = false;
+  double idle_ref_mm_ = 0.0;
   double confirm_ref_mm_ = 0.0;
   std::int64_t confirm_ref_ns_ = 0, confirm_last_stop_ns_ = 0;
   int confirm_resends_ = 0;

@@ -36,7 +36,7 @@ void Daemon::connect_indicator() {
   }
 }
 
-void Daemon::connect_stand() {
+common::Status Daemon::connect_stand() {
   auto st = stand_->open();
   if (st) {
     stand_connected_ = true;
@@ -50,6 +50,7 @@ void Daemon::connect_stand() {
     stand_error_ = st.error().message;
     spdlog::warn("stand: {}", stand_error_);
   }
+  return st;
 }
 
 double Daemon::frame_rate_hz() const {
@@ -95,8 +96,10 @@ void Daemon::on_position(const common::PositionSample& p) {
   last_position_mono_ns_ = p.mono_ns;
   if (!trial_) {
     if (confirm_stop_) confirm_stopped(p);
+    else watch_idle_motion(p);
     return;
   }
+  idle_have_ref_ = false;
   feed_runner([this, &p](daq::TrialRunner& r) {
     r.on_position(p);
     writer_->enqueue(trial_->id, p, p.mono_ns);
@@ -104,15 +107,32 @@ void Daemon::on_position(const common::PositionSample& p) {
   });
 }
 
-// After a trial ends (and when the stand connects) rigd watches the travel until the
-// crosshead has been at rest for kRestNs, and repeats the stop while it still moves. A
-// stop sent while the stand did not listen (a mute stand, a cable that came back) is
-// otherwise lost and the cone keeps driving into the specimen (tests/reliability,
-// SerialChaos "mute stand"). One display digit (0.01 mm) of change counts as motion.
+// After a trial ends, when the stand connects, after `rig abort` and whenever the stand
+// moves with no trial running (watch_idle_motion: its own keypad, a stop that was lost),
+// rigd watches the travel until the crosshead has been at rest for kRestNs, and repeats the
+// stop while it still moves. A stop sent while the stand did not listen (a mute stand, a
+// cable that came back) is otherwise lost and the cone keeps driving into the specimen
+// (tests/reliability, SerialChaos "mute stand"). One display digit (0.01 mm) of change
+// counts as motion.
 void Daemon::arm_stop_confirmation() {
   confirm_stop_ = true;
   confirm_have_ref_ = false;
   confirm_resends_ = 0;
+  idle_have_ref_ = false;
+}
+
+// No trial, no watch armed: the crosshead should not move at all. Travel that changes by a
+// display digit between two polls is motion nobody here commanded: stop it and watch it.
+void Daemon::watch_idle_motion(const common::PositionSample& p) {
+  constexpr double kMovedMm = 0.01;
+  if (idle_have_ref_ && std::abs(p.travel_mm - idle_ref_mm_) >= kMovedMm) {
+    spdlog::warn("stand: moving ({:.2f} -> {:.2f} mm) with no trial running: stopping it", idle_ref_mm_, p.travel_mm);
+    if (auto st = stand_->stop_now(); !st) spdlog::error("stand: stop failed: {}", st.error().message);
+    arm_stop_confirmation();
+    return;
+  }
+  idle_have_ref_ = true;
+  idle_ref_mm_ = p.travel_mm;
 }
 
 void Daemon::confirm_stopped(const common::PositionSample& p) {

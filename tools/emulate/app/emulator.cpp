@@ -111,6 +111,10 @@ Emulator::Round Emulator::poll_once(std::vector<pollfd>& fds) {
   std::size_t i = 1;
   if (ind_in && (fds[i++].revents & POLLIN)) indicator_.on_input(t_in);
   if (stand_in && (fds[i++].revents & POLLIN)) stand_.on_input(t_in);
+  // What a writer sent just before it closed the slave is still on the wire (a real
+  // stand gets the bytes whether or not the PC keeps the port open): a stop written by a
+  // rigd that exits at once must reach the emulated stand too.
+  if (!stand_in) stand_.on_input(t_in);
   control_->handle(std::vector<pollfd>(fds.begin() + static_cast<std::ptrdiff_t>(control_first), fds.end()));
   return Round::go_on;
 }
