@@ -150,7 +150,7 @@ TEST_F(ControlAccess, MalformedAndOversizedMessagesAreRefusedAndTheDaemonServesO
 }
 
 TEST_F(ControlAccess, SocketModeDecidesWhoMayConnect) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root to fork a client of another uid";
+  if (geteuid() != 0) RIG_SKIP_OR_FAIL() << "needs root to fork a client of another uid";
   // The test directory is 0700 from mkdtemp: open it up so the socket's own mode decides.
   std::filesystem::permissions(dir_.path(), std::filesystem::perms(0755));
   start_emulator(kEmulator);
@@ -169,7 +169,7 @@ TEST_F(ControlAccess, SocketModeDecidesWhoMayConnect) {
 }
 
 TEST_F(ControlAccess, OwnerOnlySocketRefusesTheGroupToo) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root to fork a client of another uid";
+  if (geteuid() != 0) RIG_SKIP_OR_FAIL() << "needs root to fork a client of another uid";
   std::filesystem::permissions(dir_.path(), std::filesystem::perms(0755));
   start_emulator(kEmulator);
   // [control] is written by the fixture; a second table would be a TOML error, so give

@@ -38,7 +38,7 @@ constexpr double kWindowLimitMs = 2000.0;
 constexpr double kWindowGoalShare = 0.95;
 }  // namespace
 
-class CrashLoop : public RigTest {
+class CrashLoop : public ReliabilityTest {
  protected:
   // The stand has stopped (what rigd tells it on start-up); polls up to 2 s.
   bool stand_stopped() {
@@ -62,6 +62,8 @@ class CrashLoop : public RigTest {
 
 TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
   const int kills = env_int("RIG_CRASH_KILLS", 50);
+  // A loop of no kills would pass without testing anything.
+  ASSERT_GT(kills, 0) << "RIG_CRASH_KILLS must be at least 1";
   const unsigned seed = static_cast<unsigned>(env_int("RIG_CRASH_SEED", 20261212));
   std::mt19937 rng(seed);
   // Trial length with short_method(): ~0.6 s approach, 0.7 s in, 1.2+ s out, return.
@@ -81,19 +83,7 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
   std::vector<double> window_ms, p99s_ms;
   std::map<std::string, int> phase_at_kill, aborted_before_kill;
   for (int k = 0; k < kills && !HasFatalFailure(); ++k) {
-    // The crosshead walks down over the loop (a killed trial is left where it was): put
-    // the soil surface 3 mm below it each time. Near the stand's limit, start over with
-    // a fresh emulator (only for long runs; rigd finds the new ports on its own).
-    double travel = emu_status().value("absolute_travel_mm", 0.0);
-    if (travel < -900.0) {
-      stop_daemon(SIGTERM);
-      emu_.reset();
-      start_emulator(kEmulator);
-      start_daemon(kDaemon);
-      wait_connected();
-      travel = emu_status().value("absolute_travel_mm", 0.0);
-    }
-    ASSERT_EQ(emu("set surface-mm " + std::to_string(travel - 3.0)), "ok");
+    place_soil_below_crosshead();
     json r = start_when_ready(spec, "rel-short");
     ASSERT_TRUE(r.value("ok", false)) << "kill " << k << ": start refused: " << r.dump();
     const std::int64_t id = r.value("trial_id", 0L);
@@ -193,6 +183,7 @@ TEST_F(CrashLoop, SigkillAtRandomMomentsOfATrialLosesNothingCommitted) {
   RecordProperty("window_median_ms", static_cast<int>(median));
   RecordProperty("window_max_ms", static_cast<int>(max));
   EXPECT_EQ(lost_committed, 0);
+  EXPECT_GT(aborted_on_restart, 0) << "no kill interrupted a running trial: nothing was tested";
   const auto within = std::count_if(window_ms.begin(), window_ms.end(), [](double w) { return w <= kWindowGoalMs; });
   std::printf("crash loop: %lld of %zu windows within the goal\n", static_cast<long long>(within), window_ms.size());
   EXPECT_GE(within, static_cast<long long>(kWindowGoalShare * static_cast<double>(window_ms.size())));

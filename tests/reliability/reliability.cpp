@@ -1,5 +1,6 @@
 #include "reliability.hpp"
 
+#include <csignal>
 #include <cstdlib>
 #include <ctime>
 
@@ -17,6 +18,20 @@ common::TestMethod short_method() {
   m.return_speed_mm_min = 600.0;
   m.return_height_mm = 2.0;
   return m;
+}
+
+double ReliabilityTest::place_soil_below_crosshead() {
+  double travel = emu_status().value("absolute_travel_mm", 0.0);
+  if (travel - kTrialDepthMm < kSoftLowerMm + 2.0) {
+    stop_daemon(SIGTERM);
+    emu_.reset();
+    start_emulator(kEmulator);
+    start_daemon(kDaemon);
+    wait_connected();
+    travel = emu_status().value("absolute_travel_mm", 0.0);
+  }
+  EXPECT_EQ(emu("set surface-mm " + std::to_string(travel - kSurfaceBelowStartMm)), "ok");
+  return travel;
 }
 
 Counts read_counts(const std::string& db_path, std::int64_t trial_id) {

@@ -37,7 +37,7 @@ const Fault kFaults[] = {
 };
 }  // namespace
 
-class SerialChaos : public RigTest {};
+class SerialChaos : public ReliabilityTest {};
 
 TEST_F(SerialChaos, RandomFaultsAtRandomMoments) {
   const int trials = env_int("RIG_CHAOS_TRIALS", 12);
@@ -56,7 +56,7 @@ TEST_F(SerialChaos, RandomFaultsAtRandomMoments) {
     // Every kind once before any repeats, then at random.
     const Fault& f = kFaults[t < static_cast<int>(std::size(kFaults)) ? static_cast<std::size_t>(t) : pick(rng)];
     const int at_ms = moment_ms(rng);
-    ASSERT_EQ(emu("set surface-mm " + std::to_string(emu_status().value("absolute_travel_mm", 0.0) - 3.0)), "ok");
+    place_soil_below_crosshead();
     bool done = false;
     std::thread injector;
     json fin = start_and_follow(spec, "rel-short", [&](const json& ev) {
@@ -73,13 +73,11 @@ TEST_F(SerialChaos, RandomFaultsAtRandomMoments) {
     const std::string outcome = fin.value("status", "");
     const std::string reason = fin.value("reason", "");
     if (f.reason) {
-      // A dangerous fault may also land after the trial ended (a short trial, a late moment).
-      if (outcome == "aborted") {
-        ++aborted[f.kind];
-        EXPECT_NE(reason.find(f.reason), std::string::npos) << f.kind << ": " << reason;
-      } else {
-        ++completed[f.kind];
-      }
+      // The moment (at most 1.5 s after the approach began) lies inside the ~3 s trial: a
+      // dangerous fault that lets the trial complete is a safety failure, not luck.
+      EXPECT_EQ(outcome, "aborted") << f.kind << " injected " << at_ms << " ms into the approach: " << fin.dump();
+      EXPECT_NE(reason.find(f.reason), std::string::npos) << f.kind << ": " << reason;
+      ++(outcome == "aborted" ? aborted : completed)[f.kind];
     } else {
       EXPECT_EQ(outcome, "completed") << f.kind << ": " << fin.dump();
       ++(outcome == "completed" ? completed : aborted)[f.kind];

@@ -146,10 +146,9 @@ TEST_F(StorageFault, DiskFullMidTrial) {
   const fs::path mnt = dir_ / "small";
   fs::create_directories(mnt);
   if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=3m,mode=0755") != 0) {
-    // No CAP_SYS_ADMIN here: the same fault through SQLite's page limit instead.
-    std::printf("disk full: cannot mount a tmpfs (%s): PRAGMA max_page_count instead\n", std::strerror(errno));
-    run([&] { inject("full"); }, [&] { inject("clear"); }, "full");
-    return;
+    // No CAP_SYS_ADMIN here. The page limit (PageLimitReachedMidTrial) is a different
+    // fault (SQLite's own SQLITE_FULL, no ENOSPC from the filesystem): no stand-in.
+    RIG_SKIP_OR_FAIL() << "disk full needs CAP_SYS_ADMIN to mount a tmpfs: " << std::strerror(errno);
   }
   mount_ = mnt.string();
   db_path_ = (mnt / "soilrig.db").string();

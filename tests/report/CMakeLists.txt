@@ -13,4 +13,11 @@ if(XMLLINT)
   add_test(NAME report_svg_xmllint_parse COMMAND ${XMLLINT} --noout ${CMAKE_CURRENT_BINARY_DIR}/xmllint_check.svg)
   set_tests_properties(report_svg_xmllint PROPERTIES LABELS unit FIXTURES_SETUP svgfile)
   set_tests_properties(report_svg_xmllint_parse PROPERTIES LABELS unit FIXTURES_REQUIRED svgfile)
+else()
+  # No xmllint (libxml2-utils, installed by tools/scripts/install-deps.sh): the check is
+  # skipped on a developer's machine and fails under RIG_REQUIRE_ALL=1 (CI), so it cannot
+  # pass there without running.
+  add_test(NAME report_svg_xmllint_parse
+           COMMAND sh -c "echo 'xmllint (libxml2-utils) not found at configure time'; [ \"$RIG_REQUIRE_ALL\" != 1 ] || exit 1; exit 77")
+  set_tests_properties(report_svg_xmllint_parse PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()

@@ -4,7 +4,8 @@
 # each for $RIG_FUZZ_SECONDS s (default 30) from its seed corpus (tests/fuzz/corpus/<t>)
 # and its regressions (tests/fuzz/regressions/<t>). New corpus entries stay in the build
 # tree; a crash is written to build-fuzz/artifacts/<t>/ and fails the script: copy it to
-# tests/fuzz/regressions/<t>/<what-it-found> with the fix. Prints one line per target
+# tests/fuzz/regressions/<t>/<what-it-found> with the fix. A missing or empty seed corpus
+# fails the target too. Prints one line per target
 # (executions, corpus size, coverage) and a total. Targets: all, or the ones named.
 #   RIG_FUZZ_SECONDS=600 tools/scripts/fuzz-smoke.sh fuzz_rigd_config
 set -euo pipefail
@@ -23,6 +24,13 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 total=0
 failed=()
 for t in "${TARGETS[@]}"; do
+  # libFuzzer starts from nothing when a corpus directory is missing and still "passes":
+  # a missing or empty seed corpus is a failure.
+  if [[ -z "$(ls -A "tests/fuzz/corpus/$t" 2>/dev/null)" ]]; then
+    failed+=("$t")
+    echo "fuzz-smoke: $t FAILED: no seed corpus in tests/fuzz/corpus/$t"
+    continue
+  fi
   work="$BUILD_DIR/tests/fuzz/corpus/$t"
   art="$BUILD_DIR/artifacts/$t"
   rm -rf "$art"

@@ -11,6 +11,7 @@ PACKAGES=(
   libeigen3-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsystemd-dev systemd  # sd_notify; systemd-analyze verify in the tests
+  libxml2-utils           # xmllint: the SVG well-formedness test
   clang libclang-rt-14-dev  # libFuzzer targets and sanitizer runtimes
 )
 
