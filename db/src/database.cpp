@@ -6,10 +6,23 @@
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "migrations.hpp"
 
+// Besides the refusals of database.hpp: a read_write open by a user who may not write the
+// file, its -wal/-shm or their directory, and a read_only open that may not read, are
+// refused as "read-only: ... (permission ...)" (Kind::io), never reported as corrupt.
+// Only the owner writes: a read_write open clears the group's and others' write bits on
+// the file, -wal and -shm (0640 under rigd's UMask=0007: the group reads) and turns on
+// persistent WAL, so the -wal/-shm stay after the last writer closes and the group's
+// read-only opens keep working while rigd is stopped (README, "Who may write the database").
 namespace rig::db {
 
 namespace {
@@ -25,6 +38,20 @@ constexpr int kBusyTimeoutMs = 5000;
                           "created in its place)");
 }
 
+// SQLite reports a file this user may not write (or whose -wal/-shm it may not create)
+// as SQLITE_READONLY or SQLITE_CANTOPEN: a permission, never corruption.
+bool permission_error(const SQLite::Exception& e) {
+  const int primary = e.getErrorCode() & 0xff;
+  return primary == SQLITE_READONLY || primary == SQLITE_CANTOPEN || primary == SQLITE_PERM;
+}
+
+[[noreturn]] void not_readable(const std::string& path, const std::string& why) {
+  throw DatabaseError(DatabaseError::Kind::io,
+                      "read-only: cannot read database " + path + " as this user (permission: " + why +
+                          "): a reader needs its -wal and -shm files, which only the owner creates "
+                          "(rigd keeps them); start rigd, or run the command as the database's owner");
+}
+
 void check_integrity(SQLite::Database& db, const std::string& path) {
   try {
     SQLite::Statement q(db, "PRAGMA quick_check");
@@ -37,6 +64,7 @@ void check_integrity(SQLite::Database& db, const std::string& path) {
     }
     if (problems > 0) corrupt(path, "quick_check: " + first);
   } catch (const SQLite::Exception& e) {
+    if (permission_error(e)) not_readable(path, e.what());
     corrupt(path, e.what());
   }
 }
@@ -91,6 +119,43 @@ void prepare_path(const std::string& path, bool ro) {
   }
 }
 
+bool writable(const std::string& p) { return ::faccessat(AT_FDCWD, p.c_str(), W_OK, AT_EACCESS) == 0; }
+bool exists(const std::string& p) { return ::faccessat(AT_FDCWD, p.c_str(), F_OK, AT_EACCESS) == 0; }
+
+// A writer that may not write is told so before SQLite opens the file: SQLite falls back
+// to a read-only descriptor on its own, and its first write then fails with "attempt to
+// write a readonly database", which reads like a broken file. The database, its -wal and
+// -shm (when they exist) and, to create those, the directory must be writable.
+void check_writable(const std::string& path) {
+  if (!exists(path)) return;  // a new file: prepare_path and SQLite report the directory
+  const std::string dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
+  for (const std::string& f : {path, path + "-wal", path + "-shm"}) {
+    const bool ok = exists(f) ? writable(f) : writable(dir);
+    if (ok) continue;
+    const bool rofs = errno == EROFS;
+    throw DatabaseError(DatabaseError::Kind::io,
+                        "read-only: database " + path + " is not writable by this user (" +
+                            (rofs ? std::string("read-only filesystem") : "permission: " + (exists(f) ? f : dir)) +
+                            "): only the database's owner (rigd's user) adds to it; read it with the read-only "
+                            "commands, or run this one as the owner (README, \"Who may write the database\")");
+  }
+}
+
+// Only the owner writes the database: group and others lose their write bits (and any
+// others' bits) on the file, -wal and -shm, whatever the umask or an earlier copy left.
+// SQLite gives a new -wal/-shm the database file's mode (os_unix.c, findCreateFileMode).
+void restrict_modes(const std::string& path) {
+  for (const std::string& f : {path, path + "-wal", path + "-shm"}) {
+    struct stat st {};
+    if (::stat(f.c_str(), &st) != 0) continue;
+    const mode_t want = st.st_mode & 0640;
+    if ((st.st_mode & 07777) == want) continue;
+    if (::chmod(f.c_str(), want) != 0)
+      spdlog::warn("database {}: cannot make {} mode {:04o} (only the owner writes): {}", path, f, want,
+                   std::strerror(errno));
+  }
+}
+
 // Refuses another application's SQLite file and a schema newer than this build; returns
 // the file's schema version.
 int check_identity(SQLite::Database& db, const std::string& path) {
@@ -100,6 +165,7 @@ int check_identity(SQLite::Database& db, const std::string& path) {
     version = pragma_int(db, "user_version");
     objects = db.execAndGet("SELECT count(*) FROM sqlite_schema").getInt();
   } catch (const SQLite::Exception& e) {
+    if (permission_error(e)) not_readable(path, e.what());
     corrupt(path, e.what());
   }
   if ((app_id != 0 && app_id != kApplicationId) || (app_id == 0 && version == 0 && objects > 0))
@@ -139,12 +205,25 @@ void prepare_for_writing(SQLite::Database& db, const std::string& path, int vers
 Database Database::open(const std::string& path, OpenMode mode) {
   const bool ro = mode == OpenMode::read_only;
   prepare_path(path, ro);
+  if (!ro) check_writable(path);
   std::unique_ptr<SQLite::Database> db;
   try {
     db = std::make_unique<SQLite::Database>(
         path, ro ? SQLite::OPEN_READONLY : (SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE), kBusyTimeoutMs);
   } catch (const SQLite::Exception& e) {
+    if (ro && ::faccessat(AT_FDCWD, path.c_str(), R_OK, AT_EACCESS) != 0)
+      throw DatabaseError(DatabaseError::Kind::io,
+                          "read-only: cannot read database " + path + " as this user (permission): readers are "
+                          "the owner and its group (soilrig under systemd)");
     throw DatabaseError(DatabaseError::Kind::io, "cannot open database " + path + ": " + e.what());
+  }
+  // Persistent WAL (SQLITE_FCNTL_PERSIST_WAL): the last writer to close leaves the -wal
+  // and -shm in place (checkpointed) instead of deleting them, so a reader of the group,
+  // who may not create files in the directory, can still read once rigd has stopped
+  // (SQLite documentation, "Write-Ahead Logging", read-only databases).
+  if (!ro) {
+    int persist = 1;
+    sqlite3_file_control(db->getHandle(), "main", SQLITE_FCNTL_PERSIST_WAL, &persist);
   }
   // quick_check reads every page (about 1 s per 100 MB): done where it matters, when a
   // writer (the daemon, a command that adds data) opens the file. Read-only openers only
@@ -162,6 +241,7 @@ Database Database::open(const std::string& path, OpenMode mode) {
     return Database(std::move(db), path, mode);
   }
   prepare_for_writing(*db, path, version);
+  restrict_modes(path);
   return Database(std::move(db), path, mode);
 }
 

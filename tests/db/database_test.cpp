@@ -150,6 +150,22 @@ TEST_F(DatabaseTest, ReadOnlyModeNeverCreatesAndRefusesWrites) {
   EXPECT_THROW(ro.sql().exec("INSERT INTO audit_log (wall_ns, at, action) VALUES (1, 'x', 'y')"), SQLite::Exception);
 }
 
+TEST_F(DatabaseTest, WriterKeepsTheFilesOwnerWritableOnlyAndTheWalAfterClosing) {
+  const std::string p = path("modes.db");
+  { auto rw = Database::open(p); }
+  for (const auto& f : {p, p + "-wal", p + "-shm"}) {
+    ASSERT_TRUE(std::filesystem::exists(f)) << f << ": persistent WAL keeps it for the group's readers";
+    const auto perms = std::filesystem::status(f).permissions();
+    using P = std::filesystem::perms;
+    EXPECT_EQ(perms & (P::group_write | P::others_all), P::none) << f;
+    EXPECT_NE(perms & P::owner_write, P::none) << f;
+  }
+  // Opened again, written and closed: still there, still readable read-only.
+  { Database::open(p).sql().exec("INSERT INTO audit_log (wall_ns, at, action) VALUES (1, 'x', 'y')"); }
+  EXPECT_TRUE(std::filesystem::exists(p + "-wal"));
+  EXPECT_EQ(Database::open(p, OpenMode::read_only).sql().execAndGet("SELECT count(*) FROM audit_log WHERE action = 'y'").getInt(), 1);
+}
+
 TEST_F(DatabaseTest, ReadOnlyModeRefusesOlderSchemaWithAdvice) {
   const std::string p = path("older.db");
   {
