@@ -188,6 +188,11 @@ void prepare_for_writing(SQLite::Database& db, const std::string& path, int vers
     const std::string jm = db.execAndGet("PRAGMA journal_mode = WAL").getString();
     if (jm != "wal") spdlog::warn("database {}: journal_mode is '{}', not WAL", path, jm);
     db.exec("PRAGMA synchronous = NORMAL");
+    // With the persistent WAL (open() below) the last writer's close truncates the
+    // checkpointed -wal to 0 bytes instead of leaving its frames: frames left behind would
+    // be replayed over the main file by the next opener, stale if the file was written in
+    // another journal mode meanwhile (SQLite documentation, PRAGMA journal_size_limit).
+    db.exec("PRAGMA journal_size_limit = 0");
     db.exec("PRAGMA foreign_keys = ON");
     migrate(db, version);
   } catch (const SQLite::Exception& e) {
