@@ -167,6 +167,10 @@ Database Database::open(const std::string& path, OpenMode mode) {
 
 int Database::schema_version() { return pragma_int(*db_, "user_version"); }
 
-void Database::checkpoint_full() { db_->exec("PRAGMA wal_checkpoint(FULL)"); }
+bool Database::checkpoint_full() {
+  // One row: busy (1 if it could not complete), WAL frames, frames checkpointed.
+  SQLite::Statement q(*db_, "PRAGMA wal_checkpoint(FULL)");
+  return q.executeStep() && q.getColumn(0).getInt() == 0;
+}
 
 }  // namespace rig::db

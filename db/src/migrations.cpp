@@ -219,10 +219,19 @@ CREATE TABLE sim_curve_points (
 ) WITHOUT ROWID;
 )SQL";
 
+// v3: who asked, as the kernel says (the process's uid, or a control client's peer uid);
+// the operator column stays what the client typed. NULL uid: a row from before v3.
+constexpr std::string_view kV3 = R"SQL(
+ALTER TABLE trials ADD COLUMN caller_uid INTEGER;
+ALTER TABLE trials ADD COLUMN caller_user TEXT NOT NULL DEFAULT '';
+ALTER TABLE audit_log ADD COLUMN caller_uid INTEGER;
+ALTER TABLE audit_log ADD COLUMN caller_user TEXT NOT NULL DEFAULT '';
+)SQL";
+
 }  // namespace
 
 const std::vector<std::string_view>& migrations() {
-  static const std::vector<std::string_view> m = {kV1, kV2};
+  static const std::vector<std::string_view> m = {kV1, kV2, kV3};
   return m;
 }
 

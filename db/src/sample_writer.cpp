@@ -6,11 +6,12 @@
 #include <SQLiteCpp/Transaction.h>
 #include <spdlog/spdlog.h>
 
-#include <fstream>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "rig/common/time.hpp"
+#include "rig/db/recovery.hpp"
 #include "rig/db/store.hpp"
 #include "sample_sql.hpp"
 #include "store_util.hpp"
@@ -66,44 +67,55 @@ SampleWriter::~SampleWriter() {
   const std::size_t left = pending();
   if (left > 0) {
     if (!opt_.recovery_path.empty()) {
-      try {
-        dump_pending(opt_.recovery_path);
-        spdlog::error("sample writer: {} records could not be committed; written to {}", left, opt_.recovery_path);
-      } catch (const std::exception& e) {
-        spdlog::error("sample writer: {} records could not be committed and not dumped: {}", left, e.what());
-      }
+      const auto d = dump_pending(opt_.recovery_path);
+      if (d.ok()) spdlog::error("sample writer: {} records could not be committed; written to {}", left, opt_.recovery_path);
+      else spdlog::error("sample writer: {} records could not be committed and not dumped: {}", left, d.error);
     } else {
       spdlog::error("sample writer: {} records could not be committed and are lost (no recovery_path)", left);
     }
   }
 }
 
+namespace {
+// Stamps when the queue goes from empty to not empty (uncommitted_for_ns).
+template <class Batch>
+void mark_pending_since(const Batch& pending, std::size_t inflight, std::int64_t& since) {
+  if (pending.empty() && inflight == 0) since = common::monotonic_ns_now();
+}
+}  // namespace
+
 void SampleWriter::enqueue(Id trial, const common::ForceSample& s, std::int64_t arrival_mono_ns) {
   std::lock_guard lk(queue_mutex_);
+  mark_pending_since(pending_, inflight_size_.load(), pending_since_mono_ns_);
   pending_.force.push_back({trial, s, arrival_mono_ns ? arrival_mono_ns : s.mono_ns});
 }
 
 void SampleWriter::enqueue(Id trial, const common::PositionSample& s, std::int64_t arrival_mono_ns) {
   std::lock_guard lk(queue_mutex_);
+  mark_pending_since(pending_, inflight_size_.load(), pending_since_mono_ns_);
   pending_.position.push_back({trial, s, arrival_mono_ns ? arrival_mono_ns : s.mono_ns});
 }
 
 void SampleWriter::enqueue(Id trial, const common::PhaseEvent& e) {
   std::lock_guard lk(queue_mutex_);
+  mark_pending_since(pending_, inflight_size_.load(), pending_since_mono_ns_);
   pending_.phase.push_back({trial, e});
 }
 
 void SampleWriter::enqueue_contact(Id trial, double contact_travel_mm, std::int64_t t0_mono_ns) {
   std::lock_guard lk(queue_mutex_);
+  mark_pending_since(pending_, inflight_size_.load(), pending_since_mono_ns_);
   pending_.contact.push_back({trial, contact_travel_mm, t0_mono_ns});
 }
 
 void SampleWriter::finish_trial(Id trial, TrialStatus status, std::string reason, std::int64_t ended_wall_ns,
-                                std::string operator_name) {
+                                std::string operator_name, std::optional<Caller> caller) {
   if (status == TrialStatus::running) throw std::invalid_argument("finish_trial: status must be completed or aborted");
   if (ended_wall_ns == 0) ended_wall_ns = common::unix_ns_now();  // when it ended, not when it got written
   std::lock_guard lk(queue_mutex_);
-  pending_.finish.push_back({trial, status, std::move(reason), ended_wall_ns, std::move(operator_name)});
+  mark_pending_since(pending_, inflight_size_.load(), pending_since_mono_ns_);
+  pending_.finish.push_back({trial, status, std::move(reason), ended_wall_ns, std::move(operator_name),
+                             caller ? std::move(*caller) : this_process_caller()});
 }
 
 bool SampleWriter::flush_durable(std::chrono::milliseconds timeout) {
@@ -152,39 +164,68 @@ void SampleWriter::reset_latency() {
   latency_.reset();
 }
 
-std::size_t SampleWriter::dump_pending(const std::string& path) {
-  Batch copy;
-  {
-    std::lock_guard wl(write_mutex_);  // the in-flight batch is stable while we hold this
-    std::lock_guard lk(queue_mutex_);
-    copy = inflight_;
-    Batch newer = pending_;
-    copy.append(std::move(newer));
-  }
-  std::ofstream os(path, std::ios::app);
-  if (!os) throw std::runtime_error("cannot open recovery file " + path);
-  std::size_t n = 0;
-  auto line = [&](const nlohmann::json& j) {
-    os << j.dump() << '\n';
-    ++n;
+std::int64_t SampleWriter::uncommitted_for_ns(std::int64_t now_mono_ns) const {
+  std::lock_guard lk(queue_mutex_);
+  if (pending_.empty() && inflight_size_.load() == 0) return 0;
+  return now_mono_ns - std::max(last_commit_mono_ns_.load(), pending_since_mono_ns_);
+}
+
+// The records of b as recovery-file lines; the raw samples numbered the way write_batch
+// will number them (from the committed seqs, else from the database).
+std::vector<std::string> SampleWriter::recovery_lines(const Batch& b) {
+  auto f_seq = next_force_seq_;
+  auto p_seq = next_pos_seq_;
+  auto e_seq = next_phase_seq_;
+  auto seq = [&](std::map<Id, std::int64_t>& m, detail::RawTable t, Id trial) -> std::int64_t& {
+    auto it = m.find(trial);
+    if (it == m.end()) it = m.emplace(trial, detail::next_seq(db_->sql(), t, trial)).first;
+    return it->second;
   };
-  for (const auto& r : copy.force)
-    line({{"kind", "force"}, {"trial_id", r.trial}, {"mono_ns", r.s.mono_ns}, {"wall_ns", r.s.wall_ns},
-          {"force_n", r.s.force_n}, {"stable", r.s.stable}, {"overload", r.s.overload}, {"net", r.s.net}});
-  for (const auto& r : copy.position)
-    line({{"kind", "position"}, {"trial_id", r.trial}, {"mono_ns", r.s.mono_ns}, {"wall_ns", r.s.wall_ns},
-          {"travel_mm", r.s.travel_mm}});
-  for (const auto& r : copy.phase)
-    line({{"kind", "phase"}, {"trial_id", r.trial}, {"mono_ns", r.e.mono_ns},
-          {"phase", std::string(common::to_string(r.e.phase))}});
-  for (const auto& r : copy.contact)
+  std::vector<std::string> out;
+  out.reserve(b.size());
+  auto line = [&](const nlohmann::json& j) { out.push_back(j.dump()); };
+  for (const auto& r : b.force)
+    line({{"kind", "force"}, {"trial_id", r.trial}, {"seq", seq(f_seq, detail::RawTable::force, r.trial)++},
+          {"mono_ns", r.s.mono_ns}, {"wall_ns", r.s.wall_ns}, {"force_n", r.s.force_n}, {"stable", r.s.stable},
+          {"overload", r.s.overload}, {"net", r.s.net}});
+  for (const auto& r : b.position)
+    line({{"kind", "position"}, {"trial_id", r.trial}, {"seq", seq(p_seq, detail::RawTable::position, r.trial)++},
+          {"mono_ns", r.s.mono_ns}, {"wall_ns", r.s.wall_ns}, {"travel_mm", r.s.travel_mm}});
+  for (const auto& r : b.phase)
+    line({{"kind", "phase"}, {"trial_id", r.trial}, {"seq", seq(e_seq, detail::RawTable::phase, r.trial)++},
+          {"mono_ns", r.e.mono_ns}, {"phase", std::string(common::to_string(r.e.phase))}});
+  for (const auto& r : b.contact)
     line({{"kind", "contact"}, {"trial_id", r.trial}, {"contact_travel_mm", r.travel_mm}, {"t0_mono_ns", r.t0_mono_ns}});
-  for (const auto& r : copy.finish)
+  for (const auto& r : b.finish)
     line({{"kind", "finish"}, {"trial_id", r.trial}, {"status", std::string(to_string(r.status))},
-          {"reason", r.reason}, {"ended_wall_ns", r.ended_wall_ns}});
-  os.flush();
-  if (!os) throw std::runtime_error("error writing recovery file " + path);
-  return n;
+          {"reason", r.reason}, {"ended_wall_ns", r.ended_wall_ns}, {"operator", r.operator_name},
+          {"caller_uid", r.caller.uid}, {"caller_user", r.caller.user}});
+  return out;
+}
+
+SampleWriter::DumpResult SampleWriter::dump_pending(const std::string& path) {
+  DumpResult res;
+  std::vector<std::string> lines;
+  try {
+    std::lock_guard wl(write_mutex_);  // the in-flight batch and the seq maps are stable while we hold this
+    Batch copy;
+    {
+      std::lock_guard lk(queue_mutex_);
+      copy = inflight_;
+      Batch newer = pending_;
+      copy.append(std::move(newer));
+    }
+    lines = recovery_lines(copy);
+  } catch (const std::exception& e) {  // the seq lookup failed: the database cannot be read
+    res.error = std::string("recovery file ") + path + ": numbering the records: " + e.what();
+    return res;
+  }
+  if (auto ec = write_recovery_file(path, lines)) {
+    res.error = "recovery file " + path + ": " + ec.message();
+    return res;
+  }
+  res.records = lines.size();
+  return res;
 }
 
 // One function on purpose: the writer thread's loop, whose order is the durability contract
@@ -233,7 +274,7 @@ void SampleWriter::run() {
         ok = write_batch(inflight_, durable, error);
         if (ok) inflight_.clear();
       } else if (durable && !failing_) {
-        make_durable();
+        ok = make_durable();
       } else if (durable) {
         ok = false;
       }
@@ -257,14 +298,18 @@ void SampleWriter::run() {
   }
 }
 
-void SampleWriter::make_durable() {
+bool SampleWriter::make_durable() {
   // Nothing new to commit: earlier commits (synchronous=NORMAL) are made durable by a
-  // checkpoint, which syncs the WAL before copying it into the database file.
+  // checkpoint, which syncs the WAL before copying it into the database file. A checkpoint
+  // that could not finish (another connection holds the lock) leaves them undurable: the
+  // flush is not ok then.
   try {
-    db_->checkpoint_full();
+    if (db_->checkpoint_full()) return true;
+    spdlog::warn("sample writer: checkpoint for a durable flush did not complete (database busy)");
   } catch (const SQLite::Exception& e) {
     spdlog::warn("sample writer: checkpoint for a durable flush failed: {}", e.what());
   }
+  return false;
 }
 
 // One function on purpose (~100 lines): insert, failure handling and commit bookkeeping of one
@@ -321,7 +366,7 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
     for (const auto& f : b.finish) {
       if (!exists(f.trial)) { ++rejected; continue; }
       try {
-        detail::finish_trial(db, f.operator_name, f.trial, f.status, f.reason, f.ended_wall_ns);
+        detail::finish_trial(db, f.operator_name, f.caller, f.trial, f.status, f.reason, f.ended_wall_ns);
       } catch (const StoreError& e) {  // a logic error (already finished), not a storage fault
         spdlog::error("sample writer: trial {}: {}", f.trial, e.what());
         ++rejected;
@@ -356,6 +401,7 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
     return false;
   }
   const std::int64_t committed_ns = common::monotonic_ns_now();
+  last_commit_mono_ns_ = committed_ns;
   next_force_seq_ = std::move(f_seq);
   next_pos_seq_ = std::move(p_seq);
   next_phase_seq_ = std::move(e_seq);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "store_util.hpp"
@@ -30,18 +31,34 @@ std::string os_user_name() {
   return "uid" + std::to_string(geteuid());
 }
 
+Caller caller_of_uid(std::int64_t uid) {
+  Caller c{uid, {}};
+  passwd pw{}, *found = nullptr;
+  std::vector<char> buf(16384);
+  if (uid >= 0 && getpwuid_r(static_cast<uid_t>(uid), &pw, buf.data(), buf.size(), &found) == 0 && found)
+    c.user = found->pw_name;
+  else
+    c.user = "uid " + std::to_string(uid);
+  return c;
+}
+
+Caller this_process_caller() { return caller_of_uid(static_cast<std::int64_t>(geteuid())); }
+
 Store::Store(Database db) : db_(std::move(db)) {}
 
 Store Store::open(const std::string& path, OpenMode mode) { return Store(Database::open(path, mode)); }
 
 namespace detail {
-void insert_audit(SQLite::Database& db, const std::string& operator_name, std::string_view action,
-                  std::string_view details_json, std::optional<Id> trial) {
+void insert_audit(SQLite::Database& db, const std::string& operator_name, const Caller& caller,
+                  std::string_view action, std::string_view details_json, std::optional<Id> trial) {
   require_json_object(details_json, "audit details");
   const auto now = stamp();
   SQLite::Statement q(db,
-                      "INSERT INTO audit_log (wall_ns, at, operator, os_user, action, trial_id, details) "
-                      "VALUES (:wall_ns, :at, :operator, :os_user, :action, :trial_id, :details)");
+                      "INSERT INTO audit_log (wall_ns, at, operator, os_user, caller_uid, caller_user, action, "
+                      "trial_id, details) VALUES (:wall_ns, :at, :operator, :os_user, :uid, :user, :action, "
+                      ":trial_id, :details)");
+  bind_opt(q, ":uid", caller.uid >= 0 ? std::optional<std::int64_t>(caller.uid) : std::nullopt);
+  q.bind(":user", caller.user);
   q.bind(":wall_ns", now.wall_ns);
   q.bind(":at", now.iso);
   q.bind(":operator", operator_name);
@@ -54,7 +71,7 @@ void insert_audit(SQLite::Database& db, const std::string& operator_name, std::s
 }  // namespace detail
 
 void Store::audit_in_tx(std::string_view action, std::string_view details_json, std::optional<Id> trial) {
-  detail::insert_audit(sql(), operator_, action, details_json, trial);
+  detail::insert_audit(sql(), operator_, caller_, action, details_json, trial);
 }
 
 void Store::audit(std::string_view action, std::string_view details_json, std::optional<Id> trial) {
@@ -63,10 +80,11 @@ void Store::audit(std::string_view action, std::string_view details_json, std::o
 
 std::vector<AuditEntry> Store::audit_log(std::size_t limit) {
   std::string sql_text =
-      "SELECT id, wall_ns, at, operator, os_user, action, trial_id, details FROM audit_log ORDER BY id";
+      "SELECT id, wall_ns, at, operator, os_user, action, trial_id, details, caller_uid, caller_user FROM audit_log "
+      "ORDER BY id";
   if (limit > 0)
-    sql_text = "SELECT * FROM (SELECT id, wall_ns, at, operator, os_user, action, trial_id, details "
-               "FROM audit_log ORDER BY id DESC LIMIT " + std::to_string(limit) + ") ORDER BY id";
+    sql_text = "SELECT * FROM (SELECT id, wall_ns, at, operator, os_user, action, trial_id, details, caller_uid, "
+               "caller_user FROM audit_log ORDER BY id DESC LIMIT " + std::to_string(limit) + ") ORDER BY id";
   SQLite::Statement q(sql(), sql_text);
   std::vector<AuditEntry> out;
   while (q.executeStep()) {
@@ -79,6 +97,7 @@ std::vector<AuditEntry> Store::audit_log(std::size_t limit) {
     a.action = q.getColumn(5).getString();
     a.trial_id = detail::opt_int64(q.getColumn(6));
     a.details_json = q.getColumn(7).getString();
+    a.caller = {detail::opt_int64(q.getColumn(8)).value_or(-1), detail::text(q.getColumn(9))};
     out.push_back(std::move(a));
   }
   return out;

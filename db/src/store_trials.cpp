@@ -35,8 +35,8 @@ void set_contact(SQLite::Database& db, Id trial, double contact_travel_mm, std::
   if (q.exec() != 1) throw StoreError("no trial " + std::to_string(trial));
 }
 
-void finish_trial(SQLite::Database& db, const std::string& operator_name, Id trial, TrialStatus status,
-                  std::string_view reason, std::int64_t ended_wall_ns) {
+void finish_trial(SQLite::Database& db, const std::string& operator_name, const Caller& caller, Id trial,
+                  TrialStatus status, std::string_view reason, std::int64_t ended_wall_ns) {
   if (status == TrialStatus::running) throw StoreError("finish_trial: status must be completed or aborted");
   {
     SQLite::Statement q(db, "SELECT status FROM trials WHERE id = :id");
@@ -58,7 +58,7 @@ void finish_trial(SQLite::Database& db, const std::string& operator_name, Id tri
   u.exec();
   nlohmann::json d = {{"trial_id", trial}};
   if (status == TrialStatus::aborted) d["reason"] = std::string(reason);
-  insert_audit(db, operator_name, status == TrialStatus::aborted ? "trial.aborted" : "trial.completed",
+  insert_audit(db, operator_name, caller, status == TrialStatus::aborted ? "trial.aborted" : "trial.completed",
                d.dump(), trial);
 }
 
@@ -77,10 +77,13 @@ Id Store::begin_trial(const TrialStart& t) {
   if (!specimen(t.specimen_id)) throw StoreError("no specimen " + std::to_string(t.specimen_id));
   if (!method(t.method_id)) throw StoreError("no method " + std::to_string(t.method_id));
   const std::string op = t.operator_name.empty() ? operator_ : t.operator_name;
+  const Caller& caller = t.caller ? *t.caller : caller_;
   SQLite::Statement q(sql(),
                       "INSERT INTO trials (specimen_id, method_id, status, started_wall_ns, started_at, "
-                      "operator, os_user, instrument_settings, build_id) VALUES (:specimen, :method, "
-                      "'running', :ns, :at, :operator, :os_user, :settings, :build)");
+                      "operator, os_user, caller_uid, caller_user, instrument_settings, build_id) VALUES (:specimen, "
+                      ":method, 'running', :ns, :at, :operator, :os_user, :uid, :user, :settings, :build)");
+  detail::bind_opt(q, ":uid", caller.uid >= 0 ? std::optional<std::int64_t>(caller.uid) : std::nullopt);
+  q.bind(":user", caller.user);
   q.bind(":specimen", t.specimen_id);
   q.bind(":method", t.method_id);
   q.bind(":ns", start.wall_ns);
@@ -92,7 +95,7 @@ Id Store::begin_trial(const TrialStart& t) {
   q.exec();
   const Id id = sql().getLastInsertRowid();
   nlohmann::json d = {{"trial_id", id}, {"specimen_id", t.specimen_id}, {"method_id", t.method_id}};
-  detail::insert_audit(sql(), op, "trial.started", d.dump(), id);
+  detail::insert_audit(sql(), op, caller, "trial.started", d.dump(), id);
   tx.commit();
   return id;
 }
@@ -103,13 +106,13 @@ void Store::set_contact(Id trial, double contact_travel_mm, std::int64_t t0_mono
 
 void Store::complete_trial(Id trial, std::int64_t ended_wall_ns) {
   SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
-  detail::finish_trial(sql(), operator_, trial, TrialStatus::completed, {}, ended_wall_ns);
+  detail::finish_trial(sql(), operator_, caller_, trial, TrialStatus::completed, {}, ended_wall_ns);
   tx.commit();
 }
 
 void Store::abort_trial(Id trial, std::string_view reason, std::int64_t ended_wall_ns) {
   SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
-  detail::finish_trial(sql(), operator_, trial, TrialStatus::aborted, reason, ended_wall_ns);
+  detail::finish_trial(sql(), operator_, caller_, trial, TrialStatus::aborted, reason, ended_wall_ns);
   tx.commit();
 }
 
@@ -120,7 +123,7 @@ int Store::abort_running_trials(std::string_view reason) {
     SQLite::Statement q(sql(), "SELECT id FROM trials WHERE status = 'running' ORDER BY id");
     while (q.executeStep()) ids.push_back(q.getColumn(0).getInt64());
   }
-  for (Id id : ids) detail::finish_trial(sql(), operator_, id, TrialStatus::aborted, reason, 0);
+  for (Id id : ids) detail::finish_trial(sql(), operator_, caller_, id, TrialStatus::aborted, reason, 0);
   tx.commit();
   return static_cast<int>(ids.size());
 }
@@ -132,7 +135,7 @@ constexpr const char* kTrialSelect =
     "t.os_user, t.instrument_settings, t.build_id, t.contact_travel_mm, t.t0_mono_ns, "
     "(SELECT COALESCE(MAX(seq) + 1, 0) FROM force_samples f WHERE f.trial_id = t.id), "
     "(SELECT COALESCE(MAX(seq) + 1, 0) FROM position_samples p WHERE p.trial_id = t.id), "
-    "(SELECT COALESCE(MAX(seq) + 1, 0) FROM phase_events e WHERE e.trial_id = t.id) "
+    "(SELECT COALESCE(MAX(seq) + 1, 0) FROM phase_events e WHERE e.trial_id = t.id), t.caller_uid, t.caller_user "
     "FROM trials t JOIN specimens s ON s.id = t.specimen_id JOIN methods m ON m.id = t.method_id ";
 
 TrialRecord read_trial(SQLite::Statement& q) {
@@ -160,6 +163,7 @@ TrialRecord read_trial(SQLite::Statement& q) {
   r.n_force = q.getColumn(20).getInt64();
   r.n_position = q.getColumn(21).getInt64();
   r.n_phase = q.getColumn(22).getInt64();
+  r.caller = {detail::opt_int64(q.getColumn(23)).value_or(-1), detail::text(q.getColumn(24))};
   return r;
 }
 }  // namespace

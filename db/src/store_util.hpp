@@ -49,11 +49,11 @@ namespace rig::db::detail {
 
 // Shared by Store and SampleWriter (which has its own connection). None of these opens a
 // transaction: the caller does.
-void insert_audit(SQLite::Database& db, const std::string& operator_name, std::string_view action,
-                  std::string_view details_json, std::optional<Id> trial);
+void insert_audit(SQLite::Database& db, const std::string& operator_name, const Caller& caller,
+                  std::string_view action, std::string_view details_json, std::optional<Id> trial);
 void set_contact(SQLite::Database& db, Id trial, double contact_travel_mm, std::int64_t t0_mono_ns);
 // running -> completed | aborted; throws StoreError if the trial is unknown or not running.
-void finish_trial(SQLite::Database& db, const std::string& operator_name, Id trial, TrialStatus status,
-                  std::string_view reason, std::int64_t ended_wall_ns);
+void finish_trial(SQLite::Database& db, const std::string& operator_name, const Caller& caller, Id trial,
+                  TrialStatus status, std::string_view reason, std::int64_t ended_wall_ns);
 
 }  // namespace rig::db::detail

@@ -55,11 +55,44 @@ TEST_F(DatabaseTest, UpgradesAnOlderSchemaStepByStep) {
     // then pretend v2 never happened by dropping its tables and the version.
     auto db = Database::open(p);
     db.sql().exec("DROP TABLE sim_curve_points; DROP TABLE simulation_runs; DROP TABLE active_calibration; "
-                  "DROP TABLE calibrations; DROP TABLE reference_series; PRAGMA user_version = 1");
+                  "DROP TABLE calibrations; DROP TABLE reference_series; "
+                  "ALTER TABLE trials DROP COLUMN caller_uid; ALTER TABLE trials DROP COLUMN caller_user; "
+                  "ALTER TABLE audit_log DROP COLUMN caller_uid; ALTER TABLE audit_log DROP COLUMN caller_user; "
+                  "PRAGMA user_version = 1");
   }
   auto db = Database::open(p);
   EXPECT_EQ(db.schema_version(), schema_version_supported());
   EXPECT_TRUE(tables(db.sql()).count("calibrations"));
+}
+
+// v2 -> v3 adds who asked (caller_uid, caller_user) to trials and the audit log; rows of
+// the old file keep their operator and get no uid (NULL) and an empty user.
+TEST_F(DatabaseTest, V3AddsTheCallerToTrialsAndTheAuditLogOfAV2File) {
+  const std::string p = path("v2.db");
+  {
+    auto db = Database::open(p);
+    auto& s = db.sql();
+    s.exec("ALTER TABLE trials DROP COLUMN caller_uid; ALTER TABLE trials DROP COLUMN caller_user; "
+           "ALTER TABLE audit_log DROP COLUMN caller_uid; ALTER TABLE audit_log DROP COLUMN caller_user; "
+           "PRAGMA user_version = 2");
+    s.exec("INSERT INTO audit_log (wall_ns, at, operator, os_user, action) VALUES (1, 'x', 'kim', 'lab', 'old.entry')");
+  }
+  {
+    SQLite::Database raw(p, SQLite::OPEN_READONLY);
+    EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM pragma_table_info('audit_log') WHERE name = 'caller_uid'").getInt(), 0);
+  }
+  auto db = Database::open(p);
+  EXPECT_EQ(db.schema_version(), 3);
+  EXPECT_EQ(schema_version_supported(), 3);
+  auto& s = db.sql();
+  for (const char* t : {"trials", "audit_log"})
+    EXPECT_EQ(s.execAndGet(std::string("SELECT count(*) FROM pragma_table_info('") + t +
+                           "') WHERE name IN ('caller_uid', 'caller_user')").getInt(), 2) << t;
+  SQLite::Statement q(s, "SELECT operator, caller_uid IS NULL, caller_user FROM audit_log WHERE action = 'old.entry'");
+  ASSERT_TRUE(q.executeStep());
+  EXPECT_EQ(q.getColumn(0).getString(), "kim");
+  EXPECT_EQ(q.getColumn(1).getInt(), 1);
+  EXPECT_EQ(q.getColumn(2).getString(), "");
 }
 
 TEST_F(DatabaseTest, RefusesNewerSchemaSayingUpgrade) {

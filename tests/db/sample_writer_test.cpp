@@ -165,14 +165,15 @@ void fault_keeps_everything(SampleWriter& w, std::atomic<int>& reports, std::ato
   EXPECT_NE(w.stats().last_error.find("records"), std::string::npos);
 
   // The recovery dump holds every pending record, with its trial id.
-  EXPECT_EQ(w.dump_pending(dump_path), static_cast<std::size_t>(n + 10 + 1));
+  // The raw samples carry the seq they get once committed (after the 100 stored ones).
+  EXPECT_EQ(w.dump_pending(dump_path).records, static_cast<std::size_t>(n + 10 + 1));
   std::istringstream lines(test::read_file(dump_path));
   std::string line;
   int forces = 0, finishes = 0;
   while (std::getline(lines, line)) {
     const auto j = nlohmann::json::parse(line);
     EXPECT_EQ(j.at("trial_id").get<Id>(), trial);
-    if (j.at("kind") == "force") ++forces;
+    if (j.at("kind") == "force") EXPECT_EQ(j.at("seq").get<int>(), 100 + forces++);
     if (j.at("kind") == "finish") {
       ++finishes;
       EXPECT_EQ(j.at("reason"), "storage failure");

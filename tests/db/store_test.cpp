@@ -3,6 +3,7 @@
 
 #include <SQLiteCpp/Exception.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -111,6 +112,41 @@ TEST_F(StoreTest, TrialLifecycle) {
   EXPECT_EQ(s().trial(u)->status, TrialStatus::aborted);
   EXPECT_EQ(s().trial(u)->abort_reason, "force above limit: 900.1 N > 882.6 N");
   EXPECT_EQ(s().list_trials().size(), 2u);
+}
+
+// The uid and its passwd name go with every start, end and specimen, whatever operator
+// name was given: this process's by default, a control client's when the daemon says so.
+TEST_F(StoreTest, TheCallersUidAndUserAreStoredWithStartsEndsAndSpecimens) {
+  const Caller me = this_process_caller();
+  EXPECT_EQ(me.uid, static_cast<std::int64_t>(geteuid()));
+  EXPECT_FALSE(me.user.empty());
+  EXPECT_EQ(caller_of_uid(65534).user, "nobody");
+  EXPECT_EQ(caller_of_uid(4000123).user, "uid 4000123");
+
+  const Id spec = s().add_specimen(common::reference_specimen("sandy loam", 10));
+  const Id m = s().ensure_method(*common::find_builtin_method("paper-500"));
+  auto ts = test::start(spec, m);
+  ts.operator_name = "somebody else";
+  ts.caller = Caller{65534, "nobody"};
+  const Id t = s().begin_trial(ts);
+  EXPECT_EQ(s().trial(t)->caller.uid, 65534);
+  EXPECT_EQ(s().trial(t)->caller.user, "nobody");
+  EXPECT_EQ(s().trial(t)->operator_name, "somebody else");
+  s().set_caller({1234, "lab"});
+  s().abort_trial(t, "operator");
+  const auto log = s().audit_log();
+  auto entry = [&](const std::string& action) {
+    for (const auto& a : log)
+      if (a.action == action) return a;
+    ADD_FAILURE() << "no " << action;
+    return AuditEntry{};
+  };
+  EXPECT_EQ(entry("specimen.added").caller.uid, me.uid);
+  EXPECT_EQ(entry("specimen.added").caller.user, me.user);
+  EXPECT_EQ(entry("trial.started").caller.user, "nobody");
+  EXPECT_EQ(entry("trial.started").operator_name, "somebody else");
+  EXPECT_EQ(entry("trial.aborted").caller.uid, 1234);
+  EXPECT_EQ(entry("trial.aborted").caller.user, "lab");
 }
 
 TEST_F(StoreTest, BeginTrialNeedsExistingSpecimenAndMethod) {

@@ -10,6 +10,13 @@
 // stays up and `status` says the storage is failing, the records that could not be
 // written go to a recovery file, and once the database accepts writes again every
 // sample rigd received is committed: nothing is dropped silently.
+//   - the disk fills up with the recovery folder on it too: no recovery file can be
+//     written, rigd stays up and holds the samples in memory, `rig status` says so;
+//   - rigd killed while the database fails: the recovery file is imported at the next
+//     start-up, once (renamed *.imported; a later start adds nothing);
+//   - another connection holds the database's write lock (BEGIN IMMEDIATE) mid-trial:
+//     the trial aborts "storage: no commit for X s", the samples are written once the
+//     lock is gone.
 // And at start-up: a corrupt database and one of a newer schema are refused with a
 // message saying which and what to do.
 #include <fcntl.h>
@@ -32,6 +39,42 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 namespace {
+std::size_t files_in_dir(const fs::path& dir, const std::string& suffix) {
+  std::size_t n = 0;
+  if (!fs::exists(dir)) return 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) ++n;
+  }
+  return n;
+}
+
+// `rig status` as the technician sees it (RIG_SOCKET points it at this rigd).
+std::string rig_status_text(const std::string& socket) {
+  std::string out;
+#ifdef RIG_BIN
+  const std::string cmd = "RIG_SOCKET='" + socket + "' '" + RIG_BIN + "' status 2>&1";
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[512];
+    while (fgets(buf, sizeof buf, p)) out += buf;
+    pclose(p);
+  }
+#else
+  (void)socket;
+#endif
+  return out;
+}
+
+void fill_up(const fs::path& filler) {
+  int fd = ::open(filler.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::string block(64 * 1024, 'x');
+  while (::write(fd, block.data(), block.size()) > 0) {
+  }
+  while (::write(fd, block.data(), 1) > 0) {
+  }
+  ::close(fd);
+}
+
 std::size_t lines_in_dir(const fs::path& dir) {
   std::size_t n = 0;
   if (!fs::exists(dir)) return 0;
@@ -56,6 +99,29 @@ class StorageFault : public RigTest {
     cli::ControlClient c(socket_path_);
     json r = c.request({{"cmd", "inject"}, {"storage", what}});
     ASSERT_TRUE(r.value("ok", false)) << r.dump();
+  }
+  // A 3 MiB tmpfs at dir_/small (false without CAP_SYS_ADMIN).
+  bool mount_small() {
+    const fs::path mnt = dir_ / "small";
+    fs::create_directories(mnt);
+    if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=3m,mode=0755") != 0) return false;
+    mount_ = mnt.string();
+    return true;
+  }
+  // Waits until the database holds `force` force samples of trial id and its status is set.
+  Counts wait_counts(std::int64_t id, std::int64_t force, const std::string& status, int tries = 100) {
+    Counts c;
+    for (int i = 0; i < tries; ++i) {
+      c = read_counts(db_path_, id);
+      if (c.status == status && c.force == force) break;
+      std::this_thread::sleep_for(100ms);
+    }
+    return c;
+  }
+  void start_rig() {
+    start_emulator(kEmulator);
+    start_daemon(kDaemon);
+    wait_connected();
   }
   void TearDown() override {
     unsetenv("RIGD_FAULT_INJECTION");
@@ -154,17 +220,132 @@ TEST_F(StorageFault, DiskFullMidTrial) {
   mount_ = mnt.string();
   db_path_ = (mnt / "soilrig.db").string();
   const fs::path filler = mnt / "filler";
-  run(
-      [&] {
-        int fd = ::open(filler.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        std::string block(64 * 1024, 'x');
-        while (::write(fd, block.data(), block.size()) > 0) {
-        }
-        while (::write(fd, block.data(), 1) > 0) {
-        }
-        ::close(fd);
-      },
-      [&] { fs::remove(filler); }, "full");
+  run([&] { fill_up(filler); }, [&] { fs::remove(filler); }, "full");
+}
+
+// The default layout: the recovery folder on the database's file system. When that disk is
+// full no recovery file can be written either: rigd must stay up, abort the trial and hold
+// every sample in memory (retrying the file and the database) until there is room again.
+TEST_F(StorageFault, DiskFullWithTheRecoveryFolderOnTheSameDisk) {
+  if (!mount_small()) GTEST_SKIP() << "cannot mount a tmpfs (needs CAP_SYS_ADMIN)";
+  db_path_ = (fs::path(mount_) / "soilrig.db").string();
+  recovery_dir_ = (fs::path(mount_) / "recovery").string();
+  const fs::path filler = fs::path(mount_) / "filler";
+  start_rig();
+  const auto spec = add_specimen();
+  add_method(short_method());
+  json fin = start_and_follow(spec, "rel-short", [&](const json& ev) {
+    if (ev.value("event", "") == "phase" && ev.value("phase", "") == "penetration") fill_up(filler);
+  }, 60s);
+  EXPECT_EQ(fin.value("status", ""), "aborted") << fin.dump();
+  EXPECT_NE(fin.value("reason", "").find("storage failure"), std::string::npos) << fin.dump();
+  const std::int64_t id = fin.value("trial_id", 0L);
+  const std::int64_t received_force = fin.value("force_samples", 0L);
+  const std::int64_t received_position = fin.value("position_samples", 0L);
+  std::this_thread::sleep_for(1500ms);  // a recovery retry or two
+  ASSERT_TRUE(rigd_->running()) << "rigd died on a recovery file it could not write";
+  json st = status()["storage"];
+  EXPECT_FALSE(st.value("ok", true)) << st.dump();
+  EXPECT_NE(st.value("message", "").find("samples held in memory, not yet written: "), std::string::npos) << st.dump();
+  EXPECT_NE(st.value("recovery_error", "").find("No space left"), std::string::npos) << st.dump();
+  const std::string text = rig_status_text(socket_path_);
+  std::printf("rig status, disk full with the recovery folder on it:\n%s", text.c_str());
+#ifdef RIG_BIN
+  EXPECT_NE(text.find("samples held in memory, not yet written"), std::string::npos) << text;
+#endif
+  EXPECT_EQ(files_in_dir(recovery_dir_, ".tmp"), 0u) << "a half-written recovery file was left";
+
+  fs::remove(filler);
+  const Counts c = wait_counts(id, received_force, "aborted");
+  EXPECT_EQ(c.force, received_force);
+  EXPECT_EQ(c.position, received_position);
+  EXPECT_NE(c.reason.find("storage failure"), std::string::npos) << c.reason;
+  EXPECT_EQ(integrity_check(db_path_), "ok");
+  for (int i = 0; i < 40 && files_in_dir(recovery_dir_, ".jsonl") > 0; ++i) std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(files_in_dir(recovery_dir_, ".jsonl"), 0u) << "everything is in the database: no file left to import";
+  EXPECT_TRUE(status()["storage"].value("ok", false)) << status().dump();
+  EXPECT_EQ(start_and_follow(spec, "rel-short", {}, 60s).value("status", ""), "completed");
+}
+
+// rigd killed while the database refuses writes: what only the recovery file holds is
+// imported at the next start-up, and only once.
+TEST_F(StorageFault, RecoveryFileIsImportedOnceAtStartUp) {
+  start_rig();
+  const auto spec = add_specimen();
+  add_method(short_method());
+  json fin = start_and_follow(spec, "rel-short", [&](const json& ev) {
+    if (ev.value("event", "") == "phase" && ev.value("phase", "") == "penetration") inject("full");
+  }, 60s);
+  ASSERT_EQ(fin.value("status", ""), "aborted") << fin.dump();
+  const std::int64_t id = fin.value("trial_id", 0L);
+  const std::int64_t received_force = fin.value("force_samples", 0L);
+  const std::int64_t received_position = fin.value("position_samples", 0L);
+  ASSERT_GT(lines_in_dir(recovery_dir_), 0u);
+  rigd_->signal(SIGKILL);
+  rigd_->wait(5s);
+  const Counts before = read_counts(db_path_, id);
+  EXPECT_LT(before.force, received_force);
+  EXPECT_EQ(before.status, "running");
+
+  start_daemon(kDaemon);
+  Counts after = read_counts(db_path_, id);
+  EXPECT_EQ(after.force, received_force);
+  EXPECT_EQ(after.position, received_position);
+  EXPECT_EQ(after.status, "aborted");
+  EXPECT_NE(after.reason.find("storage failure"), std::string::npos) << "the recovered end, not 'daemon restart': "
+                                                                    << after.reason;
+  EXPECT_EQ(after.force_max_seq + 1, after.force) << "no gap, no duplicate";
+  EXPECT_EQ(files_in_dir(recovery_dir_, ".jsonl"), 0u);
+  EXPECT_EQ(files_in_dir(recovery_dir_, ".jsonl.imported"), 1u);
+  EXPECT_EQ(integrity_check(db_path_), "ok");
+
+  stop_daemon();
+  start_daemon(kDaemon);
+  const Counts again = read_counts(db_path_, id);
+  EXPECT_EQ(again.force, received_force);
+  EXPECT_EQ(again.position, received_position);
+  EXPECT_EQ(again.phase, after.phase);
+}
+
+// A writer that stops committing without an error: another connection holds the write lock.
+// The trial aborts once nothing was committed for [storage] commit_stall_ms (2 s default)
+// while samples wait; they are committed when the lock is released.
+TEST_F(StorageFault, WriterStalledByAnotherConnectionAbortsTheTrial) {
+  start_rig();
+  const auto spec = add_specimen();
+  add_method(short_method());
+  std::unique_ptr<SQLite::Database> locker;
+  std::int64_t locked_ns = 0;
+  json fin = start_and_follow(spec, "rel-short", [&](const json& ev) {
+    if (!locker && ev.value("event", "") == "phase" && ev.value("phase", "") == "penetration") {
+      locker = std::make_unique<SQLite::Database>(db_path_, SQLite::OPEN_READWRITE, 5000);
+      locker->exec("BEGIN IMMEDIATE");
+      locked_ns = mono_ns();
+    }
+  }, 60s);
+  const double abort_after_s = (mono_ns() - locked_ns) * 1e-9;
+  EXPECT_EQ(fin.value("status", ""), "aborted") << fin.dump();
+  EXPECT_NE(fin.value("reason", "").find("storage: no commit for"), std::string::npos) << fin.dump();
+  EXPECT_GE(abort_after_s, 1.9);
+  EXPECT_LT(abort_after_s, 3.5);
+  std::printf("writer stalled: trial aborted %.2f s after the lock: %s\n", abort_after_s,
+              fin.value("reason", "").c_str());
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(emu_status().value("direction", ""), "stopped");
+  json st = status()["storage"];
+  EXPECT_FALSE(st.value("ok", true)) << st.dump();
+  EXPECT_NE(st.value("message", "").find("samples held in memory"), std::string::npos) << st.dump();
+  EXPECT_TRUE(rigd_->running());
+  const std::int64_t id = fin.value("trial_id", 0L);
+  const std::int64_t received_force = fin.value("force_samples", 0L);
+  locker->exec("ROLLBACK");
+  locker.reset();
+  const Counts c = wait_counts(id, received_force, "aborted");
+  EXPECT_EQ(c.force, received_force);
+  EXPECT_EQ(c.position, fin.value("position_samples", 0L));
+  EXPECT_NE(c.reason.find("storage: no commit for"), std::string::npos) << c.reason;
+  for (int i = 0; i < 40 && !status()["storage"].value("ok", false); ++i) std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(start_and_follow(spec, "rel-short", {}, 60s).value("status", ""), "completed");
 }
 
 TEST_F(StorageFault, PageLimitReachedMidTrial) {

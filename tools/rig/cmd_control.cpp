@@ -108,6 +108,10 @@ void print_status(const json& s) {
   const auto& db = s["storage"];
   std::cout << "storage    " << (db.value("ok", false) ? "ok" : "FAILING: " + db.value("error", "")) << ", "
             << db.value("database", "") << ", " << db.value("pending", 0) << " pending\n";
+  if (db.contains("message")) std::cout << "           " << db.value("message", "") << "\n";
+  if (db.contains("recovery_file"))
+    std::cout << "           recovery file " << db.value("recovery_file", "")
+              << (db.value("recovery_error", "").empty() ? "" : " NOT written: " + db.value("recovery_error", "")) << "\n";
   if (s.contains("trial"))
     std::cout << "trial      " << s["trial"].value("id", 0) << " " << s["trial"].value("phase", "") << ", depth "
               << s["trial"].value("depth_mm", 0.0) << " mm, force " << s["trial"].value("force_n", 0.0) << " N\n";

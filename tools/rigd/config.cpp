@@ -155,10 +155,11 @@ Config parse_config(const std::string& text, const std::string& src) {
     if (!sections.count(std::string(k.str())))
       fail(src, &v, std::string(k.str()), "unknown section (known: storage, control, indicator, stand, safety, daemon)");
   }
-  const auto* st = r.table("storage", {"database", "recovery_dir", "commit_interval_ms"});
+  const auto* st = r.table("storage", {"database", "recovery_dir", "commit_interval_ms", "commit_stall_ms"});
   r.str(st, "storage", "database", c.database);
   r.str(st, "storage", "recovery_dir", c.recovery_dir);
   r.integer(st, "storage", "commit_interval_ms", c.commit_interval_ms, 10, 250);
+  r.integer(st, "storage", "commit_stall_ms", c.commit_stall_ms, 500, 60000);
 
   const auto* ct = r.table("control", {"socket", "socket_mode", "socket_group"});
   r.str(ct, "control", "socket", c.socket);

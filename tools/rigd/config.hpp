@@ -41,6 +41,10 @@ struct Config {
   std::string database;          // default: $RIG_HOME/soilrig.db
   std::string recovery_dir;      // default: $RIG_HOME/recovery
   int commit_interval_ms = 100;  // <= 250 ms: at most a quarter second of samples lost in a crash
+  // A running trial is aborted ("storage: no commit for X s") when records have waited this
+  // long without a commit: a writer blocked in SQLite (another connection holding the write
+  // lock, a hung disk) reports no error until SQLite's 5 s busy timeout, or never.
+  int commit_stall_ms = 2000;
   std::string socket;            // default: $RIG_HOME/rigd.sock
   int socket_mode = 0660;        // who may control the rig: the socket's owner and group
   std::string socket_group;      // optional group name for the socket

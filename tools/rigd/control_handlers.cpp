@@ -66,9 +66,7 @@ std::string Daemon::status_json() {
                     {"frame_rate_hz", frame_rate_hz()}, {"force_n", last_force_n_}, {"error", indicator_error_}};
   j["stand"] = {{"connected", stand_->is_open()}, {"port", cfg_.stand.port}, {"travel_mm", last_travel_mm_},
                 {"error", stand_error_}};
-  auto ws = writer_->stats();
-  j["storage"] = {{"database", cfg_.database}, {"ok", !ws.failing}, {"error", ws.failing ? ws.last_error : ""},
-                  {"pending", ws.pending}, {"commit_p99_ms", ws.latency.p99_ms}};
+  j["storage"] = storage_status();
   if (trial_)
     j["trial"] = {{"id", trial_->id}, {"method", trial_->method_name}, {"phase", common::to_string(trial_->runner.phase())},
                   {"depth_mm", trial_->runner.depth_mm()}, {"force_n", last_force_n_},

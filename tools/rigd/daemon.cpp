@@ -28,6 +28,7 @@ Daemon::Daemon(Config cfg)
       reconnect_timer_(io_),
       tick_timer_(io_),
       watchdog_timer_(io_),
+      recovery_timer_(io_),
       control_(io_, [this](const Request& r, ControlSession& s) { return handle(r, s); }) {}
 
 Daemon::~Daemon() = default;
@@ -50,6 +51,7 @@ void Daemon::start_up() {
 void Daemon::open_storage() {
   store_ = std::make_unique<db::Store>(db::Store::open(cfg_.database));
   store_->set_operator("rigd");
+  import_recovery_files();  // before the abort below: an imported trial end keeps its own reason
   if (int n = store_->abort_running_trials("daemon restart"); n > 0)
     spdlog::warn("{} trial(s) left running by an earlier daemon marked aborted (daemon restart)", n);
   db::SampleWriterOptions wo;
@@ -103,14 +105,14 @@ void Daemon::on_signal(int sig) {
     (void)stand_->stop_now();
   }
   if (!writer_->flush_durable(std::chrono::seconds(5))) {
-    std::string path = cfg_.recovery_dir + "/pending-" + std::to_string(unix_ns_now()) + ".jsonl";
-    std::size_t n = writer_->dump_pending(path);
-    spdlog::error("could not commit everything before stopping: {} record(s) written to {}", n, path);
+    spdlog::error("could not commit everything before stopping: {} record(s) go to a recovery file", writer_->pending());
+    write_recovery_file();
   }
   notify("STOPPING=1");
   reconnect_timer_.cancel();
   tick_timer_.cancel();
   watchdog_timer_.cancel();
+  recovery_timer_.cancel();
   control_.close();
   indicator_->close();
   stand_->close();
@@ -131,6 +133,7 @@ void Daemon::schedule_tick() {
   tick_timer_.async_wait([this](boost::system::error_code ec) {
     if (ec || !trial_) return;
     feed_runner([](daq::TrialRunner& r) { r.on_tick(monotonic_ns_now()); });
+    check_commit_stall();
     if (trial_) schedule_tick();
   });
 }

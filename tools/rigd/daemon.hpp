@@ -12,6 +12,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -58,7 +59,17 @@ class Daemon {
   void on_position(const common::PositionSample& p);
   void on_indicator_fault(const common::Error& e);
   void on_stand_fault(const common::Error& e);
+
+  // A failing database (storage.cpp).
   void on_storage_error(const db::WriteError& e);
+  void write_recovery_file();
+  void schedule_recovery_check();
+  void check_commit_stall();
+  bool storage_stalled() const;
+  void import_recovery_files();
+  nlohmann::json storage_status() const;
+
+  // The instruments, continued.
   void arm_stop_confirmation();
   void confirm_stopped(const common::PositionSample& p);
   double frame_rate_hz() const;
@@ -83,7 +94,7 @@ class Daemon {
   Config cfg_;
   boost::asio::io_context io_;
   boost::asio::signal_set signals_;
-  boost::asio::steady_timer reconnect_timer_, tick_timer_, watchdog_timer_;
+  boost::asio::steady_timer reconnect_timer_, tick_timer_, watchdog_timer_, recovery_timer_;
   std::unique_ptr<db::Store> store_;
   std::unique_ptr<db::SampleWriter> writer_;
   std::unique_ptr<daq::Indicator> indicator_;
@@ -95,6 +106,12 @@ class Daemon {
   bool indicator_connected_ = false, stand_connected_ = false;
   std::string indicator_error_, stand_error_;
   std::string storage_error_;
+  struct Recovery {  // the recovery file of the current storage failure (storage.cpp)
+    std::string path, error;
+    std::size_t records = 0;
+    bool check_armed = false;
+  };
+  Recovery recovery_;
   std::deque<std::int64_t> frame_times_;
   double last_force_n_ = 0.0, last_travel_mm_ = 0.0;
   bool have_travel_ = false;

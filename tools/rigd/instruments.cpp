@@ -165,14 +165,4 @@ void Daemon::on_stand_fault(const common::Error& e) {
   stand_->close();
 }
 
-void Daemon::on_storage_error(const db::WriteError& e) {
-  storage_error_ = e.message;
-  spdlog::error("storage: {} ({} record(s) kept in memory)", e.message, e.pending_samples);
-  std::string path = cfg_.recovery_dir + "/pending-" + std::to_string(unix_ns_now()) + ".jsonl";
-  feed_runner([&e](daq::TrialRunner& r) { r.abort("storage failure: " + e.message, monotonic_ns_now()); });
-  std::size_t n = writer_->dump_pending(path);
-  spdlog::error("storage: {} pending record(s) also written to {}; they stay queued and are committed "
-                "when the database accepts writes again", n, path);
-}
-
 }  // namespace rig::rigd

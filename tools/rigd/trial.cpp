@@ -74,9 +74,9 @@ void Daemon::finish_trial_if_done() {
   writer_->finish_trial(id, ok ? db::TrialStatus::completed : db::TrialStatus::aborted, r.abort_reason(), unix_ns_now());
   LastTrial lt{id, ok ? "completed" : "aborted", r.abort_reason()};
   // The end of a trial is committed durably; results are computed from the stored raw samples.
-  // Not while the writer is failing: the flush would only hold the event loop (and the
-  // watchdog, the control socket, the other instrument) for its whole timeout.
-  if (!writer_->failing() && writer_->flush_durable(std::chrono::seconds(3))) {
+  // Not while the writer is failing or stalled: the flush would only hold the event loop (and
+  // the watchdog, the control socket, the other instrument) for its whole timeout.
+  if (!writer_->failing() && !storage_stalled() && writer_->flush_durable(std::chrono::seconds(3))) {
     try {
       auto res = store_->compute_results(id);
       lt.compressive_n = res.compressive_n;
@@ -106,6 +106,8 @@ std::optional<std::string> Daemon::not_ready_to_start() const {
   if (!stand_->is_open() || !have_travel_ || monotonic_ns_now() - last_position_mono_ns_ > 1'000'000'000)
     return "the stand is not answering" + (stand_error_.empty() ? std::string() : " (" + stand_error_ + ")");
   if (writer_->failing()) return "the database is not accepting writes: " + storage_error_;
+  if (storage_stalled()) return "the database is not accepting writes: no commit for over " +
+                                std::to_string(cfg_.commit_stall_ms) + " ms";
   return std::nullopt;
 }
 

@@ -30,6 +30,7 @@ common::TestMethod quick_method() {
 void RigTest::SetUp() {
   fs::create_directories(dir_ / "dev");
   db_path_ = (dir_ / "soilrig.db").string();
+  recovery_dir_ = (dir_ / "recovery").string();
   socket_path_ = (dir_ / "rigd.sock").string();
   emu_socket_ = (dir_ / "emulate.sock").string();
   // rigd's embedded defaults look for the emulators' links under $RIG_HOME/dev/.
@@ -77,8 +78,8 @@ std::string daemon_section(const std::string& extra) {
 
 std::string RigTest::write_daemon_config(const std::string& extra) {
   const auto cfg = dir_ / "rigd.toml";
-  std::ofstream(cfg) << "[storage]\ndatabase = \"" << db_path_ << "\"\nrecovery_dir = \""
-                     << (dir_ / "recovery").string() << "\"\n"
+  std::ofstream(cfg) << "[storage]\ndatabase = \"" << db_path_ << "\"\nrecovery_dir = \"" << recovery_dir_ << "\"\n"
+                     << storage_toml_extra_
                      << "[control]\nsocket = \"" << socket_path_ << "\"\n"
                      << daemon_section(extra) << "\n";
   return cfg.string();

@@ -58,7 +58,9 @@ class Database {
   int schema_version();  // PRAGMA user_version
 
   // PRAGMA wal_checkpoint(FULL): everything committed so far is in the main file and synced.
-  void checkpoint_full();
+  // false if it could not complete (SQLite reports busy: another connection holds the
+  // write lock or a reader kept it from finishing) - the pragma itself does not fail then.
+  bool checkpoint_full();
 
  private:
   Database(std::unique_ptr<SQLite::Database> db, std::string path, OpenMode mode);

@@ -33,6 +33,16 @@ struct MethodRecord {
   std::string created_at;  // ISO 8601 UTC
 };
 
+// Who asked for a change, as the kernel says: the process's effective uid, or the peer
+// uid of a control-socket client (SO_PEERCRED), with the passwd name of that uid. The
+// operator name a client sends is extra and unchecked; this is the record.
+struct Caller {
+  std::int64_t uid = -1;  // -1: unknown (rows from before schema v3)
+  std::string user;
+};
+Caller caller_of_uid(std::int64_t uid);  // getpwuid_r; "uid N" when it has no passwd entry
+Caller this_process_caller();            // geteuid()
+
 enum class TrialStatus { running, completed, aborted };
 std::string_view to_string(TrialStatus s);
 std::optional<TrialStatus> trial_status_from_string(std::string_view s);
@@ -42,6 +52,7 @@ struct TrialStart {
   Id specimen_id = 0;
   Id method_id = 0;
   std::string operator_name;               // who runs it (empty: the OS user)
+  std::optional<Caller> caller;             // who asked (empty: this process, Store::set_caller)
   std::string instrument_settings_json = "{}";  // ports, baud, frame format, measured rate...
   std::string build_id;
   std::int64_t started_wall_ns = 0;
@@ -61,6 +72,7 @@ struct TrialRecord {
   std::optional<std::int64_t> ended_wall_ns;
   std::string started_at, ended_at;  // ISO 8601 UTC ("" while running)
   std::string operator_name, os_user;
+  Caller caller;  // who started it (schema v3; uid -1 before)
   std::string instrument_settings_json;
   std::string build_id;
   std::optional<double> contact_travel_mm;  // stand travel at the contact point
@@ -99,6 +111,7 @@ struct AuditEntry {
   std::int64_t wall_ns = 0;
   std::string at;          // ISO 8601 UTC
   std::string operator_name, os_user;
+  Caller caller;           // who asked (schema v3; uid -1 before)
   std::string action;      // "method.added", "specimen.added", "trial.started", ...
   std::optional<Id> trial_id;
   std::string details_json;

@@ -18,7 +18,7 @@
 // The callback must not call flush_durable() or run_on_connection() (they wait for the
 // writer thread, which is running the callback); enqueue, finish_trial, dump_pending,
 // pending and stats are fine.
-// dump_pending() writes everything not yet committed to a recovery file.
+// dump_pending() writes everything not yet committed to a recovery file (rig/db/recovery.hpp).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -87,9 +87,11 @@ class SampleWriter {
   // Store::set_contact, through the queue.
   void enqueue_contact(Id trial, double contact_travel_mm, std::int64_t t0_mono_ns);
   // Store::complete_trial / abort_trial, through the queue (after the samples already
-  // enqueued for it). status must be completed or aborted. Audited like the Store's.
+  // enqueued for it). status must be completed or aborted. Audited like the Store's, with
+  // caller (default: this process).
   void finish_trial(Id trial, TrialStatus status, std::string reason = {},
-                    std::int64_t ended_wall_ns = 0, std::string operator_name = {});
+                    std::int64_t ended_wall_ns = 0, std::string operator_name = {},
+                    std::optional<Caller> caller = std::nullopt);
 
   // Commit everything enqueued so far now, durably: that commit runs with
   // synchronous=FULL, which in WAL mode fsyncs the WAL, so it (and every earlier commit)
@@ -98,11 +100,23 @@ class SampleWriter {
   // it stays pending.
   bool flush_durable(std::chrono::milliseconds timeout = std::chrono::seconds(5));
 
-  // Writes every record not yet committed as JSON lines, one object per record with its
-  // trial id and kind ("force", "position", "phase", "contact", "finish"). Appends to
-  // path; returns how many records were written. Pending records stay pending (a later
-  // successful commit still stores them; the dump says what could have been lost).
-  std::size_t dump_pending(const std::string& path);
+  // Writes every record not yet committed to the recovery file at path (replacing it,
+  // durably: write_recovery_file), the raw samples with the seq they get when committed,
+  // so importing the file after the writer did commit them adds nothing. Pending records
+  // stay pending (a later successful commit still stores them). Never throws: a file that
+  // cannot be written (the recovery folder's disk is full too) is reported in the result.
+  struct DumpResult {
+    std::size_t records = 0;
+    std::string error;  // empty: written
+    bool ok() const { return error.empty(); }
+  };
+  DumpResult dump_pending(const std::string& path);
+
+  // How long records have been waiting without a commit: 0 when nothing is pending, else
+  // the time since the last successful commit or since the oldest pending record was
+  // enqueued, whichever is later. A writer blocked in SQLite (another connection holding
+  // the write lock, a hung disk) shows here long before it reports an error.
+  std::int64_t uncommitted_for_ns(std::int64_t now_mono_ns) const;
 
   // Runs fn on the writer's connection, between batches, and waits for it. For tests and
   // fault injection (PRAGMA max_page_count, query_only).
@@ -115,7 +129,7 @@ class SampleWriter {
 
  private:
   struct Contact { Id trial; double travel_mm; std::int64_t t0_mono_ns; };
-  struct Finish { Id trial; TrialStatus status; std::string reason; std::int64_t ended_wall_ns; std::string operator_name; };
+  struct Finish { Id trial; TrialStatus status; std::string reason; std::int64_t ended_wall_ns; std::string operator_name; Caller caller; };
   struct ForceRec { Id trial; common::ForceSample s; std::int64_t arrival_ns; };
   struct PosRec { Id trial; common::PositionSample s; std::int64_t arrival_ns; };
   struct PhaseRec { Id trial; common::PhaseEvent e; };
@@ -134,7 +148,8 @@ class SampleWriter {
 
   void run();
   bool write_batch(Batch& b, bool durable, std::optional<WriteError>& error);  // true on commit
-  void make_durable();
+  bool make_durable();  // false if the checkpoint did not complete
+  std::vector<std::string> recovery_lines(const Batch& b);  // under write_mutex_
 
   SampleWriterOptions opt_;
   ErrorCallback on_error_;
@@ -156,6 +171,8 @@ class SampleWriter {
 
   std::map<Id, std::int64_t> next_force_seq_, next_pos_seq_, next_phase_seq_;  // writer thread
   std::atomic<bool> failing_{false};
+  std::atomic<std::int64_t> last_commit_mono_ns_{0};
+  std::int64_t pending_since_mono_ns_ = 0;  // guarded by queue_mutex_
   mutable std::mutex stats_mutex_;
   WriterStats stats_;
   LatencyHistogram latency_;

@@ -41,6 +41,9 @@ class Store {
   // Who is recorded in the audit log (and as a trial's operator when TrialStart has none).
   void set_operator(std::string name) { operator_ = std::move(name); }
   const std::string& operator_name() const { return operator_; }
+  // Whose uid goes with the changes (default: this process's effective uid).
+  void set_caller(Caller c) { caller_ = std::move(c); }
+  const Caller& caller() const { return caller_; }
 
   // ---- specimens ----
   Id add_specimen(const common::Specimen& s);  // validate()s first; audited
@@ -110,6 +113,7 @@ class Store {
  private:
   Database db_;
   std::string operator_;
+  Caller caller_ = this_process_caller();
   void require_trial(Id trial);
   void audit_in_tx(std::string_view action, std::string_view details_json, std::optional<Id> trial);
 };

@@ -53,7 +53,8 @@ class RigTest : public ::testing::Test {
   std::unique_ptr<db::Store> open_store();
 
   TempDir dir_{"rig-e2e"};  // declared first: outlives the processes writing into it
-  std::string db_path_, socket_path_, emu_socket_;
+  std::string db_path_, recovery_dir_, socket_path_, emu_socket_;
+  std::string storage_toml_extra_;  // more keys of rigd's [storage] section (lines)
   std::unique_ptr<Child> emu_, rigd_;
   std::string rigd_toml_extra_;
 };
