@@ -51,6 +51,9 @@ json trial_json(Store& store, const rig::db::TrialRecord& t) {
   j["ended_at"] = t.ended_at.empty() ? json(nullptr) : json(t.ended_at);
   j["operator"] = t.operator_name;
   j["os_user"] = t.os_user;
+  // Who started it as the kernel said (the control client's uid); operator is what was typed.
+  j["caller_uid"] = t.caller.uid >= 0 ? json(t.caller.uid) : json(nullptr);
+  j["caller_user"] = t.caller.user;
   j["build_id"] = t.build_id;
   j["contact_travel_mm"] = t.contact_travel_mm ? json(*t.contact_travel_mm) : json(nullptr);
   j["force_samples"] = t.n_force;
@@ -129,6 +132,8 @@ void add_show_command(CLI::App& app, rig::cli::GlobalOptions& global) {
               << "\n  method     " << t->method_name << " v" << t->method_version
               << "\n  started    " << t->started_at << "\n  ended      " << (t->ended_at.empty() ? "-" : t->ended_at)
               << "\n  operator   " << t->operator_name << " (OS user " << t->os_user << ")"
+              << "\n  started by " << (t->caller.uid >= 0 ? t->caller.user + " (uid " + std::to_string(t->caller.uid) + ")"
+                                                          : std::string("-"))
               << "\n  build      " << t->build_id << "\n  contact    "
               << (t->contact_travel_mm ? fmt(json(*t->contact_travel_mm)) + " mm stand travel" : "-")
               << "\n  samples    " << t->n_force << " force, " << t->n_position << " position, " << t->n_phase
@@ -219,6 +224,8 @@ void add_audit_command(CLI::App& app, rig::cli::GlobalOptions& global) {
                      {"at", e.at},
                      {"operator", e.operator_name},
                      {"os_user", e.os_user},
+                     {"caller_uid", e.caller.uid >= 0 ? json(e.caller.uid) : json(nullptr)},
+                     {"caller_user", e.caller.user},
                      {"action", e.action},
                      {"trial_id", e.trial_id ? json(*e.trial_id) : json(nullptr)},
                      {"details", json::parse(e.details_json, nullptr, false)}});
@@ -229,7 +236,8 @@ void add_audit_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     for (const auto& e : all) {
       const std::string op = e["operator"].get<std::string>();
       std::cout << e["at"].get<std::string>() << "  " << std::left << std::setw(12)
-                << (op.empty() ? e["os_user"].get<std::string>() : op) << std::setw(22)
+                << (op.empty() ? e["os_user"].get<std::string>() : op) << std::setw(12)
+                << e["caller_user"].get<std::string>() << std::setw(22)
                 << e["action"].get<std::string>() << e["details"].dump() << "\n";
     }
   });

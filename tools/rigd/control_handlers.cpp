@@ -16,17 +16,21 @@ namespace rig::rigd {
 using common::monotonic_ns_now;
 using json = nlohmann::json;
 
-std::string Daemon::handle(const Request& req, ControlSession&) {
+// A start or an abort is recorded with the client's uid (SO_PEERCRED, taken by the
+// control server at accept) and its passwd name; the operator name it sends is extra.
+std::string Daemon::handle(const Request& req, ControlSession& s) {
   if (std::holds_alternative<StatusRequest>(req)) return status_json();
   if (std::holds_alternative<SubscribeRequest>(req)) return json_line({{"ok", true}, {"subscribed", true}});
-  if (const auto* a = std::get_if<AbortRequest>(&req)) return abort_trial(*a);
+  const db::Caller caller = db::caller_of_uid(s.peer_uid());
+  if (const auto* a = std::get_if<AbortRequest>(&req)) return abort_trial(*a, caller);
   if (const auto* in = std::get_if<InjectRequest>(&req)) return inject(*in);
-  return start_trial(std::get<StartRequest>(req));
+  return start_trial(std::get<StartRequest>(req), caller);
 }
 
-std::string Daemon::abort_trial(const AbortRequest& a) {
+std::string Daemon::abort_trial(const AbortRequest& a, const db::Caller& caller) {
   if (!trial_) return refusal("no trial is running");
   const db::Id id = trial_->id;
+  trial_->aborted_by = caller;
   feed_runner([&a](daq::TrialRunner& r) { r.abort(a.reason, monotonic_ns_now()); });
   return json_line({{"ok", true}, {"trial_id", id}, {"aborted", true}});
 }

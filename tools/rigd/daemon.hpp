@@ -40,6 +40,7 @@ class Daemon {
     std::int64_t started_mono_ns = 0;
     std::size_t n_force = 0, n_position = 0;
     std::int64_t last_live_ns = 0;
+    std::optional<db::Caller> aborted_by;  // a control client's abort; else rigd itself ends it
   };
 
   // Start-up and shutdown (daemon.cpp).
@@ -79,7 +80,7 @@ class Daemon {
   void execute_actions();
   void publish_phase_events();
   void finish_trial_if_done();
-  std::string start_trial(const StartRequest& r);
+  std::string start_trial(const StartRequest& r, const db::Caller& caller);
   std::optional<std::string> not_ready_to_start() const;
   std::optional<common::TestMethod> method_for_start(const StartRequest& r, std::string& why);
   daq::RunnerConfig runner_config(const common::TestMethod& method, double frame_rate_hz) const;
@@ -87,7 +88,7 @@ class Daemon {
 
   // Control requests (control_handlers.cpp).
   std::string handle(const Request& r, ControlSession& s);
-  std::string abort_trial(const AbortRequest& a);
+  std::string abort_trial(const AbortRequest& a, const db::Caller& caller);
   std::string status_json();
   std::string inject(const InjectRequest& in);
 

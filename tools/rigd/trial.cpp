@@ -71,7 +71,8 @@ void Daemon::finish_trial_if_done() {
   auto& r = trial_->runner;
   const db::Id id = trial_->id;
   const bool ok = r.outcome() == daq::Outcome::completed;
-  writer_->finish_trial(id, ok ? db::TrialStatus::completed : db::TrialStatus::aborted, r.abort_reason(), unix_ns_now());
+  writer_->finish_trial(id, ok ? db::TrialStatus::completed : db::TrialStatus::aborted, r.abort_reason(), unix_ns_now(),
+                        {}, trial_->aborted_by);
   LastTrial lt{id, ok ? "completed" : "aborted", r.abort_reason()};
   // The end of a trial is committed durably; results are computed from the stored raw samples.
   // Not while the writer is failing or stalled: the flush would only hold the event loop (and
@@ -163,7 +164,7 @@ std::string Daemon::instrument_settings_json(const daq::RunnerConfig& rc, double
   return json_line(settings);
 }
 
-std::string Daemon::start_trial(const StartRequest& r) {
+std::string Daemon::start_trial(const StartRequest& r, const db::Caller& caller) {
   if (auto why = not_ready_to_start()) return refusal(*why);
   std::string why;
   const auto method = method_for_start(r, why);
@@ -179,6 +180,7 @@ std::string Daemon::start_trial(const StartRequest& r) {
     ts.specimen_id = r.specimen_id;
     ts.method_id = store_->ensure_method(*method);
     ts.operator_name = r.operator_name;
+    ts.caller = caller;
     ts.instrument_settings_json = instrument_settings_json(rc, rate);
     id = store_->begin_trial(ts);
   } catch (const std::exception& e) {

@@ -1,0 +1,111 @@
+// The record names the caller: a trial started and aborted by a control client of another
+// uid (a forked child that drops to nobody, root only) is stored with that client's uid and
+// passwd name - in the trial and in the audit log - whatever operator name it sent.
+#include <grp.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "reliability.hpp"
+
+using namespace rig;
+using namespace rig::test;
+using namespace rig::reliability;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+constexpr uid_t kNobody = 65534;
+
+// In a forked child (only async-signal-safe calls and plain syscalls): drop to uid/gid,
+// connect, send each request line and read its reply; exit 0 if every reply says ok.
+int requests_as(const std::string& path, uid_t uid, gid_t gid, const std::vector<std::string>& requests) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (setgroups(0, nullptr) != 0 || setgid(gid) != 0 || setuid(uid) != 0) _exit(10);
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    std::strncpy(a.sun_path, path.c_str(), sizeof a.sun_path - 1);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) _exit(11);
+    for (const auto& r : requests) {
+      if (::write(fd, r.data(), r.size()) != static_cast<ssize_t>(r.size())) _exit(12);
+      char buf[4096];
+      std::size_t n = 0;
+      char c;
+      while (n < sizeof buf - 1 && ::read(fd, &c, 1) == 1 && c != '\n') buf[n++] = c;
+      buf[n] = 0;
+      if (!std::strstr(buf, "\"ok\":true")) _exit(13);
+      ::usleep(300'000);  // let the trial get going before the next request
+    }
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+class CallerIdentity : public RigTest {};
+
+TEST_F(CallerIdentity, AStartAndAbortByAnotherUidStoreThatUidAndItsName) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root to fork a client of another uid";
+  std::filesystem::permissions(dir_.path(), std::filesystem::perms(0755));
+  start_emulator(kEmulator);
+  start_daemon(kDaemon);
+  wait_connected();
+  const auto spec = add_specimen();
+  add_method(short_method());
+  struct stat st {};
+  ASSERT_EQ(::stat(socket_path_.c_str(), &st), 0);
+  // nobody, with the socket's group (socket_mode 0660 lets the group control the rig).
+  const std::string start = json{{"cmd", "start"}, {"specimen_id", spec}, {"method", "rel-short"},
+                                 {"operator", "claimed-name"}}.dump() + "\n";
+  const std::string abort = json{{"cmd", "abort"}, {"reason", "operator"}}.dump() + "\n";
+  ASSERT_EQ(requests_as(socket_path_, kNobody, st.st_gid, {start, abort}), 0);
+  for (int i = 0; i < 50 && status().value("state", "") != "idle"; ++i) std::this_thread::sleep_for(100ms);
+
+  auto store = open_store();
+  const auto trials = store->list_trials();
+  ASSERT_EQ(trials.size(), 1u);
+  for (int i = 0; i < 50 && store->trial(trials[0].id)->status == db::TrialStatus::running; ++i)
+    std::this_thread::sleep_for(100ms);
+  const auto t = *store->trial(trials[0].id);
+  EXPECT_EQ(t.caller.uid, 65534);
+  EXPECT_EQ(t.caller.user, "nobody");
+  EXPECT_EQ(t.operator_name, "claimed-name") << "the typed name is kept, as extra";
+  EXPECT_EQ(t.status, db::TrialStatus::aborted);
+  int started = 0, aborted = 0;
+  for (const auto& a : store->audit_log()) {
+    if (a.trial_id != t.id) continue;
+    if (a.action == "trial.started") {
+      ++started;
+      EXPECT_EQ(a.caller.uid, 65534);
+      EXPECT_EQ(a.caller.user, "nobody");
+    }
+    if (a.action == "trial.aborted") {
+      ++aborted;
+      EXPECT_EQ(a.caller.uid, 65534) << "the abort came from nobody";
+      EXPECT_EQ(a.caller.user, "nobody");
+    }
+  }
+  EXPECT_EQ(started, 1);
+  EXPECT_EQ(aborted, 1);
+#ifdef RIG_BIN
+  // rig trials --json shows it where it shows the operator.
+  const std::string cmd = std::string("'") + RIG_BIN + "' --db '" + db_path_ + "' trials --json 2>&1";
+  std::string out;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    while (fgets(buf, sizeof buf, p)) out += buf;
+    pclose(p);
+  }
+  EXPECT_NE(out.find("\"caller_user\": \"nobody\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"caller_uid\": 65534"), std::string::npos) << out;
+#endif
+}
