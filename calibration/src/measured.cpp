@@ -25,7 +25,10 @@ std::size_t import_reference(db::Store& store, const std::vector<std::string>& e
     ss << f.rdbuf();
     sources.push_back({path, ss.str()});
   }
-  std::size_t n = 0;
+  // One transaction for every file given: a row the store refuses (a series already stored
+  // with other values, twice in one file with different values) leaves nothing imported.
+  std::vector<db::ReferenceSeries> batch;
+  std::vector<std::pair<std::string, std::size_t>> counts;  // rows per source, reported once stored
   for (const auto& s : sources) {
     const auto rows = common::parse_force_table(s.text, s.name);
     for (const auto& r : rows) {
@@ -42,13 +45,14 @@ std::size_t import_reference(db::Store& store, const std::vector<std::string>& e
       rs.n = r.n > 0 ? r.n : 10;
       rs.source = s.name;
       rs.kind = "reference";
-      store.add_reference_series(rs);
-      ++n;
+      batch.push_back(std::move(rs));
     }
-    out << "import-reference: " << rows.size() << " series from " << s.name
-        << " (peak values, no curves, kind=reference)\n";
+    counts.emplace_back(s.name, rows.size());
   }
-  return n;
+  store.add_reference_series(batch);
+  for (const auto& [name, rows] : counts)
+    out << "import-reference: " << rows << " series from " << name << " (peak values, no curves, kind=reference)\n";
+  return batch.size();
 }
 
 namespace {

@@ -37,9 +37,24 @@ constexpr const char* kRefCols =
 }  // namespace
 
 Id Store::add_reference_series(const ReferenceSeries& r) {
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
+  const Id id = add_reference_series_in_tx(r);
+  tx.commit();
+  return id;
+}
+
+std::vector<Id> Store::add_reference_series(const std::vector<ReferenceSeries>& batch) {
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
+  std::vector<Id> ids;
+  ids.reserve(batch.size());
+  for (const auto& r : batch) ids.push_back(add_reference_series_in_tx(r));
+  tx.commit();
+  return ids;
+}
+
+Id Store::add_reference_series_in_tx(const ReferenceSeries& r) {
   if (r.source.empty()) throw StoreError("reference series: source must name where the values come from");
   if (r.texture.empty()) throw StoreError("reference series: texture must not be empty");
-  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   {
     SQLite::Statement q(sql(), std::string("SELECT ") + kRefCols +
                                    " FROM reference_series WHERE source = :source AND texture = :texture AND "
@@ -82,7 +97,6 @@ Id Store::add_reference_series(const ReferenceSeries& r) {
   nlohmann::json d = {{"reference_series_id", id}, {"source", r.source}, {"texture", r.texture},
                       {"water_content_pct", r.water_content_pct}};
   audit_in_tx("reference.added", d.dump(), std::nullopt);
-  tx.commit();
   return id;
 }
 

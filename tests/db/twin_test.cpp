@@ -32,6 +32,23 @@ ReferenceSeries table10_sl10() {
   return r;
 }
 
+// A batch (rig import-reference: every file given) is one transaction: a refused row late
+// in it leaves nothing of the rows before it, nor their audit entries.
+TEST_F(TwinTest, AReferenceBatchIsStoredWhollyOrNotAtAll) {
+  const auto r = table10_sl10();
+  auto other_file = r;
+  other_file.source = "held-out.csv";
+  auto conflicting = other_file;
+  conflicting.compressive_n = 50.0;
+  const auto audit_before = s().audit_log().size();
+  EXPECT_THROW(s().add_reference_series(std::vector<ReferenceSeries>{r, other_file, conflicting}), StoreError);
+  EXPECT_TRUE(s().list_reference_series().empty());
+  EXPECT_EQ(s().audit_log().size(), audit_before);
+  const auto ids = s().add_reference_series(std::vector<ReferenceSeries>{r, other_file});
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_EQ(s().list_reference_series().size(), 2u);
+}
+
 TEST_F(TwinTest, ReferenceSeriesAreImmutableAndIdempotent) {
   const auto r = table10_sl10();
   const Id a = s().add_reference_series(r);

@@ -95,6 +95,9 @@ class Store {
   // Idempotent: the same (source, texture, water content, speed) with the same values
   // returns the existing id; different values throw StoreError (reference data is immutable).
   Id add_reference_series(const ReferenceSeries& r);
+  // All of them or none (one transaction): the first that add_reference_series would refuse
+  // throws and nothing of the batch is stored. Returns the ids in order.
+  std::vector<Id> add_reference_series(const std::vector<ReferenceSeries>& batch);
   std::vector<ReferenceSeries> list_reference_series(std::string_view source = {});
 
   // ---- simulation runs ----
@@ -112,6 +115,7 @@ class Store {
 
  private:
   Database db_;
+  Id add_reference_series_in_tx(const ReferenceSeries& r);
   std::string operator_;
   Caller caller_ = this_process_caller();
   void require_trial(Id trial);
