@@ -29,6 +29,7 @@ TEST(Config, EmptyFileGivesEmbeddedDefaults) {
   EXPECT_EQ(c.indicator.baud, 9600);  // the CI-605 manual states no factory rate: 9600 8N1 assumed
   EXPECT_EQ(c.indicator.framing, "8N1");
   EXPECT_EQ(c.commit_interval_ms, 100);
+  EXPECT_EQ(c.commit_stall_ms, 2000);  // the commit-stall abort bound (README "Where the data lives")
   EXPECT_NE(c.database.find("soilrig.db"), std::string::npos);
 }
 
@@ -48,6 +49,9 @@ TEST(Config, ErrorsNameTheKeyAndTheLine) {
 
   e = error_of("[storage]\ncommit_interval_ms = 400\n");  // at most 250 ms
   EXPECT_NE(e.find("storage.commit_interval_ms"), std::string::npos) << e;
+  e = error_of("[storage]\ncommit_stall_ms = 100\n");  // at least 500 ms
+  EXPECT_NE(e.find("storage.commit_stall_ms"), std::string::npos) << e;
+  EXPECT_EQ(rig::rigd::parse_config("[storage]\ncommit_stall_ms = 1500\n", "t.toml").commit_stall_ms, 1500);
 
   e = error_of("[indicator]\nbaud = \"fast\"\n");
   EXPECT_NE(e.find("must be an integer"), std::string::npos) << e;
