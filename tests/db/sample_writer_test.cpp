@@ -173,7 +173,9 @@ void fault_keeps_everything(SampleWriter& w, std::atomic<int>& reports, std::ato
   while (std::getline(lines, line)) {
     const auto j = nlohmann::json::parse(line);
     EXPECT_EQ(j.at("trial_id").get<Id>(), trial);
-    if (j.at("kind") == "force") EXPECT_EQ(j.at("seq").get<int>(), 100 + forces++);
+    if (j.at("kind") == "force") {
+      EXPECT_EQ(j.at("seq").get<int>(), 100 + forces++);
+    }
     if (j.at("kind") == "finish") {
       ++finishes;
       EXPECT_EQ(j.at("reason"), "storage failure");
