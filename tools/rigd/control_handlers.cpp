@@ -16,15 +16,18 @@ namespace rig::rigd {
 using common::monotonic_ns_now;
 using json = nlohmann::json;
 
-std::string Daemon::handle(const Request& req, ControlSession&) {
+// A start or an abort is recorded with the client's uid (SO_PEERCRED, taken by the
+// control server at accept) and its passwd name; the operator name it sends is extra.
+std::string Daemon::handle(const Request& req, ControlSession& s) {
   if (std::holds_alternative<StatusRequest>(req)) return status_json();
   if (std::holds_alternative<SubscribeRequest>(req)) return json_line({{"ok", true}, {"subscribed", true}});
-  if (const auto* a = std::get_if<AbortRequest>(&req)) return abort_trial(*a);
+  const db::Caller caller = db::caller_of_uid(s.peer_uid());
+  if (const auto* a = std::get_if<AbortRequest>(&req)) return abort_trial(*a, caller);
   if (const auto* in = std::get_if<InjectRequest>(&req)) return inject(*in);
-  return start_trial(std::get<StartRequest>(req));
+  return start_trial(std::get<StartRequest>(req), caller);
 }
 
-std::string Daemon::abort_trial(const AbortRequest& a) {
+std::string Daemon::abort_trial(const AbortRequest& a, const db::Caller& caller) {
   if (!trial_) {
     // Nothing to abort, but the operator wants the crosshead stopped: stop it anyway.
     if (!stand_->is_open()) return refusal("no trial is running and the stand is not connected: stop not sent");
@@ -34,6 +37,7 @@ std::string Daemon::abort_trial(const AbortRequest& a) {
     return json_line({{"ok", true}, {"aborted", false}, {"stopped", true}});
   }
   const db::Id id = trial_->id;
+  trial_->aborted_by = caller;
   feed_runner([&a](daq::TrialRunner& r) { r.abort(a.reason, monotonic_ns_now()); });
   return json_line({{"ok", true}, {"trial_id", id}, {"aborted", true}});
 }
@@ -73,9 +77,7 @@ std::string Daemon::status_json() {
                     {"frame_rate_hz", frame_rate_hz()}, {"force_n", last_force_n_}, {"error", indicator_error_}};
   j["stand"] = {{"connected", stand_->is_open()}, {"port", cfg_.stand.port}, {"travel_mm", last_travel_mm_},
                 {"error", stand_error_}};
-  auto ws = writer_->stats();
-  j["storage"] = {{"database", cfg_.database}, {"ok", !ws.failing}, {"error", ws.failing ? ws.last_error : ""},
-                  {"pending", ws.pending}, {"commit_p99_ms", ws.latency.p99_ms}};
+  j["storage"] = storage_status();
   if (trial_)
     j["trial"] = {{"id", trial_->id}, {"method", trial_->method_name}, {"phase", common::to_string(trial_->runner.phase())},
                   {"depth_mm", trial_->runner.depth_mm()}, {"force_n", last_force_n_},

@@ -17,6 +17,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -45,6 +46,7 @@ class Daemon {
     std::int64_t started_mono_ns = 0;
     std::size_t n_force = 0, n_position = 0;
     std::int64_t last_live_ns = 0;
+    std::optional<db::Caller> aborted_by;  // a control client's abort; else rigd itself ends it
   };
 
   // Start-up and shutdown (daemon.cpp).
@@ -68,7 +70,17 @@ class Daemon {
   void on_position(const common::PositionSample& p);
   void on_indicator_fault(const common::Error& e);
   void on_stand_fault(const common::Error& e);
+
+  // A failing database (storage.cpp).
   void on_storage_error(const db::WriteError& e);
+  void write_recovery_file();
+  void schedule_recovery_check();
+  void check_commit_stall();
+  bool storage_stalled() const;
+  void import_recovery_files();
+  nlohmann::json storage_status() const;
+
+  // The instruments, continued.
   void arm_stop_confirmation();
   void confirm_stopped(const common::PositionSample& p);
   void watch_idle_motion(const common::PositionSample& p);
@@ -79,7 +91,7 @@ class Daemon {
   void execute_actions();
   void publish_phase_events();
   void finish_trial_if_done();
-  std::string start_trial(const StartRequest& r);
+  std::string start_trial(const StartRequest& r, const db::Caller& caller);
   std::optional<std::string> not_ready_to_start() const;
   std::optional<common::TestMethod> method_for_start(const StartRequest& r, std::string& why);
   daq::RunnerConfig runner_config(const common::TestMethod& method, double frame_rate_hz) const;
@@ -87,7 +99,7 @@ class Daemon {
 
   // Control requests (control_handlers.cpp).
   std::string handle(const Request& r, ControlSession& s);
-  std::string abort_trial(const AbortRequest& a);
+  std::string abort_trial(const AbortRequest& a, const db::Caller& caller);
   std::string status_json();
   std::string inject(const InjectRequest& in);
 
@@ -95,7 +107,7 @@ class Daemon {
   std::unique_ptr<InstanceLock> lock_;  // held from start-up to exit
   boost::asio::io_context io_;
   boost::asio::signal_set signals_;
-  boost::asio::steady_timer reconnect_timer_, tick_timer_, watchdog_timer_, shutdown_timer_;
+  boost::asio::steady_timer reconnect_timer_, tick_timer_, watchdog_timer_, shutdown_timer_, recovery_timer_;
   std::unique_ptr<db::Store> store_;
   std::unique_ptr<db::SampleWriter> writer_;
   std::unique_ptr<daq::Indicator> indicator_;
@@ -107,6 +119,12 @@ class Daemon {
   bool indicator_connected_ = false, stand_connected_ = false;
   std::string indicator_error_, stand_error_;
   std::string storage_error_;
+  struct Recovery {  // the recovery file of the current storage failure (storage.cpp)
+    std::string path, error;
+    std::size_t records = 0;
+    bool check_armed = false;
+  };
+  Recovery recovery_;
   std::deque<std::int64_t> frame_times_;
   double last_force_n_ = 0.0, last_travel_mm_ = 0.0;
   bool have_travel_ = false;

@@ -41,6 +41,9 @@ class Store {
   // Who is recorded in the audit log (and as a trial's operator when TrialStart has none).
   void set_operator(std::string name) { operator_ = std::move(name); }
   const std::string& operator_name() const { return operator_; }
+  // Whose uid goes with the changes (default: this process's effective uid).
+  void set_caller(Caller c) { caller_ = std::move(c); }
+  const Caller& caller() const { return caller_; }
 
   // ---- specimens ----
   Id add_specimen(const common::Specimen& s);  // validate()s first; audited
@@ -92,6 +95,9 @@ class Store {
   // Idempotent: the same (source, texture, water content, speed) with the same values
   // returns the existing id; different values throw StoreError (reference data is immutable).
   Id add_reference_series(const ReferenceSeries& r);
+  // All of them or none (one transaction): the first that add_reference_series would refuse
+  // throws and nothing of the batch is stored. Returns the ids in order.
+  std::vector<Id> add_reference_series(const std::vector<ReferenceSeries>& batch);
   std::vector<ReferenceSeries> list_reference_series(std::string_view source = {});
 
   // ---- simulation runs ----
@@ -109,7 +115,9 @@ class Store {
 
  private:
   Database db_;
+  Id add_reference_series_in_tx(const ReferenceSeries& r);
   std::string operator_;
+  Caller caller_ = this_process_caller();
   void require_trial(Id trial);
   void audit_in_tx(std::string_view action, std::string_view details_json, std::optional<Id> trial);
 };
