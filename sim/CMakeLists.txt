@@ -22,7 +22,9 @@ endif()
 # decides per inlining context where to fuse, so moving a line of the force code between
 # functions changes the rounding and, over a few thousand steps of a chaotic granular
 # bed, the curve (-0.8 % on a compressive peak). Without it a seed's result depends only
-# on the source's arithmetic, which tests/sim/golden_test.cpp pins bit for bit.
+# on the source's arithmetic, which tests/sim/golden_test.cpp pins bit for bit. The inner
+# loop's multiply-adds are fused by hand instead (rig/sim/contact/fused.hpp, std::fma),
+# which keeps contraction's speed.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(rig_sim PUBLIC -ffp-contract=off)
 endif()

@@ -5,6 +5,7 @@
 // family's model, always inlined: it is the inner loop.
 #include <cmath>
 
+#include "rig/sim/contact/fused.hpp"
 #include "rig/sim/contact_laws.hpp"
 #include "rig/sim/state.hpp"
 
@@ -55,16 +56,16 @@ template <class Normal>
   if (!h.active) M.normal.start(h.normal);
   const contact::NormalForce f = M.normal.force(c.k1, c.ri, c.rj, c.delta, sqrt_d, h.normal);
   if (!h.active) { h.shear = ShearDisplacement{}; h.active = true; }
-  const double vn = c.vrx * c.nx + c.vry * c.ny + c.vrz * c.nz;  // > 0 separating
+  const double vn = fused::dot3(c.vrx, c.vry, c.vrz, c.nx, c.ny, c.nz);  // > 0 separating
   const double dpow = M.normal.damping_power(c.delta, sqrt_d);
   const double fn = M.damping.normal_force(f.force_n, c.sqrt_mk1, dpow, vn);
   const double kt = c.kt0 * M.normal.tangent_power(c.delta, sqrt_d);
   const double ct_scale = M.normal.tangent_damping_power(dpow, kt, c.kt0);
   const contact::TangentialForce ft = M.tangential.force(h.shear, c.nx, c.ny, c.nz, c.vrx, c.vry, c.vrz, vn, c.dt,
                                                          kt, c.sqrt_mkt0, ct_scale, f.force_n, f.pull_off_n);
-  out.fx = fn * c.nx + ft.x;
-  out.fy = fn * c.ny + ft.y;
-  out.fz = fn * c.nz + ft.z;
+  out.fx = fused::mul_add(fn, c.nx, ft.x);
+  out.fy = fused::mul_add(fn, c.ny, ft.y);
+  out.fz = fused::mul_add(fn, c.nz, ft.z);
   out.tfx = ft.x; out.tfy = ft.y; out.tfz = ft.z;
   M.rolling.torque(out.roll, c.wrx, c.wry, c.wrz, f.force_n, c.ri, c.rj, c.inv_ii, c.inv_ij, c.dt);
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "rig/sim/contact/fused.hpp"
+
 namespace rig::sim {
 
 ToolSurface::ToolSurface(const common::ConeGeometry& g)
@@ -18,11 +20,12 @@ namespace {
 inline double seg_closest(double ax, double ay, double bx, double by, double px, double py,
                           double& qx, double& qy) {
   const double dx = bx - ax, dy = by - ay;
-  double t = ((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy);
+  using fused::mul_add;
+  double t = mul_add(px - ax, dx, (py - ay) * dy) / mul_add(dx, dx, dy * dy);
   t = std::clamp(t, 0.0, 1.0);
-  qx = ax + t * dx;
-  qy = ay + t * dy;
-  return (px - qx) * (px - qx) + (py - qy) * (py - qy);
+  qx = mul_add(t, dx, ax);
+  qy = mul_add(t, dy, ay);
+  return mul_add(px - qx, px - qx, (py - qy) * (py - qy));
 }
 }  // namespace
 
@@ -65,7 +68,7 @@ SurfacePoint ToolSurface::closest_meridian(double rho, double h) const {
 }
 
 SurfacePoint ToolSurface::closest(double x, double y, double z) const {
-  const double rho = std::sqrt(x * x + y * y);
+  const double rho = std::sqrt(fused::mul_add(x, x, y * y));
   const SurfacePoint m = closest_meridian(rho, z - tip_z_);
   double ux = 1.0, uy = 0.0;
   if (rho > 1e-15) { ux = x / rho; uy = y / rho; }

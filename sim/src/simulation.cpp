@@ -113,7 +113,7 @@ bool Simulation::need_rebuild() const {
   const std::size_t n = p_.size();
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
-    if (dx * dx + dy * dy + dz * dz > lim2) return true;
+    if (fused::dot3(dx, dy, dz, dx, dy, dz) > lim2) return true;
   }
   return false;
 }
@@ -238,7 +238,7 @@ void Simulation::pair_forces(const Model& model) {
     const std::uint32_t i = e.i, j = e.j;
     const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
     const double rs = r[i] + r[j];
-    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double d2 = fused::dot3(dx, dy, dz, dx, dy, dz);
     if (d2 >= rs * rs) {  // separated: history dropped
       if (e.h.active) e.h.active = false;
       continue;
@@ -249,13 +249,14 @@ void Simulation::pair_forces(const Model& model) {
     c.delta = rs - d;
     const double li = r[i] - 0.5 * c.delta, lj = r[j] - 0.5 * c.delta;
     // contact-point velocities: v + ω × l, with l = −li n for i, +lj n for j
-    const double ax = wy[i] * c.nz - wz[i] * c.ny, ay = wz[i] * c.nx - wx[i] * c.nz,
-                 az = wx[i] * c.ny - wy[i] * c.nx;  // ω_i × n
-    const double bx = wy[j] * c.nz - wz[j] * c.ny, by = wz[j] * c.nx - wx[j] * c.nz,
-                 bz = wx[j] * c.ny - wy[j] * c.nx;  // ω_j × n
-    c.vrx = vx[i] - li * ax - vx[j] - lj * bx;
-    c.vry = vy[i] - li * ay - vy[j] - lj * by;
-    c.vrz = vz[i] - li * az - vz[j] - lj * bz;
+    using fused::mul_add, fused::mul_sub_mul;
+    const double ax = mul_sub_mul(wy[i], c.nz, wz[i], c.ny), ay = mul_sub_mul(wz[i], c.nx, wx[i], c.nz),
+                 az = mul_sub_mul(wx[i], c.ny, wy[i], c.nx);  // ω_i × n
+    const double bx = mul_sub_mul(wy[j], c.nz, wz[j], c.ny), by = mul_sub_mul(wz[j], c.nx, wx[j], c.nz),
+                 bz = mul_sub_mul(wx[j], c.ny, wy[j], c.nx);  // ω_j × n
+    c.vrx = mul_add(-lj, bx, mul_add(-li, ax, vx[i]) - vx[j]);
+    c.vry = mul_add(-lj, by, mul_add(-li, ay, vy[i]) - vy[j]);
+    c.vrz = mul_add(-lj, bz, mul_add(-li, az, vz[i]) - vz[j]);
     c.wrx = wx[i] - wx[j]; c.wry = wy[i] - wy[j]; c.wrz = wz[i] - wz[j];
     c.ri = r[i]; c.rj = r[j];
     if (!mono) detail::pair_constants(c, model, r[i] * r[j] / rs, p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]));
@@ -264,10 +265,10 @@ void Simulation::pair_forces(const Model& model) {
     fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;
     fx[j] -= o.fx; fy[j] -= o.fy; fz[j] -= o.fz;
     // torque = l × Ft: i: (−li n) × Ft, j: (lj n) × (−Ft) = −lj n × Ft
-    const double nxf = c.ny * o.tfz - c.nz * o.tfy, nyf = c.nz * o.tfx - c.nx * o.tfz,
-                 nzf = c.nx * o.tfy - c.ny * o.tfx;
-    tx[i] += -li * nxf + o.roll.mrx; ty[i] += -li * nyf + o.roll.mry; tz[i] += -li * nzf + o.roll.mrz;
-    tx[j] += -lj * nxf + o.roll.mjx; ty[j] += -lj * nyf + o.roll.mjy; tz[j] += -lj * nzf + o.roll.mjz;
+    const double nxf = mul_sub_mul(c.ny, o.tfz, c.nz, o.tfy), nyf = mul_sub_mul(c.nz, o.tfx, c.nx, o.tfz),
+                 nzf = mul_sub_mul(c.nx, o.tfy, c.ny, o.tfx);
+    tx[i] += mul_add(-li, nxf, o.roll.mrx); ty[i] += mul_add(-li, nyf, o.roll.mry); tz[i] += mul_add(-li, nzf, o.roll.mrz);
+    tx[j] += mul_add(-lj, nxf, o.roll.mjx); ty[j] += mul_add(-lj, nyf, o.roll.mjy); tz[j] += mul_add(-lj, nzf, o.roll.mjz);
   }
 }
 
@@ -283,10 +284,12 @@ template <class Model>
   c.nx = nx; c.ny = ny; c.nz = nz;
   c.delta = delta;
   const double li = r[i] - delta;
-  const double ax = wy[i] * nz - wz[i] * ny, ay = wz[i] * nx - wx[i] * nz, az = wx[i] * ny - wy[i] * nx;
-  c.vrx = p_.vx[i] - li * ax - svx;
-  c.vry = p_.vy[i] - li * ay - svy;
-  c.vrz = p_.vz[i] - li * az - svz;
+  using fused::mul_add, fused::mul_sub_mul;
+  const double ax = mul_sub_mul(wy[i], nz, wz[i], ny), ay = mul_sub_mul(wz[i], nx, wx[i], nz),
+               az = mul_sub_mul(wx[i], ny, wy[i], nx);
+  c.vrx = mul_add(-li, ax, p_.vx[i]) - svx;
+  c.vry = mul_add(-li, ay, p_.vy[i]) - svy;
+  c.vrz = mul_add(-li, az, p_.vz[i]) - svz;
   c.wrx = wx[i]; c.wry = wy[i]; c.wrz = wz[i];
   c.ri = r[i];
   if (uniform_) {
@@ -299,8 +302,10 @@ template <class Model>
   detail::ContactOutput o;
   detail::evaluate_contact(model, c, h, o);
   p_.fx[i] += o.fx; p_.fy[i] += o.fy; p_.fz[i] += o.fz;
-  const double nxf = ny * o.tfz - nz * o.tfy, nyf = nz * o.tfx - nx * o.tfz, nzf = nx * o.tfy - ny * o.tfx;
-  p_.tx[i] += -li * nxf + o.roll.mrx; p_.ty[i] += -li * nyf + o.roll.mry; p_.tz[i] += -li * nzf + o.roll.mrz;
+  const double nxf = mul_sub_mul(ny, o.tfz, nz, o.tfy), nyf = mul_sub_mul(nz, o.tfx, nx, o.tfz),
+               nzf = mul_sub_mul(nx, o.tfy, ny, o.tfx);
+  p_.tx[i] += mul_add(-li, nxf, o.roll.mrx); p_.ty[i] += mul_add(-li, nyf, o.roll.mry);
+  p_.tz[i] += mul_add(-li, nzf, o.roll.mrz);
 }
 
 // Base, wall (family particle_container) and tool (particle_tool), particle by particle;
@@ -330,7 +335,7 @@ void Simulation::surface_forces(const ContainerModel& pc, const ToolModel& pt) {
       else base_h_[i].active = false;
     }
     if (rw > 0.0) {
-      const double rho2 = x[i] * x[i] + y[i] * y[i];
+      const double rho2 = fused::mul_add(x[i], x[i], y[i] * y[i]);
       const double lim = rw - r[i];
       if (rho2 > lim * lim && rho2 > 0.0) {
         const double rho = std::sqrt(rho2);
@@ -368,16 +373,21 @@ void Simulation::step() {
   }
   for (std::size_t i = 0; i < n; ++i) {
     const double a = h * p_.inv_m[i], b = h * p_.inv_i[i];
-    p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
-    p_.wx[i] += b * p_.tx[i]; p_.wy[i] += b * p_.ty[i]; p_.wz[i] += b * p_.tz[i];
-    p_.x[i] += dt * p_.vx[i]; p_.y[i] += dt * p_.vy[i]; p_.z[i] += dt * p_.vz[i];
+    p_.vx[i] = fused::mul_add(a, p_.fx[i], p_.vx[i]); p_.vy[i] = fused::mul_add(a, p_.fy[i], p_.vy[i]);
+    p_.vz[i] = fused::mul_add(a, p_.fz[i], p_.vz[i]);
+    p_.wx[i] = fused::mul_add(b, p_.tx[i], p_.wx[i]); p_.wy[i] = fused::mul_add(b, p_.ty[i], p_.wy[i]);
+    p_.wz[i] = fused::mul_add(b, p_.tz[i], p_.wz[i]);
+    p_.x[i] = fused::mul_add(dt, p_.vx[i], p_.x[i]); p_.y[i] = fused::mul_add(dt, p_.vy[i], p_.y[i]);
+    p_.z[i] = fused::mul_add(dt, p_.vz[i], p_.z[i]);
   }
   if (need_rebuild()) build_list();
   compute_forces();
   for (std::size_t i = 0; i < n; ++i) {
     const double a = h * p_.inv_m[i], b = h * p_.inv_i[i];
-    p_.vx[i] += a * p_.fx[i]; p_.vy[i] += a * p_.fy[i]; p_.vz[i] += a * p_.fz[i];
-    p_.wx[i] += b * p_.tx[i]; p_.wy[i] += b * p_.ty[i]; p_.wz[i] += b * p_.tz[i];
+    p_.vx[i] = fused::mul_add(a, p_.fx[i], p_.vx[i]); p_.vy[i] = fused::mul_add(a, p_.fy[i], p_.vy[i]);
+    p_.vz[i] = fused::mul_add(a, p_.fz[i], p_.vz[i]);
+    p_.wx[i] = fused::mul_add(b, p_.tx[i], p_.wx[i]); p_.wy[i] = fused::mul_add(b, p_.ty[i], p_.wy[i]);
+    p_.wz[i] = fused::mul_add(b, p_.tz[i], p_.wz[i]);
   }
   time_ += dt;
   ++steps_;

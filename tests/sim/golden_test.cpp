@@ -6,8 +6,10 @@
 //  - Golden.GenericBranchesAreBitIdentical: a polydisperse drop with a non-default EEPA
 //    (n = 1.3, X = 4, so the general-power paths) between particles and Hertz–Mindlin on
 //    the base and wall, every particle's state after the run.
-// The figures are hex floats (%a): exact. They depend on the compiler and on -march
-// (RIG_SIM_NATIVE: FMA contraction); regenerate them for another toolchain.
+// The figures are hex floats (%a): exact. The twin is built without floating-point
+// contraction and fuses its multiply-adds with std::fma (exactly rounded everywhere), so
+// they depend on the source and on libm's pow/cbrt, not on -march or on inlining;
+// regenerate them for another C library.
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "rig/sim/contact/fused.hpp"
 #include "rig/sim/contact/normal_force.hpp"
 #include "rig/sim/contact/param_error.hpp"
 #include "rig/sim/params.hpp"
@@ -196,7 +197,7 @@ inline void EepaNormal::check(const ContactParams& c, std::string_view where) {
   out.pull_off_n = -f0_n + st.cached_fa;
   if (loading) {
     st.branch = EepaBranch::loading;
-    out.force_n = f0_n + k1 * dn;
+    out.force_n = fused::mul_add(k1, dn, f0_n);
     return out;
   }
   const double f_unload = k2 * (dn - st.cached_dp_n);

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "rig/sim/contact/fused.hpp"
 #include "rig/sim/contact/param_error.hpp"
 #include "rig/sim/params.hpp"
 
@@ -45,18 +46,20 @@ struct TangentialSpring {
                                                double vry, double vrz, double vn, double dt, double kt,
                                                double sqrt_mkt0, double ct_scale, double f_hys,
                                                double pull_off) const {
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    using fused::mul_add;
+    const double vtx = mul_add(-vn, nx, vrx), vty = mul_add(-vn, ny, vry), vtz = mul_add(-vn, nz, vrz);
     {  // rotate the spring into the current tangent plane (projection; second-order loss)
-      const double sn = s.sx * nx + s.sy * ny + s.sz * nz;
-      s.sx -= sn * nx; s.sy -= sn * ny; s.sz -= sn * nz;
+      const double sn = fused::dot3(s.sx, s.sy, s.sz, nx, ny, nz);
+      s.sx = mul_add(-sn, nx, s.sx); s.sy = mul_add(-sn, ny, s.sy); s.sz = mul_add(-sn, nz, s.sz);
     }
-    s.sx += vtx * dt; s.sy += vty * dt; s.sz += vtz * dt;
+    s.sx = mul_add(vtx, dt, s.sx); s.sy = mul_add(vty, dt, s.sy); s.sz = mul_add(vtz, dt, s.sz);
     // EDEM-style tangential damping c_t = 2√(5/6) β √(m* k_t).
     const double ct = 2.0 * 0.9128709291752769 * beta * sqrt_mkt0 * ct_scale;
-    double ftx = -kt * s.sx - ct * vtx, fty = -kt * s.sy - ct * vty, ftz = -kt * s.sz - ct * vtz;
+    double ftx = mul_add(-kt, s.sx, -(ct * vtx)), fty = mul_add(-kt, s.sy, -(ct * vty)),
+           ftz = mul_add(-kt, s.sz, -(ct * vtz));
     // Coulomb limit μ (F_n + adhesion): zero exactly at pull-off (like JKR's μ(F + 2F_c)).
     const double limit = friction * std::max(0.0, f_hys + pull_off);
-    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const double ft2 = fused::dot3(ftx, fty, ftz, ftx, fty, ftz);
     if (ft2 > limit * limit) {
       const double k = ft2 > 0.0 ? limit / std::sqrt(ft2) : 0.0;
       ftx *= k; fty *= k; ftz *= k;

@@ -6,6 +6,7 @@
 // √(4 m* k1/(1+(π/ln e)²)) is not used.
 #include <string_view>
 
+#include "rig/sim/contact/fused.hpp"
 #include "rig/sim/contact/param_error.hpp"
 #include "rig/sim/params.hpp"
 
@@ -41,7 +42,7 @@ struct ViscousDamping {
   // The damped normal force f_hys − c_n v_n (v_n > 0 separating); dpow = δ^((n−1)/2).
   [[gnu::always_inline]] double normal_force(double f_hys, double sqrt_mk1, double dpow, double vn) const {
     const double cn = gamma * sqrt_mk1 * dpow;
-    return f_hys - cn * vn;
+    return fused::mul_add(-cn, vn, f_hys);
   }
 };
 
