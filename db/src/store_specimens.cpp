@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rig/common/reference.hpp"
 #include "rig/db/store.hpp"
 #include "store_util.hpp"
 
@@ -57,7 +58,7 @@ Id Store::add_specimen(const common::Specimen& s) {
                       "created_at) VALUES (:label, :texture, :sand, :silt, :clay, :pl, :ll, :w, :dry, "
                       ":water, :cd, :ch, :h, :notes, :ns, :at)");
   q.bind(":label", s.label);
-  q.bind(":texture", s.texture);
+  q.bind(":texture", common::normalize_texture(s.texture));  // "Sandy Loam " is sandy loam: one series
   q.bind(":sand", s.sand_pct);
   q.bind(":silt", s.silt_pct);
   q.bind(":clay", s.clay_pct);

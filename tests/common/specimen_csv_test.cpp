@@ -46,6 +46,79 @@ TEST(Specimen, RejectsNonsense) {
   EXPECT_THROW(validate(s), std::invalid_argument);
 }
 
+TEST(Specimen, TextureIsAUsdaClassInAnySpelling) {
+  auto s = table8_sandy_loam_10();
+  s.texture = "  Sandy   LOAM ";
+  EXPECT_NO_THROW(validate(s));
+  EXPECT_EQ(normalize_texture(s.texture), "sandy loam");
+  EXPECT_EQ(usda_texture_classes().size(), 12u);
+  for (const auto& t : usda_texture_classes()) {
+    s.texture = t;
+    EXPECT_NO_THROW(validate(s)) << t;
+  }
+  s.texture = "sandy gravel";
+  try {
+    validate(s);
+    FAIL() << "sandy gravel accepted";
+  } catch (const SpecimenError& e) {
+    EXPECT_EQ(e.field(), "texture");
+    EXPECT_NE(e.problem().find("'sandy gravel': not a USDA texture class"), std::string::npos) << e.problem();
+  }
+  s.texture = "";
+  EXPECT_THROW(validate(s), SpecimenError);
+}
+
+TEST(Specimen, WaterContentMustAgreeWithTheMasses) {
+  auto s = table8_sandy_loam_10();  // 31.44 g / 314.37 g = 10.001 %
+  s.water_content_pct = 10.0 + kWaterContentTolerancePct - 0.01;
+  EXPECT_NO_THROW(validate(s));
+  s.water_content_pct = 10.0 + kWaterContentTolerancePct + 0.01;
+  try {
+    validate(s);
+    FAIL() << "10.51 % typed for 10.0 % weighed accepted";
+  } catch (const SpecimenError& e) {
+    EXPECT_EQ(e.field(), "water_content_pct/water_mass_g");
+    // Names both: the typed value and the masses with what they give.
+    EXPECT_NE(e.problem().find("10.51: disagrees with the masses, 100 x 31.44 g / 314.37 g = 10.0"),
+              std::string::npos)
+        << e.problem();
+  }
+  // Every Table 8 row passes (the paper's own masses).
+  for (const char* t : {"sandy loam", "sandy clay loam", "loam"})
+    for (double w : {10.0, 15.0, 20.0, 25.0}) EXPECT_NO_THROW(validate(reference_specimen(t, w))) << t << " " << w;
+}
+
+TEST(Specimen, HeightMayStandAboveTheRimByAtMostTenPercent) {
+  auto s = table8_sandy_loam_10();
+  ASSERT_DOUBLE_EQ(s.container.height_mm, 40.0);
+  s.height_mm = 43.4;  // Table 8, sandy loam 10 %
+  EXPECT_NO_THROW(validate(s));
+  s.height_mm = 44.0;
+  EXPECT_NO_THROW(validate(s));
+  s.height_mm = 44.1;
+  try {
+    validate(s);
+    FAIL() << "44.1 mm in a 40 mm container accepted";
+  } catch (const SpecimenError& e) {
+    EXPECT_EQ(e.field(), "height_mm");
+    EXPECT_EQ(e.problem().rfind("44.1: must be in (0, 44] mm", 0), 0u) << e.problem();
+  }
+}
+
+TEST(Specimen, ProblemStartsWithTheValue) {
+  auto s = table8_sandy_loam_10();
+  s.water_content_pct = 500;
+  s.water_mass_g = 5.0 * s.dry_mass_g;
+  try {
+    validate(s);
+    FAIL();
+  } catch (const SpecimenError& e) {
+    EXPECT_EQ(e.field(), "water_content_pct");
+    EXPECT_EQ(e.problem(), "500: must be 0-200 %");
+    EXPECT_STREQ(e.what(), "specimen field 'water_content_pct': 500: must be 0-200 %");
+  }
+}
+
 TEST(Csv, Rfc4180QuotingAndParsing) {
   std::ostringstream os;
   CsvWriter w(os);

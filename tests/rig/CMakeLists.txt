@@ -11,3 +11,10 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_validate_csv_test.sh $<TARGET_FILE:rig>)
   set_tests_properties(RigCli.ValidateCsvToStdout PROPERTIES LABELS e2e TIMEOUT 300)
 endif()
+
+# rig specimen add: input checked against itself, errors named by flag.
+if(TARGET rig)
+  add_test(NAME RigCli.SpecimenInputIsCheckedAgainstItself
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_specimen_input_test.sh $<TARGET_FILE:rig>)
+  set_tests_properties(RigCli.SpecimenInputIsCheckedAgainstItself PROPERTIES LABELS unit TIMEOUT 60)
+endif()

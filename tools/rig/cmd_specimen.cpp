@@ -14,6 +14,40 @@ namespace {
 
 using rig::common::Specimen;
 
+// The flag that sets each Specimen field, for validate()'s errors ("--water 500: must be
+// 0-200 %", not the database column).
+std::string flag_of(const std::string& field) {
+  static const std::pair<const char*, const char*> k[] = {
+      {"texture", "--texture"},
+      {"sand_pct", "--sand"},
+      {"silt_pct", "--silt"},
+      {"clay_pct", "--clay"},
+      {"sand_pct+silt_pct+clay_pct", "--sand + --silt + --clay"},
+      {"plastic_limit_pct", "--pl"},
+      {"liquid_limit_pct", "--ll"},
+      {"water_content_pct", "--water"},
+      {"water_content_pct/water_mass_g", "--water (against --water-mass / --dry-mass)"},
+      {"dry_mass_g", "--dry-mass"},
+      {"water_mass_g", "--water-mass"},
+      {"height_mm", "--height"},
+      {"dry_mass_g/height_mm", "--dry-mass / --height"},
+      {"container.diameter_mm", "--container-diameter"},
+      {"container.height_mm", "--container-height"},
+  };
+  for (const auto& [f, flag] : k)
+    if (field == f) return flag;
+  return field;
+}
+
+// validate() with the error in terms of this command's flags: a usage error (exit 2).
+void check_flags(const Specimen& s) {
+  try {
+    rig::common::validate(s);
+  } catch (const rig::common::SpecimenError& e) {
+    throw CLI::ValidationError("specimen add: " + flag_of(e.field()) + " " + e.problem());
+  }
+}
+
 // A specimen of the paper: Table 1 (texture fractions, Atterberg limits) joined with the
 // Table 8 row (dry soil mass, water mass, height) of that texture and water content, from
 // the shipped reference tables (common/reference/). Container: 88 mm x 40 mm (paper §2.1).
@@ -73,7 +107,7 @@ void add_specimen_add(CLI::App* spec, rig::cli::GlobalOptions& global) {
   auto* o_ref = add->add_option("--from-reference", args->from_reference,
                                 "fill texture, Atterberg limits, masses and height from the paper's Table 1 and "
                                 "Table 8 for this texture (with --water 10|15|20|25); other options override");
-  auto* o_texture = add->add_option("--texture", s.texture, "texture class, e.g. \"sandy loam\"");
+  auto* o_texture = add->add_option("--texture", s.texture, "USDA texture class, e.g. \"sandy loam\" (case and spacing ignored)");
   auto* o_sand = add->add_option("--sand", s.sand_pct, "sand fraction, %");
   auto* o_silt = add->add_option("--silt", s.silt_pct, "silt fraction, %");
   auto* o_clay = add->add_option("--clay", s.clay_pct, "clay fraction, %");
@@ -115,6 +149,8 @@ void add_specimen_add(CLI::App* spec, rig::cli::GlobalOptions& global) {
       if (!missing.empty())
         throw std::runtime_error("specimen add: missing" + missing + " (or use --from-reference TEXTURE)");
     }
+    out.texture = rig::common::normalize_texture(out.texture);
+    check_flags(out);
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     store.set_operator(args->operator_name);
     const rig::db::Id id = store.add_specimen(out);

@@ -1,5 +1,8 @@
 #pragma once
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace rig::common {
 
@@ -32,9 +35,37 @@ struct Specimen {
   double measured_water_content_pct() const;  // 100 * water / dry
 };
 
-// Throws std::invalid_argument naming the field: negative masses, texture fractions not
-// summing to 100 % (+-1), plastic limit above liquid limit, non-positive height, ...
-// A height above the container is accepted: Table 8 prints 43.4 mm in a 40 mm container.
+// The twelve USDA soil texture classes (USDA Soil Survey Manual, texture triangle), in
+// the lower-case spelling the database stores; the paper's three soils are among them.
+const std::vector<std::string>& usda_texture_classes();
+
+// A specimen field that fails validate(): `field` is the Specimen member
+// ("water_content_pct", or two joined by '/' or '+' when they disagree with each other),
+// `problem` starts with the offending value ("500: must be 0-200 %"), so a front end can
+// name its own flag or column instead of the member.
+class SpecimenError : public std::invalid_argument {
+ public:
+  SpecimenError(std::string field, std::string problem);
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string field_, problem_;
+};
+
+// Tolerance between the typed water content and the one weighed (100 water / dry mass),
+// in percentage points: a 0.1 g balance reading ~300 g of soil and ~30 g of water gives
+// far less; Table 8's twelve rows agree within 0.02.
+inline constexpr double kWaterContentTolerancePct = 0.5;
+// The soil may stand above the container's rim by at most this fraction of its height:
+// Table 8 prints 43.4 mm of sandy loam in the 40 mm container (paper §2.1), 8.5 % above.
+inline constexpr double kHeightAboveRimFraction = 0.10;
+
+// Throws SpecimenError naming the field: a texture outside the USDA classes, negative
+// masses, texture fractions not summing to 100 % (+-1), plastic limit above liquid limit,
+// a water content that disagrees with the masses (kWaterContentTolerancePct), a height
+// outside (0, container height x (1 + kHeightAboveRimFraction)], a dry bulk density
+// outside 0.3..2.65 g/cm^3.
 void validate(const Specimen& s);
 
 }  // namespace rig::common
