@@ -20,7 +20,6 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 namespace {
-constexpr uid_t kNobody = 65534;
 
 // In a forked child (only async-signal-safe calls and plain syscalls): drop to uid/gid,
 // connect, send each request line and read its reply; exit 0 if every reply says ok.
@@ -54,7 +53,7 @@ int requests_as(const std::string& path, uid_t uid, gid_t gid, const std::vector
 class CallerIdentity : public RigTest {};
 
 TEST_F(CallerIdentity, AStartAndAbortByAnotherUidStoreThatUidAndItsName) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root to fork a client of another uid";
+  if (geteuid() != 0) RIG_SKIP_OR_FAIL() << "needs root to fork a client of another uid";
   std::filesystem::permissions(dir_.path(), std::filesystem::perms(0755));
   start_emulator(kEmulator);
   start_daemon(kDaemon);
@@ -67,7 +66,7 @@ TEST_F(CallerIdentity, AStartAndAbortByAnotherUidStoreThatUidAndItsName) {
   const std::string start = json{{"cmd", "start"}, {"specimen_id", spec}, {"method", "rel-short"},
                                  {"operator", "claimed-name"}}.dump() + "\n";
   const std::string abort = json{{"cmd", "abort"}, {"reason", "operator"}}.dump() + "\n";
-  ASSERT_EQ(requests_as(socket_path_, kNobody, st.st_gid, {start, abort}), 0);
+  ASSERT_EQ(requests_as(socket_path_, kNobodyUid, st.st_gid, {start, abort}), 0);
   for (int i = 0; i < 50 && status().value("state", "") != "idle"; ++i) std::this_thread::sleep_for(100ms);
 
   auto store = open_store();

@@ -24,8 +24,6 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 namespace {
-constexpr uid_t kNobody = 65534;
-constexpr gid_t kNogroup = 65534;
 
 // Raw socket: send bytes, read one reply line (empty if none within the timeout).
 struct Raw {
@@ -160,9 +158,9 @@ TEST_F(ControlAccess, SocketModeDecidesWhoMayConnect) {
   EXPECT_EQ(st.st_mode & 0777, 0660u);
   EXPECT_TRUE(S_ISSOCK(st.st_mode));
   // nobody:nogroup: not the owner, not in the group -> connect() fails with EACCES.
-  EXPECT_EQ(connect_as(socket_path_, kNobody, kNogroup), EACCES);
+  EXPECT_EQ(connect_as(socket_path_, kNobodyUid, kNogroupGid), EACCES);
   // nobody but with the socket's group: the group may control the rig.
-  EXPECT_EQ(connect_as(socket_path_, kNobody, st.st_gid), 0);
+  EXPECT_EQ(connect_as(socket_path_, kNobodyUid, st.st_gid), 0);
   // The owner, of course.
   EXPECT_EQ(connect_as(socket_path_, st.st_uid, st.st_gid), 0);
   EXPECT_TRUE(rigd_->running());
@@ -182,7 +180,7 @@ TEST_F(ControlAccess, OwnerOnlySocketRefusesTheGroupToo) {
   struct stat st {};
   ASSERT_EQ(::stat(socket_path_.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u);
-  EXPECT_EQ(connect_as(socket_path_, kNobody, st.st_gid), EACCES);
+  EXPECT_EQ(connect_as(socket_path_, kNobodyUid, st.st_gid), EACCES);
   EXPECT_EQ(connect_as(socket_path_, st.st_uid, st.st_gid), 0);
 }
 

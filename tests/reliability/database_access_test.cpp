@@ -21,7 +21,6 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 namespace {
-constexpr uid_t kNobody = 65534;
 
 struct Outcome {
   int code = -1;
@@ -104,22 +103,22 @@ TEST_F(DatabaseAccess, TheGroupReadsButCannotRewriteHistory) {
   const std::string rig = RIG_BIN;
 
   // Reads: `rig trials` and `rig show` while rigd writes.
-  Outcome r = run_as(kNobody, group, {rig, "--db", db_path_, "trials", "--json"});
+  Outcome r = run_as(kNobodyUid, group, {rig, "--db", db_path_, "trials", "--json"});
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(lists_trial(r.output, id)) << r.output;
-  r = run_as(kNobody, group, {rig, "--db", db_path_, "show", trial});
+  r = run_as(kNobodyUid, group, {rig, "--db", db_path_, "show", trial});
   EXPECT_EQ(r.code, 0) << r.output;
 
   // Writes: none, however tried.
   const auto force_before = count(db_path_, "SELECT count(*) FROM force_samples");
   ASSERT_GT(force_before, 0);
-  r = run_as(kNobody, group,
+  r = run_as(kNobodyUid, group,
              {"sqlite3", "-bail", db_path_, "DROP TRIGGER force_samples_no_delete; DELETE FROM force_samples;"});
   EXPECT_NE(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("readonly"), std::string::npos) << r.output;
   EXPECT_EQ(count(db_path_, "SELECT count(*) FROM sqlite_schema WHERE type = 'trigger' AND name = 'force_samples_no_delete'"), 1);
   EXPECT_EQ(count(db_path_, "SELECT count(*) FROM force_samples"), force_before);
-  r = run_as(kNobody, group, {rig, "--db", db_path_, "specimen", "add", "--from-reference", "sandy loam", "--water", "20"});
+  r = run_as(kNobodyUid, group, {rig, "--db", db_path_, "specimen", "add", "--from-reference", "sandy loam", "--water", "20"});
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("read-only: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("(permission"), std::string::npos) << r.output;
@@ -129,12 +128,12 @@ TEST_F(DatabaseAccess, TheGroupReadsButCannotRewriteHistory) {
   // rigd stopped: its -wal/-shm stay (persistent WAL), so the group still reads.
   stop_daemon(SIGTERM);
   EXPECT_TRUE(std::filesystem::exists(db_path_ + "-shm"));
-  r = run_as(kNobody, group, {rig, "--db", db_path_, "trials", "--json"});
+  r = run_as(kNobodyUid, group, {rig, "--db", db_path_, "trials", "--json"});
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(lists_trial(r.output, id)) << r.output;
 
   // Others (not in the group) read nothing.
-  r = run_as(kNobody, 65534, {rig, "--db", db_path_, "trials"});
+  r = run_as(kNobodyUid, kNogroupGid, {rig, "--db", db_path_, "trials"});
   EXPECT_EQ(r.code, 1) << r.output;
 #endif
 }

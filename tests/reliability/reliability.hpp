@@ -16,6 +16,11 @@ namespace rig::reliability {
 // soft limits are where a technician sets them for that bed: 3 mm above the container's
 // bottom, and 20 mm above the start; the stand's own limit switches sit beyond them
 // (-40 / +40 mm), so a soft limit that fails shows as the stand stopping at its switch.
+// The unprivileged identity the access tests drop to in a forked child (Debian's nobody
+// and nogroup).
+inline constexpr unsigned kNobodyUid = 65534;
+inline constexpr unsigned kNogroupGid = 65534;
+
 inline constexpr double kSurfaceBelowStartMm = 3.0;
 inline constexpr double kSoftLowerMm = -30.0;
 inline constexpr double kSoftUpperMm = 20.0;

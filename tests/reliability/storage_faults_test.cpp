@@ -227,7 +227,7 @@ TEST_F(StorageFault, DiskFullMidTrial) {
 // full no recovery file can be written either: rigd must stay up, abort the trial and hold
 // every sample in memory (retrying the file and the database) until there is room again.
 TEST_F(StorageFault, DiskFullWithTheRecoveryFolderOnTheSameDisk) {
-  if (!mount_small()) GTEST_SKIP() << "cannot mount a tmpfs (needs CAP_SYS_ADMIN)";
+  if (!mount_small()) RIG_SKIP_OR_FAIL() << "cannot mount a tmpfs (needs CAP_SYS_ADMIN)";
   db_path_ = (fs::path(mount_) / "soilrig.db").string();
   recovery_dir_ = (fs::path(mount_) / "recovery").string();
   const fs::path filler = fs::path(mount_) / "filler";

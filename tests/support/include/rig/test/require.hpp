@@ -1,7 +1,7 @@
 #pragma once
 // A test whose precondition is missing (root, a tmpfs mount, a tool) skips on a
 // developer's machine, but fails where everything must run for real: CI sets
-// RIG_REQUIRE_ALL=1 (tools/scripts/test.sh), so a skip there is a failure, not a pass.
+// RIG_REQUIRE_ALL=1 (.ci/run), so a skip there is a failure, not a pass.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
