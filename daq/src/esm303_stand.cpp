@@ -17,6 +17,7 @@
 #include "port_link.hpp"
 #include "rig/daq/esm303_protocol.hpp"
 #include "rig/daq/line_framer.hpp"
+#include "rig/common/time.hpp"
 #include "rig/daq/stand.hpp"
 
 namespace rig::daq {
@@ -110,9 +111,31 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
 
   void fault(const common::Error& e, bool close_port) {
     spdlog::warn("stand: {}", e.message);
-    if (close_port) close();
+    if (close_port) {
+      close();
+      stop_on_fresh_port();
+    }
     // A copy: the callback may destroy the Stand (and so reset fault_cb) while it runs.
     if (auto cb = fault_cb) cb(e);
+  }
+
+  // A port error (a USB adapter that re-enumerated, a cable glitch) may leave the stand
+  // moving with nobody able to stop it until the daemon's next reconnect, up to a second
+  // later. So reopen at once and write the stop to the fresh descriptor; at most once per
+  // kEmergencyReopenNs, so that a port that fails on every open cannot spin the loop.
+  static constexpr std::int64_t kEmergencyReopenNs = 500'000'000;
+  std::int64_t last_emergency_reopen_ns = 0;
+
+  void stop_on_fresh_port() {
+    const std::int64_t now = common::monotonic_ns_now();
+    if (last_emergency_reopen_ns != 0 && now - last_emergency_reopen_ns < kEmergencyReopenNs) return;
+    last_emergency_reopen_ns = now;
+    if (auto st = open(); !st) {
+      spdlog::error("stand: reopen after the port error failed, stop not sent: {}", st.error().message);
+      return;
+    }
+    if (auto st = stop_now(); !st) spdlog::error("stand: stop after reopening failed: {}", st.error().message);
+    else spdlog::warn("stand: port reopened after the error and told to stop");
   }
 
   // ---- reading: every line completed by one read gets that read's time stamps.

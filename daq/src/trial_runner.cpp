@@ -18,6 +18,7 @@ double TrialRunner::depth_mm() const {
 void TrialRunner::enter(Phase p, std::int64_t now_ns) {
   phase_ = p;
   phase_start_ns_ = now_ns;
+  phase_deadline_ns_ = 0;
   events_.push_back({now_ns, p});
   const auto& m = cfg_.method;
   switch (p) {
@@ -30,12 +31,16 @@ void TrialRunner::enter(Phase p, std::int64_t now_ns) {
       approach_started_ = false;  // the travel at the first reading in this phase
       push(ActionKind::set_speed, m.approach_speed_mm_min);
       push(ActionKind::move_down);
+      arm_phase_deadline(m.max_approach_mm, m.approach_speed_mm_min, now_ns);
       break;
     case Phase::penetration:
       push(ActionKind::set_speed, m.penetration_speed_mm_min);
       push(ActionKind::move_down);
+      arm_phase_deadline(m.penetration_depth_mm, m.penetration_speed_mm_min, now_ns);
       break;
     case Phase::hold:  // the stop was issued on reaching the depth
+      last_stop_ns_ = now_ns;
+      moved_last_reading_ = true;
       stationary_ = false;
       stationary_readings_ = 0;
       have_hold_travel_ = false;
@@ -43,10 +48,14 @@ void TrialRunner::enter(Phase p, std::int64_t now_ns) {
     case Phase::extraction:
       push(ActionKind::set_speed, m.extraction_speed_mm_min);
       push(ActionKind::move_up);
+      // From the depth reached up to the overtravel allowed above the contact point.
+      arm_phase_deadline(std::max(depth_mm(), 0.0) + m.extraction_overtravel_mm, m.extraction_speed_mm_min, now_ns);
       break;
     case Phase::return_home:
       push(ActionKind::set_speed, m.return_speed_mm_min);
       push(ActionKind::move_up);
+      // Extraction ends at or above the contact point: at most return_height_mm to go.
+      arm_phase_deadline(m.return_height_mm, m.return_speed_mm_min, now_ns);
       break;
     case Phase::done:
       push(ActionKind::stop);
@@ -55,6 +64,34 @@ void TrialRunner::enter(Phase p, std::int64_t now_ns) {
     case Phase::idle:
       break;
   }
+}
+
+void TrialRunner::arm_phase_deadline(double distance_mm, double speed_mm_min, std::int64_t now_ns) {
+  phase_distance_mm_ = distance_mm;
+  phase_speed_mm_min_ = speed_mm_min;
+  phase_deadline_s_ = kPhaseTimeFactor * distance_mm / speed_mm_min * 60.0 + kPhaseMarginNs * 1e-9;
+  phase_deadline_ns_ = now_ns + static_cast<std::int64_t>(phase_deadline_s_ * 1e9);
+}
+
+void TrialRunner::check_phase_deadline(std::int64_t now_ns) {
+  if (phase_deadline_ns_ == 0 || now_ns <= phase_deadline_ns_) return;
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "%s did not end within %.1f s (%.1f x %.2f mm at %.1f mm/min + %.0f s): a lost move command "
+                "or position report, or a stalled stand",
+                std::string(common::to_string(phase_)).c_str(), phase_deadline_s_, kPhaseTimeFactor,
+                phase_distance_mm_, phase_speed_mm_min_, kPhaseMarginNs * 1e-9);
+  fail(buf, now_ns);
+}
+
+// In hold, until the crosshead is seen at rest: a stop whose effect the last travel
+// reading does not show yet is sent again every kStopRepeatNs (a stop byte lost on the
+// line would otherwise leave the cone driving down until the hold's 2 s abort).
+void TrialRunner::repeat_stop_if_moving(std::int64_t now_ns) {
+  if (phase_ != Phase::hold || stationary_ || !moved_last_reading_) return;
+  if (now_ns - last_stop_ns_ < kStopRepeatNs) return;
+  push(ActionKind::stop);
+  last_stop_ns_ = now_ns;
 }
 
 void TrialRunner::start(std::int64_t now_ns) {
@@ -101,10 +138,7 @@ void TrialRunner::on_force(const common::ForceSample& s) {
     case Phase::zeroing:
       if (cfg_.software_zero) {
         zero_sum_n_ += s.force_n;
-        if (++zero_count_ >= cfg_.software_zero_samples) {
-          zero_offset_n_ = zero_sum_n_ / zero_count_;
-          enter(Phase::approach, s.mono_ns);
-        }
+        if (++zero_count_ >= cfg_.software_zero_samples) finish_software_zero(s.mono_ns);
       }
       break;
     case Phase::approach:
@@ -128,6 +162,16 @@ void TrialRunner::on_force(const common::ForceSample& s) {
     default:
       break;
   }
+}
+
+void TrialRunner::finish_software_zero(std::int64_t now_ns) {
+  const double mean_n = zero_sum_n_ / zero_count_;
+  if (auto why = zero_preload_problem(mean_n, cfg_.zero_preload_limit_n)) {
+    fail(*why, now_ns);
+    return;
+  }
+  zero_offset_n_ = mean_n;
+  enter(Phase::approach, now_ns);
 }
 
 void TrialRunner::check_travel_limits(std::int64_t now_ns) {
@@ -189,11 +233,13 @@ void TrialRunner::advance_on_position(std::int64_t now_ns) {
       break;
     }
     case Phase::hold:
-      if (have_hold_travel_ && std::abs(last_travel_mm_ - hold_travel_mm_) < kStationaryMm) {
+      moved_last_reading_ = !(have_hold_travel_ && std::abs(last_travel_mm_ - hold_travel_mm_) < kStationaryMm);
+      if (!moved_last_reading_) {
         if (++stationary_readings_ >= 2) stationary_ = true;
       } else {
         stationary_readings_ = 0;
       }
+      repeat_stop_if_moving(now_ns);
       hold_travel_mm_ = last_travel_mm_;
       have_hold_travel_ = true;
       {
@@ -244,6 +290,9 @@ void TrialRunner::on_tick(std::int64_t now_ns) {
     fail("indicator zero did not complete in time", now_ns);
     return;
   }
+  check_phase_deadline(now_ns);
+  if (finished()) return;
+  repeat_stop_if_moving(now_ns);
   if (phase_ == Phase::hold) {
     const std::int64_t in_hold = now_ns - phase_start_ns_;
     if (stationary_ && in_hold >= static_cast<std::int64_t>(cfg_.method.hold_s * 1e9)) {
@@ -266,6 +315,33 @@ std::optional<std::string> frame_rate_problem(double rate, const common::TestMet
                 "at %.0f mm/min): set the transmit interval (CI-600A menu 2202) to 0 or 1 and check the "
                 "baud rate (menu 2203) and the A/D rate (menu 2102)",
                 rate, m.name.c_str(), need, 1.0 / m.min_samples_per_mm, m.penetration_speed_mm_min);
+  return std::string(buf);
+}
+
+std::optional<std::string> stand_poll_problem(double poll_interval_ms, const common::TestMethod& m) {
+  const double fastest = std::max({m.approach_speed_mm_min, m.penetration_speed_mm_min, m.extraction_speed_mm_min,
+                                   m.return_speed_mm_min});
+  const double per_poll_mm = fastest / 60'000.0 * poll_interval_ms;
+  if (per_poll_mm <= kMaxTravelPerPollMm) return std::nullopt;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "the stand is polled every %.0f ms but method %s moves at up to %.0f mm/min: %.2f mm between two "
+                "travel readings, more than the %.2f mm the depth and travel-limit checks allow; set [stand] "
+                "poll_interval_ms to %.0f or less",
+                poll_interval_ms, m.name.c_str(), fastest, per_poll_mm, kMaxTravelPerPollMm,
+                std::floor(kMaxTravelPerPollMm / fastest * 60'000.0));
+  return std::string(buf);
+}
+
+std::optional<std::string> zero_preload_problem(double force_n, double limit_n) {
+  if (std::abs(force_n) <= limit_n) return std::nullopt;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "zero refused: the indicator reads %.1f N before zeroing, above the %.1f N a clear cone may "
+                "show ([safety] zero_preload_limit_n): the cone is probably still in the soil (after a crash "
+                "or an abort); move it up clear of the specimen (stand controls, or `rig abort` if a trial "
+                "still runs) and start again",
+                force_n, limit_n);
   return std::string(buf);
 }
 

@@ -276,3 +276,148 @@ TEST(FrameRate, RefusesTheFactoryDefaultInterval) {
   EXPECT_FALSE(daq::frame_rate_problem(100.0, m));
   EXPECT_FALSE(daq::frame_rate_problem(5.0, *common::find_builtin_method("paper-50")));
 }
+
+namespace {
+// Like run(), but the plant loses the actions `lost(action, phase, t)` says it loses (a
+// byte lost on the line). Force frames every 5 ms, travel readings every 10 ms.
+void run_losing(TrialRunner& r, Plant& p, double max_s,
+                const std::function<bool(const daq::Action&, Phase, std::int64_t)>& lost) {
+  std::int64_t t = 0;
+  auto apply = [&] {
+    for (const auto& a : r.take_actions())
+      if (!lost(a, r.phase(), t)) p.apply({a});
+  };
+  r.start(t);
+  apply();
+  for (; t < static_cast<std::int64_t>(max_s * 1e9) && !r.finished(); t += 5 * kMs) {
+    p.step(0.005);
+    common::ForceSample f;
+    f.mono_ns = t;
+    f.force_n = p.force();
+    r.on_force(f);
+    apply();
+    if (t % (10 * kMs) == 0) {
+      r.on_position({t, 0, p.travel_mm});
+      apply();
+    }
+    r.on_tick(t);
+    apply();
+  }
+}
+
+// The time of the abort (the done event), or -1.
+std::int64_t abort_time(TrialRunner& r) {
+  for (const auto& e : r.take_phase_events())
+    if (e.phase == Phase::done && r.outcome() == daq::Outcome::aborted) return e.mono_ns;
+  return -1;
+}
+}  // namespace
+
+// A stop at depth that the stand never got is sent again within kStopRepeatNs (<= 100 ms),
+// not only at the hold's 2 s abort: at 500 mm/min the overtravel stays under 1 mm.
+TEST(TrialRunner, LostStopAtDepthIsRepeatedWithin100ms) {
+  TrialRunner r(fast_config());
+  Plant p;
+  std::vector<std::int64_t> stops_in_hold;
+  run_losing(r, p, 120, [&](const daq::Action& a, Phase ph, std::int64_t t) {
+    if (a.kind != ActionKind::stop || ph != Phase::hold) return false;
+    stops_in_hold.push_back(t);
+    return stops_in_hold.size() == 1;  // the first stop at depth is lost
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::completed) << r.abort_reason();
+  ASSERT_GE(stops_in_hold.size(), 2u);
+  EXPECT_LE(stops_in_hold[1] - stops_in_hold[0], 100 * kMs);
+  const double overtravel_mm = r.max_depth_mm() - r.config().method.penetration_depth_mm;
+  EXPECT_LT(overtravel_mm, 1.0) << "overtravel past the target depth at 500 mm/min";
+}
+
+// A stop that does take effect is not repeated: the next reading shows the crosshead at rest.
+TEST(TrialRunner, StopThatTakesEffectIsNotRepeated) {
+  TrialRunner r(fast_config());
+  Plant p;
+  int stops_in_hold = 0;
+  run_losing(r, p, 120, [&](const daq::Action& a, Phase ph, std::int64_t) {
+    if (a.kind == ActionKind::stop && ph == Phase::hold) ++stops_in_hold;
+    return false;
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::completed) << r.abort_reason();
+  EXPECT_EQ(stops_in_hold, 1);
+}
+
+// Every moving phase aborts, naming itself, when its move command is lost: within
+// 1.5 x distance / speed + 2 s, not never.
+struct LostMove {
+  Phase phase;
+  const char* name;
+  double bound_s;  // from the phase start, for fast_config()
+};
+class PhaseTimeout : public ::testing::TestWithParam<LostMove> {};
+
+TEST_P(PhaseTimeout, LostMoveCommandAbortsNamingThePhase) {
+  const LostMove lm = GetParam();
+  TrialRunner r(fast_config());
+  Plant p;
+  std::int64_t phase_start = -1;
+  std::vector<common::PhaseEvent> events;
+  run_losing(r, p, 2000, [&](const daq::Action& a, Phase ph, std::int64_t t) {
+    if (ph != lm.phase) return false;
+    if (phase_start < 0) phase_start = t;
+    // The move (and its speed) never reach the stand.
+    return a.kind == ActionKind::move_down || a.kind == ActionKind::move_up || a.kind == ActionKind::set_speed;
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::aborted) << "the phase waited for ever";
+  EXPECT_NE(r.abort_reason().find(std::string(lm.name) + " did not end within"), std::string::npos) << r.abort_reason();
+  const std::int64_t at = abort_time(r);
+  ASSERT_GE(phase_start, 0);
+  // Extraction: from the depth actually reached (the stop's overtravel included).
+  const double bound_s = lm.phase == Phase::extraction ? 1.5 * (r.max_depth_mm() + 5.0) / 2.0 + 2.0 : lm.bound_s;
+  EXPECT_NEAR((at - phase_start) * 1e-9, bound_s, 0.02) << r.abort_reason();
+}
+
+// fast_config: approach 60 mm at 60 mm/min; penetration 10 mm at 500 mm/min; extraction
+// the depth reached (10 mm + the stop's overtravel) + 5 mm overtravel at 120 mm/min;
+// return 10 mm at 100 mm/min.
+INSTANTIATE_TEST_SUITE_P(TrialRunner, PhaseTimeout,
+                         ::testing::Values(LostMove{Phase::approach, "approach", 1.5 * 60.0 + 2.0},
+                                           LostMove{Phase::penetration, "penetration", 1.5 * 1.2 + 2.0},
+                                           LostMove{Phase::extraction, "extraction", 1.5 * 7.5 + 2.0},
+                                           LostMove{Phase::return_home, "return", 1.5 * 6.0 + 2.0}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// A cone left in the soil: the software zero refuses the preload, naming the force and
+// how to clear it, before any motion.
+TEST(TrialRunner, ZeroRefusesAPreload) {
+  TrialRunner r(fast_config());
+  Plant p;
+  p.surface_mm = 10.0;  // the cone is 10 mm deep: 20 N
+  bool moved = false;
+  run_losing(r, p, 10, [&](const daq::Action& a, Phase, std::int64_t) {
+    moved |= a.kind == ActionKind::move_down || a.kind == ActionKind::move_up;
+    return false;
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::aborted);
+  EXPECT_FALSE(moved);
+  EXPECT_NE(r.abort_reason().find("zero refused"), std::string::npos) << r.abort_reason();
+  EXPECT_NE(r.abort_reason().find("20.0 N"), std::string::npos) << r.abort_reason();
+  EXPECT_NE(r.abort_reason().find("rig abort"), std::string::npos) << r.abort_reason();
+  EXPECT_EQ(r.zero_offset_n(), 0.0);
+}
+
+TEST(ZeroPreload, BoundIsTheConfiguredLimit) {
+  EXPECT_FALSE(daq::zero_preload_problem(19.6, 19.62));
+  EXPECT_FALSE(daq::zero_preload_problem(-19.6, 19.62));
+  auto msg = daq::zero_preload_problem(-25.0, 19.62);
+  ASSERT_TRUE(msg);
+  EXPECT_NE(msg->find("-25.0 N"), std::string::npos) << *msg;
+  EXPECT_NE(msg->find("19.6 N"), std::string::npos) << *msg;
+}
+
+TEST(StandPoll, RefusesASpeedThePollIntervalCannotWatch) {
+  auto m = *common::find_builtin_method("paper-500");  // fastest speed 500 mm/min
+  EXPECT_FALSE(daq::stand_poll_problem(20.0, m));      // 0.17 mm per reading
+  EXPECT_FALSE(daq::stand_poll_problem(60.0, m));      // 0.50 mm
+  auto msg = daq::stand_poll_problem(100.0, m);        // 0.83 mm
+  ASSERT_TRUE(msg);
+  EXPECT_NE(msg->find("0.83 mm"), std::string::npos) << *msg;
+  EXPECT_NE(msg->find("poll_interval_ms to 60"), std::string::npos) << *msg;
+}

@@ -34,6 +34,9 @@ struct SafetyConfig {
   double soft_upper_mm = 80.0;
   int indicator_timeout_ms = 500;
   int stand_timeout_ms = 500;
+  // No zero (nor start) above this reading: 2 % of the 981 N (100 kgf) load cell (paper
+  // Table 2). A clear cone reads the load cell's offset, a few indicator steps of 0.196 N.
+  double zero_preload_limit_n = 0.02 * 981.0;
 };
 
 struct Config {

@@ -73,6 +73,7 @@ class Daemon {
   std::optional<common::TestMethod> method_for_start(const StartRequest& r, std::string& why);
   daq::RunnerConfig runner_config(const common::TestMethod& method, double frame_rate_hz) const;
   std::string instrument_settings_json(const daq::RunnerConfig& rc, double frame_rate_hz) const;
+  daq::StandLimits stand_limits_for(const common::TestMethod& method) const;
 
   // Control requests (control_handlers.cpp).
   std::string handle(const Request& r, ControlSession& s);

@@ -143,7 +143,28 @@ daq::RunnerConfig Daemon::runner_config(const common::TestMethod& method, double
                                                    static_cast<std::int64_t>(5e9 / rate));
   rc.stand_timeout_ns = cfg_.safety.stand_timeout_ms * 1'000'000LL;
   rc.software_zero = cfg_.indicator.mode != daq::IndicatorMode::command;
+  rc.zero_preload_limit_n = cfg_.safety.zero_preload_limit_n;
   return rc;
+}
+
+// The stand's own travel limits for this trial (ESM303 PC-control `g`/`h`): the stand
+// stops itself there even if rigd is gone or the stand no longer listens. The travel the
+// trial may use: below the start the whole approach and the depth under its deepest
+// contact, above it the park height (or the extraction's overtravel), cut to the soft
+// limits; then kStandLimitMarginMm further out, a backstop just beyond every bound rigd
+// checks itself (a stop's overtravel and one poll of detection lag are < 1 mm each), so
+// rigd's own abort (at the soft limit, say) comes first and names the cause.
+daq::StandLimits Daemon::stand_limits_for(const common::TestMethod& m) const {
+  constexpr double kStandLimitMarginMm = 2.0;
+  constexpr double kField = 999.99;  // the command's NNN.NN field
+  const double down_mm = m.max_approach_mm + m.penetration_depth_mm;
+  const double up_mm = std::max(m.return_height_mm, m.extraction_overtravel_mm);
+  daq::StandLimits l;
+  l.lower_mm = std::clamp(std::max(cfg_.safety.soft_lower_mm, last_travel_mm_ - down_mm) - kStandLimitMarginMm,
+                          -kField, kField);
+  l.upper_mm = std::clamp(std::min(cfg_.safety.soft_upper_mm, last_travel_mm_ + up_mm) + kStandLimitMarginMm,
+                          -kField, kField);
+  return l;
 }
 
 // Stored with the trial: what the instruments were set to and how fast the indicator sent.
@@ -169,6 +190,11 @@ std::string Daemon::start_trial(const StartRequest& r) {
   const double rate = frame_rate_hz();
   if (rate <= 0.0) return refusal("the indicator's frame rate is still being measured: retry in a second");
   if (auto problem = daq::frame_rate_problem(rate, *method)) return refusal(*problem);
+  if (auto problem = daq::stand_poll_problem(cfg_.stand.poll_interval_ms, *method)) return refusal(*problem);
+  // The reading now, before the zero: a cone still in the soil is refused here already.
+  if (method->zero_indicator)
+    if (auto problem = daq::zero_preload_problem(last_force_n_, cfg_.safety.zero_preload_limit_n))
+      return refusal(*problem);
 
   const daq::RunnerConfig rc = runner_config(*method, rate);
   db::Id id = 0;
@@ -186,6 +212,10 @@ std::string Daemon::start_trial(const StartRequest& r) {
   trial_.emplace(ActiveTrial{id, method->name, daq::TrialRunner(rc), now});
   spdlog::info("trial {} started: specimen {}, method {} v{}, indicator {:.1f} frames/s", id, r.specimen_id,
                method->name, method->version, rate);
+  // The stand's own limits go out before any motion (the commands are sent in order).
+  const daq::StandLimits limits = stand_limits_for(*method);
+  stand_->set_limits(limits.lower_mm, limits.upper_mm);
+  spdlog::info("trial {}: stand limits set to [{:.2f}, {:.2f}] mm", id, limits.lower_mm, limits.upper_mm);
   trial_->runner.start(now);
   execute_actions();
   schedule_tick();

@@ -68,7 +68,9 @@ std::string merge_section(const std::string& extra, const std::string& section, 
 // 0.5 s: these tests check the protocol, not how fast a loaded CI host schedules the
 // emulator (the timeout logic itself is tested in trial_runner_test and by the faults).
 std::string daemon_section(const std::string& extra) {
-  std::string s = merge_section(extra, "daemon", "reconnect_interval_ms = 200\n");
+  std::string s = extra.find("reconnect_interval_ms") == std::string::npos
+                      ? merge_section(extra, "daemon", "reconnect_interval_ms = 200\n")
+                      : extra;  // the test's own interval
   if (s.find("indicator_timeout_ms") == std::string::npos)
     s = merge_section(s, "safety", "indicator_timeout_ms = 1500\nstand_timeout_ms = 1500\n");
   return s;

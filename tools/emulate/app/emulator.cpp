@@ -156,6 +156,7 @@ std::string Emulator::on_control(const std::string& line) {
     case ControlVerb::overload: faults_.overload = r.on; break;
     case ControlVerb::silence: faults_.silence = r.on; break;
     case ControlVerb::stand_mute: faults_.stand_mute = r.on; break;
+    case ControlVerb::drop_stops: faults_.stand_drop_stops = static_cast<int>(r.number); break;
     case ControlVerb::unplug: {
       PtyPort& p = port_of(r.port);
       if (!p.plugged()) return "error " + p.name() + " is not plugged in";
@@ -285,7 +286,7 @@ std::string Emulator::status_json() {
       {"faults", {{"garbage", faults_.garbage_rate}, {"truncate", faults_.truncate_rate},
                   {"drop", faults_.drop_rate}, {"burst_pending", faults_.burst_frames},
                   {"overload", faults_.overload}, {"silence", faults_.silence},
-                  {"stand_mute", faults_.stand_mute}}},
+                  {"stand_mute", faults_.stand_mute}, {"drop_stops_pending", faults_.stand_drop_stops}}},
       {"soil", soil_json()},
   };
   return j.dump();

@@ -21,7 +21,14 @@ void StandDevice::execute(const StandCommand& c, double t_s) {
   switch (c.kind) {
     case StandCommandKind::up: ch.move(Direction::up, t_s); break;
     case StandCommandKind::down: ch.move(Direction::down, t_s); break;
-    case StandCommandKind::stop: ch.move(Direction::stopped, t_s); break;
+    case StandCommandKind::stop:
+      if (faults_.stand_drop_stops > 0) {
+        --faults_.stand_drop_stops;
+        spdlog::info("stand: stop command dropped (drop-stops fault, {} more to drop)", faults_.stand_drop_stops);
+        break;
+      }
+      ch.move(Direction::stopped, t_s);
+      break;
     case StandCommandKind::set_speed: ch.set_speed_mm_min(c.value, t_s); break;
     case StandCommandKind::programmed_speed: ch.use_programmed_speed(t_s); break;
     case StandCommandKind::zero: ch.zero_travel(t_s); break;

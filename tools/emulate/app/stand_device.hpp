@@ -11,7 +11,7 @@ namespace rig::emulate {
 
 class StandDevice {
  public:
-  StandDevice(const EmulatorConfig& cfg, World& world, const FaultSettings& faults)
+  StandDevice(const EmulatorConfig& cfg, World& world, FaultSettings& faults)
       : world_(world), faults_(faults), port_("stand", cfg.stand_link) {}
 
   PtyPort& port() { return port_; }
@@ -23,7 +23,7 @@ class StandDevice {
   void execute(const StandCommand& c, double t_s);
 
   World& world_;
-  const FaultSettings& faults_;
+  FaultSettings& faults_;  // drop-stops counts down here
   PtyPort port_;
   StandParser parser_;
 };

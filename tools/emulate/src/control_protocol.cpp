@@ -13,7 +13,7 @@ std::string_view to_string(Port p) { return p == Port::indicator ? "indicator" :
 
 std::string_view control_help() {
   return "commands: garbage RATE | truncate RATE | drop RATE | burst N | overload on|off | "
-         "silence on|off | stand-mute on|off | unplug indicator|stand | replug indicator|stand | "
+         "silence on|off | stand-mute on|off | drop-stops N | unplug indicator|stand | replug indicator|stand | "
          "set KEY VALUE (surface-mm compressive-n ref-depth-mm exponent rate-exponent unload-mm adhesive-n "
          "adhesion-rise-mm noise-steps) | specimen TEXTURE WATER (e.g. specimen \"sandy loam\" 15) | status | help";
 }
@@ -97,6 +97,13 @@ std::variant<ControlRequest, std::string> parse_control_line(std::string_view li
     if (!nargs(1) || !parse_number(w[1], r.number) || r.number < 1 || r.number > 10000 ||
         r.number != std::floor(r.number))
       return std::string("burst needs a frame count 1-10000");
+    return r;
+  }
+  if (verb == "drop-stops") {
+    r.verb = ControlVerb::drop_stops;
+    if (!nargs(1) || !parse_number(w[1], r.number) || r.number < 0 || r.number > 1000 ||
+        r.number != std::floor(r.number))
+      return std::string("drop-stops needs a count 0-1000");
     return r;
   }
   if (verb == "overload" || verb == "silence" || verb == "stand-mute") {

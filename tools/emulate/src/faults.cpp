@@ -13,6 +13,7 @@ void FaultSettings::validate() const {
   rate(truncate_rate, "truncate");
   rate(drop_rate, "drop");
   if (burst_frames < 0) throw std::invalid_argument("faults: 'burst' must be >= 0");
+  if (stand_drop_stops < 0) throw std::invalid_argument("faults: 'drop-stops' must be >= 0");
 }
 
 std::string mangle_frame(const FaultSettings& f, const std::string& frame, std::mt19937_64& rng,

@@ -30,7 +30,21 @@ struct RunnerConfig {
   bool software_zero = true;
   int software_zero_samples = 20;
   std::int64_t zero_timeout_ns = 3'000'000'000;
+  // A zero is refused when the indicator reads more than this before it (the mean of the
+  // software-zero frames): a cone left in the soil after a crash would otherwise be zeroed
+  // and its load hidden from force_limit_n. Default: 2 % of the 981 N (100 kgf) load-cell
+  // capacity (paper Table 2); rigd sets it from [safety].
+  double zero_preload_limit_n = 0.02 * 981.0;
 };
+
+// Bounds of the runner's own watch (daq/README.md, "Safety bounds").
+// A stop at depth not yet seen to take effect is repeated this often: at the ESM303's
+// 500 mm/min a lost stop costs 0.42 mm of overtravel instead of the 2 s abort's 16.7 mm.
+inline constexpr std::int64_t kStopRepeatNs = 50'000'000;
+// Every moving phase must end within kPhaseTimeFactor x distance / speed + kPhaseMarginNs
+// (a lost `d`/`u`, or a stand that stalls, would otherwise leave it waiting for ever).
+inline constexpr double kPhaseTimeFactor = 1.5;
+inline constexpr std::int64_t kPhaseMarginNs = 2'000'000'000;
 
 enum class ActionKind { stop, set_speed, move_down, move_up, zero_indicator };
 struct Action {
@@ -79,6 +93,10 @@ class TrialRunner {
   void check_travel_limits(std::int64_t now_ns);
   void advance_on_position(std::int64_t now_ns);
   void push(ActionKind k, double speed = 0.0) { actions_.push_back({k, speed}); }
+  void arm_phase_deadline(double distance_mm, double speed_mm_min, std::int64_t now_ns);
+  void repeat_stop_if_moving(std::int64_t now_ns);
+  void check_phase_deadline(std::int64_t now_ns);
+  void finish_software_zero(std::int64_t now_ns);
   double travel_estimate_at(std::int64_t t_ns) const;
 
   RunnerConfig cfg_;
@@ -109,13 +127,27 @@ class TrialRunner {
   // Hold: the crosshead counts as stopped after two readings within kStationaryMm.
   static constexpr double kStationaryMm = 0.005;
   static constexpr std::int64_t kStopTimeoutNs = 2'000'000'000;
-  bool stationary_ = false, have_hold_travel_ = false;
+  bool stationary_ = false, have_hold_travel_ = false, moved_last_reading_ = true;
   int stationary_readings_ = 0;
+  std::int64_t last_stop_ns_ = 0;
+  std::int64_t phase_deadline_ns_ = 0;  // 0 = none (zeroing and hold have their own)
+  double phase_deadline_s_ = 0.0, phase_distance_mm_ = 0.0, phase_speed_mm_min_ = 0.0;
   double hold_travel_mm_ = 0.0;
 };
 
 // Refuses a method the indicator's frame rate cannot resolve: returns the
 // message to show (naming menu 2202), or nothing if the rate is sufficient.
 std::optional<std::string> frame_rate_problem(double measured_frames_per_s, const common::TestMethod& m);
+
+// The stand is watched once per travel reading: the depth target, the soft limits and the
+// contact extrapolation are all up to one poll interval late. A method whose fastest speed
+// covers more than kMaxTravelPerPollMm in one poll interval is refused (message naming
+// the speed and the interval that would do), or nothing if the interval is short enough.
+inline constexpr double kMaxTravelPerPollMm = 0.5;
+std::optional<std::string> stand_poll_problem(double poll_interval_ms, const common::TestMethod& m);
+
+// Refuses to zero a reading above `limit_n` (see RunnerConfig::zero_preload_limit_n): the
+// message names the force and how to clear it, or nothing if the reading is small enough.
+std::optional<std::string> zero_preload_problem(double force_n, double limit_n);
 
 }  // namespace rig::daq

@@ -4,6 +4,7 @@
 //   garbage RATE | truncate RATE | drop RATE      probabilities 0-1 per frame
 //   burst N                                       next transmission: N frames back to back
 //   overload on|off | silence on|off | stand-mute on|off
+//   drop-stops N                                  the stand ignores its next N stop commands ('s')
 //   unplug indicator|stand | replug indicator|stand
 //   set KEY VALUE                                 soil law: surface-mm compressive-n ref-depth-mm
 //                                                 exponent rate-exponent unload-mm adhesive-n
@@ -29,7 +30,9 @@ namespace rig::emulate {
 enum class Port { indicator, stand };
 std::string_view to_string(Port p);
 
-enum class ControlVerb { garbage, truncate, drop, burst, overload, silence, stand_mute, unplug, replug, set, specimen, status, help };
+enum class ControlVerb {
+  garbage, truncate, drop, burst, overload, silence, stand_mute, drop_stops, unplug, replug, set, specimen, status, help
+};
 
 struct ControlRequest {
   ControlVerb verb = ControlVerb::status;

@@ -2,7 +2,7 @@
 // Faults the emulator injects on request (start-up flags or the control socket), so the
 // daemon's framer, timeouts and safety stops can be tested: random bytes between
 // frames, frames cut short, frames not sent, bursts, overload, a silent indicator, a
-// stand that stops answering. Unplug/replug are port operations (app/pty_port.hpp).
+// stand that stops answering or loses stop commands. Unplug/replug are port operations (app/pty_port.hpp).
 #include <cstdint>
 #include <random>
 #include <string>
@@ -17,6 +17,7 @@ struct FaultSettings {
   bool overload = false;       // frames say OL
   bool silence = false;        // the indicator sends nothing (and answers nothing)
   bool stand_mute = false;     // the stand ignores commands and answers nothing; keeps moving
+  int stand_drop_stops = 0;    // the stand ignores this many further stop ('s') commands (a lost byte)
   void validate() const;       // throws std::invalid_argument naming the key
 };
 
