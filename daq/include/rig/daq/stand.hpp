@@ -70,10 +70,11 @@ class Stand {
   virtual void stop_polling() = 0;
   // Stamped when the reply line completes (the read that brought its LF returned).
   virtual void on_position(std::function<void(const common::PositionSample&)> cb) = 0;
-  // Port vanished (errc::port_vanished; the driver is closed first), a read/write error
-  // (errc::io_error, closed), or a query without reply within reply_timeout
-  // (errc::reply_timeout: the port stays open so stop_now() still works; raised once per
-  // unanswered query).
+  // Port vanished (errc::port_vanished) or a read/write error (errc::io_error): the driver
+  // closes the port, then reopens it at once and writes a stop if it can (at most once per
+  // 500 ms) before calling this, so the port may be open again here. Or a query without
+  // reply within reply_timeout (errc::reply_timeout: the port stays open so stop_now()
+  // still works; raised once per unanswered query).
   virtual void on_fault(std::function<void(const common::Error&)> cb) = 0;
   virtual std::int64_t last_reply_mono_ns() const = 0;  // 0 before the first reply
   virtual const StandStats& stats() const = 0;
