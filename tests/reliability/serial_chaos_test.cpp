@@ -57,6 +57,9 @@ TEST_F(SerialChaos, RandomFaultsAtRandomMoments) {
     const Fault& f = kFaults[t < static_cast<int>(std::size(kFaults)) ? static_cast<std::size_t>(t) : pick(rng)];
     const int at_ms = moment_ms(rng);
     ASSERT_EQ(emu("set surface-mm " + std::to_string(emu_status().value("absolute_travel_mm", 0.0) - 3.0)), "ok");
+    // rigd refuses a start on a preload (a cone left in the soil by an aborted trial): let it
+    // read frames of the moved soil first (100 ms = 20 frames) rather than the last old one.
+    std::this_thread::sleep_for(100ms);
     bool done = false;
     std::thread injector;
     json fin = start_and_follow(spec, "rel-short", [&](const json& ev) {
