@@ -121,21 +121,50 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
 
   // A port error (a USB adapter that re-enumerated, a cable glitch) may leave the stand
   // moving with nobody able to stop it until the daemon's next reconnect, up to a second
-  // later. So reopen at once and write the stop to the fresh descriptor; at most once per
-  // kEmergencyReopenNs, so that a port that fails on every open cannot spin the loop.
-  static constexpr std::int64_t kEmergencyReopenNs = 500'000'000;
-  std::int64_t last_emergency_reopen_ns = 0;
+  // later. So reopen at once and write the stop to the fresh descriptor (left open: the
+  // fault callback's own stop uses it too). A device that is not back yet is tried again
+  // every kRetryMs for kRetries attempts; a late success writes the stop and closes again,
+  // leaving the reconnect to the daemon. At most one such episode per kEpisodeNs, so that
+  // a port failing on every open cannot spin the loop.
+  static constexpr std::int64_t kEpisodeNs = 500'000'000;
+  static constexpr int kRetries = 20;
+  static constexpr std::chrono::milliseconds kRetryMs{10};
+  std::int64_t last_episode_ns = 0;
+  std::optional<asio::steady_timer> emergency_timer;
 
   void stop_on_fresh_port() {
     const std::int64_t now = common::monotonic_ns_now();
-    if (last_emergency_reopen_ns != 0 && now - last_emergency_reopen_ns < kEmergencyReopenNs) return;
-    last_emergency_reopen_ns = now;
+    if (last_episode_ns != 0 && now - last_episode_ns < kEpisodeNs) return;
+    last_episode_ns = now;
     if (auto st = open(); !st) {
-      spdlog::error("stand: reopen after the port error failed, stop not sent: {}", st.error().message);
+      spdlog::warn("stand: reopen after the port error failed ({}): retrying for {} ms to send the stop",
+                   st.error().message, kRetries * kRetryMs.count());
+      retry_emergency_stop(1);
       return;
     }
     if (auto st = stop_now(); !st) spdlog::error("stand: stop after reopening failed: {}", st.error().message);
     else spdlog::warn("stand: port reopened after the error and told to stop");
+  }
+
+  void retry_emergency_stop(int attempt) {
+    if (!emergency_timer) emergency_timer.emplace(io);
+    emergency_timer->expires_after(kRetryMs);
+    emergency_timer->async_wait([self = shared_from_this(), attempt](const boost::system::error_code& ec) {
+      if (ec) return;
+      if (self->link.is_open()) {  // reconnected meanwhile: the stop goes to that port
+        (void)self->stop_now();
+        return;
+      }
+      if (!self->open()) {
+        if (attempt < kRetries) self->retry_emergency_stop(attempt + 1);
+        else spdlog::error("stand: port not back after the error: stop not sent");
+        return;
+      }
+      const auto st = self->stop_now();
+      self->close();  // the daemon reconnects as usual
+      if (st) spdlog::warn("stand: port back after {} ms, told to stop", attempt * kRetryMs.count());
+      else spdlog::error("stand: stop after reopening failed: {}", st.error().message);
+    });
   }
 
   // ---- reading: every line completed by one read gets that read's time stamps.
@@ -277,6 +306,7 @@ class Esm303Stand final : public Stand {
  public:
   Esm303Stand(asio::io_context& io, StandSettings s) : impl_(std::make_shared<Esm303Impl>(io, std::move(s))) {}
   ~Esm303Stand() override {
+    if (impl_->emergency_timer) impl_->emergency_timer->cancel();
     impl_->fault_cb = nullptr;
     impl_->position_cb = nullptr;
     impl_->close();

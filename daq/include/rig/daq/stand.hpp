@@ -71,8 +71,9 @@ class Stand {
   // Stamped when the reply line completes (the read that brought its LF returned).
   virtual void on_position(std::function<void(const common::PositionSample&)> cb) = 0;
   // Port vanished (errc::port_vanished) or a read/write error (errc::io_error): the driver
-  // closes the port, then reopens it at once and writes a stop if it can (at most once per
-  // 500 ms) before calling this, so the port may be open again here. Or a query without
+  // closes the port, then reopens it at once and writes a stop if it can before calling
+  // this, so the port may be open again here (a device not back yet is retried for 200 ms,
+  // then closed again after its stop; see daq/README.md). Or a query without
   // reply within reply_timeout (errc::reply_timeout: the port stays open so stop_now()
   // still works; raised once per unanswered query).
   virtual void on_fault(std::function<void(const common::Error&)> cb) = 0;
