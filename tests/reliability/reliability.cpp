@@ -1,8 +1,10 @@
 #include "reliability.hpp"
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <ctime>
+#include <thread>
 
 namespace rig::reliability {
 
@@ -31,6 +33,9 @@ double ReliabilityTest::place_soil_below_crosshead() {
     travel = emu_status().value("absolute_travel_mm", 0.0);
   }
   EXPECT_EQ(emu("set surface-mm " + std::to_string(travel - kSurfaceBelowStartMm)), "ok");
+  // rigd refuses a start on a preload (a cone left in the soil by an aborted trial): let it
+  // read frames of the moved soil first (100 ms = 20 frames) rather than the last old one.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   return travel;
 }
 

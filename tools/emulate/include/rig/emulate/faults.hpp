@@ -2,7 +2,7 @@
 // Faults the emulator injects on request (start-up flags or the control socket), so the
 // daemon's framer, timeouts and safety stops can be tested: random bytes between
 // frames, frames cut short, frames not sent, bursts, overload, a silent indicator, a
-// stand that stops answering. Unplug/replug are port operations (app/pty_port.hpp).
+// stand that stops answering or loses stop commands. Unplug/replug are port operations (app/pty_port.hpp).
 #include <cstdint>
 #include <random>
 #include <string>
