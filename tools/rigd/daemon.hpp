@@ -40,6 +40,8 @@ class Daemon {
 
  private:
   struct ActiveTrial {
+    ActiveTrial(db::Id trial_id, std::string method, daq::TrialRunner r, std::int64_t started_ns)
+        : id(trial_id), method_name(std::move(method)), runner(std::move(r)), started_mono_ns(started_ns) {}
     db::Id id = 0;
     std::string method_name;
     daq::TrialRunner runner;

@@ -213,7 +213,7 @@ std::string Daemon::start_trial(const StartRequest& r, const db::Caller& caller)
     return refusal(std::string("database: ") + e.what());
   }
   const auto now = monotonic_ns_now();
-  trial_.emplace(ActiveTrial{id, method->name, daq::TrialRunner(rc), now});
+  trial_.emplace(id, method->name, daq::TrialRunner(rc), now);
   spdlog::info("trial {} started: specimen {}, method {} v{}, indicator {:.1f} frames/s", id, r.specimen_id,
                method->name, method->version, rate);
   // The stand's own limits go out before any motion (the commands are sent in order).

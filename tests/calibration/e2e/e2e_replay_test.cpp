@@ -30,7 +30,11 @@ TEST(EndToEnd, ReplayStoresRunsLinkedToTheTrialAndWritesTheOverlay) {
   const auto spec_id = store.add_specimen(common::reference_specimen("loam", 20));
   const auto m = *common::find_builtin_method("paper-500");
   const auto method_id = store.ensure_method(m);
-  const auto trial = store.begin_trial({spec_id, method_id, "test", "{}", "", 0});
+  rig::db::TrialStart start;
+  start.specimen_id = spec_id;
+  start.method_id = method_id;
+  start.operator_name = "test";
+  const auto trial = store.begin_trial(start);
   const std::int64_t ms = 1'000'000;
   std::vector<common::ForceSample> f;
   std::vector<common::PositionSample> p;
