@@ -360,16 +360,19 @@ class StartupRefusal : public RigTest {
  protected:
   // rigd must exit (code 2) at start-up, having stopped the stand a crashed daemon left
   // moving (the emulated crosshead is driving down when rigd starts); returns its log.
-  // `control_keys` go into the [control] table.
-  std::string expect_refused(const std::string& control_keys = "") {
+  // `control_keys` go into the [control] table; `database`, if given, replaces the
+  // fixture's database path.
+  std::string expect_refused(const std::string& control_keys = "", const std::string& database = "") {
     start_emulator(kEmulator);
     EXPECT_EQ(emu("move down"), "ok");
     const auto cfg = write_daemon_config(kDaemon);
-    if (!control_keys.empty()) {
-      std::string text = read_file(cfg);
-      text.insert(text.find("[control]\n") + 10, control_keys);
-      std::ofstream(cfg) << text;
+    std::string text = read_file(cfg);
+    if (!control_keys.empty()) text.insert(text.find("[control]\n") + 10, control_keys);
+    if (!database.empty()) {
+      const std::string was = "database = \"" + db_path_ + "\"";
+      text.replace(text.find(was), was.size(), "database = \"" + database + "\"");
     }
+    std::ofstream(cfg) << text;
     rigd_ = std::make_unique<Child>(std::vector<std::string>{RIGD_BIN, "--config", cfg}, (dir_ / "rigd.log").string());
     auto code = rigd_->wait(15s);
     EXPECT_TRUE(code) << "rigd did not exit";
@@ -423,6 +426,15 @@ TEST_F(StartupRefusal, NewerSchemaIsRefusedWithWhatToDo) {
   // Refused means untouched: the version is still the newer one.
   SQLite::Database db(db_path_, SQLite::OPEN_READONLY);
   EXPECT_EQ(db.execAndGet("PRAGMA user_version").getInt(), 999);
+}
+
+// The instance lock (<database>.lock) comes before the stop, but only a lock held by
+// another rigd keeps the stop back: a lock file that cannot be made still lets it out.
+TEST_F(StartupRefusal, LockFileThatCannotBeMadeIsRefusedAfterTheStop) {
+  const fs::path not_a_folder = dir_ / "plain-file";
+  std::ofstream(not_a_folder) << "x";
+  const std::string log = expect_refused("", (not_a_folder / "rig.db").string());
+  EXPECT_NE(log.find("plain-file"), std::string::npos) << log;
 }
 
 TEST_F(StartupRefusal, BadSocketGroupIsRefusedAfterTheStop) {

@@ -41,7 +41,17 @@ Daemon::~Daemon() = default;
 // a stand left moving by a crashed daemon has been told to stop.
 void Daemon::start_up() {
   spdlog::info("rigd {} ({}) config {}", common::version(), common::build_id(), cfg_.source);
-  lock_ = std::make_unique<InstanceLock>(cfg_.database, cfg_.socket);
+  try {
+    lock_ = std::make_unique<InstanceLock>(cfg_.database, cfg_.socket);
+  } catch (const InstanceBusy&) {
+    throw;  // another rigd owns this database and its stand: not ours to stop
+  } catch (const std::exception&) {
+    // A lock file that cannot be made (a read-only or missing folder) still lets the stop
+    // out: the stand's port is claimed exclusively, so no other rigd is driving it.
+    make_instruments();
+    stop_stand_first();
+    throw;
+  }
   make_instruments();
   stop_stand_first();
   open_storage();

@@ -39,7 +39,7 @@ InstanceLock::InstanceLock(const std::string& database, const std::string& socke
     ::close(fd_);
     fd_ = -1;
     if (e != EWOULDBLOCK) throw std::runtime_error("cannot lock " + path + ": " + std::strerror(e));
-    throw std::runtime_error("database " + database + " is in use by another rigd (" +
+    throw InstanceBusy("database " + database + " is in use by another rigd (" +
                              (holder.empty() ? std::string("holder unknown") : holder) + ", lock " + path +
                              "): stop that one first, or give this one its own database");
   }

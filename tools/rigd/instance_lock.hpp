@@ -3,14 +3,20 @@
 // else at start-up and held for the daemon's life (the kernel releases it when the process
 // ends, however it ends: a SIGKILLed rigd does not block its restart). The file says who
 // holds it ("pid N socket PATH"), for the message of the one refused.
+#include <stdexcept>
 #include <string>
 
 namespace rig::rigd {
 
+// The lock is held by another process (its note in the message): that rigd owns the stand.
+struct InstanceBusy : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class InstanceLock {
  public:
-  // Throws std::runtime_error naming the holder (pid, control socket) when another
-  // process holds the lock, or why the lock file could not be opened.
+  // Throws InstanceBusy naming the holder (pid, control socket) when another process
+  // holds the lock, std::runtime_error saying why when the lock file cannot be opened.
   InstanceLock(const std::string& database, const std::string& socket);
   ~InstanceLock();
   InstanceLock(const InstanceLock&) = delete;
