@@ -100,7 +100,13 @@ TEST_F(DatabaseAccess, TheGroupReadsButCannotRewriteHistory) {
   struct stat st {};
   ASSERT_EQ(::stat(db_path_.c_str(), &st), 0);
   const gid_t group = st.st_gid;  // a technician: not the owner, in the file's group
-  const std::string rig = RIG_BIN;
+  // The technician runs an installed `rig` (/usr/local/bin): a copy in a folder anyone may
+  // enter, not the build tree's, which may sit under a 0700 folder (a CI clone in mktemp -d).
+  TempDir bin{"rig-bin"};
+  std::filesystem::permissions(bin.path(), std::filesystem::perms(0755));
+  const std::string rig = (bin / "rig").string();
+  std::filesystem::copy_file(RIG_BIN, rig);
+  std::filesystem::permissions(rig, std::filesystem::perms(0755));
 
   // Reads: `rig trials` and `rig show` while rigd writes.
   Outcome r = run_as(kNobodyUid, group, {rig, "--db", db_path_, "trials", "--json"});
