@@ -51,7 +51,10 @@ TEST_F(RigTest, CompletesATrialWhosePeaksMatchTheEmulatorsLaw) {
   double min_travel = 0;
   for (auto& p : raw.position) min_travel = std::min(min_travel, p.travel_mm);
   const double z_max = -3.0 - min_travel;
-  EXPECT_NEAR(z_max, 10.0, 0.3);  // stopped at the method's depth, within one poll at 500 mm/min
+  // Stopped at the method's depth, late by at most two stand polls at 500 mm/min (2 x 20 ms
+  // x 8.3 mm/s = 0.33 mm): the reading that crosses the depth is up to one poll old, and on
+  // a loaded machine the stop may go out a poll later (0.300000000000001 mm was seen in CI).
+  EXPECT_NEAR(z_max, 10.0, 0.4);
   auto res = common::analyse(common::align(raw));
   const double step = common::kIndicatorResolution_n;
   // Fc(z) = 4 N/mm x z; the stand's last reading lags the stop by < 1 poll (20 ms x 8.3 mm/s).
