@@ -121,10 +121,15 @@ void Daemon::arm_stop_confirmation() {
   idle_have_ref_ = false;
 }
 
+namespace {
+// Travel that changes by 0.01 mm or more between two polls is motion: one definition for
+// the idle watch and the stop confirmation.
+constexpr double kMovedMm = 0.01;
+}  // namespace
+
 // No trial, no watch armed: the crosshead should not move at all. Travel that changes by a
 // display digit between two polls is motion nobody here commanded: stop it and watch it.
 void Daemon::watch_idle_motion(const common::PositionSample& p) {
-  constexpr double kMovedMm = 0.01;
   if (idle_have_ref_ && std::abs(p.travel_mm - idle_ref_mm_) >= kMovedMm) {
     spdlog::warn("stand: moving ({:.2f} -> {:.2f} mm) with no trial running: stopping it", idle_ref_mm_, p.travel_mm);
     if (auto st = stand_->stop_now(); !st) spdlog::error("stand: stop failed: {}", st.error().message);
@@ -136,7 +141,6 @@ void Daemon::watch_idle_motion(const common::PositionSample& p) {
 }
 
 void Daemon::confirm_stopped(const common::PositionSample& p) {
-  constexpr double kMovedMm = 0.01;
   constexpr std::int64_t kRestNs = 1'500'000'000, kResendNs = 200'000'000;
   if (!confirm_have_ref_) {
     confirm_have_ref_ = true;
