@@ -43,17 +43,18 @@ std::string command_line(long pid) {
   return s;
 }
 
-std::string holder(const struct stat& st) {
-  if (const long pid = lock_holder(st); pid > 0) return "pid " + std::to_string(pid) + " (" + command_line(pid) + ")";
-  return "another process";
+// The refusal naming who holds the port; `st`: the device's stat, or null when unknown.
+common::Error busy_error(const std::string& path, const struct stat* st) {
+  std::string who = "another process";
+  if (const long pid = st ? lock_holder(*st) : 0; pid > 0) who = "pid " + std::to_string(pid) + " (" + command_line(pid) + ")";
+  return make_error(errc::port_busy, "serial port " + path + " is in use by " + who);
 }
 
 }  // namespace
 
 common::Error port_busy(const std::string& path) {
   struct stat st{};
-  const std::string who = ::stat(path.c_str(), &st) == 0 ? holder(st) : "another process";
-  return make_error(errc::port_busy, "serial port " + path + " is in use by " + who);
+  return busy_error(path, ::stat(path.c_str(), &st) == 0 ? &st : nullptr);
 }
 
 common::Status claim_port(int fd, const std::string& path, bool exclusive_tty) {
@@ -62,8 +63,7 @@ common::Status claim_port(int fd, const std::string& path, bool exclusive_tty) {
   const int e = errno;
   if (e != EWOULDBLOCK) return make_error(errc::open_failed, "cannot lock " + path + ": " + std::strerror(e));
   struct stat st{};
-  const std::string who = ::fstat(fd, &st) == 0 ? holder(st) : "another process";
-  return make_error(errc::port_busy, "serial port " + path + " is in use by " + who);
+  return busy_error(path, ::fstat(fd, &st) == 0 ? &st : nullptr);
 }
 
 }  // namespace rig::daq::detail
