@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <utility>
 #include <variant>
 
 #include "rig/emulate/config.hpp"
@@ -27,6 +28,29 @@ TEST(ControlProtocol, Parses) {
   EXPECT_EQ(std::get<re::ControlRequest>(r).key, "adhesive-n");
   for (const char* bad : {"garbage 2", "burst 0", "overload maybe", "unplug printer", "set colour 3", "fly", ""})
     EXPECT_TRUE(std::holds_alternative<std::string>(re::parse_control_line(bad))) << bad;
+}
+
+// The stand-motion commands the reliability tests drive: `move up|down|stop` (motion rigd
+// did not command) and `ignore-stops N` (stops lost on the line).
+TEST(ControlProtocol, ParsesMoveAndIgnoreStopsAndRefusesTheirBadForms) {
+  for (const auto& [line, dir] : {std::pair{"move up", 'u'}, std::pair{"move down\r\n", 'd'}, std::pair{"move stop", 's'}}) {
+    auto r = re::parse_control_line(line);
+    ASSERT_TRUE(std::holds_alternative<re::ControlRequest>(r)) << line;
+    EXPECT_EQ(std::get<re::ControlRequest>(r).verb, re::ControlVerb::move) << line;
+    EXPECT_EQ(std::get<re::ControlRequest>(r).direction, dir) << line;
+  }
+  auto r = re::parse_control_line("ignore-stops 3");
+  ASSERT_TRUE(std::holds_alternative<re::ControlRequest>(r));
+  EXPECT_EQ(std::get<re::ControlRequest>(r).verb, re::ControlVerb::ignore_stops);
+  EXPECT_DOUBLE_EQ(std::get<re::ControlRequest>(r).number, 3.0);
+  for (const char* bad : {"move", "move sideways", "move up 2", "ignore-stops", "ignore-stops -1", "ignore-stops 1.5",
+                          "ignore-stops 1001", "ignore-stops many"}) {
+    auto b = re::parse_control_line(bad);
+    ASSERT_TRUE(std::holds_alternative<std::string>(b)) << bad;
+    const std::string& why = std::get<std::string>(b);
+    EXPECT_NE(why.find(std::string(bad).substr(0, 4) == "move" ? "move needs" : "ignore-stops needs"), std::string::npos)
+        << bad << ": " << why;
+  }
 }
 
 TEST(ControlProtocol, ParsesSpecimenWithQuotedOrBareMultiWordTexture) {
