@@ -7,6 +7,12 @@
 // of the pull-out, `rig calibrate`'s default (sim/README.md "Extraction window": the peak
 // over that window is the whole-stroke peak on every seed measured). RIG_E2E_SPEEDUP > 1
 // opts into the unvalidated extraction speed-up instead (quicker, not the product's twin).
+// The search stops at 5 % (RIG_E2E_TOLERANCE) instead of the default 2 %: two seeds know
+// their mean adhesion only to about 5-15 % (one standard error, from the seeds' SD in this
+// test's own log), so below 5 % the search spends its budget chasing seed noise (44
+// evaluations at 2 %; in that log 8 of the 12 conditions were within 5 % after 18 evaluations
+// instead of 30). 5 % everywhere still meets the bar with room: 5 %
+// of Table 10's rms adhesion (1.39 N) is an RMSE of 0.069 N, R² >= 0.99.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -39,10 +45,11 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   const fs::path db = dir / "fresh.db", log = dir / "log.txt";
   const std::string rig = std::string(RIG_EXE) + " --db " + db.string();
   const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "1");
+  const std::string tolerance = env_or("RIG_E2E_TOLERANCE", "0.05");
   const std::string speed_opts =
       std::stod(speedup) > 1 ? " --extraction-speedup " + speedup + " --allow-unvalidated-speedup" : std::string();
   ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
-  ASSERT_EQ(run_logged(rig + " calibrate --speed 500 --seeds " + seeds + speed_opts + " --name e2e", log), 0) << read_file(log);
+  ASSERT_EQ(run_logged(rig + " calibrate --speed 500 --seeds " + seeds + " --tolerance " + tolerance + speed_opts + " --name e2e", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " report --out " + (dir / "report").string(), log), 0) << read_file(log);
   std::cout << read_file(log);
