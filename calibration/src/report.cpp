@@ -14,6 +14,7 @@
 #include "rig/common/paths.hpp"
 #include "rig/report/figures.hpp"
 #include "rig/common/reference.hpp"
+#include "rig/calibration/trial_figures.hpp"
 #include "rig/calibration/workflows.hpp"
 
 namespace rig::calibration {
@@ -21,8 +22,6 @@ namespace {
 
 using common::csv_number;
 namespace fs = std::filesystem;
-
-std::string sd_or_blank(const common::Summary& s) { return s.n > 1 && s.sd > 0 ? csv_number(s.sd) : ""; }
 
 std::string speed_str(double v) {
   char b[32];
@@ -64,18 +63,108 @@ struct ReportFiles {
   }
 };
 
-// Table 10 (and 11, ...): measured forces per condition and speed.
+// Every measured condition: the lab's trials and the imported reference series (the
+// paper's Table 10 and any file imported next to it), both listed where both exist, each
+// row saying which it is.
+std::vector<MeasuredCondition> measured_rows(db::Store& store) {
+  auto rows = measured_conditions(store, std::nullopt, "trials");
+  for (auto& r : measured_conditions(store, std::nullopt, "reference")) rows.push_back(std::move(r));
+  return rows;
+}
+
+std::string source_label(const MeasuredCondition& m) {
+  return m.from_trials ? "lab trials (n=" + std::to_string(m.trial_ids.size()) + ")" : m.source;
+}
+
+std::string trial_list(const MeasuredCondition& m) {
+  std::string ids;
+  for (auto id : m.trial_ids) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+  return ids;
+}
+
+// SD and CV mean something from two replicates on; a reference series without an SD
+// (stored as 0) has none either.
+bool has_spread(const MeasuredCondition& m, const common::Summary& s) { return s.n > 1 && (m.from_trials || s.sd > 0); }
+double cv_pct(const common::Summary& s) { return s.mean != 0 ? 100 * s.sd / std::abs(s.mean) : 0.0; }
+
+// Table 10 (and 11, ...): measured forces per condition and speed; SD and CV empty where
+// there is no spread (n = 1).
 void add_measured_table(ReportFiles& written, const std::vector<MeasuredCondition>& measured) {
   std::ostringstream s;
   common::CsvWriter w(s);
-  w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "compressive_mean_n", "compressive_sd_n",
-         "adhesive_mean_n", "adhesive_sd_n", "n", "source"});
-  for (const auto& m : measured)
+  w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "n", "compressive_mean_n", "compressive_sd_n",
+         "compressive_cv_pct", "adhesive_mean_n", "adhesive_sd_n", "adhesive_cv_pct", "source", "trials"});
+  auto spread = [](const MeasuredCondition& m, const common::Summary& x) -> std::pair<std::string, std::string> {
+    if (!has_spread(m, x)) return {"", ""};
+    return {csv_number(x.sd), csv_number(cv_pct(x))};
+  };
+  for (const auto& m : measured) {
+    const auto [csd, ccv] = spread(m, m.compressive_n);
+    const auto [asd, acv] = spread(m, m.adhesive_n);
     w.row({m.texture, csv_number(m.water_content_pct), csv_number(m.penetration_speed_mm_min),
-           csv_number(m.compressive_n.mean), sd_or_blank(m.compressive_n), csv_number(m.adhesive_n.mean),
-           sd_or_blank(m.adhesive_n), std::to_string(m.compressive_n.n), m.source});
+           std::to_string(m.compressive_n.n), csv_number(m.compressive_n.mean), csd, ccv, csv_number(m.adhesive_n.mean),
+           asd, acv, source_label(m), trial_list(m)});
+  }
   written.add("table10_measured_forces.csv", s.str(),
-      "Measured compressive and adhesive forces per texture, water content and speed (mean, SD, n; Table 10 shape)");
+      "Measured compressive and adhesive forces per texture, water content and speed (n, mean, SD, CV; source: "
+      "the lab's trials or the paper's Table 10)");
+}
+
+// The measured table as text cells: SD and CV "–" where there is no spread.
+std::vector<std::vector<std::string>> measured_cells(const std::vector<MeasuredCondition>& measured) {
+  auto f = [](double v, int decimals) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*f", decimals, v);
+    return std::string(b);
+  };
+  std::vector<std::vector<std::string>> rows{{"texture", "water %", "speed mm/min", "n", "compressive N", "SD", "CV %",
+                                              "adhesive N", "SD", "CV %", "source"}};
+  for (const auto& m : measured) {
+    std::vector<std::string> r{m.texture, f(m.water_content_pct, 1), f(m.penetration_speed_mm_min, 0),
+                               std::to_string(m.compressive_n.n)};
+    for (const auto* x : {&m.compressive_n, &m.adhesive_n}) {
+      const int d = x == &m.compressive_n ? 2 : 3;
+      r.push_back(f(x->mean, d));
+      r.push_back(has_spread(m, *x) ? f(x->sd, d) : "–");
+      r.push_back(has_spread(m, *x) ? f(cv_pct(*x), 1) : "–");
+    }
+    r.push_back(source_label(m));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+// Columns padded by code points (the "–" is one character in three bytes).
+void print_cells(std::ostream& out, const std::vector<std::vector<std::string>>& rows) {
+  auto width = [](const std::string& s) {
+    std::size_t n = 0;
+    for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+    return n;
+  };
+  std::vector<std::size_t> w;
+  for (const auto& r : rows)
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (w.size() <= i) w.push_back(0);
+      w[i] = std::max(w[i], width(r[i]));
+    }
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t i = 0; i < r.size(); ++i)
+      line += r[i] + (i + 1 < r.size() ? std::string(w[i] - width(r[i]) + 2, ' ') : "");
+    out << line << "\n";
+  }
+}
+
+// Per trial and per condition figures of the lab's trials.
+void add_trial_figures(ReportFiles& written, db::Store& store, const std::vector<MeasuredCondition>& measured) {
+  for (const auto& m : measured) {
+    if (!m.from_trials) continue;
+    written.add("series_" + condition_stem(m) + ".svg", report::render_svg(stored_series_figure(store, m)),
+                "Replicates of " + condition_title(m) + " overlaid, mean ± SD (trials " + trial_list(m) + ")");
+    for (auto id : m.trial_ids)
+      written.add("trial_" + std::to_string(id) + ".svg", report::render_svg(stored_trial_figure(store, id)),
+                  "Trial " + std::to_string(id) + " (" + condition_title(m) + "): force against depth, peaks marked");
+  }
 }
 
 // Tables 12 and 13 (calibrated values, measured vs DEM) and ours next to the paper's.
@@ -205,7 +294,7 @@ void add_replay_overlays(ReportFiles& written, db::Store& store) {
 }
 
 // index.html: everything on one page (SVGs inline-referenced).
-std::string index_html(const std::optional<Calibration>& cal,
+std::string index_html(const std::optional<Calibration>& cal, const std::vector<std::vector<std::string>>& measured,
                        const std::vector<std::pair<std::string, std::string>>& index) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>SoilRig report</title>\n"
@@ -215,6 +304,16 @@ std::string index_html(const std::optional<Calibration>& cal,
     h << "<p>Calibration <b>" << report::xml_escape(cal->name) << "</b> (" << cal->created_at << "): adhesion R² = "
       << cal->adhesion_fit.r2 << ", RMSE = " << cal->adhesion_fit.rmse << " N over " << cal->conditions.size()
       << " conditions; " << cal->simulations << " simulations, " << cal->wall_s << " s.</p>\n";
+  if (measured.size() > 1) {
+    h << "<h2>Measured forces per condition</h2>\n<table border=\"1\" cellpadding=\"4\" "
+      << "style=\"border-collapse:collapse\">\n";
+    for (std::size_t i = 0; i < measured.size(); ++i) {
+      h << "<tr>";
+      for (const auto& c : measured[i]) h << (i ? "<td>" : "<th>") << report::xml_escape(c) << (i ? "</td>" : "</th>");
+      h << "</tr>\n";
+    }
+    h << "</table>\n<p>SD and CV need two replicates or more: “–” at n = 1.</p>\n";
+  }
   h << "<ul>\n";
   for (const auto& [name, what] : index)
     h << "<li><a href=\"" << report::xml_escape(name) << "\">" << report::xml_escape(name) << "</a> — " << report::xml_escape(what) << "</li>\n";
@@ -233,22 +332,30 @@ std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, 
   const fs::path dir = o.out_dir.empty() ? fs::path(common::default_home()) / "exports" / "report" : fs::path(o.out_dir);
   fs::create_directories(dir);
   ReportFiles written{dir, {}, {}};
-  const auto measured = measured_conditions(store, std::nullopt, "auto");
+  const auto measured = measured_rows(store);
   add_measured_table(written, measured);
+  const auto cells = measured_cells(measured);
+  print_cells(out, cells);
+  add_trial_figures(written, store, measured);
   std::optional<Calibration> cal;
-  try {
-    cal = load_calibration(store, o.calibration);
-  } catch (const std::runtime_error& e) {
-    if (!o.calibration.empty()) throw;
-    out << "report: " << e.what() << " -- writing the measured tables only\n";
+  if (!o.measured_only) {
+    try {
+      cal = load_calibration(store, o.calibration);
+    } catch (const std::runtime_error& e) {
+      if (!o.calibration.empty()) throw;
+      out << "report: " << e.what() << " -- writing the measured part only\n";
+    }
   }
   if (cal) {
+    // The twin is compared with what it was calibrated against: trials where a condition
+    // has them, else the reference series.
+    const auto compared = measured_conditions(store, std::nullopt, "auto");
     add_calibration_tables(written, *cal);
     add_calibration_figures(written, *cal);
-    add_validation_figures(written, store, *cal, measured);
+    add_validation_figures(written, store, *cal, compared);
   }
-  add_replay_overlays(written, store);
-  written.add("index.html", index_html(cal, written.index), "this page");
+  if (!o.measured_only) add_replay_overlays(written, store);
+  written.add("index.html", index_html(cal, cells, written.index), "this page");
   out << "report: " << written.files.size() << " files in " << dir.string() << " (open " << (dir / "index.html").string()
       << " in a browser)\n";
   return written.files;

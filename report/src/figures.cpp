@@ -1,6 +1,9 @@
 #include "rig/report/figures.hpp"
 
 #include <algorithm>
+#include <cstdio>
+
+#include "rig/report/series_band.hpp"
 
 namespace rig::report {
 
@@ -75,6 +78,142 @@ Figure peak_vs_water_figure(const std::string& title, const std::string& quantit
       p.series.push_back(series(t.simulated, t.simulated_label, palette(2), Marker::circle, "6 3"));
     f.panels.push_back(std::move(p));
   }
+  return f;
+}
+
+namespace {
+
+// Samples above this many per branch are decimated (each bucket's extremes kept, so the
+// peaks stay vertices of the drawn line): a 10-minute extraction at 40 frames/s is 24,000.
+constexpr std::size_t kMaxDrawnPoints = 3000;
+
+common::Curve branch_of(const common::Curve& c, bool extraction) {
+  common::Curve b;
+  for (const auto& s : c) {
+    const bool pen = s.phase == common::Phase::penetration || s.phase == common::Phase::hold;
+    if (extraction ? s.phase == common::Phase::extraction : pen) b.push_back(s);
+  }
+  return b.size() > kMaxDrawnPoints ? common::decimate(b, kMaxDrawnPoints) : b;
+}
+
+Series line(const common::Curve& c, const std::string& label, const std::string& color, double width_px) {
+  Series s;
+  s.label = label;
+  s.color = color;
+  s.line_width_px = width_px;
+  for (const auto& p : c) {
+    s.x.push_back(p.displacement_mm);
+    s.y.push_back(p.force_n);
+  }
+  return s;
+}
+
+std::string fmt(const char* format, double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+
+// The force axis of an extraction zoom: the adhesion well below zero, a little above.
+Axis zoom_axis(double adhesive_n) {
+  const double a = std::max(adhesive_n, 0.05);
+  return {"Force", "N", -1.5 * a, 0.75 * a};
+}
+
+const Axis kDepthAxis{"Depth below contact", "mm", {}, {}};
+
+}  // namespace
+
+Figure trial_figure(const std::string& title, const common::Curve& c, const common::TrialResults& r) {
+  const auto pen = branch_of(c, false), ext = branch_of(c, true);
+  const PeakMark compressive{r.compressive_at_mm, r.compressive_n,
+                             {"compressive peak", fmt("%.2f N", r.compressive_n) + fmt(" at %.1f mm", r.compressive_at_mm)},
+                             "#1f4e9a"};
+  const PeakMark adhesive{r.adhesive_at_mm, -r.adhesive_n,
+                          {"adhesive peak", fmt("%.3f N", r.adhesive_n) + fmt(" at %.1f mm", r.adhesive_at_mm)},
+                          "#c0392b"};
+  Plot whole;
+  whole.title = "Whole test";
+  whole.x = kDepthAxis;
+  whole.y = {"Force", "N", {}, {}};
+  whole.zero_line = true;
+  whole.notes.push_back("compression positive, adhesion (tension) negative");
+  whole.series = {line(pen, "penetration", palette(0), 1.8), line(ext, "extraction", palette(1), 1.8)};
+  if (r.has_penetration) whole.peaks.push_back(compressive);
+  if (r.has_extraction) whole.peaks.push_back(adhesive);
+
+  Plot zoom;
+  zoom.title = "Extraction: the adhesion, force axis zoomed";
+  zoom.x = kDepthAxis;
+  zoom.y = zoom_axis(r.adhesive_n);
+  zoom.zero_line = true;
+  zoom.notes.push_back("the first part of the pull-out (the cone unloading from compression) is off the top");
+  zoom.series = {line(ext, "extraction", palette(1), 1.8)};
+  if (r.has_extraction) zoom.peaks.push_back(adhesive);
+
+  Figure f;
+  f.title = title;
+  f.columns = 1;
+  f.panel_width_px = 900;
+  f.panel_height_px = 420;
+  f.panels = {std::move(whole), std::move(zoom)};
+  return f;
+}
+
+Figure series_figure(const std::string& title, const std::vector<Replicate>& replicates, double grid_step_mm) {
+  std::vector<common::Curve> curves;
+  for (const auto& r : replicates) curves.push_back(r.curve);
+  const std::string n = "n = " + std::to_string(curves.size());
+  auto band_of = [&](common::Phase ph, const std::string& label) {
+    const auto b = mean_sd_on_grid(curves, ph, grid_step_mm);
+    Band band;
+    band.label = label;
+    band.x = b.depth_mm;
+    for (std::size_t i = 0; i < b.depth_mm.size(); ++i) {
+      band.lo.push_back(b.mean_n[i] - b.sd_n[i]);
+      band.hi.push_back(b.mean_n[i] + b.sd_n[i]);
+    }
+    Series mean;
+    mean.color = "#222222";
+    mean.line_width_px = 2.0;
+    mean.x = b.depth_mm;
+    mean.y = b.mean_n;
+    return std::pair{band, mean};
+  };
+  auto [pen_band, pen_mean] = band_of(common::Phase::penetration, "mean ± SD (" + n + ")");
+  auto [ext_band, ext_mean] = band_of(common::Phase::extraction, "");
+  pen_mean.label = "mean";
+  double max_adhesion = 0;
+  Plot whole, zoom;
+  for (std::size_t k = 0; k < replicates.size(); ++k) {
+    auto pen = branch_of(replicates[k].curve, false), ext = branch_of(replicates[k].curve, true);
+    for (const auto& s : ext) max_adhesion = std::max(max_adhesion, -s.force_n);
+    pen.insert(pen.end(), ext.begin(), ext.end());
+    whole.series.push_back(line(pen, replicates[k].label, palette(k), 1.0));
+    zoom.series.push_back(line(ext, replicates[k].label, palette(k), 1.0));
+  }
+  whole.title = "Replicates and their mean ± SD (" + n + ")";
+  whole.notes.push_back("mean ± SD on a " + fmt("%g", grid_step_mm) +
+                        " mm depth grid, each replicate interpolated linearly; compression positive");
+  whole.x = zoom.x = kDepthAxis;
+  whole.y = {"Force", "N", {}, {}};
+  whole.zero_line = zoom.zero_line = true;
+  whole.legend = zoom.legend = LegendPlacement::outside_right;
+  whole.bands = {pen_band, ext_band};
+  whole.series.push_back(pen_mean);
+  whole.series.push_back(ext_mean);
+  zoom.title = "Extraction: the adhesion, force axis zoomed";
+  zoom.y = zoom_axis(max_adhesion);
+  ext_band.label = pen_band.label;
+  ext_mean.label = "mean";
+  zoom.bands = {ext_band};
+  zoom.series.push_back(ext_mean);
+  Figure f;
+  f.title = title;
+  f.columns = 1;
+  f.panel_width_px = 900;
+  f.panel_height_px = 420;
+  f.panels = {std::move(whole), std::move(zoom)};
   return f;
 }
 

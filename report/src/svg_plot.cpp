@@ -1,10 +1,13 @@
 #include "rig/report/svg_plot.hpp"
 
+#include "rig/report/text_fit.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,19 +55,30 @@ void check(const Series& s) {
                                 std::to_string(s.y_err.size()) + " of " + std::to_string(s.y.size()) + " points");
 }
 
-// Where a panel's plot area is and how data map onto it.
+struct Rect {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+  bool inside(const Rect& o) const { return x0 >= o.x0 && x1 <= o.x1 && y0 >= o.y0 && y1 <= o.y1; }
+};
+
+constexpr double kTitlePx = 16, kNotePx = 11, kLegendPx = 12, kPeakPx = 11;
+
+// Where a panel's plot area is, how data map onto it, and its fitted title lines.
 struct PanelFrame {
   double ox = 0, oy = 0, ml = 72, mt = 0, pw = 0, ph = 0;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   Ticks tx, ty;
+  FittedText title;
+  std::vector<FittedText> notes;
   double X(double v) const { return ox + ml + (v - x0) / (x1 - x0) * pw; }
   double Y(double v) const { return oy + mt + ph - (v - y0) / (y1 - y0) * ph; }
   bool x_inside(double v) const { return v >= x0 - 1e-12 && v <= x1 + 1e-12; }
   bool y_inside(double v) const { return v >= y0 - 1e-12 && v <= y1 + 1e-12; }
+  Rect area() const { return {ox + ml, oy + mt, ox + ml + pw, oy + mt + ph}; }
 };
 
-// The data's range (error bars included, 0 with a zero line), widened where it is empty
-// or a single value, then overridden by the axes' fixed limits.
+// The data's range (error bars, bands and peaks included, 0 with a zero line), widened
+// where it is empty or a single value, then overridden by the axes' fixed limits.
 void data_ranges(const Plot& p, Range& rx, Range& ry) {
   for (const auto& s : p.series)
     for (std::size_t i = 0; i < s.x.size(); ++i) {
@@ -73,6 +87,9 @@ void data_ranges(const Plot& p, Range& rx, Range& ry) {
       ry.add(s.y[i] - e);
       ry.add(s.y[i] + e);
     }
+  for (const auto& b : p.bands)
+    for (std::size_t i = 0; i < b.x.size(); ++i) rx.add(b.x[i]), ry.add(b.lo[i]), ry.add(b.hi[i]);
+  for (const auto& m : p.peaks) rx.add(m.x), ry.add(m.y);
   if (p.zero_line) ry.add(0.0);
   if (rx.empty()) rx = {0.0, 1.0};
   if (rx.hi - rx.lo < 1e-12 * std::max(1.0, std::abs(rx.hi))) {  // a single x: give it width
@@ -87,12 +104,22 @@ void data_ranges(const Plot& p, Range& rx, Range& ry) {
   if (p.y.max) ry.hi = *p.y.max;
 }
 
-PanelFrame frame_for(const Plot& p, double ox, double oy, double w, double h) {
+// reserve_right: room for a legend outside the plot area.
+PanelFrame frame_for(const Plot& p, double ox, double oy, double w, double h, double reserve_right) {
   PanelFrame f;
-  const double mr = 18, mb = 56;
+  const double mr = 18 + reserve_right, mb = 56;
   f.ox = ox;
   f.oy = oy;
-  f.mt = p.title.empty() ? 16 : 40 + 14.0 * p.notes.size();
+  double top = 10;
+  if (!p.title.empty()) {
+    f.title = fit_text(p.title, w - 16, kTitlePx, 11, true);
+    top += 1.25 * f.title.font_px * f.title.lines.size();
+  }
+  for (const auto& n : p.notes) {
+    f.notes.push_back(fit_text(n, w - 16, kNotePx, 9));
+    top += 1.3 * f.notes.back().font_px * f.notes.back().lines.size();
+  }
+  f.mt = p.title.empty() && p.notes.empty() ? 16 : top + 10;
   f.pw = std::max(w - f.ml - mr, 10.0);
   f.ph = std::max(h - f.mt - mb, 10.0);
   Range rx, ry;
@@ -108,13 +135,24 @@ PanelFrame frame_for(const Plot& p, double ox, double oy, double w, double h) {
   return f;
 }
 
-void draw_titles(std::ostringstream& o, const Plot& p, const PanelFrame& f) {
-  if (!p.title.empty())
-    o << "<text x=\"" << num(f.ox + f.ml + f.pw / 2) << "\" y=\"" << num(f.oy + 22)
-      << "\" text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\">" << xml_escape(p.title) << "</text>\n";
-  for (std::size_t i = 0; i < p.notes.size(); ++i)
-    o << "<text x=\"" << num(f.ox + f.ml + f.pw / 2) << "\" y=\"" << num(f.oy + 38 + 14.0 * i)
-      << "\" text-anchor=\"middle\" font-size=\"11\" fill=\"#444\">" << xml_escape(p.notes[i]) << "</text>\n";
+// Fitted lines, centred on x, the first baseline at y.
+void draw_lines(std::ostringstream& o, const FittedText& t, double x, double y, const std::string& attrs) {
+  for (std::size_t i = 0; i < t.lines.size(); ++i)
+    o << "<text x=\"" << num(x) << "\" y=\"" << num(y + 1.25 * t.font_px * i) << "\" text-anchor=\"middle\" font-size=\""
+      << num(t.font_px) << "\" " << attrs << ">" << xml_escape(t.lines[i]) << "</text>\n";
+}
+
+void draw_titles(std::ostringstream& o, const PanelFrame& f, double w) {
+  const double cx = f.ox + w / 2;
+  double y = f.oy + 10;
+  if (!f.title.lines.empty()) {
+    draw_lines(o, f.title, cx, y + f.title.font_px, "class=\"title\" font-weight=\"bold\"");
+    y += 1.25 * f.title.font_px * f.title.lines.size();
+  }
+  for (const auto& n : f.notes) {
+    draw_lines(o, n, cx, y + n.font_px, "class=\"note\" fill=\"#444\"");
+    y += 1.3 * n.font_px * n.lines.size();
+  }
 }
 
 void draw_grid(std::ostringstream& o, const Plot& p, const PanelFrame& f) {
@@ -190,53 +228,215 @@ void draw_series(std::ostringstream& o, const Series& s, std::size_t k, const Pa
   o << "\"/>\n";
 }
 
-// Data, clipped to the plot area.
+// A band as one closed <path class="band">: along hi, back along lo.
+void draw_band(std::ostringstream& o, const Band& b, const PanelFrame& f) {
+  o << "<path class=\"band\" data-label=\"" << xml_escape(b.label) << "\" fill=\"" << xml_escape(b.color)
+    << "\" fill-opacity=\"" << num(b.opacity) << "\" stroke=\"none\" d=\"";
+  for (std::size_t i = 0; i < b.x.size(); ++i) o << (i ? "L" : "M") << num(f.X(b.x[i])) << " " << num(f.Y(b.hi[i]));
+  for (std::size_t i = b.x.size(); i-- > 0;) o << "L" << num(f.X(b.x[i])) << " " << num(f.Y(b.lo[i]));
+  if (!b.x.empty()) o << "Z";
+  o << "\"/>\n";
+}
+
+// Data, clipped to the plot area: bands first, series over them.
 void draw_data(std::ostringstream& o, const Plot& p, const PanelFrame& f, int uid) {
   o << "<clipPath id=\"clip" << uid << "\"><rect x=\"" << num(f.ox + f.ml) << "\" y=\"" << num(f.oy + f.mt)
     << "\" width=\"" << num(f.pw) << "\" height=\"" << num(f.ph) << "\"/></clipPath>\n";
   o << "<g clip-path=\"url(#clip" << uid << ")\">\n";
+  for (const auto& b : p.bands) draw_band(o, b, f);
   for (std::size_t k = 0; k < p.series.size(); ++k) draw_series(o, p.series[k], k, f, uid);
   o << "</g>\n";
 }
 
-// Legend (top right, inside the plot area), for the series that have a label.
-void draw_legend(std::ostringstream& o, const Plot& p, const PanelFrame& f, int uid) {
-  std::vector<std::size_t> shown;
-  for (std::size_t k = 0; k < p.series.size(); ++k)
-    if (!p.series[k].label.empty()) shown.push_back(k);
-  if (shown.empty()) return;
-  std::size_t longest = 0;
-  for (auto k : shown) longest = std::max(longest, p.series[k].label.size());
-  const double lw = 40 + 6.6 * static_cast<double>(longest), lh = 8 + 17.0 * shown.size();
-  const double lx0 = f.ox + f.ml + f.pw - lw - 8, ly0 = f.oy + f.mt + 8;
-  o << "<g class=\"legend\" font-size=\"12\">\n<rect x=\"" << num(lx0) << "\" y=\"" << num(ly0) << "\" width=\""
-    << num(lw) << "\" height=\"" << num(lh) << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
-  for (std::size_t j = 0; j < shown.size(); ++j) {
-    const auto& s = p.series[shown[j]];
-    const double yy = ly0 + 14 + 17.0 * j;
-    if (s.line_width_px > 0)
-      o << "<line x1=\"" << num(lx0 + 6) << "\" y1=\"" << num(yy - 4) << "\" x2=\"" << num(lx0 + 30) << "\" y2=\""
-        << num(yy - 4) << "\" stroke=\"" << xml_escape(s.color) << "\" stroke-width=\""
-        << num(std::max(s.line_width_px, 1.5)) << "\""
-        << (s.dash.empty() ? "" : " stroke-dasharray=\"" + xml_escape(s.dash) + "\"") << "/>";
-    if (s.marker != Marker::none)
-      o << "<use xlink:href=\"#m" << uid << "_" << shown[j] << "_shape\" x=\"" << num(lx0 + 18) << "\" y=\""
+// ---- what the legend and the peak labels must not cover ----
+
+// Points of a polyline, at most 2 px apart, in pixels (non-finite points lift the pen).
+template <typename Visit>
+void walk_polyline(const std::vector<double>& x, const std::vector<double>& y, const PanelFrame& f, Visit&& visit) {
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    const double ax = f.X(x[i]), ay = f.Y(y[i]);
+    visit(ax, ay);
+    if (i + 1 >= x.size() || !std::isfinite(x[i + 1]) || !std::isfinite(y[i + 1])) continue;
+    const double bx = f.X(x[i + 1]), by = f.Y(y[i + 1]);
+    const int steps = static_cast<int>(std::min(std::hypot(bx - ax, by - ay) / 2.0, 2000.0));
+    for (int k = 1; k < steps; ++k) visit(ax + (bx - ax) * k / steps, ay + (by - ay) * k / steps);
+  }
+}
+
+// How many drawn data points (series lines and markers, error bars, band area) fall in r.
+std::size_t data_hits(const Plot& p, const PanelFrame& f, const Rect& r) {
+  std::size_t hits = 0;
+  const Rect grown{r.x0 - 5, r.y0 - 5, r.x1 + 5, r.y1 + 5};  // a marker's radius, a line's width
+  for (const auto& s : p.series) {
+    walk_polyline(s.x, s.y, f, [&](double x, double y) { hits += grown.contains(x, y); });
+    for (std::size_t i = 0; i < s.y_err.size(); ++i) {
+      const double xx = f.X(s.x[i]), hi = f.Y(s.y[i] + std::abs(s.y_err[i])), lo = f.Y(s.y[i] - std::abs(s.y_err[i]));
+      hits += xx >= grown.x0 && xx <= grown.x1 && hi <= grown.y1 && lo >= grown.y0;
+    }
+  }
+  for (const auto& b : p.bands)
+    walk_polyline(b.x, b.hi, f, [&](double x, double y_hi) {
+      if (x < grown.x0 || x > grown.x1) return;
+      // The band's extent at this x (hi's pixel row is above lo's): the nearest lo point.
+      double y_lo = y_hi, best = 1e300;
+      for (std::size_t i = 0; i < b.x.size(); ++i)
+        if (std::abs(f.X(b.x[i]) - x) < best) best = std::abs(f.X(b.x[i]) - x), y_lo = f.Y(b.lo[i]);
+      hits += std::min(y_hi, y_lo) <= grown.y1 && std::max(y_hi, y_lo) >= grown.y0;
+    });
+  return hits;
+}
+
+// A peak label's box: lines of kPeakPx text beside the mark at (px, py), in quadrant q
+// (0 right-above, 1 left-above, 2 right-below, 3 left-below).
+Rect peak_label_box(const PeakMark& m, double px, double py, int q) {
+  double w = 0;
+  for (const auto& l : m.label) w = std::max(w, text_width_px(l, kPeakPx));
+  const double h = 1.25 * kPeakPx * m.label.size() + 4;
+  const double x0 = q % 2 == 0 ? px + 9 : px - 9 - w - 4, y0 = q < 2 ? py - 9 - h : py + 9;
+  return {x0, y0, x0 + w + 4, y0 + h};
+}
+
+struct PlacedPeak {
+  const PeakMark* mark;
+  double px, py;
+  Rect box;
+};
+
+// Each peak in view, its label in the quadrant inside the plot area crossing the fewest
+// data points (ties: the first quadrant).
+std::vector<PlacedPeak> place_peaks(const Plot& p, const PanelFrame& f) {
+  std::vector<PlacedPeak> out;
+  for (const auto& m : p.peaks) {
+    if (!f.x_inside(m.x) || !f.y_inside(m.y)) continue;
+    const double px = f.X(m.x), py = f.Y(m.y);
+    double best = std::numeric_limits<double>::infinity();
+    Rect chosen = peak_label_box(m, px, py, 0);
+    for (int q = 0; q < 4; ++q) {
+      const Rect box = peak_label_box(m, px, py, q);
+      const double cost = (box.inside(f.area()) ? 0.0 : 1e6) + static_cast<double>(data_hits(p, f, box));
+      if (cost < best) best = cost, chosen = box;
+    }
+    out.push_back({&m, px, py, chosen});
+  }
+  return out;
+}
+
+void draw_peaks(std::ostringstream& o, const std::vector<PlacedPeak>& peaks) {
+  for (const auto& pk : peaks) {
+    const auto& m = *pk.mark;
+    o << "<g class=\"peak\" data-x=\"" << m.x << "\" data-y=\"" << m.y << "\">\n<circle class=\"peak-mark\" cx=\""
+      << num(pk.px) << "\" cy=\"" << num(pk.py) << "\" r=\"6\" fill=\"none\" stroke=\"" << xml_escape(m.color)
+      << "\" stroke-width=\"2\"/>\n<rect class=\"peak-label-box\" x=\"" << num(pk.box.x0) << "\" y=\"" << num(pk.box.y0)
+      << "\" width=\"" << num(pk.box.x1 - pk.box.x0) << "\" height=\"" << num(pk.box.y1 - pk.box.y0)
+      << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"none\"/>\n";
+    for (std::size_t i = 0; i < m.label.size(); ++i)
+      o << "<text x=\"" << num(pk.box.x0 + 2) << "\" y=\"" << num(pk.box.y0 + 2 + 1.25 * kPeakPx * (i + 1) - 3)
+        << "\" font-size=\"" << num(kPeakPx) << "\" fill=\"" << xml_escape(m.color) << "\">" << xml_escape(m.label[i])
+        << "</text>\n";
+    o << "</g>\n";
+  }
+}
+
+// ---- legend ----
+
+struct LegendEntry {
+  std::string label, color, dash;
+  double line_width_px = 0;
+  bool swatch = false;  // a band: a filled square
+  long marker_series = -1;
+};
+
+std::vector<LegendEntry> legend_entries(const Plot& p) {
+  std::vector<LegendEntry> e;
+  for (std::size_t k = 0; k < p.series.size(); ++k) {
+    const auto& s = p.series[k];
+    if (s.label.empty()) continue;
+    e.push_back({s.label, s.color, s.dash, s.line_width_px, false, s.marker != Marker::none ? static_cast<long>(k) : -1});
+  }
+  for (const auto& b : p.bands)
+    if (!b.label.empty()) e.push_back({b.label, b.color, "", 0, true, -1});
+  return e;
+}
+
+double legend_width(const std::vector<LegendEntry>& e) {
+  double w = 0;
+  for (const auto& x : e) w = std::max(w, text_width_px(x.label, kLegendPx));
+  return 44 + w;
+}
+double legend_height(const std::vector<LegendEntry>& e) { return 8 + 17.0 * e.size(); }
+
+// The emptiest corner of the plot area (no data, band or peak label under the box), or
+// nullopt when every corner covers something (the legend then goes outside).
+std::optional<Rect> legend_corner(const Plot& p, const PanelFrame& f, double lw, double lh,
+                                  const std::vector<PlacedPeak>& peaks) {
+  const Rect a = f.area();
+  const Rect corners[] = {{a.x1 - lw - 8, a.y0 + 8, a.x1 - 8, a.y0 + 8 + lh},
+                          {a.x0 + 8, a.y0 + 8, a.x0 + 8 + lw, a.y0 + 8 + lh},
+                          {a.x1 - lw - 8, a.y1 - 8 - lh, a.x1 - 8, a.y1 - 8},
+                          {a.x0 + 8, a.y1 - 8 - lh, a.x0 + 8 + lw, a.y1 - 8}};
+  for (const auto& c : corners) {
+    if (c.x0 < a.x0 || c.y0 < a.y0) continue;  // the plot area is smaller than the legend
+    bool clear = data_hits(p, f, c) == 0;
+    for (const auto& pk : peaks)
+      clear = clear && !(pk.box.x0 < c.x1 && pk.box.x1 > c.x0 && pk.box.y0 < c.y1 && pk.box.y1 > c.y0) &&
+              !Rect{c.x0 - 7, c.y0 - 7, c.x1 + 7, c.y1 + 7}.contains(pk.px, pk.py);
+    if (clear) return c;
+  }
+  return std::nullopt;
+}
+
+void draw_legend(std::ostringstream& o, const std::vector<LegendEntry>& entries, const Rect& r, int uid) {
+  o << "<g class=\"legend\" font-size=\"" << num(kLegendPx) << "\">\n<rect class=\"legend-box\" x=\"" << num(r.x0)
+    << "\" y=\"" << num(r.y0) << "\" width=\"" << num(r.x1 - r.x0) << "\" height=\"" << num(r.y1 - r.y0)
+    << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
+  for (std::size_t j = 0; j < entries.size(); ++j) {
+    const auto& e = entries[j];
+    const double yy = r.y0 + 14 + 17.0 * j;
+    if (e.swatch)
+      o << "<rect x=\"" << num(r.x0 + 8) << "\" y=\"" << num(yy - 10) << "\" width=\"20\" height=\"11\" fill=\""
+        << xml_escape(e.color) << "\" fill-opacity=\"0.4\"/>";
+    if (e.line_width_px > 0)
+      o << "<line x1=\"" << num(r.x0 + 6) << "\" y1=\"" << num(yy - 4) << "\" x2=\"" << num(r.x0 + 30) << "\" y2=\""
+        << num(yy - 4) << "\" stroke=\"" << xml_escape(e.color) << "\" stroke-width=\""
+        << num(std::max(e.line_width_px, 1.5)) << "\""
+        << (e.dash.empty() ? "" : " stroke-dasharray=\"" + xml_escape(e.dash) + "\"") << "/>";
+    if (e.marker_series >= 0)
+      o << "<use xlink:href=\"#m" << uid << "_" << e.marker_series << "_shape\" x=\"" << num(r.x0 + 18) << "\" y=\""
         << num(yy - 4) << "\"/>";
-    o << "<text x=\"" << num(lx0 + 36) << "\" y=\"" << num(yy) << "\">" << xml_escape(s.label) << "</text>\n";
+    o << "<text x=\"" << num(r.x0 + 36) << "\" y=\"" << num(yy) << "\">" << xml_escape(e.label) << "</text>\n";
   }
   o << "</g>\n";
 }
 
-// One panel at (ox, oy) of size w x h. `uid` keeps marker ids unique per panel.
+// One panel at (ox, oy) of size w x h. `uid` keeps marker ids unique per panel. The legend
+// goes in an empty corner of the plot area if there is one (and the plot asks for it), else
+// outside on the right, the plot area narrowed to make room.
 void render_panel(std::ostringstream& o, const Plot& p, double ox, double oy, double w, double h, int uid) {
   for (const auto& s : p.series) check(s);
-  const PanelFrame f = frame_for(p, ox, oy, w, h);
+  for (const auto& b : p.bands)
+    if (b.x.size() != b.lo.size() || b.x.size() != b.hi.size())
+      throw std::invalid_argument("svg: band '" + b.label + "' has " + std::to_string(b.x.size()) + " x for " +
+                                  std::to_string(b.lo.size()) + " lo and " + std::to_string(b.hi.size()) + " hi");
+  const auto entries = legend_entries(p);
+  const double lw = legend_width(entries), lh = legend_height(entries);
+  PanelFrame f = frame_for(p, ox, oy, w, h, 0);
+  auto peaks = place_peaks(p, f);
+  std::optional<Rect> legend;
+  if (!entries.empty() && p.legend == LegendPlacement::automatic) legend = legend_corner(p, f, lw, lh, peaks);
+  if (!entries.empty() && !legend) {
+    f = frame_for(p, ox, oy, w, h, lw + 12);
+    peaks = place_peaks(p, f);
+    const Rect a = f.area();
+    legend = Rect{a.x1 + 10, a.y0, a.x1 + 10 + lw, a.y0 + lh};
+  }
   o << "<g class=\"panel\">\n";
-  draw_titles(o, p, f);
+  draw_titles(o, f, w);
   draw_grid(o, p, f);
   draw_axes(o, p, f);
   draw_data(o, p, f, uid);
-  draw_legend(o, p, f, uid);
+  draw_peaks(o, peaks);
+  if (legend) draw_legend(o, entries, *legend, uid);
   o << "</g>\n";
 }
 
@@ -306,8 +506,10 @@ Ticks nice_ticks(double lo, double hi, int target_count) {
 std::string render_svg(const Figure& f) {
   const int cols = std::max(1, f.columns);
   const int rows = static_cast<int>((f.panels.size() + cols - 1) / cols);
-  const double top = f.title.empty() ? 0.0 : 36.0;
-  const double W = cols * f.panel_width_px, H = top + std::max(rows, 1) * f.panel_height_px;
+  const double W = cols * f.panel_width_px;
+  const FittedText title = fit_text(f.title, W - 20, 18, 12, true);
+  const double top = f.title.empty() ? 0.0 : 14.0 + 1.25 * title.font_px * title.lines.size();
+  const double H = top + std::max(rows, 1) * f.panel_height_px;
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\" width=\"" << num(W) << "\" height=\"" << num(H)
@@ -317,8 +519,10 @@ std::string render_svg(const Figure& f) {
   for (std::size_t i = 0; i < f.panels.size(); ++i) marker_defs(o, f.panels[i], static_cast<int>(i));
   o << "</defs>\n";
   if (!f.title.empty())
-    o << "<text x=\"" << num(W / 2) << "\" y=\"24\" text-anchor=\"middle\" font-size=\"18\" font-weight=\"bold\">"
-      << xml_escape(f.title) << "</text>\n";
+    for (std::size_t i = 0; i < title.lines.size(); ++i)
+      o << "<text class=\"figure-title\" x=\"" << num(W / 2) << "\" y=\"" << num(6 + 1.25 * title.font_px * (i + 1) - 2)
+        << "\" text-anchor=\"middle\" font-size=\"" << num(title.font_px) << "\" font-weight=\"bold\">"
+        << xml_escape(title.lines[i]) << "</text>\n";
   for (std::size_t i = 0; i < f.panels.size(); ++i) {
     const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
     render_panel(o, f.panels[i], c * f.panel_width_px, top + r * f.panel_height_px, f.panel_width_px,

@@ -18,3 +18,15 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_specimen_input_test.sh $<TARGET_FILE:rig>)
   set_tests_properties(RigCli.SpecimenInputIsCheckedAgainstItself PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# rig plot and rig report --measured on trials stored through db::Store (no emulated rig):
+# valid SVG (xmllint), the measured tables' "–" / empty SD and CV at n = 1.
+add_executable(rig_test_make_trials make_trial_db.cpp)
+target_link_libraries(rig_test_make_trials PRIVATE rig::db rig::common)
+find_program(RIG_XMLLINT xmllint)
+if(TARGET rig AND RIG_XMLLINT)
+  add_test(NAME RigCli.PlotAndMeasuredReport
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_plot_report_test.sh $<TARGET_FILE:rig>
+                   $<TARGET_FILE:rig_test_make_trials> ${RIG_XMLLINT})
+  set_tests_properties(RigCli.PlotAndMeasuredReport PROPERTIES LABELS unit TIMEOUT 120)
+endif()

@@ -175,6 +175,7 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
 struct ReportOptions {
   std::string out_dir;               // "" : $RIG_HOME/exports/report
   std::string calibration;           // empty: the active one (if any)
+  bool measured_only = false;        // the measured tables and trial figures only: no twin, no calibration
 };
 // Writes tables (CSV) and figures (SVG) and an index.html; returns the files written.
 std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, std::ostream& out);

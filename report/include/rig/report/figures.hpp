@@ -2,11 +2,16 @@
 // The figures SoilRig writes, built on svg_plot.hpp:
 //  - force-displacement overlay: a measured curve and every seed's simulated curve;
 //  - peak force against water content per texture, measured vs simulated (paper Figs. 7
-//    and 10), one panel per texture.
+//    and 10), one panel per texture;
+//  - one measured trial: the whole force-depth curve with its compressive and adhesive
+//    peaks marked, over an extraction zoom where the adhesion (a fraction of a newton
+//    against tens of newtons of compression) can be read;
+//  - the replicates of one condition overlaid with their mean ± SD band.
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "rig/common/analysis.hpp"
 #include "rig/common/curve.hpp"
 #include "rig/report/svg_plot.hpp"
 
@@ -37,5 +42,21 @@ struct TexturePeaks {
 // quantity: e.g. "Adhesive force" or "Compressive force"; one panel per texture.
 Figure peak_vs_water_figure(const std::string& title, const std::string& quantity,
                             const std::vector<TexturePeaks>& textures);
+
+// One trial: panel 1 the whole curve (penetration and extraction) with both peaks marked
+// and labelled (value and depth), panel 2 the extraction alone with the force axis zoomed
+// to the adhesion (-1.5 to +0.75 times the adhesive peak) and the adhesive peak marked.
+// `r` is common::analyse of the same curve (the peaks the trial reports).
+Figure trial_figure(const std::string& title, const common::Curve& c, const common::TrialResults& r);
+
+struct Replicate {
+  std::string label;  // e.g. "trial 7"
+  common::Curve curve;
+};
+
+// The replicates of one condition overlaid, with the mean ± SD band of each branch on a
+// depth grid of grid_step_mm (series_band.hpp); panel 2 the extraction zoom. The legend
+// is outside the plot area.
+Figure series_figure(const std::string& title, const std::vector<Replicate>& replicates, double grid_step_mm = 0.1);
 
 }  // namespace rig::report

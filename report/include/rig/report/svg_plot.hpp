@@ -1,7 +1,12 @@
 #pragma once
 // A small, dependency-free SVG plotter for SoilRig's figures: x-y line and
-// marker series on linear axes with "nice" ticks, axis titles with units, a legend and
-// optional error bars. Output is standalone SVG 1.1 that browsers open directly.
+// marker series on linear axes with "nice" ticks, axis titles with units, a legend,
+// optional error bars, shaded bands and labelled peak marks. Output is standalone SVG 1.1
+// that browsers open directly.
+//
+// Readable as drawn: titles are fitted to their figure (text_fit.hpp: shrunk, then
+// wrapped); the legend goes in a corner of the plot area no data, band or peak label
+// crosses, else outside the plot area on the right.
 //
 // Every series is exactly one <path class="series"> element (lines as one polyline path;
 // markers drawn by SVG <marker>s at the path's vertices), so a figure can be checked and
@@ -32,10 +37,31 @@ struct Series {
   Marker marker = Marker::none;
 };
 
+// A filled band between lo and hi over x (e.g. mean ± SD), drawn under the series.
+struct Band {
+  std::string label;  // legend text; empty: not in the legend
+  std::vector<double> x, lo, hi;
+  std::string color = "#888888";
+  double opacity = 0.3;
+};
+
+// A marked point (a peak): a ring at (x, y) and a label of one or two lines next to it,
+// placed where it crosses the fewest data points.
+struct PeakMark {
+  double x = 0, y = 0;
+  std::vector<std::string> label;
+  std::string color = "#d62728";
+};
+
+enum class LegendPlacement { automatic, outside_right };
+
 struct Plot {
   std::string title;
   Axis x, y;
   std::vector<Series> series;
+  std::vector<Band> bands;
+  std::vector<PeakMark> peaks;
+  LegendPlacement legend = LegendPlacement::automatic;
   bool zero_line = false;        // horizontal line at y = 0 (force curves)
   std::vector<std::string> notes;  // small text lines under the title
 };
@@ -47,7 +73,8 @@ struct Figure {
   double panel_width_px = 640, panel_height_px = 420;
 };
 
-// Throws std::invalid_argument for a series whose x, y (or y_err) lengths differ.
+// Throws std::invalid_argument for a series whose x, y (or y_err) lengths differ (or a
+// band whose x, lo, hi do).
 std::string render_svg(const Figure& f);
 std::string render_svg(const Plot& p, double width_px = 800, double height_px = 500);
 

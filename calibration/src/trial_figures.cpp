@@ -1,0 +1,47 @@
+#include "rig/calibration/trial_figures.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "rig/common/alignment.hpp"
+#include "rig/common/analysis.hpp"
+
+namespace rig::calibration {
+namespace {
+
+std::string g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+}  // namespace
+
+report::Figure stored_trial_figure(db::Store& store, db::Id trial) {
+  const auto t = store.trial(trial);
+  if (!t) throw std::runtime_error("no trial " + std::to_string(trial) + " (see `rig trials`)");
+  const common::Curve c = common::align(store.load_raw(trial));
+  const std::string status = t->status == db::TrialStatus::completed ? "" : std::string(", ") + std::string(db::to_string(t->status));
+  const std::string title = "Trial " + std::to_string(trial) + ": " + t->texture + ", " + g(t->water_content_pct) +
+                            " % water, " + t->method_name + " v" + std::to_string(t->method_version) + status;
+  return report::trial_figure(title, c, common::analyse(c));
+}
+
+report::Figure stored_series_figure(db::Store& store, const MeasuredCondition& m) {
+  std::vector<report::Replicate> reps;
+  for (auto id : m.trial_ids) reps.push_back({"trial " + std::to_string(id), common::align(store.load_raw(id))});
+  return report::series_figure("Replicates: " + condition_title(m), reps);
+}
+
+std::string condition_title(const MeasuredCondition& m) {
+  return m.texture + ", " + g(m.water_content_pct) + " % water, " + g(m.penetration_speed_mm_min) + " mm/min";
+}
+
+std::string condition_stem(const MeasuredCondition& m) {
+  std::string tex = m.texture;
+  for (auto& ch : tex)
+    if (ch == ' ') ch = '-';
+  return tex + "_" + g(m.water_content_pct) + "pct_" + g(m.penetration_speed_mm_min) + "mm-min";
+}
+
+}  // namespace rig::calibration
