@@ -89,7 +89,7 @@ MeasuredCondition one_condition(rig::db::Store& store, const PlotArgs& a) {
   for (const auto& m : hits)
     list += "\n  --texture \"" + m.texture + "\" --water " + rig::common::csv_number(m.water_content_pct) +
             " --speed " + rig::common::csv_number(m.penetration_speed_mm_min) + "  (" +
-            std::to_string(m.trial_ids.size()) + " trials)";
+            std::to_string(m.trial_ids.size()) + (m.trial_ids.size() == 1 ? " trial)" : " trials)");
   if (hits.empty()) throw CLI::ValidationError("--series", "no completed trials match (see `rig series`)");
   throw CLI::ValidationError("--series", std::to_string(hits.size()) + " conditions match; choose one:" + list);
 }

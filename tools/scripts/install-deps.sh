@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsystemd-dev systemd  # sd_notify; systemd-analyze verify in the tests
   libxml2-utils           # xmllint: the SVG well-formedness test
+  librsvg2-bin            # rsvg-convert: `rig plot --out FILE.png`
   clang libclang-rt-14-dev  # libFuzzer targets and sanitizer runtimes
 )
 
