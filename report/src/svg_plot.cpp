@@ -288,12 +288,12 @@ std::size_t data_hits(const Plot& p, const PanelFrame& f, const Rect& r) {
 }
 
 // A peak label's box: lines of kPeakPx text beside the mark at (px, py), in quadrant q
-// (0 right-above, 1 left-above, 2 right-below, 3 left-below).
-Rect peak_label_box(const PeakMark& m, double px, double py, int q) {
+// (0 right-above, 1 left-above, 2 right-below, 3 left-below), `gap` px from it vertically.
+Rect peak_label_box(const PeakMark& m, double px, double py, int q, double gap) {
   double w = 0;
   for (const auto& l : m.label) w = std::max(w, text_width_px(l, kPeakPx));
   const double h = 1.25 * kPeakPx * m.label.size() + 4;
-  const double x0 = q % 2 == 0 ? px + 9 : px - 9 - w - 4, y0 = q < 2 ? py - 9 - h : py + 9;
+  const double x0 = q % 2 == 0 ? px + 9 : px - 9 - w - 4, y0 = q < 2 ? py - gap - h : py + gap;
   return {x0, y0, x0 + w + 4, y0 + h};
 }
 
@@ -301,23 +301,26 @@ struct PlacedPeak {
   const PeakMark* mark;
   double px, py;
   Rect box;
+  bool leader = false;  // the label is away from the ring: a line joins them
 };
 
-// Each peak in view, its label in the quadrant inside the plot area crossing the fewest
-// data points (ties: the first quadrant).
+// Each peak in view, its label inside the plot area where it crosses the fewest data
+// points: beside the ring first, then further up or down (ties: the nearest, then quadrant
+// order).
 std::vector<PlacedPeak> place_peaks(const Plot& p, const PanelFrame& f) {
   std::vector<PlacedPeak> out;
   for (const auto& m : p.peaks) {
     if (!f.x_inside(m.x) || !f.y_inside(m.y)) continue;
     const double px = f.X(m.x), py = f.Y(m.y);
     double best = std::numeric_limits<double>::infinity();
-    Rect chosen = peak_label_box(m, px, py, 0);
-    for (int q = 0; q < 4; ++q) {
-      const Rect box = peak_label_box(m, px, py, q);
-      const double cost = (box.inside(f.area()) ? 0.0 : 1e6) + static_cast<double>(data_hits(p, f, box));
-      if (cost < best) best = cost, chosen = box;
-    }
-    out.push_back({&m, px, py, chosen});
+    PlacedPeak chosen{&m, px, py, peak_label_box(m, px, py, 0, 9), false};
+    for (double gap : {9.0, 30.0, 60.0})
+      for (int q = 0; q < 4; ++q) {
+        const Rect box = peak_label_box(m, px, py, q, gap);
+        const double cost = (box.inside(f.area()) ? 0.0 : 1e6) + static_cast<double>(data_hits(p, f, box));
+        if (cost < best) best = cost, chosen = {&m, px, py, box, gap > 9};
+      }
+    out.push_back(chosen);
   }
   return out;
 }
@@ -327,7 +330,13 @@ void draw_peaks(std::ostringstream& o, const std::vector<PlacedPeak>& peaks) {
     const auto& m = *pk.mark;
     o << "<g class=\"peak\" data-x=\"" << m.x << "\" data-y=\"" << m.y << "\">\n<circle class=\"peak-mark\" cx=\""
       << num(pk.px) << "\" cy=\"" << num(pk.py) << "\" r=\"6\" fill=\"none\" stroke=\"" << xml_escape(m.color)
-      << "\" stroke-width=\"2\"/>\n<rect class=\"peak-label-box\" x=\"" << num(pk.box.x0) << "\" y=\"" << num(pk.box.y0)
+      << "\" stroke-width=\"2\"/>\n";
+    if (pk.leader) {
+      const double lx = pk.box.x0 > pk.px ? pk.box.x0 : pk.box.x1, ly = pk.box.y0 > pk.py ? pk.box.y0 : pk.box.y1;
+      o << "<line x1=\"" << num(pk.px) << "\" y1=\"" << num(pk.py) << "\" x2=\"" << num(lx) << "\" y2=\"" << num(ly)
+        << "\" stroke=\"" << xml_escape(m.color) << "\" stroke-width=\"0.8\"/>\n";
+    }
+    o << "<rect class=\"peak-label-box\" x=\"" << num(pk.box.x0) << "\" y=\"" << num(pk.box.y0)
       << "\" width=\"" << num(pk.box.x1 - pk.box.x0) << "\" height=\"" << num(pk.box.y1 - pk.box.y0)
       << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"none\"/>\n";
     for (std::size_t i = 0; i < m.label.size(); ++i)
