@@ -6,6 +6,16 @@
 #include "rig/report/series_band.hpp"
 
 namespace rig::report {
+namespace {
+
+// "42.00 N at 30.0 mm": a peak's value and where it was.
+std::string peak_text(double force_n, int decimals, double at_mm) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f N at %.1f mm", decimals, force_n, at_mm);
+  return b;
+}
+
+}  // namespace
 
 Plot force_displacement_overlay(const std::string& title, const common::Curve* measured,
                                 const std::vector<common::Curve>& simulated,
@@ -38,6 +48,11 @@ Plot force_displacement_overlay(const std::string& title, const common::Curve* m
       s.y.push_back(c.force_n);
     }
     p.series.push_back(std::move(s));  // drawn last: on top
+    const auto r = common::analyse(*measured);
+    if (r.has_penetration)
+      p.peaks.push_back({r.compressive_at_mm, r.compressive_n, {"measured compressive peak", peak_text(r.compressive_n, 2, r.compressive_at_mm)}, "#1f4e9a"});
+    if (r.has_extraction)
+      p.peaks.push_back({r.adhesive_at_mm, -r.adhesive_n, {"measured adhesive peak", peak_text(r.adhesive_n, 3, r.adhesive_at_mm)}, "#c0392b"});
   }
   return p;
 }
@@ -127,10 +142,8 @@ const Axis kDepthAxis{"Depth below contact", "mm", {}, {}};
 Figure trial_figure(const std::string& title, const common::Curve& c, const common::TrialResults& r) {
   const auto pen = branch_of(c, false), ext = branch_of(c, true);
   const PeakMark compressive{r.compressive_at_mm, r.compressive_n,
-                             {"compressive peak", fmt("%.2f N", r.compressive_n) + fmt(" at %.1f mm", r.compressive_at_mm)},
-                             "#1f4e9a"};
-  const PeakMark adhesive{r.adhesive_at_mm, -r.adhesive_n,
-                          {"adhesive peak", fmt("%.3f N", r.adhesive_n) + fmt(" at %.1f mm", r.adhesive_at_mm)},
+                             {"compressive peak", peak_text(r.compressive_n, 2, r.compressive_at_mm)}, "#1f4e9a"};
+  const PeakMark adhesive{r.adhesive_at_mm, -r.adhesive_n, {"adhesive peak", peak_text(r.adhesive_n, 3, r.adhesive_at_mm)},
                           "#c0392b"};
   Plot whole;
   whole.title = "Whole test";

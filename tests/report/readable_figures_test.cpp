@@ -100,8 +100,9 @@ void expect_legends_clear_of_data(const std::string& svg) {
             const auto [x, y] = line[i];
             EXPECT_FALSE(x > r.x0 - 5 && x < r.x1 + 5 && y > r.y0 - 5 && y < r.y1 + 5)
                 << tag << " point " << x << "," << y << " under the legend at " << r.x0 << "," << r.y0;
-            if (i + 1 < line.size())
+            if (i + 1 < line.size()) {
               EXPECT_FALSE(segment_hits(line[i], line[i + 1], r)) << tag << " crosses the legend at " << r.x0 << "," << r.y0;
+            }
           }
         }
   }

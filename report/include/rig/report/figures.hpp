@@ -19,7 +19,7 @@ namespace rig::report {
 
 // Force (N) against displacement (mm, depth below the contact point). measured may be
 // empty (a simulation-only overlay); each simulated curve is one series labelled
-// "seed <n>" (sim_labels overrides).
+// "seed <n>" (sim_labels overrides). The measured curve's peaks (common::analyse) are marked.
 Plot force_displacement_overlay(const std::string& title, const common::Curve* measured,
                                 const std::vector<common::Curve>& simulated,
                                 const std::vector<std::string>& sim_labels = {});
