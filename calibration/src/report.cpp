@@ -155,6 +155,35 @@ void print_cells(std::ostream& out, const std::vector<std::vector<std::string>>&
   }
 }
 
+// The lab's trials against the reference series (the paper's Table 10) per texture, peak
+// force against water content, for each speed the trials were run at.
+void add_measured_peak_figures(ReportFiles& written, const std::vector<MeasuredCondition>& measured) {
+  std::set<double> speeds;
+  for (const auto& m : measured)
+    if (m.from_trials) speeds.insert(m.penetration_speed_mm_min);
+  for (double speed : speeds) {
+    for (const bool adhesive : {true, false}) {
+      std::map<std::string, report::TexturePeaks> by_texture;
+      for (const auto& m : measured) {
+        if (std::abs(m.penetration_speed_mm_min - speed) > 1e-6) continue;
+        const auto& x = adhesive ? m.adhesive_n : m.compressive_n;
+        auto& t = by_texture[m.texture];
+        t.texture = m.texture;
+        t.measured_label = "lab trials (mean ± SD)";
+        t.simulated_label = "reference (paper Table 10)";
+        (m.from_trials ? t.measured : t.simulated).push_back({m.water_content_pct, x.mean, has_spread(m, x) ? x.sd : 0.0});
+      }
+      std::vector<report::TexturePeaks> panels;
+      for (auto& [tex, t] : by_texture)
+        if (!t.measured.empty()) panels.push_back(std::move(t));
+      const std::string q = adhesive ? "Adhesive force" : "Compressive force", sp = speed_str(speed);
+      written.add(std::string("fig_measured_") + (adhesive ? "adhesive_" : "compressive_") + sp + "mm_min.svg",
+                  report::render_svg(report::peak_vs_water_figure(q + " at " + sp + " mm/min: the lab's trials and the reference", q, panels)),
+                  q + " against water content per texture at " + sp + " mm/min, the lab's trials next to the reference series");
+    }
+  }
+}
+
 // Per trial and per condition figures of the lab's trials.
 void add_trial_figures(ReportFiles& written, db::Store& store, const std::vector<MeasuredCondition>& measured) {
   for (const auto& m : measured) {
@@ -336,6 +365,7 @@ std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, 
   add_measured_table(written, measured);
   const auto cells = measured_cells(measured);
   print_cells(out, cells);
+  add_measured_peak_figures(written, measured);
   add_trial_figures(written, store, measured);
   std::optional<Calibration> cal;
   if (!o.measured_only) {

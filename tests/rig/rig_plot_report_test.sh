@@ -47,7 +47,8 @@ grep -qF '>mean ± SD (n = 3)<' "$tmp/s.svg" || fail "series: band not in the le
 r report --measured --out "$tmp/rep"
 [ "$rc" -eq 0 ] || fail "report --measured: exit $rc: $(cat "$tmp/err")"
 for f in index.html table10_measured_forces.csv trial_1.svg trial_2.svg trial_3.svg trial_4.svg \
-         series_sandy-loam_10pct_500mm-min.svg series_loam_20pct_500mm-min.svg; do
+         series_sandy-loam_10pct_500mm-min.svg series_loam_20pct_500mm-min.svg \
+         fig_measured_adhesive_500mm_min.svg fig_measured_compressive_500mm_min.svg; do
   [ -s "$tmp/rep/$f" ] || fail "report --measured: no $f"
 done
 for f in "$tmp"/rep/*.svg; do "$xmllint" --noout "$f" || fail "$f: not well-formed XML"; done
