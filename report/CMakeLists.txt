@@ -1,6 +1,7 @@
-# rig::report: rendering only -- SVG axes, ticks, legends and series (svg_plot.hpp) and the
-# product's figures (figures.hpp: force-displacement overlays, peak force against water
-# content). Takes plain data; depends on rig::common only, so any tool can draw a figure
+# rig::report: rendering only -- SVG axes, ticks, legends, series, bands and peak marks
+# (svg_plot.hpp; titles fitted by text_fit.hpp) and the product's figures (figures.hpp:
+# force-displacement overlays, one trial with its peaks and an extraction zoom, replicates
+# with their mean ± SD from series_band.hpp, peak force against water content). Takes plain data; depends on rig::common only, so any tool can draw a figure
 # without the database or the twin.
 file(GLOB RIG_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(rig_report ${RIG_REPORT_SOURCES})

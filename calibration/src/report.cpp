@@ -1,5 +1,7 @@
 // rig report: tables shaped like the paper's Tables 10, 12, 13 (CSV) and figures like
 // Figs. 7 and 10 plus force-displacement overlays of replayed trials (SVG), with an index.
+// The measured part (the table of every condition, each trial's and each condition's
+// figures) needs no calibration; --measured writes it alone.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

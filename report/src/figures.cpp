@@ -173,28 +173,34 @@ Figure trial_figure(const std::string& title, const common::Curve& c, const comm
   return f;
 }
 
+namespace {
+
+// One branch's mean ± SD band and its mean line (unlabelled: the caller names them).
+std::pair<Band, Series> mean_band(const std::vector<common::Curve>& curves, common::Phase phase, double step_mm) {
+  const auto b = mean_sd_on_grid(curves, phase, step_mm);
+  Band band;
+  band.x = b.depth_mm;
+  for (std::size_t i = 0; i < b.depth_mm.size(); ++i) {
+    band.lo.push_back(b.mean_n[i] - b.sd_n[i]);
+    band.hi.push_back(b.mean_n[i] + b.sd_n[i]);
+  }
+  Series mean;
+  mean.color = "#222222";
+  mean.line_width_px = 2.0;
+  mean.x = b.depth_mm;
+  mean.y = b.mean_n;
+  return {band, mean};
+}
+
+}  // namespace
+
 Figure series_figure(const std::string& title, const std::vector<Replicate>& replicates, double grid_step_mm) {
   std::vector<common::Curve> curves;
   for (const auto& r : replicates) curves.push_back(r.curve);
   const std::string n = "n = " + std::to_string(curves.size());
-  auto band_of = [&](common::Phase ph, const std::string& label) {
-    const auto b = mean_sd_on_grid(curves, ph, grid_step_mm);
-    Band band;
-    band.label = label;
-    band.x = b.depth_mm;
-    for (std::size_t i = 0; i < b.depth_mm.size(); ++i) {
-      band.lo.push_back(b.mean_n[i] - b.sd_n[i]);
-      band.hi.push_back(b.mean_n[i] + b.sd_n[i]);
-    }
-    Series mean;
-    mean.color = "#222222";
-    mean.line_width_px = 2.0;
-    mean.x = b.depth_mm;
-    mean.y = b.mean_n;
-    return std::pair{band, mean};
-  };
-  auto [pen_band, pen_mean] = band_of(common::Phase::penetration, "mean ± SD (" + n + ")");
-  auto [ext_band, ext_mean] = band_of(common::Phase::extraction, "");
+  auto [pen_band, pen_mean] = mean_band(curves, common::Phase::penetration, grid_step_mm);
+  auto [ext_band, ext_mean] = mean_band(curves, common::Phase::extraction, grid_step_mm);
+  pen_band.label = "mean ± SD (" + n + ")";
   pen_mean.label = "mean";
   double max_adhesion = 0;
   Plot whole, zoom;
