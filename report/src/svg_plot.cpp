@@ -1,6 +1,8 @@
 #include "rig/report/svg_plot.hpp"
 
 #include "rig/report/text_fit.hpp"
+#include "panel_frame.hpp"
+#include "placement.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,11 +16,7 @@
 namespace rig::report {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
+using namespace detail;
 
 std::string tick_label(double v, double step) {
   if (std::abs(v) < step * 1e-9) v = 0.0;
@@ -54,28 +52,6 @@ void check(const Series& s) {
     throw std::invalid_argument("svg: series '" + s.label + "' has error bars for " +
                                 std::to_string(s.y_err.size()) + " of " + std::to_string(s.y.size()) + " points");
 }
-
-struct Rect {
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
-  bool inside(const Rect& o) const { return x0 >= o.x0 && x1 <= o.x1 && y0 >= o.y0 && y1 <= o.y1; }
-};
-
-constexpr double kTitlePx = 16, kNotePx = 11, kLegendPx = 12, kPeakPx = 11;
-
-// Where a panel's plot area is, how data map onto it, and its fitted title lines.
-struct PanelFrame {
-  double ox = 0, oy = 0, ml = 72, mt = 0, pw = 0, ph = 0;
-  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
-  Ticks tx, ty;
-  FittedText title;
-  std::vector<FittedText> notes;
-  double X(double v) const { return ox + ml + (v - x0) / (x1 - x0) * pw; }
-  double Y(double v) const { return oy + mt + ph - (v - y0) / (y1 - y0) * ph; }
-  bool x_inside(double v) const { return v >= x0 - 1e-12 && v <= x1 + 1e-12; }
-  bool y_inside(double v) const { return v >= y0 - 1e-12 && v <= y1 + 1e-12; }
-  Rect area() const { return {ox + ml, oy + mt, ox + ml + pw, oy + mt + ph}; }
-};
 
 // The data's range (error bars, bands and peaks included, 0 with a zero line), widened
 // where it is empty or a single value, then overridden by the axes' fixed limits.
@@ -248,83 +224,6 @@ void draw_data(std::ostringstream& o, const Plot& p, const PanelFrame& f, int ui
   o << "</g>\n";
 }
 
-// ---- what the legend and the peak labels must not cover ----
-
-// Points of a polyline, at most 2 px apart, in pixels (non-finite points lift the pen).
-template <typename Visit>
-void walk_polyline(const std::vector<double>& x, const std::vector<double>& y, const PanelFrame& f, Visit&& visit) {
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
-    const double ax = f.X(x[i]), ay = f.Y(y[i]);
-    visit(ax, ay);
-    if (i + 1 >= x.size() || !std::isfinite(x[i + 1]) || !std::isfinite(y[i + 1])) continue;
-    const double bx = f.X(x[i + 1]), by = f.Y(y[i + 1]);
-    const int steps = static_cast<int>(std::min(std::hypot(bx - ax, by - ay) / 2.0, 2000.0));
-    for (int k = 1; k < steps; ++k) visit(ax + (bx - ax) * k / steps, ay + (by - ay) * k / steps);
-  }
-}
-
-// How many drawn data points (series lines and markers, error bars, band area) fall in r.
-std::size_t data_hits(const Plot& p, const PanelFrame& f, const Rect& r) {
-  std::size_t hits = 0;
-  const Rect grown{r.x0 - 5, r.y0 - 5, r.x1 + 5, r.y1 + 5};  // a marker's radius, a line's width
-  for (const auto& s : p.series) {
-    walk_polyline(s.x, s.y, f, [&](double x, double y) { hits += grown.contains(x, y); });
-    for (std::size_t i = 0; i < s.y_err.size(); ++i) {
-      const double xx = f.X(s.x[i]), hi = f.Y(s.y[i] + std::abs(s.y_err[i])), lo = f.Y(s.y[i] - std::abs(s.y_err[i]));
-      hits += xx >= grown.x0 && xx <= grown.x1 && hi <= grown.y1 && lo >= grown.y0;
-    }
-  }
-  for (const auto& b : p.bands)
-    walk_polyline(b.x, b.hi, f, [&](double x, double y_hi) {
-      if (x < grown.x0 || x > grown.x1) return;
-      // The band's extent at this x (hi's pixel row is above lo's): the nearest lo point.
-      double y_lo = y_hi, best = 1e300;
-      for (std::size_t i = 0; i < b.x.size(); ++i)
-        if (std::abs(f.X(b.x[i]) - x) < best) best = std::abs(f.X(b.x[i]) - x), y_lo = f.Y(b.lo[i]);
-      hits += std::min(y_hi, y_lo) <= grown.y1 && std::max(y_hi, y_lo) >= grown.y0;
-    });
-  return hits;
-}
-
-// A peak label's box: lines of kPeakPx text beside the mark at (px, py), in quadrant q
-// (0 right-above, 1 left-above, 2 right-below, 3 left-below), `gap` px from it vertically.
-Rect peak_label_box(const PeakMark& m, double px, double py, int q, double gap) {
-  double w = 0;
-  for (const auto& l : m.label) w = std::max(w, text_width_px(l, kPeakPx));
-  const double h = 1.25 * kPeakPx * m.label.size() + 4;
-  const double x0 = q % 2 == 0 ? px + 9 : px - 9 - w - 4, y0 = q < 2 ? py - gap - h : py + gap;
-  return {x0, y0, x0 + w + 4, y0 + h};
-}
-
-struct PlacedPeak {
-  const PeakMark* mark;
-  double px, py;
-  Rect box;
-  bool leader = false;  // the label is away from the ring: a line joins them
-};
-
-// Each peak in view, its label inside the plot area where it crosses the fewest data
-// points: beside the ring first, then further up or down (ties: the nearest, then quadrant
-// order).
-std::vector<PlacedPeak> place_peaks(const Plot& p, const PanelFrame& f) {
-  std::vector<PlacedPeak> out;
-  for (const auto& m : p.peaks) {
-    if (!f.x_inside(m.x) || !f.y_inside(m.y)) continue;
-    const double px = f.X(m.x), py = f.Y(m.y);
-    double best = std::numeric_limits<double>::infinity();
-    PlacedPeak chosen{&m, px, py, peak_label_box(m, px, py, 0, 9), false};
-    for (double gap : {9.0, 30.0, 60.0})
-      for (int q = 0; q < 4; ++q) {
-        const Rect box = peak_label_box(m, px, py, q, gap);
-        const double cost = (box.inside(f.area()) ? 0.0 : 1e6) + static_cast<double>(data_hits(p, f, box));
-        if (cost < best) best = cost, chosen = {&m, px, py, box, gap > 9};
-      }
-    out.push_back(chosen);
-  }
-  return out;
-}
-
 void draw_peaks(std::ostringstream& o, const std::vector<PlacedPeak>& peaks) {
   for (const auto& pk : peaks) {
     const auto& m = *pk.mark;
@@ -345,54 +244,6 @@ void draw_peaks(std::ostringstream& o, const std::vector<PlacedPeak>& peaks) {
         << "</text>\n";
     o << "</g>\n";
   }
-}
-
-// ---- legend ----
-
-struct LegendEntry {
-  std::string label, color, dash;
-  double line_width_px = 0;
-  bool swatch = false;  // a band: a filled square
-  long marker_series = -1;
-};
-
-std::vector<LegendEntry> legend_entries(const Plot& p) {
-  std::vector<LegendEntry> e;
-  for (std::size_t k = 0; k < p.series.size(); ++k) {
-    const auto& s = p.series[k];
-    if (s.label.empty()) continue;
-    e.push_back({s.label, s.color, s.dash, s.line_width_px, false, s.marker != Marker::none ? static_cast<long>(k) : -1});
-  }
-  for (const auto& b : p.bands)
-    if (!b.label.empty()) e.push_back({b.label, b.color, "", 0, true, -1});
-  return e;
-}
-
-double legend_width(const std::vector<LegendEntry>& e) {
-  double w = 0;
-  for (const auto& x : e) w = std::max(w, text_width_px(x.label, kLegendPx));
-  return 44 + w;
-}
-double legend_height(const std::vector<LegendEntry>& e) { return 8 + 17.0 * e.size(); }
-
-// The emptiest corner of the plot area (no data, band or peak label under the box), or
-// nullopt when every corner covers something (the legend then goes outside).
-std::optional<Rect> legend_corner(const Plot& p, const PanelFrame& f, double lw, double lh,
-                                  const std::vector<PlacedPeak>& peaks) {
-  const Rect a = f.area();
-  const Rect corners[] = {{a.x1 - lw - 8, a.y0 + 8, a.x1 - 8, a.y0 + 8 + lh},
-                          {a.x0 + 8, a.y0 + 8, a.x0 + 8 + lw, a.y0 + 8 + lh},
-                          {a.x1 - lw - 8, a.y1 - 8 - lh, a.x1 - 8, a.y1 - 8},
-                          {a.x0 + 8, a.y1 - 8 - lh, a.x0 + 8 + lw, a.y1 - 8}};
-  for (const auto& c : corners) {
-    if (c.x0 < a.x0 || c.y0 < a.y0) continue;  // the plot area is smaller than the legend
-    bool clear = data_hits(p, f, c) == 0;
-    for (const auto& pk : peaks)
-      clear = clear && !(pk.box.x0 < c.x1 && pk.box.x1 > c.x0 && pk.box.y0 < c.y1 && pk.box.y1 > c.y0) &&
-              !Rect{c.x0 - 7, c.y0 - 7, c.x1 + 7, c.y1 + 7}.contains(pk.px, pk.py);
-    if (clear) return c;
-  }
-  return std::nullopt;
 }
 
 void draw_legend(std::ostringstream& o, const std::vector<LegendEntry>& entries, const Rect& r, int uid) {
