@@ -2,6 +2,7 @@
 // Figs. 7 and 10 plus force-displacement overlays of replayed trials (SVG), with an index.
 // The measured part (the table of every condition, each trial's and each condition's
 // figures) needs no calibration; --measured writes it alone.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -34,12 +35,13 @@ std::string speed_str(double v) {
 // Measured vs simulated peaks per texture, one panel per texture (Figs. 7 and 10).
 std::vector<report::TexturePeaks> peaks_by_texture(
     const std::vector<std::tuple<std::string, double, common::Summary, common::Summary>>& rows,
-    const std::string& sim_label) {
+    const std::string& sim_label, const std::string& measured_label = "measured") {
   std::map<std::string, report::TexturePeaks> m;
   for (const auto& [tex, w, meas, sim] : rows) {
     auto& t = m[tex];
     t.texture = tex;
     t.simulated_label = sim_label;
+    t.measured_label = measured_label;
     t.measured.push_back({w, meas.mean, meas.n > 1 ? meas.sd : 0.0});
     t.simulated.push_back({w, sim.mean, sim.sd});
   }
@@ -76,6 +78,14 @@ std::vector<MeasuredCondition> measured_rows(db::Store& store) {
 
 std::string source_label(const MeasuredCondition& m) {
   return m.from_trials ? "lab trials (n=" + std::to_string(m.trial_ids.size()) + ")" : m.source;
+}
+
+// A calibrated condition's source as the tables show it: "trials 3,4,5 (paper-500 v1)"
+// becomes "lab trials (n=3)"; a reference source ("paper Table 10") stays as it is.
+std::string source_label(const std::string& source) {
+  if (source.rfind("trials ", 0) != 0) return source;
+  const auto ids = source.substr(7, source.find(' ', 7) - 7);
+  return "lab trials (n=" + std::to_string(std::count(ids.begin(), ids.end(), ',') + 1) + ")";
 }
 
 std::string trial_list(const MeasuredCondition& m) {
@@ -203,19 +213,20 @@ void add_calibration_tables(ReportFiles& written, const Calibration& c) {
   std::ostringstream t12, t13, map;
   common::CsvWriter w12(t12), w13(t13), wm(map);
   w12.row({"texture", "water_content_pct", "surface_energy_j_m2", "compressive_exp_n", "compressive_dem_mean_n",
-           "compressive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds"});
+           "compressive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds", "exp_source"});
   w13.row({"texture", "water_content_pct", "pull_off_force_n", "adhesive_exp_n", "adhesive_dem_mean_n",
-           "adhesive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds", "converged", "evaluations"});
+           "adhesive_dem_sd_n", "abs_error_n", "rel_error_pct", "seeds", "converged", "evaluations", "exp_source"});
   for (const auto& k : c.conditions) {
     w12.row({k.texture, csv_number(k.water_content_pct), csv_number(k.surface_energy_j_m2),
              csv_number(k.compressive_exp_n), csv_number(k.compressive_sim_mean_n), csv_number(k.compressive_sim_sd_n),
              csv_number(std::abs(k.compressive_sim_mean_n - k.compressive_exp_n)),
              csv_number(k.compressive_exp_n ? 100 * (k.compressive_sim_mean_n - k.compressive_exp_n) / k.compressive_exp_n : 0),
-             std::to_string(k.seeds)});
+             std::to_string(k.seeds), source_label(k.source)});
     w13.row({k.texture, csv_number(k.water_content_pct), csv_number(k.pull_off_force_n), csv_number(k.adhesive_exp_n),
              csv_number(k.adhesive_sim_mean_n), csv_number(k.adhesive_sim_sd_n),
              csv_number(std::abs(k.adhesive_sim_mean_n - k.adhesive_exp_n)), csv_number(100 * k.rel_error),
-             std::to_string(k.seeds), k.converged ? "yes" : "no", std::to_string(k.evaluations)});
+             std::to_string(k.seeds), k.converged ? "yes" : "no", std::to_string(k.evaluations),
+             source_label(k.source)});
   }
   wm.row({"texture", "water_content_pct", "surface_energy_j_m2", "pull_off_force_n", "paper_surface_energy_as_printed",
           "paper_pull_off_force_n"});
@@ -239,6 +250,10 @@ void add_calibration_tables(ReportFiles& written, const Calibration& c) {
 // Figs. 7 and the compressive counterpart: measured vs calibrated DEM per texture.
 void add_calibration_figures(ReportFiles& written, const Calibration& c) {
   std::vector<std::tuple<std::string, double, common::Summary, common::Summary>> adh, comp;
+  // Whose measurements the twin was fitted to: one source, or several.
+  std::set<std::string> sources;
+  for (const auto& k : c.conditions) sources.insert(k.source.rfind("trials ", 0) == 0 ? "lab trials" : k.source);
+  const std::string measured = sources.size() == 1 ? "measured (" + *sources.begin() + ")" : "measured";
   for (const auto& k : c.conditions) {
     adh.emplace_back(k.texture, k.water_content_pct, common::Summary{1, k.adhesive_exp_n},
                      common::Summary{k.seeds, k.adhesive_sim_mean_n, k.adhesive_sim_sd_n});
@@ -250,11 +265,11 @@ void add_calibration_figures(ReportFiles& written, const Calibration& c) {
                 c.penetration_speed_mm_min, c.adhesion_fit.r2, c.adhesion_fit.rmse);
   written.add("fig7_adhesion_calibration.svg",
       report::render_svg(report::peak_vs_water_figure("Adhesive force: measured vs DEM" + std::string(sub), "Adhesive force",
-                                      peaks_by_texture(adh, "DEM (seed mean ± SD)"))),
+                                      peaks_by_texture(adh, "DEM (seed mean ± SD)", measured))),
       "Adhesive force against water content per texture, measured vs calibrated DEM (Fig. 7)");
   written.add("fig_compressive_calibration.svg",
       report::render_svg(report::peak_vs_water_figure("Compressive force: measured vs DEM at the calibration speed",
-                                      "Compressive force", peaks_by_texture(comp, "DEM (seed mean ± SD)"))),
+                                      "Compressive force", peaks_by_texture(comp, "DEM (seed mean ± SD)", measured))),
       "Compressive force against water content per texture, measured vs DEM (not fitted)");
 }
 
