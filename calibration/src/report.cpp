@@ -340,12 +340,14 @@ void add_replay_overlays(ReportFiles& written, db::Store& store) {
 }
 
 // index.html: everything on one page (SVGs inline-referenced).
-std::string index_html(const std::optional<Calibration>& cal, const std::vector<std::vector<std::string>>& measured,
+std::string index_html(const std::optional<Calibration>& cal, bool measured_only,
+                       const std::vector<std::vector<std::string>>& measured,
                        const std::vector<std::pair<std::string, std::string>>& index) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>SoilRig report</title>\n"
     << "<style>body{font-family:Helvetica,Arial,sans-serif;margin:2em;} img{max-width:100%;border:1px solid #ccc;"
     << "margin:1em 0;} li{margin:.3em 0;}</style></head><body>\n<h1>SoilRig report</h1>\n";
+  if (measured_only) h << "<p>The lab's measurements only (<code>rig report --measured</code>): no twin, no calibration.</p>\n";
   if (cal)
     h << "<p>Calibration <b>" << report::xml_escape(cal->name) << "</b> (" << cal->created_at << "): adhesion R² = "
       << cal->adhesion_fit.r2 << ", RMSE = " << cal->adhesion_fit.rmse << " N over " << cal->conditions.size()
@@ -402,7 +404,7 @@ std::vector<std::string> write_report(db::Store& store, const ReportOptions& o, 
     add_validation_figures(written, store, *cal, compared);
   }
   if (!o.measured_only) add_replay_overlays(written, store);
-  written.add("index.html", index_html(cal, cells, written.index), "this page");
+  written.add("index.html", index_html(cal, o.measured_only, cells, written.index), "this page");
   out << "report: " << written.files.size() << " files in " << dir.string() << " (open " << (dir / "index.html").string()
       << " in a browser)\n";
   return written.files;
