@@ -211,22 +211,27 @@ Figure series_figure(const std::string& title, const std::vector<Replicate>& rep
     whole.series.push_back(line(pen, replicates[k].label, palette(k), 1.0));
     zoom.series.push_back(line(ext, replicates[k].label, palette(k), 1.0));
   }
-  whole.title = "Replicates and their mean ± SD (" + n + ")";
-  whole.notes.push_back("mean ± SD on a " + fmt("%g", grid_step_mm) +
-                        " mm depth grid, each replicate interpolated linearly; compression positive");
   whole.x = zoom.x = kDepthAxis;
   whole.y = {"Force", "N", {}, {}};
   whole.zero_line = zoom.zero_line = true;
   whole.legend = zoom.legend = LegendPlacement::outside_right;
-  whole.bands = {pen_band, ext_band};
-  whole.series.push_back(pen_mean);
-  whole.series.push_back(ext_mean);
   zoom.title = "Extraction: the adhesion, force axis zoomed";
   zoom.y = zoom_axis(max_adhesion);
-  ext_band.label = pen_band.label;
-  ext_mean.label = "mean";
-  zoom.bands = {ext_band};
-  zoom.series.push_back(ext_mean);
+  if (curves.size() < 2) {  // one replicate: a mean over it would only hide it
+    whole.title = "One replicate (" + n + "): no mean ± SD";
+    whole.notes.push_back("compression positive, adhesion (tension) negative");
+  } else {
+    whole.title = "Replicates and their mean ± SD (" + n + ")";
+    whole.notes.push_back("mean ± SD on a " + fmt("%g", grid_step_mm) +
+                          " mm depth grid, each replicate interpolated linearly; compression positive");
+    whole.bands = {pen_band, ext_band};
+    whole.series.push_back(pen_mean);
+    whole.series.push_back(ext_mean);
+    ext_band.label = pen_band.label;
+    ext_mean.label = "mean";
+    zoom.bands = {ext_band};
+    zoom.series.push_back(ext_mean);
+  }
   Figure f;
   f.title = title;
   f.columns = 1;

@@ -56,7 +56,7 @@ struct Replicate {
 
 // The replicates of one condition overlaid, with the mean ± SD band of each branch on a
 // depth grid of grid_step_mm (series_band.hpp); panel 2 the extraction zoom. The legend
-// is outside the plot area.
+// is outside the plot area. One replicate: its curve alone (no band, no mean).
 Figure series_figure(const std::string& title, const std::vector<Replicate>& replicates, double grid_step_mm = 0.1);
 
 }  // namespace rig::report
