@@ -53,20 +53,20 @@ nlohmann::json ControlClient::request(const nlohmann::json& req) {
   }
 }
 
-std::optional<nlohmann::json> ControlClient::next(int timeout_ms) {
+std::optional<nlohmann::json> ControlClient::next(int timeout_ms, int wake_fd) {
   if (!events_.empty()) {
     auto j = std::move(events_.front());
     events_.pop_front();
     return j;
   }
-  auto l = read_line(timeout_ms);
+  auto l = read_line(timeout_ms, wake_fd);
   if (!l) return std::nullopt;
   auto j = nlohmann::json::parse(*l, nullptr, false);
   if (j.is_discarded()) return nlohmann::json::object();
   return j;
 }
 
-std::optional<std::string> ControlClient::read_line(int timeout_ms) {
+std::optional<std::string> ControlClient::read_line(int timeout_ms, int wake_fd) {
   for (;;) {
     if (auto p = buf_.find('\n'); p != std::string::npos) {
       std::string l = buf_.substr(0, p);
@@ -74,13 +74,14 @@ std::optional<std::string> ControlClient::read_line(int timeout_ms) {
       return l;
     }
     if (closed_) return std::nullopt;
-    pollfd pfd{fd_, POLLIN, 0};
-    int r = ::poll(&pfd, 1, timeout_ms);
+    pollfd pfd[2] = {{fd_, POLLIN, 0}, {wake_fd, POLLIN, 0}};
+    int r = ::poll(pfd, wake_fd >= 0 ? 2 : 1, timeout_ms);
     if (r == 0) return std::nullopt;
     if (r < 0) {
       if (errno == EINTR) continue;
       return std::nullopt;
     }
+    if (wake_fd >= 0 && (pfd[1].revents & POLLIN)) return std::nullopt;
     char tmp[4096];
     ssize_t n = ::recv(fd_, tmp, sizeof tmp, 0);
     if (n <= 0) {

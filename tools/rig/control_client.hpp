@@ -16,12 +16,13 @@ class ControlClient {
   ControlClient& operator=(const ControlClient&) = delete;
 
   nlohmann::json request(const nlohmann::json& req);  // one request, its reply
-  // The next line the daemon pushes (events after "subscribe"); nullopt on timeout/close.
-  std::optional<nlohmann::json> next(int timeout_ms);
+  // The next line the daemon pushes (events after "subscribe"); nullopt on timeout, on
+  // close, or as soon as wake_fd (if >= 0: a SignalPipe) is readable: the caller reads it.
+  std::optional<nlohmann::json> next(int timeout_ms, int wake_fd = -1);
   bool closed() const { return closed_; }
 
  private:
-  std::optional<std::string> read_line(int timeout_ms);
+  std::optional<std::string> read_line(int timeout_ms, int wake_fd = -1);
   int fd_ = -1;
   std::string buf_;
   std::deque<nlohmann::json> events_;  // pushed events that arrived before a reply

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <SQLiteCpp/SQLiteCpp.h>
+#include <algorithm>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -70,13 +71,35 @@ std::string Daemon::inject(const InjectRequest& in) {
   return json_line({{"ok", true}, {"injected", sql}});
 }
 
+// An instrument's readings are shown only while it answers: the port is open and its
+// last reading is younger than its [safety] timeout, and at least 2 s (four frames at the
+// CI-600A's factory transmit interval, menu 2202 = 50: 2 frames/s; a slow indicator is
+// not a missing one). Otherwise force_n / travel_mm are left out (never the last value of
+// a cable that is gone) and last_seen_s says how old the last reading is.
 std::string Daemon::status_json() {
+  const std::int64_t now_ns = monotonic_ns_now();
+  auto describe = [now_ns](bool open, bool seen, std::int64_t seen_ns, int timeout_ms) {
+    json d{{"connected", open}};
+    const std::int64_t stale_ns = std::max<std::int64_t>(timeout_ms, 2000) * 1'000'000;
+    const bool answering = open && seen && now_ns - seen_ns <= stale_ns;
+    d["answering"] = answering;
+    d["last_seen_s"] = seen ? json((now_ns - seen_ns) * 1e-9) : json(nullptr);
+    return std::pair{d, answering};
+  };
   json j{{"ok", true}, {"version", common::version()}, {"build", common::build_id()},
          {"state", trial_ ? "running" : (stopping_ ? "stopping" : "idle")}};
-  j["indicator"] = {{"connected", indicator_->is_open()}, {"port", cfg_.indicator.port},
-                    {"frame_rate_hz", frame_rate_hz()}, {"force_n", last_force_n_}, {"error", indicator_error_}};
-  j["stand"] = {{"connected", stand_->is_open()}, {"port", cfg_.stand.port}, {"travel_mm", last_travel_mm_},
-                {"error", stand_error_}};
+  auto [ind, ind_fresh] = describe(indicator_->is_open(), !frame_times_.empty(),
+                                   frame_times_.empty() ? 0 : frame_times_.back(), cfg_.safety.indicator_timeout_ms);
+  ind["port"] = cfg_.indicator.port;
+  ind["frame_rate_hz"] = ind_fresh ? frame_rate_hz() : 0.0;
+  if (ind_fresh) ind["force_n"] = last_force_n_;
+  ind["error"] = indicator_error_;
+  j["indicator"] = ind;
+  auto [st, st_fresh] = describe(stand_->is_open(), have_travel_, last_position_mono_ns_, cfg_.safety.stand_timeout_ms);
+  st["port"] = cfg_.stand.port;
+  if (st_fresh) st["travel_mm"] = last_travel_mm_;
+  st["error"] = stand_error_;
+  j["stand"] = st;
   j["storage"] = storage_status();
   if (trial_)
     j["trial"] = {{"id", trial_->id}, {"method", trial_->method_name}, {"phase", common::to_string(trial_->runner.phase())},

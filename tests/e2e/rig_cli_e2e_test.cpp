@@ -1,0 +1,133 @@
+// The rig executable against a real rigd and rig-emulate: Ctrl-C on `rig run` aborts the
+// trial and stops the stand, `--detach` leaves it running for `rig watch`, and
+// `rig status` fails (exit 1), without a stale reading, when the stand is gone.
+#include <signal.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "rig/test/files.hpp"
+#include "rig/test/rig_fixture.hpp"
+
+using namespace rig;
+using namespace rig::test;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+const char* kSoil =
+    "[indicator]\nbaud = 115200\nnoise-steps = 0.0\n"
+    "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n";
+}  // namespace
+
+class RigCliTest : public RigTest {
+ protected:
+  void SetUp() override {
+    RigTest::SetUp();
+    start_emulator(kSoil);
+    start_daemon("[indicator]\nbaud = 115200\n");
+    wait_connected();
+  }
+  // `rig --socket <rigd's> ARGS...`, its stderr in <name>.log.
+  std::unique_ptr<Child> rig(const std::string& name, std::vector<std::string> args) {
+    args.insert(args.begin(), {RIG_BIN, "--socket", socket_path_});
+    return std::make_unique<Child>(std::move(args), (dir_ / (name + ".log")).string());
+  }
+  std::string log(const std::string& name) { return read_file(dir_ / (name + ".log")); }
+  // Blocks until the running trial reaches `phase` (from rigd's own events).
+  long wait_for_phase(cli::ControlClient& events, const std::string& phase, std::chrono::seconds timeout = 30s) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      auto ev = events.next(200);
+      if (ev && ev->value("event", "") == "phase" && ev->value("phase", "") == phase) return ev->value("trial_id", 0L);
+    }
+    ADD_FAILURE() << "no trial reached " << phase;
+    return 0;
+  }
+  std::unique_ptr<Child> start_run(db::Id spec, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args{"run", "--specimen", std::to_string(spec), "--method", "e2e-quick", "--yes"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return rig("run", args);
+  }
+};
+
+TEST_F(RigCliTest, CtrlCOnRunAbortsTheTrialAndStopsTheStand) {
+  const auto spec = add_specimen();
+  add_method(quick_method());
+  cli::ControlClient events(socket_path_);
+  events.request({{"cmd", "subscribe"}});
+  auto run = start_run(spec);
+  const long id = wait_for_phase(events, "penetration");
+  std::this_thread::sleep_for(300ms);  // well into the penetration
+  run->signal(SIGINT);
+  EXPECT_EQ(run->wait(10s), std::optional<int>(1)) << log("run");
+  auto out = run->read_line(1s);
+  ASSERT_TRUE(out) << log("run");
+  EXPECT_EQ(out->rfind("trial " + std::to_string(id) + " aborted: ", 0), 0u) << *out;
+  EXPECT_NE(log("run").find("rig: error: trial " + std::to_string(id) + " aborted: interrupted by Ctrl-C (rig run)"),
+            std::string::npos)
+      << log("run");
+  auto t = open_store()->trial(id);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->status, db::TrialStatus::aborted);
+  EXPECT_EQ(t->abort_reason, "interrupted by Ctrl-C (rig run)");
+  // The crosshead stopped in the soil (the quick method goes 10 mm in) and stays there.
+  auto a = emu_status();
+  std::this_thread::sleep_for(300ms);
+  auto b = emu_status();
+  EXPECT_EQ(b.value("direction", ""), "stopped") << b.dump();
+  EXPECT_NEAR(a.value("travel_mm", 0.0), b.value("travel_mm", 1.0), 1e-6) << a.dump() << " / " << b.dump();
+  EXPECT_GT(b.value("travel_mm", 0.0), -13.5) << "went on to the full depth: " << b.dump();
+}
+
+TEST_F(RigCliTest, DetachedRunGoesOnAndWatchFollowsItToTheEnd) {
+  const auto spec = add_specimen();
+  add_method(quick_method());
+  cli::ControlClient events(socket_path_);
+  events.request({{"cmd", "subscribe"}});
+  auto run = start_run(spec, {"--detach"});
+  const long id = wait_for_phase(events, "penetration");
+  run->signal(SIGINT);
+  EXPECT_EQ(run->wait(5s), std::optional<int>(0)) << log("run");
+  EXPECT_NE(log("run").find("rig watch " + std::to_string(id)), std::string::npos) << log("run");
+  EXPECT_EQ(status().value("state", ""), "running");
+
+  auto watch = rig("watch", {"watch"});
+  auto out = watch->read_line(60s);
+  ASSERT_TRUE(out) << log("watch");
+  EXPECT_EQ(out->rfind("trial " + std::to_string(id) + " completed: compressive ", 0), 0u) << *out;
+  EXPECT_EQ(watch->wait(5s), std::optional<int>(0)) << log("watch");
+  EXPECT_NE(log("watch").find("[extraction]"), std::string::npos) << log("watch");  // it showed the phases
+  EXPECT_EQ(open_store()->trial(id)->status, db::TrialStatus::completed);
+
+  // Nothing left to watch: says so, with the last trial, and fails.
+  auto again = rig("again", {"watch"});
+  EXPECT_EQ(again->wait(5s), std::optional<int>(1));
+  EXPECT_NE(log("again").find("no trial is running; last trial: trial " + std::to_string(id) + " completed"),
+            std::string::npos)
+      << log("again");
+}
+
+TEST_F(RigCliTest, StatusFailsWithoutAStaleReadingWhenTheStandIsGone) {
+  auto ok = rig("ok", {"status"});
+  EXPECT_EQ(ok->wait(5s), std::optional<int>(0)) << log("ok");
+  ASSERT_EQ(emu("unplug stand"), "ok");
+  for (int i = 0; i < 50 && status()["stand"].value("connected", true); ++i) std::this_thread::sleep_for(100ms);
+  auto s = status();
+  EXPECT_FALSE(s["stand"].value("connected", true)) << s.dump();
+  EXPECT_FALSE(s["stand"].contains("travel_mm")) << s.dump();
+  EXPECT_TRUE(s["stand"]["last_seen_s"].is_number()) << s.dump();
+
+  auto text = rig("text", {"status"});
+  EXPECT_EQ(text->wait(5s), std::optional<int>(1)) << log("text");
+  std::string lines;
+  while (auto l = text->read_line(500ms)) lines += *l + "\n";
+  EXPECT_NE(lines.find("stand      NOT connected"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("s ago"), std::string::npos) << lines;
+  EXPECT_EQ(lines.find("travel"), std::string::npos) << lines;
+  EXPECT_NE(log("text").find("rig: error: stand not connected"), std::string::npos) << log("text");
+  auto js = rig("json", {"status", "--json"});
+  EXPECT_EQ(js->wait(5s), std::optional<int>(1)) << log("json");
+}
