@@ -18,3 +18,10 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_specimen_input_test.sh $<TARGET_FILE:rig>)
   set_tests_properties(RigCli.SpecimenInputIsCheckedAgainstItself PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# rig without RIG_HOME finds the installed rig's database and socket in the system config.
+if(TARGET rig)
+  add_test(NAME RigCli.SystemConfigGivesTheDefaultPaths
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_system_config_test.sh $<TARGET_FILE:rig>)
+  set_tests_properties(RigCli.SystemConfigGivesTheDefaultPaths PROPERTIES LABELS unit TIMEOUT 60)
+endif()

@@ -3,8 +3,6 @@
 #include <cstdlib>
 #include <map>
 
-#include <spdlog/spdlog.h>
-
 #include "rig/common/paths.hpp"
 
 namespace rig::cli {
@@ -22,9 +20,6 @@ bool register_group(const std::string& name, AddCommands add) {
 
 void add_all_groups(CLI::App& app, GlobalOptions& global) {
   for (auto& [name, add] : groups()) add(app, global);
-  app.parse_complete_callback([&global] {
-    if (global.verbose) spdlog::set_level(spdlog::level::debug);
-  });
 }
 
 std::string resolve_db_path(const GlobalOptions& g) {

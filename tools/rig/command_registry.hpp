@@ -21,8 +21,9 @@ using AddCommands = std::function<void(CLI::App& app, GlobalOptions& global)>;
 bool register_group(const std::string& name, AddCommands add);
 void add_all_groups(CLI::App& app, GlobalOptions& global);
 
-// The database path: --db, else the daemon config's [storage] path, else the default
-// (common/include/rig/common/paths.hpp; README "Where the data lives").
+// The database path: --db, else the daemon config's [storage] path (--config, or the
+// system config: main.cpp), else $RIG_DB, else the default
+// (common/include/rig/common/paths.hpp; README "Where the data lives"). The socket alike.
 std::string resolve_db_path(const GlobalOptions& g);
 std::string resolve_socket_path(const GlobalOptions& g);
 

@@ -1,7 +1,9 @@
 // rig — the technician's tool. `rig --help` lists the commands.
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
@@ -31,6 +33,28 @@ void take_paths_from_rigd_config(const std::string& path, rig::cli::GlobalOption
   if (global.socket_path.empty()) global.socket_path = cfg.socket;
 }
 
+// The installed rig's config (systemd/rigd.toml, copied to /etc/soilrig/ by the admin):
+// the database and socket rigd runs with, so a technician's bare `rig status` finds the
+// daemon. Only when nothing else says where the data is (no --config, --db, --socket,
+// RIG_HOME); RIG_DB / RIG_SOCKET still win for their path. RIG_SYSTEM_CONFIG names another
+// file (the tests'), or none when empty.
+std::string system_config_path() {
+  if (const char* p = std::getenv("RIG_SYSTEM_CONFIG")) return p;
+  return "/etc/soilrig/rigd.toml";
+}
+
+void take_paths_from_system_config(rig::cli::GlobalOptions& global) {
+  if (!global.config_path.empty() || !global.db_path.empty() || !global.socket_path.empty()) return;
+  if (const char* h = std::getenv("RIG_HOME"); h && *h) return;
+  const std::string path = system_config_path();
+  std::error_code ec;
+  if (path.empty() || !std::filesystem::exists(path, ec)) return;
+  take_paths_from_rigd_config(path, global);
+  if (std::getenv("RIG_DB")) global.db_path.clear();
+  if (std::getenv("RIG_SOCKET")) global.socket_path.clear();
+  spdlog::debug("paths from the system config {}: database {}, socket {}", path, global.db_path, global.socket_path);
+}
+
 // Exit status and environment, the footer of `rig --help` (README "Running a trial").
 constexpr const char* kHelpFooter =
     "Exit status: 0 done; 1 the command failed; 2 usage or configuration error (an unknown option\n"
@@ -39,6 +63,9 @@ constexpr const char* kHelpFooter =
     "  RIG_HOME    data directory (default ./var): soilrig.db, rigd.sock, exports/\n"
     "  RIG_DB      database file when neither --db nor --config names one\n"
     "  RIG_SOCKET  rigd control socket when neither --socket nor --config names one\n"
+    "  RIG_SYSTEM_CONFIG  rigd configuration whose database and socket are used when none of\n"
+    "              --config, --db, --socket, RIG_HOME is given (default /etc/soilrig/rigd.toml,\n"
+    "              if it exists; empty: none)\n"
     "  USER        rig run's default --operator, and the OS user stored with a trial";
 
 // Every message rig prints about a failure starts "rig: ", CLI11's own included.
@@ -62,6 +89,11 @@ int main(int argc, char** argv) {
       "rigd configuration (TOML): use its [storage] database and [control] socket");
   app.add_flag("-v,--verbose", global.verbose, "debug logging");
   rig::cli::add_all_groups(app, global);
+  // After the options (--config, --db, --socket are stored), before any command's callback.
+  app.parse_complete_callback([&global] {
+    if (global.verbose) spdlog::set_level(spdlog::level::debug);
+    take_paths_from_system_config(global);
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
