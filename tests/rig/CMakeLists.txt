@@ -25,3 +25,10 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_system_config_test.sh $<TARGET_FILE:rig>)
   set_tests_properties(RigCli.SystemConfigGivesTheDefaultPaths PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# The man pages and bash completion the build generates (tools/cli_docs, target cli_docs).
+if(TARGET cli_docs)
+  add_test(NAME RigCli.ManPagesAndCompletionFromTheCommandLine
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_docs_test.sh $<TARGET_FILE:rig> ${PROJECT_BINARY_DIR}/doc)
+  set_tests_properties(RigCli.ManPagesAndCompletionFromTheCommandLine PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
+endif()

@@ -10,6 +10,6 @@ target_link_libraries(rig_emulate_core PUBLIC rig::common PRIVATE tomlplusplus::
 
 file(GLOB RIG_EMULATE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(rig-emulate ${RIG_EMULATE_APP_SOURCES})
-target_link_libraries(rig-emulate PRIVATE rig_emulate_core CLI11::CLI11 spdlog::spdlog
+target_link_libraries(rig-emulate PRIVATE rig_emulate_core rig::cli_docs CLI11::CLI11 spdlog::spdlog
                                           nlohmann_json::nlohmann_json Threads::Threads)
 install(TARGETS rig-emulate RUNTIME DESTINATION bin)

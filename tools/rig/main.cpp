@@ -7,6 +7,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "cli_docs.hpp"
 #include "command_registry.hpp"
 #include "config.hpp"  // rigd's configuration (tools/rigd, rigd_core)
 #include "rig/common/build_info.hpp"
@@ -89,6 +90,7 @@ int main(int argc, char** argv) {
       "rigd configuration (TOML): use its [storage] database and [control] socket");
   app.add_flag("-v,--verbose", global.verbose, "debug logging");
   rig::cli::add_all_groups(app, global);
+  rig::cli_docs::add_doc_options(app, {"rig", std::string(rig::common::version()), {"rigd", "rig-emulate"}});
   // After the options (--config, --db, --socket are stored), before any command's callback.
   app.parse_complete_callback([&global] {
     if (global.verbose) spdlog::set_level(spdlog::level::debug);

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli_docs.hpp"
 #include "daemon.hpp"
 #include "rig/common/build_info.hpp"
 
@@ -22,6 +23,7 @@ int rigd_main(int argc, char** argv) {
   app.add_option("-c,--config", config_path, "TOML configuration (default: embedded defaults, see README)");
   app.add_flag("-v,--verbose", verbose, "debug logging");
   app.add_flag("--check-config", print_config, "parse the configuration, print the result and exit");
+  cli_docs::add_doc_options(app, {"rigd", std::string(common::version()), {"rig", "rig-emulate"}});
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,7 +11,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli_docs.hpp"
 #include "emulator.hpp"
+#include "rig/common/build_info.hpp"
 #include "rig/emulate/config.hpp"
 
 namespace {
@@ -128,6 +130,7 @@ int main(int argc, char** argv) {
   try {
     if (const std::string file = find_config_arg(argc, argv); !file.empty()) rig::emulate::apply_toml_file(file, cfg);
     add_options(app, cfg, config_path, log_level);
+    rig::cli_docs::add_doc_options(app, {"rig-emulate", std::string(rig::common::version()), {"rig", "rigd"}});
     app.parse(argc, argv);
     cfg.resolve_specimen();
     cfg.validate();
