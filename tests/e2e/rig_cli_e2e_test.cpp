@@ -1,4 +1,5 @@
-// The rig executable against a real rigd and rig-emulate: Ctrl-C on `rig run` aborts the
+// The rig executable against a real rigd and rig-emulate: Ctrl-C (or SIGHUP, a closed
+// terminal) on `rig run` aborts the
 // trial and stops the stand, `--detach` leaves it running for `rig watch`, and
 // `rig status` fails (exit 1), without a stale reading, when the stand is gone.
 #include <signal.h>
@@ -46,6 +47,7 @@ class RigCliTest : public RigTest {
     ADD_FAILURE() << "no trial reached " << phase;
     return 0;
   }
+  void interrupt_run_in_penetration(int sig, const std::string& reason);
   std::unique_ptr<Child> start_run(db::Id spec, const std::vector<std::string>& extra = {}) {
     std::vector<std::string> args{"run", "--specimen", std::to_string(spec), "--method", "e2e-quick", "--yes"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -53,7 +55,9 @@ class RigCliTest : public RigTest {
   }
 };
 
-TEST_F(RigCliTest, CtrlCOnRunAbortsTheTrialAndStopsTheStand) {
+// rig run gets `sig` well into the penetration: exit 1, the trial stored aborted with
+// `reason`, the crosshead stopped in the soil.
+void RigCliTest::interrupt_run_in_penetration(int sig, const std::string& reason) {
   const auto spec = add_specimen();
   add_method(quick_method());
   cli::ControlClient events(socket_path_);
@@ -61,18 +65,17 @@ TEST_F(RigCliTest, CtrlCOnRunAbortsTheTrialAndStopsTheStand) {
   auto run = start_run(spec);
   const long id = wait_for_phase(events, "penetration");
   std::this_thread::sleep_for(300ms);  // well into the penetration
-  run->signal(SIGINT);
+  run->signal(sig);
   EXPECT_EQ(run->wait(10s), std::optional<int>(1)) << log("run");
   auto out = run->read_line(1s);
   ASSERT_TRUE(out) << log("run");
   EXPECT_EQ(out->rfind("trial " + std::to_string(id) + " aborted: ", 0), 0u) << *out;
-  EXPECT_NE(log("run").find("rig: error: trial " + std::to_string(id) + " aborted: interrupted by Ctrl-C (rig run)"),
-            std::string::npos)
+  EXPECT_NE(log("run").find("rig: error: trial " + std::to_string(id) + " aborted: " + reason), std::string::npos)
       << log("run");
   auto t = open_store()->trial(id);
   ASSERT_TRUE(t);
   EXPECT_EQ(t->status, db::TrialStatus::aborted);
-  EXPECT_EQ(t->abort_reason, "interrupted by Ctrl-C (rig run)");
+  EXPECT_EQ(t->abort_reason, reason);
   // The crosshead stopped in the soil (the quick method goes 10 mm in) and stays there.
   auto a = emu_status();
   std::this_thread::sleep_for(300ms);
@@ -80,6 +83,14 @@ TEST_F(RigCliTest, CtrlCOnRunAbortsTheTrialAndStopsTheStand) {
   EXPECT_EQ(b.value("direction", ""), "stopped") << b.dump();
   EXPECT_NEAR(a.value("travel_mm", 0.0), b.value("travel_mm", 1.0), 1e-6) << a.dump() << " / " << b.dump();
   EXPECT_GT(b.value("travel_mm", 0.0), -13.5) << "went on to the full depth: " << b.dump();
+}
+
+TEST_F(RigCliTest, CtrlCOnRunAbortsTheTrialAndStopsTheStand) {
+  interrupt_run_in_penetration(SIGINT, "interrupted by Ctrl-C (rig run)");
+}
+
+TEST_F(RigCliTest, ClosingTheTerminalOfRunAbortsTheTrial) {
+  interrupt_run_in_penetration(SIGHUP, "interrupted by SIGHUP (terminal closed) (rig run)");
 }
 
 TEST_F(RigCliTest, DetachedRunGoesOnAndWatchFollowsItToTheEnd) {
