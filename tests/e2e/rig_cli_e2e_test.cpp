@@ -1,7 +1,7 @@
 // The rig executable against a real rigd and rig-emulate: Ctrl-C (or SIGHUP, a closed
-// terminal) on `rig run` aborts the
-// trial and stops the stand, `--detach` leaves it running for `rig watch`, and
-// `rig status` fails (exit 1), without a stale reading, when the stand is gone.
+// terminal) on `rig run` aborts the trial and stops the stand, `--detach` leaves it
+// running for `rig watch`, and `rig status` fails (exit 1), without a stale reading, when
+// the stand is gone.
 #include <signal.h>
 
 #include <chrono>
