@@ -119,6 +119,12 @@ TEST_F(RigCliTest, DetachedRunGoesOnAndWatchFollowsItToTheEnd) {
   EXPECT_NE(log("again").find("no trial is running; last trial: trial " + std::to_string(id) + " completed"),
             std::string::npos)
       << log("again");
+  auto by_id = rig("by_id", {"watch", std::to_string(id)});
+  EXPECT_EQ(by_id->wait(5s), std::optional<int>(1));
+  EXPECT_NE(log("by_id").find("trial " + std::to_string(id) + " is not running; last trial: trial " +
+                              std::to_string(id) + " completed"),
+            std::string::npos)
+      << log("by_id");
 }
 
 TEST_F(RigCliTest, StatusFailsWithoutAStaleReadingWhenTheStandIsGone) {

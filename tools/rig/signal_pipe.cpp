@@ -20,7 +20,10 @@ struct sigaction g_previous[3];
 extern "C" void on_signal(int sig) {
   const int saved = errno;
   const unsigned char b = static_cast<unsigned char>(sig);
-  if (g_write_fd >= 0) [[maybe_unused]] auto n = ::write(g_write_fd, &b, 1);
+  if (g_write_fd >= 0) {
+    const ssize_t n = ::write(g_write_fd, &b, 1);  // a full pipe: a signal is pending already
+    (void)n;
+  }
   errno = saved;
 }
 
