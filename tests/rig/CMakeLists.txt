@@ -30,3 +30,17 @@ if(TARGET rig AND RIG_XMLLINT)
                    $<TARGET_FILE:rig_test_make_trials> ${RIG_XMLLINT})
   set_tests_properties(RigCli.PlotAndMeasuredReport PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+
+# rig without RIG_HOME finds the installed rig's database and socket in the system config.
+if(TARGET rig)
+  add_test(NAME RigCli.SystemConfigGivesTheDefaultPaths
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_system_config_test.sh $<TARGET_FILE:rig>)
+  set_tests_properties(RigCli.SystemConfigGivesTheDefaultPaths PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
+# The man pages and bash completion the build generates (tools/cli_docs, target cli_docs).
+if(TARGET cli_docs)
+  add_test(NAME RigCli.ManPagesAndCompletionFromTheCommandLine
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_docs_test.sh $<TARGET_FILE:rig> ${PROJECT_BINARY_DIR}/doc)
+  set_tests_properties(RigCli.ManPagesAndCompletionFromTheCommandLine PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
+endif()

@@ -13,6 +13,7 @@ PACKAGES=(
   libsystemd-dev systemd  # sd_notify; systemd-analyze verify in the tests
   libxml2-utils           # xmllint: the SVG well-formedness test
   librsvg2-bin            # rsvg-convert: `rig plot --out FILE.png`
+  groff-base              # groff: the generated man pages are rendered by their test
   clang libclang-rt-14-dev  # libFuzzer targets and sanitizer runtimes
 )
 
