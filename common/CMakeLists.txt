@@ -19,5 +19,5 @@ target_include_directories(rig_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(rig_common PRIVATE RIG_BUILD_ID="${RIG_GIT_DESCRIBE}"
                                               RIG_VERSION="${PROJECT_VERSION}")
-target_link_libraries(rig_common PRIVATE Boost::boost nlohmann_json::nlohmann_json)
+target_link_libraries(rig_common PRIVATE Boost::boost nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 install(FILES ${RIG_REFERENCE_CSV} ${RIG_REFERENCE_DIR}/README.md DESTINATION share/soilrig/reference)

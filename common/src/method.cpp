@@ -1,14 +1,13 @@
 #include "rig/common/method.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <limits>
-#include <type_traits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "rig/common/units.hpp"
+#include "shortest_number.hpp"
 
 namespace rig::common {
 
@@ -27,9 +26,24 @@ void require(bool ok, const char* field, const std::string& why) {
   if (!ok) throw std::invalid_argument(std::string("method field '") + field + "': " + why);
 }
 void range(double v, const char* field, double lo, double hi, const char* unit) {
+  using detail::shortest_number;
   require(std::isfinite(v) && v >= lo && v <= hi, field,
-          std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
-              "] " + unit);
+          shortest_number(v) + " is outside [" + shortest_number(lo) + ", " + shortest_number(hi) + "] " + unit);
+}
+// The indicator must deliver min_samples_per_mm during the penetration (see
+// kIndicatorMaxFrameRate_hz); rigd checks the measured rate again at each start.
+void require_resolvable(const TestMethod& m) {
+  const double need_hz = m.required_sample_rate_hz();
+  if (need_hz <= kIndicatorMaxFrameRate_hz) return;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "%g mm/min at %g samples/mm needs %.1f frames/s, more than the CI-600A's %g (menu 2202 "
+                "transmit interval 0, menu 2102 A/D rate 200): lower penetration_speed_mm_min to %g or "
+                "min_samples_per_mm to %g",
+                m.penetration_speed_mm_min, m.min_samples_per_mm, need_hz, kIndicatorMaxFrameRate_hz,
+                std::floor(kIndicatorMaxFrameRate_hz / m.min_samples_per_mm * 60.0),
+                std::floor(kIndicatorMaxFrameRate_hz / mm_per_min_to_mm_per_s(m.penetration_speed_mm_min) * 10) / 10);
+  require(false, "penetration_speed_mm_min", buf);
 }
 }  // namespace
 
@@ -39,11 +53,13 @@ void validate(const TestMethod& m) {
     require(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.', "name",
             "only letters, digits, '-', '_' and '.' are allowed");
   require(m.version >= 1, "version", "must be >= 1");
-  // Speeds: the ESM303 runs 0.5..1100 mm/min (Mark-10 spec); the protocol is 5..500.
-  range(m.approach_speed_mm_min, "approach_speed_mm_min", 0.5, 1100, "mm/min");
-  range(m.penetration_speed_mm_min, "penetration_speed_mm_min", 0.5, 1100, "mm/min");
-  range(m.extraction_speed_mm_min, "extraction_speed_mm_min", 0.5, 1100, "mm/min");
-  range(m.return_speed_mm_min, "return_speed_mm_min", 0.5, 1100, "mm/min");
+  // Speeds: what the ESM303 runs (kStandMinSpeed_mm_min..kStandMaxSpeed_mm_min); the
+  // paper's protocol uses 5..500 (paper §2.3).
+  for (auto [v, field] : {std::pair{m.approach_speed_mm_min, "approach_speed_mm_min"},
+                          std::pair{m.penetration_speed_mm_min, "penetration_speed_mm_min"},
+                          std::pair{m.extraction_speed_mm_min, "extraction_speed_mm_min"},
+                          std::pair{m.return_speed_mm_min, "return_speed_mm_min"}})
+    range(v, field, kStandMinSpeed_mm_min, kStandMaxSpeed_mm_min, "mm/min (the ESM303's speed range)");
   range(m.contact_threshold_n, "contact_threshold_n", 0.05, 100, "N");
   range(m.max_approach_mm, "max_approach_mm", 0.1, 500, "mm");
   // The cone is 31.1 mm tall on a 30 mm cylinder: deeper than 61 mm buries the holder.
@@ -56,7 +72,30 @@ void validate(const TestMethod& m) {
   range(m.min_samples_per_mm, "min_samples_per_mm", 0.0, 1000, "1/mm");
   require(m.contact_threshold_n < m.force_limit_n, "contact_threshold_n",
           "must be below force_limit_n");
+  require_resolvable(m);
 }
+
+bool same_content(const TestMethod& a, const TestMethod& b) {
+  TestMethod b_as_a = b;
+  b_as_a.version = a.version;
+  return nlohmann::json::parse(to_json(a)) == nlohmann::json::parse(to_json(b_as_a));
+}
+
+MethodRef parse_method_ref(std::string_view text) {
+  MethodRef r;
+  const auto at = text.rfind('@');
+  r.name = std::string(text.substr(0, at));
+  if (r.name.empty()) throw std::invalid_argument("method '" + std::string(text) + "': no name");
+  if (at == std::string_view::npos) return r;
+  const auto v = text.substr(at + 1);
+  int version = 0;
+  const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), version);
+  if (ec != std::errc{} || ptr != v.data() + v.size() || version < 1)
+    throw std::invalid_argument("method '" + std::string(text) + "': the version after '@' must be a positive integer");
+  r.version = version;
+  return r;
+}
+
 
 const std::vector<TestMethod>& builtin_methods() {
   static const std::vector<TestMethod> methods = [] {
@@ -79,73 +118,6 @@ std::optional<TestMethod> find_builtin_method(std::string_view name) {
   for (const auto& m : builtin_methods())
     if (m.name == name) return m;
   return std::nullopt;
-}
-
-#define RIG_METHOD_FIELDS(X)                                                             \
-  X(zero_indicator) X(approach_speed_mm_min) X(contact_threshold_n) X(max_approach_mm)   \
-  X(penetration_depth_mm) X(penetration_speed_mm_min) X(hold_s) X(extraction_speed_mm_min) \
-  X(baseline_band_n) X(extraction_overtravel_mm) X(return_speed_mm_min) X(return_height_mm) \
-  X(force_limit_n) X(min_samples_per_mm)
-
-std::string to_json(const TestMethod& m) {
-  nlohmann::ordered_json j;
-  j["name"] = m.name;
-  j["version"] = m.version;
-  j["description"] = m.description;
-#define X(f) j[#f] = m.f;
-  RIG_METHOD_FIELDS(X)
-#undef X
-  return j.dump();
-}
-
-TestMethod method_from_json(std::string_view text) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range (406) for a number beyond a double
-    throw std::invalid_argument(std::string("method JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw std::invalid_argument("method JSON: not an object");
-  TestMethod m;
-  static const std::vector<std::string> known = {
-      "name", "version", "description",
-#define X(f) #f,
-      RIG_METHOD_FIELDS(X)
-#undef X
-  };
-  for (const auto& [k, v] : j.items()) {
-    if (std::find(known.begin(), known.end(), k) == known.end())
-      throw std::invalid_argument("method JSON: unknown key '" + k + "'");
-  }
-  auto get = [&](const char* key, auto& out) {
-    if (!j.contains(key)) return;
-    using T = std::decay_t<decltype(out)>;
-    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-      // nlohmann converts a JSON float to an int with a bare cast (UB out of range, e.g.
-      // 1e99): integers only, range-checked.
-      const auto& v = j.at(key);
-      if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t{INT64_MAX}))
-        throw std::invalid_argument(std::string("method JSON: key '") + key + "' must be an integer");
-      const auto x = v.get<std::int64_t>();
-      if (x < std::numeric_limits<T>::min() || x > std::numeric_limits<T>::max())
-        throw std::invalid_argument(std::string("method JSON: key '") + key + "' is out of range");
-      out = static_cast<T>(x);
-      return;
-    }
-    try {
-      j.at(key).get_to(out);
-    } catch (const nlohmann::json::exception&) {
-      throw std::invalid_argument(std::string("method JSON: key '") + key + "' has the wrong type");
-    }
-  };
-  get("name", m.name);
-  get("version", m.version);
-  get("description", m.description);
-#define X(f) get(#f, m.f);
-  RIG_METHOD_FIELDS(X)
-#undef X
-  validate(m);
-  return m;
 }
 
 TestMethod paper_method_at_speed(double speed) {

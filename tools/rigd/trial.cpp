@@ -114,11 +114,24 @@ std::optional<std::string> Daemon::not_ready_to_start() const {
 
 // The method to run (built-in, else stored in the database), after checking that the
 // specimen exists; nullopt with `why` otherwise.
+// "NAME" runs the built-in of that name, else the latest stored version; "NAME@V" that
+// version (rig method add numbers them).
 std::optional<common::TestMethod> Daemon::method_for_start(const StartRequest& r, std::string& why) {
-  auto method = common::find_builtin_method(r.method);
+  common::MethodRef ref;
+  try {
+    ref = common::parse_method_ref(r.method);
+  } catch (const std::invalid_argument& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+  auto method = common::find_builtin_method(ref.name);
+  if (method && ref.version && *ref.version != method->version) {
+    why = "built-in method '" + ref.name + "' has only version " + std::to_string(method->version);
+    return std::nullopt;
+  }
   try {
     if (!method) {
-      auto rec = store_->find_method(r.method);
+      auto rec = store_->find_method(ref.name, ref.version);
       if (!rec) {
         why = "no method named '" + r.method + "' (see `rig method list`)";
         return std::nullopt;

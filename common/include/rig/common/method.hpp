@@ -2,6 +2,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace rig::common {
@@ -36,8 +37,32 @@ struct TestMethod {
   double extraction_duration_s() const;
 };
 
-// Throws std::invalid_argument naming the field and the allowed range.
+// The instruments' limits every method must fit (checked by validate()).
+// Mark-10 ESM303 PC-control command set: the speed command `e` takes 0.5..1100 mm/min
+// (daq/README.md, "Wire formats").
+inline constexpr double kStandMinSpeed_mm_min = 0.5;
+inline constexpr double kStandMaxSpeed_mm_min = 1100.0;
+// CAS CI-605 manual, RS-232 chapter: with the transmit interval (menu 2202) at 0 the
+// CI-600A sends one frame per A/D reading, and the A/D rate (menu 2102) is at most 200
+// readings/s (10, 15, 40, 100 or 200). At 115200 baud (menu 2203) a 22-byte frame takes
+// 1.9 ms, so the line is not the limit.
+inline constexpr double kIndicatorMaxFrameRate_hz = 200.0;
+
+// Throws std::invalid_argument naming the field, the value and the allowed range; a method
+// needing more than kIndicatorMaxFrameRate_hz (required_sample_rate_hz()) is refused
+// naming menus 2202 and 2102.
 void validate(const TestMethod& m);
+
+// True if a and b differ in nothing but their version.
+bool same_content(const TestMethod& a, const TestMethod& b);
+
+// "NAME" (version empty: the latest) or "NAME@V". Throws std::invalid_argument for an
+// empty name or a version that is not a positive integer.
+struct MethodRef {
+  std::string name;
+  std::optional<int> version;
+};
+MethodRef parse_method_ref(std::string_view text);
 
 // The paper's three protocols: 50, 250 and 500 mm/min penetration, 5 mm/min extraction,
 // 30 mm depth. Named "paper-50", "paper-250", "paper-500".
@@ -47,9 +72,30 @@ std::optional<TestMethod> find_builtin_method(std::string_view name);
 // paper-500 with that speed (named "custom-<speed>"); validated.
 TestMethod paper_method_at_speed(double penetration_speed_mm_min);
 
-// JSON (de)serialisation for storage and the control socket. from_json throws
-// std::invalid_argument naming the offending key.
+// The keys of a method file, in file order: name, version, description, then the fields.
+// `unit` is empty for the text and boolean keys; `doc` says what the field is.
+struct MethodKey {
+  const char* key;
+  const char* unit;
+  const char* doc;
+};
+const std::vector<MethodKey>& method_keys();
+
+// JSON (de)serialisation for storage, the control socket and method files. method_from_json
+// throws std::invalid_argument naming the offending key (an unknown key: with the known
+// ones) and validate()s the result. Missing keys keep TestMethod's defaults.
 std::string to_json(const TestMethod& m);
 TestMethod method_from_json(std::string_view json);
+
+// TOML (toml++) for method files a technician edits: to_toml writes every key with its unit
+// and default as a comment; method_from_toml(to_toml(m)) == m. Same rules as the JSON.
+std::string to_toml(const TestMethod& m);
+TestMethod method_from_toml(std::string_view toml);
+
+// `rig method copy --set key=value ...`: returns m with the keys set from their text
+// ("true" / "false" for zero_indicator, a number for the numeric keys), validate()d once
+// all are applied. Throws std::invalid_argument naming the key (unknown: with the known
+// ones) or the value.
+TestMethod with_settings(const TestMethod& m, const std::vector<std::pair<std::string, std::string>>& settings);
 
 }  // namespace rig::common

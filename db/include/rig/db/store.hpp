@@ -57,6 +57,17 @@ class Store {
   std::optional<MethodRecord> method(Id id);
   std::optional<MethodRecord> find_method(std::string_view name, std::optional<int> version = {});
   std::vector<MethodRecord> list_methods();
+  // A custom method (`rig method add|copy`): stored as version 1 of a new name, or as the
+  // latest version + 1 when its content differs from the latest; the version in `m` is
+  // ignored. Same content as the latest: nothing is written (created = false). Built-in
+  // names (common::builtin_methods) and an invalid method throw StoreError. Audited as
+  // "method.added" with the caller.
+  struct MethodAdded {
+    MethodRecord record;
+    bool created = false;
+  };
+  MethodAdded add_method_version(const common::TestMethod& m);
+  std::int64_t trial_count_of_method(Id method);  // trials of any status that used it
 
   // ---- trials ----
   Id begin_trial(const TrialStart& t);  // status running; audited
