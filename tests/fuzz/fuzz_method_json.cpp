@@ -1,4 +1,4 @@
-// Fuzzes the test-method JSON reader (common/src/method.cpp, rig::common::method_from_json),
+// Fuzzes the test-method JSON reader (common/src/method_io.cpp, rig::common::method_from_json),
 // which reads methods back from the database and from `rig method add`.
 // Invariants: it returns a method that passes validate() and survives a to_json round
 // trip unchanged, or throws std::invalid_argument (the documented error). Any other
