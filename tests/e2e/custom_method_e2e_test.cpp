@@ -129,6 +129,11 @@ TEST_F(RigTest, ACustomMethodFromRigMethodAddRunsAtItsSpeedsToItsDepth) {
   EXPECT_GE(depth_mm, 5.0 - 0.01) << "contact " << *trial->contact_travel_mm << ", lowest " << min_travel;
   EXPECT_LE(depth_mm, 5.0 + 0.07 + 0.01) << "contact " << *trial->contact_travel_mm << ", lowest " << min_travel;
 
+  // NAME@V picks a version; one that does not exist is refused before anything moves.
+  EXPECT_NE(start(spec, "slow-100@3").value("error", "").find("no method named 'slow-100@3'"), std::string::npos);
+  EXPECT_NE(start(spec, "paper-500@2").value("error", "").find("only version 1"), std::string::npos);
+  EXPECT_NE(start(spec, "slow-100@x").value("error", "").find("positive integer"), std::string::npos);
+
   // `rig method list` now shows v2 used by one trial.
   auto list = rig_cli(db + "method list --json");
   ASSERT_EQ(list.rc, 0) << list.out;
