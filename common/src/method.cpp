@@ -1,3 +1,5 @@
+// TestMethod: its kinematics, its validation against the instruments (ESM303 speeds,
+// CI-600A frame rate), the paper's built-in protocols and method references (NAME@V).
 #include "rig/common/method.hpp"
 
 #include <charconv>
