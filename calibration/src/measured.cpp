@@ -63,8 +63,10 @@ ConditionKey key_of(const MeasuredCondition& m) {
   return {m.texture, m.water_content_pct, m.penetration_speed_mm_min};
 }
 
-// One replicate series of stored trials as a measured condition: each trial's peaks, the
-// specimen of its first trial.
+// One replicate series of stored trials as a measured condition: each trial's peaks (a
+// peak whose phase did not happen is no replicate), the specimen of its first trial. The
+// series holds no excluded trial (db::Store::replicate_series); the source names them, so
+// a calibration or validation record says what it left out.
 MeasuredCondition condition_from_trials(db::Store& store, const db::ReplicateSeries& rs) {
   MeasuredCondition m;
   m.texture = common::normalize_texture(rs.key.texture);
@@ -72,16 +74,20 @@ MeasuredCondition condition_from_trials(db::Store& store, const db::ReplicateSer
   m.penetration_speed_mm_min = rs.key.penetration_speed_mm_min;
   m.from_trials = true;
   m.trial_ids = rs.trial_ids;
-  std::string ids;
+  auto join = [](const std::vector<db::Id>& v) {
+    std::string s;
+    for (auto id : v) s += (s.empty() ? "" : ",") + std::to_string(id);
+    return s;
+  };
   for (auto id : rs.trial_ids) {
-    ids += (ids.empty() ? "" : ",") + std::to_string(id);
     const auto r = store.results_or_compute(id);
-    m.compressive_replicates.push_back(r.compressive_n);
-    m.adhesive_replicates.push_back(r.adhesive_n);
+    if (r.has_penetration) m.compressive_replicates.push_back(r.compressive_n);
+    if (r.has_extraction) m.adhesive_replicates.push_back(r.adhesive_n);
   }
   m.compressive_n = common::summarize(m.compressive_replicates);
   m.adhesive_n = common::summarize(m.adhesive_replicates);
-  m.source = "trials " + ids + " (" + rs.key.method_name + " v" + std::to_string(rs.key.method_version) + ")";
+  m.source = "trials " + join(rs.trial_ids) + " (" + rs.key.method_name + " v" + std::to_string(rs.key.method_version) +
+             (rs.excluded_trial_ids.empty() ? "" : "; excluded " + join(rs.excluded_trial_ids)) + ")";
   const auto t = store.trial(rs.trial_ids.front());
   const auto sp = t ? store.specimen(t->specimen_id) : std::nullopt;
   if (!sp) throw std::runtime_error("trial " + std::to_string(rs.trial_ids.front()) + " has no specimen");

@@ -228,10 +228,45 @@ ALTER TABLE audit_log ADD COLUMN caller_uid INTEGER;
 ALTER TABLE audit_log ADD COLUMN caller_user TEXT NOT NULL DEFAULT '';
 )SQL";
 
+// v4: records corrected the way labs correct them, without rewriting what a trial used.
+// A specimen no trial uses may be changed in place; one a trial uses is never changed
+// again (trigger): a correction is a new row naming the row it supersedes. A trial leaves
+// the statistics by an appended decision (the latest row per trial, by id, decides),
+// never by an UPDATE of trials, so the raw data and the history of decisions stay.
+constexpr std::string_view kV4 = R"SQL(
+ALTER TABLE specimens ADD COLUMN supersedes_id INTEGER REFERENCES specimens(id);
+CREATE INDEX specimens_by_supersedes ON specimens(supersedes_id);
+CREATE INDEX trials_by_specimen ON trials(specimen_id);
+CREATE TRIGGER specimens_used_immutable BEFORE UPDATE ON specimens
+WHEN EXISTS (SELECT 1 FROM trials WHERE specimen_id = OLD.id)
+BEGIN SELECT RAISE(ABORT, 'a specimen a trial uses is immutable: add a new version'); END;
+
+CREATE TABLE trial_exclusions (
+  id          INTEGER PRIMARY KEY,
+  trial_id    INTEGER NOT NULL REFERENCES trials(id),
+  excluded    INTEGER NOT NULL CHECK (excluded IN (0, 1)),
+  reason      TEXT NOT NULL DEFAULT '',
+  wall_ns     INTEGER NOT NULL,
+  at          TEXT NOT NULL,
+  operator    TEXT NOT NULL DEFAULT '',
+  caller_uid  INTEGER,
+  caller_user TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX trial_exclusions_by_trial ON trial_exclusions(trial_id, id);
+CREATE TRIGGER trial_exclusions_no_update BEFORE UPDATE ON trial_exclusions
+BEGIN SELECT RAISE(ABORT, 'exclusions are append-only: add a row'); END;
+CREATE TRIGGER trial_exclusions_no_delete BEFORE DELETE ON trial_exclusions
+BEGIN SELECT RAISE(ABORT, 'exclusions are append-only: add a row'); END;
+-- The decision in force per trial (its latest row), for readers with the stock sqlite3.
+CREATE VIEW trial_exclusion_state AS
+SELECT x.* FROM trial_exclusions x
+WHERE x.id = (SELECT MAX(id) FROM trial_exclusions y WHERE y.trial_id = x.trial_id);
+)SQL";
+
 }  // namespace
 
 const std::vector<std::string_view>& migrations() {
-  static const std::vector<std::string_view> m = {kV1, kV2, kV3};
+  static const std::vector<std::string_view> m = {kV1, kV2, kV3, kV4};
   return m;
 }
 

@@ -147,7 +147,9 @@ common::TrialResults Store::results_or_compute(Id trial) {
 
 std::vector<ReplicateSeries> Store::replicate_series() {
   // Condition = texture x water content (to 0.1 %) x method (name, version). Water content
-  // is the specimen's target value; rounding merges 10 and 10.0000001.
+  // is the specimen's target value; rounding merges 10 and 10.0000001. Excluded trials
+  // are named with their condition but give no values; a condition whose every trial is
+  // excluded is no series.
   using Key = std::tuple<std::string, long long, std::string, int>;
   std::map<Key, ReplicateSeries> groups;
   std::map<Key, std::pair<std::vector<double>, std::vector<double>>> values;
@@ -160,13 +162,19 @@ std::vector<ReplicateSeries> Store::replicate_series() {
                         t.method_version, 0.0};
       if (auto m = method(t.method_id)) it->second.key.penetration_speed_mm_min = m->method.penetration_speed_mm_min;
     }
+    if (t.exclusion) {
+      it->second.excluded_trial_ids.push_back(t.id);
+      continue;
+    }
     it->second.trial_ids.push_back(t.id);
     const auto r = results_or_compute(t.id);
-    values[k].first.push_back(r.compressive_n);
-    values[k].second.push_back(r.adhesive_n);
+    // A phase that did not happen has no peak: 0 N would be a replicate that was never measured.
+    if (r.has_penetration) values[k].first.push_back(r.compressive_n);
+    if (r.has_extraction) values[k].second.push_back(r.adhesive_n);
   }
   std::vector<ReplicateSeries> out;
   for (auto& [k, s] : groups) {
+    if (s.trial_ids.empty()) continue;
     s.compressive_n = common::summarize(values[k].first);
     s.adhesive_n = common::summarize(values[k].second);
     out.push_back(std::move(s));

@@ -1,4 +1,4 @@
-// Store: specimens and methods.
+// Store: specimens (and their corrections: edit in place or a new version) and methods.
 #include <SQLiteCpp/Transaction.h>
 
 #include <nlohmann/json.hpp>
@@ -13,7 +13,8 @@ namespace {
 constexpr const char* kSpecimenCols =
     "id, label, texture, sand_pct, silt_pct, clay_pct, plastic_limit_pct, liquid_limit_pct, "
     "water_content_pct, dry_mass_g, water_mass_g, container_diameter_mm, container_height_mm, "
-    "height_mm, notes, created_at";
+    "height_mm, notes, created_at, supersedes_id, "
+    "(SELECT MAX(n.id) FROM specimens n WHERE n.supersedes_id = specimens.id)";
 
 SpecimenRecord read_specimen(SQLite::Statement& q) {
   SpecimenRecord r;
@@ -34,29 +35,32 @@ SpecimenRecord read_specimen(SQLite::Statement& q) {
   s.height_mm = q.getColumn(13).getDouble();
   s.notes = q.getColumn(14).getString();
   r.created_at = q.getColumn(15).getString();
+  r.supersedes_id = detail::opt_int64(q.getColumn(16));
+  r.superseded_by_id = detail::opt_int64(q.getColumn(17));
   return r;
 }
 
-MethodRecord read_method(SQLite::Statement& q) {
-  MethodRecord r;
-  r.id = q.getColumn(0).getInt64();
-  r.json = q.getColumn(1).getString();
-  r.created_at = q.getColumn(2).getString();
-  r.method = common::method_from_json(r.json);
-  return r;
+// The stored columns of a specimen as JSON values, for comparing an edit with the stored
+// row and for the audit log's before/after.
+nlohmann::ordered_json columns_of(const common::Specimen& s) {
+  return {{"label", s.label},
+          {"texture", common::normalize_texture(s.texture)},
+          {"sand_pct", s.sand_pct},
+          {"silt_pct", s.silt_pct},
+          {"clay_pct", s.clay_pct},
+          {"plastic_limit_pct", s.plastic_limit_pct},
+          {"liquid_limit_pct", s.liquid_limit_pct},
+          {"water_content_pct", s.water_content_pct},
+          {"dry_mass_g", s.dry_mass_g},
+          {"water_mass_g", s.water_mass_g},
+          {"container_diameter_mm", s.container.diameter_mm},
+          {"container_height_mm", s.container.height_mm},
+          {"height_mm", s.height_mm},
+          {"notes", s.notes}};
 }
-}  // namespace
 
-Id Store::add_specimen(const common::Specimen& s) {
-  common::validate(s);
-  const auto now = detail::stamp();
-  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
-  SQLite::Statement q(sql(),
-                      "INSERT INTO specimens (label, texture, sand_pct, silt_pct, clay_pct, "
-                      "plastic_limit_pct, liquid_limit_pct, water_content_pct, dry_mass_g, water_mass_g, "
-                      "container_diameter_mm, container_height_mm, height_mm, notes, created_wall_ns, "
-                      "created_at) VALUES (:label, :texture, :sand, :silt, :clay, :pl, :ll, :w, :dry, "
-                      ":water, :cd, :ch, :h, :notes, :ns, :at)");
+// Binds the specimen's columns (the :names of kSpecimenValues / kSpecimenSet).
+void bind_specimen(SQLite::Statement& q, const common::Specimen& s) {
   q.bind(":label", s.label);
   q.bind(":texture", common::normalize_texture(s.texture));  // "Sandy Loam " is sandy loam: one series
   q.bind(":sand", s.sand_pct);
@@ -71,15 +75,101 @@ Id Store::add_specimen(const common::Specimen& s) {
   q.bind(":ch", s.container.height_mm);
   q.bind(":h", s.height_mm);
   q.bind(":notes", s.notes);
+}
+
+Id insert_specimen(SQLite::Database& db, const common::Specimen& s, std::optional<Id> supersedes) {
+  const auto now = detail::stamp();
+  SQLite::Statement q(db,
+                      "INSERT INTO specimens (label, texture, sand_pct, silt_pct, clay_pct, "
+                      "plastic_limit_pct, liquid_limit_pct, water_content_pct, dry_mass_g, water_mass_g, "
+                      "container_diameter_mm, container_height_mm, height_mm, notes, created_wall_ns, "
+                      "created_at, supersedes_id) VALUES (:label, :texture, :sand, :silt, :clay, :pl, :ll, :w, :dry, "
+                      ":water, :cd, :ch, :h, :notes, :ns, :at, :supersedes)");
+  bind_specimen(q, s);
   q.bind(":ns", now.wall_ns);
   q.bind(":at", now.iso);
+  detail::bind_opt(q, ":supersedes", supersedes);
   q.exec();
-  const Id id = sql().getLastInsertRowid();
+  return db.getLastInsertRowid();
+}
+
+void update_specimen(SQLite::Database& db, Id id, const common::Specimen& s) {
+  SQLite::Statement q(db,
+                      "UPDATE specimens SET label = :label, texture = :texture, sand_pct = :sand, silt_pct = :silt, "
+                      "clay_pct = :clay, plastic_limit_pct = :pl, liquid_limit_pct = :ll, water_content_pct = :w, "
+                      "dry_mass_g = :dry, water_mass_g = :water, container_diameter_mm = :cd, "
+                      "container_height_mm = :ch, height_mm = :h, notes = :notes WHERE id = :id");
+  bind_specimen(q, s);
+  q.bind(":id", id);
+  q.exec();
+}
+
+std::int64_t trials_using(SQLite::Database& db, Id specimen) {
+  SQLite::Statement q(db, "SELECT count(*) FROM trials WHERE specimen_id = :id");
+  q.bind(":id", specimen);
+  q.executeStep();
+  return q.getColumn(0).getInt64();
+}
+
+MethodRecord read_method(SQLite::Statement& q) {
+  MethodRecord r;
+  r.id = q.getColumn(0).getInt64();
+  r.json = q.getColumn(1).getString();
+  r.created_at = q.getColumn(2).getString();
+  r.method = common::method_from_json(r.json);
+  return r;
+}
+}  // namespace
+
+Id Store::add_specimen(const common::Specimen& s) {
+  common::validate(s);
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
+  const Id id = insert_specimen(sql(), s, std::nullopt);
   nlohmann::json d = {{"specimen_id", id}, {"label", s.label}, {"texture", s.texture},
                       {"water_content_pct", s.water_content_pct}};
   audit_in_tx("specimen.added", d.dump(), std::nullopt);
   tx.commit();
   return id;
+}
+
+SpecimenEdit Store::edit_specimen(Id id, const common::Specimen& s) {
+  common::validate(s);
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
+  const auto cur = specimen(id);
+  if (!cur) throw StoreError("no specimen " + std::to_string(id));
+  if (cur->superseded_by_id)
+    throw StoreError("specimen " + std::to_string(id) + " is superseded by specimen " +
+                     std::to_string(*cur->superseded_by_id) + ": edit that one");
+  const auto before_all = columns_of(cur->specimen), after_all = columns_of(s);
+  nlohmann::ordered_json before = nlohmann::ordered_json::object(), after = nlohmann::ordered_json::object();
+  SpecimenEdit out;
+  for (const auto& [k, v] : after_all.items()) {
+    if (before_all[k] == v) continue;
+    out.changed.push_back(k);
+    before[k] = before_all[k];
+    after[k] = v;
+  }
+  if (out.changed.empty()) return {SpecimenEdit::Kind::unchanged, id, {}};
+  // A trial used the stored values: they stay its record (the trigger specimens_used_immutable
+  // refuses the UPDATE too); the correction is a new row. Checked inside this IMMEDIATE
+  // transaction, so rigd cannot begin a trial on it in between.
+  const std::int64_t used_by = trials_using(sql(), id);
+  nlohmann::ordered_json d = {{"specimen_id", id}};
+  if (used_by > 0) {
+    out.kind = SpecimenEdit::Kind::new_version;
+    out.id = insert_specimen(sql(), s, id);
+    d["new_specimen_id"] = out.id;
+    d["trials_using_old"] = used_by;
+  } else {
+    out.kind = SpecimenEdit::Kind::in_place;
+    out.id = id;
+    update_specimen(sql(), id, s);
+  }
+  d["before"] = before;
+  d["after"] = after;
+  audit_in_tx(used_by > 0 ? "specimen.superseded" : "specimen.edited", d.dump(), std::nullopt);
+  tx.commit();
+  return out;
 }
 
 std::optional<SpecimenRecord> Store::specimen(Id id) {

@@ -135,8 +135,11 @@ constexpr const char* kTrialSelect =
     "t.os_user, t.instrument_settings, t.build_id, t.contact_travel_mm, t.t0_mono_ns, "
     "(SELECT COALESCE(MAX(seq) + 1, 0) FROM force_samples f WHERE f.trial_id = t.id), "
     "(SELECT COALESCE(MAX(seq) + 1, 0) FROM position_samples p WHERE p.trial_id = t.id), "
-    "(SELECT COALESCE(MAX(seq) + 1, 0) FROM phase_events e WHERE e.trial_id = t.id), t.caller_uid, t.caller_user "
-    "FROM trials t JOIN specimens s ON s.id = t.specimen_id JOIN methods m ON m.id = t.method_id ";
+    "(SELECT COALESCE(MAX(seq) + 1, 0) FROM phase_events e WHERE e.trial_id = t.id), t.caller_uid, t.caller_user, "
+    "x.id, x.trial_id, x.excluded, x.reason, x.wall_ns, x.at, x.operator, x.caller_uid, x.caller_user "
+    "FROM trials t JOIN specimens s ON s.id = t.specimen_id JOIN methods m ON m.id = t.method_id "
+    // The exclusion decision in force: the trial's latest row of trial_exclusions.
+    "LEFT JOIN trial_exclusions x ON x.id = (SELECT MAX(y.id) FROM trial_exclusions y WHERE y.trial_id = t.id) ";
 
 TrialRecord read_trial(SQLite::Statement& q) {
   TrialRecord r;
@@ -164,6 +167,7 @@ TrialRecord read_trial(SQLite::Statement& q) {
   r.n_position = q.getColumn(21).getInt64();
   r.n_phase = q.getColumn(22).getInt64();
   r.caller = {detail::opt_int64(q.getColumn(23)).value_or(-1), detail::text(q.getColumn(24))};
+  if (!q.getColumn(25).isNull() && q.getColumn(27).getInt() != 0) r.exclusion = detail::read_exclusion(q, 25);
   return r;
 }
 }  // namespace

@@ -52,6 +52,9 @@ namespace rig::db::detail {
 void insert_audit(SQLite::Database& db, const std::string& operator_name, const Caller& caller,
                   std::string_view action, std::string_view details_json, std::optional<Id> trial);
 void set_contact(SQLite::Database& db, Id trial, double contact_travel_mm, std::int64_t t0_mono_ns);
+// An exclusion row read from columns first.. of q (id, trial_id, excluded, reason, wall_ns,
+// at, operator, caller_uid, caller_user).
+ExclusionRecord read_exclusion(SQLite::Statement& q, int first);
 // running -> completed | aborted; throws StoreError if the trial is unknown or not running.
 void finish_trial(SQLite::Database& db, const std::string& operator_name, const Caller& caller, Id trial,
                   TrialStatus status, std::string_view reason, std::int64_t ended_wall_ns);

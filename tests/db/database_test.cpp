@@ -7,11 +7,22 @@
 #include "rig/test/files.hpp"
 #include "rig/test/temp_dir.hpp"
 #include "rig/db/database.hpp"
+#include "migrations.hpp"  // db/src: the released migrations, to build an older file exactly
 
 namespace rig::db {
 namespace {
 
 class DatabaseTest : public test::TempDirTest {};
+
+// A database file exactly as a build of schema `version` left it: the released
+// migrations 1..version, nothing newer.
+void make_old_database(const std::string& p, int version) {
+  SQLite::Database db(p, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+  for (int v = 1; v <= version; ++v) {
+    db.exec(std::string(detail::migrations().at(static_cast<std::size_t>(v - 1))));
+    db.exec("PRAGMA user_version = " + std::to_string(v));
+  }
+}
 
 std::set<std::string> tables(SQLite::Database& db) {
   std::set<std::string> t;
@@ -50,40 +61,27 @@ TEST_F(DatabaseTest, ReopenIsIdempotentAndKeepsData) {
 
 TEST_F(DatabaseTest, UpgradesAnOlderSchemaStepByStep) {
   const std::string p = path("old.db");
-  {
-    // Build a v1 database by hand: run only the first migration through a fresh open,
-    // then pretend v2 never happened by dropping its tables and the version.
-    auto db = Database::open(p);
-    db.sql().exec("DROP TABLE sim_curve_points; DROP TABLE simulation_runs; DROP TABLE active_calibration; "
-                  "DROP TABLE calibrations; DROP TABLE reference_series; "
-                  "ALTER TABLE trials DROP COLUMN caller_uid; ALTER TABLE trials DROP COLUMN caller_user; "
-                  "ALTER TABLE audit_log DROP COLUMN caller_uid; ALTER TABLE audit_log DROP COLUMN caller_user; "
-                  "PRAGMA user_version = 1");
-  }
+  make_old_database(p, 1);
   auto db = Database::open(p);
   EXPECT_EQ(db.schema_version(), schema_version_supported());
   EXPECT_TRUE(tables(db.sql()).count("calibrations"));
+  EXPECT_TRUE(tables(db.sql()).count("trial_exclusions"));
 }
 
 // v2 -> v3 adds who asked (caller_uid, caller_user) to trials and the audit log; rows of
 // the old file keep their operator and get no uid (NULL) and an empty user.
 TEST_F(DatabaseTest, V3AddsTheCallerToTrialsAndTheAuditLogOfAV2File) {
   const std::string p = path("v2.db");
-  {
-    auto db = Database::open(p);
-    auto& s = db.sql();
-    s.exec("ALTER TABLE trials DROP COLUMN caller_uid; ALTER TABLE trials DROP COLUMN caller_user; "
-           "ALTER TABLE audit_log DROP COLUMN caller_uid; ALTER TABLE audit_log DROP COLUMN caller_user; "
-           "PRAGMA user_version = 2");
-    s.exec("INSERT INTO audit_log (wall_ns, at, operator, os_user, action) VALUES (1, 'x', 'kim', 'lab', 'old.entry')");
-  }
+  make_old_database(p, 2);
+  SQLite::Database(p, SQLite::OPEN_READWRITE)
+      .exec("INSERT INTO audit_log (wall_ns, at, operator, os_user, action) VALUES (1, 'x', 'kim', 'lab', 'old.entry')");
   {
     SQLite::Database raw(p, SQLite::OPEN_READONLY);
     EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM pragma_table_info('audit_log') WHERE name = 'caller_uid'").getInt(), 0);
   }
   auto db = Database::open(p);
-  EXPECT_EQ(db.schema_version(), 3);
-  EXPECT_EQ(schema_version_supported(), 3);
+  EXPECT_EQ(db.schema_version(), schema_version_supported());
+  EXPECT_GE(schema_version_supported(), 3);
   auto& s = db.sql();
   for (const char* t : {"trials", "audit_log"})
     EXPECT_EQ(s.execAndGet(std::string("SELECT count(*) FROM pragma_table_info('") + t +
@@ -93,6 +91,40 @@ TEST_F(DatabaseTest, V3AddsTheCallerToTrialsAndTheAuditLogOfAV2File) {
   EXPECT_EQ(q.getColumn(0).getString(), "kim");
   EXPECT_EQ(q.getColumn(1).getInt(), 1);
   EXPECT_EQ(q.getColumn(2).getString(), "");
+}
+
+// v3 -> v4 on a file a v3 build wrote, with a specimen, a completed trial and its audit:
+// everything stays, no trial is excluded, no specimen supersedes another, and the new
+// corrections work on the old rows.
+TEST_F(DatabaseTest, V4AddsVersionsAndExclusionsToAV3FileKeepingItsRows) {
+  const std::string p = path("v3.db");
+  make_old_database(p, 3);
+  {
+    SQLite::Database raw(p, SQLite::OPEN_READWRITE);
+    raw.exec("INSERT INTO specimens (id, texture, sand_pct, silt_pct, clay_pct, plastic_limit_pct, liquid_limit_pct, "
+             "water_content_pct, dry_mass_g, water_mass_g, container_diameter_mm, container_height_mm, height_mm, "
+             "created_wall_ns, created_at) VALUES (1, 'loam', 40, 40, 20, 18, 30, 20, 300, 60, 88, 40, 40, 1, 'then');"
+             "INSERT INTO methods (id, name, version, json, created_wall_ns, created_at) VALUES (1, 'm', 1, '{}', 1, 'then');"
+             "INSERT INTO trials (id, specimen_id, method_id, status, started_wall_ns, started_at, build_id, caller_uid, "
+             "caller_user) VALUES (7, 1, 1, 'completed', 1, 'then', 'v3-build', 1000, 'kim');"
+             "INSERT INTO audit_log (wall_ns, at, action, trial_id, caller_uid, caller_user) "
+             "VALUES (1, 'then', 'trial.started', 7, 1000, 'kim');");
+    EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM sqlite_schema WHERE name = 'trial_exclusions'").getInt(), 0);
+  }
+  auto db = Database::open(p);
+  EXPECT_EQ(db.schema_version(), 4);
+  auto& s = db.sql();
+  EXPECT_TRUE(tables(s).count("trial_exclusions"));
+  EXPECT_TRUE(tables(s).count("trial_exclusion_state"));
+  EXPECT_EQ(s.execAndGet("SELECT count(*) FROM trials WHERE id = 7 AND status = 'completed' AND caller_user = 'kim'")
+                .getInt(), 1);
+  EXPECT_EQ(s.execAndGet("SELECT count(*) FROM audit_log WHERE trial_id = 7").getInt(), 1);
+  EXPECT_EQ(s.execAndGet("SELECT supersedes_id IS NULL FROM specimens WHERE id = 1").getInt(), 1);
+  EXPECT_EQ(s.execAndGet("SELECT count(*) FROM trial_exclusions").getInt(), 0);
+  // The old specimen is used by trial 7: from v4 on it is immutable.
+  EXPECT_THROW(s.exec("UPDATE specimens SET height_mm = 41 WHERE id = 1"), SQLite::Exception);
+  s.exec("INSERT INTO trial_exclusions (trial_id, excluded, reason, wall_ns, at) VALUES (7, 1, 'r', 2, 'now')");
+  EXPECT_THROW(s.exec("DELETE FROM trial_exclusions"), SQLite::Exception);
 }
 
 TEST_F(DatabaseTest, RefusesNewerSchemaSayingUpgrade) {

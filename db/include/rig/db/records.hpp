@@ -21,6 +21,8 @@ struct SpecimenRecord {
   Id id = 0;
   common::Specimen specimen;
   std::string created_at;  // ISO 8601 UTC
+  // Versions (schema v4): the row this one corrects, and the row that corrects this one.
+  std::optional<Id> supersedes_id, superseded_by_id;
   // Derived from masses and geometry (common::Specimen), never stored as inputs.
   double dry_bulk_density_g_cm3() const { return specimen.dry_bulk_density_g_cm3(); }
   double wet_bulk_density_g_cm3() const { return specimen.wet_bulk_density_g_cm3(); }
@@ -42,6 +44,29 @@ struct Caller {
 };
 Caller caller_of_uid(std::int64_t uid);  // getpwuid_r; "uid N" when it has no passwd entry
 Caller this_process_caller();            // geteuid()
+
+// What Store::edit_specimen did: changed the row in place (no trial used it), made a new
+// version (a trial used it: that row and its trials stay as they were), or nothing (the
+// values given are the stored ones). id holds the values given.
+struct SpecimenEdit {
+  enum class Kind { in_place, new_version, unchanged };
+  Kind kind = Kind::unchanged;
+  Id id = 0;
+  std::vector<std::string> changed;  // column names, e.g. "height_mm"
+};
+
+// One appended exclusion decision (schema v4, table trial_exclusions); the latest row per
+// trial decides whether it counts in replicate series, calibration and validation.
+struct ExclusionRecord {
+  Id id = 0;
+  Id trial_id = 0;
+  bool excluded = false;  // false: included again
+  std::string reason;
+  std::int64_t wall_ns = 0;
+  std::string at;  // ISO 8601 UTC
+  std::string operator_name;
+  Caller caller;
+};
 
 enum class TrialStatus { running, completed, aborted };
 std::string_view to_string(TrialStatus s);
@@ -77,6 +102,8 @@ struct TrialRecord {
   std::string build_id;
   std::optional<double> contact_travel_mm;  // stand travel at the contact point
   std::optional<std::int64_t> t0_mono_ns;   // curve time origin (contact), host monotonic
+  // The exclusion in force (latest decision excluded = 1), empty when the trial counts.
+  std::optional<ExclusionRecord> exclusion;
   // Sample counts (seq is contiguous from 0 per trial, so these are MAX(seq)+1: O(log n)).
   std::int64_t n_force = 0, n_position = 0, n_phase = 0;
 };
@@ -92,7 +119,8 @@ struct ResultsRecord {
   common::TrialResults results;
 };
 
-// A replicate series: completed trials of one condition (texture, water content, method).
+// A replicate series: completed, not excluded trials of one condition (texture, water
+// content, method). A peak whose phase did not happen in a trial is not a replicate of it.
 struct SeriesKey {
   std::string texture;
   double water_content_pct = 0;
@@ -103,6 +131,7 @@ struct SeriesKey {
 struct ReplicateSeries {
   SeriesKey key;
   std::vector<Id> trial_ids;
+  std::vector<Id> excluded_trial_ids;  // completed trials of the condition left out
   common::Summary compressive_n, adhesive_n;
 };
 

@@ -83,7 +83,7 @@ class Store {
   // Stored if present, else computed in memory (works on read-only databases).
   common::TrialResults results_or_compute(Id trial);
 
-  // ---- replicate series over completed trials ----
+  // ---- replicate series over completed trials that are not excluded ----
   std::vector<ReplicateSeries> replicate_series();
 
   // ---- audit ----
@@ -112,6 +112,17 @@ class Store {
   std::vector<CalibrationRecord> list_calibrations();
   void set_active_calibration(std::string_view name);  // throws StoreError if unknown
   std::optional<CalibrationRecord> active_calibration();
+
+  // ---- corrections (schema v4; audited with the caller and the values before/after) ----
+  // The specimen `id` becomes `s` (validate()d first): in place while no trial uses it,
+  // else as a new row superseding it (that row and its trials stay as they were).
+  // Throws StoreError for an unknown id or one already superseded (edit the newest).
+  SpecimenEdit edit_specimen(Id id, const common::Specimen& s);
+  // Appends an exclusion decision. exclude: reason required; a running trial, or one
+  // already excluded, is refused. include: refused unless the trial is excluded.
+  ExclusionRecord exclude_trial(Id trial, std::string_view reason);
+  ExclusionRecord include_trial(Id trial, std::string_view reason = {});
+  std::vector<ExclusionRecord> exclusion_history(Id trial);  // oldest first
 
  private:
   Database db_;
