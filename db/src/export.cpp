@@ -183,12 +183,18 @@ void write_meta_csv(Store& store, const TrialRecord& t, const common::TrialResul
     kv("method_json", txt(m->json));
   }
   kv("results_algorithm_version", std::to_string(kResultsAlgorithmVersion));
-  kv("compressive_n", num(results.compressive_n));
-  kv("compressive_at_mm", num(results.compressive_at_mm));
-  kv("adhesive_n", num(results.adhesive_n));
-  kv("adhesive_at_mm", num(results.adhesive_at_mm));
-  kv("penetration_work_j", num(results.penetration_work_j));
-  kv("extraction_work_j", num(results.extraction_work_j));
+  // A phase that did not happen (an aborted trial) has no peak and no work: an empty cell, not 0.
+  const bool pen = results.has_penetration, ext = results.has_extraction;
+  kv("compressive_n", pen ? num(results.compressive_n) : "");
+  kv("compressive_at_mm", pen ? num(results.compressive_at_mm) : "");
+  kv("adhesive_n", ext ? num(results.adhesive_n) : "");
+  kv("adhesive_at_mm", ext ? num(results.adhesive_at_mm) : "");
+  kv("penetration_work_j", pen ? num(results.penetration_work_j) : "");
+  kv("extraction_work_j", ext ? num(results.extraction_work_j) : "");
+  // Excluded from the statistics (schema v4): empty when the trial counts.
+  kv("excluded_reason", t.exclusion ? txt(t.exclusion->reason) : "");
+  kv("excluded_by", t.exclusion ? txt(t.exclusion->caller.user) : "");
+  kv("excluded_iso8601", t.exclusion ? t.exclusion->at : "");
   kv("exported_iso8601", common::iso8601_utc_from_ns(common::unix_ns_now()));
   kv("columns", "t_s: s from contact; displacement_mm: depth below contact; force_n: compression +; "
                 "travel_mm: stand travel (up +); stable/overload/net: indicator flags 0/1");

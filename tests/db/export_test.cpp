@@ -117,6 +117,40 @@ TEST_F(ExportTest, FormulaTextIsNeutralisedNumbersAreNot) {
   for (const char* s : {"+x", "-x", "@x", "\tx", "\rx"}) EXPECT_EQ(common::csv_text(s), std::string("'") + s);
 }
 
+// An aborted trial's phases that did not happen have no results: empty cells, not 0. One
+// aborted during the penetration has a compressive peak and no adhesive one; one aborted
+// before it has neither. An exclusion is in the metadata too.
+TEST_F(ExportTest, ResultsOfAPhaseThatDidNotHappenAreEmptyCells) {
+  auto store = Store::open(path("e.db"));
+  const Id sp = store.add_specimen(common::reference_specimen("sandy loam", 10));
+  const Id m = store.ensure_method(*common::find_builtin_method("paper-500"));
+  auto aborted_after = [&](std::size_t n_force, std::size_t n_phases) {
+    const Id t = store.begin_trial(test::start(sp, m));
+    auto raw = test::synthetic_trial().raw;
+    raw.force.resize(n_force);
+    raw.position.resize(n_force);
+    raw.phases.resize(n_phases);
+    store.append_force(t, raw.force);
+    store.append_position(t, raw.position);
+    store.append_phases(t, raw.phases);
+    store.set_contact(t, raw.contact_travel_mm, raw.t0_mono_ns);
+    store.abort_trial(t, "rig abort");
+    return t;
+  };
+  const Id in_penetration = aborted_after(150, 2), before_penetration = aborted_after(0, 1);
+  store.exclude_trial(in_penetration, "aborted by hand");
+  auto meta = meta_of(export_trial_csv(store, in_penetration, path("a.csv")).meta_csv);
+  EXPECT_NEAR(std::stod(meta.at("compressive_n")), 2.0 * 30.0 * 149 / 300, 1e-6);
+  EXPECT_FALSE(meta.at("penetration_work_j").empty());
+  for (const char* k : {"adhesive_n", "adhesive_at_mm", "extraction_work_j"}) EXPECT_EQ(meta.at(k), "") << k;
+  EXPECT_EQ(meta.at("excluded_reason"), "aborted by hand");
+  EXPECT_FALSE(meta.at("excluded_iso8601").empty());
+  meta = meta_of(export_trial_csv(store, before_penetration, path("b.csv")).meta_csv);
+  for (const char* k : {"compressive_n", "compressive_at_mm", "adhesive_n", "adhesive_at_mm", "penetration_work_j",
+                        "extraction_work_j", "excluded_reason"})
+    EXPECT_EQ(meta.at(k), "") << k;
+}
+
 std::string error_of_export(Store& store, Id t, const std::string& file, ExportOptions o = {}) {
   try {
     export_trial_csv(store, t, file, o);

@@ -1,4 +1,6 @@
-// rig specimen add|list|show: soil specimens in the database (paper §2.1, §2.5, Tables 1 and 8).
+// rig specimen add|edit|list|show: soil specimens in the database (paper §2.1, §2.5, Tables 1
+// and 8). `edit` changes a specimen in place while no trial uses it, else stores the
+// correction as a new version that supersedes it (db::Store::edit_specimen).
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -40,11 +42,11 @@ std::string flag_of(const std::string& field) {
 }
 
 // validate() with the error in terms of this command's flags: a usage error (exit 2).
-void check_flags(const Specimen& s) {
+void check_flags(const Specimen& s, const std::string& command) {
   try {
     rig::common::validate(s);
   } catch (const rig::common::SpecimenError& e) {
-    throw CLI::ValidationError("specimen add: " + flag_of(e.field()) + " " + e.problem());
+    throw CLI::ValidationError("specimen " + command + ": " + flag_of(e.field()) + " " + e.problem());
   }
 }
 
@@ -91,7 +93,9 @@ nlohmann::ordered_json to_json(const rig::db::SpecimenRecord& r) {
           {"dry_bulk_density_g_cm3", r.dry_bulk_density_g_cm3()},
           {"wet_bulk_density_g_cm3", r.wet_bulk_density_g_cm3()},
           {"notes", s.notes},
-          {"created_at", r.created_at}};
+          {"created_at", r.created_at},
+          {"supersedes_id", r.supersedes_id ? nlohmann::ordered_json(*r.supersedes_id) : nullptr},
+          {"superseded_by_id", r.superseded_by_id ? nlohmann::ordered_json(*r.superseded_by_id) : nullptr}};
 }
 
 struct AddArgs {
@@ -100,65 +104,145 @@ struct AddArgs {
   std::string operator_name;
 };
 
+// The options that set a Specimen's fields, shared by `add` and `edit` (same flags, same
+// checks); `typed` is what they were given.
+struct SpecimenFlags {
+  CLI::Option *ref, *texture, *sand, *silt, *clay, *pl, *ll, *water, *dry, *wmass, *height, *cd, *ch, *label, *notes;
+};
+
+SpecimenFlags add_specimen_flags(CLI::App* cmd, AddArgs& args) {
+  auto& s = args.s;
+  SpecimenFlags f{};
+  f.ref = cmd->add_option("--from-reference", args.from_reference,
+                          "fill texture, Atterberg limits, masses and height from the paper's Table 1 and "
+                          "Table 8 for this texture (with --water 10|15|20|25); other options override");
+  f.texture = cmd->add_option("--texture", s.texture, "USDA texture class, e.g. \"sandy loam\" (case and spacing ignored)");
+  f.sand = cmd->add_option("--sand", s.sand_pct, "sand fraction, %");
+  f.silt = cmd->add_option("--silt", s.silt_pct, "silt fraction, %");
+  f.clay = cmd->add_option("--clay", s.clay_pct, "clay fraction, %");
+  f.pl = cmd->add_option("--pl,--plastic-limit", s.plastic_limit_pct, "plastic limit, %");
+  f.ll = cmd->add_option("--ll,--liquid-limit", s.liquid_limit_pct, "liquid limit, %");
+  f.water = cmd->add_option("--water", s.water_content_pct, "water content (dry basis), %");
+  f.dry = cmd->add_option("--dry-mass", s.dry_mass_g, "dry soil mass, g");
+  f.wmass = cmd->add_option("--water-mass", s.water_mass_g, "water mass, g");
+  f.height = cmd->add_option("--height", s.height_mm, "soil height in the container, mm");
+  f.cd = cmd->add_option("--container-diameter", s.container.diameter_mm, "container diameter, mm (default 88)");
+  f.ch = cmd->add_option("--container-height", s.container.height_mm, "container height, mm (default 40)");
+  f.label = cmd->add_option("--label", s.label, "technician's identifier");
+  f.notes = cmd->add_option("--notes", s.notes, "free text");
+  cmd->add_option("--operator", args.operator_name, "who prepared it (audit log; default: the OS user)");
+  return f;
+}
+
+// `base` with every field a flag was given for replaced by the typed value.
+Specimen overlay(Specimen out, const Specimen& typed, const SpecimenFlags& f) {
+  if (f.texture->count()) out.texture = typed.texture;
+  if (f.sand->count()) out.sand_pct = typed.sand_pct;
+  if (f.silt->count()) out.silt_pct = typed.silt_pct;
+  if (f.clay->count()) out.clay_pct = typed.clay_pct;
+  if (f.pl->count()) out.plastic_limit_pct = typed.plastic_limit_pct;
+  if (f.ll->count()) out.liquid_limit_pct = typed.liquid_limit_pct;
+  if (f.water->count()) out.water_content_pct = typed.water_content_pct;
+  if (f.dry->count()) out.dry_mass_g = typed.dry_mass_g;
+  if (f.wmass->count()) out.water_mass_g = typed.water_mass_g;
+  if (f.height->count()) out.height_mm = typed.height_mm;
+  if (f.cd->count()) out.container.diameter_mm = typed.container.diameter_mm;
+  if (f.ch->count()) out.container.height_mm = typed.container.height_mm;
+  if (f.label->count()) out.label = typed.label;
+  if (f.notes->count()) out.notes = typed.notes;
+  return out;
+}
+
+void print_densities(const rig::db::SpecimenRecord& rec) {
+  std::cout << std::fixed << std::setprecision(3) << "  dry bulk density " << rec.dry_bulk_density_g_cm3()
+            << " g/cm3, wet bulk density " << rec.wet_bulk_density_g_cm3()
+            << " g/cm3 (derived: masses / pi (d/2)^2 h)\n";
+}
+
 void add_specimen_add(CLI::App* spec, rig::cli::GlobalOptions& global) {
   auto args = std::make_shared<AddArgs>();
   auto* add = spec->add_subcommand("add", "Add a specimen (prints its id and derived bulk densities)");
-  auto& s = args->s;
-  auto* o_ref = add->add_option("--from-reference", args->from_reference,
-                                "fill texture, Atterberg limits, masses and height from the paper's Table 1 and "
-                                "Table 8 for this texture (with --water 10|15|20|25); other options override");
-  auto* o_texture = add->add_option("--texture", s.texture, "USDA texture class, e.g. \"sandy loam\" (case and spacing ignored)");
-  auto* o_sand = add->add_option("--sand", s.sand_pct, "sand fraction, %");
-  auto* o_silt = add->add_option("--silt", s.silt_pct, "silt fraction, %");
-  auto* o_clay = add->add_option("--clay", s.clay_pct, "clay fraction, %");
-  auto* o_pl = add->add_option("--pl,--plastic-limit", s.plastic_limit_pct, "plastic limit, %");
-  auto* o_ll = add->add_option("--ll,--liquid-limit", s.liquid_limit_pct, "liquid limit, %");
-  add->add_option("--water", s.water_content_pct, "water content (dry basis), %")->required();
-  auto* o_dry = add->add_option("--dry-mass", s.dry_mass_g, "dry soil mass, g");
-  auto* o_wmass = add->add_option("--water-mass", s.water_mass_g, "water mass, g");
-  auto* o_height = add->add_option("--height", s.height_mm, "soil height in the container, mm");
-  auto* o_cd = add->add_option("--container-diameter", s.container.diameter_mm, "container diameter, mm (default 88)");
-  auto* o_ch = add->add_option("--container-height", s.container.height_mm, "container height, mm (default 40)");
-  auto* o_label = add->add_option("--label", s.label, "technician's identifier");
-  auto* o_notes = add->add_option("--notes", s.notes, "free text");
-  add->add_option("--operator", args->operator_name, "who prepared it (audit log; default: the OS user)");
-  add->callback([args, &global, o_ref, o_texture, o_sand, o_silt, o_clay, o_pl, o_ll, o_dry, o_wmass, o_height, o_cd,
-                 o_ch, o_label, o_notes] {
-    Specimen typed = args->s;
+  const SpecimenFlags f = add_specimen_flags(add, *args);
+  f.water->required();
+  add->callback([args, &global, f] {
+    const Specimen& typed = args->s;
     Specimen out = typed;
-    if (o_ref->count()) {
-      out = from_reference(args->from_reference, typed.water_content_pct);
-      // Explicit options win over the reference values.
-      if (o_texture->count()) out.texture = typed.texture;
-      if (o_sand->count()) out.sand_pct = typed.sand_pct;
-      if (o_silt->count()) out.silt_pct = typed.silt_pct;
-      if (o_clay->count()) out.clay_pct = typed.clay_pct;
-      if (o_pl->count()) out.plastic_limit_pct = typed.plastic_limit_pct;
-      if (o_ll->count()) out.liquid_limit_pct = typed.liquid_limit_pct;
-      if (o_dry->count()) out.dry_mass_g = typed.dry_mass_g;
-      if (o_wmass->count()) out.water_mass_g = typed.water_mass_g;
-      if (o_height->count()) out.height_mm = typed.height_mm;
-      if (o_cd->count()) out.container.diameter_mm = typed.container.diameter_mm;
-      if (o_ch->count()) out.container.height_mm = typed.container.height_mm;
-      if (o_notes->count()) out.notes = typed.notes;
-      out.label = o_label->count() ? typed.label : "";
+    if (f.ref->count()) {
+      out = overlay(from_reference(args->from_reference, typed.water_content_pct), typed, f);  // typed options win
     } else {
       std::string missing;
-      for (auto* o : {o_texture, o_sand, o_silt, o_clay, o_pl, o_ll, o_dry, o_wmass, o_height})
+      for (auto* o : {f.texture, f.sand, f.silt, f.clay, f.pl, f.ll, f.dry, f.wmass, f.height})
         if (!o->count()) missing += " " + o->get_name();
       if (!missing.empty())
         throw std::runtime_error("specimen add: missing" + missing + " (or use --from-reference TEXTURE)");
     }
     out.texture = rig::common::normalize_texture(out.texture);
-    check_flags(out);
+    check_flags(out, "add");
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     store.set_operator(args->operator_name);
     const rig::db::Id id = store.add_specimen(out);
-    const auto rec = store.specimen(id);
     std::cout << "specimen " << id << " added: " << out.texture << ", " << out.water_content_pct << " % water"
-              << (out.label.empty() ? "" : " (" + out.label + ")") << "\n"
-              << std::fixed << std::setprecision(3) << "  dry bulk density " << rec->dry_bulk_density_g_cm3() << " g/cm3, wet bulk density "
-              << rec->wet_bulk_density_g_cm3() << " g/cm3 (derived: masses / pi (d/2)^2 h)\n";
+              << (out.label.empty() ? "" : " (" + out.label + ")") << "\n";
+    print_densities(*store.specimen(id));
+  });
+}
+
+// "height_mm 39.5 -> 40, label '' -> B-7": what an edit changed, in the stored columns' names.
+std::string changes(const rig::db::SpecimenRecord& before, const rig::db::SpecimenRecord& after,
+                    const std::vector<std::string>& changed) {
+  const auto b = to_json(before), a = to_json(after);
+  std::string out;
+  for (const auto& k : changed) out += (out.empty() ? "" : ", ") + k + " " + b[k].dump() + " -> " + a[k].dump();
+  return out;
+}
+
+void add_specimen_edit(CLI::App* spec, rig::cli::GlobalOptions& global) {
+  struct EditArgs : AddArgs {
+    rig::db::Id id = 0;
+  };
+  auto args = std::make_shared<EditArgs>();
+  auto* edit = spec->add_subcommand(
+      "edit", "Correct a specimen: in place while no trial uses it, else as a new version (prints its id)");
+  edit->add_option("id", args->id, "specimen id")->required();
+  const SpecimenFlags f = add_specimen_flags(edit, *args);
+  edit->callback([args, &global, f] {
+    bool any = false;
+    for (auto* o : {f.ref, f.texture, f.sand, f.silt, f.clay, f.pl, f.ll, f.water, f.dry, f.wmass, f.height, f.cd, f.ch,
+                    f.label, f.notes})
+      any = any || o->count() > 0;
+    if (!any) throw CLI::ValidationError("specimen edit: nothing to change: give the flags of `rig specimen add` to change");
+    auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
+    store.set_operator(args->operator_name);
+    const auto cur = store.specimen(args->id);
+    if (!cur) throw std::runtime_error("no specimen " + std::to_string(args->id) + " (see `rig specimen list`)");
+    Specimen base = cur->specimen;
+    if (f.ref->count()) {
+      base = from_reference(args->from_reference, f.water->count() ? args->s.water_content_pct
+                                                                    : cur->specimen.water_content_pct);
+      base.label = cur->specimen.label;
+    }
+    Specimen out = overlay(base, args->s, f);
+    out.texture = rig::common::normalize_texture(out.texture);
+    check_flags(out, "edit");
+    const auto e = store.edit_specimen(args->id, out);
+    using Kind = rig::db::SpecimenEdit::Kind;
+    if (e.kind == Kind::unchanged) {
+      std::cout << "specimen " << args->id << " unchanged: the values given are the stored ones\n";
+      return;
+    }
+    const auto rec = store.specimen(e.id);
+    if (e.kind == Kind::in_place) {
+      std::cout << "specimen " << e.id << " edited in place (no trial uses it): " << changes(*cur, *rec, e.changed)
+                << "\n";
+    } else {
+      std::string used;
+      for (const auto& t : store.list_trials())
+        if (t.specimen_id == args->id) used += (used.empty() ? "" : ", ") + std::to_string(t.id);
+      std::cout << "specimen " << e.id << " added, superseding specimen " << args->id << ": "
+                << changes(*cur, *rec, e.changed) << "\n  specimen " << args->id << " stays as trial(s) " << used
+                << " used it; run the next trials on specimen " << e.id << "\n";
+    }
+    print_densities(*rec);
   });
 }
 
@@ -184,6 +268,8 @@ void add_specimen_list(CLI::App* spec, rig::cli::GlobalOptions& global) {
       line << std::left << std::setw(5) << r.id << std::setw(18) << s.texture << std::setw(9) << s.water_content_pct
            << std::fixed << std::setprecision(3) << std::setw(11) << r.dry_bulk_density_g_cm3() << std::setw(11)
            << r.wet_bulk_density_g_cm3() << std::setprecision(1) << std::setw(10) << s.height_mm << s.label;
+      if (r.supersedes_id) line << (s.label.empty() ? "" : " ") << "(supersedes " << *r.supersedes_id << ")";
+      if (r.superseded_by_id) line << (s.label.empty() ? "" : " ") << "(superseded by " << *r.superseded_by_id << ")";
       std::cout << line.str() << "\n";
     }
   });
@@ -205,6 +291,7 @@ void add_specimen_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* spec = app.add_subcommand("specimen", "Soil specimens");
   spec->require_subcommand(1);
   add_specimen_add(spec, global);
+  add_specimen_edit(spec, global);
   add_specimen_list(spec, global);
   add_specimen_show(spec, global);
 }

@@ -1,6 +1,7 @@
 // rig trials | show | export | series | audit: offline reading of the trial database
 // (db/README.md). They open the database read-only, except `export`, which records the
-// export in the audit log.
+// export in the audit log. A value that was not measured (the peak of a phase that did
+// not happen, the SD of one replicate) is null in JSON and "–" in text, never 0.
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -23,6 +24,28 @@ Store open_ro(const rig::cli::GlobalOptions& g) {
 
 json nullable(bool present, double v) { return present ? json(v) : json(nullptr); }
 
+// The exclusion in force, as `rig trials` and `rig show` mark it (null: the trial counts).
+json exclusion_json(const rig::db::TrialRecord& t) {
+  if (!t.exclusion) return nullptr;
+  const auto& x = *t.exclusion;
+  return {{"reason", x.reason}, {"by", x.caller.user},
+          {"caller_uid", x.caller.uid >= 0 ? json(x.caller.uid) : json(nullptr)}, {"operator", x.operator_name},
+          {"at", x.at}};
+}
+
+std::string exclusion_text(const json& x) {
+  return "excluded: " + x["reason"].get<std::string>() + ", by " + x["by"].get<std::string>() + ", " +
+         x["at"].get<std::string>();
+}
+
+// Left-aligned in `width` columns, counting characters rather than bytes (std::setw counts
+// bytes, and "–" is three of them in UTF-8).
+std::string cell(const std::string& s, std::size_t width) {
+  std::size_t chars = 0;
+  for (unsigned char c : s) chars += (c & 0xC0) != 0x80;
+  return chars >= width ? s : s + std::string(width - chars, ' ');
+}
+
 // Results shown next to a trial: stored ones if computed, else computed now from the raw
 // samples (not stored: these commands are read-only).
 json trial_json(Store& store, const rig::db::TrialRecord& t) {
@@ -39,14 +62,15 @@ json trial_json(Store& store, const rig::db::TrialRecord& t) {
   j["adhesive_n"] = nullable(r.has_extraction, r.adhesive_n);
   j["compressive_at_mm"] = nullable(r.has_penetration, r.compressive_at_mm);
   j["adhesive_at_mm"] = nullable(r.has_extraction, r.adhesive_at_mm);
-  j["penetration_work_j"] = r.penetration_work_j;
-  j["extraction_work_j"] = r.extraction_work_j;
+  j["penetration_work_j"] = nullable(r.has_penetration, r.penetration_work_j);
+  j["extraction_work_j"] = nullable(r.has_extraction, r.extraction_work_j);
   j["results_stored"] = stored.has_value();
   j["specimen_label"] = t.specimen_label;
   j["texture"] = t.texture;
   j["water_content_pct"] = t.water_content_pct;
   j["method_version"] = t.method_version;
   j["abort_reason"] = t.status == rig::db::TrialStatus::aborted ? json(t.abort_reason) : json(nullptr);
+  j["excluded"] = exclusion_json(t);
   j["started_at"] = t.started_at;
   j["ended_at"] = t.ended_at.empty() ? json(nullptr) : json(t.ended_at);
   j["operator"] = t.operator_name;
@@ -63,7 +87,7 @@ json trial_json(Store& store, const rig::db::TrialRecord& t) {
 }
 
 std::string fmt(const json& v, int precision = 3) {
-  if (v.is_null()) return "-";
+  if (v.is_null()) return "–";
   std::ostringstream os;
   os << std::fixed << std::setprecision(precision) << v.get<double>();
   return os.str();
@@ -85,12 +109,16 @@ void add_trials_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     std::cout << std::left << std::setw(6) << "id" << std::setw(11) << "status" << std::setw(10) << "specimen"
               << std::setw(18) << "method" << std::setw(9) << "samples" << std::setw(15) << "compressive_N"
               << std::setw(13) << "adhesive_N" << "started\n";
-    for (const auto& j : all)
-      std::cout << std::left << std::setw(6) << j["id"].get<Id>() << std::setw(11) << j["status"].get<std::string>()
-                << std::setw(10) << j["specimen"].get<Id>() << std::setw(18)
-                << (j["method"].get<std::string>() + " v" + std::to_string(j["method_version"].get<int>()))
-                << std::setw(9) << j["sample_count"].get<std::int64_t>() << std::setw(15) << fmt(j["compressive_n"])
-                << std::setw(13) << fmt(j["adhesive_n"]) << j["started_at"].get<std::string>() << "\n";
+    for (const auto& j : all) {
+      std::ostringstream line;
+      line << std::left << std::setw(6) << j["id"].get<Id>() << std::setw(11) << j["status"].get<std::string>()
+           << std::setw(10) << j["specimen"].get<Id>() << std::setw(18)
+           << (j["method"].get<std::string>() + " v" + std::to_string(j["method_version"].get<int>()))
+           << std::setw(9) << j["sample_count"].get<std::int64_t>() << cell(fmt(j["compressive_n"]), 15)
+           << cell(fmt(j["adhesive_n"]), 13) << j["started_at"].get<std::string>();
+      if (!j["excluded"].is_null()) line << "  " << exclusion_text(j["excluded"]);
+      std::cout << line.str() << "\n";
+    }
   });
 }
 
@@ -127,6 +155,7 @@ void add_show_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     }
     std::cout << "trial " << t->id << ": " << j["status"].get<std::string>();
     if (!t->abort_reason.empty()) std::cout << " (reason: " << t->abort_reason << ")";
+    if (!j["excluded"].is_null()) std::cout << ", " << exclusion_text(j["excluded"]);
     std::cout << "\n  specimen   " << t->specimen_id << " " << t->specimen_label << " (" << t->texture << ", "
               << t->water_content_pct << " % water)"
               << "\n  method     " << t->method_name << " v" << t->method_version
@@ -175,8 +204,15 @@ void add_series_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     auto store = open_ro(global);
     json all = json::array();
     for (const auto& s : store.replicate_series()) {
+      // n = 1 has no spread: SD and CV are not 0, they are not there.
       auto stats = [](const rig::common::Summary& x) {
-        return json{{"n", x.n}, {"mean", x.mean}, {"sd", x.sd}, {"cv_pct", x.cv_pct}, {"min", x.min}, {"max", x.max}};
+        const bool any = x.n > 0, spread = x.n > 1;
+        return json{{"n", x.n},
+                    {"mean", nullable(any, x.mean)},
+                    {"sd", nullable(spread, x.sd)},
+                    {"cv_pct", nullable(spread && x.mean != 0.0, x.cv_pct)},
+                    {"min", nullable(any, x.min)},
+                    {"max", nullable(any, x.max)}};
       };
       all.push_back({{"texture", s.key.texture},
                      {"water_content_pct", s.key.water_content_pct},
@@ -184,6 +220,7 @@ void add_series_command(CLI::App& app, rig::cli::GlobalOptions& global) {
                      {"method_version", s.key.method_version},
                      {"penetration_speed_mm_min", s.key.penetration_speed_mm_min},
                      {"trials", s.trial_ids},
+                     {"excluded_trials", s.excluded_trial_ids},
                      {"compressive_n", stats(s.compressive_n)},
                      {"adhesive_n", stats(s.adhesive_n)}});
     }
@@ -197,12 +234,18 @@ void add_series_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     for (const auto& s : all) {
       const auto& c = s["compressive_n"];
       const auto& a = s["adhesive_n"];
-      std::cout << std::left << std::setw(18) << s["texture"].get<std::string>() << std::setw(9)
-                << s["water_content_pct"].get<double>() << std::setw(16) << s["method"].get<std::string>()
-                << std::setw(4) << c["n"].get<std::size_t>() << std::setw(26)
-                << (fmt(c["mean"]) + " +- " + fmt(c["sd"])) << std::setw(8) << fmt(c["cv_pct"], 1) << std::setw(24)
-                << (fmt(a["mean"]) + " +- " + fmt(a["sd"])) << fmt(a["cv_pct"], 1) << "\n";
+      std::ostringstream line;
+      line << std::left << std::setw(18) << s["texture"].get<std::string>() << std::setw(9)
+           << s["water_content_pct"].get<double>() << std::setw(16) << s["method"].get<std::string>() << std::setw(4)
+           << s["trials"].size() << cell(fmt(c["mean"]) + " +- " + fmt(c["sd"]), 26) << cell(fmt(c["cv_pct"], 1), 8)
+           << cell(fmt(a["mean"]) + " +- " + fmt(a["sd"]), 24) << fmt(a["cv_pct"], 1);
+      std::cout << line.str() << "\n";
     }
+    // Excluded trials are named, so the table is never silently smaller than the lab book.
+    for (const auto& t : store.list_trials())
+      if (t.exclusion)
+        std::cout << "trial " << t.id << " (" << t.texture << ", " << t.water_content_pct << " % water, "
+                  << t.method_name << " v" << t.method_version << ") " << exclusion_text(exclusion_json(t)) << "\n";
   });
 }
 
