@@ -9,6 +9,7 @@ gtest_discover_tests(test_calibration PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 file(GLOB SRC_REPLAY CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp)
 add_executable(test_replay ${SRC_REPLAY})
 target_link_libraries(test_replay PRIVATE rig::calibration GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_replay PRIVATE ${CMAKE_SOURCE_DIR}/tests/db)  # synthetic_trial.hpp
 gtest_discover_tests(test_replay PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 file(GLOB SRC_E2E CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)

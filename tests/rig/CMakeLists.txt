@@ -18,3 +18,15 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_specimen_input_test.sh $<TARGET_FILE:rig>)
   set_tests_properties(RigCli.SpecimenInputIsCheckedAgainstItself PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# rig specimen edit, rig trial exclude|include, and the values that were not measured in
+# rig trials / show / series: the rig executable on a database filled through db::Store.
+if(TARGET rig)
+  add_executable(test_rig_records rig_records_test.cpp)
+  target_link_libraries(test_rig_records PRIVATE rig::db rig::common rig::test_support nlohmann_json::nlohmann_json
+                                                 GTest::gtest_main)
+  target_include_directories(test_rig_records PRIVATE ${CMAKE_SOURCE_DIR}/tests/db)  # synthetic_trial.hpp
+  target_compile_definitions(test_rig_records PRIVATE RIG_EXE="$<TARGET_FILE:rig>")
+  add_dependencies(test_rig_records rig)
+  gtest_discover_tests(test_rig_records PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()

@@ -10,6 +10,7 @@
 #include "rig/db/store.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/calibration/workflows.hpp"
+#include "synthetic_trial.hpp"
 
 namespace fs = std::filesystem;
 using namespace rig::calibration;
@@ -102,6 +103,50 @@ TEST(MeasuredConditions, ASeriesWithNoSpecimenForTheTwinSaysWhyAndKeepsItsMeasur
   EXPECT_NE(m[1].specimen_error.find(held.string()), std::string::npos) << m[1].specimen_error;
   EXPECT_NE(m[1].specimen_error.find("covers 10-25 %"), std::string::npos) << m[1].specimen_error;
   for (const auto& c : measured_conditions(store, 500.0)) EXPECT_TRUE(c.specimen_error.empty()) << c.specimen_error;
+}
+
+// rig calibrate and rig validate take their measured series from measured_conditions: an
+// excluded trial leaves it (and is named in its source), an included one comes back, and
+// stored trials still win over the reference series of the same condition.
+TEST(MeasuredConditions, AnExcludedTrialLeavesTheSeriesCalibrationAndValidationUse) {
+  TempDb t;
+  auto store = rig::db::Store::open(t.db());
+  std::ostringstream log;
+  import_reference(store, {}, log);
+  const auto sp = store.add_specimen(rig::common::reference_specimen("sandy loam", 10));
+  const auto m = store.ensure_method(*rig::common::find_builtin_method("paper-500"));
+  std::vector<rig::db::Id> ids;
+  for (double a : {1.0, 1.5, 5.0}) {  // the third one's adhesion is an outlier
+    const auto id = store.begin_trial(rig::test::start(sp, m));
+    const auto raw = rig::test::synthetic_trial(2.0, a).raw;
+    store.append_phases(id, raw.phases);
+    store.append_force(id, raw.force);
+    store.append_position(id, raw.position);
+    store.set_contact(id, raw.contact_travel_mm, raw.t0_mono_ns);
+    store.complete_trial(id);
+    ids.push_back(id);
+  }
+  auto sandy_loam_10 = [&] {
+    for (const auto& c : measured_conditions(store, 500.0, "auto"))
+      if (c.texture == "sandy loam" && c.water_content_pct == 10.0) return c;
+    throw std::runtime_error("no sandy loam 10 % condition");
+  };
+  EXPECT_NEAR(sandy_loam_10().adhesive_n.mean, 2.5, 1e-9);
+  store.exclude_trial(ids[2], "cone hit a stone");
+  auto c = sandy_loam_10();
+  EXPECT_TRUE(c.from_trials);
+  EXPECT_EQ(c.trial_ids, (std::vector<rig::db::Id>{ids[0], ids[1]}));
+  EXPECT_EQ(c.adhesive_replicates, (std::vector<double>{1.0, 1.5}));
+  EXPECT_NEAR(c.adhesive_n.mean, 1.25, 1e-9);
+  EXPECT_NE(c.source.find("excluded " + std::to_string(ids[2])), std::string::npos) << c.source;
+  // Every trial excluded: the condition falls back to the paper's Table 10 series.
+  store.exclude_trial(ids[0], "x");
+  store.exclude_trial(ids[1], "x");
+  c = sandy_loam_10();
+  EXPECT_FALSE(c.from_trials);
+  EXPECT_EQ(c.source, "paper Table 10");
+  for (auto id : ids) store.include_trial(id);
+  EXPECT_EQ(sandy_loam_10().trial_ids.size(), 3u);
 }
 
 TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {
