@@ -3,5 +3,7 @@
 if(TARGET rig::test_rig)
   add_executable(test_e2e trial_e2e_test.cpp faults_e2e_test.cpp)
   target_link_libraries(test_e2e PRIVATE rig::test_rig GTest::gtest_main)
+  target_compile_definitions(test_e2e PRIVATE RIG_BIN="$<TARGET_FILE:rig>")  # rig trial exclude, rig series
+  add_dependencies(test_e2e rig)
   gtest_discover_tests(test_e2e PROPERTIES LABELS e2e TIMEOUT 180 DISCOVERY_TIMEOUT 60)
 endif()

@@ -2,6 +2,8 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "rig/common/alignment.hpp"
 #include "rig/common/analysis.hpp"
@@ -14,6 +16,16 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 namespace {
+std::string capture(const std::string& cmd) {
+  std::string out;
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    ::pclose(p);
+  }
+  return out;
+}
+
 // Soil law for these tests: 40 N at 10 mm, linear, 1.5 N adhesion; surface 3 mm below
 // the stand's zero; no noise, so the only error left is the 20 gf resolution.
 const char* kSoil =
@@ -81,6 +93,13 @@ TEST_F(RigTest, CompletesATrialWhosePeaksMatchTheEmulatorsLaw) {
   EXPECT_NEAR(-res.adhesive_n, es["cycle"].value("law_adhesive_peak_n", 0.0), step) << es.dump();
   // The stand is parked and stopped.
   EXPECT_EQ(es.value("direction", ""), "stopped") << es.dump();
+
+  // Excluded by `rig trial exclude` while rigd holds the database, the trial leaves `rig series`.
+  const std::string rig = std::string("'") + RIG_BIN + "' --db '" + db_path_ + "' ";
+  auto series = [&] { return json::parse(capture(rig + "series --json 2>&1")); };
+  ASSERT_EQ(series().size(), 1u);
+  EXPECT_EQ(std::system((rig + "trial exclude " + std::to_string(id) + " --reason e2e >/dev/null").c_str()), 0);
+  EXPECT_TRUE(series().empty());
 }
 
 TEST_F(RigTest, RefusesAFrameRateTooCoarseForTheMethod) {
