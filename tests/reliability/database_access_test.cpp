@@ -130,6 +130,17 @@ TEST_F(DatabaseAccess, TheGroupReadsButCannotRewriteHistory) {
   EXPECT_NE(r.output.find("(permission"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("corrupt"), std::string::npos) << r.output;
   EXPECT_EQ(count(db_path_, "SELECT count(*) FROM specimens"), 1);
+  // The corrections are admin actions too: the same refusal, nothing appended.
+  for (const std::vector<std::string>& cmd :
+       {std::vector<std::string>{rig, "--db", db_path_, "trial", "exclude", trial, "--reason", "slipped"},
+        std::vector<std::string>{rig, "--db", db_path_, "specimen", "edit", std::to_string(spec), "--height", "40"}}) {
+    r = run_as(kNobodyUid, group, cmd);
+    EXPECT_EQ(r.code, 1) << cmd[3] << ": " << r.output;
+    EXPECT_NE(r.output.find("read-only: "), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(count(db_path_, "SELECT count(*) FROM trial_exclusions"), 0);
+  EXPECT_EQ(count(db_path_, "SELECT count(*) FROM specimens"), 1);
+  EXPECT_EQ(count(db_path_, "SELECT count(*) FROM audit_log WHERE action IN ('specimen.edited', 'specimen.superseded')"), 0);
 
   // rigd stopped: its -wal/-shm stay (persistent WAL), so the group still reads.
   stop_daemon(SIGTERM);

@@ -105,7 +105,7 @@ struct AddArgs {
 };
 
 // The options that set a Specimen's fields, shared by `add` and `edit` (same flags, same
-// checks); `typed` is what they were given.
+// checks); the values typed land in AddArgs::s, count() says which were given.
 struct SpecimenFlags {
   CLI::Option *ref, *texture, *sand, *silt, *clay, *pl, *ll, *water, *dry, *wmass, *height, *cd, *ch, *label, *notes;
 };
@@ -130,7 +130,7 @@ SpecimenFlags add_specimen_flags(CLI::App* cmd, AddArgs& args) {
   f.ch = cmd->add_option("--container-height", s.container.height_mm, "container height, mm (default 40)");
   f.label = cmd->add_option("--label", s.label, "technician's identifier");
   f.notes = cmd->add_option("--notes", s.notes, "free text");
-  cmd->add_option("--operator", args.operator_name, "who prepared it (audit log; default: the OS user)");
+  cmd->add_option("--operator", args.operator_name, "who prepared or corrected it (audit log; default: the OS user)");
   return f;
 }
 
