@@ -5,6 +5,7 @@
 #include <pwd.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -42,7 +43,21 @@ Caller caller_of_uid(std::int64_t uid) {
   return c;
 }
 
-Caller this_process_caller() { return caller_of_uid(static_cast<std::int64_t>(geteuid())); }
+// An admin action run as rigd's user through sudo (README "Who may write the database":
+// `sudo -u soilrig rig ...`) is recorded as the user who ran sudo: sudo sets SUDO_UID to
+// that user's uid. Only someone already allowed to act as this uid could set it otherwise,
+// and that one can write the database anyway; the os_user column still names the uid that
+// wrote.
+Caller this_process_caller() {
+  const auto euid = static_cast<std::int64_t>(geteuid());
+  if (const char* s = std::getenv("SUDO_UID"); s && *s) {
+    char* end = nullptr;
+    errno = 0;
+    const long long uid = std::strtoll(s, &end, 10);
+    if (errno == 0 && end && *end == '\0' && uid >= 0 && uid != euid) return caller_of_uid(uid);
+  }
+  return caller_of_uid(euid);
+}
 
 Store::Store(Database db) : db_(std::move(db)) {}
 

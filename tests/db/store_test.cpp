@@ -114,9 +114,27 @@ TEST_F(StoreTest, TrialLifecycle) {
   EXPECT_EQ(s().list_trials().size(), 2u);
 }
 
+// `sudo -u soilrig rig ...`: the caller is the user who ran sudo (SUDO_UID), not rigd's user;
+// a SUDO_UID that is not a uid, or is this process's own, changes nothing.
+TEST_F(StoreTest, AnActionRunThroughSudoIsTheSudoUsers) {
+  const auto euid = static_cast<std::int64_t>(geteuid());
+  const std::int64_t other = euid == 65534 ? 0 : 65534;
+  ::setenv("SUDO_UID", std::to_string(other).c_str(), 1);
+  EXPECT_EQ(this_process_caller().uid, other);
+  EXPECT_EQ(this_process_caller().user, caller_of_uid(other).user);
+  for (const char* bad : {"", "12x", "-3"}) {
+    ::setenv("SUDO_UID", bad, 1);
+    EXPECT_EQ(this_process_caller().uid, euid) << bad;
+  }
+  ::setenv("SUDO_UID", std::to_string(euid).c_str(), 1);
+  EXPECT_EQ(this_process_caller().uid, euid);
+  ::unsetenv("SUDO_UID");
+}
+
 // The uid and its passwd name go with every start, end and specimen, whatever operator
 // name was given: this process's by default, a control client's when the daemon says so.
 TEST_F(StoreTest, TheCallersUidAndUserAreStoredWithStartsEndsAndSpecimens) {
+  ::unsetenv("SUDO_UID");  // this process's own uid (the next test covers sudo)
   const Caller me = this_process_caller();
   EXPECT_EQ(me.uid, static_cast<std::int64_t>(geteuid()));
   EXPECT_FALSE(me.user.empty());

@@ -43,7 +43,7 @@ struct Caller {
   std::string user;
 };
 Caller caller_of_uid(std::int64_t uid);  // getpwuid_r; "uid N" when it has no passwd entry
-Caller this_process_caller();            // geteuid()
+Caller this_process_caller();            // geteuid(), or the user who ran sudo (SUDO_UID)
 
 // What Store::edit_specimen did: changed the row in place (no trial used it), made a new
 // version (a trial used it: that row and its trials stay as they were), or nothing (the
