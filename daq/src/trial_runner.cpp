@@ -103,8 +103,9 @@ void TrialRunner::start(std::int64_t now_ns) {
   else enter(Phase::approach, now_ns);
 }
 
-void TrialRunner::fail(const std::string& reason, std::int64_t now_ns) {
+void TrialRunner::fail(const std::string& reason, std::int64_t now_ns, bool instrument_fault) {
   if (finished()) return;
+  instrument_fault_ = instrument_fault;
   // The stop goes out before anything else queued in this call.
   actions_.insert(actions_.begin(), Action{ActionKind::stop});
   outcome_ = Outcome::aborted;
@@ -115,7 +116,7 @@ void TrialRunner::fail(const std::string& reason, std::int64_t now_ns) {
 
 void TrialRunner::abort(const std::string& reason, std::int64_t now_ns) { fail(reason, now_ns); }
 
-void TrialRunner::on_fault(const std::string& what, std::int64_t now_ns) { fail(what, now_ns); }
+void TrialRunner::on_fault(const std::string& what, std::int64_t now_ns) { fail(what, now_ns, true); }
 
 void TrialRunner::on_force(const common::ForceSample& s) {
   if (finished() || phase_ == Phase::idle) return;
@@ -123,7 +124,7 @@ void TrialRunner::on_force(const common::ForceSample& s) {
   const auto& m = cfg_.method;
   // Safety first: an OL frame or a force above the limit stops everything.
   if (s.overload) {
-    fail("indicator overload (OL frame)", s.mono_ns);
+    fail("indicator overload (OL frame)", s.mono_ns, true);
     return;
   }
   const double f = s.force_n - zero_offset_n_;
@@ -277,13 +278,13 @@ void TrialRunner::on_tick(std::int64_t now_ns) {
   if (now_ns - last_force_ns_ > cfg_.indicator_timeout_ns) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "no frame from the indicator for %.0f ms", (now_ns - last_force_ns_) * 1e-6);
-    fail(buf, now_ns);
+    fail(buf, now_ns, true);
     return;
   }
   if (phase_ != Phase::zeroing && now_ns - last_position_ns_ > cfg_.stand_timeout_ns) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "no answer from the stand for %.0f ms", (now_ns - last_position_ns_) * 1e-6);
-    fail(buf, now_ns);
+    fail(buf, now_ns, true);
     return;
   }
   if (phase_ == Phase::zeroing && now_ns - phase_start_ns_ > cfg_.zero_timeout_ns) {
@@ -298,7 +299,7 @@ void TrialRunner::on_tick(std::int64_t now_ns) {
     if (stationary_ && in_hold >= static_cast<std::int64_t>(cfg_.method.hold_s * 1e9)) {
       enter(Phase::extraction, now_ns);
     } else if (!stationary_ && in_hold > kStopTimeoutNs) {
-      fail("the stand did not stop at depth (travel still changing)", now_ns);
+      fail("the stand did not stop at depth (travel still changing)", now_ns, true);
     }
   }
 }

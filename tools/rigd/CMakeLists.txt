@@ -7,7 +7,7 @@ target_include_directories(rigd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rigd_core PUBLIC rig::common rig::daq PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_executable(rigd main.cpp rigd_main.cpp daemon.cpp instance_lock.cpp instruments.cpp trial.cpp control_handlers.cpp
-                    control_server.cpp notify.cpp storage.cpp)
+                    stand_control.cpp control_server.cpp notify.cpp storage.cpp)
 target_link_libraries(rigd PRIVATE rigd_core rig::daq rig::db CLI11::CLI11 spdlog::spdlog
                       nlohmann_json::nlohmann_json PkgConfig::LIBSYSTEMD Threads::Threads)
 install(TARGETS rigd RUNTIME DESTINATION bin)

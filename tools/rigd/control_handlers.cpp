@@ -1,5 +1,5 @@
-// rigd's answers to control requests: status, subscribe, start (trial.cpp), abort, and
-// the storage fault injection of the reliability tests.
+// rigd's answers to control requests: status, subscribe, start (trial.cpp), abort, stand
+// (stand_control.cpp), and the storage fault injection of the reliability tests.
 #include <spdlog/spdlog.h>
 
 #include <SQLiteCpp/SQLiteCpp.h>
@@ -24,11 +24,18 @@ std::string Daemon::handle(const Request& req, ControlSession& s) {
   const db::Caller caller = db::caller_of_uid(s.peer_uid());
   if (const auto* a = std::get_if<AbortRequest>(&req)) return abort_trial(*a, caller);
   if (const auto* in = std::get_if<InjectRequest>(&req)) return inject(*in);
+  if (const auto* st = std::get_if<StandRequest>(&req)) return stand_request(*st, caller);
   return start_trial(std::get<StartRequest>(req), caller);
 }
 
 std::string Daemon::abort_trial(const AbortRequest& a, const db::Caller& caller) {
   if (!trial_) {
+    // A motion outside a trial (`rig stand`, a retreat) is stopped and watched to rest.
+    if (motion_) {
+      spdlog::warn("abort with no trial running ({}): {} stopped", a.reason, motion_->what);
+      feed_motion([&a](daq::StandMotion& m) { m.stop(a.reason, monotonic_ns_now()); });
+      return json_line({{"ok", true}, {"aborted", false}, {"stopped", true}});
+    }
     // Nothing to abort, but the operator wants the crosshead stopped: stop it anyway.
     if (!stand_->is_open()) return refusal("no trial is running and the stand is not connected: stop not sent");
     if (auto st = stand_->stop_now(); !st) return refusal(st.error().message);

@@ -1,5 +1,6 @@
 #include "control_protocol.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace rig::rigd {
@@ -17,6 +18,32 @@ std::string utf8_prefix(const std::string& s, std::size_t max_bytes) {
   std::size_t cut = max_bytes;
   while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
   return s.substr(0, cut);
+}
+
+common::Result<Request> parse_stand(const nlohmann::json& j) {
+  auto a = j.find("action");
+  if (a == j.end() || !a->is_string()) return bad("missing string key 'action'");
+  const std::string v = a->get<std::string>();
+  StandRequest s;
+  if (v == "up") s.action = StandRequest::Action::up;
+  else if (v == "down") s.action = StandRequest::Action::down;
+  else if (v == "stop") s.action = StandRequest::Action::stop;
+  else if (v == "return") s.action = StandRequest::Action::go_return;
+  else if (v == "jog") s.action = StandRequest::Action::jog;
+  else return bad("key 'action' must be up, down, stop, jog or return");
+  if (s.action == StandRequest::Action::jog) {
+    auto mm = j.find("mm");
+    if (mm == j.end() || !mm->is_number()) return bad("missing number key 'mm' (jog: up positive)");
+    s.jog_mm = mm->get<double>();
+    // 999.99 mm: the ESM303's NNN.NN limit field; far beyond any soft limit anyway.
+    if (!(std::abs(s.jog_mm) >= 0.01 && std::abs(s.jog_mm) <= 999.99))
+      return bad("'mm' must be 0.01 to 999.99 mm up (positive) or down (negative)");
+  }
+  if (auto sp = j.find("speed_mm_min"); sp != j.end()) {
+    if (!sp->is_number()) return bad("key 'speed_mm_min' must be a number");
+    s.speed_mm_min = sp->get<double>();
+  }
+  return Request{s};
 }
 }  // namespace
 
@@ -54,6 +81,7 @@ common::Result<Request> parse_request(std::string_view line) {
     }
     return Request{s};
   }
+  if (c == "stand") return parse_stand(j);
   if (c == "inject") {
     auto st = j.find("storage");
     if (st == j.end() || !st->is_string()) return bad("missing string key 'storage'");
@@ -65,7 +93,7 @@ common::Result<Request> parse_request(std::string_view line) {
     else return bad("key 'storage' must be readonly, full or clear");
     return Request{in};
   }
-  return bad("unknown command '" + utf8_prefix(c, 40) + "' (status, start, abort, subscribe)");
+  return bad("unknown command '" + utf8_prefix(c, 40) + "' (status, start, abort, subscribe, stand)");
 }
 
 }  // namespace rig::rigd

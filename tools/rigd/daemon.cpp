@@ -78,6 +78,7 @@ void Daemon::open_storage() {
   import_recovery_files();  // before the abort below: an imported trial end keeps its own reason
   if (int n = store_->abort_running_trials("daemon restart"); n > 0)
     spdlog::warn("{} trial(s) left running by an earlier daemon marked aborted (daemon restart)", n);
+  load_last_contact();
   db::SampleWriterOptions wo;
   wo.max_latency = std::chrono::milliseconds(cfg_.commit_interval_ms);
   writer_ = std::make_unique<db::SampleWriter>(cfg_.database, wo, [this](const db::WriteError& e) {
@@ -137,8 +138,9 @@ void Daemon::on_signal(int sig) {
       r.abort(sig == SIGTERM ? "daemon stopping (SIGTERM)" : "daemon stopping (SIGINT)", monotonic_ns_now());
     });
   } else if (stand_->is_open()) {
-    (void)stand_->stop_now();
+    (void)stand_->stop_now();  // a manual motion or a retreat too: no more motion while stopping
   }
+  motion_.reset();
   if (!writer_->flush_durable(std::chrono::seconds(5))) {
     spdlog::error("could not commit everything before stopping: {} record(s) go to a recovery file", writer_->pending());
     write_recovery_file();
@@ -189,15 +191,17 @@ void Daemon::schedule_reconnect() {
   });
 }
 
-// The tick drives the runner's timeouts; it runs only while a trial is on (started with
-// the trial, stops with it): an idle daemon wakes only for frames and the watchdog.
+// The tick drives the runner's and the stand motion's timeouts; it runs only while a trial
+// or a motion is on (started with it, stops after it): an idle daemon wakes only for frames
+// and the watchdog. Re-arming it cancels the pending wait (that callback gets an error).
 void Daemon::schedule_tick() {
   tick_timer_.expires_after(kTick);
   tick_timer_.async_wait([this](boost::system::error_code ec) {
-    if (ec || !trial_) return;
+    if (ec || (!trial_ && !motion_)) return;
     feed_runner([](daq::TrialRunner& r) { r.on_tick(monotonic_ns_now()); });
-    check_commit_stall();
-    if (trial_) schedule_tick();
+    if (trial_) check_commit_stall();
+    feed_motion([](daq::StandMotion& m) { m.on_tick(monotonic_ns_now()); });
+    if (trial_ || motion_) schedule_tick();
   });
 }
 

@@ -26,6 +26,7 @@
 #include "instance_lock.hpp"
 #include "rig/daq/indicator.hpp"
 #include "rig/daq/stand.hpp"
+#include "rig/daq/stand_motion.hpp"
 #include "rig/daq/trial_runner.hpp"
 #include "rig/db/sample_writer.hpp"
 #include "rig/db/store.hpp"
@@ -99,6 +100,21 @@ class Daemon {
   daq::RunnerConfig runner_config(const common::TestMethod& method, double frame_rate_hz) const;
   std::string instrument_settings_json(const daq::RunnerConfig& rc, double frame_rate_hz) const;
   daq::StandLimits stand_limits_for(const common::TestMethod& method) const;
+  static daq::StandLimits stand_limits_around(double lower_mm, double upper_mm);
+
+  // Motion outside a trial: `rig stand ...` and the retreat after an abort (stand_control.cpp).
+  std::string stand_request(const StandRequest& r, const db::Caller& caller);
+  std::string stand_stop(const db::Caller& caller);
+  std::optional<std::string> not_ready_to_move() const;
+  std::optional<daq::MotionOrder> order_for(const StandRequest& r, std::string& why, std::string& what) const;
+  daq::MotionWatch motion_watch(double tension_limit_n) const;
+  std::string begin_motion(const daq::MotionOrder& o, const daq::MotionWatch& w, const std::string& what,
+                           double force_offset_n, db::Id retreat_of_trial);
+  void feed_motion(const std::function<void(daq::StandMotion&)>& event);
+  void finish_motion_if_done();
+  void retreat_after_abort(const daq::TrialRunner& r, db::Id trial_id);
+  void load_last_contact();
+  void audit_stand(const db::Caller& caller, const nlohmann::json& details);
 
   // Control requests (control_handlers.cpp).
   std::string handle(const Request& r, ControlSession& s);
@@ -117,6 +133,22 @@ class Daemon {
   std::unique_ptr<daq::Stand> stand_;
   ControlServer control_;
   std::optional<ActiveTrial> trial_;
+  struct ActiveMotion {
+    std::uint64_t id = 0;
+    std::string what;  // "jog -2.00 mm", "retreat after trial 7"
+    daq::StandMotion motion;
+    double force_offset_n = 0.0;  // subtracted from the raw force (a retreat: its trial's zero)
+    db::Id retreat_of_trial = 0;  // 0: a `rig stand` command
+  };
+  std::optional<ActiveMotion> motion_;
+  std::uint64_t next_motion_id_ = 1;
+  // The contact point of the last trial that found one (this run, else the database's
+  // trials.contact_travel_mm at start-up) and its method's park height above it.
+  struct LastContact {
+    db::Id trial_id = 0;
+    double travel_mm = 0.0, return_height_mm = 10.0;
+  };
+  std::optional<LastContact> last_contact_;
 
   bool stopping_ = false;
   bool indicator_connected_ = false, stand_connected_ = false;

@@ -67,6 +67,10 @@ void Daemon::on_force(const common::ForceSample& raw) {
   while (!frame_times_.empty() && raw.mono_ns - frame_times_.front() > window) frame_times_.pop_front();
   if (!trial_) {
     last_force_n_ = raw.force_n;
+    if (motion_) {
+      const double f = raw.force_n - motion_->force_offset_n;
+      feed_motion([&](daq::StandMotion& m) { m.on_force(f, raw.overload, raw.mono_ns); });
+    }
     return;
   }
   // Not feed_runner: the live line goes out between the actions and the end of the trial,
@@ -95,7 +99,8 @@ void Daemon::on_position(const common::PositionSample& p) {
   stand_error_.clear();  // it answers again
   last_position_mono_ns_ = p.mono_ns;
   if (!trial_) {
-    if (confirm_stop_) confirm_stopped(p);
+    if (motion_) feed_motion([&p](daq::StandMotion& m) { m.on_position(p.travel_mm, p.mono_ns); });
+    else if (confirm_stop_) confirm_stopped(p);
     else watch_idle_motion(p);
     return;
   }
@@ -170,6 +175,7 @@ void Daemon::on_indicator_fault(const common::Error& e) {
   indicator_error_ = e.message;
   indicator_->close();
   feed_runner([&e](daq::TrialRunner& r) { r.on_fault("indicator: " + e.message, monotonic_ns_now()); });
+  feed_motion([&e](daq::StandMotion& m) { m.fault("indicator: " + e.message, monotonic_ns_now()); });
 }
 
 void Daemon::on_stand_fault(const common::Error& e) {
@@ -184,6 +190,7 @@ void Daemon::on_stand_fault(const common::Error& e) {
   spdlog::error("stand fault: {}", e.message);
   // The stop goes out (if the port is still there) before the port is closed.
   feed_runner([&e](daq::TrialRunner& r) { r.on_fault("stand: " + e.message, monotonic_ns_now()); });
+  feed_motion([&e](daq::StandMotion& m) { m.fault("stand: " + e.message, monotonic_ns_now()); });
   // A vanished port is closed and reopened by the reconnect loop.
   stand_connected_ = false;
   stand_->close();

@@ -94,8 +94,11 @@ void Daemon::finish_trial_if_done() {
                                 {"compressive_n", lt.compressive_n}, {"adhesive_n", lt.adhesive_n},
                                 {"force_samples", trial_->n_force}, {"position_samples", trial_->n_position}}));
   last_trial_ = lt;
+  if (r.contact_found()) last_contact_ = LastContact{id, r.contact_travel_mm(), r.config().method.return_height_mm};
+  const daq::TrialRunner runner = r;
   trial_.reset();
   arm_stop_confirmation();
+  if (!ok) retreat_after_abort(runner, id);
 }
 
 // Why a trial cannot start now, if it cannot: both instruments answering, the database
@@ -103,6 +106,7 @@ void Daemon::finish_trial_if_done() {
 std::optional<std::string> Daemon::not_ready_to_start() const {
   if (stopping_) return "the daemon is stopping";
   if (trial_) return "trial " + std::to_string(trial_->id) + " is running";
+  if (motion_) return "the stand is moving (" + motion_->what + "): wait for it or `rig stand stop`";
   if (!indicator_->is_open()) return "the indicator is not connected (" + indicator_error_ + ")";
   if (!stand_->is_open() || !have_travel_ || monotonic_ns_now() - last_position_mono_ns_ > 1'000'000'000)
     return "the stand is not answering" + (stand_error_.empty() ? std::string() : " (" + stand_error_ + ")");
@@ -158,16 +162,19 @@ daq::RunnerConfig Daemon::runner_config(const common::TestMethod& method, double
 // checks itself (a stop's overtravel and one poll of detection lag are < 1 mm each), so
 // rigd's own abort (at the soft limit, say) comes first and names the cause.
 daq::StandLimits Daemon::stand_limits_for(const common::TestMethod& m) const {
-  constexpr double kStandLimitMarginMm = 2.0;
-  constexpr double kField = 999.99;  // the command's NNN.NN field
   const double down_mm = m.max_approach_mm + m.penetration_depth_mm;
   const double up_mm = std::max(m.return_height_mm, m.extraction_overtravel_mm);
-  daq::StandLimits l;
-  l.lower_mm = std::clamp(std::max(cfg_.safety.soft_lower_mm, last_travel_mm_ - down_mm) - kStandLimitMarginMm,
-                          -kField, kField);
-  l.upper_mm = std::clamp(std::min(cfg_.safety.soft_upper_mm, last_travel_mm_ + up_mm) + kStandLimitMarginMm,
-                          -kField, kField);
-  return l;
+  return stand_limits_around(std::max(cfg_.safety.soft_lower_mm, last_travel_mm_ - down_mm),
+                             std::min(cfg_.safety.soft_upper_mm, last_travel_mm_ + up_mm));
+}
+
+// The stand's limits for a motion using [lower_mm, upper_mm]: kStandLimitMarginMm further
+// out, in the limit commands' NNN.NN field.
+daq::StandLimits Daemon::stand_limits_around(double lower_mm, double upper_mm) {
+  constexpr double kStandLimitMarginMm = 2.0;
+  constexpr double kField = 999.99;  // the command's NNN.NN field
+  return {std::clamp(lower_mm - kStandLimitMarginMm, -kField, kField),
+          std::clamp(upper_mm + kStandLimitMarginMm, -kField, kField)};
 }
 
 // Stored with the trial: what the instruments were set to and how fast the indicator sent.
@@ -194,6 +201,11 @@ std::string Daemon::start_trial(const StartRequest& r, const db::Caller& caller)
   if (rate <= 0.0) return refusal("the indicator's frame rate is still being measured: retry in a second");
   if (auto problem = daq::frame_rate_problem(rate, *method)) return refusal(*problem);
   if (auto problem = daq::stand_poll_problem(cfg_.stand.poll_interval_ms, *method)) return refusal(*problem);
+  // A cone below the last contact point may sit in the soil (an abort whose retreat could
+  // not run, the stand's keypad): the zero and the approach would start from in there.
+  if (auto problem = daq::below_contact_problem(
+          last_travel_mm_, last_contact_ ? std::optional<double>(last_contact_->travel_mm) : std::nullopt))
+    return refusal(*problem);
   // The reading now, before the zero: a cone still in the soil is refused here already.
   if (method->zero_indicator)
     if (auto problem = daq::zero_preload_problem(last_force_n_, cfg_.safety.zero_preload_limit_n))

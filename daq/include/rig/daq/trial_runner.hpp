@@ -78,6 +78,11 @@ class TrialRunner {
   Outcome outcome() const { return outcome_; }
   const std::string& abort_reason() const { return abort_reason_; }
   bool finished() const { return outcome_ != Outcome::running; }
+  // After an abort, whether the cone should retreat above the contact point (stand_motion.hpp):
+  // only when it reached the soil (a contact was found) and the abort was not an instrument
+  // fault (on_fault: a port error; an OL frame; the indicator or the stand silent; a stand
+  // that did not stop at depth): motion needs a stand that obeys and a force that is watched.
+  bool retreat_wanted() const { return outcome_ == Outcome::aborted && contact_found_ && !instrument_fault_; }
   bool contact_found() const { return contact_found_; }
   double contact_travel_mm() const { return contact_travel_mm_; }
   std::int64_t contact_mono_ns() const { return contact_mono_ns_; }
@@ -89,7 +94,8 @@ class TrialRunner {
 
  private:
   void enter(common::Phase p, std::int64_t now_ns);
-  void fail(const std::string& reason, std::int64_t now_ns);
+  // `instrument_fault`: the stand or the indicator cannot be trusted with more motion.
+  void fail(const std::string& reason, std::int64_t now_ns, bool instrument_fault = false);
   void check_travel_limits(std::int64_t now_ns);
   void advance_on_position(std::int64_t now_ns);
   void push(ActionKind k, double speed = 0.0) { actions_.push_back({k, speed}); }
@@ -103,6 +109,7 @@ class TrialRunner {
   common::Phase phase_ = common::Phase::idle;
   Outcome outcome_ = Outcome::running;
   std::string abort_reason_;
+  bool instrument_fault_ = false;
   std::vector<Action> actions_;
   std::vector<common::PhaseEvent> events_;
 
