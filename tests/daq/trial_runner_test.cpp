@@ -153,6 +153,7 @@ TEST(TrialRunner, ForceLimitAborts) {
   EXPECT_NE(r.abort_reason().find("beyond the limit"), std::string::npos) << r.abort_reason();
   EXPECT_EQ(p.dir, 0);
   EXPECT_LT(r.max_depth_mm(), 5.3);
+  EXPECT_TRUE(r.retreat_wanted()) << "a force-limit abort retreats";
 }
 
 TEST(TrialRunner, SilentIndicatorAborts) {
@@ -182,6 +183,7 @@ TEST(TrialRunner, SoftLimitAborts) {
   EXPECT_EQ(r.outcome(), daq::Outcome::aborted);
   EXPECT_NE(r.abort_reason().find("soft limits"), std::string::npos);
   EXPECT_GE(p.travel_mm, -8.05);
+  EXPECT_TRUE(r.retreat_wanted()) << "a soft-limit abort retreats (up, back inside the limits)";
 }
 
 TEST(TrialRunner, NoContactWithinApproachTravel) {
@@ -265,6 +267,55 @@ TEST(TrialRunner, StandThatDoesNotStopAtDepthAborts) {
   }
   EXPECT_EQ(r.outcome(), daq::Outcome::aborted);
   EXPECT_NE(r.abort_reason().find("did not stop"), std::string::npos) << r.abort_reason();
+  EXPECT_FALSE(r.retreat_wanted()) << "a stand that ignores stops is not driven again";
+}
+
+// After an abort in the soil the cone retreats above the contact (rigd, stand_motion.hpp)
+// unless the abort was an instrument fault: then motion is only stopped.
+// (A force-limit and a soft-limit abort: ForceLimitAborts, SoftLimitAborts.)
+enum class AbortCause { operator_abort, port_fault, overload, indicator_silent, stand_silent };
+class RetreatAfterAbort : public ::testing::TestWithParam<std::pair<AbortCause, bool>> {};
+
+TEST_P(RetreatAfterAbort, OnlyWhenTheInstrumentsCanBeTrusted) {
+  const auto [cause, retreats] = GetParam();
+  auto cfg = fast_config();
+  TrialRunner r(cfg);
+  Plant p;
+  std::int64_t in_soil_at = -1;
+  run(r, p, 60, [&](std::int64_t t) {
+    if (r.phase() != Phase::penetration) return;
+    if (in_soil_at < 0) in_soil_at = t;
+    if (t - in_soil_at < 200 * kMs) return;  // 1.7 mm into the soil at 500 mm/min
+    switch (cause) {
+      case AbortCause::operator_abort: r.abort("rig abort", t); break;
+      case AbortCause::port_fault: r.on_fault("stand: port vanished", t); break;
+      case AbortCause::overload: p.overload_now = true; break;
+      case AbortCause::indicator_silent: p.indicator_silent = true; break;
+      case AbortCause::stand_silent: p.stand_silent = true; break;
+    }
+    p.apply(r.take_actions());
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::aborted);
+  ASSERT_TRUE(r.contact_found());
+  EXPECT_EQ(r.retreat_wanted(), retreats) << r.abort_reason();
+  EXPECT_EQ(p.dir, 0) << "stopped first either way";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Causes, RetreatAfterAbort,
+    ::testing::Values(std::pair{AbortCause::operator_abort, true}, std::pair{AbortCause::port_fault, false},
+                      std::pair{AbortCause::overload, false}, std::pair{AbortCause::indicator_silent, false},
+                      std::pair{AbortCause::stand_silent, false}));
+
+TEST(RetreatAfterAbort, NotWithoutAContact) {
+  TrialRunner r(fast_config());
+  Plant p;
+  run(r, p, 60, [&](std::int64_t t) {
+    if (t == 1500 * kMs) r.abort("rig abort", t);  // approaching, 5 mm above the soil
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::aborted);
+  EXPECT_FALSE(r.contact_found());
+  EXPECT_FALSE(r.retreat_wanted());
 }
 
 TEST(FrameRate, RefusesTheFactoryDefaultInterval) {

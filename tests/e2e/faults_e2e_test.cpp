@@ -1,4 +1,5 @@
-// Every abort cause over the real ports: the right reason stored, motion stopped, the
+// Every abort cause over the real ports: the right reason stored, motion stopped (then,
+// unless the cause is an instrument fault, the retreat above the contact point), the
 // samples received so far kept.
 #include <chrono>
 #include <thread>
@@ -46,7 +47,8 @@ class FaultTest : public RigTest {
     ASSERT_TRUE(injected);
     EXPECT_EQ(fin.value("status", ""), "aborted") << fin.dump();
     EXPECT_NE(fin.value("reason", "").find(reason), std::string::npos) << fin.dump();
-    auto t = open_store()->trial(fin.value("trial_id", 0L));
+    trial_id_ = fin.value("trial_id", 0L);
+    auto t = open_store()->trial(trial_id_);
     ASSERT_TRUE(t);
     EXPECT_EQ(t->status, db::TrialStatus::aborted);
     EXPECT_NE(t->abort_reason.find(reason), std::string::npos) << t->abort_reason;
@@ -62,6 +64,22 @@ class FaultTest : public RigTest {
     auto b = emu_status();
     EXPECT_NEAR(a.value("travel_mm", 0.0), b.value("travel_mm", 1.0), 1e-6) << a.dump() << " / " << b.dump();
   }
+  // After an abort in the soil that is no instrument fault: the cone goes back to the
+  // contact point + the method's return height (3 mm) at its approach speed, then stops.
+  void expect_retreated() {
+    auto t = open_store()->trial(trial_id_);
+    ASSERT_TRUE(t && t->contact_travel_mm);
+    const double park_mm = *t->contact_travel_mm + quick_method().return_height_mm;
+    json es;
+    for (int i = 0; i < 200; ++i) {  // 13 mm at 120 mm/min = 6.5 s; 20 s at most
+      es = emu_status();
+      if (es.value("direction", "") == "stopped" && es.value("travel_mm", 0.0) > park_mm - 0.5) break;
+      std::this_thread::sleep_for(100ms);
+    }
+    EXPECT_NEAR(es.value("travel_mm", 0.0), park_mm, 0.1) << es.dump();
+    expect_stopped();
+  }
+  db::Id trial_id_ = 0;
 };
 
 TEST_F(FaultTest, OverloadFrame) {
@@ -103,9 +121,13 @@ TEST_F(FaultTest, ForceLimit) {
   json fin = start_and_follow(spec, "e2e-limit");
   EXPECT_EQ(fin.value("status", ""), "aborted");
   EXPECT_NE(fin.value("reason", "").find("beyond the limit"), std::string::npos) << fin.dump();
-  expect_stopped();
-  EXPECT_LT(emu_status().value("travel_mm", 0.0), -7.0);  // it did go in
-  EXPECT_GT(emu_status().value("travel_mm", 0.0), -9.0);  // and stopped near 20 N (5 mm)
+  trial_id_ = fin.value("trial_id", 0L);
+  const auto raw = open_store()->load_raw(trial_id_);
+  double deepest = 0;
+  for (auto& p : raw.position) deepest = std::min(deepest, p.travel_mm);
+  EXPECT_LT(deepest, -7.0);  // it did go in
+  EXPECT_GT(deepest, -9.0);  // and stopped near 20 N (5 mm)
+  expect_retreated();
 }
 
 TEST_F(FaultTest, RigAbortFromTheOperator) {
@@ -114,7 +136,7 @@ TEST_F(FaultTest, RigAbortFromTheOperator) {
     auto r = c.request({{"cmd", "abort"}, {"reason", "operator saw a crack"}});
     EXPECT_TRUE(r.value("ok", false)) << r.dump();
   }, "operator saw a crack");
-  expect_stopped();
+  expect_retreated();
 }
 
 TEST_F(FaultTest, GarbageAndTruncatedFramesDoNotStopATrial) {

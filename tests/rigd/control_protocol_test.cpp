@@ -34,3 +34,28 @@ TEST(ControlProtocol, RefusesMalformedMessagesWithAReason) {
   std::string big = R"({"cmd":"abort","reason":")" + std::string(kMaxMessageBytes, 'x') + "\"}";
   EXPECT_NE(msg(big).find("over"), std::string::npos);
 }
+
+TEST(ControlProtocol, ParsesStandActions) {
+  auto parse = [](std::string_view l) { return std::get<StandRequest>(*parse_request(l)); };
+  EXPECT_EQ(parse(R"({"cmd":"stand","action":"up"})").action, StandRequest::Action::up);
+  EXPECT_EQ(parse(R"({"cmd":"stand","action":"down"})").action, StandRequest::Action::down);
+  EXPECT_EQ(parse(R"({"cmd":"stand","action":"stop"})").action, StandRequest::Action::stop);
+  EXPECT_EQ(parse(R"({"cmd":"stand","action":"return"})").action, StandRequest::Action::go_return);
+  const auto j = parse(R"({"cmd":"stand","action":"jog","mm":-2,"speed_mm_min":50})");
+  EXPECT_EQ(j.action, StandRequest::Action::jog);
+  EXPECT_DOUBLE_EQ(j.jog_mm, -2.0);
+  ASSERT_TRUE(j.speed_mm_min);
+  EXPECT_DOUBLE_EQ(*j.speed_mm_min, 50.0);
+  EXPECT_FALSE(parse(R"({"cmd":"stand","action":"up"})").speed_mm_min);
+
+  auto msg = [](std::string_view l) {
+    auto r = parse_request(l);
+    return r ? std::string() : r.error().message;
+  };
+  EXPECT_NE(msg(R"({"cmd":"stand"})").find("action"), std::string::npos);
+  EXPECT_NE(msg(R"({"cmd":"stand","action":"sideways"})").find("up, down, stop, jog or return"), std::string::npos);
+  EXPECT_NE(msg(R"({"cmd":"stand","action":"jog"})").find("'mm'"), std::string::npos);
+  EXPECT_NE(msg(R"({"cmd":"stand","action":"jog","mm":0})").find("'mm'"), std::string::npos);
+  EXPECT_NE(msg(R"({"cmd":"stand","action":"jog","mm":"2"})").find("'mm'"), std::string::npos);
+  EXPECT_NE(msg(R"({"cmd":"stand","action":"up","speed_mm_min":"fast"})").find("speed_mm_min"), std::string::npos);
+}
