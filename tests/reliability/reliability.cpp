@@ -22,7 +22,39 @@ common::TestMethod short_method() {
   return m;
 }
 
+// rigd refuses a start below the last trial's contact point and while it moves the stand
+// (the retreat after an abort): wait for the crosshead to rest, then `rig stand return`
+// (the technician's fix after a killed trial) at 300 mm/min, followed to its end. A refusal
+// for instruments not connected yet (rigd just restarted) is retried for 10 s.
+void ReliabilityTest::return_above_last_contact() {
+  for (int i = 0, still = 0; i < 200 && still < 3; ++i) {
+    still = emu_status().value("direction", "") == "stopped" ? still + 1 : 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    cli::ControlClient c(socket_path_);
+    c.request({{"cmd", "subscribe"}});
+    auto r = c.request({{"cmd", "stand"}, {"action", "return"}, {"speed_mm_min", 300.0}});
+    if (!r.value("ok", false)) {
+      const std::string err = r.value("error", "");
+      if (err.find("not connected") == std::string::npos && err.find("moving") == std::string::npos) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      continue;
+    }
+    if (r.value("done", false)) return;
+    const long id = r.value("motion_id", 0L);
+    for (int i = 0; i < 60; ++i) {
+      auto ev = c.next(500);
+      if (ev && ev->value("event", "") == "stand" && ev->value("motion_id", 0L) == id) return;
+      if (c.closed()) return;
+    }
+    ADD_FAILURE() << "rig stand return did not end within 30 s";
+    return;
+  }
+}
+
 double ReliabilityTest::place_soil_below_crosshead() {
+  return_above_last_contact();
   double travel = emu_status().value("absolute_travel_mm", 0.0);
   if (travel - kTrialDepthMm < kSoftLowerMm + 2.0) {
     stop_daemon(SIGTERM);

@@ -42,14 +42,16 @@ inline const char* kDaemon = "[safety]\nsoft_lower_mm = -30.0\nsoft_upper_mm = 2
 // 500 mm/min, out at 300 mm/min, back up.
 common::TestMethod short_method();
 
-// The suites that run trial after trial: a killed or aborted trial leaves the crosshead
-// where it was, so it walks down the bed. Before each trial the soil surface is put 3 mm
+// The suites that run trial after trial: a killed trial (or one aborted on an instrument
+// fault) leaves the crosshead where it was; `rig stand return` brings it back above the
+// last contact (rigd refuses a start below it), so it walks down the bed. Before each trial the soil surface is put 3 mm
 // below the crosshead; once the next trial could reach the soft lower limit the emulator
 // is restarted (a fresh stand at travel 0, rigd finds the new ports by itself).
 class ReliabilityTest : public test::RigTest {
  protected:
   // Returns the crosshead's travel, the next trial's start.
   double place_soil_below_crosshead();
+  void return_above_last_contact();
 };
 
 struct Counts {

@@ -187,6 +187,19 @@ TEST_F(SerialFault, StopToAVanishedStandIsALoggedErrorNotACrash) {
       std::printf("vanished stand: rigd logged: %s\n", log.substr(at, log.find('\n', at) - at).c_str());
   ASSERT_EQ(emu("replug stand"), "ok");
   wait_connected();
+  // The stand fault came first: no retreat, the cone stays in the soil and a start is
+  // refused below the contact point until `rig stand return`.
+  json refused = start(spec_, "rel-short");
+  EXPECT_NE(refused.value("error", "").find("rig stand return"), std::string::npos) << refused.dump();
+  {
+    cli::ControlClient c(socket_path_);
+    c.request({{"cmd", "subscribe"}});
+    json r = c.request({{"cmd", "stand"}, {"action", "return"}, {"speed_mm_min", 300.0}});
+    ASSERT_TRUE(r.value("ok", false)) << r.dump();
+    for (int i = 0; i < 60; ++i)
+      if (auto ev = c.next(500); ev && ev->value("event", "") == "stand") break;
+  }
+  std::this_thread::sleep_for(200ms);
   json next = start_and_follow(spec_, "rel-short", {}, 60s);
   EXPECT_EQ(next.value("status", ""), "completed") << next.dump();
 }
