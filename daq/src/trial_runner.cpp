@@ -340,8 +340,8 @@ std::optional<std::string> zero_preload_problem(double force_n, double limit_n) 
   std::snprintf(buf, sizeof buf,
                 "zero refused: the indicator reads %.1f N before zeroing, above the %.1f N a clear cone may "
                 "show ([safety] zero_preload_limit_n): the cone is probably still in the soil (after a crash "
-                "or an abort); move it up clear of the specimen (stand controls, or `rig abort` if a trial "
-                "still runs) and start again",
+                "or an abort); move it up clear of the specimen (`rig stand return` or `rig stand up`, or "
+                "`rig abort` if a trial still runs) and start again",
                 force_n, limit_n);
   return std::string(buf);
 }

@@ -96,6 +96,14 @@ class StorageFault : public RigTest {
     RigTest::SetUp();
     setenv("RIGD_FAULT_INJECTION", "1", 1);
   }
+  // A storage failure is no instrument fault: after its stop the cone retreats above the
+  // contact point (at the method's 300 mm/min approach speed, about a second here).
+  void wait_for_rest() {
+    for (int i = 0, still = 0; i < 200 && still < 3; ++i) {
+      still = emu_status().value("direction", "") == "stopped" ? still + 1 : 0;
+      std::this_thread::sleep_for(100ms);
+    }
+  }
   void inject(const std::string& what) {
     cli::ControlClient c(socket_path_);
     json r = c.request({{"cmd", "inject"}, {"storage", what}});
@@ -151,7 +159,8 @@ class StorageFault : public RigTest {
     const std::int64_t received_position = fin.value("position_samples", 0L);
     EXPECT_GT(received_force, 0);
 
-    // Motion stopped, daemon up, status says so.
+    // Motion stopped (after the retreat), daemon up, status says so.
+    wait_for_rest();
     auto a = emu_status();
     std::this_thread::sleep_for(300ms);
     EXPECT_EQ(emu_status().value("direction", ""), "stopped");
@@ -330,7 +339,7 @@ TEST_F(StorageFault, WriterStalledByAnotherConnectionAbortsTheTrial) {
   EXPECT_LT(abort_after_s, 3.5);
   std::printf("writer stalled: trial aborted %.2f s after the lock: %s\n", abort_after_s,
               fin.value("reason", "").c_str());
-  std::this_thread::sleep_for(300ms);
+  wait_for_rest();
   EXPECT_EQ(emu_status().value("direction", ""), "stopped");
   json st = status()["storage"];
   EXPECT_FALSE(st.value("ok", true)) << st.dump();

@@ -102,17 +102,17 @@ void Daemon::finish_trial_if_done() {
 }
 
 // Why a trial cannot start now, if it cannot: both instruments answering, the database
-// writable, no trial running.
+// writable, no trial running, the stand not moving (`rig stand`, a retreat).
 std::optional<std::string> Daemon::not_ready_to_start() const {
   if (stopping_) return "the daemon is stopping";
   if (trial_) return "trial " + std::to_string(trial_->id) + " is running";
-  if (motion_) return "the stand is moving (" + motion_->what + "): wait for it or `rig stand stop`";
   if (!indicator_->is_open()) return "the indicator is not connected (" + indicator_error_ + ")";
   if (!stand_->is_open() || !have_travel_ || monotonic_ns_now() - last_position_mono_ns_ > 1'000'000'000)
     return "the stand is not answering" + (stand_error_.empty() ? std::string() : " (" + stand_error_ + ")");
   if (writer_->failing()) return "the database is not accepting writes: " + storage_error_;
   if (storage_stalled()) return "the database is not accepting writes: no commit for over " +
                                 std::to_string(cfg_.commit_stall_ms) + " ms";
+  if (motion_) return "the stand is moving (" + motion_->what + "): wait for it or `rig stand stop`";
   return std::nullopt;
 }
 
