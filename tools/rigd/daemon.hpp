@@ -7,8 +7,10 @@
 // then open the database (refusing corrupt/newer ones), mark trials left running by a crash
 // as aborted ("daemon restart"), start the writer, serve the control socket, READY=1.
 // Instruments may be absent: they are retried every reconnect interval and `rig status`
-// says which is connected; a trial starts only when both have answered. Motion rigd did
-// not command while no trial runs is stopped and watched until at rest. On SIGTERM/SIGINT:
+// says which is connected; a trial starts only when both have answered. Outside a trial
+// the stand moves only on `rig stand` or for the retreat above the contact point after an
+// aborted trial (one daq::StandMotion at a time, stand_control.cpp); other motion while no
+// trial runs is stopped and watched until at rest. On SIGTERM/SIGINT:
 // abort the trial (motion stopped first), commit durably, STOPPING=1, confirm the stand at
 // rest (status query, stop repeated, at most 1 s), and run() returns. SIGHUP is logged and
 // ignored (no reload: restart rigd to apply a new config).
