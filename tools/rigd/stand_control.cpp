@@ -136,6 +136,7 @@ std::string Daemon::stand_stop(const db::Caller& caller) {
   if (motion_) {
     const auto id = motion_->id;
     spdlog::warn("stand: {} stopped by {} (uid {})", motion_->what, caller.user, caller.uid);
+    if (!motion_->retreat_of_trial) audit_stand(caller, {{"motion", "stop"}, {"stopped", motion_->what}});
     feed_motion([](daq::StandMotion& m) { m.stop("rig stand stop", monotonic_ns_now()); });
     return json_line({{"ok", true}, {"stopped", true}, {"motion_id", id}});
   }
@@ -246,8 +247,14 @@ void Daemon::load_last_contact() {
   }
 }
 
-// The audit log keeps who moved the stand by hand (not the retreat: rigd's own).
+// The audit log keeps who moved the stand by hand (not the retreat: rigd's own). Not while
+// the database fails or another connection holds its write lock: the entry would hold the
+// event loop (the stop watch, the socket) for the busy timeout; the log line stays.
 void Daemon::audit_stand(const db::Caller& caller, const json& details) {
+  if (writer_->failing() || storage_stalled()) {
+    spdlog::warn("stand: audit entry not written (storage failing): {}", details.dump());
+    return;
+  }
   try {
     const db::Caller own = store_->caller();
     store_->set_caller(caller);
