@@ -4,7 +4,9 @@
 // the stand is gone.
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <thread>
@@ -56,7 +58,7 @@ class RigCliTest : public RigTest {
 };
 
 // rig run gets `sig` well into the penetration: exit 1, the trial stored aborted with
-// `reason`, the crosshead stopped in the soil.
+// `reason`, the crosshead stopped short of the full depth and then back above the contact.
 void RigCliTest::interrupt_run_in_penetration(int sig, const std::string& reason) {
   const auto spec = add_specimen();
   add_method(quick_method());
@@ -70,19 +72,35 @@ void RigCliTest::interrupt_run_in_penetration(int sig, const std::string& reason
   auto out = run->read_line(1s);
   ASSERT_TRUE(out) << log("run");
   EXPECT_EQ(out->rfind("trial " + std::to_string(id) + " aborted: ", 0), 0u) << *out;
+  // No extraction happened: its peak is "–", not 0 N.
+  EXPECT_NE(out->find(", adhesive – ("), std::string::npos) << *out;
   EXPECT_NE(log("run").find("rig: error: trial " + std::to_string(id) + " aborted: " + reason), std::string::npos)
       << log("run");
   auto t = open_store()->trial(id);
   ASSERT_TRUE(t);
   EXPECT_EQ(t->status, db::TrialStatus::aborted);
   EXPECT_EQ(t->abort_reason, reason);
-  // The crosshead stopped in the soil (the quick method goes 10 mm in) and stays there.
-  auto a = emu_status();
-  std::this_thread::sleep_for(300ms);
-  auto b = emu_status();
+  // The crosshead stopped in the soil, short of the quick method's 10 mm (the stored
+  // travel never went deeper), then rigd's retreat after an abort took the cone back to
+  // the contact plus the method's return height, where it rests.
+  const auto raw = open_store()->load_raw(id);
+  double deepest = 0;
+  for (const auto& p : raw.position) deepest = std::min(deepest, p.travel_mm);
+  ASSERT_TRUE(t->contact_travel_mm);
+  EXPECT_GT(deepest, *t->contact_travel_mm - quick_method().penetration_depth_mm + 0.5)
+      << "went on to the full depth";
+  json a, b;
+  for (auto end = std::chrono::steady_clock::now() + 20s; std::chrono::steady_clock::now() < end;) {
+    a = emu_status();
+    std::this_thread::sleep_for(300ms);
+    b = emu_status();
+    if (b.value("direction", "") == "stopped" &&
+        std::abs(a.value("travel_mm", 0.0) - b.value("travel_mm", 1.0)) < 1e-6)
+      break;
+  }
   EXPECT_EQ(b.value("direction", ""), "stopped") << b.dump();
   EXPECT_NEAR(a.value("travel_mm", 0.0), b.value("travel_mm", 1.0), 1e-6) << a.dump() << " / " << b.dump();
-  EXPECT_GT(b.value("travel_mm", 0.0), -13.5) << "went on to the full depth: " << b.dump();
+  EXPECT_NEAR(b.value("travel_mm", 0.0), *t->contact_travel_mm + quick_method().return_height_mm, 0.15) << b.dump();
 }
 
 TEST_F(RigCliTest, CtrlCOnRunAbortsTheTrialAndStopsTheStand) {

@@ -100,6 +100,17 @@ TEST_F(RigTest, CompletesATrialWhosePeaksMatchTheEmulatorsLaw) {
   ASSERT_EQ(series().size(), 1u);
   EXPECT_EQ(std::system((rig + "trial exclude " + std::to_string(id) + " --reason e2e >/dev/null").c_str()), 0);
   EXPECT_TRUE(series().empty());
+
+  // Corrected after that trial used it (`rig specimen edit`), the specimen lives on as a new
+  // version: rigd refuses a start on the old one and names the new one.
+  const std::string edited = capture(rig + "specimen edit " + std::to_string(spec) + " --notes 're-weighed' 2>&1");
+  const auto current = open_store()->specimen(spec)->superseded_by_id;
+  ASSERT_TRUE(current) << edited;
+  auto refused = start(spec, "e2e-quick");
+  EXPECT_FALSE(refused.value("ok", true)) << refused.dump();
+  EXPECT_NE(refused.value("error", "").find("current version is specimen " + std::to_string(*current)),
+            std::string::npos)
+      << refused.dump();
 }
 
 TEST_F(RigTest, RefusesAFrameRateTooCoarseForTheMethod) {

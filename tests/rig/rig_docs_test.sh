@@ -33,10 +33,11 @@ grep -q "RIG_SYSTEM_CONFIG" "$tmp/rig.txt" || fail "rig.1 lacks the environment 
 complete_rig() {
   bash -c '. "$0"; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); _rig; echo "${COMPREPLY[*]}"' "$doc/completions/rig" "$@"
 }
-[ "$(complete_rig rig sta)" = "status" ] || fail "rig sta completes to '$(complete_rig rig sta)'"
+[ "$(complete_rig rig stat)" = "status" ] || fail "rig stat completes to '$(complete_rig rig stat)'"
+[ "$(complete_rig rig sta | tr " " "\n" | sort | xargs)" = "stand status" ] || fail "rig sta completes to '$(complete_rig rig sta)' (stand and status)"
 [ "$(complete_rig rig w)" = "watch" ] || fail "rig w completes to '$(complete_rig rig w)'"
 [ "$(complete_rig rig specimen a)" = "add" ] || fail "rig specimen a completes to '$(complete_rig rig specimen a)'"
 [ "$(complete_rig rig run --det)" = "--detach" ] || fail "rig run --det completes to '$(complete_rig rig run --det)'"
-[ "$(complete_rig rig --db x.db sta)" = "status" ] || fail "an option's value taken for a command: '$(complete_rig rig --db x.db sta)'"
+[ "$(complete_rig rig --db x.db stat)" = "status" ] || fail "an option's value taken for a command: '$(complete_rig rig --db x.db stat)'"
 bash -c '. "$0"; complete -p rig' "$doc/completions/rig" | grep -q "_rig" || fail "the script does not register _rig for rig"
 echo ok

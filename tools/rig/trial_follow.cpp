@@ -56,8 +56,15 @@ FollowEnd follow_trial(ControlClient& c, long id, bool tty, SignalPipe* signals,
 std::string result_line(const json& fin) {
   std::ostringstream o;
   const std::string reason = fin.value("reason", "");
+  // A peak of a phase the trial did not reach is null in rigd's event: "–", not 0.
+  auto peak = [&fin](const char* key) {
+    std::ostringstream v;
+    if (fin.contains(key) && fin[key].is_number()) v << fin[key].get<double>() << " N";
+    else v << "–";
+    return v.str();
+  };
   o << "trial " << fin.value("trial_id", fin.value("id", 0L)) << " " << fin.value("status", "") << ": compressive "
-    << fin.value("compressive_n", 0.0) << " N, adhesive " << fin.value("adhesive_n", 0.0) << " N"
+    << peak("compressive_n") << ", adhesive " << peak("adhesive_n")
     << (reason.empty() ? "" : " (" + reason + ")");
   return o.str();
 }

@@ -114,7 +114,8 @@ std::string Daemon::status_json() {
                   {"force_samples", trial_->n_force}};
   if (last_trial_)
     j["last_trial"] = {{"id", last_trial_->id}, {"status", last_trial_->status}, {"reason", last_trial_->reason},
-                       {"compressive_n", last_trial_->compressive_n}, {"adhesive_n", last_trial_->adhesive_n}};
+                       {"compressive_n", nullable(last_trial_->compressive_n)},
+                       {"adhesive_n", nullable(last_trial_->adhesive_n)}};
   return json_line(j);
 }
 

@@ -169,7 +169,8 @@ class Daemon {
   struct LastTrial {
     db::Id id = 0;
     std::string status, reason;
-    double compressive_n = 0, adhesive_n = 0;
+    // Empty for a phase the trial did not reach (or results not computed): sent as null.
+    std::optional<double> compressive_n, adhesive_n;
   };
   std::optional<LastTrial> last_trial_;
   // Stop confirmation after a trial or any motion seen with no trial (instruments.cpp,

@@ -80,18 +80,19 @@ void Daemon::finish_trial_if_done() {
   if (!writer_->failing() && !storage_stalled() && writer_->flush_durable(std::chrono::seconds(3))) {
     try {
       auto res = store_->compute_results(id);
-      lt.compressive_n = res.compressive_n;
-      lt.adhesive_n = res.adhesive_n;
+      if (res.has_penetration) lt.compressive_n = res.compressive_n;
+      if (res.has_extraction) lt.adhesive_n = res.adhesive_n;
     } catch (const std::exception& e) {
       spdlog::error("trial {}: results not computed: {}", id, e.what());
     }
   } else {
     spdlog::error("trial {}: end of trial not committed yet (storage failing): samples are kept in memory", id);
   }
-  if (ok) spdlog::info("trial {} completed: compressive {:.3f} N, adhesive {:.3f} N", id, lt.compressive_n, lt.adhesive_n);
+  if (ok) spdlog::info("trial {} completed: compressive {:.3f} N, adhesive {:.3f} N", id, lt.compressive_n.value_or(0.0),
+                       lt.adhesive_n.value_or(0.0));
   else spdlog::warn("trial {} aborted: {} ({} force samples kept)", id, lt.reason, trial_->n_force);
   control_.broadcast(json_line({{"event", "finished"}, {"trial_id", id}, {"status", lt.status}, {"reason", lt.reason},
-                                {"compressive_n", lt.compressive_n}, {"adhesive_n", lt.adhesive_n},
+                                {"compressive_n", nullable(lt.compressive_n)}, {"adhesive_n", nullable(lt.adhesive_n)},
                                 {"force_samples", trial_->n_force}, {"position_samples", trial_->n_position}}));
   last_trial_ = lt;
   if (r.contact_found()) last_contact_ = LastContact{id, r.contact_travel_mm(), r.config().method.return_height_mm};

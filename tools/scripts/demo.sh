@@ -55,7 +55,7 @@ TOML
 pids+=($!)
 for _ in $(seq 100); do "$RIG" status >/dev/null 2>&1 && break; sleep 0.2; done
 for _ in $(seq 50); do "$RIG" status --json 2>/dev/null | grep -q '"frame_rate_hz": [1-9]' && break; sleep 0.2; done
-"$RIG" status
+"$RIG" status || echo "demo: an instrument is not answering yet (rig status above); the trial will say what is missing"
 
 # 3. The demo specimen: sandy loam at 20 % water content (paper Tables 1 and 8).
 spec=$("$RIG" specimen add --from-reference "$DEMO_TEXTURE" --water "$DEMO_WATER" --label demo | sed -n 's/^specimen \([0-9]*\).*/\1/p' | head -1)
