@@ -137,6 +137,17 @@ Axis zoom_axis(double adhesive_n) {
 
 const Axis kDepthAxis{"Depth below contact", "mm", {}, {}};
 
+// The trial and series figures: the whole stroke above, the extraction zoom below.
+Figure whole_and_zoom(const std::string& title, Plot whole, Plot zoom) {
+  Figure f;
+  f.title = title;
+  f.columns = 1;
+  f.panel_width_px = 900;
+  f.panel_height_px = 420;
+  f.panels = {std::move(whole), std::move(zoom)};
+  return f;
+}
+
 }  // namespace
 
 Figure trial_figure(const std::string& title, const common::Curve& c, const common::TrialResults& r) {
@@ -164,13 +175,7 @@ Figure trial_figure(const std::string& title, const common::Curve& c, const comm
   zoom.series = {line(ext, "extraction", palette(1), 1.8)};
   if (r.has_extraction) zoom.peaks.push_back(adhesive);
 
-  Figure f;
-  f.title = title;
-  f.columns = 1;
-  f.panel_width_px = 900;
-  f.panel_height_px = 420;
-  f.panels = {std::move(whole), std::move(zoom)};
-  return f;
+  return whole_and_zoom(title, std::move(whole), std::move(zoom));
 }
 
 namespace {
@@ -232,13 +237,7 @@ Figure series_figure(const std::string& title, const std::vector<Replicate>& rep
     zoom.bands = {ext_band};
     zoom.series.push_back(ext_mean);
   }
-  Figure f;
-  f.title = title;
-  f.columns = 1;
-  f.panel_width_px = 900;
-  f.panel_height_px = 420;
-  f.panels = {std::move(whole), std::move(zoom)};
-  return f;
+  return whole_and_zoom(title, std::move(whole), std::move(zoom));
 }
 
 }  // namespace rig::report
