@@ -15,11 +15,7 @@ using nlohmann::json;
 
 namespace {
 
-// The emulator's soil (as in trial_e2e_test.cpp): surface 3 mm below the stand's zero,
-// 4 N/mm, 1.5 N adhesion, no noise.
-const char* kSoil =
-    "[indicator]\nbaud = 115200\nnoise-steps = 0.0\n"
-    "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n";
+const char* const kSoil = kQuietLinearSoil;
 
 // Penetration 100 mm/min to 5 mm, extraction 60 mm/min (v1; the run uses v2's 20 mm/min).
 // A fast approach and a short park keep the trial near 20 s.

@@ -20,9 +20,7 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 namespace {
-const char* kSoil =
-    "[indicator]\nbaud = 115200\nnoise-steps = 0.0\n"
-    "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n";
+const char* const kSoil = kQuietLinearSoil;
 }  // namespace
 
 class RigCliTest : public RigTest {

@@ -12,10 +12,7 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 namespace {
-// The soil of trial_e2e_test: 4 N/mm from 3 mm below the stand's zero, no noise.
-const char* kSoil =
-    "[indicator]\nbaud = 115200\nnoise-steps = 0.0\n"
-    "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n";
+const char* const kSoil = kQuietLinearSoil;
 
 // Events of one subscription until `stop` says so (or the timeout); returns the last one.
 json follow(cli::ControlClient& c, const std::function<bool(const json&)>& stop, std::chrono::seconds timeout = 90s) {

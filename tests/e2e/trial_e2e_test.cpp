@@ -26,11 +26,7 @@ std::string capture(const std::string& cmd) {
   return out;
 }
 
-// Soil law for these tests: 40 N at 10 mm, linear, 1.5 N adhesion; surface 3 mm below
-// the stand's zero; no noise, so the only error left is the 20 gf resolution.
-const char* kSoil =
-    "[indicator]\nbaud = 115200\nnoise-steps = 0.0\n"
-    "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n";
+const char* const kSoil = kQuietLinearSoil;
 }  // namespace
 
 TEST_F(RigTest, CompletesATrialWhosePeaksMatchTheEmulatorsLaw) {

@@ -22,6 +22,13 @@ namespace rig::test {
 // 500 mm/min, out at 60 mm/min) so a whole trial takes ~15 s instead of ~7 min.
 common::TestMethod quick_method();
 
+// The end-to-end tests' emulated soil (rig-emulate TOML): 4 N/mm, 40 N at 10 mm, from 3 mm
+// below the stand's zero, 1.5 N of adhesion, at 115200 baud and without indicator noise, so
+// a trial's peaks are the law's to within one indicator step.
+inline constexpr const char* kQuietLinearSoil =
+    "[indicator]\nbaud = 115200\nnoise-steps = 0.0\n"
+    "[soil]\nsurface-mm = -3.0\ncompressive-n = 40.0\nref-depth-mm = 10.0\nexponent = 1.0\nadhesive-n = 1.5\n";
+
 class RigTest : public ::testing::Test {
  protected:
   void SetUp() override;
