@@ -277,7 +277,9 @@ enum class AbortCause { operator_abort, port_fault, overload, indicator_silent, 
 class RetreatAfterAbort : public ::testing::TestWithParam<std::pair<AbortCause, bool>> {};
 
 TEST_P(RetreatAfterAbort, OnlyWhenTheInstrumentsCanBeTrusted) {
-  const auto [cause, retreats] = GetParam();
+  // Not a structured binding: clang 14 cannot capture one in the lambda below.
+  const AbortCause cause = GetParam().first;
+  const bool retreats = GetParam().second;
   auto cfg = fast_config();
   TrialRunner r(cfg);
   Plant p;
