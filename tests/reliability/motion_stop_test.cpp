@@ -88,8 +88,13 @@ TEST_F(MotionStop, StandStopsItselfAtTheLimitsRigdProgrammed) {
   const double expect_lower = start_mm - (m.max_approach_mm + m.penetration_depth_mm + 2.0);
   const double expect_upper = start_mm + std::max(m.return_height_mm, m.extraction_overtravel_mm) + 2.0;
   json fin = start_and_follow(spec_, "rel-limits", [&](const json& ev) {
-    // The stand stops listening during the approach: rigd cannot stop it any more.
-    if (ev.value("event", "") == "phase" && ev.value("phase", "") == "approach") emu("stand-mute on");
+    // The stand stops listening during the approach: rigd cannot stop it any more. Muted
+    // once it moves: the limits (g, h) go out before the move, and a mute that came first
+    // (a slow, sanitized emulator) would leave the stand parked, not testing its limits.
+    if (ev.value("event", "") != "phase" || ev.value("phase", "") != "approach") return;
+    for (int i = 0; i < 100 && emu_status().value("direction", "") == "stopped"; ++i)
+      std::this_thread::sleep_for(20ms);
+    emu("stand-mute on");
   }, 60s);
   EXPECT_EQ(fin.value("status", ""), "aborted") << fin.dump();
   json s;
