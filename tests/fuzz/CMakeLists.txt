@@ -55,7 +55,8 @@ target_compile_options(rig_daq_wire_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG
 # instrumented (they are small: compiled again rather than instrumenting all of common).
 add_library(rig_readers_fuzz STATIC
   ${CMAKE_SOURCE_DIR}/tools/rigd/config.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_protocol.cpp
-  ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/paths.cpp)
+  ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/method_io.cpp
+  ${CMAKE_SOURCE_DIR}/common/src/paths.cpp)
 target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rigd ${CMAKE_SOURCE_DIR}/common/include)
 # The config parses the frame format and indicator mode with daq's wire functions.
 target_link_libraries(rig_readers_fuzz PUBLIC rig_daq_wire_fuzz tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
