@@ -28,11 +28,7 @@ class CorrectionsTest : public test::TempDirTest {
   // A trial on `specimen` with the synthetic law's samples (peaks 30 k N and a N), ended.
   Id trial_on(Id specimen, double k = 2.0, double a = 1.5, bool complete = true) {
     const Id t = s().begin_trial(test::start(specimen, method()));
-    const auto raw = test::synthetic_trial(k, a).raw;
-    s().append_phases(t, raw.phases);
-    s().append_force(t, raw.force);
-    s().append_position(t, raw.position);
-    s().set_contact(t, raw.contact_travel_mm, raw.t0_mono_ns);
+    test::store_raw(s(), t, test::synthetic_trial(k, a).raw);
     if (complete) s().complete_trial(t);
     return t;
   }
@@ -174,14 +170,7 @@ TEST_F(CorrectionsTest, APeakWhosePhaseDidNotHappenIsNoReplicate) {
   trial_on(sp, 2.0, 1.0);
   // Completed, yet its samples stop with the penetration: no extraction, no adhesive peak.
   const Id t = s().begin_trial(test::start(sp, method()));
-  auto raw = test::synthetic_trial(2.4, 9.0).raw;
-  raw.force.resize(301);
-  raw.position.resize(301);
-  raw.phases.resize(2);
-  s().append_phases(t, raw.phases);
-  s().append_force(t, raw.force);
-  s().append_position(t, raw.position);
-  s().set_contact(t, raw.contact_travel_mm, raw.t0_mono_ns);
+  test::store_raw(s(), t, test::cut(test::synthetic_trial(2.4, 9.0).raw, 301, 2));
   s().complete_trial(t);
   ASSERT_FALSE(s().results_or_compute(t).has_extraction);
   const auto series = s().replicate_series().at(0);

@@ -126,14 +126,7 @@ TEST_F(ExportTest, ResultsOfAPhaseThatDidNotHappenAreEmptyCells) {
   const Id m = store.ensure_method(*common::find_builtin_method("paper-500"));
   auto aborted_after = [&](std::size_t n_force, std::size_t n_phases) {
     const Id t = store.begin_trial(test::start(sp, m));
-    auto raw = test::synthetic_trial().raw;
-    raw.force.resize(n_force);
-    raw.position.resize(n_force);
-    raw.phases.resize(n_phases);
-    store.append_force(t, raw.force);
-    store.append_position(t, raw.position);
-    store.append_phases(t, raw.phases);
-    store.set_contact(t, raw.contact_travel_mm, raw.t0_mono_ns);
+    test::store_raw(store, t, test::cut(test::synthetic_trial().raw, n_force, n_phases));
     store.abort_trial(t, "rig abort");
     return t;
   };

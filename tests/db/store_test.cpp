@@ -29,10 +29,7 @@ class StoreTest : public test::TempDirTest {
     return s().begin_trial(test::start(spec, m, R"({"force_port":"/dev/ttyUSB0"})"));
   }
   void store_raw(Id trial, const common::RawTrialData& raw) {
-    s().append_phases(trial, raw.phases);
-    s().append_force(trial, raw.force);
-    s().append_position(trial, raw.position);
-    s().set_contact(trial, raw.contact_travel_mm, raw.t0_mono_ns);
+    test::store_raw(s(), trial, raw);
   }
   std::unique_ptr<Store> store_;
 };

@@ -2,14 +2,34 @@
 // Shared pieces of the rig::db tests: a trial start record and a synthetic trial whose
 // peaks are known by construction.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "rig/common/method.hpp"
 #include "rig/common/samples.hpp"
 #include "rig/db/records.hpp"
+#include "rig/db/store.hpp"
 
 namespace rig::test {
+
+// A trial's raw samples into the store as rigd's writer leaves them: phases, force,
+// position, and the contact point.
+inline void store_raw(db::Store& s, db::Id trial, const common::RawTrialData& raw) {
+  s.append_phases(trial, raw.phases);
+  s.append_force(trial, raw.force);
+  s.append_position(trial, raw.position);
+  s.set_contact(trial, raw.contact_travel_mm, raw.t0_mono_ns);
+}
+
+// The first `n_samples` force and position samples and `n_phases` phase events: a trial
+// that stopped early (aborted, or its penetration never ended).
+inline common::RawTrialData cut(common::RawTrialData raw, std::size_t n_samples, std::size_t n_phases) {
+  raw.force.resize(n_samples);
+  raw.position.resize(n_samples);
+  raw.phases.resize(n_phases);
+  return raw;
+}
 
 inline db::TrialStart start(db::Id specimen, db::Id method, std::string settings_json = "{}") {
   db::TrialStart t;

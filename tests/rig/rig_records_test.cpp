@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "rig/common/reference.hpp"
 #include "rig/db/store.hpp"
@@ -46,15 +47,8 @@ class RigRecordsTest : public test::TempDirTest {
     const Id m = s.ensure_method(*common::find_builtin_method("paper-500"));
     const Id t = s.begin_trial(test::start(sp, m));
     auto raw = test::synthetic_trial(k, a).raw;
-    if (n_force || n_phases) {
-      raw.force.resize(n_force);
-      raw.position.resize(n_force);
-      raw.phases.resize(n_phases);
-    }
-    s.append_phases(t, raw.phases);
-    s.append_force(t, raw.force);
-    s.append_position(t, raw.position);
-    s.set_contact(t, raw.contact_travel_mm, raw.t0_mono_ns);
+    if (n_force || n_phases) raw = test::cut(std::move(raw), n_force, n_phases);
+    test::store_raw(s, t, raw);
     if (end == db::TrialStatus::completed) s.complete_trial(t);
     if (end == db::TrialStatus::aborted) s.abort_trial(t, "rig abort");
     return t;

@@ -118,11 +118,7 @@ TEST(MeasuredConditions, AnExcludedTrialLeavesTheSeriesCalibrationAndValidationU
   std::vector<rig::db::Id> ids;
   for (double a : {1.0, 1.5, 5.0}) {  // the third one's adhesion is an outlier
     const auto id = store.begin_trial(rig::test::start(sp, m));
-    const auto raw = rig::test::synthetic_trial(2.0, a).raw;
-    store.append_phases(id, raw.phases);
-    store.append_force(id, raw.force);
-    store.append_position(id, raw.position);
-    store.set_contact(id, raw.contact_travel_mm, raw.t0_mono_ns);
+    rig::test::store_raw(store, id, rig::test::synthetic_trial(2.0, a).raw);
     store.complete_trial(id);
     ids.push_back(id);
   }
