@@ -16,8 +16,7 @@ void StandMotion::start(std::int64_t now_ns) {
   actions_.push_back({ActionKind::set_speed, order_.speed_mm_min});
   actions_.push_back({order_.up ? ActionKind::move_up : ActionKind::move_down});
   if (order_.target_mm) {
-    const double distance_mm = std::abs(*order_.target_mm - start_travel_mm_);
-    deadline_s_ = kPhaseTimeFactor * distance_mm / order_.speed_mm_min * 60.0 + kPhaseMarginNs * 1e-9;
+    deadline_s_ = motion_time_bound_s(std::abs(*order_.target_mm - start_travel_mm_), order_.speed_mm_min);
   } else {
     deadline_s_ = kContinuousMotionNs * 1e-9;
   }

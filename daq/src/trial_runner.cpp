@@ -69,7 +69,7 @@ void TrialRunner::enter(Phase p, std::int64_t now_ns) {
 void TrialRunner::arm_phase_deadline(double distance_mm, double speed_mm_min, std::int64_t now_ns) {
   phase_distance_mm_ = distance_mm;
   phase_speed_mm_min_ = speed_mm_min;
-  phase_deadline_s_ = kPhaseTimeFactor * distance_mm / speed_mm_min * 60.0 + kPhaseMarginNs * 1e-9;
+  phase_deadline_s_ = motion_time_bound_s(distance_mm, speed_mm_min);
   phase_deadline_ns_ = now_ns + static_cast<std::int64_t>(phase_deadline_s_ * 1e9);
 }
 

@@ -45,6 +45,10 @@ inline constexpr std::int64_t kStopRepeatNs = 50'000'000;
 // (a lost `d`/`u`, or a stand that stalls, would otherwise leave it waiting for ever).
 inline constexpr double kPhaseTimeFactor = 1.5;
 inline constexpr std::int64_t kPhaseMarginNs = 2'000'000'000;
+// That bound, in s, for `distance_mm` at `speed_mm_min` (a trial's phase, a `rig stand` move).
+inline double motion_time_bound_s(double distance_mm, double speed_mm_min) {
+  return kPhaseTimeFactor * distance_mm / speed_mm_min * 60.0 + kPhaseMarginNs * 1e-9;
+}
 
 enum class ActionKind { stop, set_speed, move_down, move_up, zero_indicator };
 struct Action {
