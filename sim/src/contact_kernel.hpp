@@ -55,7 +55,7 @@ template <class Normal>
   const double sqrt_d = std::sqrt(c.delta);
   if (!h.active) M.normal.start(h.normal);
   const contact::NormalForce f = M.normal.force(c.k1, c.ri, c.rj, c.delta, sqrt_d, h.normal);
-  if (!h.active) { h.shear = ShearDisplacement{}; h.active = true; }
+  if (!h.active) { h.shear = ShearDisplacement{}; h.roll = RollingSpring{}; h.active = true; }
   const double vn = fused::dot3(c.vrx, c.vry, c.vrz, c.nx, c.ny, c.nz);  // > 0 separating
   const double dpow = M.normal.damping_power(c.delta, sqrt_d);
   const double fn = M.damping.normal_force(f.force_n, c.sqrt_mk1, dpow, vn);
@@ -67,7 +67,8 @@ template <class Normal>
   out.fy = fused::mul_add(fn, c.ny, ft.y);
   out.fz = fused::mul_add(fn, c.nz, ft.z);
   out.tfx = ft.x; out.tfy = ft.y; out.tfz = ft.z;
-  M.rolling.torque(out.roll, c.wrx, c.wry, c.wrz, f.force_n, c.ri, c.rj, c.inv_ii, c.inv_ij, c.dt);
+  M.rolling.torque(out.roll, h.roll, c.nx, c.ny, c.nz, c.wrx, c.wry, c.wrz, f.force_n, kt, c.r_star, c.ri, c.rj, c.inv_ii,
+                   c.inv_ij, c.dt);
 }
 
 }  // namespace rig::sim::detail

@@ -19,6 +19,9 @@ using json = nlohmann::ordered_json;
 std::string_view to_string(NormalModel m) {
   return m == NormalModel::eepa ? "eepa" : "hertz_mindlin";
 }
+std::string_view to_string(RollingModel m) {
+  return m == RollingModel::elastic_plastic ? "elastic_plastic" : "constant_torque";
+}
 std::string_view to_string(DampingMode m) {
   return m == DampingMode::total ? "total" : "viscous_only";
 }
@@ -37,6 +40,7 @@ struct Writer {
   template <class T> void operator()(const char* k, T& v) { j[k] = v; }
   void operator()(const char* k, NormalModel& v) { j[k] = std::string(to_string(v)); }
   void operator()(const char* k, DampingMode& v) { j[k] = std::string(to_string(v)); }
+  void operator()(const char* k, RollingModel& v) { j[k] = std::string(to_string(v)); }
 };
 
 struct Reader {
@@ -85,6 +89,14 @@ struct Reader {
     else if (s == "viscous_only") v = DampingMode::viscous_only;
     else throw std::invalid_argument("parameter '" + path + k + "': expected \"total\" or \"viscous_only\", got " + it->dump());
   }
+  void operator()(const char* k, RollingModel& v) {
+    auto it = j.find(k);
+    if (it == j.end()) return;
+    const std::string s = it->is_string() ? it->get<std::string>() : "";
+    if (s == "elastic_plastic") v = RollingModel::elastic_plastic;
+    else if (s == "constant_torque") v = RollingModel::constant_torque;
+    else throw std::invalid_argument("parameter '" + path + k + "': expected \"elastic_plastic\" or \"constant_torque\", got " + it->dump());
+  }
 };
 
 template <class V> void fields(Material& m, V&& v) {
@@ -104,6 +116,8 @@ template <class V> void fields(ContactParams& c, V&& v) {
   v("tensile_exponent", c.tensile_exponent);
   v("tangential_stiffness_multiplier", c.tangential_stiffness_multiplier);
   v("damping", c.damping);
+  v("rolling_model", c.rolling_model);
+  v("rolling_damping_ratio", c.rolling_damping_ratio);
 }
 template <class V> void fields(ContainerParams& c, V&& v) {
   v("diameter_mm", c.diameter_mm);

@@ -426,9 +426,10 @@ void Simulation::sort_spatially() {
   permute(tool_h_);
   for (auto& e : pairs_) {
     std::uint32_t a = rank[e.i], b = rank[e.j];
-    if (a > b) {  // the history is symmetric except the shear spring direction (i relative to j)
+    if (a > b) {  // the history is symmetric except the springs' directions (i relative to j)
       std::swap(a, b);
       e.h.shear.sx = -e.h.shear.sx; e.h.shear.sy = -e.h.shear.sy; e.h.shear.sz = -e.h.shear.sz;
+      e.h.roll.mx = -e.h.roll.mx; e.h.roll.my = -e.h.roll.my; e.h.roll.mz = -e.h.roll.mz;
     }
     e.i = a;
     e.j = b;

@@ -50,8 +50,12 @@ TEST(Params, OverlaysStartFromABaseSetAndSetWorks) {
   auto q = TwinParams::named("sandy-loam");
   q.set("particle_tool.pull_off_force_n", "-0.08");
   q.set("particle_tool.damping", "viscous_only");
+  q.set("particle_particle.rolling_model", "elastic_plastic");
   EXPECT_DOUBLE_EQ(q.particle_tool.pull_off_force_n, -0.08);
   EXPECT_EQ(q.particle_tool.damping, DampingMode::viscous_only);
+  EXPECT_EQ(q.particle_particle.rolling_model, RollingModel::elastic_plastic);
+  EXPECT_EQ(q.particle_tool.rolling_model, RollingModel::constant_torque);  // the paper's eq. 5 by default
+  EXPECT_EQ(TwinParams::from_toml(q.to_toml()).particle_particle.rolling_model, RollingModel::elastic_plastic);
 }
 
 void expect_error(const std::function<void()>& f, const std::string& needle) {
@@ -72,6 +76,8 @@ TEST(Params, ErrorsNameTheKeyOrLine) {
                "particle_tool.surfce_energy");
   expect_error([] { TwinParams::from_json(R"({"bed": {"particle_count": "many"}})"); }, "bed.particle_count");
   expect_error([] { TwinParams::from_json(R"({"nonsense": {}})"); }, "nonsense");
+  expect_error([] { TwinParams::from_json(R"({"particle_particle": {"rolling_model": "spring"}})"); },
+               "particle_particle.rolling_model");
   expect_error([] { TwinParams::from_toml("[soil]\nshear_modulus_pa = = 3\n"); }, "line 2");
   expect_error([] { TwinParams::from_json(R"({"numerics": {"rayleigh_fraction": 2}})"); }, "numerics.rayleigh_fraction");
   expect_error([] { TwinParams::from_json(R"({"particle_particle": {"model": "jkr"}})"); }, "particle_particle.model");

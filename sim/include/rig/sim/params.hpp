@@ -27,6 +27,20 @@ enum class DampingMode {
   viscous_only,
 };
 
+// How rolling resistance (paper §2.4, eq. 5) is integrated (rig/sim/contact/rolling_resistance.hpp).
+enum class RollingModel {
+  // Default: eq. 5 as a constant directional torque −μr |F_n| R ω̂ (EDEM's CDT, what the
+  // paper's calibration used), capped so that it cannot reverse the relative rotation in one
+  // step. Under a steady torque the cap lets a particle creep at ω = M dt / I, so the bed's
+  // resistance depends on the time step and on the loading rate (sim/README.md "Rate
+  // behaviour": a numerical artefact).
+  constant_torque,
+  // Elastic–plastic spring–dashpot (Ai et al. 2011, model C; LIGGGHTS `epsd2`): a torque
+  // spring on the relative rolling rotation, k_r = k_t R*², capped at eq. 5's μr |F_n| R.
+  // A particle at rest resists a steady torque below the cap: rate-independent.
+  elastic_plastic,
+};
+
 // Elastic properties of one material (Table 6: Poisson's ratios; the shear modulus is not
 // in the paper, see TwinParams::soil).
 struct Material {
@@ -50,6 +64,10 @@ struct ContactParams {
   double tensile_exponent = 5.0;           // X > 0, Table 5
   double tangential_stiffness_multiplier = 2.0 / 7.0;  // Table 5: 0.28571
   DampingMode damping = DampingMode::total;
+  RollingModel rolling_model = RollingModel::constant_torque;
+  // η_r of the rolling dashpot, a fraction of its critical damping 2√(I_r k_r), active
+  // only below the cap (Ai et al. 2011 recommend 0.3).
+  double rolling_damping_ratio = 0.3;
 };
 
 // The container (paper §2.6): flat rigid base at z = 0, inner cylinder wall about the z axis.
@@ -156,5 +174,6 @@ double rayleigh_time_step_s(double radius_m, double density_kg_m3, double shear_
 
 std::string_view to_string(NormalModel m);
 std::string_view to_string(DampingMode m);
+std::string_view to_string(RollingModel m);
 
 }  // namespace rig::sim

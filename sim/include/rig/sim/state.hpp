@@ -7,10 +7,12 @@
 
 namespace rig::sim {
 
-// Per-contact history: EEPA normal state and the tangential spring (shear displacement).
+// Per-contact history: EEPA normal state, the tangential spring (shear displacement) and
+// the rolling spring (torque).
 struct ContactHistory {
   EepaState normal;         // the normal law's history (EEPA; Hertz has none)
   ShearDisplacement shear;  // the tangential spring's
+  RollingSpring roll;       // the rolling spring's (RollingModel::elastic_plastic)
   bool active = false;  // in contact at the last evaluation (dropped at separation)
 };
 
