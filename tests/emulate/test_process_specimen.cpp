@@ -58,8 +58,13 @@ TEST(EmulatorSpecimen, ControlCommandSetsTheSpecimenAndStatusReportsIt) {
   const double zmax = st["cycle"]["max_depth_mm"].get<double>();
   ASSERT_GT(zmax, 0.0) << st.dump();
   EXPECT_DOUBLE_EQ(st["cycle"]["penetration_speed_mm_min"].get<double>(), 50.0);
+  // The first penetration of seed 1 (the default): its replicate factor, 5 % SD with a specimen.
+  const auto factors = rig::emulate::replicate_factors(1, 0, rig::emulate::kSpecimenReplicateSdPct);
+  EXPECT_EQ(st["cycle"]["replicate"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(st["cycle"]["replicate_compressive_factor"].get<double>(), factors.compressive);
+  EXPECT_DOUBLE_EQ(st["soil"]["replicate-sd-pct"].get<double>(), rig::emulate::kSpecimenReplicateSdPct);
   rig::emulate::SoilLawParams law;
-  law.compressive_n_at_ref = (76.691 + 65.119) / 2;
+  law.compressive_n_at_ref = (76.691 + 65.119) / 2 * factors.compressive;
   law.rate_exponent = rig::emulate::kPaperRateExponent;
   EXPECT_NEAR(st["cycle"]["law_compressive_peak_n"].get<double>(), rig::emulate::loading_force_n(law, zmax, 50.0),
               1e-9);

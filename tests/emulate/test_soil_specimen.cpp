@@ -8,7 +8,9 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "rig/common/reference.hpp"
 #include "rig/emulate/config.hpp"
 #include "rig/emulate/soil_law.hpp"
 #include "rig/emulate/soil_specimen.hpp"
@@ -43,22 +45,46 @@ std::pair<double, double> cycle_extremes(const re::SoilLawParams& p, double pene
 }
 }  // namespace
 
+// Table 10 as rig::common ships it (forces_500mm_min.csv): the twelve conditions.
+const std::vector<rig::common::ForceRow>& table10_rows() {
+  static const auto rows = rig::common::parse_force_table(rig::common::reference_csv("forces_500mm_min.csv"), "Table 10");
+  return rows;
+}
+
 TEST(SoilSpecimen, CompressivePeakAt500AndFullDepthIsTable10s) {
-  // Table 10 (forces_500mm_min.csv): texture, water %, compressive N, adhesive N.
-  struct Row {
-    const char* texture;
-    double water, compressive, adhesive;
-  };
-  for (const Row& r : {Row{"sandy loam", 20, 74.141, 1.765}, Row{"sandy loam", 10, 47.269, 0.196},
-                       Row{"sandy clay loam", 15, 76.691, 0.785}, Row{"loam", 25, 43.347, 2.158}}) {
-    const re::SoilLawParams p = law_for(r.texture, r.water);
-    EXPECT_LT(rel(re::loading_force_n(p, 30.0, 500.0), r.compressive), 1e-9) << r.texture << " " << r.water;
-    EXPECT_LT(rel(re::soil_force_n(p, 30.0, 30.0, 500.0), r.compressive), 1e-9) << r.texture << " " << r.water;
-    EXPECT_LT(rel(-re::adhesive_peak_force_n(p, 30.0), r.adhesive), 1e-9) << r.texture << " " << r.water;
-    // The whole Fig. 9 cycle: penetration at 500 mm/min, extraction at 5 mm/min.
+  // Every condition of Table 10, with the replicate scatter off: the law's peaks are the
+  // table's to 1e-9 (relative); the cycle is the whole Fig. 9 curve, penetration at
+  // 500 mm/min, extraction at 5 mm/min.
+  ASSERT_EQ(table10_rows().size(), 12u);
+  for (const auto& r : table10_rows()) {
+    re::SoilLawParams p = law_for(r.texture, r.water_content_pct);
+    p.replicate_sd_pct = 0.0;
+    const std::string what = r.texture + " " + std::to_string(r.water_content_pct);
+    EXPECT_LT(rel(re::loading_force_n(p, 30.0, 500.0), r.compressive_n), 1e-9) << what;
+    EXPECT_LT(rel(re::soil_force_n(p, 30.0, 30.0, 500.0), r.compressive_n), 1e-9) << what;
+    EXPECT_LT(rel(-re::adhesive_peak_force_n(p, 30.0), r.adhesive_n), 1e-9) << what;
     const auto [max_n, min_n] = cycle_extremes(p, 500.0);
-    EXPECT_LT(rel(max_n, r.compressive), 1e-9) << r.texture << " " << r.water;
-    EXPECT_LT(rel(-min_n, r.adhesive), 1e-9) << r.texture << " " << r.water;
+    EXPECT_LT(rel(max_n, r.compressive_n), 1e-9) << what;
+    EXPECT_LT(rel(-min_n, r.adhesive_n), 1e-9) << what;
+  }
+}
+
+TEST(SoilSpecimen, ReplicatePeaksScatterAroundTable10WithTheDocumentedSd) {
+  // A specimen's law has the 5 % replicate SD by default; each penetration's peaks are the
+  // table's times that penetration's factors, exactly.
+  const auto& row = table10_rows()[2];
+  const re::SoilLawParams p = law_for(row.texture, row.water_content_pct);
+  EXPECT_DOUBLE_EQ(p.replicate_sd_pct, re::kSpecimenReplicateSdPct);
+  re::SoilContact c(p, /*seed=*/7);
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    double max_n = -1e9, min_n = 1e9;
+    for (int i = 0; i <= 400; ++i) max_n = std::max(max_n, c.update(p.surface_mm - 0.1 * std::min(i, 300), 500.0));
+    for (int i = 300; i >= -10; --i) min_n = std::min(min_n, c.update(p.surface_mm - 0.1 * i, 5.0));
+    const auto f = re::replicate_factors(7, k, re::kSpecimenReplicateSdPct);
+    EXPECT_EQ(c.penetrations(), k + 1);
+    EXPECT_LT(rel(max_n, row.compressive_n * f.compressive), 1e-9) << k;
+    EXPECT_LT(rel(-min_n, row.adhesive_n * f.adhesive), 1e-9) << k;
+    EXPECT_NE(f.compressive, 1.0);
   }
 }
 
@@ -78,7 +104,10 @@ TEST(SoilSpecimen, TextureIsCaseAndSpaceInsensitive) {
 }
 
 TEST(SoilSpecimen, RateTermIsAThirdAt50AndAdhesionIgnoresTheSpeed) {
-  const re::SoilLawParams p = law_for("sandy loam", 20);
+  re::SoilLawParams p = law_for("sandy loam", 20);
+  p.replicate_sd_pct = 0.0;
+  // The power law at any speed: (v / 500)^log10 3, e.g. 250 mm/min.
+  EXPECT_LT(rel(re::loading_force_n(p, 30.0, 250.0), 74.141 * std::pow(0.5, re::kPaperRateExponent)), 1e-12);
   EXPECT_DOUBLE_EQ(p.rate_exponent, re::kPaperRateExponent);
   EXPECT_LT(rel(re::rate_factor(p, 50.0), 1.0 / 3.0), 1e-9);
   EXPECT_EQ(re::rate_factor(p, 500.0), 1.0);
@@ -97,6 +126,7 @@ TEST(SoilSpecimen, RateTermIsAThirdAt50AndAdhesionIgnoresTheSpeed) {
 
 TEST(SoilSpecimen, UnloadingKeepsThePenetrationSpeedNotTheExtractionSpeed) {
   re::SoilLawParams p = law_for("loam", 15);
+  p.replicate_sd_pct = 0.0;
   p.surface_mm = 0.0;
   re::SoilContact c(p);
   EXPECT_LT(rel(c.update(-30.0, 500.0), 74.337), 1e-9);

@@ -16,7 +16,7 @@ namespace rig::emulate {
 Emulator::Emulator(EmulatorConfig cfg)
     : cfg_(std::move(cfg)),
       faults_(cfg_.faults),
-      world_(cfg_.stand, cfg_.soil),
+      world_(cfg_.stand, cfg_.soil, cfg_.seed),
       indicator_(cfg_, world_, faults_),
       stand_(cfg_, world_, faults_) {
   if (cfg_.control_path.empty()) cfg_.control_path = "/tmp/rig-emulate-" + std::to_string(::getpid()) + ".sock";
@@ -57,10 +57,10 @@ void Emulator::print_ports() {
               cfg_.mode == OutputMode::stream ? 1.0 / indicator_.stream_period_s() : 0.0);
   const SoilLawParams& soil = world_.contact().params();
   std::printf("stand %s speed=%.1f lower-limit-mm=%.2f upper-limit-mm=%.2f surface-mm=%.2f %s compressive-n=%.3f "
-              "adhesive-n=%.3f rate-exponent=%.4f\n",
+              "adhesive-n=%.3f rate-exponent=%.4f replicate-sd-pct=%.1f\n",
               describe(stand_.port(), cfg_.stand_absent_s).c_str(), cfg_.stand.programmed_speed_mm_min,
               cfg_.stand.lower_limit_mm, cfg_.stand.upper_limit_mm, soil.surface_mm, specimen_label().c_str(),
-              soil.compressive_n_at_ref, soil.adhesive_n, soil.rate_exponent);
+              soil.compressive_n_at_ref, soil.adhesive_n, soil.rate_exponent, soil.replicate_sd_pct);
   std::printf("READY indicator=%s stand=%s control=%s\n", indicator_.port().client_path().c_str(),
               stand_.port().client_path().c_str(), cfg_.control_path.c_str());
   std::fflush(stdout);
@@ -193,6 +193,7 @@ std::string Emulator::on_control(const std::string& line) {
         return std::string("error ") + e.what();
       }
       if (r.key == "rate-exponent") cfg_.rate_exponent_given = true;
+      if (r.key == "replicate-sd-pct") cfg_.replicate_sd_given = true;
       break;
     }
     case ControlVerb::specimen: {
@@ -234,6 +235,7 @@ std::optional<std::string> Emulator::set_specimen(const std::string& texture, do
   p.compressive_n_at_ref = spec.compressive_n;
   p.adhesive_n = spec.adhesive_n;
   if (!cfg_.rate_exponent_given) p.rate_exponent = kPaperRateExponent;
+  if (!cfg_.replicate_sd_given) p.replicate_sd_pct = kSpecimenReplicateSdPct;
   world_.contact().set_params(p);
   cfg_.specimen = spec;
   return std::nullopt;
@@ -255,6 +257,7 @@ nlohmann::json Emulator::soil_json() {
           {"ref-depth-mm", soil.ref_depth_mm}, {"exponent", soil.exponent},
           {"rate-exponent", soil.rate_exponent}, {"unload-mm", soil.unload_mm},
           {"adhesive-n", soil.adhesive_n}, {"adhesion-rise-mm", soil.adhesion_rise_mm},
+          {"replicate-sd-pct", soil.replicate_sd_pct},
           {"compressive_n_at_ref_depth_and_current_speed", loading_force_n(soil, soil.ref_depth_mm, v)}};
 }
 
@@ -263,6 +266,7 @@ std::string Emulator::status_json() {
   const double force_n = world_.force_at(t);
   Crosshead& ch = world_.crosshead();
   const SoilLawParams& soil = world_.contact().params();
+  const SoilLawParams cycle = world_.contact().cycle_params();  // with this replicate's factors
   const IndicatorModel& m = indicator_.model();
   auto port_json = [](PtyPort& p) {
     return nlohmann::json{{"plugged", p.plugged()}, {"pty", p.plugged() ? p.slave_path() : ""},
@@ -289,8 +293,11 @@ std::string Emulator::status_json() {
       {"garbage_bytes", indicator_.fault_counters().garbage_bytes},
       {"cycle", {{"max_depth_mm", zmax},
                  {"penetration_speed_mm_min", world_.cycle_penetration_speed_mm_min()},
-                 {"law_compressive_peak_n", loading_force_n(soil, zmax, world_.cycle_penetration_speed_mm_min())},
-                 {"law_adhesive_peak_n", adhesive_peak_force_n(soil, zmax)}}},
+                 {"law_compressive_peak_n", loading_force_n(cycle, zmax, world_.cycle_penetration_speed_mm_min())},
+                 {"law_adhesive_peak_n", adhesive_peak_force_n(cycle, zmax)},
+                 {"replicate", world_.contact().penetrations() ? world_.contact().penetrations() - 1 : 0},
+                 {"replicate_compressive_factor", world_.contact().replicate().compressive},
+                 {"replicate_adhesive_factor", world_.contact().replicate().adhesive}}},
       {"indicator", port_json(indicator_.port())},
       {"stand", port_json(stand_.port())},
       {"faults", {{"garbage", faults_.garbage_rate}, {"truncate", faults_.truncate_rate},

@@ -109,6 +109,11 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
       }, "peak adhesive (tensile) force, N, speed-independent (default 1.5, or the specimen's Table 10 value; "
          "given, it overrides the specimen's)");
   app.add_option("--adhesion-rise-mm", c.soil.adhesion_rise_mm, "travel over which the tension builds, mm (default 1.0)");
+  app.add_option_function<double>("--replicate-sd-pct", [&c](double v) {
+        c.soil.replicate_sd_pct = v;
+        c.replicate_sd_given = true;
+      }, "SD of each penetration's peaks, % (replicate scatter, drawn from --seed; default 5 with a specimen, "
+         "0 without)");
   // Faults at start-up (also at run time through the control socket).
   app.add_option("--garbage", c.faults.garbage_rate, "probability per frame of random bytes before it");
   app.add_option("--truncate", c.faults.truncate_rate, "probability per frame of cutting it short");

@@ -2,6 +2,7 @@
 // The physical model both instruments share: the stand's crosshead carries the cone,
 // the soil law turns the cone's path into the load-cell force the indicator measures.
 #include <algorithm>
+#include <cstdint>
 
 #include "rig/emulate/crosshead.hpp"
 #include "rig/emulate/soil_law.hpp"
@@ -10,7 +11,8 @@ namespace rig::emulate {
 
 class World {
  public:
-  World(const CrossheadSettings& stand, const SoilLawParams& soil) : crosshead_(stand), contact_(soil) {}
+  World(const CrossheadSettings& stand, const SoilLawParams& soil, std::uint64_t seed)
+      : crosshead_(stand), contact_(soil, seed) {}
 
   // Brings the crosshead to t_s, updates the soil history, returns the true force (N,
   // compression positive). Call it before every change of motion (direction or speed), so

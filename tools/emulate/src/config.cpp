@@ -48,6 +48,7 @@ void EmulatorConfig::resolve_specimen() {
   if (!compressive_n_given) soil.compressive_n_at_ref = specimen->compressive_n;
   if (!adhesive_n_given) soil.adhesive_n = specimen->adhesive_n;
   if (!rate_exponent_given) soil.rate_exponent = kPaperRateExponent;
+  if (!replicate_sd_given) soil.replicate_sd_pct = kSpecimenReplicateSdPct;
 }
 
 namespace {
@@ -146,6 +147,10 @@ Table soil_table(EmulatorConfig& c) {
          c.rate_exponent_given = true;
        }},
       {"unload-mm", [&p](auto& n, auto& w) { p.unload_mm = as_double(n, w); }},
+      {"replicate-sd-pct", [&c](auto& n, auto& w) {
+         c.soil.replicate_sd_pct = as_double(n, w);
+         c.replicate_sd_given = true;
+       }},
       {"adhesive-n", [&c](auto& n, auto& w) {
          c.soil.adhesive_n = as_double(n, w);
          c.adhesive_n_given = true;

@@ -25,6 +25,8 @@ void SoilLawParams::validate() const {
   require(std::isfinite(adhesive_n) && adhesive_n >= 0.0, "adhesive-n", "must be >= 0 N");
   require(std::isfinite(adhesion_rise_mm) && adhesion_rise_mm > 0.0, "adhesion-rise-mm",
           "must be > 0 mm");
+  require(std::isfinite(replicate_sd_pct) && replicate_sd_pct >= 0.0 && replicate_sd_pct <= 30.0, "replicate-sd-pct",
+          "must be 0-30 %");
 }
 
 double rate_factor(const SoilLawParams& p, double penetration_speed_mm_min) {
@@ -70,7 +72,16 @@ double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm
   return -p.adhesive_n * std::min({1.0, rise, decay});
 }
 
-SoilContact::SoilContact(const SoilLawParams& params) : params_(params) { params_.validate(); }
+SoilContact::SoilContact(const SoilLawParams& params, std::uint64_t seed) : params_(params), seed_(seed) {
+  params_.validate();
+}
+
+SoilLawParams SoilContact::cycle_params() const {
+  SoilLawParams p = params_;
+  p.compressive_n_at_ref *= factors_.compressive;
+  p.adhesive_n *= factors_.adhesive;
+  return p;
+}
 
 void SoilContact::set_params(const SoilLawParams& params) {
   params.validate();
@@ -83,11 +94,13 @@ double SoilContact::update(double travel_mm, double speed_mm_min) {
     max_depth_mm_ = 0.0;  // tip out of the soil: the next penetration is a fresh one
     return 0.0;
   }
+  if (max_depth_mm_ == 0.0) factors_ = replicate_factors(seed_, penetrations_++, params_.replicate_sd_pct);
   if (z > max_depth_mm_) {
     max_depth_mm_ = z;
     penetration_speed_mm_min_ = speed_mm_min;  // only a downward segment gets deeper
   }
-  return soil_force_n(params_, max_depth_mm_, z, penetration_speed_mm_min_);
+  if (params_.replicate_sd_pct == 0.0) return soil_force_n(params_, max_depth_mm_, z, penetration_speed_mm_min_);
+  return soil_force_n(cycle_params(), max_depth_mm_, z, penetration_speed_mm_min_);
 }
 
 }  // namespace rig::emulate

@@ -14,7 +14,8 @@
 //                 framing noise-steps lamp-extra overload-kgf absent-until
 //   [stand]       speed lower-limit-mm upper-limit-mm absent-until
 //   [soil]        surface-mm compressive-n ref-depth-mm exponent rate-exponent unload-mm
-//                 adhesive-n adhesion-rise-mm, and the specimen: texture water-pct
+//                 adhesive-n adhesion-rise-mm replicate-sd-pct, and the specimen:
+//                 texture water-pct
 //   [faults]      garbage truncate drop burst overload silence stand-mute
 #include <cstdint>
 #include <optional>
@@ -62,6 +63,7 @@ struct EmulatorConfig {
   bool compressive_n_given = false;
   bool adhesive_n_given = false;
   bool rate_exponent_given = false;
+  bool replicate_sd_given = false;  // replicate-sd-pct (5 % with a specimen, 0 without)
   FaultSettings faults;
 
   std::string indicator_link;  // symlink to the indicator's pty slave ("" = none)
@@ -73,8 +75,8 @@ struct EmulatorConfig {
   std::uint64_t seed = 1;      // noise and fault RNG
 
   // After all sources: looks the specimen up in Table 10 and sets the soil law's
-  // compressive-n and adhesive-n from it, and its rate-exponent to kPaperRateExponent,
-  // except where given explicitly. Without a specimen the law is left as configured
+  // compressive-n and adhesive-n from it, its rate-exponent to kPaperRateExponent and its
+  // replicate-sd-pct to kSpecimenReplicateSdPct, except where given explicitly. Without a specimen the law is left as configured
   // (rate-exponent 0 unless given). Throws std::invalid_argument naming the input.
   void resolve_specimen();
 

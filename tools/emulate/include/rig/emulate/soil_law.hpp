@@ -42,6 +42,10 @@
 // the defaults), the adhesive peak is exactly -adhesive_n, reached at depth z_peak. For
 // shallower cycles the adhesive peak is smaller: adhesive_n * (z_max - ue) / (2 * rise).
 
+#include <cstdint>
+
+#include "rig/emulate/soil_replicate.hpp"
+
 namespace rig::emulate {
 
 struct SoilLawParams {
@@ -69,6 +73,10 @@ struct SoilLawParams {
   double adhesive_n = 1.5;
   // Upward travel (after the elastic unloading) over which the tension builds to its peak.
   double adhesion_rise_mm = 1.0;
+  // Replicate scatter (soil_replicate.hpp): SD, % of the peak, of each penetration's
+  // factors on compressive_n_at_ref and adhesive_n. 0 (the default without a specimen):
+  // every penetration gives the same peaks, as the law always did.
+  double replicate_sd_pct = 0.0;
 
   // Throws std::invalid_argument naming the offending parameter (its CLI/TOML key).
   void validate() const;
@@ -102,9 +110,13 @@ double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm);
 // the direction or the speed, each limit stop) and at every sample; between those points
 // travel is monotone at one speed, so the maximum over a segment is at one of its ends and
 // the state is exact.
+//
+// Each penetration (the tip coming from above the surface) is one replicate: it draws its
+// factors replicate_factors(seed, index, replicate_sd_pct), index 0, 1, 2, ... counting
+// the penetrations since construction, and the law of that penetration is cycle_params().
 class SoilContact {
  public:
-  explicit SoilContact(const SoilLawParams& params);
+  explicit SoilContact(const SoilLawParams& params, std::uint64_t seed = 1);
   // Updates the history with the crosshead at travel_mm, having moved there at
   // speed_mm_min (the segment since the previous update), and returns the force there.
   double update(double travel_mm, double speed_mm_min);
@@ -112,11 +124,20 @@ class SoilContact {
   // Speed at which max_depth_mm was reached (500 mm/min before any penetration).
   double penetration_speed_mm_min() const { return penetration_speed_mm_min_; }
   const SoilLawParams& params() const { return params_; }
-  // New parameters (control command `set`); the history is kept.
+  // The law of the current (or, out of the soil, the last) penetration: params() with its
+  // replicate factors applied to compressive_n_at_ref and adhesive_n.
+  SoilLawParams cycle_params() const;
+  // Penetrations begun so far (the current one is penetrations() - 1) and its factors.
+  std::uint64_t penetrations() const { return penetrations_; }
+  const ReplicateFactors& replicate() const { return factors_; }
+  // New parameters (control command `set`); the history and the factors are kept.
   void set_params(const SoilLawParams& params);
 
  private:
   SoilLawParams params_;
+  std::uint64_t seed_;
+  std::uint64_t penetrations_ = 0;
+  ReplicateFactors factors_;
   double max_depth_mm_ = 0.0;
   double penetration_speed_mm_min_ = SoilLawParams::kRateRefSpeed_mm_min;
 };
