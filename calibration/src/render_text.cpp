@@ -1,5 +1,7 @@
 // The text the commands print, from the structs their use cases return.
+#include <algorithm>
 #include <cstdio>
+#include <tuple>
 #include <string>
 
 #include "rig/calibration/render.hpp"
@@ -12,6 +14,27 @@ void print_fit(std::ostream& out, const std::string& what, const std::vector<std
   for (const auto& [tex, m] : v) {
     std::snprintf(buf, sizeof buf, "  %-11s %-16s n=%2zu  R^2 = %7.4f  RMSE = %8.4f N  MAE = %8.4f N  MAPE = %6.2f %%\n",
                   what.c_str(), tex.empty() ? "overall" : tex.c_str(), m.n, m.r2, m.rmse, m.mae, m.mape_pct);
+    out << buf;
+  }
+}
+
+// Per phase: the measured curve against the seeds' mean, and the envelope's depth span.
+void print_envelope_rmse(const TwinEnvelope& env, std::ostream& out) {
+  char buf[320];
+  out << "  curve RMSE against the seed-mean twin curve (" << kEnvelopeStep_mm
+      << " mm depth grid; envelope = min..max over the seeds):\n";
+  for (const auto& [name, e, r] : {std::tuple{"penetration", &env.penetration, &env.penetration_rmse},
+                                   std::tuple{"extraction", &env.extraction, &env.extraction_rmse}}) {
+    if (e->depth_mm.empty() || r->points == 0) {
+      std::snprintf(buf, sizeof buf, "    %-11s  -  (no depth common to the measured curve and %zu seeds)\n", name,
+                    e->curves);
+    } else {
+      double widest = 0;
+      for (std::size_t i = 0; i < e->depth_mm.size(); ++i) widest = std::max(widest, e->max_n[i] - e->min_n[i]);
+      std::snprintf(buf, sizeof buf,
+                    "    %-11s %8.3f N over %zu measured points, %.1f-%.1f mm; envelope of %zu seeds at most %.3f N wide\n",
+                    name, r->rmse_n, r->points, e->depth_mm.front(), e->depth_mm.back(), e->curves, widest);
+    }
     out << buf;
   }
 }
@@ -160,6 +183,7 @@ void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall
                 rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.front()),
                 rep.run_ids.empty() ? 0LL : static_cast<long long>(rep.run_ids.back()), wall_s);
   out << buf;
+  print_envelope_rmse(rep.envelope, out);
 }
 
 }  // namespace rig::calibration

@@ -44,11 +44,14 @@ void write_overlay_files(ReplayReport& rep, const std::string& out_dir, const st
   std::filesystem::create_directories(dir);
   std::vector<std::string> labels;
   for (auto s : seeds) labels.push_back("DEM seed " + std::to_string(s));
-  const auto plot = report::force_displacement_overlay(title, &measured, curves, labels);
+  const auto plot =
+      report::replay_overlay(title, measured, curves, labels, {&rep.envelope.penetration, &rep.envelope.extraction});
   rep.svg_path = (dir / ("trial-" + id + "-overlay.svg")).string();
   std::ofstream(rep.svg_path) << report::render_svg(plot, 960, 600);
   rep.csv_path = (dir / ("trial-" + id + "-curves.csv")).string();
-  write_replay_curves_csv(measured, curves, seeds, rep.csv_path);
+  write_replay_curves_csv(measured, curves, seeds, rep.envelope, rep.csv_path);
+  rep.comparison_csv_path = (dir / ("trial-" + id + "-comparison.csv")).string();
+  write_replay_comparison_csv(rep, rep.comparison_csv_path);
 }
 
 // The trial a replay is of, with its specimen and method; throws when the trial cannot be
@@ -156,6 +159,7 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
                        params.to_json(), cal_rec ? std::optional<db::Id>(cal_rec->id) : std::nullopt, trial_id,
                        std::max<std::size_t>(twin.stored_curve_points, 2000)};
   const auto curves = record_runs(store, ctx, runs, measured, rep);
+  rep.envelope = twin_envelope(measured, curves);
 
   print_replay_summary(rep, runs.size(), wall, out);
 
@@ -163,7 +167,8 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
                             std::to_string(static_cast<int>(std::round(spec.specimen.water_content_pct))) +
                             " % water, " + meth.method.name;
   write_overlay_files(rep, o.out_dir, title, measured, curves, seeds);
-  out << "  overlay: " << rep.svg_path << "\n  curves:  " << rep.csv_path << "\n";
+  out << "  overlay:    " << rep.svg_path << "\n  curves:     " << rep.csv_path
+      << "\n  comparison: " << rep.comparison_csv_path << "\n";
   return rep;
 }
 

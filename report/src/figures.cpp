@@ -57,6 +57,36 @@ Plot force_displacement_overlay(const std::string& title, const common::Curve* m
   return p;
 }
 
+Plot replay_overlay(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
+                    const std::vector<std::string>& sim_labels, const std::vector<const DepthEnvelope*>& envelopes) {
+  Plot p = force_displacement_overlay(title, &measured, simulated, sim_labels);
+  bool first = true;
+  for (const auto* e : envelopes) {
+    if (!e || e->depth_mm.empty()) continue;
+    Band band;
+    band.x = e->depth_mm;
+    band.lo = e->min_n;
+    band.hi = e->max_n;
+    band.color = palette(1);
+    band.opacity = 0.3;
+    Series mean;
+    mean.x = e->depth_mm;
+    mean.y = e->mean_n;
+    mean.color = "#555555";
+    mean.line_width_px = 1.6;
+    mean.dash = "6 3";
+    if (first) {
+      band.label = "DEM min–max, " + std::to_string(e->curves) + " seeds";
+      mean.label = "DEM seed mean";
+      first = false;
+    }
+    p.bands.push_back(std::move(band));
+    p.series.insert(p.series.end() - 1, std::move(mean));  // under the measured curve, drawn last
+  }
+  if (!first) p.notes.push_back("band: the seeds' smallest to largest force on a depth grid, each seed interpolated linearly");
+  return p;
+}
+
 Figure peak_vs_water_figure(const std::string& title, const std::string& quantity,
                             const std::vector<TexturePeaks>& textures) {
   Figure f;

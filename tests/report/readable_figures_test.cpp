@@ -248,6 +248,36 @@ TEST(SeriesBand, MeanAndSdOnTheCommonGridAsByHand) {
   EXPECT_TRUE(mean_sd_on_grid({a, b}, Phase::extraction, 1).depth_mm.empty());
 }
 
+TEST(SeriesBand, EnvelopeIsTheSmallestAndLargestCurveOnTheCommonGrid) {
+  // The same three curves as above: A = depth, B = the tent, C = 4 over 1..8.
+  Curve a{{0, 0, 0, Phase::penetration}, {0, 10, 10, Phase::penetration}};
+  Curve b{{0, 0, 0, Phase::penetration}, {0, 5, 10, Phase::penetration}, {0, 10, 0, Phase::penetration}};
+  Curve c{{0, 1, 4, Phase::penetration}, {0, 8, 4, Phase::penetration}, {0, 20, 99, Phase::extraction}};
+  const auto e = envelope_on_grid({a, b, c}, Phase::penetration, 2.5);
+  EXPECT_EQ(e.curves, 3u);
+  ASSERT_EQ(e.depth_mm, (std::vector<double>{2.5, 5.0, 7.5}));
+  // 2.5 mm: 2.5, 5, 4; 5 mm: 5, 10, 4; 7.5 mm: 7.5, 5, 4.
+  EXPECT_EQ(e.min_n, (std::vector<double>{2.5, 4, 4}));
+  EXPECT_EQ(e.max_n, (std::vector<double>{5, 10, 7.5}));
+  EXPECT_NEAR(e.mean_n[1], 19.0 / 3, 1e-12);
+  EXPECT_EQ(envelope_on_grid({c}, Phase::extraction, 1).curves, 0u);  // one extraction sample: left out
+}
+
+TEST(SeriesBand, ReplayOverlayDrawsTheSeedEnvelopeAsOneLabelledBandPerBranch) {
+  Curve measured = known_trial(), s1 = known_trial(), s2 = known_trial();
+  for (auto& s : s2) s.force_n *= 1.2;
+  const auto pen = envelope_on_grid({s1, s2}, Phase::penetration, 0.5);
+  const auto ext = envelope_on_grid({s1, s2}, Phase::extraction, 0.5);
+  const std::string svg =
+      render_svg(replay_overlay("Replay", measured, {s1, s2}, {"DEM seed 1", "DEM seed 2"}, {&pen, &ext}), 960, 600);
+  EXPECT_EQ(elements(svg, "path class=\"band\"").size(), 2u);
+  EXPECT_LT(svg.find("class=\"band\""), svg.find("class=\"series\""));  // under the curves
+  EXPECT_NE(svg.find(">DEM min–max, 2 seeds<"), std::string::npos);
+  EXPECT_NE(svg.find(">DEM seed mean<"), std::string::npos);
+  EXPECT_NE(svg.find(">measured<"), std::string::npos);
+  expect_legends_clear_of_data(svg);
+}
+
 TEST(SeriesBand, SeriesFigureDrawsTheBandUnderTheReplicatesWithTheLegendOutside) {
   Curve c1 = known_trial(), c2 = known_trial();
   for (auto& s : c2) s.force_n *= 1.1;

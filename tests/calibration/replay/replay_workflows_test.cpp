@@ -181,3 +181,49 @@ TEST(CompareCurves, InterpolatesPhaseByPhase) {
   // 11 penetration points off by 1 N, 11 extraction points exact: RMSE = sqrt(11/22).
   EXPECT_NEAR(r.rmse_n, std::sqrt(0.5), 1e-12);
 }
+
+TEST(TwinEnvelope, RmsePerPhaseIsAgainstTheSeedMean) {
+  using rig::common::Phase;
+  rig::common::Curve low, high, meas;
+  // Seeds: penetration 2 d and 2 d + 2 (mean 2 d + 1) at d = 0..10; extraction -0.5 and -1.5
+  // (mean -1) at d = 10..0.
+  for (int d = 0; d <= 10; ++d) {
+    low.push_back({0, double(d), 2.0 * d, Phase::penetration});
+    high.push_back({0, double(d), 2.0 * d + 2, Phase::penetration});
+  }
+  for (int d = 10; d >= 0; --d) {
+    low.push_back({0, double(d), -0.5, Phase::extraction});
+    high.push_back({0, double(d), -1.5, Phase::extraction});
+  }
+  // Measured: the mean +- 0.5 N alternately at every half millimetre (RMSE 0.5), a hold
+  // sample far off (not in either branch), extraction 0.3 N below the mean (RMSE 0.3) and
+  // one extraction sample past the seeds' depths (not counted: no extrapolation).
+  for (int k = 0; k <= 20; ++k) meas.push_back({0, 0.5 * k, 2.0 * 0.5 * k + 1 + (k % 2 ? 0.5 : -0.5), Phase::penetration});
+  meas.push_back({0, 10, -50, Phase::hold});
+  meas.push_back({0, 12, -1.3, Phase::extraction});
+  for (int k = 20; k >= 0; --k) meas.push_back({0, 0.5 * k, -1.3, Phase::extraction});
+  const auto e = twin_envelope(meas, {low, high}, 0.1);
+  ASSERT_EQ(e.penetration.depth_mm.size(), 101u);
+  EXPECT_EQ(e.penetration.curves, 2u);
+  EXPECT_NEAR(e.penetration.min_n[50], 10.0, 1e-12);  // 5 mm: 10 and 12 N
+  EXPECT_NEAR(e.penetration.max_n[50], 12.0, 1e-12);
+  EXPECT_NEAR(e.extraction.min_n[7], -1.5, 1e-12);
+  EXPECT_NEAR(e.extraction.max_n[7], -0.5, 1e-12);
+  EXPECT_EQ(e.penetration_rmse.points, 21u);
+  EXPECT_NEAR(e.penetration_rmse.rmse_n, 0.5, 1e-9);
+  EXPECT_EQ(e.extraction_rmse.points, 21u);
+  EXPECT_NEAR(e.extraction_rmse.rmse_n, 0.3, 1e-9);
+}
+
+TEST(TwinEnvelope, RmseInterpolatesTheCurveBetweenGridDepthsAndNeedsTwoPoints) {
+  using rig::common::Phase;
+  // Curve F = 10 d on depths 0, 1, 2; measured at 0.25 and 1.5 mm with F = 0: errors 2.5, 15.
+  const std::vector<double> depth{0, 1, 2}, force{0, 10, 20};
+  const rig::common::Curve meas{{0, 0.25, 0, Phase::penetration}, {0, 1.5, 0, Phase::penetration},
+                                {0, 1.0, 0, Phase::extraction}};
+  const auto r = rmse_against(meas, Phase::penetration, depth, force);
+  EXPECT_EQ(r.points, 2u);
+  EXPECT_NEAR(r.rmse_n, std::sqrt((2.5 * 2.5 + 15.0 * 15.0) / 2), 1e-12);
+  EXPECT_EQ(rmse_against(meas, Phase::penetration, {1.0}, {10.0}).points, 0u);
+  EXPECT_EQ(rmse_against(meas, Phase::extraction, depth, force).rmse_n, 10.0);
+}

@@ -25,15 +25,23 @@ void print_cohesion_evaluation(std::size_t index, const CohesionFit& f, const Co
                                double total_wall_s, std::ostream& out);
 // calibrate: the per-condition table and the fit figures.
 void print_calibration_summary(const Calibration& c, double settle_wall_s, std::ostream& out);
-// replay: measured against simulated peaks and the curve RMSE.
+// replay: measured against simulated peaks, the curve RMSE per seed and, per phase, against
+// the seed mean.
 void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out);
 
 // ---- CSV ----
 // validate --csv: one row per series (to a file, or to a stream for `--csv -`).
 void write_validation_csv(const ValidationReport& rep, const std::string& path);
 void write_validation_csv(const ValidationReport& rep, std::ostream& os);
-// replay: the measured curve and each seed's simulated curve, long format.
+// replay: the measured curve, each seed's simulated curve and the seeds' envelope, long
+// format: source measured | dem (seed set) | dem-min | dem-max | dem-mean (the envelope on
+// its depth grid, t_s and seed empty).
 void write_replay_curves_csv(const common::Curve& measured, const std::vector<common::Curve>& curves,
-                             const std::vector<std::uint64_t>& seeds, const std::string& path);
+                             const std::vector<std::uint64_t>& seeds, const TwinEnvelope& envelope,
+                             const std::string& path);
+// replay: one row per phase (penetration, extraction): the curve RMSE between the measured
+// curve and the seed-mean twin curve, the points it is over, and the per-seed peaks' summary.
+void write_replay_comparison_csv(const ReplayReport& rep, const std::string& path);
+void write_replay_comparison_csv(const ReplayReport& rep, std::ostream& os);
 
 }  // namespace rig::calibration

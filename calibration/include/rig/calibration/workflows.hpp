@@ -21,6 +21,7 @@
 #include "rig/calibration/calibration_search.hpp"
 #include "rig/calibration/cohesion_search.hpp"
 #include "rig/calibration/twin_setup.hpp"
+#include "rig/calibration/twin_envelope.hpp"
 
 namespace rig::calibration {
 
@@ -130,7 +131,8 @@ struct ReplayReport {
   std::vector<CurveComparison> curve_rmse;  // per seed
   common::Summary curve_rmse_n;
   ToolParameters tool;
-  std::string svg_path, csv_path;
+  TwinEnvelope envelope;  // the seeds' min/max band and mean; RMSE against the mean per phase
+  std::string svg_path, csv_path, comparison_csv_path;
 };
 // Compares force against displacement phase by phase: the simulated force interpolated at
 // each measured displacement of the same phase (penetration with hold, extraction).

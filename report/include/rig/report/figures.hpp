@@ -1,6 +1,7 @@
 #pragma once
 // The figures SoilRig writes, built on svg_plot.hpp:
-//  - force-displacement overlay: a measured curve and every seed's simulated curve;
+//  - force-displacement overlay: a measured curve and every seed's simulated curve, and
+//    for a replay the seeds' min/max envelope as a band with their mean;
 //  - peak force against water content per texture, measured vs simulated (paper Figs. 7
 //    and 10), one panel per texture;
 //  - one measured trial: the whole force-depth curve with its compressive and adhesive
@@ -13,6 +14,7 @@
 
 #include "rig/common/analysis.hpp"
 #include "rig/common/curve.hpp"
+#include "rig/report/series_band.hpp"
 #include "rig/report/svg_plot.hpp"
 
 namespace rig::report {
@@ -23,6 +25,11 @@ namespace rig::report {
 Plot force_displacement_overlay(const std::string& title, const common::Curve* measured,
                                 const std::vector<common::Curve>& simulated,
                                 const std::vector<std::string>& sim_labels = {});
+
+// The overlay above plus, under the curves, each branch's envelope across the seeds as a
+// band (labelled once: "DEM min–max, n seeds") and its seed mean as a dashed line.
+Plot replay_overlay(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
+                    const std::vector<std::string>& sim_labels, const std::vector<const DepthEnvelope*>& envelopes);
 
 // One point of a peak-vs-water plot: mean and SD (SD 0 or absent: no error bar).
 struct PeakPoint {

@@ -1,6 +1,7 @@
 #pragma once
-// The mean ± SD of replicate force-displacement curves: each replicate's branch
-// (penetration or extraction) resampled on one depth grid, then summarized per grid depth.
+// The mean ± SD, and the min/max envelope, of replicate force-displacement curves (lab
+// replicates, or the twin's seeds): each curve's branch (penetration or extraction)
+// resampled on one depth grid, then summarized per grid depth.
 #include <vector>
 
 #include "rig/common/curve.hpp"
@@ -20,5 +21,14 @@ struct DepthBand {
 // A curve with fewer than two samples of the phase is left out. Empty when no depth is
 // common to them.
 DepthBand mean_sd_on_grid(const std::vector<common::Curve>& curves, common::Phase phase, double step_mm);
+
+struct DepthEnvelope {
+  std::vector<double> depth_mm, min_n, max_n, mean_n;  // per grid depth, across the curves
+  std::size_t curves = 0;
+};
+
+// The same grid and interpolation as mean_sd_on_grid; per grid depth the smallest, the
+// largest and the mean force of the curves (the band every curve stays inside).
+DepthEnvelope envelope_on_grid(const std::vector<common::Curve>& curves, common::Phase phase, double step_mm);
 
 }  // namespace rig::report
