@@ -44,10 +44,10 @@ void write_overlay_files(ReplayReport& rep, const std::string& out_dir, const st
   std::filesystem::create_directories(dir);
   std::vector<std::string> labels;
   for (auto s : seeds) labels.push_back("DEM seed " + std::to_string(s));
-  const auto plot =
-      report::replay_overlay(title, measured, curves, labels, {&rep.envelope.penetration, &rep.envelope.extraction});
+  const auto figure =
+      report::replay_figure(title, measured, curves, labels, rep.envelope.penetration, rep.envelope.extraction);
   rep.svg_path = (dir / ("trial-" + id + "-overlay.svg")).string();
-  std::ofstream(rep.svg_path) << report::render_svg(plot, 960, 600);
+  std::ofstream(rep.svg_path) << report::render_svg(figure);
   rep.csv_path = (dir / ("trial-" + id + "-curves.csv")).string();
   write_replay_curves_csv(measured, curves, seeds, rep.envelope, rep.csv_path);
   rep.comparison_csv_path = (dir / ("trial-" + id + "-comparison.csv")).string();

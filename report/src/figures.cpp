@@ -229,6 +229,44 @@ std::pair<Band, Series> mean_band(const std::vector<common::Curve>& curves, comm
 
 }  // namespace
 
+Figure replay_figure(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
+                     const std::vector<std::string>& sim_labels, const DepthEnvelope& penetration,
+                     const DepthEnvelope& extraction) {
+  Plot whole = replay_overlay("Whole test", measured, simulated, sim_labels, {&penetration, &extraction});
+  Plot zoom;
+  zoom.title = "Extraction: the adhesion, force axis zoomed";
+  zoom.x = kDepthAxis;
+  zoom.zero_line = true;
+  zoom.legend = LegendPlacement::outside_right;
+  zoom.notes.push_back("the first part of the pull-out (the cone unloading from compression) is off the top");
+  const common::TrialResults r = common::analyse(measured);
+  double adhesion = r.has_extraction ? r.adhesive_n : 0.0;
+  for (double f : extraction.min_n) adhesion = std::max(adhesion, -f);
+  zoom.y = zoom_axis(adhesion);
+  if (!extraction.depth_mm.empty()) {
+    Band band{"DEM min–max, " + std::to_string(extraction.curves) + " seeds", extraction.depth_mm, extraction.min_n,
+              extraction.max_n, palette(1), 0.3};
+    zoom.bands.push_back(std::move(band));
+  }
+  for (std::size_t k = 0; k < simulated.size(); ++k) {
+    Series s = line(branch_of(simulated[k], true), k < sim_labels.size() ? sim_labels[k] : "DEM seed " + std::to_string(k + 1),
+                    palette(k + 1), 1.0);
+    s.opacity = 0.8;
+    zoom.series.push_back(std::move(s));
+  }
+  if (!extraction.depth_mm.empty()) {
+    Series mean{"DEM seed mean", extraction.depth_mm, extraction.mean_n, {}, "#555555", 1.6, 1.0, "6 3"};
+    zoom.series.push_back(std::move(mean));
+  }
+  zoom.series.push_back(line(branch_of(measured, true), "measured", "#000000", 2.2));
+  if (r.has_extraction)
+    zoom.peaks.push_back({r.adhesive_at_mm, -r.adhesive_n, {"measured adhesive peak", peak_text(r.adhesive_n, 3, r.adhesive_at_mm)},
+                          "#c0392b"});
+  Figure f = whole_and_zoom(title, std::move(whole), std::move(zoom));
+  f.panel_height_px = 460;
+  return f;
+}
+
 Figure series_figure(const std::string& title, const std::vector<Replicate>& replicates, double grid_step_mm) {
   std::vector<common::Curve> curves;
   for (const auto& r : replicates) curves.push_back(r.curve);

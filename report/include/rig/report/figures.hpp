@@ -31,6 +31,14 @@ Plot force_displacement_overlay(const std::string& title, const common::Curve* m
 Plot replay_overlay(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
                     const std::vector<std::string>& sim_labels, const std::vector<const DepthEnvelope*>& envelopes);
 
+// A replay's figure: panel 1 the replay_overlay above (the whole stroke), panel 2 the
+// extraction alone, the force axis zoomed to the adhesion (-1.5 to +0.75 times the larger of
+// the measured adhesive peak and the envelope's most tensile force), with the extraction
+// envelope, every seed's extraction, their mean and the measured adhesive peak.
+Figure replay_figure(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
+                     const std::vector<std::string>& sim_labels, const DepthEnvelope& penetration,
+                     const DepthEnvelope& extraction);
+
 // One point of a peak-vs-water plot: mean and SD (SD 0 or absent: no error bar).
 struct PeakPoint {
   double water_content_pct = 0;
