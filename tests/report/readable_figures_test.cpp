@@ -278,6 +278,24 @@ TEST(SeriesBand, ReplayOverlayDrawsTheSeedEnvelopeAsOneLabelledBandPerBranch) {
   expect_legends_clear_of_data(svg);
 }
 
+TEST(SeriesBand, ReplayFigureZoomsTheExtractionToTheAdhesionWithItsBand) {
+  Curve measured = known_trial(), s1 = known_trial(), s2 = known_trial();
+  for (auto& s : s2) s.force_n *= 1.2;
+  const auto pen = envelope_on_grid({s1, s2}, Phase::penetration, 0.5);
+  const auto ext = envelope_on_grid({s1, s2}, Phase::extraction, 0.5);
+  const auto fig = replay_figure("Replay", measured, {s1, s2}, {"DEM seed 1", "DEM seed 2"}, pen, ext);
+  ASSERT_EQ(fig.panels.size(), 2u);
+  EXPECT_EQ(fig.panels[0].bands.size(), 2u);
+  ASSERT_EQ(fig.panels[1].bands.size(), 1u);
+  EXPECT_EQ(fig.panels[1].bands[0].lo, ext.min_n);
+  // known_trial's adhesion is 1.5 N, the second seed's 1.8 N: the axis is -1.5 x 1.8 N.
+  ASSERT_TRUE(fig.panels[1].y.min.has_value());
+  EXPECT_NEAR(*fig.panels[1].y.min, -1.5 * 1.8, 1e-9);
+  const std::string svg = render_svg(fig);
+  EXPECT_NE(svg.find(">Extraction: the adhesion, force axis zoomed<"), std::string::npos);
+  expect_legends_clear_of_data(svg);
+}
+
 TEST(SeriesBand, SeriesFigureDrawsTheBandUnderTheReplicatesWithTheLegendOutside) {
   Curve c1 = known_trial(), c2 = known_trial();
   for (auto& s : c2) s.force_n *= 1.1;

@@ -3,7 +3,8 @@
 # its embedded defaults - the emulated instruments, the daemon on a local SQLite file, one
 # trial at 500 mm/min on a demo specimen, its CSV export, its replay in the DEM twin and
 # the comparison report - and prints where everything is.
-#   DEMO_METHOD=paper-500  DEMO_SEEDS=2  RIG_HOME=./var  (environment overrides)
+#   DEMO_METHOD=paper-500  DEMO_SEEDS=2  DEMO_TEXTURE="sandy loam"  DEMO_WATER=20  DEMO_EMULATE_SEED=1
+#   RIG_HOME=./var  (environment overrides)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -23,17 +24,21 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# The demo specimen (step 3), which the emulated soil stands for.
-DEMO_TEXTURE="sandy loam"
-DEMO_WATER=20
+# The demo specimen (step 3), which the emulated soil stands for: one pair of variables
+# for both, so the replay compares like with like.
+DEMO_TEXTURE="${DEMO_TEXTURE:-sandy loam}"
+DEMO_WATER="${DEMO_WATER:-20}"
+DEMO_EMULATE_SEED="${DEMO_EMULATE_SEED:-1}"
 
 # 1. The emulated CI-600A and stand (no hardware configured), over the soil law of the
 #    demo specimen: its peaks at 500 mm/min are the paper's Table 10 values (74.1 N
-#    compressive, 1.765 N adhesive for sandy loam at 20 %).
+#    compressive, 1.765 N adhesive for sandy loam at 20 %) times the replicate scatter of
+#    the seed's first penetration (5 % SD; seed 1: 0.987 and 1.080, tools/emulate/README.md).
 cat > "$RIG_HOME/emulate.toml" <<TOML
 indicator-link = "$RIG_HOME/dev/indicator"
 stand-link = "$RIG_HOME/dev/stand"
 control = "$RIG_HOME/emulate.sock"
+seed = $DEMO_EMULATE_SEED
 [indicator]
 baud = 115200
 [soil]
