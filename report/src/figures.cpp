@@ -57,6 +57,36 @@ Plot force_displacement_overlay(const std::string& title, const common::Curve* m
   return p;
 }
 
+Plot replay_overlay(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
+                    const std::vector<std::string>& sim_labels, const std::vector<const DepthEnvelope*>& envelopes) {
+  Plot p = force_displacement_overlay(title, &measured, simulated, sim_labels);
+  bool first = true;
+  for (const auto* e : envelopes) {
+    if (!e || e->depth_mm.empty()) continue;
+    Band band;
+    band.x = e->depth_mm;
+    band.lo = e->min_n;
+    band.hi = e->max_n;
+    band.color = palette(1);
+    band.opacity = 0.3;
+    Series mean;
+    mean.x = e->depth_mm;
+    mean.y = e->mean_n;
+    mean.color = "#555555";
+    mean.line_width_px = 1.6;
+    mean.dash = "6 3";
+    if (first) {
+      band.label = "DEM min–max, " + std::to_string(e->curves) + " seeds";
+      mean.label = "DEM seed mean";
+      first = false;
+    }
+    p.bands.push_back(std::move(band));
+    p.series.insert(p.series.end() - 1, std::move(mean));  // under the measured curve, drawn last
+  }
+  if (!first) p.notes.push_back("band: the seeds' smallest to largest force on a depth grid, each seed interpolated linearly");
+  return p;
+}
+
 Figure peak_vs_water_figure(const std::string& title, const std::string& quantity,
                             const std::vector<TexturePeaks>& textures) {
   Figure f;
@@ -198,6 +228,44 @@ std::pair<Band, Series> mean_band(const std::vector<common::Curve>& curves, comm
 }
 
 }  // namespace
+
+Figure replay_figure(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
+                     const std::vector<std::string>& sim_labels, const DepthEnvelope& penetration,
+                     const DepthEnvelope& extraction) {
+  Plot whole = replay_overlay("Whole test", measured, simulated, sim_labels, {&penetration, &extraction});
+  Plot zoom;
+  zoom.title = "Extraction: the adhesion, force axis zoomed";
+  zoom.x = kDepthAxis;
+  zoom.zero_line = true;
+  zoom.legend = LegendPlacement::outside_right;
+  zoom.notes.push_back("the first part of the pull-out (the cone unloading from compression) is off the top");
+  const common::TrialResults r = common::analyse(measured);
+  double adhesion = r.has_extraction ? r.adhesive_n : 0.0;
+  for (double f : extraction.min_n) adhesion = std::max(adhesion, -f);
+  zoom.y = zoom_axis(adhesion);
+  if (!extraction.depth_mm.empty()) {
+    Band band{"DEM min–max, " + std::to_string(extraction.curves) + " seeds", extraction.depth_mm, extraction.min_n,
+              extraction.max_n, palette(1), 0.3};
+    zoom.bands.push_back(std::move(band));
+  }
+  for (std::size_t k = 0; k < simulated.size(); ++k) {
+    Series s = line(branch_of(simulated[k], true), k < sim_labels.size() ? sim_labels[k] : "DEM seed " + std::to_string(k + 1),
+                    palette(k + 1), 1.0);
+    s.opacity = 0.8;
+    zoom.series.push_back(std::move(s));
+  }
+  if (!extraction.depth_mm.empty()) {
+    Series mean{"DEM seed mean", extraction.depth_mm, extraction.mean_n, {}, "#555555", 1.6, 1.0, "6 3"};
+    zoom.series.push_back(std::move(mean));
+  }
+  zoom.series.push_back(line(branch_of(measured, true), "measured", "#000000", 2.2));
+  if (r.has_extraction)
+    zoom.peaks.push_back({r.adhesive_at_mm, -r.adhesive_n, {"measured adhesive peak", peak_text(r.adhesive_n, 3, r.adhesive_at_mm)},
+                          "#c0392b"});
+  Figure f = whole_and_zoom(title, std::move(whole), std::move(zoom));
+  f.panel_height_px = 460;
+  return f;
+}
 
 Figure series_figure(const std::string& title, const std::vector<Replicate>& replicates, double grid_step_mm) {
   std::vector<common::Curve> curves;
