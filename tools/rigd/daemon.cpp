@@ -21,6 +21,7 @@ using common::unix_ns_now;
 
 namespace {
 constexpr auto kTick = std::chrono::milliseconds(10);  // timeout checks; well under the 50 ms stop budget
+constexpr auto kTickFallback = 2 * kTick;              // the timer, when no frame ran the tick inline
 }  // namespace
 
 Daemon::Daemon(Config cfg)
@@ -193,16 +194,31 @@ void Daemon::schedule_reconnect() {
 
 // The tick drives the runner's and the stand motion's timeouts; it runs only while a trial
 // or a motion is on (started with it, stops after it): an idle daemon wakes only for frames
-// and the watchdog. Re-arming it cancels the pending wait (that callback gets an error).
+// and the watchdog. While frames arrive (200/s) the tick runs inline from on_force every
+// kTick (tick_if_due), and the timer is only the fallback for a silent indicator, armed
+// kTickFallback after the last tick: half the event-loop wake-ups of a 10 ms timer, and a
+// timeout still seen within 20 ms. Re-arming it cancels the pending wait (that callback
+// gets an error).
 void Daemon::schedule_tick() {
-  tick_timer_.expires_after(kTick);
+  last_tick_ns_ = monotonic_ns_now();
+  arm_tick_timer();
+}
+
+void Daemon::arm_tick_timer() {
+  tick_timer_.expires_at(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(last_tick_ns_)) + kTickFallback);
   tick_timer_.async_wait([this](boost::system::error_code ec) {
     if (ec || (!trial_ && !motion_)) return;
-    feed_runner([](daq::TrialRunner& r) { r.on_tick(monotonic_ns_now()); });
-    if (trial_) check_commit_stall();
-    feed_motion([](daq::StandMotion& m) { m.on_tick(monotonic_ns_now()); });
-    if (trial_ || motion_) schedule_tick();
+    tick_if_due(monotonic_ns_now());
+    if (trial_ || motion_) arm_tick_timer();
   });
+}
+
+void Daemon::tick_if_due(std::int64_t now_ns) {
+  if ((!trial_ && !motion_) || now_ns - last_tick_ns_ < std::chrono::nanoseconds(kTick).count()) return;
+  last_tick_ns_ = now_ns;
+  feed_runner([now_ns](daq::TrialRunner& r) { r.on_tick(now_ns); });
+  if (trial_) check_commit_stall();
+  feed_motion([now_ns](daq::StandMotion& m) { m.on_tick(now_ns); });
 }
 
 void Daemon::schedule_watchdog(std::chrono::microseconds half) {

@@ -65,6 +65,8 @@ class Daemon {
   void finish_shutdown();
   void schedule_reconnect();
   void schedule_tick();
+  void arm_tick_timer();
+  void tick_if_due(std::int64_t now_ns);
   void schedule_watchdog(std::chrono::microseconds half);
 
   // The instruments (instruments.cpp).
@@ -153,6 +155,7 @@ class Daemon {
   std::optional<LastContact> last_contact_;
 
   bool stopping_ = false;
+  std::int64_t last_tick_ns_ = 0;  // monotonic; the last run of the tick (timer or inline)
   bool indicator_connected_ = false, stand_connected_ = false;
   std::string indicator_error_, stand_error_;
   std::string storage_error_;

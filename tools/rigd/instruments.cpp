@@ -62,6 +62,7 @@ double Daemon::frame_rate_hz() const {
 }
 
 void Daemon::on_force(const common::ForceSample& raw) {
+  tick_if_due(monotonic_ns_now());  // as if the tick timer had fired just before this frame
   frame_times_.push_back(raw.mono_ns);
   const std::int64_t window = static_cast<std::int64_t>(cfg_.frame_rate_window_ms) * 1'000'000;
   while (!frame_times_.empty() && raw.mono_ns - frame_times_.front() > window) frame_times_.pop_front();
