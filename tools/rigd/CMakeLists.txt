@@ -2,12 +2,41 @@
 # so tests and fuzzers reach them, and so `rig --config` reads rigd's TOML with the
 # parser rigd uses (tools/rig links rigd_core). The config holds daq's enums (frame
 # format, indicator mode) and parses them with daq's functions: it links rig::daq.
-add_library(rigd_core STATIC config.cpp control_protocol.cpp)
+add_library(rigd_core STATIC config.cpp control_protocol.cpp web_routes.cpp)
 target_include_directories(rigd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rigd_core PUBLIC rig::common rig::daq PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_executable(rigd main.cpp rigd_main.cpp daemon.cpp instance_lock.cpp instruments.cpp trial.cpp control_handlers.cpp
-                    stand_control.cpp control_server.cpp notify.cpp storage.cpp)
-target_link_libraries(rigd PRIVATE rigd_core rig::daq rig::db rig::cli_docs CLI11::CLI11 spdlog::spdlog
+                    stand_control.cpp control_server.cpp notify.cpp storage.cpp web_server.cpp web_api.cpp)
+target_link_libraries(rigd PRIVATE rigd_core rig::daq rig::db rig::report rig::cli_docs CLI11::CLI11 spdlog::spdlog
                       nlohmann_json::nlohmann_json PkgConfig::LIBSYSTEMD Threads::Threads)
 install(TARGETS rigd RUNTIME DESTINATION bin)
+
+# The browser view's files beside the rigd binary (where rigd looks by default, and
+# installed to share/soilrig/web): the pages (web/static) and uPlot's dist files from
+# `npm ci` of web/package-lock.json (the browser fetches nothing from outside).
+find_program(RIG_NPM npm)
+set(RIGD_WEB_OUT ${CMAKE_CURRENT_BINARY_DIR}/web)
+set(RIGD_NPM_DIR ${CMAKE_CURRENT_BINARY_DIR}/web-npm)
+file(GLOB RIGD_WEB_STATIC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/static/*)
+if(RIG_NPM)
+  add_custom_command(
+    OUTPUT ${RIGD_WEB_OUT}/uPlot.iife.min.js ${RIGD_WEB_OUT}/uPlot.min.css
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${RIGD_NPM_DIR} ${RIGD_WEB_OUT}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/web/package.json
+            ${CMAKE_CURRENT_SOURCE_DIR}/web/package-lock.json ${RIGD_NPM_DIR}
+    COMMAND ${RIG_NPM} ci --no-audit --no-fund --silent --prefix ${RIGD_NPM_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy ${RIGD_NPM_DIR}/node_modules/uplot/dist/uPlot.iife.min.js
+            ${RIGD_NPM_DIR}/node_modules/uplot/dist/uPlot.min.css ${RIGD_WEB_OUT}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/package-lock.json
+    COMMENT "npm ci: uPlot for rigd's browser view")
+  set(RIGD_UPLOT ${RIGD_WEB_OUT}/uPlot.iife.min.js ${RIGD_WEB_OUT}/uPlot.min.css)
+else()
+  message(WARNING "npm not found: rigd's browser view is built without its plots (install-deps.sh installs npm)")
+endif()
+add_custom_target(rigd_web ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${RIGD_WEB_OUT}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${RIGD_WEB_STATIC} ${RIGD_WEB_OUT}
+  DEPENDS ${RIGD_UPLOT} ${RIGD_WEB_STATIC})
+add_dependencies(rigd rigd_web)
+install(DIRECTORY ${RIGD_WEB_OUT}/ DESTINATION share/soilrig/web)

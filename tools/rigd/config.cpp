@@ -136,6 +136,31 @@ void socket_mode(Reader& r, const toml::table* ct, int& out) {
   }
 }
 
+void read_web(Reader& r, WebConfig& w) {
+  const auto* t = r.table("web", {"enabled", "listen", "unix", "static_dir", "control_tokens", "token_file"});
+  if (!t) return;
+  if (const toml::node* n = t->get("enabled")) {
+    if (!n->is_boolean()) fail(r.src(), n, "web.enabled", "must be true or false");
+    w.enabled = n->value<bool>().value_or(false);
+  }
+  r.str(t, "web", "listen", w.listen);
+  r.str(t, "web", "unix", w.unix_socket);
+  r.str(t, "web", "static_dir", w.static_dir);
+  r.str(t, "web", "token_file", w.token_file);
+  if (const toml::node* n = t->get("control_tokens")) {
+    const auto* a = n->as_array();
+    if (!a) fail(r.src(), n, "web.control_tokens", "must be an array of strings");
+    for (const auto& e : *a) {
+      auto v = e.value<std::string>();
+      // A short token is guessable from a lab network: 16 characters at least.
+      if (!v || v->size() < 16) fail(r.src(), &e, "web.control_tokens", "each token must be a string of >= 16 characters");
+      w.control_tokens.push_back(*v);
+    }
+  }
+  if (!w.listen.empty() && w.listen.rfind(':') == std::string::npos)
+    fail(r.src(), t->get("listen"), "web.listen", "'" + w.listen + "' is not HOST:PORT");
+}
+
 }  // namespace
 
 Config parse_config(const std::string& text, const std::string& src) {
@@ -151,9 +176,9 @@ Config parse_config(const std::string& text, const std::string& src) {
   c.source = src;
   Reader r(root, src);
   for (auto&& [k, v] : root) {
-    static const std::set<std::string> sections{"storage", "control", "indicator", "stand", "safety", "daemon"};
+    static const std::set<std::string> sections{"storage", "control", "indicator", "stand", "safety", "daemon", "web"};
     if (!sections.count(std::string(k.str())))
-      fail(src, &v, std::string(k.str()), "unknown section (known: storage, control, indicator, stand, safety, daemon)");
+      fail(src, &v, std::string(k.str()), "unknown section (known: storage, control, indicator, stand, safety, daemon, web)");
   }
   const auto* st = r.table("storage", {"database", "recovery_dir", "commit_interval_ms", "commit_stall_ms"});
   r.str(st, "storage", "database", c.database);
@@ -191,6 +216,7 @@ Config parse_config(const std::string& text, const std::string& src) {
   const auto* dm = r.table("daemon", {"reconnect_interval_ms", "frame_rate_window_ms"});
   r.integer(dm, "daemon", "reconnect_interval_ms", c.reconnect_interval_ms, 50, 60000);
   r.integer(dm, "daemon", "frame_rate_window_ms", c.frame_rate_window_ms, 200, 10000);
+  read_web(r, c.web);
   return c;
 }
 

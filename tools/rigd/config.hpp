@@ -5,6 +5,7 @@
 // and the line.
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "rig/daq/ci600_command.hpp"  // IndicatorMode
 #include "rig/daq/ci600_frame.hpp"    // FrameFormat
@@ -39,6 +40,16 @@ struct SafetyConfig {
   double zero_preload_limit_n = 0.02 * 981.0;
 };
 
+// The browser view (web_server.hpp). Off unless enabled; TCP on loopback only by default.
+struct WebConfig {
+  bool enabled = false;
+  std::string listen = "127.0.0.1:8080";  // HOST:PORT; "" = no TCP listener
+  std::string unix_socket;                // [web] unix: for a reverse proxy; "" = none
+  std::string static_dir;                 // pages and uPlot; default: beside the rigd binary
+  std::vector<std::string> control_tokens;
+  std::string token_file;                 // one token a line (readable by the soilrig group)
+};
+
 struct Config {
   std::string source = "<embedded defaults>";
   std::string database;          // default: $RIG_HOME/soilrig.db
@@ -56,6 +67,7 @@ struct Config {
   SafetyConfig safety;
   int reconnect_interval_ms = 1000;
   int frame_rate_window_ms = 1000;
+  WebConfig web;
 };
 
 Config default_config();

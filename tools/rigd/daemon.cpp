@@ -57,6 +57,7 @@ void Daemon::start_up() {
   stop_stand_first();
   open_storage();
   control_.listen(cfg_.socket, cfg_.socket_mode, cfg_.socket_group);
+  start_web();
   wait_signal();
   try_connect();
   if (auto wd = watchdog_interval()) schedule_watchdog(*wd / 2);
@@ -152,6 +153,7 @@ void Daemon::on_signal(int sig) {
   watchdog_timer_.cancel();
   recovery_timer_.cancel();
   control_.close();
+  if (web_) web_->close();
   indicator_->close();
   confirm_rest_then_exit(monotonic_ns_now() + 1'000'000'000);
 }

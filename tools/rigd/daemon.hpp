@@ -17,6 +17,7 @@
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
 #include <boost/asio.hpp>
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -25,6 +26,7 @@
 
 #include "config.hpp"
 #include "control_server.hpp"
+#include "web_server.hpp"
 #include "instance_lock.hpp"
 #include "rig/daq/indicator.hpp"
 #include "rig/daq/stand.hpp"
@@ -120,6 +122,16 @@ class Daemon {
   void load_last_contact();
   void audit_stand(const db::Caller& caller, const nlohmann::json& details);
 
+  // The browser view (web_api.cpp).
+  void start_web();
+  WebApi make_web_api();
+  std::filesystem::path web_static_dir() const;
+  std::optional<std::string> trial_document(std::int64_t id);
+  std::optional<std::string> trial_download(std::int64_t id, const std::string& kind);
+  void web_point(std::int64_t mono_ns, double force_n);
+  void flush_web_points();
+  void publish(const std::string& event_line);  // to the control socket's subscribers and /ws
+
   // Control requests (control_handlers.cpp).
   std::string handle(const Request& r, ControlSession& s);
   std::string abort_trial(const AbortRequest& a, const db::Caller& caller);
@@ -136,6 +148,14 @@ class Daemon {
   std::unique_ptr<daq::Indicator> indicator_;
   std::unique_ptr<daq::Stand> stand_;
   ControlServer control_;
+  std::unique_ptr<WebServer> web_;
+  struct WebPoint {
+    double t_s, depth_mm, force_n, travel_mm;
+  };
+  static constexpr std::int64_t kWebBatchNs = 50'000'000;
+  std::vector<WebPoint> web_batch_;
+  std::int64_t web_batch_sent_ns_ = 0;
+  std::int64_t web_batch_first_unix_ms_ = 0;  // when the batch's oldest point arrived (the browser's latency)
   std::optional<ActiveTrial> trial_;
   struct ActiveMotion {
     std::uint64_t id = 0;

@@ -194,7 +194,7 @@ void Daemon::finish_motion_if_done() {
           {"end", end_name(m.end())}, {"reason", m.reason()}, {"travel_mm", m.travel_mm()},
           {"moved_mm", m.moved_mm()}, {"force_n", m.force_n()}};
   if (motion_->retreat_of_trial) ev["trial_id"] = motion_->retreat_of_trial;
-  control_.broadcast(json_line(ev));
+  publish(json_line(ev));
   motion_.reset();
   arm_stop_confirmation();  // the idle watch goes on: a stop lost after the rest is still seen
 }

@@ -62,12 +62,13 @@ void Daemon::publish_phase_events() {
     if (ev.phase == common::Phase::penetration && trial_->runner.contact_found())
       writer_->enqueue_contact(trial_->id, trial_->runner.contact_travel_mm(), trial_->runner.contact_mono_ns());
     spdlog::info("trial {}: {}", trial_->id, common::to_string(ev.phase));
-    control_.broadcast(json_line({{"event", "phase"}, {"trial_id", trial_->id}, {"phase", common::to_string(ev.phase)}}));
+    publish(json_line({{"event", "phase"}, {"trial_id", trial_->id}, {"phase", common::to_string(ev.phase)}}));
   }
 }
 
 void Daemon::finish_trial_if_done() {
   if (!trial_ || !trial_->runner.finished()) return;
+  flush_web_points();  // the last points before "finished"
   auto& r = trial_->runner;
   const db::Id id = trial_->id;
   const bool ok = r.outcome() == daq::Outcome::completed;
@@ -91,7 +92,7 @@ void Daemon::finish_trial_if_done() {
   if (ok) spdlog::info("trial {} completed: compressive {:.3f} N, adhesive {:.3f} N", id, lt.compressive_n.value_or(0.0),
                        lt.adhesive_n.value_or(0.0));
   else spdlog::warn("trial {} aborted: {} ({} force samples kept)", id, lt.reason, trial_->n_force);
-  control_.broadcast(json_line({{"event", "finished"}, {"trial_id", id}, {"status", lt.status}, {"reason", lt.reason},
+  publish(json_line({{"event", "finished"}, {"trial_id", id}, {"status", lt.status}, {"reason", lt.reason},
                                 {"compressive_n", nullable(lt.compressive_n)}, {"adhesive_n", nullable(lt.adhesive_n)},
                                 {"force_samples", trial_->n_force}, {"position_samples", trial_->n_position}}));
   last_trial_ = lt;

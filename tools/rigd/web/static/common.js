@@ -1,0 +1,23 @@
+// Shared by the pages: fetch JSON, the control token (kept in this browser's storage),
+// and a uPlot chart of force against one x series.
+"use strict";
+function token() { return localStorage.getItem("rigToken") || ""; }
+async function getJSON(url) { const r = await fetch(url); return r.json(); }
+async function postJSON(url, body) {
+  const h = { "Content-Type": "application/json" };
+  if (token()) h["Authorization"] = "Bearer " + token();
+  const r = await fetch(url, { method: "POST", headers: h, body: JSON.stringify(body) });
+  return { status: r.status, body: await r.json() };
+}
+function chart(el, xLabel, seriesLabels) {
+  const series = [{ label: xLabel }].concat(seriesLabels.map((l, i) => ({
+    label: l, stroke: ["#1f77b4", "#999", "#d62728", "#2ca02c", "#9467bd"][i % 5], width: i ? 1 : 2 })));
+  return new uPlot({ width: 560, height: 320, scales: { x: { time: false } },
+    axes: [{ label: xLabel }, { label: "Force (N)" }], series: series },
+    [[]].concat(seriesLabels.map(() => [])), el);
+}
+function nav() {
+  document.body.insertAdjacentHTML("afterbegin",
+    '<nav><a href="/">Rig</a><a href="/trials.html">Trials</a><a href="/calibration.html">Calibration</a></nav>');
+}
+function esc(s) { return String(s ?? "").replace(/[&<>"']/g, c => "&#" + c.charCodeAt(0) + ";"); }

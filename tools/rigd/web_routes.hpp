@@ -1,0 +1,66 @@
+#pragma once
+// The browser view's routing: a request (method, target, body, who sent it) to a reply,
+// with no I/O (web_server.cpp reads and writes the sockets; WebApi reaches the daemon).
+// Pure so that tests and the fuzzer (tests/fuzz/fuzz_web_routes.cpp) drive it directly.
+// Viewing (pages, status, trials, downloads) is open to whoever can reach the listener
+// (127.0.0.1 by default); start and abort need a control token from [web] or the Unix
+// socket behind a reverse proxy, else 403 with the reason.
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rig::rigd {
+
+struct WebRequest {
+  std::string method;  // "GET", "POST", ...
+  std::string target;  // "/api/trials?texture=loam"
+  std::string body;
+  std::string token;   // Authorization: Bearer TOKEN, or the X-Rig-Token header
+  bool via_unix_socket = false;
+};
+
+struct WebReply {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::string disposition;  // Content-Disposition for a download, else empty
+};
+
+// What the routes need from the daemon; each returns a JSON document (or CSV/SVG text).
+struct WebApi {
+  std::function<std::string()> status;
+  std::function<std::string(std::int64_t specimen, const std::string& method, const std::string& operator_name)> start;
+  std::function<std::string(const std::string& reason)> abort;
+  std::function<std::string()> specimens_and_methods;
+  std::function<std::string(const std::map<std::string, std::string>& filters)> trials;
+  std::function<std::optional<std::string>(std::int64_t id)> trial;  // none: no such trial
+  // kind: "csv", "meta.csv", "svg"
+  std::function<std::optional<std::string>(std::int64_t id, const std::string& kind)> download;
+  std::function<std::string()> calibration;
+  std::function<std::optional<std::string>(const std::string& relative_path)> static_file;
+};
+
+struct WebAccess {
+  std::vector<std::string> control_tokens;
+};
+
+// "/a/b?x=1&y=%20z" -> path "/a/b", query {x: "1", y: " z"}; nullopt if malformed (bad
+// percent escape, NUL, not starting with '/').
+struct Target {
+  std::string path;
+  std::map<std::string, std::string> query;
+};
+std::optional<Target> parse_target(const std::string& target);
+std::optional<std::string> percent_decode(const std::string& s);
+
+// A static file's path under the static dir, or nullopt: only [A-Za-z0-9._-/] segments,
+// no "..", no leading dot, no empty segment ("/" -> "index.html").
+std::optional<std::string> static_relative_path(const std::string& path);
+std::string content_type_for(const std::string& file);
+
+bool may_control(const WebRequest& r, const WebAccess& access);
+WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access);
+
+}  // namespace rig::rigd

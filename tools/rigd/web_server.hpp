@@ -1,0 +1,71 @@
+#pragma once
+// The browser view's server: HTTP/1.1 and WebSocket (Boost.Beast) on rigd's own event
+// loop, on a TCP address ([web] listen, 127.0.0.1 by default) and/or a Unix socket
+// ([web] unix, for a reverse proxy). Requests go to web_routes.cpp; /ws is the live event
+// stream (the control socket's subscriber events plus batched points, daemon.cpp).
+// Nothing a browser does can hold the loop: request headers and bodies are capped (the
+// parser's limits: 431/413), an idle or slow connection is closed after a timeout, a live
+// client whose queue passes max_queued_messages is dropped, a flooding one is closed.
+#include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
+#include <boost/asio.hpp>
+#include <chrono>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "web_routes.hpp"
+
+namespace rig::rigd {
+
+struct WebLimits {
+  std::size_t header_bytes = 8 * 1024;
+  std::size_t body_bytes = 64 * 1024;
+  std::size_t max_connections = 64;        // HTTP and WebSocket together
+  std::size_t max_queued_messages = 200;   // per live client: ~10 s of 20 Hz batches
+  std::size_t ws_message_bytes = 4 * 1024; // a browser sends nothing but pings
+  int ws_messages_per_s = 50;              // more than this from a client: closed
+  std::chrono::milliseconds request_timeout{std::chrono::seconds(30)};
+};
+
+class LiveClient {
+ public:
+  virtual ~LiveClient() = default;
+  virtual void send(const std::shared_ptr<const std::string>& message) = 0;
+  virtual void close() = 0;
+};
+
+class WebServer {
+ public:
+  WebServer(boost::asio::io_context& io, WebApi api, WebAccess access, WebLimits limits = {});
+  ~WebServer();
+  void listen_tcp(const std::string& host_port);  // "127.0.0.1:8080"; throws on failure
+  void listen_unix(const std::string& path);      // throws on failure
+  void close();
+  void broadcast(const std::string& message);     // to every live client
+  std::size_t live_clients() const { return live_.size(); }
+  std::uint16_t tcp_port() const;                 // the bound port (0 = none)
+
+  // internal (web_session.hpp)
+  const WebApi& api() const { return api_; }
+  const WebAccess& access() const { return access_; }
+  const WebLimits& limits() const { return limits_; }
+  void add_live(const std::shared_ptr<LiveClient>& c) { live_.insert(c); }
+  void forget_live(LiveClient* c);
+  void connection_closed() { if (connections_ > 0) --connections_; }
+
+ private:
+  void accept_tcp();
+  void accept_unix();
+  bool admit();
+  boost::asio::io_context& io_;
+  WebApi api_;
+  WebAccess access_;
+  WebLimits limits_;
+  std::unique_ptr<boost::asio::ip::tcp::acceptor> tcp_;
+  std::unique_ptr<boost::asio::local::stream_protocol::acceptor> unix_;
+  std::string unix_path_;
+  std::size_t connections_ = 0;
+  std::set<std::shared_ptr<LiveClient>> live_;
+};
+
+}  // namespace rig::rigd

@@ -1,0 +1,207 @@
+#pragma once
+// One browser connection (web_server.hpp): HttpSession reads requests with Beast's parser
+// under the server's limits and answers them through route(); an upgrade on /ws becomes a
+// LiveSession, which pushes the event stream with a bounded queue and drops a client that
+// does not keep up (never waits for it). Templates over the socket type: TCP or Unix.
+#include <spdlog/spdlog.h>
+
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <deque>
+
+#include "web_server.hpp"
+
+namespace rig::rigd::web {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace asio = boost::asio;
+
+template <class Socket>
+class LiveSession : public LiveClient, public std::enable_shared_from_this<LiveSession<Socket>> {
+ public:
+  LiveSession(Socket sock, WebServer& server) : ws_(std::move(sock)), server_(server) {}
+  ~LiveSession() override { server_.connection_closed(); }
+
+  void start(http::request<http::string_body> req) {
+    ws_.read_message_max(server_.limits().ws_message_bytes);
+    auto self = this->shared_from_this();
+    ws_.async_accept(req, [this, self](beast::error_code ec) {
+      if (ec) return close();
+      accepted_ = true;
+      server_.add_live(self);
+      window_start_ = std::chrono::steady_clock::now();
+      read();
+      write_next();
+    });
+  }
+
+  void send(const std::shared_ptr<const std::string>& m) override {
+    if (closed_ || !accepted_) return;
+    if (out_.size() >= server_.limits().max_queued_messages) {
+      spdlog::warn("web: a live client is not reading ({} messages queued): dropped", out_.size());
+      return close();
+    }
+    out_.push_back(m);
+    if (!writing_) write_next();
+  }
+
+  void close() override {
+    if (closed_) return;
+    closed_ = true;
+    beast::error_code ec;
+    beast::get_lowest_layer(ws_).shutdown(Socket::shutdown_both, ec);
+    beast::get_lowest_layer(ws_).close(ec);
+    auto self = this->shared_from_this();
+    server_.forget_live(this);
+    asio::post(ws_.get_executor(), [self] {});
+  }
+
+ private:
+  // Whatever the browser sends is read and dropped; over ws_messages_per_s it is a flood.
+  void read() {
+    auto self = this->shared_from_this();
+    ws_.async_read(in_, [this, self](beast::error_code ec, std::size_t) {
+      if (closed_) return;
+      if (ec) return close();
+      in_.consume(in_.size());
+      const auto now = std::chrono::steady_clock::now();
+      if (now - window_start_ >= std::chrono::seconds(1)) {
+        window_start_ = now;
+        in_window_ = 0;
+      }
+      if (++in_window_ > server_.limits().ws_messages_per_s) {
+        spdlog::warn("web: a live client sent over {} messages/s: closed", server_.limits().ws_messages_per_s);
+        return close();
+      }
+      read();
+    });
+  }
+
+  void write_next() {
+    if (closed_ || out_.empty()) {
+      writing_ = false;
+      return;
+    }
+    writing_ = true;
+    auto self = this->shared_from_this();
+    ws_.text(true);
+    ws_.async_write(asio::buffer(*out_.front()), [this, self](beast::error_code ec, std::size_t) {
+      if (closed_) return;
+      if (ec) return close();
+      out_.pop_front();
+      write_next();
+    });
+  }
+
+  beast::websocket::stream<Socket> ws_;
+  WebServer& server_;
+  beast::flat_buffer in_;
+  std::deque<std::shared_ptr<const std::string>> out_;
+  bool writing_ = false, closed_ = false, accepted_ = false;
+  std::chrono::steady_clock::time_point window_start_;
+  int in_window_ = 0;
+};
+
+template <class Socket>
+class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
+ public:
+  HttpSession(Socket sock, WebServer& server, bool via_unix)
+      : sock_(std::move(sock)), server_(server), via_unix_(via_unix), timer_(sock_.get_executor()) {}
+  ~HttpSession() {
+    if (!upgraded_) server_.connection_closed();
+  }
+
+  void start() { read(); }
+
+ private:
+  void read() {
+    parser_.emplace();
+    parser_->header_limit(static_cast<std::uint32_t>(server_.limits().header_bytes));
+    parser_->body_limit(server_.limits().body_bytes);
+    arm_timer();
+    auto self = this->shared_from_this();
+    http::async_read(sock_, buf_, *parser_, [this, self](beast::error_code ec, std::size_t) {
+      timer_.cancel();
+      if (ec == http::error::end_of_stream || ec == asio::error::operation_aborted) return close();
+      if (ec == http::error::header_limit) return fail(431, "request header over the limit");
+      if (ec == http::error::body_limit) return fail(413, "request body over the limit");
+      if (ec) return fail(400, "malformed request");
+      on_request(parser_->release());
+    });
+  }
+
+  // A connection that sends nothing (or a header a byte at a time) is closed.
+  void arm_timer() {
+    timer_.expires_after(server_.limits().request_timeout);
+    auto self = this->shared_from_this();
+    timer_.async_wait([this, self](beast::error_code ec) {
+      if (!ec) close();
+    });
+  }
+
+  void on_request(http::request<http::string_body> req) {
+    if (beast::websocket::is_upgrade(req)) {
+      if (req.target() != "/ws") return fail(404, "the live stream is /ws");
+      upgraded_ = true;
+      auto live = std::make_shared<LiveSession<Socket>>(std::move(sock_), server_);
+      live->start(std::move(req));
+      return;
+    }
+    WebRequest r;
+    r.method = std::string(req.method_string());
+    r.target = std::string(req.target());
+    r.body = req.body();
+    r.via_unix_socket = via_unix_;
+    const auto auth = req[http::field::authorization];
+    if (auth.starts_with("Bearer ")) r.token = std::string(auth.substr(7));
+    else r.token = std::string(req["X-Rig-Token"]);
+    WebReply reply;
+    try {
+      reply = route(r, server_.api(), server_.access());
+    } catch (const std::exception& e) {
+      spdlog::error("web: {} {}: {}", r.method, r.target, e.what());
+      reply = {500, "application/json", R"({"ok":false,"error":"internal error"})", {}};
+    }
+    respond(std::move(reply), req.version(), req.keep_alive() && req.method() != http::verb::head);
+  }
+
+  void fail(int status, const std::string& why) {
+    respond({status, "application/json", R"({"ok":false,"error":")" + why + R"("})", {}}, 11, false);
+  }
+
+  void respond(WebReply reply, unsigned version, bool keep_alive) {
+    auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(reply.status), version);
+    res->set(http::field::server, "rigd");
+    res->set(http::field::content_type, reply.content_type);
+    res->set(http::field::cache_control, "no-store");
+    res->set("X-Content-Type-Options", "nosniff");
+    if (!reply.disposition.empty()) res->set(http::field::content_disposition, reply.disposition);
+    res->keep_alive(keep_alive);
+    res->body() = std::move(reply.body);
+    res->prepare_payload();
+    auto self = this->shared_from_this();
+    http::async_write(sock_, *res, [this, self, res, keep_alive](beast::error_code ec, std::size_t) {
+      if (ec || !keep_alive) return close();
+      read();
+    });
+  }
+
+  void close() {
+    beast::error_code ec;
+    timer_.cancel();
+    sock_.shutdown(Socket::shutdown_both, ec);
+    sock_.close(ec);
+  }
+
+  Socket sock_;
+  WebServer& server_;
+  bool via_unix_;
+  bool upgraded_ = false;
+  asio::steady_timer timer_;
+  beast::flat_buffer buf_;  // bounded by the parser's header and body limits
+  std::optional<http::request_parser<http::string_body>> parser_;
+};
+
+}  // namespace rig::rigd::web
