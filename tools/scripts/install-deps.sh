@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages SoilRig builds and tests with, if any are missing.
-# Nothing is vendored or downloaded at build time: everything comes from Debian.
+# Everything comes from Debian, except uPlot (rigd's browser plots): the build runs
+# `npm ci` on tools/rigd/web/package-lock.json (exact version and hash).
 set -euo pipefail
 
 PACKAGES=(
@@ -15,6 +16,8 @@ PACKAGES=(
   librsvg2-bin            # rsvg-convert: `rig plot --out FILE.png`
   groff-base              # groff: the generated man pages are rendered by their test
   clang libclang-rt-14-dev  # libFuzzer targets and sanitizer runtimes
+  nodejs npm              # npm ci: uPlot for rigd's browser view
+  python3 chromium chromium-driver  # the browser test (tests/browser, label browser)
 )
 
 missing=()

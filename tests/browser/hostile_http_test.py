@@ -1,0 +1,120 @@
+"""Hostile HTTP against rigd's browser view: malformed requests, oversized headers and
+bodies, path traversal, a wrong token, a WebSocket flood and a live client that never
+reads - each refused or dropped while rigd keeps serving and a trial keeps running.
+  hostile_http_test.py BIN_DIR"""
+import base64, json, os, socket, struct, sys, time, urllib.request
+
+from rig_env import Rig, TOKEN
+
+
+def raw(rig, data, unix=None):
+    s = socket.socket(socket.AF_UNIX) if unix else socket.socket()
+    s.connect(unix or ("127.0.0.1", rig.port))
+    s.settimeout(1)  # a kept-alive connection: the reply is in well before
+    s.sendall(data)
+    out = b""
+    try:
+        while True:
+            b = s.recv(65536)
+            if not b:
+                break
+            out += b
+    except (socket.timeout, ConnectionResetError):
+        pass
+    s.close()
+    return out
+
+
+def status_code(reply):
+    return int(reply.split(b" ", 2)[1]) if reply.startswith(b"HTTP/1.1 ") else None
+
+
+def ws_open(rig):
+    s = socket.create_connection(("127.0.0.1", rig.port))
+    key = base64.b64encode(os.urandom(16)).decode()
+    s.sendall(f"GET /ws HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+              f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n".encode())
+    head = s.recv(4096)
+    assert b" 101 " in head, head
+    return s
+
+
+def ws_frame(payload):  # a masked text frame (clients must mask)
+    mask = os.urandom(4)
+    return bytes([0x81, 0x80 | len(payload)]) + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(payload))
+
+
+def alive(rig):
+    assert rig.status()["ok"], "rigd stopped answering"
+
+
+def main():
+    rig = Rig(sys.argv[1], extra_web='unix = "{home}/web.sock"\n')
+    try:
+        cases = {
+            "malformed request line": (b"GARBAGE\r\n\r\n", 400),
+            "bad header": (b"GET / HTTP/1.1\r\nHost x\r\n\r\n", 400),
+            "header over 8 KiB": (b"GET /api/status HTTP/1.1\r\nHost: x\r\nX-Big: " + b"a" * 20000 + b"\r\n\r\n", 431),
+            "body over 64 KiB": (b"POST /api/start HTTP/1.1\r\nHost: x\r\nContent-Length: 200000\r\n\r\n" + b"{" * 200000, 413),
+            "traversal": (b"GET /../../../../etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
+            "encoded traversal": (b"GET /%2e%2e/%2e%2e/etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
+            "download traversal": (b"GET /api/trials/1/..%2f..%2fetc%2fpasswd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
+            "dot file": (b"GET /.git/config HTTP/1.1\r\nHost: x\r\n\r\n", 404),
+            "NUL in path": (b"GET /index.html%00.png HTTP/1.1\r\nHost: x\r\n\r\n", 400),
+            "bad escape": (b"GET /%zz HTTP/1.1\r\nHost: x\r\n\r\n", 400),
+            "wrong token": (b"POST /api/abort HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer wrong-token-wrong-token\r\n"
+                            b"Content-Length: 2\r\n\r\n{}", 403),
+            "start not JSON": (b"POST /api/start HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + TOKEN.encode() +
+                               b"\r\nContent-Length: 3\r\n\r\n{{{", 400),
+        }
+        for name, (req, want) in cases.items():
+            reply = raw(rig, req)
+            got = status_code(reply)
+            assert got == want, f"{name}: {got} (wanted {want}): {reply[:200]!r}"
+            assert b"root:" not in reply, name
+            alive(rig)
+            print(f"{name}: {got}")
+        # Through the Unix socket (the reverse proxy's side) control needs no token.
+        reply = raw(rig, b"POST /api/abort HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\n\r\n{}", unix=rig.home + "/web.sock")
+        assert status_code(reply) == 200, reply[:300]
+        print("abort through the Unix socket: 200")
+
+        # A flood of WebSocket messages closes that client only.
+        flood = ws_open(rig)
+        try:
+            for _ in range(500):
+                flood.sendall(ws_frame(b"x" * 100))
+        except (BrokenPipeError, ConnectionResetError):
+            pass
+        flood.settimeout(5)
+        closed = False
+        try:
+            while flood.recv(65536):
+                pass
+            closed = True
+        except (ConnectionResetError, socket.timeout):
+            closed = True
+        assert closed, "the flooding client was not closed"
+        print("WebSocket flood: closed")
+        alive(rig)
+
+        # A live client that never reads does not hold the trial (nor a reading client).
+        dead = ws_open(rig)
+        dead.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        req = urllib.request.Request(rig.url + "/api/start", method="POST",
+                                     data=json.dumps({"specimen_id": rig.specimen, "method": "web-quick"}).encode(),
+                                     headers={"Authorization": "Bearer " + TOKEN})
+        trial = json.load(urllib.request.urlopen(req, timeout=5))["trial_id"]
+        Rig.wait(lambda: rig.status()["state"] == "idle", 60, "the trial to end with a client that never reads")
+        last = rig.status()["last_trial"]
+        assert last["id"] == trial and last["status"] == "completed", last
+        print("a live client that never reads: trial", trial, "completed")
+        dead.close()
+        alive(rig)
+        return 0
+    finally:
+        rig.close()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
