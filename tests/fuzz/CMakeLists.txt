@@ -10,7 +10,7 @@
 # unit), so the sanitizer preset runs them too. The wire targets link rig::daq, the rigd
 # ones rigd_core, the method and force-table ones rig::common.
 set(RIG_FUZZ_REPLAY_WIRE fuzz_cas22 fuzz_cas10 fuzz_and18 fuzz_ci600_reply fuzz_indicator_framer fuzz_esm303_reply)
-set(RIG_FUZZ_REPLAY_RIGD fuzz_rigd_config fuzz_control_request)
+set(RIG_FUZZ_REPLAY_RIGD fuzz_rigd_config fuzz_control_request fuzz_web_routes)
 set(RIG_FUZZ_REPLAY_COMMON fuzz_method_json fuzz_force_table)
 function(rig_fuzz_replay t lib)
   add_executable(${t}_replay ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
@@ -55,13 +55,14 @@ target_compile_options(rig_daq_wire_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG
 # instrumented (they are small: compiled again rather than instrumenting all of common).
 add_library(rig_readers_fuzz STATIC
   ${CMAKE_SOURCE_DIR}/tools/rigd/config.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_protocol.cpp
+  ${CMAKE_SOURCE_DIR}/tools/rigd/web_routes.cpp
   ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/method_io.cpp
   ${CMAKE_SOURCE_DIR}/common/src/paths.cpp)
 target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rigd ${CMAKE_SOURCE_DIR}/common/include)
 # The config parses the frame format and indicator mode with daq's wire functions.
 target_link_libraries(rig_readers_fuzz PUBLIC rig_daq_wire_fuzz tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_options(rig_readers_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})
-set(RIG_FUZZ_READER_TARGETS fuzz_rigd_config fuzz_method_json fuzz_control_request)
+set(RIG_FUZZ_READER_TARGETS fuzz_rigd_config fuzz_method_json fuzz_control_request fuzz_web_routes)
 # The CSV reader and the force-table parser (rig import-reference --forces), instrumented;
 # the embedded reference tables and the specimen code come from rig::common.
 add_library(rig_reference_fuzz STATIC ${CMAKE_SOURCE_DIR}/common/src/csv.cpp ${CMAKE_SOURCE_DIR}/common/src/reference.cpp)

@@ -46,11 +46,18 @@ for _ in $(seq 100); do grep -q '^READY' "$RIG_HOME/logs/emulate.out" 2>/dev/nul
 grep '^READY' "$RIG_HOME/logs/emulate.out" || { echo "demo: rig-emulate did not start (see $RIG_HOME/logs/emulate.log)"; exit 1; }
 
 # 2. The daemon on its embedded defaults ($RIG_HOME/soilrig.db, $RIG_HOME/rigd.sock,
-#    the emulators' links), but at the emulator's 115200 baud.
+#    the emulators' links), but at the emulator's 115200 baud, with the browser view on
+#    http://127.0.0.1:${RIG_DEMO_WEB_PORT:-8080}/ (control token printed below).
+web_token=demo-$(od -An -N8 -tx8 /dev/urandom | tr -d ' ')
 cat > "$RIG_HOME/rigd.toml" <<TOML
 [indicator]
 baud = 115200
+[web]
+enabled = true
+listen = "127.0.0.1:${RIG_DEMO_WEB_PORT:-8080}"
+control_tokens = ["$web_token"]
 TOML
+echo "demo: browser view http://127.0.0.1:${RIG_DEMO_WEB_PORT:-8080}/ (control token $web_token)"
 "$bin/rigd/rigd" --config "$RIG_HOME/rigd.toml" 2> "$RIG_HOME/logs/rigd.log" &
 pids+=($!)
 for _ in $(seq 100); do "$RIG" status >/dev/null 2>&1 && break; sleep 0.2; done

@@ -15,7 +15,7 @@ SECS=${RIG_FUZZ_SECONDS:-30}
 TARGETS=("$@")
 if [[ ${#TARGETS[@]} -eq 0 ]]; then
   TARGETS=(fuzz_cas22 fuzz_cas10 fuzz_and18 fuzz_ci600_reply fuzz_indicator_framer fuzz_esm303_reply
-           fuzz_rigd_config fuzz_method_json fuzz_control_request fuzz_force_table)
+           fuzz_rigd_config fuzz_method_json fuzz_control_request fuzz_web_routes fuzz_force_table)
 fi
 cmake --preset fuzz -B "$BUILD_DIR" -DRIG_FUZZ_SECONDS="$SECS" >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)" --target "${TARGETS[@]}"

@@ -1,0 +1,46 @@
+// Fuzzes the browser view's request routing (tools/rigd/web_routes.cpp, rig::rigd::route)
+// with an input split into method, target, token and body at the first three newlines.
+// Invariants: a reply with a status in 200..599; start and abort reach the daemon only
+// with the configured token (or the Unix socket); a static file is only asked for by a
+// path without "..", dot segments, or characters outside [A-Za-z0-9._-/].
+#include <string>
+
+#include "fuzz_check.hpp"
+#include "web_routes.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string in(reinterpret_cast<const char*>(data), size);
+  std::string part[4];
+  std::size_t at = 0;
+  for (int i = 0; i < 4; ++i) {
+    const std::size_t nl = i < 3 ? in.find('\n', at) : std::string::npos;
+    part[i] = in.substr(std::min(at, in.size()), nl == std::string::npos ? std::string::npos : nl - at);
+    at = nl == std::string::npos ? in.size() : nl + 1;
+  }
+  rig::rigd::WebRequest r{part[0], part[1], part[3], part[2], !part[0].empty() && part[0][0] == 'U'};
+  const rig::rigd::WebAccess access{{"fuzz-token-0123456789"}};
+  bool controlled = false;
+  rig::rigd::WebApi api;
+  api.status = [] { return std::string("{}"); };
+  api.start = [&](std::int64_t, const std::string&, const std::string&) {
+    controlled = true;
+    return std::string(R"({"ok":true})");
+  };
+  api.abort = [&](const std::string&) {
+    controlled = true;
+    return std::string(R"({"ok":false})");
+  };
+  api.specimens_and_methods = api.calibration = api.status;
+  api.trials = [](const std::map<std::string, std::string>&) { return std::string("{}"); };
+  api.trial = [](std::int64_t) { return std::optional<std::string>("{}"); };
+  api.download = [](std::int64_t, const std::string&) { return std::optional<std::string>("x"); };
+  api.static_file = [](const std::string& rel) {
+    FUZZ_CHECK(rel.find("..") == std::string::npos && rel[0] != '.' && rel.find("/.") == std::string::npos);
+    for (char c : rel) FUZZ_CHECK(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '/');
+    return std::optional<std::string>("page");
+  };
+  const auto reply = rig::rigd::route(r, api, access);
+  FUZZ_CHECK(reply.status >= 200 && reply.status <= 599);
+  if (controlled) FUZZ_CHECK(r.via_unix_socket || r.token == "fuzz-token-0123456789");
+  return 0;
+}

@@ -1,0 +1,115 @@
+// The browser view's routing (tools/rigd/web_routes.cpp) and its [web] configuration.
+#include <gtest/gtest.h>
+
+#include "config.hpp"
+#include "web_routes.hpp"
+
+namespace {
+
+using rig::rigd::WebRequest;
+
+struct FakeDaemon {
+  int starts = 0, aborts = 0;
+  std::string asked_file;
+  std::map<std::string, std::string> filters;
+  rig::rigd::WebApi api() {
+    rig::rigd::WebApi a;
+    a.status = [] { return std::string(R"({"ok":true})"); };
+    a.start = [this](std::int64_t, const std::string&, const std::string&) {
+      ++starts;
+      return std::string(R"({"ok":false,"error":"trial 3 is running"})");
+    };
+    a.abort = [this](const std::string&) {
+      ++aborts;
+      return std::string(R"({"ok":true,"aborted":true})");
+    };
+    a.specimens_and_methods = a.calibration = a.status;
+    a.trials = [this](const std::map<std::string, std::string>& f) {
+      filters = f;
+      return std::string("{}");
+    };
+    a.trial = [](std::int64_t id) { return id == 7 ? std::optional<std::string>("{}") : std::nullopt; };
+    a.download = [](std::int64_t id, const std::string& k) {
+      return id == 7 ? std::optional<std::string>("csv of " + k) : std::nullopt;
+    };
+    a.static_file = [this](const std::string& rel) {
+      asked_file = rel;
+      return std::optional<std::string>("<html>");
+    };
+    return a;
+  }
+};
+
+const rig::rigd::WebAccess kAccess{{"lab-token-0123456789"}};
+
+TEST(WebRoutes, ControlNeedsTheTokenOrTheUnixSocket) {
+  FakeDaemon d;
+  auto api = d.api();
+  auto r = route(WebRequest{"POST", "/api/abort", "{}", "", false}, api, kAccess);
+  EXPECT_EQ(r.status, 403);
+  EXPECT_NE(r.body.find("token"), std::string::npos);
+  EXPECT_EQ(route(WebRequest{"POST", "/api/abort", "{}", "lab-token-012345678X", false}, api, kAccess).status, 403);
+  EXPECT_EQ(d.aborts, 0);
+  EXPECT_EQ(route(WebRequest{"POST", "/api/abort", "{}", "lab-token-0123456789", false}, api, kAccess).status, 200);
+  EXPECT_EQ(route(WebRequest{"POST", "/api/abort", "{}", "", true}, api, kAccess).status, 200);
+  EXPECT_EQ(d.aborts, 2);
+}
+
+TEST(WebRoutes, AStartTheDaemonRefusesIsA409WithItsReason) {
+  FakeDaemon d;
+  auto api = d.api();
+  auto r = route(WebRequest{"POST", "/api/start", R"({"specimen_id":1,"method":"paper-500"})", "lab-token-0123456789"},
+                 api, kAccess);
+  EXPECT_EQ(r.status, 409);
+  EXPECT_NE(r.body.find("trial 3 is running"), std::string::npos);
+  EXPECT_EQ(route(WebRequest{"POST", "/api/start", R"({"method":1})", "lab-token-0123456789"}, api, kAccess).status, 400);
+  EXPECT_EQ(route(WebRequest{"GET", "/api/start", "", "lab-token-0123456789"}, api, kAccess).status, 405);
+  EXPECT_EQ(d.starts, 1);
+}
+
+TEST(WebRoutes, StaticPathsStayInsideTheStaticDir) {
+  for (const char* bad : {"/../etc/passwd", "/a/../../b", "/.git/config", "/a//b", "/a/", "/x%00.html", "/sp%20ace",
+                          "/%2e%2e/x"}) {
+    const auto t = rig::rigd::parse_target(bad);  // a NUL is refused already here
+    EXPECT_FALSE(t && rig::rigd::static_relative_path(t->path)) << bad;
+  }
+  EXPECT_EQ(rig::rigd::static_relative_path("/"), "index.html");
+  EXPECT_EQ(rig::rigd::static_relative_path("/uPlot.min.css"), "uPlot.min.css");
+  FakeDaemon d;
+  auto api = d.api();
+  EXPECT_EQ(route(WebRequest{"GET", "/%2e%2e/etc/passwd"}, api, kAccess).status, 404);
+  EXPECT_EQ(d.asked_file, "");
+  EXPECT_EQ(route(WebRequest{"GET", "/%zz"}, api, kAccess).status, 400);
+}
+
+TEST(WebRoutes, TrialsFiltersAndDownloads) {
+  FakeDaemon d;
+  auto api = d.api();
+  EXPECT_EQ(route(WebRequest{"GET", "/api/trials?texture=sandy+loam&water=20&method=paper%2D500"}, api, kAccess).status, 200);
+  EXPECT_EQ(d.filters["texture"], "sandy loam");
+  EXPECT_EQ(d.filters["method"], "paper-500");
+  auto csv = route(WebRequest{"GET", "/api/trials/7/meta.csv"}, api, kAccess);
+  EXPECT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.body, "csv of meta.csv");
+  EXPECT_NE(csv.disposition.find("trial-7.meta.csv"), std::string::npos);
+  EXPECT_EQ(route(WebRequest{"GET", "/api/trials/8"}, api, kAccess).status, 404);
+  EXPECT_EQ(route(WebRequest{"GET", "/api/trials/7/passwd"}, api, kAccess).status, 404);
+  EXPECT_EQ(route(WebRequest{"GET", "/api/trials/99999999999999999999"}, api, kAccess).status, 404);
+}
+
+TEST(WebConfig, OffByDefaultOnLoopbackAndTokensChecked) {
+  const auto d = rig::rigd::default_config();
+  EXPECT_FALSE(d.web.enabled);
+  EXPECT_EQ(d.web.listen, "127.0.0.1:8080");
+  const auto c = rig::rigd::parse_config("[web]\nenabled = true\nunix = \"/run/soilrig/web.sock\"\n"
+                                         "control_tokens = [\"0123456789abcdef\"]\n", "rigd.toml");
+  EXPECT_TRUE(c.web.enabled);
+  EXPECT_EQ(c.web.unix_socket, "/run/soilrig/web.sock");
+  ASSERT_EQ(c.web.control_tokens.size(), 1u);
+  EXPECT_THROW(rig::rigd::parse_config("[web]\ncontrol_tokens = [\"short\"]\n", "rigd.toml"), std::runtime_error);
+  EXPECT_THROW(rig::rigd::parse_config("[web]\nenabled = 1\n", "rigd.toml"), std::runtime_error);
+  EXPECT_THROW(rig::rigd::parse_config("[web]\nport = 80\n", "rigd.toml"), std::runtime_error);
+  EXPECT_FALSE(rig::rigd::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml").web.enabled);
+}
+
+}  // namespace
