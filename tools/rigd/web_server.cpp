@@ -56,8 +56,8 @@ std::uint16_t WebServer::tcp_port() const {
 // Past max_connections a new connection is closed at once: a flood of connections costs
 // the loop one accept each, no memory.
 bool WebServer::admit() {
-  if (connections_ >= limits_.max_connections) return false;
-  ++connections_;
+  if (*connections_ >= limits_.max_connections) return false;
+  ++*connections_;
   return true;
 }
 

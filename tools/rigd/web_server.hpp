@@ -51,7 +51,9 @@ class WebServer {
   const WebLimits& limits() const { return limits_; }
   void add_live(const std::shared_ptr<LiveClient>& c) { live_.insert(c); }
   void forget_live(LiveClient* c);
-  void connection_closed() { if (connections_ > 0) --connections_; }
+  // Shared with the sessions: a session's handler may be destroyed with the io_context,
+  // after this server (rigd's shutdown), and still counts itself out.
+  std::shared_ptr<std::size_t> connection_count() const { return connections_; }
 
  private:
   void accept_tcp();
@@ -64,7 +66,7 @@ class WebServer {
   std::unique_ptr<boost::asio::ip::tcp::acceptor> tcp_;
   std::unique_ptr<boost::asio::local::stream_protocol::acceptor> unix_;
   std::string unix_path_;
-  std::size_t connections_ = 0;
+  std::shared_ptr<std::size_t> connections_ = std::make_shared<std::size_t>(0);
   std::set<std::shared_ptr<LiveClient>> live_;
 };
 

@@ -21,8 +21,9 @@ namespace asio = boost::asio;
 template <class Socket>
 class LiveSession : public LiveClient, public std::enable_shared_from_this<LiveSession<Socket>> {
  public:
-  LiveSession(Socket sock, WebServer& server) : ws_(std::move(sock)), server_(server) {}
-  ~LiveSession() override { server_.connection_closed(); }
+  LiveSession(Socket sock, WebServer& server)
+      : ws_(std::move(sock)), server_(server), connections_(server.connection_count()) {}
+  ~LiveSession() override { --*connections_; }
 
   void start(http::request<http::string_body> req) {
     ws_.read_message_max(server_.limits().ws_message_bytes);
@@ -97,6 +98,7 @@ class LiveSession : public LiveClient, public std::enable_shared_from_this<LiveS
 
   beast::websocket::stream<Socket> ws_;
   WebServer& server_;
+  std::shared_ptr<std::size_t> connections_;
   beast::flat_buffer in_;
   std::deque<std::shared_ptr<const std::string>> out_;
   bool writing_ = false, closed_ = false, accepted_ = false;
@@ -108,9 +110,10 @@ template <class Socket>
 class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
  public:
   HttpSession(Socket sock, WebServer& server, bool via_unix)
-      : sock_(std::move(sock)), server_(server), via_unix_(via_unix), timer_(sock_.get_executor()) {}
+      : sock_(std::move(sock)), server_(server), connections_(server.connection_count()), via_unix_(via_unix),
+        timer_(sock_.get_executor()) {}
   ~HttpSession() {
-    if (!upgraded_) server_.connection_closed();
+    if (!upgraded_) --*connections_;  // an upgraded one is counted by its LiveSession
   }
 
   void start() { read(); }
@@ -197,6 +200,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
 
   Socket sock_;
   WebServer& server_;
+  std::shared_ptr<std::size_t> connections_;
   bool via_unix_;
   bool upgraded_ = false;
   asio::steady_timer timer_;

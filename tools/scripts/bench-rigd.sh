@@ -4,7 +4,10 @@
 # each over BENCH_SECONDS (default 20). Prints % of one core for rigd and, measured over
 # the same seconds, for the emulator that feeds it; run it several times and quote the
 # median. Uses an existing build (RIG_BUILD_DIR, default build).
+# BENCH_WEB_CLIENTS="0 1 5": rigd with its browser view on, and the trial measured once
+# per count of WebSocket clients on /ws (each reads every message, as a browser does).
 #   tools/scripts/bench-rigd.sh
+#   BENCH_SECONDS=5 BENCH_WEB_CLIENTS="0 1 5" tools/scripts/bench-rigd.sh
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$(cd "$root" && realpath -m "${RIG_BUILD_DIR:-build}")/tools"
@@ -27,7 +30,20 @@ TOML
 emu=$!
 pids+=($emu)
 for _ in $(seq 100); do grep -q '^READY' "$home/emulate.out" 2>/dev/null && break; sleep 0.1; done
+web_clients=${BENCH_WEB_CLIENTS:-}
+web_port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 printf '[indicator]\nbaud = 115200\n' > "$home/rigd.toml"
+[ -n "$web_clients" ] && printf '[web]\nenabled = true\nlisten = "127.0.0.1:%s"\n' "$web_port" >> "$home/rigd.toml"
+# A WebSocket client that reads and drops every message (stdlib only).
+cat > "$home/ws_reader.py" <<'PY'
+import base64, os, socket, sys
+s = socket.create_connection(("127.0.0.1", int(sys.argv[1])))
+key = base64.b64encode(os.urandom(16)).decode()
+s.sendall(f"GET /ws HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+          f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n".encode())
+while s.recv(65536):
+    pass
+PY
 "$bin/rigd/rigd" --config "$home/rigd.toml" 2> "$home/rigd.log" &
 rigd=$!
 pids+=($rigd)
@@ -45,9 +61,23 @@ measure() {
 measure
 idle=$rigd_pct idle_emu=$emu_pct
 spec=$("$bin/rig/rig" specimen add --from-reference "sandy loam" --water 20 | sed -n 's/^specimen \([0-9]*\).*/\1/p')
-"$bin/rig/rig" run --specimen "$spec" --method paper-500 --yes > "$home/run.txt" 2>&1 &
+# paper-50 with web clients: 30 mm at 50 mm/min outlasts the three measurements.
+"$bin/rig/rig" run --specimen "$spec" --method "$([ -n "$web_clients" ] && echo paper-50 || echo paper-500)" --yes > "$home/run.txt" 2>&1 &
 pids+=($!)
 sleep 3
+if [ -n "$web_clients" ]; then
+  for n in $web_clients; do
+    readers=()
+    for _ in $(seq "$n"); do python3 "$home/ws_reader.py" "$web_port" & readers+=($!); pids+=($!); done
+    sleep 1
+    measure
+    state=$("$bin/rig/rig" status --json | grep -c '"state": *"running"' || true)
+    echo "rigd CPU during a trial with $n WebSocket client(s): ${rigd_pct} % of one core (emulator ${emu_pct} %)$([ "$state" = 0 ] && echo " WARNING: the trial ended before the measurement did: $(tail -1 "$home/run.txt")")"
+    for r in "${readers[@]}"; do kill "$r" 2>/dev/null || true; done
+  done
+  "$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true
+  exit 0
+fi
 measure
 busy=$rigd_pct busy_emu=$emu_pct
 "$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true

@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD_DIR=${RIG_ASAN_BUILD_DIR:-build-asan}
-EXCLUDE=${RIG_ASAN_EXCLUDE:-slow|fuzz}
+EXCLUDE=${RIG_ASAN_EXCLUDE:-slow|fuzz|browser}  # browser: chromium, not our code, and CI minutes
 extra=()
 [[ -n "${CXX:-}" ]] && extra+=("-DCMAKE_CXX_COMPILER=$CXX")
 cmake --preset asan -B "$BUILD_DIR" "${extra[@]}" >/dev/null
