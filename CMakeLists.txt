@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(SoilRig VERSION 0.1.0 LANGUAGES CXX)
 
 # SoilRig: acquisition daemon, DEM twin and technician tools for a soil-metal adhesion
-# rig. Dependency direction: common <- db, daq, sim, report <- calibration <- tools
+# rig. Dependency direction: common <- db, daq, sim, report <- campaign (sim) <- calibration <- tools
 # (README.md, Layout).
 
 set(CMAKE_CXX_STANDARD 20)
@@ -56,6 +56,7 @@ add_subdirectory(db)
 add_subdirectory(daq)
 add_subdirectory(sim)
 add_subdirectory(report)
+add_subdirectory(campaign)
 add_subdirectory(calibration)
 add_subdirectory(tools)
 add_subdirectory(systemd)

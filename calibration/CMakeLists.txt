@@ -8,5 +8,5 @@ add_library(rig_calibration ${RIG_CALIBRATION_SOURCES})
 add_library(rig::calibration ALIAS rig_calibration)
 target_include_directories(rig_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(rig_calibration PUBLIC rig::common rig::db rig::sim rig::report
+target_link_libraries(rig_calibration PUBLIC rig::common rig::db rig::sim rig::report rig::campaign
                                       PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)

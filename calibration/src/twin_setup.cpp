@@ -12,6 +12,12 @@
 
 namespace rig::calibration {
 
+void check_some_ran(const sim::BedRuns& batch, const std::string& texture, const common::Specimen& specimen,
+                    const ToolParameters& tool);
+sim::BedRuns executor_runs(const std::string& texture, const common::Specimen& specimen,
+                           const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
+                           const sim::TwinParams& params, const std::vector<std::uint64_t>& seeds);
+
 std::string overlay_json(const TwinOptions& o) {
   nlohmann::json j = {{"file", o.params_file}, {"set", o.set}, {"apply_to", std::string(to_string(o.apply_to))},
                       {"allow_unvalidated_speedup", o.allow_unvalidated_speedup},
@@ -59,10 +65,11 @@ TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions tw
 sim::BedRuns run_condition(const std::string& texture, const common::Specimen& specimen,
                            const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
                            const std::vector<std::uint64_t>& seeds, std::vector<sim::Bed>* cache) {
+  const auto params = twin_params_for(texture, o, tool);
+  if (o.executor) return executor_runs(texture, specimen, method, o, tool, params, seeds);
   std::vector<sim::Bed> local;
   std::vector<sim::Bed>& beds = cache ? *cache : local;
   if (beds.empty()) beds = sim::settle_beds(twin_params_for(texture, o), specimen, seeds, o.threads);
-  const auto params = twin_params_for(texture, o, tool);
   // The beds were settled before the calibrated cohesion applies (see TwinOptions; the bed's
   // own f0 of a compression fit likewise): the twin's warning that particle_particle differs
   // from the bed's is expected.
@@ -76,6 +83,12 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
     spdlog::set_level(level);
     throw;
   }
+  check_some_ran(batch, texture, specimen, tool);
+  return batch;
+}
+
+void check_some_ran(const sim::BedRuns& batch, const std::string& texture, const common::Specimen& specimen,
+                    const ToolParameters& tool) {
   if (batch.runs.empty()) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "every one of the %zu twin runs failed for %s at %g %% water (dgamma %g J/m^2, f0 %g N): ",
@@ -83,6 +96,24 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
                   tool.pull_off_force_n);
     throw std::runtime_error(buf + (batch.failed.empty() ? std::string("no seeds") : batch.failed.front().error));
   }
+}
+
+// One task per seed to o.executor (rig::campaign): each settles its own bed with the base
+// parameters, as settle_beds does here, so the runs are the same (the twin is deterministic
+// per seed).
+sim::BedRuns executor_runs(const std::string& texture, const common::Specimen& specimen,
+                           const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
+                           const sim::TwinParams& params, const std::vector<std::uint64_t>& seeds) {
+  const sim::TwinParams base = twin_params_for(texture, o);
+  std::vector<campaign::Task> tasks;
+  for (const auto seed : seeds) {
+    char label[160];
+    std::snprintf(label, sizeof label, "%s %g %% seed %llu", texture.c_str(), specimen.water_content_pct,
+                  static_cast<unsigned long long>(seed));
+    tasks.push_back({base, params, specimen, method, seed, label});
+  }
+  auto batch = campaign::bed_runs(tasks, o.executor->run(tasks));
+  check_some_ran(batch, texture, specimen, tool);
   return batch;
 }
 

@@ -7,5 +7,5 @@ target_include_directories(rig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rig PRIVATE rig::common rig::cli_docs CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 # rigd_core: `rig --config` reads rigd's TOML with rigd's own parser (tools/rigd); the
 # target is defined later in the configure, which CMake resolves at generate time.
-target_link_libraries(rig PRIVATE rig::db rig::daq rig::sim rig::report rig::calibration rigd_core)
+target_link_libraries(rig PRIVATE rig::db rig::daq rig::sim rig::report rig::campaign rig::calibration rigd_core)
 install(TARGETS rig RUNTIME DESTINATION bin)

@@ -8,6 +8,7 @@
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
 #include "rig/calibration/workflows.hpp"
+#include "executor_cli_options.hpp"
 #include "twin_cli_options.hpp"
 
 namespace {
@@ -62,6 +63,8 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_flag("--no-activate", *no_activate, "store the calibration without making it the active one");
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
   rig::cli::add_twin_options(cmd, o->twin, true);
+  auto exec = std::make_shared<rig::cli::ExecutorFlags>();
+  exec->add(cmd);
   cmd->add_option_function<std::string>(
          "--apply-to",
          [o, apply_to_given](const std::string& s) {
@@ -81,11 +84,13 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
             }
           },
           "soil|tool"));
-  cmd->callback([o, no_activate, apply_to_given, &global] {
+  cmd->callback([o, no_activate, apply_to_given, &global, exec] {
+    o->twin.executor = exec->make();
     o->activate = !*no_activate;
     if (o->fit_compression && !*apply_to_given) o->twin.apply_to = rig::calibration::ApplyTo::tool;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     rig::calibration::run_calibration(store, *o, std::cout);
+    exec->finish();
   });
 }
 

@@ -5,6 +5,7 @@
 #include "command_registry.hpp"
 #include "rig/db/store.hpp"
 #include "rig/calibration/workflows.hpp"
+#include "executor_cli_options.hpp"
 #include "twin_cli_options.hpp"
 
 namespace {
@@ -23,16 +24,20 @@ void add_replay_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--calibration", a->o.calibration, "calibration name (default: the active one)");
   cmd->add_option("--out", a->o.out_dir, "directory for the overlay SVG and curves CSV (default $RIG_HOME/exports/replay-ID)");
   rig::cli::add_twin_options(cmd, a->o.twin, false);
+  auto exec = std::make_shared<rig::cli::ExecutorFlags>();
+  exec->add(cmd);
   cmd->add_option("--extraction-speedup", a->speedup,
                   "quasi-static extraction speed-up (default: the one the calibration used)")
       ->check(CLI::Range(1.0, 1000.0));
-  cmd->callback([a, &global] {
+  cmd->callback([a, &global, exec] {
+    a->o.twin.executor = exec->make();
     if (a->speedup > 0) {
       a->o.twin.extraction_speedup = a->speedup;
       a->o.speedup_from_calibration = false;
     }
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     rig::calibration::replay_trial(store, a->trial, a->o, std::cout);
+    exec->finish();
   });
 }
 

@@ -11,6 +11,7 @@
 
 #include "command_registry.hpp"
 #include "rig/calibration/twin_params.hpp"
+#include "rig/campaign/task.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/specimen.hpp"
@@ -270,6 +271,12 @@ void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
   add_contact_command(sim);
   add_bed_command(sim);
   add_run_command(sim);
+  // --- rig sim task: one campaign task (the Slurm worker; no database)
+  auto* task = sim->add_subcommand("task", "Run one campaign task file and write its result file atomically");
+  static std::string task_in, task_out;
+  task->add_option("in", task_in, "task JSON (campaign/README.md)")->required();
+  task->add_option("out", task_out, "result JSON, written atomically")->required();
+  task->callback([] { rig::campaign::run_task_file(task_in, task_out); });
 }
 
 const bool registered = rig::cli::register_group("sim", &add_sim_commands);

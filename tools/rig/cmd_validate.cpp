@@ -6,6 +6,7 @@
 #include "rig/db/store.hpp"
 #include "rig/calibration/render.hpp"
 #include "rig/calibration/workflows.hpp"
+#include "executor_cli_options.hpp"
 #include "twin_cli_options.hpp"
 
 namespace {
@@ -29,9 +30,12 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--csv", a->o.csv_out, "write the per-condition comparison as CSV (-: to stdout, the report to stderr)");
   cmd->add_flag("--held-out-only", a->strict, "fail if there is no held-out series (instead of in-sample figures)");
   rig::cli::add_twin_options(cmd, a->o.twin, false);
+  auto exec = std::make_shared<rig::cli::ExecutorFlags>();
+  exec->add(cmd);
   cmd->add_option("--extraction-speedup", a->speedup, "quasi-static extraction speed-up (default: the calibration's)")
       ->check(CLI::Range(1.0, 1000.0));
-  cmd->callback([a, &global] {
+  cmd->callback([a, &global, exec] {
+    a->o.twin.executor = exec->make();
     if (a->speedup > 0) {
       a->o.twin.extraction_speedup = a->speedup;
       a->o.speedup_from_calibration = false;
@@ -43,6 +47,7 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     const auto rep = rig::calibration::validate_calibration(store, a->o, csv_to_stdout ? std::cerr : std::cout);
     if (csv_to_stdout) rig::calibration::write_validation_csv(rep, std::cout);
+    exec->finish();
   });
 }
 

@@ -15,6 +15,7 @@ PACKAGES=(
   librsvg2-bin            # rsvg-convert: `rig plot --out FILE.png`
   groff-base              # groff: the generated man pages are rendered by their test
   clang libclang-rt-14-dev  # libFuzzer targets and sanitizer runtimes
+  slurm-wlm munge         # the campaign tests' local cluster (tools/scripts/slurm-local.sh)
 )
 
 missing=()

@@ -2,15 +2,16 @@
 # CI piece (.ci/run): builds everything with ASan+UBSan (CMake preset "asan": clang,
 # -DRIG_SANITIZE=ON, no benchmarks) into build-asan/ (or $RIG_ASAN_BUILD_DIR) and runs the
 # whole test suite under the sanitizers, except the labels in $RIG_ASAN_EXCLUDE (default
-# "slow|fuzz": the long physics runs, which exercise no code the unit tests do not and
+# "slow|fuzz|slurm": the long physics runs, which exercise no code the unit tests do not and
 # take ~10x longer sanitized, and the libFuzzer runs, which fuzz-smoke.sh does; the fuzz
-# corpora and regressions still run here as the *_replay tests). Any sanitizer report
+# corpora and regressions still run here as the *_replay tests), and the Slurm campaign test,
+# which needs the local cluster .ci/run starts around its own slurm step. Any sanitizer report
 # aborts the process and fails its test. Extra arguments go to ctest.
 #   CXX=g++ tools/scripts/test-sanitize.sh      # gcc's sanitizers instead of clang's
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD_DIR=${RIG_ASAN_BUILD_DIR:-build-asan}
-EXCLUDE=${RIG_ASAN_EXCLUDE:-slow|fuzz}
+EXCLUDE=${RIG_ASAN_EXCLUDE:-slow|fuzz|slurm}
 extra=()
 [[ -n "${CXX:-}" ]] && extra+=("-DCMAKE_CXX_COMPILER=$CXX")
 cmake --preset asan -B "$BUILD_DIR" "${extra[@]}" >/dev/null

@@ -3,12 +3,14 @@
 // calibrate and validate: a named set (paper Table 6 for sandy loam, Table 7 for the
 // cohesive soils), then a file, then key=value overrides, then (for a calibrated twin) the
 // replay options and the calibrated Δγ and f0 on the contacts they belong to.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "rig/calibration/apply_to.hpp"
 #include "rig/calibration/calibration_model.hpp"
+#include "rig/campaign/executor.hpp"
 #include "rig/sim/params.hpp"
 
 namespace rig::calibration {
@@ -39,6 +41,9 @@ struct TwinOptions {
   double extraction_window_mm = -1.0;
   int threads = 0;                    // seeds in parallel; <= 0: all cores
   std::size_t stored_curve_points = 800;  // curves stored per run (common::decimate)
+  // Where the per-seed runs go: null = this process's threads on in-memory beds (run_on_beds);
+  // otherwise one task per seed (settling its own bed) to this executor, e.g. Slurm.
+  std::shared_ptr<campaign::Executor> executor;
 };
 
 // "sandy loam" -> "sandy-loam" (Table 6); "sandy clay loam", "loam" and anything else ->

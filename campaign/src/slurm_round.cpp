@@ -1,0 +1,80 @@
+// SlurmExecutor::run: one round of tasks through the queue (slurm_executor.hpp).
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <spdlog/spdlog.h>
+#include <stdexcept>
+
+#include "rig/campaign/atomic_file.hpp"
+#include "rig/campaign/process.hpp"
+#include "rig/campaign/slurm_executor.hpp"
+
+namespace rig::campaign {
+namespace fs = std::filesystem;
+
+// Tasks with a result file already (a resumed campaign) are read, not run; the others are
+// followed until their result appears or they leave the queue without one (retried).
+std::vector<TaskResult> SlurmExecutor::run(std::span<const Task> tasks) {
+  std::vector<std::optional<TaskResult>> results(tasks.size());
+  std::vector<std::string> hashes(tasks.size());
+  std::vector<Element> missing;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    hashes[k] = task_hash(tasks[k]);
+    const std::string task_file = folder_ + "/tasks/" + hashes[k] + ".json";
+    if (!fs::exists(task_file)) write_file_atomic(task_file, task_json(tasks[k]));
+    const std::string out = result_path(hashes[k]);
+    if (fs::exists(out)) results[k] = result_from_json(read_file(out), out, hashes[k]);
+  }
+  std::vector<Element> running = adopt_running(hashes);
+  std::set<std::size_t> followed;
+  for (const auto& e : running) followed.insert(e.task);
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    if (!results[k] && !followed.count(k)) missing.push_back({k, hashes[k], "", 0, 0, 0});
+  for (auto& e : submit(std::move(missing))) running.push_back(std::move(e));
+
+  while (!running.empty()) {
+    if (!wait_interval()) throw std::runtime_error("interrupted: campaign " + manifest_.id + " cancelled (scancel)");
+    std::set<std::string> jobs;
+    for (const auto& e : running) jobs.insert(e.job);
+    const auto live = squeue_live(jobs);
+    if (!live) continue;  // squeue did not answer: ask again at the next poll
+    std::vector<Element> still, again;
+    for (auto& e : running) {
+      const std::string out = result_path(e.hash);
+      const bool alive = live->count(e.job + "_" + std::to_string(e.array_index)) > 0;
+      if (!fs::exists(out)) {
+        if (alive) {
+          still.push_back(std::move(e));
+          continue;
+        }
+        if (!fs::exists(out)) {  // left the queue without a result: failed, timed out, cancelled
+          const std::string log = folder_ + "/logs/" + e.job + "_" + std::to_string(e.array_index) + ".out";
+          if (e.attempts <= config_.retries) {
+            spdlog::warn("campaign {}: task {} ({}) ended without a result (attempt {}, log {}): submitting it again",
+                         manifest_.id, e.hash, tasks[e.task].label, e.attempts, log);
+            again.push_back(std::move(e));
+          } else {
+            TaskResult r;
+            r.task_hash = e.hash;
+            r.error = "slurm: task " + e.hash + " ended without a result " + std::to_string(e.attempts) +
+                      " times (last log: " + log + ")";
+            results[e.task] = std::move(r);
+          }
+          continue;
+        }
+      }
+      results[e.task] = result_from_json(read_file(out), out, e.hash);
+      const double merged = unix_now_s();
+      timings_.push_back({results[e.task]->started_unix_s - e.submitted_unix_s,
+                          results[e.task]->finished_unix_s - results[e.task]->started_unix_s,
+                          merged - results[e.task]->finished_unix_s});
+    }
+    for (auto& e : submit(std::move(again))) still.push_back(std::move(e));
+    running = std::move(still);
+  }
+  std::vector<TaskResult> out;
+  for (auto& r : results) out.push_back(std::move(*r));
+  return out;
+}
+
+}  // namespace rig::campaign

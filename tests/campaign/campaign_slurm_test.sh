@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# The Slurm executor against a real cluster (tools/scripts/slurm-local.sh start): a tiny
+# calibration (loam, 2 seeds, one evaluation per condition, 0.5 mm extraction window, coarse
+# beds) through Slurm equals the local one bit for bit; a failing worker and one killed by
+# scancel are retried; a head node killed mid-campaign resumes and completes; a corrupt
+# result file and an unwritable campaign folder are refused. Exit 77: skipped (no cluster).
+set -uo pipefail
+rig=$1
+dir=${RIG_SLURM_DIR:-/tmp/rig-slurm}
+[ -f "$dir/env" ] && source "$dir/env"
+if ! sinfo -h >/dev/null 2>&1; then
+  if [ "${RIG_REQUIRE_ALL:-}" = 1 ]; then echo "FAIL: no Slurm cluster (tools/scripts/slurm-local.sh start) and RIG_REQUIRE_ALL=1"; exit 1; fi
+  echo "SKIP: no Slurm cluster (tools/scripts/slurm-local.sh start)"; exit 77
+fi
+tmp=$(mktemp -d /tmp/rig-campaign-test.XXXXXX)
+head_pid=
+trap '[ -n "$head_pid" ] && kill -9 $head_pid 2>/dev/null; scancel -n "rig-*" 2>/dev/null; rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cd "$tmp"
+cheap=(calibrate --seeds 2 --texture loam --max-evals 1 --extraction-window-mm 0.5 --threads 2
+       --set numerics.rayleigh_fraction=0.5 --set bed.particle_radius_m=0.008 --no-activate)
+runs() { sqlite3 "$1" "select seed, printf('%!.17g %!.17g', compressive_n, adhesive_n) from simulation_runs order by id"; }
+new_db() { "$rig" --db "$1" import-reference >/dev/null || fail "import-reference"; }
+slurm=(--executor slurm --campaign-root "$tmp/camp" --retries 2)
+
+# 1. local and Slurm, bit for bit (every stored run's peaks; the calibrated values).
+new_db local.db; new_db slurm.db
+"$rig" --db local.db "${cheap[@]}" --name t > local.log 2>&1 || fail "local calibrate: $(tail -5 local.log)"
+"$rig" --db slurm.db "${cheap[@]}" --name t "${slurm[@]}" --campaign bit > slurm.log 2>&1 || fail "slurm calibrate: $(tail -5 slurm.log)"
+[ "$(runs local.db)" = "$(runs slurm.db)" ] || fail "runs differ: $(diff <(runs local.db) <(runs slurm.db) | head)"
+[ -n "$(runs local.db)" ] || fail "no runs stored"
+diff <(grep -E '^  loam' local.log) <(grep -E '^  loam' slurm.log) || fail "calibration tables differ"
+echo "ok: local == slurm ($(runs slurm.db | wc -l) runs)"
+
+# 2. A corrupt result file is refused, naming the file.
+bad=$(ls "$tmp"/camp/bit/results/*.json | head -1)
+head -c 100 "$bad" > "$bad.cut" && mv "$bad.cut" "$bad"
+"$rig" --db slurm.db "${cheap[@]}" --name t2 "${slurm[@]}" --campaign bit > bad.log 2>&1 && fail "a corrupt result was accepted"
+grep -q "result file '$bad' refused" bad.log || fail "no error naming $bad: $(tail -3 bad.log)"
+echo "ok: corrupt result refused"
+
+# 3. An unwritable campaign folder: refused before anything is submitted.
+before=$(squeue -h | wc -l)
+"$rig" --db slurm.db "${cheap[@]}" --name t3 --executor slurm --campaign-root /dev/null/camp > nw.log 2>&1 && fail "unwritable folder accepted"
+grep -q "not writable" nw.log || fail "no 'not writable' error: $(tail -3 nw.log)"
+[ "$(squeue -h | wc -l)" = "$before" ] || fail "jobs submitted for an unwritable folder"
+echo "ok: unwritable folder refused"
+
+# 4. Retries: the first worker to start fails (exit 1), the second sleeps until scancel.
+cat > flaky.sh <<SH
+#!/bin/sh
+if mkdir "$tmp/failed-once" 2>/dev/null; then echo "flaky: failing on purpose" >&2; exit 1; fi
+if mkdir "$tmp/hung-once" 2>/dev/null; then echo "\${SLURM_ARRAY_JOB_ID}_\${SLURM_ARRAY_TASK_ID}" > "$tmp/hung.id"; sleep 300; fi
+exec "$rig" "\$@"
+SH
+chmod +x flaky.sh
+new_db retry.db
+"$rig" --db retry.db "${cheap[@]}" --name t "${slurm[@]}" --campaign retry --rig-binary "$tmp/flaky.sh" > retry.log 2>&1 &
+head_pid=$!
+for _ in $(seq 1 60); do [ -s hung.id ] && break; sleep 0.5; done
+[ -s hung.id ] || fail "the hung worker never started: $(tail -5 retry.log)"
+scancel "$(cat hung.id)"
+wait $head_pid || fail "retry calibrate: $(tail -5 retry.log)"
+head_pid=
+[ "$(grep -c 'submitting it again' retry.log)" = 2 ] || fail "expected 2 resubmissions: $(grep -i again retry.log)"
+[ "$(runs local.db)" = "$(runs retry.db)" ] || fail "retried runs differ from local"
+echo "ok: failed and cancelled tasks retried"
+
+# 5. Head node killed mid-campaign; resume collects what finished and completes.
+cat > slow.sh <<SH
+#!/bin/sh
+sleep 2
+exec "$rig" "\$@"
+SH
+chmod +x slow.sh
+new_db resume.db
+"$rig" --db resume.db "${cheap[@]}" --name t --no-store-runs "${slurm[@]}" --campaign res --rig-binary "$tmp/slow.sh" > res1.log 2>&1 &
+head_pid=$!
+for _ in $(seq 1 120); do [ "$(ls camp/res/results 2>/dev/null | wc -l)" -ge 3 ] && break; sleep 0.5; done
+kill -9 $head_pid; wait $head_pid 2>/dev/null; head_pid=
+done_before=$(ls camp/res/results | wc -l)
+"$rig" campaign --campaign-root "$tmp/camp" show res | grep -q "running" || fail "show: not running after the kill"
+"$rig" campaign --campaign-root "$tmp/camp" resume res > res2.log 2>&1 || fail "resume: $(tail -5 res2.log)"
+grep -q "resuming" res2.log || fail "resume did not reopen the campaign"
+diff <(grep -E '^  loam' local.log) <(grep -E '^  loam' res2.log) || fail "resumed calibration differs from local"
+submitted=$(python3 -c "import json;print(sum(j['tasks'] for j in json.load(open('camp/res/manifest.json'))['jobs']))")
+[ "$submitted" -lt $((8 + done_before)) ] || fail "resume submitted finished tasks again ($submitted elements, $done_before done before)"
+"$rig" campaign --campaign-root "$tmp/camp" list | grep -E "^res +done +tasks 8 +done 8" || fail "list: $("$rig" campaign --campaign-root "$tmp/camp" list)"
+echo "ok: killed head resumed ($done_before results before the kill, $submitted elements submitted in all)"
