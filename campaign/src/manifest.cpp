@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -78,10 +79,16 @@ CampaignStatus campaign_status(const std::string& folder) {
     if (e.path().extension() == ".json") ++s.tasks;
   for (const auto& e : fs::directory_iterator(fs::path(folder) / "results", ec)) {
     if (e.path().extension() != ".json") continue;
-    const auto r = result_from_json(read_file(e.path().string()), e.path().string());
+    std::optional<TaskResult> r;
+    try {
+      r = result_from_json(read_file(e.path().string()), e.path().string());
+    } catch (const std::runtime_error&) {
+      ++s.bad_results;  // the run that reads it names the file; a listing goes on
+      continue;
+    }
     ++s.done;
-    if (!r.ok) ++s.failed_runs;
-    s.cpu_hours += std::max(0.0, r.finished_unix_s - r.started_unix_s) / 3600.0;
+    if (!r->ok) ++s.failed_runs;
+    s.cpu_hours += std::max(0.0, r->finished_unix_s - r->started_unix_s) / 3600.0;
   }
   if (!m.jobs.empty()) {
     std::string ids;

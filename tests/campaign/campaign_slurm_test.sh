@@ -14,7 +14,12 @@ if ! sinfo -h >/dev/null 2>&1; then
 fi
 tmp=$(mktemp -d /tmp/rig-campaign-test.XXXXXX)
 head_pid=
-trap '[ -n "$head_pid" ] && kill -9 $head_pid 2>/dev/null; scancel -n "rig-*" 2>/dev/null; rm -rf "$tmp"' EXIT
+cleanup() {
+  [ -n "$head_pid" ] && kill -9 "$head_pid" 2>/dev/null
+  for c in "$tmp"/camp/*/; do [ -d "$c" ] && "$rig" campaign --campaign-root "$tmp/camp" cancel "$(basename "$c")" >/dev/null 2>&1; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 cd "$tmp"
 cheap=(calibrate --seeds 2 --texture loam --max-evals 1 --extraction-window-mm 0.5 --threads 2

@@ -26,8 +26,9 @@ std::string campaign_folder(const std::string& root, const std::string& id) {
 void print_status(const std::string& id, const std::string& folder) {
   const auto m = rig::campaign::read_manifest(folder);
   const auto s = rig::campaign::campaign_status(folder);
-  std::printf("%-32s %-9s tasks %zu  done %zu (failed runs %zu)  running %zu  pending %zu  wall %.0f s  cpu %.3f h\n",
-              id.c_str(), m.state.c_str(), s.tasks, s.done, s.failed_runs, s.running, s.pending, s.wall_s, s.cpu_hours);
+  std::printf("%-32s %-9s tasks %zu  done %zu (failed runs %zu)  running %zu  pending %zu  wall %.0f s  cpu %.3f h%s\n",
+              id.c_str(), m.state.c_str(), s.tasks, s.done, s.failed_runs, s.running, s.pending, s.wall_s, s.cpu_hours,
+              s.bad_results ? ("  BAD result files " + std::to_string(s.bad_results)).c_str() : "");
 }
 
 void show(const std::string& folder) {
@@ -46,11 +47,13 @@ void show(const std::string& folder) {
   const auto m = rig::campaign::read_manifest(campaign_folder(root, id));
   std::vector<std::string> argv = {"/proc/self/exe"};
   argv.insert(argv.end(), m.command.begin(), m.command.end());
-  bool has_id = false;
-  for (const auto& a : m.command) has_id = has_id || a == "--campaign" || a.rfind("--campaign=", 0) == 0;
-  if (!has_id) argv.insert(argv.end(), {"--campaign", id});
-  argv.push_back("--campaign-root");
-  argv.push_back(root);
+  auto given = [&](const std::string& flag) {
+    for (const auto& a : m.command)
+      if (a == flag || a.rfind(flag + "=", 0) == 0) return true;
+    return false;
+  };
+  if (!given("--campaign")) argv.insert(argv.end(), {"--campaign", id});
+  if (!given("--campaign-root")) argv.insert(argv.end(), {"--campaign-root", root});
   if (!m.cwd.empty() && ::chdir(m.cwd.c_str()) != 0) throw std::runtime_error("cannot enter " + m.cwd);
   std::vector<char*> c;
   for (auto& a : argv) c.push_back(a.data());

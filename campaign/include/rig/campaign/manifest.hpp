@@ -33,6 +33,7 @@ std::vector<std::string> campaign_ids(const std::string& root);
 
 struct CampaignStatus {
   std::size_t tasks = 0, done = 0, failed_runs = 0, running = 0, pending = 0;
+  std::size_t bad_results = 0;  // result files that do not parse (a run reading them stops)
   double wall_s = 0;       // created -> last update (or now while running)
   double cpu_hours = 0;    // sum of the finished tasks' worker wall time (one CPU each)
 };
