@@ -170,14 +170,16 @@ std::vector<SlurmExecutor::Element> SlurmExecutor::adopt_running(const std::vect
   return adopted;
 }
 
-// Sleeps one poll interval; false (after scancel) when the user interrupted.
-bool SlurmExecutor::wait_interval() {
+// Sleeps up to one poll interval, less when `ready` (a result file appeared: merging it
+// does not wait for the next squeue); false (after scancel) when the user interrupted.
+bool SlurmExecutor::wait_interval(const std::function<bool()>& ready) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.poll_interval_s);
   while (std::chrono::steady_clock::now() < until) {
     if (config_.interrupted && config_.interrupted()) {
       cancel();
       return false;
     }
+    if (ready()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   return true;

@@ -1,4 +1,5 @@
 // SlurmExecutor::run: one round of tasks through the queue (slurm_executor.hpp).
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <set>
@@ -32,16 +33,30 @@ std::vector<TaskResult> SlurmExecutor::run(std::span<const Task> tasks) {
     if (!results[k] && !followed.count(k)) missing.push_back({k, hashes[k], "", 0, 0, 0});
   for (auto& e : submit(std::move(missing))) running.push_back(std::move(e));
 
+  // squeue at most once per poll interval; result files every 100 ms in between.
+  auto last_squeue = std::chrono::steady_clock::now();
+  auto any_result = [&] {
+    for (const auto& e : running)
+      if (fs::exists(result_path(e.hash))) return true;
+    return false;
+  };
   while (!running.empty()) {
-    if (!wait_interval()) throw std::runtime_error("interrupted: campaign " + manifest_.id + " cancelled (scancel)");
-    std::set<std::string> jobs;
-    for (const auto& e : running) jobs.insert(e.job);
-    const auto live = squeue_live(jobs);
-    if (!live) continue;  // squeue did not answer: ask again at the next poll
+    if (!wait_interval(any_result))
+      throw std::runtime_error("interrupted: campaign " + manifest_.id + " cancelled (scancel)");
+    const bool ask = std::chrono::steady_clock::now() - last_squeue >=
+                     std::chrono::duration<double>(config_.poll_interval_s);
+    std::optional<std::set<std::string>> live;
+    if (ask) {
+      std::set<std::string> jobs;
+      for (const auto& e : running) jobs.insert(e.job);
+      live = squeue_live(jobs);
+      last_squeue = std::chrono::steady_clock::now();
+    }
     std::vector<Element> still, again;
     for (auto& e : running) {
       const std::string out = result_path(e.hash);
-      const bool alive = live->count(e.job + "_" + std::to_string(e.array_index)) > 0;
+      // Without a fresh squeue answer (not asked, or it failed) an element is still alive.
+      const bool alive = !live || live->count(e.job + "_" + std::to_string(e.array_index)) > 0;
       if (!fs::exists(out)) {
         if (alive) {
           still.push_back(std::move(e));

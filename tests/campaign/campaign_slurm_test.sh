@@ -27,6 +27,12 @@ cheap=(calibrate --seeds 2 --texture loam --max-evals 1 --extraction-window-mm 0
 runs() { sqlite3 "$1" "select seed, printf('%!.17g %!.17g', compressive_n, adhesive_n) from simulation_runs order by id"; }
 new_db() { "$rig" --db "$1" import-reference >/dev/null || fail "import-reference"; }
 slurm=(--executor slurm --campaign-root "$tmp/camp" --retries 2)
+cat > slow.sh <<SH
+#!/bin/sh
+sleep 2
+exec "$rig" "\$@"
+SH
+chmod +x slow.sh
 
 # 1. local and Slurm, bit for bit (every stored run's peaks; the calibrated values).
 new_db local.db; new_db slurm.db
@@ -51,7 +57,21 @@ grep -q "not writable" nw.log || fail "no 'not writable' error: $(tail -3 nw.log
 [ "$(squeue -h | wc -l)" = "$before" ] || fail "jobs submitted for an unwritable folder"
 echo "ok: unwritable folder refused"
 
-# 4. Retries: the first worker to start fails (exit 1), the second sleeps until scancel.
+# 4. Ctrl-C on the head node cancels what it submitted (scancel).
+new_db int.db
+"$rig" --db int.db "${cheap[@]}" --name t "${slurm[@]}" --campaign int --rig-binary "$tmp/slow.sh" > int.log 2>&1 &
+head_pid=$!
+for _ in $(seq 1 60); do [ -n "$(squeue -h -n rig-int)" ] && break; sleep 0.5; done
+[ -n "$(squeue -h -n rig-int)" ] || fail "nothing queued for campaign int: $(tail -3 int.log)"
+kill -INT $head_pid
+wait $head_pid && fail "an interrupted calibration exited 0"
+head_pid=
+for _ in $(seq 1 20); do [ -z "$(squeue -h -n rig-int)" ] && break; sleep 0.5; done
+[ -z "$(squeue -h -n rig-int)" ] || fail "jobs left after Ctrl-C: $(squeue -h -n rig-int)"
+grep -q '"state": "cancelled"' camp/int/manifest.json || fail "manifest not cancelled"
+echo "ok: Ctrl-C cancelled the campaign's jobs"
+
+# 5. Retries: the first worker to start fails (exit 1), the second sleeps until scancel.
 cat > flaky.sh <<SH
 #!/bin/sh
 if mkdir "$tmp/failed-once" 2>/dev/null; then echo "flaky: failing on purpose" >&2; exit 1; fi
@@ -71,13 +91,7 @@ head_pid=
 [ "$(runs local.db)" = "$(runs retry.db)" ] || fail "retried runs differ from local"
 echo "ok: failed and cancelled tasks retried"
 
-# 5. Head node killed mid-campaign; resume collects what finished and completes.
-cat > slow.sh <<SH
-#!/bin/sh
-sleep 2
-exec "$rig" "\$@"
-SH
-chmod +x slow.sh
+# 6. Head node killed mid-campaign; resume collects what finished and completes.
 new_db resume.db
 "$rig" --db resume.db "${cheap[@]}" --name t --no-store-runs "${slurm[@]}" --campaign res --rig-binary "$tmp/slow.sh" > res1.log 2>&1 &
 head_pid=$!

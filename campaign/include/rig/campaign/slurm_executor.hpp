@@ -57,7 +57,7 @@ class SlurmExecutor final : public Executor {
   };
   std::vector<Element> submit(std::vector<Element> elements);
   std::vector<Element> adopt_running(const std::vector<std::string>& hashes);
-  bool wait_interval();
+  bool wait_interval(const std::function<bool()>& ready);
   std::string result_path(const std::string& hash) const;
 
   SlurmConfig config_;
