@@ -13,6 +13,23 @@
 namespace rig::campaign {
 namespace fs = std::filesystem;
 
+// An element that left the queue without a result goes to `again` while it has retries
+// left; after that it is a failed run naming its last log.
+std::optional<TaskResult> SlurmExecutor::retry_or_give_up(Element& e, const Task& task, std::vector<Element>& again) {
+  const std::string log = folder_ + "/logs/" + e.job + "_" + std::to_string(e.array_index) + ".out";
+  if (e.attempts <= config_.retries) {
+    spdlog::warn("campaign {}: task {} ({}) ended without a result (attempt {}, log {}): submitting it again",
+                 manifest_.id, e.hash, task.label, e.attempts, log);
+    again.push_back(std::move(e));
+    return std::nullopt;
+  }
+  TaskResult r;
+  r.task_hash = e.hash;
+  r.error = "slurm: task " + e.hash + " ended without a result " + std::to_string(e.attempts) +
+            " times (last log: " + log + ")";
+  return r;
+}
+
 // Tasks with a result file already (a resumed campaign) are read, not run; the others are
 // followed until their result appears or they leave the queue without one (retried).
 std::vector<TaskResult> SlurmExecutor::run(std::span<const Task> tasks) {
@@ -63,18 +80,7 @@ std::vector<TaskResult> SlurmExecutor::run(std::span<const Task> tasks) {
           continue;
         }
         if (!fs::exists(out)) {  // left the queue without a result: failed, timed out, cancelled
-          const std::string log = folder_ + "/logs/" + e.job + "_" + std::to_string(e.array_index) + ".out";
-          if (e.attempts <= config_.retries) {
-            spdlog::warn("campaign {}: task {} ({}) ended without a result (attempt {}, log {}): submitting it again",
-                         manifest_.id, e.hash, tasks[e.task].label, e.attempts, log);
-            again.push_back(std::move(e));
-          } else {
-            TaskResult r;
-            r.task_hash = e.hash;
-            r.error = "slurm: task " + e.hash + " ended without a result " + std::to_string(e.attempts) +
-                      " times (last log: " + log + ")";
-            results[e.task] = std::move(r);
-          }
+          if (auto given_up = retry_or_give_up(e, tasks[e.task], again)) results[e.task] = std::move(*given_up);
           continue;
         }
       }

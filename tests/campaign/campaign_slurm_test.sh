@@ -8,7 +8,7 @@ set -uo pipefail
 rig=$1
 dir=${RIG_SLURM_DIR:-/tmp/rig-slurm}
 [ -f "$dir/env" ] && source "$dir/env"
-if ! sinfo -h >/dev/null 2>&1; then
+if ! timeout 5 sinfo -h >/dev/null 2>&1; then
   if [ "${RIG_REQUIRE_ALL:-}" = 1 ]; then echo "FAIL: no Slurm cluster (tools/scripts/slurm-local.sh start) and RIG_REQUIRE_ALL=1"; exit 1; fi
   echo "SKIP: no Slurm cluster (tools/scripts/slurm-local.sh start)"; exit 77
 fi

@@ -67,6 +67,7 @@ constexpr const char* kHelpFooter =
     "  RIG_SYSTEM_CONFIG  rigd configuration whose database and socket are used when none of\n"
     "              --config, --db, --socket, RIG_HOME is given (default /etc/soilrig/rigd.toml,\n"
     "              if it exists; empty: none)\n"
+    "  RIG_CAMPAIGN_ROOT  shared folder of the Slurm campaigns (--executor slurm, rig campaign)\n"
     "  USER        rig run's default --operator, and the OS user stored with a trial";
 
 // Every message rig prints about a failure starts "rig: ", CLI11's own included.

@@ -10,13 +10,23 @@ set -euo pipefail
 dir=${RIG_SLURM_DIR:-/tmp/rig-slurm}
 cmd=${1:-}
 
+# SIGTERM to each daemon by its pid file, then wait (up to 10 s) until they are gone, so a
+# following start does not race a slurmctld still saving its state.
 stop() {
+  local pids=()
   for f in "$dir"/slurmd-*.pid "$dir"/slurmctld.pid "$dir"/munged.pid; do
     [ -f "$f" ] || continue
     pid=$(cat "$f" 2>/dev/null || true)
-    [ -n "$pid" ] && kill "$pid" 2>/dev/null || true
+    [ -n "$pid" ] && kill "$pid" 2>/dev/null && pids+=("$pid")
     rm -f "$f"
   done
+  for _ in $(seq 1 100); do
+    local alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ "$alive" = 0 ] && return 0
+    sleep 0.1
+  done
+  echo "slurm-local: daemons still running after 10 s: ${pids[*]}" >&2
 }
 
 start() {

@@ -6,6 +6,7 @@
 // up to `retries` times. Only this process (the head node) reads the results and writes the
 // database.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,7 @@ class SlurmExecutor final : public Executor {
   std::vector<Element> submit(std::vector<Element> elements);
   std::vector<Element> adopt_running(const std::vector<std::string>& hashes);
   bool wait_interval(const std::function<bool()>& ready);
+  std::optional<TaskResult> retry_or_give_up(Element& e, const Task& task, std::vector<Element>& again);
   std::string result_path(const std::string& hash) const;
 
   SlurmConfig config_;
