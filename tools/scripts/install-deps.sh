@@ -18,6 +18,7 @@ PACKAGES=(
   clang libclang-rt-14-dev  # libFuzzer targets and sanitizer runtimes
   nodejs npm              # npm ci: uPlot for rigd's browser view
   python3 chromium chromium-driver  # the browser test (tests/browser, label browser)
+  slurm-wlm munge         # the campaign tests' local cluster (tools/scripts/slurm-local.sh)
 )
 
 missing=()
