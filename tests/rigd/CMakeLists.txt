@@ -17,3 +17,11 @@ target_include_directories(test_rigd_control_server PRIVATE ${CMAKE_SOURCE_DIR}/
 target_link_libraries(test_rigd_control_server PRIVATE rigd_core spdlog::spdlog nlohmann_json::nlohmann_json
                       Threads::Threads GTest::gtest_main)
 gtest_discover_tests(test_rigd_control_server PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
+# The browser view's live stream against real WebSocket clients (web_server.cpp compiled in,
+# like control_server.cpp above).
+add_executable(test_rigd_web_live web_live_test.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/web_server.cpp)
+target_include_directories(test_rigd_web_live PRIVATE ${CMAKE_SOURCE_DIR}/tools/rigd)
+target_link_libraries(test_rigd_web_live PRIVATE rigd_core spdlog::spdlog nlohmann_json::nlohmann_json
+                      Threads::Threads GTest::gtest_main)
+gtest_discover_tests(test_rigd_web_live PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
