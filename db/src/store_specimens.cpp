@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rig/common/reference.hpp"
+#include "rig/common/specimen_json.hpp"
 #include "rig/db/store.hpp"
 #include "store_util.hpp"
 
@@ -43,20 +44,9 @@ SpecimenRecord read_specimen(SQLite::Statement& q) {
 // The stored columns of a specimen as JSON values, for comparing an edit with the stored
 // row and for the audit log's before/after.
 nlohmann::ordered_json columns_of(const common::Specimen& s) {
-  return {{"label", s.label},
-          {"texture", common::normalize_texture(s.texture)},
-          {"sand_pct", s.sand_pct},
-          {"silt_pct", s.silt_pct},
-          {"clay_pct", s.clay_pct},
-          {"plastic_limit_pct", s.plastic_limit_pct},
-          {"liquid_limit_pct", s.liquid_limit_pct},
-          {"water_content_pct", s.water_content_pct},
-          {"dry_mass_g", s.dry_mass_g},
-          {"water_mass_g", s.water_mass_g},
-          {"container_diameter_mm", s.container.diameter_mm},
-          {"container_height_mm", s.container.height_mm},
-          {"height_mm", s.height_mm},
-          {"notes", s.notes}};
+  auto j = common::specimen_fields_json(s);
+  j["texture"] = common::normalize_texture(s.texture);
+  return j;
 }
 
 // Binds the specimen's columns (the :names of kSpecimenValues / kSpecimenSet).
