@@ -20,4 +20,6 @@ function nav() {
   document.body.insertAdjacentHTML("afterbegin",
     '<nav><a href="/">Rig</a><a href="/trials.html">Trials</a><a href="/calibration.html">Calibration</a></nav>');
 }
+// A number as a person reads it: integers as they are, others to at most 3 decimals.
+function fmt(v) { return typeof v === "number" && !Number.isInteger(v) ? String(Number(v.toFixed(3))) : String(v ?? ""); }
 function esc(s) { return String(s ?? "").replace(/[&<>"']/g, c => "&#" + c.charCodeAt(0) + ";"); }

@@ -16,11 +16,22 @@ async function refreshStatus() {
   document.getElementById("instruments").innerHTML =
     row("Indicator", state(i.answering, i.answering ? `${i.frame_rate_hz.toFixed(0)} frames/s, ${i.force_n?.toFixed(2)} N` : "missing " + i.error)) +
     row("Stand", state(st.answering, st.answering ? `${st.travel_mm?.toFixed(2)} mm` : "missing " + st.error)) +
-    row("Storage", state(!s.storage.failing, JSON.stringify(s.storage))) + row("State", esc(s.state));
+    row("Storage", state(!s.storage.failing, storageText(s.storage))) + row("State", esc(s.state));
   const t = s.trial;
   document.getElementById("trial").innerHTML = t ?
     `trial ${t.id} (${esc(t.method)}): ${esc(t.phase)}, depth ${t.depth_mm.toFixed(2)} mm, force ${t.force_n.toFixed(2)} N, peak ${peak().toFixed(2)} N` :
     (s.last_trial ? `last trial <a href="/trial.html?id=${s.last_trial.id}">${s.last_trial.id}</a>: ${esc(s.last_trial.status)} ${esc(s.last_trial.reason)}` : "no trial running");
+}
+// rigd's storage state as one line: what fails, where it writes, what waits, how fast.
+function storageText(s) {
+  const known = ["ok", "failing", "error", "database", "pending", "commit_p99_ms"];
+  const parts = [];
+  if (s.error) parts.push(s.error);
+  if (s.database) parts.push(s.database);
+  if (s.pending !== undefined) parts.push(`${s.pending} samples pending`);
+  if (s.commit_p99_ms !== undefined) parts.push(`commit p99 ${fmt(s.commit_p99_ms)} ms`);
+  for (const [k, v] of Object.entries(s)) if (!known.includes(k)) parts.push(`${k.replace(/_/g, " ")}: ${fmt(v)}`);
+  return parts.join(" · ");
 }
 function peak() { return live.f.reduce((m, v) => Math.max(m, Math.abs(v)), 0); }
 
