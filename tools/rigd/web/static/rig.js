@@ -19,7 +19,7 @@ async function refreshStatus() {
     row("Storage", state(!s.storage.failing, storageText(s.storage))) + row("State", esc(s.state));
   const t = s.trial;
   document.getElementById("trial").innerHTML = t ?
-    `trial ${t.id} (${esc(t.method)}): ${esc(t.phase)}, depth ${t.depth_mm.toFixed(2)} mm, force ${t.force_n.toFixed(2)} N, peak ${peak().toFixed(2)} N` :
+    `trial ${t.id} (${esc(t.method)}): ${esc(t.phase)}, depth ${t.depth_mm.toFixed(2)} mm, force ${t.force_n.toFixed(2)} N, peak ${Math.max(peak(), Math.abs(t.force_n)).toFixed(2)} N` :
     (s.last_trial ? `last trial <a href="/trial.html?id=${s.last_trial.id}">${s.last_trial.id}</a>: ${esc(s.last_trial.status)} ${esc(s.last_trial.reason)}` : "no trial running");
 }
 // rigd's storage state as one line: what fails, where it writes, what waits, how fast.
