@@ -69,7 +69,7 @@ TEST(WebRoutes, AStartTheDaemonRefusesIsA409WithItsReason) {
 
 TEST(WebRoutes, StaticPathsStayInsideTheStaticDir) {
   for (const char* bad : {"/../etc/passwd", "/a/../../b", "/.git/config", "/a//b", "/a/", "/x%00.html", "/sp%20ace",
-                          "/%2e%2e/x"}) {
+                          "/%2e%2e/x", "/a..b.js", "/apY/trca..cs7/t.c"}) {
     const auto t = rig::rigd::parse_target(bad);  // a NUL is refused already here
     EXPECT_FALSE(t && rig::rigd::static_relative_path(t->path)) << bad;
   }

@@ -150,6 +150,9 @@ std::optional<std::string> static_relative_path(const std::string& path) {
   if (path == "/") return std::string("index.html");
   if (path.size() < 2 || path[0] != '/' || path.size() > 200) return std::nullopt;
   const std::string rel = path.substr(1);
+  // ".." anywhere, not only as a segment: no page has it, and a check that needs no
+  // segment logic is the one a reviewer (and the fuzz target's invariant) can trust.
+  if (rel.find("..") != std::string::npos) return std::nullopt;
   bool segment_start = true;
   for (std::size_t i = 0; i < rel.size(); ++i) {
     const char c = rel[i];
