@@ -73,29 +73,24 @@ struct Reader {
       throw std::invalid_argument("parameter '" + key + "': " + e.what() + ", got " + it->dump());
     }
   }
-  void operator()(const char* k, NormalModel& v) {
+  // An enum key: one of its two spellings, or an error naming the key and both.
+  template <class E>
+  void read_enum(const char* k, E& v, const char* a, E va, const char* b, E vb) {
     auto it = j.find(k);
     if (it == j.end()) return;
-    const std::string s = it->is_string() ? it->get<std::string>() : "";
-    if (s == "eepa") v = NormalModel::eepa;
-    else if (s == "hertz_mindlin") v = NormalModel::hertz_mindlin;
-    else throw std::invalid_argument("parameter '" + path + k + "': expected \"eepa\" or \"hertz_mindlin\", got " + it->dump());
+    const std::string s = it->is_string() ? it->template get<std::string>() : "";
+    if (s == a) v = va;
+    else if (s == b) v = vb;
+    else throw std::invalid_argument("parameter '" + path + k + "': expected \"" + a + "\" or \"" + b + "\", got " + it->dump());
+  }
+  void operator()(const char* k, NormalModel& v) {
+    read_enum(k, v, "eepa", NormalModel::eepa, "hertz_mindlin", NormalModel::hertz_mindlin);
   }
   void operator()(const char* k, DampingMode& v) {
-    auto it = j.find(k);
-    if (it == j.end()) return;
-    const std::string s = it->is_string() ? it->get<std::string>() : "";
-    if (s == "total") v = DampingMode::total;
-    else if (s == "viscous_only") v = DampingMode::viscous_only;
-    else throw std::invalid_argument("parameter '" + path + k + "': expected \"total\" or \"viscous_only\", got " + it->dump());
+    read_enum(k, v, "total", DampingMode::total, "viscous_only", DampingMode::viscous_only);
   }
   void operator()(const char* k, RollingModel& v) {
-    auto it = j.find(k);
-    if (it == j.end()) return;
-    const std::string s = it->is_string() ? it->get<std::string>() : "";
-    if (s == "elastic_plastic") v = RollingModel::elastic_plastic;
-    else if (s == "constant_torque") v = RollingModel::constant_torque;
-    else throw std::invalid_argument("parameter '" + path + k + "': expected \"elastic_plastic\" or \"constant_torque\", got " + it->dump());
+    read_enum(k, v, "elastic_plastic", RollingModel::elastic_plastic, "constant_torque", RollingModel::constant_torque);
   }
 };
 
