@@ -1,7 +1,7 @@
-// rig calibrate: per texture x water content, Δγ and f0 of the particle–tool contact to the
-// adhesion (paper §3.2.2, eq. 6) with the search of calibration_search.hpp, over the twin;
-// with CalibrateOptions::fit_compression, the bed's cohesion f0_pp to the compressive peak
-// first (cohesion_search.hpp).
+// rig calibrate: per texture x water content, the bed's stiffness G to the compressive peak
+// (compression_search.hpp; CalibrateOptions::fit_compression, the default), then Δγ and f0
+// to the adhesion (paper §3.2.2, eq. 6) with the search of calibration_search.hpp, over the
+// twin.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -72,8 +72,8 @@ struct TwinEvaluator {
   std::ostream& out;
   std::map<std::pair<std::string, double>, const MeasuredCondition*> by_key;
   std::map<std::pair<std::string, double>, std::vector<sim::Bed>> beds;
-  // The fitted bed cohesion f0_pp per condition (empty when compression is not fitted).
-  std::map<std::pair<std::string, double>, double> bed_pull_off;
+  // The fitted bed stiffness G per condition (empty when compression is not fitted).
+  std::map<std::pair<std::string, double>, double> bed_shear_modulus;
   std::size_t beds_settled = 0;
   double settle_wall_s = 0;
   // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
@@ -106,9 +106,9 @@ struct TwinEvaluator {
     const MeasuredCondition& m = *by_key.at({t.texture, t.water_content_pct});
     auto& b = beds_for(t, m);
     const auto t1 = std::chrono::steady_clock::now();
-    ToolParameters tool{dg, f0, false, std::nullopt};
-    if (auto it = bed_pull_off.find({t.texture, t.water_content_pct}); it != bed_pull_off.end())
-      tool.bed_pull_off_force_n = it->second;
+    ToolParameters tool{dg, f0, false, std::nullopt, std::nullopt};
+    if (auto it = bed_shear_modulus.find({t.texture, t.water_content_pct}); it != bed_shear_modulus.end())
+      tool.bed_shear_modulus_pa = it->second;
     const auto params = twin_params_for(t.texture, o.twin, tool);
     const auto batch = run_condition(t.texture, m.specimen, method, o.twin, tool, seeds, &b);
     Evaluation e;
@@ -138,19 +138,20 @@ struct TwinEvaluator {
   }
 };
 
-// The cohesion search's EvaluateCompression over the twin: the same beds as the adhesion
-// search, the tool at its default Δγ and f0 (the tool's adhesion is a small part of the
+// The compression search's EvaluateCompression over the twin: the same beds as the adhesion
+// search, Δγ and f0 at their defaults (the tool's adhesion is a small part of the
 // penetration resistance), the penetration and hold replayed with only
-// cohesion_extraction_window_mm of the extraction. Runs are not stored (only the adhesion
+// compression_extraction_window_mm of the extraction. Runs are not stored (only the adhesion
 // search's chosen point is the calibration's evidence).
-CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const CalibrationTarget& t, double f0_pp) {
+CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const CalibrationTarget& t, double shear_modulus_pa) {
   const MeasuredCondition& m = *twin.by_key.at({t.texture, t.water_content_pct});
   auto& beds = twin.beds_for(t, m);
   const auto t1 = std::chrono::steady_clock::now();
   TwinOptions opt = twin.o.twin;
-  opt.extraction_window_mm = twin.o.cohesion_extraction_window_mm;
+  opt.extraction_window_mm = twin.o.compression_extraction_window_mm;
   const sim::TwinParams base = twin_params_for(t.texture, opt);
-  ToolParameters tool{base.particle_tool.surface_energy_j_m2, base.particle_tool.pull_off_force_n, false, f0_pp};
+  ToolParameters tool{base.particle_tool.surface_energy_j_m2, base.particle_tool.pull_off_force_n, false,
+                      shear_modulus_pa, std::nullopt};
   const auto batch = run_condition(t.texture, m.specimen, twin.method, opt, tool, twin.seeds, &beds);
   CompressionEvaluation e;
   e.seeds = batch.runs.size();
@@ -187,17 +188,17 @@ CalibratedCondition calibrated_condition(const ConditionFit& f, const std::strin
   return k;
 }
 
-void add_cohesion_fit(CalibratedCondition& k, const CohesionFit& f) {
-  k.bed_pull_off_force_n = f.best.bed_pull_off_force_n;
+void add_compression_fit(CalibratedCondition& k, const CompressionFit& f) {
+  k.bed_shear_modulus_pa = f.best.shear_modulus_pa;
   k.compressive_rel_error = f.rel_error;
   k.compressive_converged = f.converged;
-  k.cohesion_evaluations = static_cast<int>(f.history.size());
-  k.cohesion_note = f.note;  // its failed runs are listed in the progress lines (not stored runs)
+  k.compression_evaluations = static_cast<int>(f.history.size());
+  k.compression_note = f.note;  // its failed runs are listed in the progress lines (not stored runs)
 }
 
 // The stored record of a finished search (how it was made, per condition, the fits).
 Calibration calibration_record(const std::string& name, const CalibrateOptions& o, const common::TestMethod& method,
-                               const SearchResult& sr, const std::vector<CohesionFit>& cohesion,
+                               const SearchResult& sr, const std::vector<CompressionFit>& compression,
                                const std::vector<MeasuredCondition>& measured) {
   Calibration c;
   c.name = name;
@@ -214,12 +215,12 @@ Calibration calibration_record(const std::string& name, const CalibrateOptions& 
   c.rel_tol = o.search.rel_tol;
   c.fits_compression = o.fit_compression;
   if (o.fit_compression) {
-    c.bed_pull_off_min_n = o.cohesion.bed_pull_off_min_n;
-    c.bed_pull_off_max_n = o.cohesion.bed_pull_off_max_n;
+    c.bed_shear_modulus_min_pa = o.compression.shear_modulus_min_pa;
+    c.bed_shear_modulus_max_pa = o.compression.shear_modulus_max_pa;
   }
   for (std::size_t i = 0; i < sr.fits.size(); ++i) {
     c.conditions.push_back(calibrated_condition(sr.fits[i], measured[i].source));
-    if (i < cohesion.size()) add_cohesion_fit(c.conditions.back(), cohesion[i]);
+    if (i < compression.size()) add_compression_fit(c.conditions.back(), compression[i]);
   }
   finish(c);
   c.evaluations = sr.evaluations;
@@ -237,9 +238,6 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   if (o.twin.extraction_window_mm < 0) o.twin.extraction_window_mm = kCalibrationExtractionWindowMm;
   const auto t_start = std::chrono::steady_clock::now();
   if (o.seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
-  if (o.fit_compression && o.twin.apply_to == ApplyTo::soil)
-    throw std::invalid_argument("--apply-to soil puts the tool's f0 on the soil's contacts, which the compression fit "
-                                "gives their own (bed cohesion): use --apply-to tool, or calibrate without --fit-compression");
   const auto measured = calibration_series(store, o, out);
   const std::string name = o.name.empty() ? "cal-" + utc_stamp() : o.name;
   if (store.calibration(name))
@@ -254,21 +252,21 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   TwinEvaluator twin{store, o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}};
   for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;
   std::size_t done = 0;
-  std::vector<CohesionFit> cohesion;
+  std::vector<CompressionFit> compression;
   if (o.fit_compression) {
-    cohesion = cohesion_search(
-        targets, o.cohesion, [&](const CalibrationTarget& t, double f0_pp) { return evaluate_compression(twin, t, f0_pp); },
-        [&](const CohesionFit& f, const CompressionEvaluation& e) {
-          print_cohesion_evaluation(++done, f, e, seconds_since(t_start), out);
+    compression = compression_search(
+        targets, o.compression, [&](const CalibrationTarget& t, double g) { return evaluate_compression(twin, t, g); },
+        [&](const CompressionFit& f, const CompressionEvaluation& e) {
+          print_compression_evaluation(++done, f, e, seconds_since(t_start), out);
         });
     for (std::size_t i = 0; i < targets.size(); ++i)
-      twin.bed_pull_off[{targets[i].texture, targets[i].water_content_pct}] = cohesion[i].best.bed_pull_off_force_n;
+      twin.bed_shear_modulus[{targets[i].texture, targets[i].water_content_pct}] = compression[i].best.shear_modulus_pa;
   }
   const SearchResult sr = calibrate_search(
       targets, o.search, [&](const CalibrationTarget& t, double dg, double f0) { return twin(t, dg, f0); },
       [&](const ConditionFit& f, const Evaluation& e) { print_evaluation(++done, f, e, seconds_since(t_start), out); });
 
-  Calibration c = calibration_record(name, o, method, sr, cohesion, measured);
+  Calibration c = calibration_record(name, o, method, sr, compression, measured);
   c.beds_settled = twin.beds_settled;
   c.wall_s = seconds_since(t_start);
   store.add_calibration(name, to_json(c));

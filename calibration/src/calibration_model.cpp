@@ -87,6 +87,8 @@ ToolParameters Calibration::at(const std::string& texture, double w) const {
     ToolParameters p;
     p.surface_energy_j_m2 = interp(m->water_content_pct, m->surface_energy_j_m2, w, p.clamped);
     p.pull_off_force_n = interp(m->water_content_pct, m->pull_off_force_n, w, p.clamped);
+    if (!m->bed_shear_modulus_pa.empty())
+      p.bed_shear_modulus_pa = interp(m->water_content_pct, m->bed_shear_modulus_pa, w, p.clamped);
     if (!m->bed_pull_off_force_n.empty())
       p.bed_pull_off_force_n = interp(m->water_content_pct, m->bed_pull_off_force_n, w, p.clamped);
     return p;
@@ -106,15 +108,18 @@ void finish(Calibration& c) {
               [](auto* a, auto* b) { return a->water_content_pct < b->water_content_pct; });
     TextureMapping m;
     m.texture = tex;
-    bool all_bed = true;
+    bool all_g = true, all_f0 = true;
     for (auto* k : list) {
       m.water_content_pct.push_back(k->water_content_pct);
       m.surface_energy_j_m2.push_back(k->surface_energy_j_m2);
       m.pull_off_force_n.push_back(k->pull_off_force_n);
-      all_bed = all_bed && k->bed_pull_off_force_n.has_value();
+      all_g = all_g && k->bed_shear_modulus_pa.has_value();
+      all_f0 = all_f0 && k->bed_pull_off_force_n.has_value();
     }
-    if (all_bed)
-      for (auto* k : list) m.bed_pull_off_force_n.push_back(*k->bed_pull_off_force_n);
+    for (auto* k : list) {
+      if (all_g) m.bed_shear_modulus_pa.push_back(*k->bed_shear_modulus_pa);
+      if (all_f0) m.bed_pull_off_force_n.push_back(*k->bed_pull_off_force_n);
+    }
     if (list.size() >= 3) {
       m.surface_energy_quadratic = common::fit_quadratic(m.water_content_pct, m.surface_energy_j_m2);
       m.pull_off_quadratic = common::fit_quadratic(m.water_content_pct, m.pull_off_force_n);
@@ -157,24 +162,27 @@ std::string to_json(const Calibration& c) {
                      {"failed_runs", k.failed_runs},
                      {"note", k.note},
                      {"run_ids", k.run_ids},
+                     {"bed_shear_modulus_pa", k.bed_shear_modulus_pa ? json(*k.bed_shear_modulus_pa) : json(nullptr)},
                      {"bed_pull_off_force_n", k.bed_pull_off_force_n ? json(*k.bed_pull_off_force_n) : json(nullptr)},
                      {"compressive_fit_error", k.compressive_rel_error},
                      {"compressive_converged", k.compressive_converged},
-                     {"cohesion_evaluations", k.cohesion_evaluations},
-                     {"cohesion_note", k.cohesion_note}});
+                     {"compression_evaluations", k.compression_evaluations},
+                     {"compression_note", k.compression_note}});
   json mapping = json::object();
   for (const auto& m : c.mapping)
     mapping[m.texture] = {{"interpolation", "piecewise-linear in water content, constant outside"},
                           {"water_content_pct", m.water_content_pct},
                           {"surface_energy_j_m2", m.surface_energy_j_m2},
                           {"pull_off_force_n", m.pull_off_force_n},
+                          {"bed_shear_modulus_pa", m.bed_shear_modulus_pa},
                           {"bed_pull_off_force_n", m.bed_pull_off_force_n},
                           {"surface_energy_quadratic", quad_json(m.surface_energy_quadratic)},
                           {"pull_off_quadratic", quad_json(m.pull_off_quadratic)}};
   json j = {{"format", "soilrig-calibration-1"},
             {"name", c.name},
             {"objective", c.fits_compression
-                              ? "compression: f0_pp per condition to the seed-mean compressive peak; then paper eq. 6: "
+                              ? "compression: the soil's shear modulus per condition to the seed-mean compressive peak; "
+                                "then paper eq. 6: "
                                 "sum of squared relative errors of the seed-mean adhesion"
                               : "paper eq. 6: sum of squared relative errors of the seed-mean adhesion"},
             {"penetration_speed_mm_min", c.penetration_speed_mm_min},
@@ -188,6 +196,8 @@ std::string to_json(const Calibration& c) {
               {"surface_energy_max_j_m2", c.surface_energy_max_j_m2},
               {"pull_off_min_n", c.pull_off_min_n},
               {"pull_off_max_n", c.pull_off_max_n},
+              {"bed_shear_modulus_min_pa", c.bed_shear_modulus_min_pa},
+              {"bed_shear_modulus_max_pa", c.bed_shear_modulus_max_pa},
               {"bed_pull_off_min_n", c.bed_pull_off_min_n},
               {"bed_pull_off_max_n", c.bed_pull_off_max_n}}},
             {"fits_compression", c.fits_compression},
@@ -240,6 +250,8 @@ Calibration calibration_from_json(const std::string& text) {
       c.surface_energy_max_j_m2 = b.value("surface_energy_max_j_m2", 0.0);
       c.pull_off_min_n = b.value("pull_off_min_n", 0.0);
       c.pull_off_max_n = b.value("pull_off_max_n", 0.0);
+      c.bed_shear_modulus_min_pa = b.value("bed_shear_modulus_min_pa", 0.0);  // older records: no stiffness fit
+      c.bed_shear_modulus_max_pa = b.value("bed_shear_modulus_max_pa", 0.0);
       c.bed_pull_off_min_n = b.value("bed_pull_off_min_n", 0.0);  // older records: no cohesion fit
       c.bed_pull_off_max_n = b.value("bed_pull_off_max_n", 0.0);
     }
@@ -266,13 +278,17 @@ Calibration calibration_from_json(const std::string& text) {
       x.failed_runs = k.value("failed_runs", std::size_t{0});  // older records: none recorded
       x.note = k.value("note", "");
       if (k.contains("run_ids")) x.run_ids = k["run_ids"].get<std::vector<long long>>();
+      key = "bed_shear_modulus_pa";
+      if (k.contains("bed_shear_modulus_pa") && !k["bed_shear_modulus_pa"].is_null())
+        x.bed_shear_modulus_pa = k["bed_shear_modulus_pa"].get<double>();
       key = "bed_pull_off_force_n";
       if (k.contains("bed_pull_off_force_n") && !k["bed_pull_off_force_n"].is_null())
         x.bed_pull_off_force_n = k["bed_pull_off_force_n"].get<double>();
       x.compressive_rel_error = k.value("compressive_fit_error", 0.0);
       x.compressive_converged = k.value("compressive_converged", false);
-      x.cohesion_evaluations = k.value("cohesion_evaluations", 0);
-      x.cohesion_note = k.value("cohesion_note", "");
+      // Records of the earlier cohesion fit name these cohesion_*.
+      x.compression_evaluations = k.value("compression_evaluations", k.value("cohesion_evaluations", 0));
+      x.compression_note = k.value("compression_note", k.value("cohesion_note", std::string()));
       key = "conditions";
       c.conditions.push_back(std::move(x));
     }

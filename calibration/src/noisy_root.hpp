@@ -1,6 +1,6 @@
 #pragma once
 // The noisy 1-D root search shared by the adhesion search (calibration_search.cpp) and the
-// bed-cohesion search (cohesion_search.cpp): seed means are rough point to point (chaotic
+// compression search (compression_search.cpp): seed means are rough point to point (chaotic
 // packings), so steps come from a least-squares line through all evaluations, brackets are
 // bisected, and expansion is proportional. Internal to rig_calibration.
 #include <algorithm>
@@ -10,7 +10,7 @@
 namespace rig::calibration::detail {
 
 struct Point {
-  double x = 0;  // the searched variable (|f0| in N, or Δγ in J/m²)
+  double x = 0;  // the searched variable (|f0| in N, Δγ in J/m², or G in Pa)
   double a = 0;  // the seed-mean response (adhesion or compression), N
 };
 

@@ -97,20 +97,22 @@ void print_calibrate_header(const std::string& name, std::size_t conditions, con
       << " seeds), at most " << o.search.max_evaluations_per_condition
       << " evaluations per condition\n";
   if (o.fit_compression)
-    out << "  bed cohesion first: particle-particle f0 " << o.cohesion.bed_pull_off_min_n << ".."
-        << o.cohesion.bed_pull_off_max_n << " N to the compressive peak (penetration replays, "
-        << o.cohesion_extraction_window_mm << " mm of extraction), stop at " << 100 * o.cohesion.rel_tol << " % or "
-        << o.cohesion.noise_stop << " SE, at most " << o.cohesion.max_evaluations_per_condition
+    out << "  bed stiffness first: the soil's shear modulus " << o.compression.shear_modulus_min_pa / 1e6 << ".."
+        << o.compression.shear_modulus_max_pa / 1e6 << " MPa to the compressive peak (penetration replays, "
+        << o.compression_extraction_window_mm << " mm of extraction), stop at " << 100 * o.compression.rel_tol
+        << " % or " << o.compression.noise_stop << " SE, at most " << o.compression.max_evaluations_per_condition
         << " evaluations per condition\n";
+  else
+    out << "  compression not fitted (--no-fit-compression): the bed's stiffness stays at the twin's\n";
 }
 
-void print_cohesion_evaluation(std::size_t index, const CohesionFit& f, const CompressionEvaluation& e,
+void print_compression_evaluation(std::size_t index, const CompressionFit& f, const CompressionEvaluation& e,
                                double total_wall_s, std::ostream& out) {
   char line[320];
   std::snprintf(line, sizeof line,
-                "  [%zu] %s %g %%: bed f0=%.3f N -> compression %.2f +- %.2f N (target %.2f, %+.1f %%) "
+                "  [%zu] %s %g %%: bed G=%.3f MPa -> compression %.2f +- %.2f N (target %.2f, %+.1f %%) "
                 "[%zu sims%s, %.1f s, total %.0f s]\n",
-                index, f.target.texture.c_str(), f.target.water_content_pct, e.bed_pull_off_force_n,
+                index, f.target.texture.c_str(), f.target.water_content_pct, e.shear_modulus_pa / 1e6,
                 e.compressive_mean_n, e.compressive_sd_n, f.target.compressive_n,
                 100.0 * (e.compressive_mean_n - f.target.compressive_n) / f.target.compressive_n, e.seeds,
                 e.failures.empty() ? "" : (", " + std::to_string(e.failures.size()) + " failed").c_str(), e.wall_s,
@@ -138,18 +140,19 @@ void print_evaluation(std::size_t index, const ConditionFit& f, const Evaluation
 
 void print_calibration_summary(const Calibration& c, double settle_wall_s, std::ostream& out) {
   char buf[512];
-  out << "\n  texture          w %   dgamma J/m^2   f0 N    bed f0 N   A_exp N  A_sim N (SD)     err %   C_exp N  "
+  out << "\n  texture          w %   dgamma J/m^2   f0 N    bed G MPa  A_exp N  A_sim N (SD)     err %   C_exp N  "
          "C_sim N (SD)     evals\n";
   for (const auto& k : c.conditions) {
-    const std::string bed = k.bed_pull_off_force_n ? std::to_string(*k.bed_pull_off_force_n).substr(0, 7) : "-";
+    char bed[32] = "-";
+    if (k.bed_shear_modulus_pa) std::snprintf(bed, sizeof bed, "%.3f", *k.bed_shear_modulus_pa / 1e6);
     std::string why;
     if (!k.converged) why += "  (adhesion: " + k.note + ")";
-    if (k.bed_pull_off_force_n && !k.compressive_converged) why += "  (compression: " + k.cohesion_note + ")";
+    if (k.bed_shear_modulus_pa && !k.compressive_converged) why += "  (compression: " + k.compression_note + ")";
     std::snprintf(buf, sizeof buf,
                   "  %-16s %4.0f   %8.4f   %8.4f   %8s   %7.3f  %7.3f (%5.3f)  %+6.2f   %7.2f  %7.2f (%5.2f)  %d+%d%s\n",
-                  k.texture.c_str(), k.water_content_pct, k.surface_energy_j_m2, k.pull_off_force_n, bed.c_str(),
+                  k.texture.c_str(), k.water_content_pct, k.surface_energy_j_m2, k.pull_off_force_n, bed,
                   k.adhesive_exp_n, k.adhesive_sim_mean_n, k.adhesive_sim_sd_n, 100 * k.rel_error, k.compressive_exp_n,
-                  k.compressive_sim_mean_n, k.compressive_sim_sd_n, k.cohesion_evaluations, k.evaluations, why.c_str());
+                  k.compressive_sim_mean_n, k.compressive_sim_sd_n, k.compression_evaluations, k.evaluations, why.c_str());
     out << buf;
   }
   std::snprintf(buf, sizeof buf,
@@ -158,7 +161,7 @@ void print_calibration_summary(const Calibration& c, double settle_wall_s, std::
                 "  eq. 6 objective %.5f; %zu evaluations, %zu simulations (+%zu beds settled in %.0f s); wall %.1f s (%.2f h)\n",
                 c.adhesion_fit.r2, c.adhesion_fit.rmse, c.adhesion_fit.mae, c.adhesion_fit.mape_pct,
                 (c.adhesion_fit.r2 >= 0.93 && c.adhesion_fit.rmse <= 0.1) ? "met" : "NOT met",
-                c.fits_compression ? "fitted by the bed cohesion" : "not fitted, paper §2.7", c.compression_fit.r2,
+                c.fits_compression ? "fitted by the bed stiffness" : "not fitted, paper §2.7", c.compression_fit.r2,
                 c.compression_fit.rmse, c.compression_fit.mape_pct, c.objective, c.evaluations, c.simulations,
                 c.beds_settled, settle_wall_s, c.wall_s, c.wall_s / 3600.0);
   out << buf;

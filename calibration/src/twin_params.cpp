@@ -48,11 +48,13 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
   if (o.allow_unvalidated_speedup) p.replay.allow_unvalidated_speedup = true;
   if (o.extraction_window_mm >= 0) p.replay.extraction_window_mm = o.extraction_window_mm;
   if (tool) {
+    // The fitted bed stiffness is the soil's modulus: every particle contact (compression_search.hpp).
+    if (tool->bed_shear_modulus_pa) p.soil.shear_modulus_pa = *tool->bed_shear_modulus_pa;
     p.particle_tool.surface_energy_j_m2 = tool->surface_energy_j_m2;
     p.particle_tool.pull_off_force_n = tool->pull_off_force_n;
     if (tool->bed_pull_off_force_n) {
-      // A calibration that fitted the bed's cohesion gives the soil contacts their own f0;
-      // the tool's Δγ and f0 then stay on the tool (cohesion_search.hpp).
+      // A calibration made with the earlier bed-cohesion fit gives the soil contacts their own
+      // f0; the tool's Δγ and f0 then stay on the tool.
       if (o.apply_to == ApplyTo::soil)
         throw std::invalid_argument("twin parameters: a fitted bed cohesion (particle_particle f0) cannot be combined "
                                     "with --apply-to soil (which puts the tool's f0 on the soil contacts)");

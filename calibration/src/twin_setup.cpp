@@ -70,11 +70,12 @@ sim::BedRuns run_condition(const std::string& texture, const common::Specimen& s
   std::vector<sim::Bed> local;
   std::vector<sim::Bed>& beds = cache ? *cache : local;
   if (beds.empty()) beds = sim::settle_beds(twin_params_for(texture, o), specimen, seeds, o.threads);
-  // The beds were settled before the calibrated cohesion applies (see TwinOptions; the bed's
-  // own f0 of a compression fit likewise): the twin's warning that particle_particle differs
-  // from the bed's is expected.
+  // The beds were settled with the base parameters, before the calibrated values apply (see
+  // TwinOptions; the fitted bed stiffness likewise): the twin's warning that the parameters
+  // differ from the bed's is expected.
   const auto level = spdlog::get_level();
-  if (o.apply_to == ApplyTo::soil || tool.bed_pull_off_force_n) spdlog::set_level(spdlog::level::err);
+  if (o.apply_to == ApplyTo::soil || tool.bed_pull_off_force_n || tool.bed_shear_modulus_pa)
+    spdlog::set_level(spdlog::level::err);
   sim::BedRuns batch;
   try {
     batch = sim::try_run_on_beds(beds, params, method, o.threads);

@@ -86,7 +86,7 @@ void add_in_sample_rows(db::Store& store, const Calibration& cal, ValidationRepo
     r.measured.compressive_n = {1, k.compressive_exp_n, 0, 0, k.compressive_exp_n, k.compressive_exp_n};
     r.adhesive_sim = {k.seeds, k.adhesive_sim_mean_n, k.adhesive_sim_sd_n, 0, 0, 0};
     r.compressive_sim = {k.seeds, k.compressive_sim_mean_n, k.compressive_sim_sd_n, 0, 0, 0};
-    r.tool = {k.surface_energy_j_m2, k.pull_off_force_n, false, k.bed_pull_off_force_n};
+    r.tool = {k.surface_energy_j_m2, k.pull_off_force_n, false, k.bed_shear_modulus_pa, k.bed_pull_off_force_n};
     rep.rows.push_back(std::move(r));
     for (auto id : k.run_ids)
       if (auto run = store.simulation_run(id, false)) {

@@ -50,12 +50,13 @@ TEST(Params, OverlaysStartFromABaseSetAndSetWorks) {
   auto q = TwinParams::named("sandy-loam");
   q.set("particle_tool.pull_off_force_n", "-0.08");
   q.set("particle_tool.damping", "viscous_only");
-  q.set("particle_particle.rolling_model", "elastic_plastic");
+  EXPECT_EQ(q.particle_tool.rolling_model, RollingModel::elastic_plastic);  // the default (sim/README.md)
+  q.set("particle_particle.rolling_model", "constant_torque");
   EXPECT_DOUBLE_EQ(q.particle_tool.pull_off_force_n, -0.08);
   EXPECT_EQ(q.particle_tool.damping, DampingMode::viscous_only);
-  EXPECT_EQ(q.particle_particle.rolling_model, RollingModel::elastic_plastic);
-  EXPECT_EQ(q.particle_tool.rolling_model, RollingModel::constant_torque);  // the paper's eq. 5 by default
-  EXPECT_EQ(TwinParams::from_toml(q.to_toml()).particle_particle.rolling_model, RollingModel::elastic_plastic);
+  EXPECT_EQ(q.particle_particle.rolling_model, RollingModel::constant_torque);
+  EXPECT_EQ(q.particle_tool.rolling_model, RollingModel::elastic_plastic);
+  EXPECT_EQ(TwinParams::from_toml(q.to_toml()).particle_particle.rolling_model, RollingModel::constant_torque);
 }
 
 void expect_error(const std::function<void()>& f, const std::string& needle) {

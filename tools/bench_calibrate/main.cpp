@@ -1,6 +1,6 @@
 // bench_calibrate: a full calibration on a fresh temporary database (the shipped Table 10,
 // twelve conditions), printing the wall time, the number of simulations and the fit.
-//   bench_calibrate [--seeds 10] [--extraction-window-mm 5] [--threads N] [--db FILE]
+//   bench_calibrate [--seeds 10] [--extraction-window-mm 10] [--threads N] [--db FILE]
 // The goal: a ten-seed calibration (paper §2.6: ten beds per condition) in under 2 h on two cores.
 #include <spdlog/spdlog.h>
 
@@ -26,13 +26,13 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-unvalidated-speedup", o.twin.allow_unvalidated_speedup,
                "allow a speed-up although it is not quasi-static (needed for any factor > 1)");
   app.add_option("--extraction-window-mm", o.twin.extraction_window_mm,
-                 "replay only the first MM of the extraction (default: calibrate's 5 mm; 0 = whole stroke)");
+                 "replay only the first MM of the extraction (default: calibrate's 10 mm; 0 = whole stroke)");
   app.add_option("--dgamma-max", o.search.bounds.surface_energy_max_j_m2, "upper bound of the surface energy, J/m^2")
       ->capture_default_str();
   app.add_option("--f0-min", o.search.bounds.pull_off_min_n, "lower bound of the pull-off force, N")
       ->capture_default_str();
-  app.add_flag("--fit-compression", o.fit_compression,
-               "also fit the compressive peak by the bed's cohesion (surface energy and f0 then on the tool only)");
+  app.add_flag("--fit-compression,!--no-fit-compression", o.fit_compression,
+               "fit the compressive peak by the bed's stiffness first (default)");
   app.add_option("--threads", o.twin.threads, "threads (<= 0: all cores)")->capture_default_str();
   app.add_option("--max-evals", o.search.max_evaluations_per_condition, "evaluations per condition at most")
       ->capture_default_str();
@@ -40,7 +40,6 @@ int main(int argc, char** argv) {
   app.add_option("--db", db, "database file (default: a fresh one in the temp directory, removed afterwards)");
   app.add_flag("--keep", keep, "keep the temporary database");
   CLI11_PARSE(app, argc, argv);
-  if (o.fit_compression) o.twin.apply_to = rig::calibration::ApplyTo::tool;
   spdlog::set_level(spdlog::level::warn);
   try {
     const bool temp = db.empty();

@@ -17,9 +17,9 @@ namespace {
 // flag of `rig calibrate`.
 void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("calibrate",
-                                 "Calibrate the twin's surface energy and pull-off force against the measured adhesion "
-                                 "(paper eq. 6); with --fit-compression the bed's cohesion (particle-particle f0) to the "
-                                 "compressive peak first");
+                                 "Calibrate the twin against the measured peaks: the bed's stiffness (the soil's shear "
+                                 "modulus) to the compressive peak, then the surface energy and pull-off force to the "
+                                 "adhesion (paper eq. 6)");
   auto o = std::make_shared<rig::calibration::CalibrateOptions>();
   auto no_activate = std::make_shared<bool>(false);
   auto& b = o->search.bounds;
@@ -45,20 +45,19 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--max-evals", o->search.max_evaluations_per_condition,
                   "evaluations (each = all seeds) per condition at most")->capture_default_str()
       ->check(CLI::Range(1, 100));
-  auto& k = o->cohesion;
-  auto apply_to_given = std::make_shared<bool>(false);
-  cmd->add_flag("--fit-compression", o->fit_compression,
-                "also fit the compressive peak, by the bed's cohesion (particle-particle f0) before the adhesion; "
-                "the surface energy and f0 then go to the tool only (experimental: calibration/README.md)");
-  cmd->add_option("--bed-f0-min", k.bed_pull_off_min_n,
-                  "most tensile particle-particle pull-off force of the cohesion fit, N (< 0; "
-                  "calibration/README.md: 1 N is about 11 kPa of bed tensile strength)")->capture_default_str();
-  cmd->add_option("--bed-f0-max", k.bed_pull_off_max_n, "least tensile particle-particle pull-off force, N (< 0)")
-      ->capture_default_str();
-  cmd->add_option("--compression-tolerance", k.rel_tol, "stop the cohesion fit at this relative error of the "
+  auto& k = o->compression;
+  cmd->add_flag("--fit-compression,!--no-fit-compression", o->fit_compression,
+                "fit the compressive peak by the bed's stiffness before the adhesion (default; --no-fit-compression: "
+                "adhesion only, the stiffness stays at the twin's)");
+  cmd->add_option("--bed-g-min", k.shear_modulus_min_pa,
+                  "lowest soil shear modulus of the compression fit, Pa (calibration/README.md)")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bed-g-max", k.shear_modulus_max_pa, "highest soil shear modulus of the compression fit, Pa")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--compression-tolerance", k.rel_tol, "stop the compression fit at this relative error of the "
                   "seed-mean compressive peak")->capture_default_str();
-  cmd->add_option("--max-cohesion-evals", k.max_evaluations_per_condition,
-                  "cohesion-fit evaluations (each = all seeds, penetration only) per condition at most")
+  cmd->add_option("--max-compression-evals", k.max_evaluations_per_condition,
+                  "compression-fit evaluations (each = all seeds, penetration only) per condition at most")
       ->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_flag("--no-activate", *no_activate, "store the calibration without making it the active one");
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
@@ -66,13 +65,9 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto exec = std::make_shared<rig::cli::ExecutorFlags>();
   exec->add(cmd);
   cmd->add_option_function<std::string>(
-         "--apply-to",
-         [o, apply_to_given](const std::string& s) {
-           o->twin.apply_to = rig::calibration::parse_apply_to(s);
-           *apply_to_given = true;
-         },
+         "--apply-to", [o](const std::string& s) { o->twin.apply_to = rig::calibration::parse_apply_to(s); },
          "contacts that get the calibrated surface energy and f0: soil (particle-particle and particle-tool; "
-         "default, see calibration/README.md) or tool (particle-tool only; the default with --fit-compression)")
+         "default, see calibration/README.md) or tool (particle-tool only)")
       ->default_str(std::string(rig::calibration::to_string(o->twin.apply_to)))
       ->check(CLI::Validator(
           [](std::string& s) {
@@ -84,10 +79,9 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
             }
           },
           "soil|tool"));
-  cmd->callback([o, no_activate, apply_to_given, &global, exec] {
+  cmd->callback([o, no_activate, &global, exec] {
     o->twin.executor = exec->make();
     o->activate = !*no_activate;
-    if (o->fit_compression && !*apply_to_given) o->twin.apply_to = rig::calibration::ApplyTo::tool;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));
     rig::calibration::run_calibration(store, *o, std::cout);
     exec->finish();

@@ -1,11 +1,11 @@
 // End to end on a fresh database, through the `rig` executable:
 //   rig import-reference && rig calibrate && rig validate && rig report
-// and the bar: simulated adhesion matches Table 10 with R² >= 0.93 and
-// RMSE <= 0.1 N across the twelve conditions (the paper's own figures).
+// and the bar: simulated adhesion matches Table 10 with R² >= 0.93 and RMSE <= 0.1 N across
+// the twelve conditions (the paper's own figures), the compressive peak (the bed's stiffness
+// fitted first) with R² >= 0.8.
 // Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) instead of the
-// benchmark's ten. The twin runs the real extraction speed (5 mm/min) over the first 5 mm
-// of the pull-out, `rig calibrate`'s default (sim/README.md "Extraction window": the peak
-// over that window is the whole-stroke peak on every seed measured). RIG_E2E_SPEEDUP > 1
+// benchmark's ten. The twin runs the real extraction speed (5 mm/min) over the first 10 mm
+// of the pull-out, `rig calibrate`'s default (calibration/workflows.hpp). RIG_E2E_SPEEDUP > 1
 // opts into the unvalidated extraction speed-up instead (quicker, not the product's twin).
 // The search stops at 5 % (RIG_E2E_TOLERANCE) instead of the default 2 %: two seeds know
 // their mean adhesion only to about 5-15 % (one standard error, from the seeds' SD in this
@@ -58,17 +58,22 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   const auto cal = rig::calibration::load_calibration(store);
   EXPECT_EQ(cal.name, "e2e");
   EXPECT_DOUBLE_EQ(cal.extraction_speedup, std::stod(speedup));
-  EXPECT_NE(read_file(log).find("over the first 5 mm"), std::string::npos);
+  EXPECT_NE(read_file(log).find("over the first 10 mm"), std::string::npos);
   EXPECT_DOUBLE_EQ(cal.pull_off_min_n, rig::calibration::default_calibration_search().bounds.pull_off_min_n);
   ASSERT_EQ(cal.conditions.size(), 12u);
   EXPECT_GE(cal.adhesion_fit.r2, 0.93);
   EXPECT_LE(cal.adhesion_fit.rmse, 0.1);
+  EXPECT_TRUE(cal.fits_compression);
+  EXPECT_GE(cal.compression_fit.r2, 0.8);
   // Δγ monotone non-decreasing in water content per texture, within the default bounds.
   std::map<std::string, std::map<double, double>> dg;
   for (const auto& k : cal.conditions) {
     dg[k.texture][k.water_content_pct] = k.surface_energy_j_m2;
     EXPECT_GE(k.pull_off_force_n, cal.pull_off_min_n);  // the default bounds (workflows.hpp)
     EXPECT_LE(k.pull_off_force_n, cal.pull_off_max_n);
+    ASSERT_TRUE(k.bed_shear_modulus_pa.has_value()) << k.texture << " " << k.water_content_pct;
+    EXPECT_GE(*k.bed_shear_modulus_pa, cal.bed_shear_modulus_min_pa);
+    EXPECT_LE(*k.bed_shear_modulus_pa, cal.bed_shear_modulus_max_pa);
     // The chosen point's stored runs: every seed, less any that failed (left out of the mean).
     EXPECT_GE(k.run_ids.size(), 1u);
     EXPECT_LE(k.run_ids.size(), static_cast<std::size_t>(std::stoi(seeds)));

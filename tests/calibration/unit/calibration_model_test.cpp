@@ -102,9 +102,56 @@ TEST(CalibrationModel, ContactsAreStoredAsTheirNames) {
                std::runtime_error);
 }
 
-// A calibration that fitted compression carries the bed's f0_pp per condition; the mapping
-// interpolates it like the tool's values, and replays put it on the soil's contacts only.
-TEST(CalibrationModel, BedCohesionIsStoredMappedAndAppliedToTheSoilContactsOnly) {
+// A calibration that fits compression carries the bed's stiffness G per condition; the
+// mapping interpolates it like Δγ and f0, and replays give it to the soil (every contact of
+// a particle), the calibrated Δγ and f0 to the contacts they belong to.
+TEST(CalibrationModel, BedStiffnessIsStoredMappedAndAppliedToTheSoil) {
+  Calibration c = sample();
+  c.fits_compression = true;
+  c.bed_shear_modulus_min_pa = 3e5;
+  c.bed_shear_modulus_max_pa = 3e7;
+  const double g[] = {2e6, 4e6, 3e6, 1e6};
+  for (int i = 0; i < 4; ++i) {
+    c.conditions[i].bed_shear_modulus_pa = g[i];
+    c.conditions[i].compression_evaluations = 2;
+    c.conditions[i].compression_note = "tolerance";
+  }
+  finish(c);
+  const auto d = calibration_from_json(to_json(c));
+  EXPECT_TRUE(d.fits_compression);
+  EXPECT_DOUBLE_EQ(d.bed_shear_modulus_min_pa, 3e5);
+  EXPECT_DOUBLE_EQ(d.bed_shear_modulus_max_pa, 3e7);
+  ASSERT_TRUE(d.conditions[1].bed_shear_modulus_pa.has_value());
+  EXPECT_DOUBLE_EQ(*d.conditions[1].bed_shear_modulus_pa, 4e6);
+  EXPECT_EQ(d.conditions[2].compression_evaluations, 2);
+  EXPECT_EQ(d.conditions[2].compression_note, "tolerance");
+  const auto p = d.at("sandy loam", 17.5);  // halfway between 15 % (4 MPa) and 20 % (3 MPa)
+  ASSERT_TRUE(p.bed_shear_modulus_pa.has_value());
+  EXPECT_NEAR(*p.bed_shear_modulus_pa, 3.5e6, 1e-6);
+  EXPECT_FALSE(p.bed_pull_off_force_n.has_value());
+
+  for (ApplyTo where : {ApplyTo::soil, ApplyTo::tool}) {
+    TwinOptions o;
+    o.apply_to = where;
+    const auto params = twin_params_for("sandy loam", o, p);
+    EXPECT_NEAR(params.soil.shear_modulus_pa, 3.5e6, 1e-6);
+    EXPECT_NEAR(params.particle_tool.pull_off_force_n, p.pull_off_force_n, 1e-12);
+    const auto base = twin_params_for("sandy loam", o);
+    EXPECT_DOUBLE_EQ(params.steel.shear_modulus_pa, base.steel.shear_modulus_pa);
+    if (where == ApplyTo::tool)
+      EXPECT_DOUBLE_EQ(params.particle_particle.pull_off_force_n, base.particle_particle.pull_off_force_n);
+    else
+      EXPECT_NEAR(params.particle_particle.pull_off_force_n, p.pull_off_force_n, 1e-12);
+  }
+  // A record without the fit: replays keep the set's stiffness.
+  const auto plain = calibration_from_json(to_json(sample()));
+  EXPECT_FALSE(plain.at("sandy loam", 15).bed_shear_modulus_pa.has_value());
+}
+
+// A calibration made with the earlier bed-cohesion fit carries the bed's f0_pp per
+// condition; its record still loads, the mapping interpolates it like the tool's values, and
+// replays put it on the soil's contacts only.
+TEST(CalibrationModel, EarlierBedCohesionRecordsStillLoadAndApplyToTheSoilContactsOnly) {
   Calibration c = sample();
   c.applies_to = ApplyTo::tool;
   c.fits_compression = true;
@@ -114,16 +161,20 @@ TEST(CalibrationModel, BedCohesionIsStoredMappedAndAppliedToTheSoilContactsOnly)
   for (int i = 0; i < 4; ++i) {
     c.conditions[i].bed_pull_off_force_n = bed[i];
     c.conditions[i].compressive_rel_error = 0.01 * i;
-    c.conditions[i].cohesion_evaluations = 3;
   }
   finish(c);
-  const auto d = calibration_from_json(to_json(c));
+  // Written with the earlier key names of the search's count.
+  std::string text = to_json(c);
+  const std::string now_key = "\"compression_evaluations\": 0";
+  for (std::size_t at; (at = text.find(now_key)) != std::string::npos;)
+    text.replace(at, now_key.size(), "\"cohesion_evaluations\": 3");
+  const auto d = calibration_from_json(text);
   EXPECT_TRUE(d.fits_compression);
   EXPECT_DOUBLE_EQ(d.bed_pull_off_min_n, -20);
   ASSERT_TRUE(d.conditions[1].bed_pull_off_force_n.has_value());
   EXPECT_DOUBLE_EQ(*d.conditions[1].bed_pull_off_force_n, -16.0);
   EXPECT_DOUBLE_EQ(d.conditions[3].compressive_rel_error, 0.03);
-  EXPECT_EQ(d.conditions[2].cohesion_evaluations, 3);
+  EXPECT_EQ(d.conditions[2].compression_evaluations, 3);
   const auto p = d.at("sandy loam", 17.5);
   ASSERT_TRUE(p.bed_pull_off_force_n.has_value());
   EXPECT_NEAR(*p.bed_pull_off_force_n, -15.5, 1e-12);

@@ -1,8 +1,8 @@
 #pragma once
-// A calibration of the twin's particle–tool Δγ and f0 (paper §3.2.2, eq. 6) and, when it fits
-// compression too, of the bed's cohesion f0_pp (cohesion_search.hpp), as stored in the
-// immutable `calibrations` record (rig::db): per-condition values and fit errors, the
-// per-texture mapping Δγ(w), f0(w), f0_pp(w) used to replay any trial, and how it was obtained.
+// A calibration of the twin's Δγ and f0 (paper §3.2.2, eq. 6) and, when it fits compression
+// too, of the bed's stiffness G (compression_search.hpp), as stored in the immutable
+// `calibrations` record (rig::db): per-condition values and fit errors, the per-texture
+// mapping Δγ(w), f0(w), G(w) used to replay any trial, and how it was obtained.
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,13 +19,16 @@ struct CalibratedCondition {
   std::string source;                  // "paper Table 10", "trials 12,13,...", ...
   double surface_energy_j_m2 = 0;      // Δγ, particle–tool
   double pull_off_force_n = 0;         // f0, particle–tool (< 0)
-  // f0 of the soil's own contacts (particle–particle, < 0) fitted to the compressive peak
-  // (cohesion_search.hpp); absent in calibrations that fit adhesion only.
+  // The soil's shear modulus (every particle contact) fitted to the compressive peak
+  // (compression_search.hpp); absent in calibrations that fit adhesion only.
+  std::optional<double> bed_shear_modulus_pa;
+  // f0 of the soil's own contacts (< 0): only in calibrations made with the earlier
+  // bed-cohesion fit of the compressive peak; still applied when replaying them.
   std::optional<double> bed_pull_off_force_n;
-  double compressive_rel_error = 0;    // (F̄_sim − F_exp) / F_exp of the cohesion fit
+  double compressive_rel_error = 0;    // (F̄_sim − F_exp) / F_exp of the compression fit
   bool compressive_converged = false;
-  int cohesion_evaluations = 0;
-  std::string cohesion_note;
+  int compression_evaluations = 0;
+  std::string compression_note;
   double adhesive_exp_n = 0, compressive_exp_n = 0;
   double adhesive_sim_mean_n = 0, adhesive_sim_sd_n = 0;
   double compressive_sim_mean_n = 0, compressive_sim_sd_n = 0;
@@ -45,7 +48,8 @@ struct CalibratedCondition {
 struct TextureMapping {
   std::string texture;
   std::vector<double> water_content_pct, surface_energy_j_m2, pull_off_force_n;
-  std::vector<double> bed_pull_off_force_n;  // empty unless every condition has one
+  std::vector<double> bed_shear_modulus_pa;  // empty unless every condition has one
+  std::vector<double> bed_pull_off_force_n;  // likewise (earlier cohesion fits only)
   std::optional<common::QuadraticFit> surface_energy_quadratic, pull_off_quadratic;  // >= 3 points
 };
 
@@ -53,7 +57,8 @@ struct ToolParameters {
   double surface_energy_j_m2 = 0;
   double pull_off_force_n = 0;
   bool clamped = false;  // w outside the calibrated range
-  std::optional<double> bed_pull_off_force_n;  // particle–particle f0, if calibrated
+  std::optional<double> bed_shear_modulus_pa;  // soil G, if calibrated
+  std::optional<double> bed_pull_off_force_n;  // particle–particle f0 (earlier cohesion fits)
 };
 
 struct Calibration {
@@ -66,8 +71,10 @@ struct Calibration {
   ApplyTo applies_to = ApplyTo::soil;  // TwinOptions::apply_to
   double surface_energy_min_j_m2 = 0, surface_energy_max_j_m2 = 0, pull_off_min_n = 0, pull_off_max_n = 0;
   double rel_tol = 0;
-  // The bed-cohesion fit (cohesion_search.hpp): on, and its f0_pp bounds.
+  // The compression fit (compression_search.hpp): on, and its G bounds (0 in records of
+  // the earlier cohesion fit, which have its f0_pp bounds instead).
   bool fits_compression = false;
+  double bed_shear_modulus_min_pa = 0, bed_shear_modulus_max_pa = 0;
   double bed_pull_off_min_n = 0, bed_pull_off_max_n = 0;
   std::vector<CalibratedCondition> conditions;
   std::vector<TextureMapping> mapping;

@@ -104,7 +104,7 @@ struct SearchResult {
 std::vector<double> surface_energy_trend(const std::vector<CalibrationTarget>& targets, const SearchBounds& b);
 
 // The order both searches visit the conditions in: per texture, increasing water content
-// (Δγ's monotonicity is enforced forward; the cohesion search carries its slope forward).
+// (Δγ's monotonicity is enforced forward; the compression search starts from the previous answer).
 std::vector<std::size_t> search_order(const std::vector<CalibrationTarget>& targets);
 
 // Isotonic (non-decreasing) least-squares regression of y in the given order (PAVA).

@@ -20,8 +20,8 @@ void print_calibrate_header(const std::string& name, std::size_t conditions, con
 // calibrate: one evaluation of the search as it finishes.
 void print_evaluation(std::size_t index, const ConditionFit& f, const Evaluation& e, double total_wall_s,
                       std::ostream& out);
-// calibrate: one evaluation of the bed-cohesion search as it finishes.
-void print_cohesion_evaluation(std::size_t index, const CohesionFit& f, const CompressionEvaluation& e,
+// calibrate: one evaluation of the compression (bed stiffness) search as it finishes.
+void print_compression_evaluation(std::size_t index, const CompressionFit& f, const CompressionEvaluation& e,
                                double total_wall_s, std::ostream& out);
 // calibrate: the per-condition table and the fit figures.
 void print_calibration_summary(const Calibration& c, double settle_wall_s, std::ostream& out);

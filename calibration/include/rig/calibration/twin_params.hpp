@@ -23,8 +23,8 @@ namespace rig::calibration {
 //    far below Table 10 on loam 25 %, while soil-wide ones reach it.
 //  - tool: particle-tool only, the paper's literal wording in §2.4.
 // Beds are always settled with the texture's base parameters (one bed per seed, reused by
-// every evaluation: common random numbers); the calibrated cohesion acts from the start
-// of the replay.
+// every evaluation: common random numbers); the calibrated values (the soil contacts' Δγ
+// and f0, the bed's stiffness) act from the start of the replay.
 struct TwinOptions {
   ApplyTo apply_to = ApplyTo::soil;
   std::string params_file;            // TOML or JSON overlay (see layered_twin_params)

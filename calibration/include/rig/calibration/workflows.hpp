@@ -19,7 +19,7 @@
 #include "rig/db/store.hpp"
 #include "rig/calibration/calibration_model.hpp"
 #include "rig/calibration/calibration_search.hpp"
-#include "rig/calibration/cohesion_search.hpp"
+#include "rig/calibration/compression_search.hpp"
 #include "rig/calibration/twin_setup.hpp"
 #include "rig/calibration/twin_envelope.hpp"
 
@@ -70,17 +70,12 @@ inline SearchOptions default_calibration_search() {
 }
 
 // The extraction window a calibration replays unless told (TwinOptions::extraction_window_mm):
-// the twin's adhesion peak over the first 5 mm of the pull-out at the real 5 mm/min. Measured
-// with bench_extraction_window (sim/README.md "Extraction window"): on loam 20 % every one
-// of 8 seeds peaked within 3.5 mm, and a run costs about a fifth of the whole stroke.
-inline constexpr double kCalibrationExtractionWindowMm = 5.0;
-
-// The twin options of a calibration that fits compression: Δγ and f0 on the tool only.
-inline TwinOptions tool_only_twin() {
-  TwinOptions t;
-  t.apply_to = ApplyTo::tool;
-  return t;
-}
+// the twin's adhesion peak over the first 10 mm of the pull-out at the real 5 mm/min. With
+// the elastic–plastic rolling spring the bed holds the particles stuck to the cone longer
+// than with the constant torque: sandy loam 15 %, G = 3 MPa, 4 seeds, Δγ 1 J/m² and f0
+// −1.5 N on the soil's and the tool's contacts, the peaks came at 5.3–6.9 mm (tool only:
+// 6.3–8.4 mm). Measured with bench_extraction_window (sim/README.md "Extraction window").
+inline constexpr double kCalibrationExtractionWindowMm = 10.0;
 
 struct CalibrateOptions {
   std::string name;                  // empty: "cal-<UTC timestamp>"
@@ -90,16 +85,13 @@ struct CalibrateOptions {
   std::string source = "auto";
   std::vector<std::string> textures; // empty: all
   SearchOptions search = default_calibration_search();
-  // Fit the bed's cohesion f0_pp to the compressive peak first (cohesion_search.hpp), then
-  // the tool's Δγ, f0 to the adhesion with that bed; the tool's values then stay on the tool
-  // (twin.apply_to must be ApplyTo::tool: tool_only_twin()). Off (the default): adhesion
-  // only, as the paper (§2.7). Not the default yet: with the cohesive bed the pull-out force
-  // is the bed's grip on the cone, 1.6 N on sandy loam 10 % whatever the cone's f0 (Table 10:
-  // 0.196 N), so the adhesion fit cannot reach the dry conditions (calibration/README.md).
-  bool fit_compression = false;
-  CohesionOptions cohesion;
-  // The cohesion phase replays the penetration, the hold and this much of the extraction.
-  double cohesion_extraction_window_mm = 0.1;
+  // Fit the bed's stiffness G to the compressive peak first (compression_search.hpp), then
+  // Δγ and f0 to the adhesion with that bed (the default; false: adhesion only, as the
+  // paper's §2.7).
+  bool fit_compression = true;
+  CompressionOptions compression;
+  // The compression phase replays the penetration, the hold and this much of the extraction.
+  double compression_extraction_window_mm = 0.1;
   TwinOptions twin;
   bool activate = true;
   bool store_runs = true;

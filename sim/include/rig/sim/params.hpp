@@ -29,22 +29,22 @@ enum class DampingMode {
 
 // How rolling resistance (paper §2.4, eq. 5) is integrated (rig/sim/contact/rolling_resistance.hpp).
 enum class RollingModel {
-  // Default: eq. 5 as a constant directional torque −μr |F_n| R ω̂ (EDEM's CDT, what the
-  // paper's calibration used), capped so that it cannot reverse the relative rotation in one
-  // step. Under a steady torque the cap lets a particle creep at ω = M dt / I, so the bed's
+  // Eq. 5 as a constant directional torque −μr |F_n| R ω̂ (EDEM's CDT, what the paper's
+  // calibration used), capped so that it cannot reverse the relative rotation in one step.
+  // Under a steady torque the cap lets a particle creep at ω = M dt / I, so the bed's
   // resistance depends on the time step and on the loading rate (sim/README.md "Rate
   // behaviour": a numerical artefact).
   constant_torque,
-  // Elastic–plastic spring–dashpot (Ai et al. 2011, model C; LIGGGHTS `epsd2`): a torque
-  // spring on the relative rolling rotation, k_r = k_t R*², capped at eq. 5's μr |F_n| R.
-  // A particle at rest resists a steady torque below the cap: rate-independent.
+  // Default: elastic–plastic spring–dashpot (Ai et al. 2011, model C; LIGGGHTS `epsd2`): a
+  // torque spring on the relative rolling rotation, k_r = k_t R*², capped at eq. 5's
+  // μr |F_n| R. A particle at rest resists a steady torque below the cap: rate-independent.
   elastic_plastic,
 };
 
 // Elastic properties of one material (Table 6: Poisson's ratios; the shear modulus is not
 // in the paper, see TwinParams::soil).
 struct Material {
-  double shear_modulus_pa = 1.0e7;
+  double shear_modulus_pa = 3.0e6;
   double poisson = 0.32;
   double density_kg_m3 = 2700.0;  // soil: only the starting value, the bed tunes it (Table 9)
   double youngs_modulus_pa() const { return 2.0 * shear_modulus_pa * (1.0 + poisson); }
@@ -64,7 +64,7 @@ struct ContactParams {
   double tensile_exponent = 5.0;           // X > 0, Table 5
   double tangential_stiffness_multiplier = 2.0 / 7.0;  // Table 5: 0.28571
   DampingMode damping = DampingMode::total;
-  RollingModel rolling_model = RollingModel::constant_torque;
+  RollingModel rolling_model = RollingModel::elastic_plastic;
   // η_r of the rolling dashpot, a fraction of its critical damping 2√(I_r k_r), active
   // only below the cap (Ai et al. 2011 recommend 0.3).
   double rolling_damping_ratio = 0.3;
@@ -136,7 +136,7 @@ struct NumericsParams {
 
 struct TwinParams {
   std::string name = "sandy-loam";
-  Material soil;                            // shear modulus default 1e7 Pa: sim/README.md "Defaults"
+  Material soil;                            // shear modulus default 3e6 Pa: sim/README.md "Defaults"
   Material steel{7.9e10, 0.30, 7850.0};     // Table 6: ν steel 0.3; G of steel 79 GPa (E ≈ 205 GPa)
   ContactParams particle_particle;          // soil–soil (Table 6/7)
   ContactParams particle_container;         // soil–container wall and base (soil–steel values)

@@ -1,11 +1,11 @@
-// The bed-cohesion search on synthetic compressive responses with a known answer.
+// The compression (bed stiffness) search on synthetic compressive responses with a known answer.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <vector>
 
-#include "rig/calibration/cohesion_search.hpp"
+#include "rig/calibration/compression_search.hpp"
 
 using namespace rig::calibration;
 
@@ -21,11 +21,12 @@ std::vector<CalibrationTarget> table10() {
           {"loam", 20, 1.765, 72.768},            {"loam", 25, 2.158, 43.347}};
 }
 
-// A synthetic bed: each seed resists with (base + slope |f0_pp|) times a fixed per-seed
-// factor (CV ~ 12 %, like the twin's beds), plus a rough term for chaotic packings. The
-// answer for a target F is |f0_pp| = (F / mean factor - base) / slope.
+// A synthetic bed: each seed resists with c (G / 1 MPa)^p times a fixed per-seed factor
+// (CV ~ 12 %), plus a rough term for chaotic packings. The answer for a target F is
+// G = 1 MPa (F / (c mean factor))^(1/p). p = 0.8 here, not the search's 0.9: the first step
+// is a model, not the truth.
 struct SyntheticBed {
-  double base_n = 8, slope = 4.2, roughness_n = 0.6;
+  double c_n = 30, p = 0.8, roughness_n = 0.6;
   int calls = 0;
   static constexpr double kBed[10] = {0.91, 1.12, 0.97, 1.05, 0.88, 1.18, 1.02, 0.95, 1.09, 0.83};
   static double mean_factor() {
@@ -33,13 +34,14 @@ struct SyntheticBed {
     for (double b : kBed) s += b;
     return s / 10;
   }
-  CompressionEvaluation operator()(const CalibrationTarget&, double f0_pp) {
+  double truth(double f) const { return 1e6 * std::pow(f / (c_n * mean_factor()), 1.0 / p); }
+  CompressionEvaluation operator()(const CalibrationTarget&, double g) {
     ++calls;
     CompressionEvaluation e;
     e.seeds = 10;
     double sum = 0, sum2 = 0;
     for (double b : kBed) {
-      const double f = (base_n + slope * std::abs(f0_pp)) * b + roughness_n * std::sin(37 * std::abs(f0_pp));
+      const double f = c_n * std::pow(g / 1e6, p) * b + roughness_n * std::sin(37e-6 * g);
       sum += f;
       sum2 += f * f;
     }
@@ -51,66 +53,67 @@ struct SyntheticBed {
 
 }  // namespace
 
-TEST(CohesionSearch, RecoversTheBondForceOfEveryTable10ConditionWithinTolerance) {
+TEST(CompressionSearch, RecoversTheStiffnessOfEveryTable10ConditionWithinTolerance) {
   SyntheticBed bed;
-  CohesionOptions o;
+  CompressionOptions o;
   o.noise_stop = 0;  // the tolerance alone decides here
   const auto targets = table10();
-  const auto fits = cohesion_search(targets, o, [&](const CalibrationTarget& t, double f) { return bed(t, f); });
+  const auto fits = compression_search(targets, o, [&](const CalibrationTarget& t, double f) { return bed(t, f); });
   ASSERT_EQ(fits.size(), targets.size());
   for (std::size_t i = 0; i < fits.size(); ++i) {
     const auto& f = fits[i];
     EXPECT_TRUE(f.converged) << targets[i].texture << " " << targets[i].water_content_pct << ": " << f.note;
     EXPECT_LE(std::abs(f.rel_error), o.rel_tol + 1e-12);
     EXPECT_EQ(f.target.texture, targets[i].texture);  // results in the order of the targets
-    // The recovered bond force: within what 5 % of the force allows on the known line.
-    const double truth = (targets[i].compressive_n / SyntheticBed::mean_factor() - bed.base_n) / bed.slope;
-    const double allowed = 0.05 * targets[i].compressive_n / (SyntheticBed::mean_factor() * bed.slope) + 0.2;
-    EXPECT_NEAR(-f.best.bed_pull_off_force_n, truth, allowed) << targets[i].texture << " " << targets[i].water_content_pct;
+    // The recovered stiffness: within what 5 % of the force (and the roughness) allows on the
+    // known power law, (1.05 + 0.6 N / F)^(1/p) - 1 relative.
+    const double truth = bed.truth(targets[i].compressive_n);
+    const double allowed = std::pow(1.05 + bed.roughness_n / targets[i].compressive_n, 1.0 / bed.p) - 1.0;
+    EXPECT_NEAR(f.best.shear_modulus_pa / truth - 1.0, 0.0, allowed) << targets[i].texture << " " << targets[i].water_content_pct;
     EXPECT_LE(f.history.size(), static_cast<std::size_t>(o.max_evaluations_per_condition));
   }
-  // The carried slope makes later conditions cheap: on average fewer than 3 evaluations.
+  // Starting from the previous answer makes later conditions cheap: on average fewer than 3.
   EXPECT_LT(bed.calls, 3 * static_cast<int>(targets.size()));
 }
 
-TEST(CohesionSearch, ATargetAboveWhatTheBoundGivesEndsAtTheBoundAndSaysSo) {
+TEST(CompressionSearch, ATargetAboveWhatTheBoundGivesEndsAtTheBoundAndSaysSo) {
   SyntheticBed bed;
-  CohesionOptions o;
-  o.bed_pull_off_min_n = -5;  // at most 8 + 21 = 29 N on average
+  CompressionOptions o;
+  o.shear_modulus_max_pa = 1e6;  // at most 30 N on average
   const std::vector<CalibrationTarget> t{{"loam", 15, 0.883, 74.337}};
-  const auto fits = cohesion_search(t, o, [&](const CalibrationTarget& c, double f) { return bed(c, f); });
+  const auto fits = compression_search(t, o, [&](const CalibrationTarget& c, double f) { return bed(c, f); });
   ASSERT_EQ(fits.size(), 1u);
   EXPECT_FALSE(fits[0].converged);
-  EXPECT_DOUBLE_EQ(fits[0].best.bed_pull_off_force_n, -5);
-  EXPECT_EQ(fits[0].note, "f0_pp at bound");
+  EXPECT_DOUBLE_EQ(fits[0].best.shear_modulus_pa, 1e6);
+  EXPECT_EQ(fits[0].note, "G at bound");
   EXPECT_LT(fits[0].rel_error, -0.5);
 }
 
-TEST(CohesionSearch, StopsWithinTheSeedNoiseWhenTheSeedsCannotResolveTheTolerance) {
+TEST(CompressionSearch, StopsWithinTheSeedNoiseWhenTheSeedsCannotResolveTheTolerance) {
   SyntheticBed bed;
   bed.roughness_n = 0;
-  CohesionOptions o;
+  CompressionOptions o;
   o.rel_tol = 0;      // unreachable by tolerance...
   o.noise_stop = 1;   // ... but one standard error of a 10-seed mean (~3.5 %) is resolvable
   const std::vector<CalibrationTarget> t{{"sandy loam", 20, 1.765, 74.141}};
-  const auto fits = cohesion_search(t, o, [&](const CalibrationTarget& c, double f) { return bed(c, f); });
+  const auto fits = compression_search(t, o, [&](const CalibrationTarget& c, double f) { return bed(c, f); });
   EXPECT_TRUE(fits[0].converged);
   const auto& b = fits[0].best;
   EXPECT_LE(std::abs(b.compressive_mean_n - 74.141), b.compressive_sd_n / std::sqrt(10.0) + 1e-9);
 }
 
-TEST(CohesionSearch, RefusesBadBoundsAndTargetsWithoutACompressiveForce) {
+TEST(CompressionSearch, RefusesBadBoundsAndTargetsWithoutACompressiveForce) {
   SyntheticBed bed;
   auto eval = [&](const CalibrationTarget& c, double f) { return bed(c, f); };
-  CohesionOptions o;
-  o.bed_pull_off_max_n = 0.5;  // f0 must be tensile (< 0)
-  EXPECT_THROW(cohesion_search(table10(), o, eval), std::invalid_argument);
-  o = CohesionOptions{};
-  o.bed_pull_off_min_n = std::nan("");
-  EXPECT_THROW(cohesion_search(table10(), o, eval), std::invalid_argument);
+  CompressionOptions o;
+  o.shear_modulus_min_pa = 0;  // a modulus must be > 0
+  EXPECT_THROW(compression_search(table10(), o, eval), std::invalid_argument);
+  o = CompressionOptions{};
+  o.shear_modulus_max_pa = std::nan("");
+  EXPECT_THROW(compression_search(table10(), o, eval), std::invalid_argument);
   std::vector<CalibrationTarget> t{{"loam", 15, 0.883, 0.0}};
   try {
-    cohesion_search(t, CohesionOptions{}, eval);
+    compression_search(t, CompressionOptions{}, eval);
     FAIL() << "a target without a compressive force was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("loam"), std::string::npos) << e.what();
