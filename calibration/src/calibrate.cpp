@@ -62,9 +62,11 @@ std::vector<MeasuredCondition> calibration_series(db::Store& store, const Calibr
 
 // The search's Evaluate over the twin: one settled bed per seed per condition, reused by
 // every evaluation of that condition (common random numbers; the bed does not depend on the
-// tool parameters); every run stored unless told not to.
+// tool parameters); every run kept for the store unless told not to. The runs are stored with
+// the calibration, in one transaction, when the search ends (an Evaluation's run_ids are
+// indices into `runs` until then): a calibration killed part-way stores nothing, so its
+// campaign's resume stores each run once.
 struct TwinEvaluator {
-  db::Store& store;
   const CalibrateOptions& o;
   const common::TestMethod& method;
   db::Id method_id;
@@ -79,6 +81,7 @@ struct TwinEvaluator {
   // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
   // window may be cutting those peaks short (sim/README.md "Extraction window").
   std::size_t late_peaks = 0, windowed_runs = 0;
+  std::vector<db::SimulationRun> runs{};
 
   std::vector<sim::Bed>& beds_for(const CalibrationTarget& t, const MeasuredCondition& m) {
     auto& b = beds[{t.texture, t.water_content_pct}];
@@ -122,11 +125,12 @@ struct TwinEvaluator {
       count_late_peak(r);
       adh.push_back(r.peaks.adhesive_n);
       comp.push_back(r.peaks.compressive_n);
-      if (o.store_runs)
-        e.run_ids.push_back(store.add_simulation_run(simulation_run_record(
-            {"calibrate", t.texture, t.water_content_pct, method_id, pj, std::nullopt, std::nullopt,
-             o.twin.stored_curve_points},
-            r)));
+      if (o.store_runs) {
+        e.run_ids.push_back(static_cast<long long>(runs.size()));
+        runs.push_back(simulation_run_record({"calibrate", t.texture, t.water_content_pct, method_id, pj,
+                                              std::nullopt, std::nullopt, o.twin.stored_curve_points},
+                                             r));
+      }
     }
     const auto sa = common::summarize(adh), sc = common::summarize(comp);
     e.adhesive_mean_n = sa.mean;
@@ -251,7 +255,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     targets.push_back({m.texture, m.water_content_pct, m.adhesive_n.mean, m.compressive_n.mean});
   print_calibrate_header(name, targets.size(), o, method, out);
 
-  TwinEvaluator twin{store, o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}};
+  TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}};
   for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;
   std::size_t done = 0;
   std::vector<CohesionFit> cohesion;
@@ -271,7 +275,11 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   Calibration c = calibration_record(name, o, method, sr, cohesion, measured);
   c.beds_settled = twin.beds_settled;
   c.wall_s = seconds_since(t_start);
-  store.add_calibration(name, to_json(c));
+  store.add_calibration(name, twin.runs, [&](const std::vector<db::Id>& ids) {
+    for (auto& k : c.conditions)
+      for (auto& id : k.run_ids) id = ids.at(static_cast<std::size_t>(id));
+    return to_json(c);
+  });
   if (o.activate) store.set_active_calibration(name);
 
   print_calibration_summary(c, twin.settle_wall_s, out);

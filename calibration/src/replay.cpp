@@ -79,6 +79,7 @@ std::vector<common::Curve> record_runs(db::Store& store, const RunContext& ctx, 
                                        const common::Curve& measured, ReplayReport& rep) {
   std::vector<double> comp, adh, rmse;
   std::vector<common::Curve> curves;
+  std::vector<db::SimulationRun> records;
   for (const auto& r : runs) {
     rep.simulated.push_back(r.peaks);
     comp.push_back(r.peaks.compressive_n);
@@ -86,9 +87,11 @@ std::vector<common::Curve> record_runs(db::Store& store, const RunContext& ctx, 
     const auto cmp = compare_curves(measured, r.curve);
     rep.curve_rmse.push_back(cmp);
     rmse.push_back(cmp.rmse_n);
-    rep.run_ids.push_back(store.add_simulation_run(simulation_run_record(ctx, r)));
+    records.push_back(simulation_run_record(ctx, r));
     curves.push_back(r.curve);
   }
+  const auto ids = store.add_simulation_runs(records);  // all seeds or none
+  rep.run_ids.insert(rep.run_ids.end(), ids.begin(), ids.end());
   rep.compressive_sim = common::summarize(comp);
   rep.adhesive_sim = common::summarize(adh);
   rep.curve_rmse_n = common::summarize(rmse);

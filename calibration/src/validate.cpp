@@ -96,10 +96,11 @@ void add_in_sample_rows(db::Store& store, const Calibration& cal, ValidationRepo
   }
 }
 
-// One held-out series in the twin with new seeds; its runs are stored (purpose "validate").
+// One held-out series in the twin with new seeds; its runs go to `runs` (purpose "validate"),
+// stored when every series is done.
 ValidationRow simulate_series(db::Store& store, const Calibration& cal, const TwinOptions& twin,
                               const std::vector<std::uint64_t>& seeds, MeasuredCondition m, ValidationReport& rep,
-                              TwinReplicates& replicates, std::ostream& out) {
+                              TwinReplicates& replicates, std::vector<db::SimulationRun>& runs, std::ostream& out) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto cal_rec = store.calibration(cal.name);
   ValidationRow r;
@@ -117,7 +118,7 @@ ValidationRow simulate_series(db::Store& store, const Calibration& cal, const Tw
   for (const auto& run : batch.runs) {
     adh.push_back(run.peaks.adhesive_n);
     comp.push_back(run.peaks.compressive_n);
-    store.add_simulation_run(simulation_run_record(
+    runs.push_back(simulation_run_record(
         {"validate", m.texture, m.water_content_pct, method_id, pj,
          cal_rec ? std::optional<db::Id>(cal_rec->id) : std::nullopt, std::nullopt, twin.stored_curve_points},
         run));
@@ -241,7 +242,12 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
     out << "validate '" << cal.name << "' on " << held.size() << " held-out series, " << o.seeds
         << " new seeds each (from " << o.first_seed << "), " << describe_extraction(twin) << "\n";
     const auto seeds = seed_list(o.seeds, o.first_seed);
-    for (auto& m : held) rep.rows.push_back(simulate_series(store, cal, twin, seeds, std::move(m), rep, twin_seeds, out));
+    // All series' runs in one transaction: a validation killed part-way (its campaign resumed)
+    // stores each run once.
+    std::vector<db::SimulationRun> runs;
+    for (auto& m : held)
+      rep.rows.push_back(simulate_series(store, cal, twin, seeds, std::move(m), rep, twin_seeds, runs, out));
+    store.add_simulation_runs(runs);
   }
 
   std::set<std::string> textures;

@@ -112,11 +112,12 @@ std::vector<ReferenceSeries> Store::list_reference_series(std::string_view sourc
 
 // ---- simulation runs ----
 
-Id Store::add_simulation_run(const SimulationRun& r) {
+namespace {
+// One run and its curve, inside the caller's write transaction.
+Id insert_simulation_run(SQLite::Database& db, const SimulationRun& r) {
   detail::require_json_object(r.parameters_json, "simulation parameters");
   const auto now = detail::stamp();
-  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
-  SQLite::Statement q(sql(),
+  SQLite::Statement q(db,
                       "INSERT INTO simulation_runs (trial_id, calibration_id, purpose, texture, water_content_pct, "
                       "method_id, parameters, seed, build_id, wall_s, compressive_n, adhesive_n, created_wall_ns, "
                       "created_at) VALUES (:trial, :cal, :purpose, :texture, :w, :method, :params, :seed, :build, "
@@ -137,9 +138,9 @@ Id Store::add_simulation_run(const SimulationRun& r) {
   q.bind(":ns", now.wall_ns);
   q.bind(":at", now.iso);
   q.exec();
-  const Id id = sql().getLastInsertRowid();
-  SQLite::Statement p(sql(), "INSERT INTO sim_curve_points (run_id, idx, t_s, displacement_mm, force_n, phase) "
-                             "VALUES (:run, :idx, :t, :d, :f, :phase)");
+  const Id id = db.getLastInsertRowid();
+  SQLite::Statement p(db, "INSERT INTO sim_curve_points (run_id, idx, t_s, displacement_mm, force_n, phase) "
+                          "VALUES (:run, :idx, :t, :d, :f, :phase)");
   std::int64_t idx = 0;
   for (const auto& s : r.curve) {
     p.bind(":run", id);
@@ -151,8 +152,19 @@ Id Store::add_simulation_run(const SimulationRun& r) {
     p.exec();
     p.reset();
   }
-  tx.commit();
   return id;
+}
+}  // namespace
+
+Id Store::add_simulation_run(const SimulationRun& r) { return add_simulation_runs({r}).front(); }
+
+std::vector<Id> Store::add_simulation_runs(const std::vector<SimulationRun>& runs) {
+  SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
+  std::vector<Id> ids;
+  ids.reserve(runs.size());
+  for (const auto& r : runs) ids.push_back(insert_simulation_run(sql(), r));
+  tx.commit();
+  return ids;
 }
 
 namespace {
@@ -217,19 +229,29 @@ std::vector<SimulationRun> Store::list_simulation_runs(std::optional<Id> trial, 
 // ---- calibrations ----
 
 Id Store::add_calibration(std::string_view name, std::string_view payload_json) {
+  const std::string payload(payload_json);
+  return add_calibration(name, {}, [&](const std::vector<Id>&) { return payload; });
+}
+
+Id Store::add_calibration(std::string_view name, const std::vector<SimulationRun>& runs,
+                          const std::function<std::string(const std::vector<Id>&)>& payload_for) {
   if (name.empty()) throw StoreError("calibration name must not be empty");
-  detail::require_json_object(payload_json, "calibration payload");
   SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   if (calibration(name))
     throw StoreError("calibration '" + std::string(name) + "' already exists: calibrations are immutable, "
                      "store the new one under another name");
+  std::vector<Id> run_ids;
+  run_ids.reserve(runs.size());
+  for (const auto& r : runs) run_ids.push_back(insert_simulation_run(sql(), r));
+  const std::string payload_json = payload_for(run_ids);
+  detail::require_json_object(payload_json, "calibration payload");
   const auto now = detail::stamp();
   SQLite::Statement q(sql(), "INSERT INTO calibrations (name, created_wall_ns, created_at, payload) "
                              "VALUES (:name, :ns, :at, :payload)");
   q.bind(":name", std::string(name));
   q.bind(":ns", now.wall_ns);
   q.bind(":at", now.iso);
-  q.bind(":payload", std::string(payload_json));
+  q.bind(":payload", payload_json);
   q.exec();
   const Id id = sql().getLastInsertRowid();
   nlohmann::json d = {{"calibration_id", id}, {"name", std::string(name)}};

@@ -91,9 +91,10 @@ head_pid=
 [ "$(runs local.db)" = "$(runs retry.db)" ] || fail "retried runs differ from local"
 echo "ok: failed and cancelled tasks retried"
 
-# 6. Head node killed mid-campaign; resume collects what finished and completes.
+# 6. Head node killed mid-campaign; resume collects what finished, completes, and stores
+# each run once.
 new_db resume.db
-"$rig" --db resume.db "${cheap[@]}" --name t --no-store-runs "${slurm[@]}" --campaign res --rig-binary "$tmp/slow.sh" > res1.log 2>&1 &
+"$rig" --db resume.db "${cheap[@]}" --name t "${slurm[@]}" --campaign res --rig-binary "$tmp/slow.sh" > res1.log 2>&1 &
 head_pid=$!
 for _ in $(seq 1 120); do [ "$(ls camp/res/results 2>/dev/null | wc -l)" -ge 3 ] && break; sleep 0.5; done
 kill -9 $head_pid; wait $head_pid 2>/dev/null; head_pid=
@@ -102,6 +103,8 @@ done_before=$(ls camp/res/results | wc -l)
 "$rig" campaign --campaign-root "$tmp/camp" resume res > res2.log 2>&1 || fail "resume: $(tail -5 res2.log)"
 grep -q "resuming" res2.log || fail "resume did not reopen the campaign"
 diff <(grep -E '^  loam' local.log) <(grep -E '^  loam' res2.log) || fail "resumed calibration differs from local"
+# Each run stored once: the first attempt's runs are not in the database next to the resumed ones.
+[ "$(runs resume.db)" = "$(runs local.db)" ] || fail "resumed runs differ from local ($(sqlite3 resume.db 'select count(*) from simulation_runs') stored, $(runs local.db | wc -l) expected): $(diff <(runs local.db) <(runs resume.db) | head -5)"
 submitted=$(python3 -c "import json;print(sum(j['tasks'] for j in json.load(open('camp/res/manifest.json'))['jobs']))")
 [ "$submitted" -lt $((8 + done_before)) ] || fail "resume submitted finished tasks again ($submitted elements, $done_before done before)"
 "$rig" campaign --campaign-root "$tmp/camp" list | grep -E "^res +done +tasks 8 +done 8" || fail "list: $("$rig" campaign --campaign-root "$tmp/camp" list)"

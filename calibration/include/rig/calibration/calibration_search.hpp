@@ -78,7 +78,7 @@ struct Evaluation {
   std::size_t seeds = 0;             // completed runs behind the means
   std::vector<std::string> failures; // why runs failed (they are left out of the means)
   double wall_s = 0;
-  std::vector<long long> run_ids;  // stored simulation runs behind it (if any)
+  std::vector<long long> run_ids;  // the simulation runs behind it, as the Evaluate numbers them (if any)
 };
 
 using Evaluate = std::function<Evaluation(const CalibrationTarget&, double surface_energy_j_m2,

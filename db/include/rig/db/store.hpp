@@ -9,6 +9,7 @@
 // Raw sample tables are append-only (triggers refuse UPDATE and DELETE); results are
 // derived and recomputed from the raw samples, never written into them.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -113,12 +114,18 @@ class Store {
 
   // ---- simulation runs ----
   Id add_simulation_run(const SimulationRun& r);  // stores r.curve as sim_curve_points
+  // All of them or none (one transaction); returns the ids in order.
+  std::vector<Id> add_simulation_runs(const std::vector<SimulationRun>& runs);
   std::optional<SimulationRun> simulation_run(Id id, bool with_curve = true);
   std::vector<SimulationRun> list_simulation_runs(std::optional<Id> trial = std::nullopt,
                                                   bool with_curve = false);
 
   // ---- calibrations (immutable, one active) ----
   Id add_calibration(std::string_view name, std::string_view payload_json);
+  // The calibration and the runs behind it in one transaction (a workflow killed before it
+  // leaves neither): `payload_for` gets the runs' ids in order and returns the payload.
+  Id add_calibration(std::string_view name, const std::vector<SimulationRun>& runs,
+                     const std::function<std::string(const std::vector<Id>&)>& payload_for);
   std::optional<CalibrationRecord> calibration(std::string_view name);
   std::vector<CalibrationRecord> list_calibrations();
   void set_active_calibration(std::string_view name);  // throws StoreError if unknown
