@@ -1,6 +1,7 @@
 // Store, the twin's tables (schema v2): reference series, simulation runs, calibrations.
 #include <SQLiteCpp/Exception.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "synthetic_trial.hpp"
 #include "rig/common/reference.hpp"
@@ -138,6 +139,40 @@ TEST_F(TwinTest, CalibrationsAreImmutableWithOneActive) {
   EXPECT_FALSE(all[0].active);
   EXPECT_NE(all[0].payload_json.find("0.14"), std::string::npos);
   EXPECT_THROW(s().sql().exec("UPDATE calibrations SET payload = '{}'"), SQLite::Exception);
+}
+
+// A calibration and its runs are stored together or not at all (a resumed campaign stores
+// each run once); the payload is built from the runs' ids.
+TEST_F(TwinTest, CalibrationWithItsRunsIsAllOrNothing) {
+  SimulationRun r;
+  r.purpose = "calibrate";
+  r.texture = "loam";
+  r.water_content_pct = 20;
+  r.method_id = s().ensure_method(*common::find_builtin_method("paper-500"));
+  r.adhesive_n = 0.3;
+  std::vector<SimulationRun> runs(3, r);
+  for (std::size_t i = 0; i < runs.size(); ++i) runs[i].seed = i;
+  const Id cal = s().add_calibration("cal-runs", runs, [](const std::vector<Id>& ids) {
+    return nlohmann::json{{"run_ids", ids}}.dump();
+  });
+  const auto stored = s().list_simulation_runs();
+  ASSERT_EQ(stored.size(), 3u);
+  const auto payload = nlohmann::json::parse(s().calibration("cal-runs")->payload_json);
+  EXPECT_EQ(payload["run_ids"].get<std::vector<Id>>(), (std::vector<Id>{stored[0].id, stored[1].id, stored[2].id}));
+  EXPECT_EQ(stored[2].seed, 2u);
+  EXPECT_GT(cal, 0);
+
+  // The name exists: neither the calibration nor its runs are stored.
+  EXPECT_THROW(s().add_calibration("cal-runs", runs, [](const std::vector<Id>&) { return std::string("{}"); }),
+               StoreError);
+  // The payload is not an object: the runs inserted before it are rolled back.
+  EXPECT_THROW(s().add_calibration("cal-bad", runs, [](const std::vector<Id>&) { return std::string("[]"); }),
+               StoreError);
+  EXPECT_FALSE(s().calibration("cal-bad"));
+  // A batch with one bad run stores none of it.
+  runs[1].parameters_json = "[]";
+  EXPECT_THROW(s().add_simulation_runs(runs), StoreError);
+  EXPECT_EQ(s().list_simulation_runs().size(), 3u);
 }
 
 }  // namespace
