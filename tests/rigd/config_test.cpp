@@ -112,3 +112,50 @@ TEST(Config, NonFiniteNumbersAreErrorsWithFileLineKey) {
       EXPECT_NE(e.find("finite"), std::string::npos) << toml << e;
     }
 }
+
+// [campaign]: rig's executor defaults; rigd accepts the section and leaves unset keys unset
+// (the command line's defaults apply to them).
+TEST(Config, CampaignSectionGivesRigItsExecutorDefaults) {
+  const auto c = parse_config(
+      "[campaign]\nexecutor = \"slurm\"\ncampaign_root = \"/shared/campaigns\"\npartition = \"short\"\n"
+      "account = \"soil\"\ntime_limit_min = 30\nmax_array_size = 500\nsbatch_options = [\"--qos=short\", "
+      "\"--exclusive\"]\nretries = 3\nrig_binary = \"/opt/soilrig/bin/rig\"\n",
+      "rigd.toml");
+  EXPECT_EQ(c.campaign.executor, "slurm");
+  EXPECT_EQ(c.campaign.campaign_root, "/shared/campaigns");
+  EXPECT_EQ(c.campaign.partition, "short");
+  EXPECT_EQ(c.campaign.account, "soil");
+  EXPECT_EQ(c.campaign.time_limit_min, 30);
+  EXPECT_EQ(c.campaign.max_array_size, 500);
+  EXPECT_EQ(c.campaign.sbatch_options, (std::vector<std::string>{"--qos=short", "--exclusive"}));
+  EXPECT_EQ(c.campaign.retries, 3);
+  EXPECT_EQ(c.campaign.rig_binary, "/opt/soilrig/bin/rig");
+
+  const auto partial = parse_config("[campaign]\npartition = \"short\"\n", "rigd.toml");
+  EXPECT_EQ(partial.campaign.partition, "short");
+  EXPECT_FALSE(partial.campaign.executor);
+  EXPECT_FALSE(partial.campaign.retries);
+  EXPECT_FALSE(partial.campaign.sbatch_options);
+  EXPECT_FALSE(parse_config("", "rigd.toml").campaign.campaign_root);
+}
+
+TEST(Config, CampaignErrorsNameTheFileSectionAndKey) {
+  auto e = error_of("[campaign]\nexecutor = \"pbs\"\n");
+  EXPECT_NE(e.find("rigd.toml:2: key 'campaign.executor'"), std::string::npos) << e;
+  EXPECT_NE(e.find("local, slurm"), std::string::npos) << e;
+  e = error_of("[campaign]\nretries = -1\n");
+  EXPECT_NE(e.find("rigd.toml:2: key 'campaign.retries'"), std::string::npos) << e;
+  e = error_of("[campaign]\ntime_limit_min = 0\n");
+  EXPECT_NE(e.find("campaign.time_limit_min"), std::string::npos) << e;
+  e = error_of("[campaign]\nmax_array_size = 2.5\n");
+  EXPECT_NE(e.find("campaign.max_array_size"), std::string::npos) << e;
+  e = error_of("[campaign]\nsbatch_options = \"--qos=short\"\n");
+  EXPECT_NE(e.find("campaign.sbatch_options"), std::string::npos) << e;
+  EXPECT_NE(e.find("array of strings"), std::string::npos) << e;
+  e = error_of("[campaign]\nsbatch_options = [\"qos=short\"]\n");
+  EXPECT_NE(e.find("campaign.sbatch_options"), std::string::npos) << e;
+  e = error_of("[campaign]\npartition = 3\n");
+  EXPECT_NE(e.find("campaign.partition"), std::string::npos) << e;
+  e = error_of("[campaign]\nqueue = \"short\"\n");
+  EXPECT_NE(e.find("rigd.toml:2: key 'campaign.queue': unknown key"), std::string::npos) << e;
+}

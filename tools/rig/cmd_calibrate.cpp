@@ -64,7 +64,7 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
   rig::cli::add_twin_options(cmd, o->twin, true);
   auto exec = std::make_shared<rig::cli::ExecutorFlags>();
-  exec->add(cmd);
+  exec->add(cmd, global);
   cmd->add_option_function<std::string>(
          "--apply-to",
          [o, apply_to_given](const std::string& s) {

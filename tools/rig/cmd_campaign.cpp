@@ -62,28 +62,36 @@ void show(const std::string& folder) {
   throw std::runtime_error("cannot run the campaign's command again");
 }
 
-void add_campaign_commands(CLI::App& app, rig::cli::GlobalOptions&) {
+void add_campaign_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("campaign", "Slurm campaigns: list, show ID, resume ID, cancel ID");
   cmd->require_subcommand(1);
   auto root = std::make_shared<std::string>();
   if (const char* r = std::getenv("RIG_CAMPAIGN_ROOT")) *root = r;
-  cmd->add_option("--campaign-root", *root, "shared folder of the campaigns (default $RIG_CAMPAIGN_ROOT)");
+  cmd->add_option("--campaign-root", *root,
+                  "shared folder of the campaigns (default: the rigd config's [campaign] campaign_root, "
+                  "else $RIG_CAMPAIGN_ROOT)");
+  // Read when a subcommand runs (the config is read by then): --campaign-root, else the config's.
+  auto root_dir = [cmd, root, &global]() -> std::string {
+    if (cmd->count("--campaign-root") == 0 && global.campaign.campaign_root) return *global.campaign.campaign_root;
+    return *root;
+  };
   auto id = std::make_shared<std::string>();
-  cmd->add_subcommand("list", "every campaign: state, tasks done/running/failed, wall time, CPU hours")->callback([root] {
-    for (const auto& c : rig::campaign::campaign_ids(*root)) print_status(c, *root + "/" + c);
+  cmd->add_subcommand("list", "every campaign: state, tasks done/running/failed, wall time, CPU hours")->callback([root_dir] {
+    const std::string dir = root_dir();
+    for (const auto& c : rig::campaign::campaign_ids(dir)) print_status(c, dir + "/" + c);
   });
   auto* s = cmd->add_subcommand("show", "one campaign: its counts, command and Slurm jobs");
   s->add_option("id", *id, "campaign id")->required();
-  s->callback([root, id] { show(campaign_folder(*root, *id)); });
+  s->callback([root_dir, id] { show(campaign_folder(root_dir(), *id)); });
   auto* c = cmd->add_subcommand("cancel", "scancel every job the campaign submitted");
   c->add_option("id", *id, "campaign id")->required();
-  c->callback([root, id] {
-    rig::campaign::cancel_campaign(campaign_folder(*root, *id));
+  c->callback([root_dir, id] {
+    rig::campaign::cancel_campaign(campaign_folder(root_dir(), *id));
     std::cout << "campaign " << *id << " cancelled\n";
   });
   auto* r = cmd->add_subcommand("resume", "run the campaign's command again: what finished is collected, the rest submitted");
   r->add_option("id", *id, "campaign id")->required();
-  r->callback([root, id] { resume(*root, *id); });
+  r->callback([root_dir, id] { resume(root_dir(), *id); });
 }
 
 const bool registered = rig::cli::register_group("campaign", &add_campaign_commands);

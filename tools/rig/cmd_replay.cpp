@@ -25,7 +25,7 @@ void add_replay_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--out", a->o.out_dir, "directory for the overlay SVG and curves CSV (default $RIG_HOME/exports/replay-ID)");
   rig::cli::add_twin_options(cmd, a->o.twin, false);
   auto exec = std::make_shared<rig::cli::ExecutorFlags>();
-  exec->add(cmd);
+  exec->add(cmd, global);
   cmd->add_option("--extraction-speedup", a->speedup,
                   "quasi-static extraction speed-up (default: the one the calibration used)")
       ->check(CLI::Range(1.0, 1000.0));

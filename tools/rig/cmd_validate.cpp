@@ -31,7 +31,7 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_flag("--held-out-only", a->strict, "fail if there is no held-out series (instead of in-sample figures)");
   rig::cli::add_twin_options(cmd, a->o.twin, false);
   auto exec = std::make_shared<rig::cli::ExecutorFlags>();
-  exec->add(cmd);
+  exec->add(cmd, global);
   cmd->add_option("--extraction-speedup", a->speedup, "quasi-static extraction speed-up (default: the calibration's)")
       ->check(CLI::Range(1.0, 1000.0));
   cmd->callback([a, &global, exec] {

@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include "campaign_config.hpp"  // rigd's [campaign] section (tools/rigd, rigd_core)
+
 namespace rig::cli {
 
 // Options shared by every command (set before the subcommand's callback runs).
@@ -14,6 +16,8 @@ struct GlobalOptions {
   std::string socket_path;   // --socket: the daemon's control socket
   std::string config_path;   // --config: the daemon's TOML (to find db and socket)
   bool verbose = false;
+  // [campaign] of that TOML (or of the system config): defaults of the executor flags.
+  rig::rigd::CampaignConfig campaign;
 };
 
 using AddCommands = std::function<void(CLI::App& app, GlobalOptions& global)>;

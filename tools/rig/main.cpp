@@ -19,9 +19,10 @@ struct ConfigFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// --config FILE: the database and control socket rigd is configured with, read by rigd's
-// parser. An explicit --db / --socket wins (they are stored before this runs: CLI11 runs
-// the option callbacks in the order the options were added, before any command's).
+// --config FILE: the database and control socket rigd is configured with, and its
+// [campaign] defaults, read by rigd's parser. An explicit --db / --socket wins (they are
+// stored before this runs: CLI11 runs the option callbacks in the order the options were
+// added, before any command's); the executor flags win over [campaign] (executor_cli_options.hpp).
 void take_paths_from_rigd_config(const std::string& path, rig::cli::GlobalOptions& global) {
   global.config_path = path;
   rig::rigd::Config cfg;
@@ -32,13 +33,14 @@ void take_paths_from_rigd_config(const std::string& path, rig::cli::GlobalOption
   }
   if (global.db_path.empty()) global.db_path = cfg.database;
   if (global.socket_path.empty()) global.socket_path = cfg.socket;
+  global.campaign = cfg.campaign;
 }
 
 // The installed rig's config (systemd/rigd.toml, copied to /etc/soilrig/ by the admin):
 // the database and socket rigd runs with, so a technician's bare `rig status` finds the
 // daemon. Only when nothing else says where the data is (no --config, --db, --socket,
-// RIG_HOME); RIG_DB / RIG_SOCKET still win for their path. RIG_SYSTEM_CONFIG names another
-// file (the tests'), or none when empty.
+// RIG_HOME); RIG_DB / RIG_SOCKET / RIG_CAMPAIGN_ROOT still win for their path.
+// RIG_SYSTEM_CONFIG names another file (the tests'), or none when empty.
 std::string system_config_path() {
   if (const char* p = std::getenv("RIG_SYSTEM_CONFIG")) return p;
   return "/etc/soilrig/rigd.toml";
@@ -53,6 +55,7 @@ void take_paths_from_system_config(rig::cli::GlobalOptions& global) {
   take_paths_from_rigd_config(path, global);
   if (std::getenv("RIG_DB")) global.db_path.clear();
   if (std::getenv("RIG_SOCKET")) global.socket_path.clear();
+  if (std::getenv("RIG_CAMPAIGN_ROOT")) global.campaign.campaign_root.reset();
   spdlog::debug("paths from the system config {}: database {}, socket {}", path, global.db_path, global.socket_path);
 }
 
@@ -68,6 +71,7 @@ constexpr const char* kHelpFooter =
     "              --config, --db, --socket, RIG_HOME is given (default /etc/soilrig/rigd.toml,\n"
     "              if it exists; empty: none)\n"
     "  RIG_CAMPAIGN_ROOT  shared folder of the Slurm campaigns (--executor slurm, rig campaign)\n"
+    "              when neither --campaign-root nor --config's [campaign] campaign_root names one\n"
     "  USER        rig run's default --operator, and the OS user stored with a trial";
 
 // Every message rig prints about a failure starts "rig: ", CLI11's own included.
@@ -88,7 +92,7 @@ int main(int argc, char** argv) {
   app.add_option("--socket", global.socket_path, "rigd control socket");
   app.add_option_function<std::string>(
       "--config", [&global](const std::string& path) { take_paths_from_rigd_config(path, global); },
-      "rigd configuration (TOML): use its [storage] database and [control] socket");
+      "rigd configuration (TOML): use its [storage] database, [control] socket and [campaign] defaults");
   app.add_flag("-v,--verbose", global.verbose, "debug logging");
   rig::cli::add_all_groups(app, global);
   rig::cli_docs::add_doc_options(app, {"rig", std::string(rig::common::version()), {"rigd", "rig-emulate"}});

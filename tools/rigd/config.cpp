@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -80,6 +81,22 @@ class Reader {
       if (*v < lo || *v > hi)
         fail(src_, n, sect + "." + key, std::to_string(*v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       out = *v;
+    }
+  }
+  // An array of strings; `valid` says why an element is refused ("" = accepted).
+  void strings(const toml::table* t, const std::string& sect, const char* key,
+               std::optional<std::vector<std::string>>& out, std::string (*valid)(const std::string&)) {
+    if (!t) return;
+    const toml::node* n = t->get(key);
+    if (!n) return;
+    const auto* a = n->as_array();
+    if (!a) fail(src_, n, sect + "." + key, "must be an array of strings");
+    out.emplace();
+    for (const auto& e : *a) {
+      auto v = e.value<std::string>();
+      if (!v) fail(src_, &e, sect + "." + key, "must be an array of strings");
+      if (const std::string why = valid(*v); !why.empty()) fail(src_, &e, sect + "." + key, why);
+      out->push_back(*v);
     }
   }
   void oneof(const toml::table* t, const std::string& sect, const char* key, std::string& out,
@@ -161,6 +178,41 @@ void read_web(Reader& r, WebConfig& w) {
     fail(r.src(), t->get("listen"), "web.listen", "'" + w.listen + "' is not HOST:PORT");
 }
 
+// [campaign]: rig's executor defaults (campaign_config.hpp). Each key stays unset unless
+// given, so the command line's own default applies.
+void read_campaign(Reader& r, CampaignConfig& c) {
+  const auto* t = r.table("campaign", {"executor", "campaign_root", "partition", "account", "time_limit_min",
+                                       "max_array_size", "sbatch_options", "retries", "rig_binary"});
+  if (!t) return;
+  auto text = [&](const char* key, std::optional<std::string>& out) {
+    if (!t->get(key)) return;
+    std::string v;
+    r.str(t, "campaign", key, v);
+    out = v;
+  };
+  auto whole = [&](const char* key, std::optional<int>& out, long lo, long hi) {
+    if (!t->get(key)) return;
+    int v = 0;
+    r.integer(t, "campaign", key, v, lo, hi);
+    out = v;
+  };
+  if (t->get("executor")) {
+    std::string v;
+    r.oneof(t, "campaign", "executor", v, {"local", "slurm"});
+    c.executor = v;
+  }
+  text("campaign_root", c.campaign_root);
+  text("partition", c.partition);
+  text("account", c.account);
+  text("rig_binary", c.rig_binary);
+  whole("time_limit_min", c.time_limit_min, 1, 525600);  // a year: sbatch --time in minutes
+  whole("max_array_size", c.max_array_size, 1, 4000000);  // Slurm's MaxArraySize is at most 4000001
+  whole("retries", c.retries, 0, 100);
+  r.strings(t, "campaign", "sbatch_options", c.sbatch_options, [](const std::string& o) {
+    return o.rfind('-', 0) == 0 ? std::string() : "'" + o + "' is not an sbatch option (like \"--qos=short\")";
+  });
+}
+
 }  // namespace
 
 Config parse_config(const std::string& text, const std::string& src) {
@@ -176,9 +228,11 @@ Config parse_config(const std::string& text, const std::string& src) {
   c.source = src;
   Reader r(root, src);
   for (auto&& [k, v] : root) {
-    static const std::set<std::string> sections{"storage", "control", "indicator", "stand", "safety", "daemon", "web"};
+    static const std::set<std::string> sections{"storage", "control", "indicator", "stand",
+                                                "safety",  "daemon",  "web",       "campaign"};
     if (!sections.count(std::string(k.str())))
-      fail(src, &v, std::string(k.str()), "unknown section (known: storage, control, indicator, stand, safety, daemon, web)");
+      fail(src, &v, std::string(k.str()),
+           "unknown section (known: storage, control, indicator, stand, safety, daemon, web, campaign)");
   }
   const auto* st = r.table("storage", {"database", "recovery_dir", "commit_interval_ms", "commit_stall_ms"});
   r.str(st, "storage", "database", c.database);
@@ -217,6 +271,7 @@ Config parse_config(const std::string& text, const std::string& src) {
   r.integer(dm, "daemon", "reconnect_interval_ms", c.reconnect_interval_ms, 50, 60000);
   r.integer(dm, "daemon", "frame_rate_window_ms", c.frame_rate_window_ms, 200, 10000);
   read_web(r, c.web);
+  read_campaign(r, c.campaign);
   return c;
 }
 

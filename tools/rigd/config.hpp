@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign_config.hpp"
 #include "rig/daq/ci600_command.hpp"  // IndicatorMode
 #include "rig/daq/ci600_frame.hpp"    // FrameFormat
 
@@ -68,6 +69,7 @@ struct Config {
   int reconnect_interval_ms = 1000;
   int frame_rate_window_ms = 1000;
   WebConfig web;
+  CampaignConfig campaign;       // for `rig` only (campaign_config.hpp)
 };
 
 Config default_config();
