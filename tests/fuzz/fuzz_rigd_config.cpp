@@ -1,6 +1,7 @@
 // Fuzzes rigd's TOML configuration reader (tools/rigd/config.cpp, rig::rigd::parse_config).
 // Invariants: it either returns a configuration inside the documented ranges (every float
-// finite: TOML's nan/inf literals are refused) or throws a
+// finite: TOML's nan/inf literals are refused; [campaign]'s executor one of two, its
+// sbatch options starting with '-') or throws a
 // std::runtime_error whose message starts with the source name (the file, and the line or
 // key after it). Any other exception, a crash or a sanitizer report is a finding.
 #include <cmath>
@@ -27,6 +28,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(rig::daq::frame_format_from_string(rig::daq::to_string(c.indicator.format)) == c.indicator.format);
     FUZZ_CHECK(rig::daq::indicator_mode_from_string(rig::daq::to_string(c.indicator.mode)) == c.indicator.mode);
     FUZZ_CHECK(c.reconnect_interval_ms >= 50 && c.frame_rate_window_ms >= 200);
+    // [campaign]: only the two executors, sbatch options that are options, counts in range.
+    FUZZ_CHECK(!c.campaign.executor || *c.campaign.executor == "local" || *c.campaign.executor == "slurm");
+    FUZZ_CHECK(!c.campaign.retries || (*c.campaign.retries >= 0 && *c.campaign.retries <= 100));
+    FUZZ_CHECK(!c.campaign.time_limit_min || *c.campaign.time_limit_min >= 1);
+    FUZZ_CHECK(!c.campaign.max_array_size || *c.campaign.max_array_size >= 1);
+    if (c.campaign.sbatch_options)
+      for (const auto& o : *c.campaign.sbatch_options) FUZZ_CHECK(!o.empty() && o[0] == '-');
   } catch (const std::runtime_error& e) {
     FUZZ_CHECK(std::string(e.what()).rfind("fuzz.toml", 0) == 0);
   }
