@@ -63,7 +63,7 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_flag("!--no-store-runs", o->store_runs, "do not store every simulation run (only the calibration)");
   rig::cli::add_twin_options(cmd, o->twin, true);
   auto exec = std::make_shared<rig::cli::ExecutorFlags>();
-  exec->add(cmd);
+  exec->add(cmd, global);
   cmd->add_option_function<std::string>(
          "--apply-to", [o](const std::string& s) { o->twin.apply_to = rig::calibration::parse_apply_to(s); },
          "contacts that get the calibrated surface energy and f0: soil (particle-particle and particle-tool; "
