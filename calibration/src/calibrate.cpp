@@ -143,11 +143,12 @@ struct TwinEvaluator {
 };
 
 // The compression search's EvaluateCompression over the twin: the same beds as the adhesion
-// search, Δγ and f0 at their defaults (the tool's adhesion is a small part of the
-// penetration resistance), the penetration and hold replayed with only
-// compression_extraction_window_mm of the extraction. Runs are not stored (only the adhesion
-// search's chosen point is the calibration's evidence).
-CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const CalibrationTarget& t, double shear_modulus_pa) {
+// search, Δγ and f0 as given (`adhesion`; null: the set's, before the adhesion search), the
+// penetration and hold replayed with only compression_extraction_window_mm of the
+// extraction: the same penetration as a whole run's, so the same compressive peak. Runs are
+// not stored (only the adhesion search's chosen point is the calibration's evidence).
+CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const CalibrationTarget& t, double shear_modulus_pa,
+                                           const Evaluation* adhesion = nullptr) {
   const MeasuredCondition& m = *twin.by_key.at({t.texture, t.water_content_pct});
   auto& beds = twin.beds_for(t, m);
   const auto t1 = std::chrono::steady_clock::now();
@@ -156,6 +157,10 @@ CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const Calibratio
   const sim::TwinParams base = twin_params_for(t.texture, opt);
   ToolParameters tool{base.particle_tool.surface_energy_j_m2, base.particle_tool.pull_off_force_n, false,
                       shear_modulus_pa, std::nullopt};
+  if (adhesion) {
+    tool.surface_energy_j_m2 = adhesion->surface_energy_j_m2;
+    tool.pull_off_force_n = adhesion->pull_off_force_n;
+  }
   const auto batch = run_condition(t.texture, m.specimen, twin.method, opt, tool, twin.seeds, &beds);
   CompressionEvaluation e;
   e.seeds = batch.runs.size();
@@ -167,6 +172,49 @@ CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const Calibratio
   e.compressive_sd_n = sc.sd;
   e.wall_s = seconds_since(t1);
   return e;
+}
+
+// The second pass of the compression fit. With --apply-to soil the calibrated Δγ and f0 are
+// the soil's own adhesion too, and they raise the bed's resistance (sandy loam 15 %, 2 seeds:
+// 75.8 N with the set's Δγ 0.1 J/m², f0 −0.01 N; 95.4 N with 0.75 J/m², −0.45 N). Where the
+// chosen point's compression is outside the fit's tolerance, G is searched again from its
+// first answer with the chosen Δγ and f0, and the condition is evaluated once more, whole,
+// at the new G: that run is the chosen point (its adhesion is what the record reports).
+void refit_compression(TwinEvaluator& twin, const CalibrateOptions& o, SearchResult& sr,
+                       std::vector<CompressionFit>& compression, std::size_t& done,
+                       std::chrono::steady_clock::time_point t_start, std::ostream& out) {
+  for (std::size_t i = 0; i < sr.fits.size(); ++i) {
+    ConditionFit& fit = sr.fits[i];
+    const CalibrationTarget& t = fit.target;
+    if (std::abs(fit.best.compressive_mean_n - t.compressive_n) <= o.compression.rel_tol * t.compressive_n) continue;
+    CompressionOptions again = o.compression;
+    again.first_shear_modulus_pa = compression[i].best.shear_modulus_pa;
+    const Evaluation chosen = fit.best;
+    CompressionFit second = compression_search(
+        {t}, again, [&](const CalibrationTarget& c, double g) { return evaluate_compression(twin, c, g, &chosen); },
+        [&](const CompressionFit& f, const CompressionEvaluation& e) {
+          print_compression_evaluation(++done, f, e, seconds_since(t_start), out);
+        }).front();
+    const double g = second.best.shear_modulus_pa;
+    second.history.insert(second.history.begin(), compression[i].history.begin(), compression[i].history.end());
+    compression[i] = std::move(second);
+    if (g == twin.bed_shear_modulus.at({t.texture, t.water_content_pct})) continue;
+    twin.bed_shear_modulus[{t.texture, t.water_content_pct}] = g;
+    Evaluation e = twin(t, chosen.surface_energy_j_m2, chosen.pull_off_force_n);
+    e.surface_energy_j_m2 = chosen.surface_energy_j_m2;  // the search sets these on its own evaluations
+    e.pull_off_force_n = chosen.pull_off_force_n;
+    ++sr.evaluations;
+    sr.simulations += e.seeds;
+    fit.history.push_back(e);
+    print_evaluation(++done, fit, e, seconds_since(t_start), out);
+    fit.best = e;
+    fit.rel_error = (e.adhesive_mean_n - t.adhesive_n) / t.adhesive_n;
+    fit.converged = std::abs(e.adhesive_mean_n - t.adhesive_n) <=
+                    std::max(o.search.rel_tol * t.adhesive_n, o.search.abs_tol_n);
+    fit.note += "; re-run at the refitted G";
+  }
+  sr.objective = 0;  // eq. 6 at the chosen points, as the search computes it
+  for (const auto& f : sr.fits) sr.objective += f.rel_error * f.rel_error;
 }
 
 CalibratedCondition calibrated_condition(const ConditionFit& f, const std::string& source) {
@@ -266,9 +314,10 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     for (std::size_t i = 0; i < targets.size(); ++i)
       twin.bed_shear_modulus[{targets[i].texture, targets[i].water_content_pct}] = compression[i].best.shear_modulus_pa;
   }
-  const SearchResult sr = calibrate_search(
+  SearchResult sr = calibrate_search(
       targets, o.search, [&](const CalibrationTarget& t, double dg, double f0) { return twin(t, dg, f0); },
       [&](const ConditionFit& f, const Evaluation& e) { print_evaluation(++done, f, e, seconds_since(t_start), out); });
+  if (o.fit_compression) refit_compression(twin, o, sr, compression, done, t_start, out);
 
   Calibration c = calibration_record(name, o, method, sr, compression, measured);
   c.beds_settled = twin.beds_settled;
