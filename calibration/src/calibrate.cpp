@@ -1,7 +1,7 @@
-// rig calibrate: per texture x water content, the bed's stiffness G to the compressive peak
-// (compression_search.hpp; CalibrateOptions::fit_compression, the default), then Δγ and f0
-// to the adhesion (paper §3.2.2, eq. 6) with the search of calibration_search.hpp, over the
-// twin.
+// rig calibrate: per texture x water content, Δγ and f0 to the adhesion (paper §3.2.2,
+// eq. 6) with the search of calibration_search.hpp, over the twin; with
+// CalibrateOptions::fit_compression (the default) every evaluation first fits the bed's
+// stiffness G to the compressive peak at its Δγ and f0 (compression_search.hpp).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +66,10 @@ std::vector<MeasuredCondition> calibration_series(db::Store& store, const Calibr
 // the calibration, in one transaction, when the search ends (an Evaluation's run_ids are
 // indices into `runs` until then): a calibration killed part-way stores nothing, so its
 // campaign's resume stores each run once.
+struct TwinEvaluator;
+CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const CalibrationTarget& t, double shear_modulus_pa,
+                                           double surface_energy_j_m2, double pull_off_force_n);
+
 struct TwinEvaluator {
   const CalibrateOptions& o;
   const common::TestMethod& method;
@@ -74,8 +78,11 @@ struct TwinEvaluator {
   std::ostream& out;
   std::map<std::pair<std::string, double>, const MeasuredCondition*> by_key;
   std::map<std::pair<std::string, double>, std::vector<sim::Bed>> beds;
-  // The fitted bed stiffness G per condition (empty when compression is not fitted).
+  // The last fitted bed stiffness G per condition, and of any condition (where the next
+  // compression fit starts; empty when compression is not fitted).
   std::map<std::pair<std::string, double>, double> bed_shear_modulus;
+  double last_shear_modulus_pa = 0;
+  std::function<void(const CompressionFit&, const CompressionEvaluation&)> on_compression;
   std::size_t beds_settled = 0;
   double settle_wall_s = 0;
   // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
@@ -105,13 +112,32 @@ struct TwinEvaluator {
     if (method.penetration_depth_mm - r.peaks.adhesive_at_mm > window_mm - 1.0) ++late_peaks;
   }
 
+  // The compression fit at (Δγ, f0): G such that the penetration replays' seed-mean
+  // compressive peak matches, from this condition's last G (else the last of any, else the
+  // options' start). With --apply-to soil Δγ and f0 are the soil's own adhesion too and raise
+  // its resistance (sandy loam 15 %, 2 seeds: 75.8 N with the set's Δγ 0.1 J/m², f0 −0.01 N;
+  // 95–100 N with 0.75 J/m², −0.5 N), and the adhesion moves with G, so G is fitted at every
+  // point the adhesion search evaluates rather than once before it.
+  StiffnessAtEvaluation fit_stiffness(const CalibrationTarget& t, double dg, double f0) {
+    const auto key = std::make_pair(t.texture, t.water_content_pct);
+    CompressionOptions c = o.compression;
+    if (auto it = bed_shear_modulus.find(key); it != bed_shear_modulus.end()) c.first_shear_modulus_pa = it->second;
+    else if (last_shear_modulus_pa > 0) c.first_shear_modulus_pa = last_shear_modulus_pa;
+    const CompressionFit f = compression_search(
+        {t}, c, [&](const CalibrationTarget& ct, double g) { return evaluate_compression(*this, ct, g, dg, f0); },
+        on_compression).front();
+    bed_shear_modulus[key] = last_shear_modulus_pa = f.best.shear_modulus_pa;
+    return {f.best.shear_modulus_pa, f.rel_error, f.converged, static_cast<int>(f.history.size()), f.note};
+  }
+
   Evaluation operator()(const CalibrationTarget& t, double dg, double f0) {
     const MeasuredCondition& m = *by_key.at({t.texture, t.water_content_pct});
     auto& b = beds_for(t, m);
+    std::optional<StiffnessAtEvaluation> stiffness;
+    if (o.fit_compression) stiffness = fit_stiffness(t, dg, f0);
     const auto t1 = std::chrono::steady_clock::now();
     ToolParameters tool{dg, f0, false, std::nullopt, std::nullopt};
-    if (auto it = bed_shear_modulus.find({t.texture, t.water_content_pct}); it != bed_shear_modulus.end())
-      tool.bed_shear_modulus_pa = it->second;
+    if (stiffness) tool.bed_shear_modulus_pa = stiffness->shear_modulus_pa;
     const auto params = twin_params_for(t.texture, o.twin, tool);
     const auto batch = run_condition(t.texture, m.specimen, method, o.twin, tool, seeds, &b);
     Evaluation e;
@@ -138,29 +164,24 @@ struct TwinEvaluator {
     e.compressive_mean_n = sc.mean;
     e.compressive_sd_n = sc.sd;
     e.wall_s = seconds_since(t1);
+    e.stiffness = stiffness;
     return e;
   }
 };
 
 // The compression search's EvaluateCompression over the twin: the same beds as the adhesion
-// search, Δγ and f0 as given (`adhesion`; null: the set's, before the adhesion search), the
-// penetration and hold replayed with only compression_extraction_window_mm of the
-// extraction: the same penetration as a whole run's, so the same compressive peak. Runs are
-// not stored (only the adhesion search's chosen point is the calibration's evidence).
+// search at the evaluation's Δγ and f0, the penetration and hold replayed with only
+// compression_extraction_window_mm of the extraction: the same penetration as a whole run's,
+// so the same compressive peak. Runs are not stored (only the adhesion search's chosen point
+// is the calibration's evidence).
 CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const CalibrationTarget& t, double shear_modulus_pa,
-                                           const Evaluation* adhesion = nullptr) {
+                                           double surface_energy_j_m2, double pull_off_force_n) {
   const MeasuredCondition& m = *twin.by_key.at({t.texture, t.water_content_pct});
   auto& beds = twin.beds_for(t, m);
   const auto t1 = std::chrono::steady_clock::now();
   TwinOptions opt = twin.o.twin;
   opt.extraction_window_mm = twin.o.compression_extraction_window_mm;
-  const sim::TwinParams base = twin_params_for(t.texture, opt);
-  ToolParameters tool{base.particle_tool.surface_energy_j_m2, base.particle_tool.pull_off_force_n, false,
-                      shear_modulus_pa, std::nullopt};
-  if (adhesion) {
-    tool.surface_energy_j_m2 = adhesion->surface_energy_j_m2;
-    tool.pull_off_force_n = adhesion->pull_off_force_n;
-  }
+  const ToolParameters tool{surface_energy_j_m2, pull_off_force_n, false, shear_modulus_pa, std::nullopt};
   const auto batch = run_condition(t.texture, m.specimen, twin.method, opt, tool, twin.seeds, &beds);
   CompressionEvaluation e;
   e.seeds = batch.runs.size();
@@ -172,49 +193,6 @@ CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const Calibratio
   e.compressive_sd_n = sc.sd;
   e.wall_s = seconds_since(t1);
   return e;
-}
-
-// The second pass of the compression fit. With --apply-to soil the calibrated Δγ and f0 are
-// the soil's own adhesion too, and they raise the bed's resistance (sandy loam 15 %, 2 seeds:
-// 75.8 N with the set's Δγ 0.1 J/m², f0 −0.01 N; 95.4 N with 0.75 J/m², −0.45 N). Where the
-// chosen point's compression is outside the fit's tolerance, G is searched again from its
-// first answer with the chosen Δγ and f0, and the condition is evaluated once more, whole,
-// at the new G: that run is the chosen point (its adhesion is what the record reports).
-void refit_compression(TwinEvaluator& twin, const CalibrateOptions& o, SearchResult& sr,
-                       std::vector<CompressionFit>& compression, std::size_t& done,
-                       std::chrono::steady_clock::time_point t_start, std::ostream& out) {
-  for (std::size_t i = 0; i < sr.fits.size(); ++i) {
-    ConditionFit& fit = sr.fits[i];
-    const CalibrationTarget& t = fit.target;
-    if (std::abs(fit.best.compressive_mean_n - t.compressive_n) <= o.compression.rel_tol * t.compressive_n) continue;
-    CompressionOptions again = o.compression;
-    again.first_shear_modulus_pa = compression[i].best.shear_modulus_pa;
-    const Evaluation chosen = fit.best;
-    CompressionFit second = compression_search(
-        {t}, again, [&](const CalibrationTarget& c, double g) { return evaluate_compression(twin, c, g, &chosen); },
-        [&](const CompressionFit& f, const CompressionEvaluation& e) {
-          print_compression_evaluation(++done, f, e, seconds_since(t_start), out);
-        }).front();
-    const double g = second.best.shear_modulus_pa;
-    second.history.insert(second.history.begin(), compression[i].history.begin(), compression[i].history.end());
-    compression[i] = std::move(second);
-    if (g == twin.bed_shear_modulus.at({t.texture, t.water_content_pct})) continue;
-    twin.bed_shear_modulus[{t.texture, t.water_content_pct}] = g;
-    Evaluation e = twin(t, chosen.surface_energy_j_m2, chosen.pull_off_force_n);
-    e.surface_energy_j_m2 = chosen.surface_energy_j_m2;  // the search sets these on its own evaluations
-    e.pull_off_force_n = chosen.pull_off_force_n;
-    ++sr.evaluations;
-    sr.simulations += e.seeds;
-    fit.history.push_back(e);
-    print_evaluation(++done, fit, e, seconds_since(t_start), out);
-    fit.best = e;
-    fit.rel_error = (e.adhesive_mean_n - t.adhesive_n) / t.adhesive_n;
-    fit.converged = std::abs(e.adhesive_mean_n - t.adhesive_n) <=
-                    std::max(o.search.rel_tol * t.adhesive_n, o.search.abs_tol_n);
-    fit.note += "; re-run at the refitted G";
-  }
-  sr.objective = 0;  // eq. 6 at the chosen points, as the search computes it
-  for (const auto& f : sr.fits) sr.objective += f.rel_error * f.rel_error;
 }
 
 CalibratedCondition calibrated_condition(const ConditionFit& f, const std::string& source) {
@@ -240,17 +218,22 @@ CalibratedCondition calibrated_condition(const ConditionFit& f, const std::strin
   return k;
 }
 
-void add_compression_fit(CalibratedCondition& k, const CompressionFit& f) {
-  k.bed_shear_modulus_pa = f.best.shear_modulus_pa;
-  k.compressive_rel_error = f.rel_error;
-  k.compressive_converged = f.converged;
-  k.compression_evaluations = static_cast<int>(f.history.size());
-  k.compression_note = f.note;  // its failed runs are listed in the progress lines (not stored runs)
+// The chosen point's stiffness; the count is every penetration replay of the condition's
+// compression fits (its failed runs are listed in the progress lines, not stored).
+void add_compression_fit(CalibratedCondition& k, const ConditionFit& f) {
+  if (!f.best.stiffness) return;
+  k.bed_shear_modulus_pa = f.best.stiffness->shear_modulus_pa;
+  k.compressive_rel_error = f.best.stiffness->rel_error;
+  k.compressive_converged = f.best.stiffness->converged;
+  k.compression_note = f.best.stiffness->note;
+  k.compression_evaluations = 0;
+  for (const auto& e : f.history)
+    if (e.stiffness) k.compression_evaluations += e.stiffness->evaluations;
 }
 
 // The stored record of a finished search (how it was made, per condition, the fits).
 Calibration calibration_record(const std::string& name, const CalibrateOptions& o, const common::TestMethod& method,
-                               const SearchResult& sr, const std::vector<CompressionFit>& compression,
+                               const SearchResult& sr,
                                const std::vector<MeasuredCondition>& measured) {
   Calibration c;
   c.name = name;
@@ -272,7 +255,7 @@ Calibration calibration_record(const std::string& name, const CalibrateOptions& 
   }
   for (std::size_t i = 0; i < sr.fits.size(); ++i) {
     c.conditions.push_back(calibrated_condition(sr.fits[i], measured[i].source));
-    if (i < compression.size()) add_compression_fit(c.conditions.back(), compression[i]);
+    add_compression_fit(c.conditions.back(), sr.fits[i]);
   }
   finish(c);
   c.evaluations = sr.evaluations;
@@ -304,22 +287,14 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}};
   for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;
   std::size_t done = 0;
-  std::vector<CompressionFit> compression;
-  if (o.fit_compression) {
-    compression = compression_search(
-        targets, o.compression, [&](const CalibrationTarget& t, double g) { return evaluate_compression(twin, t, g); },
-        [&](const CompressionFit& f, const CompressionEvaluation& e) {
-          print_compression_evaluation(++done, f, e, seconds_since(t_start), out);
-        });
-    for (std::size_t i = 0; i < targets.size(); ++i)
-      twin.bed_shear_modulus[{targets[i].texture, targets[i].water_content_pct}] = compression[i].best.shear_modulus_pa;
-  }
-  SearchResult sr = calibrate_search(
+  twin.on_compression = [&](const CompressionFit& f, const CompressionEvaluation& e) {
+    print_compression_evaluation(++done, f, e, seconds_since(t_start), out);
+  };
+  const SearchResult sr = calibrate_search(
       targets, o.search, [&](const CalibrationTarget& t, double dg, double f0) { return twin(t, dg, f0); },
       [&](const ConditionFit& f, const Evaluation& e) { print_evaluation(++done, f, e, seconds_since(t_start), out); });
-  if (o.fit_compression) refit_compression(twin, o, sr, compression, done, t_start, out);
 
-  Calibration c = calibration_record(name, o, method, sr, compression, measured);
+  Calibration c = calibration_record(name, o, method, sr, measured);
   c.beds_settled = twin.beds_settled;
   c.wall_s = seconds_since(t_start);
   store.add_calibration(name, twin.runs, [&](const std::vector<db::Id>& ids) {

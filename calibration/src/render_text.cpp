@@ -97,7 +97,7 @@ void print_calibrate_header(const std::string& name, std::size_t conditions, con
       << " seeds), at most " << o.search.max_evaluations_per_condition
       << " evaluations per condition\n";
   if (o.fit_compression)
-    out << "  bed stiffness first: the soil's shear modulus " << o.compression.shear_modulus_min_pa / 1e6 << ".."
+    out << "  bed stiffness at every evaluation: the soil's shear modulus " << o.compression.shear_modulus_min_pa / 1e6 << ".."
         << o.compression.shear_modulus_max_pa / 1e6 << " MPa to the compressive peak (penetration replays, "
         << o.compression_extraction_window_mm << " mm of extraction), stop at " << 100 * o.compression.rel_tol
         << " % or " << o.compression.noise_stop << " SE, at most " << o.compression.max_evaluations_per_condition

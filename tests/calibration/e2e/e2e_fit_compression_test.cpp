@@ -32,7 +32,7 @@ TEST(EndToEnd, CalibrateFitsTheBedStiffnessPerConditionAndReplaysUseIt) {
             0)
       << read_file(log);
   const std::string out = read_file(log);
-  EXPECT_NE(out.find("bed stiffness first"), std::string::npos) << out;
+  EXPECT_NE(out.find("bed stiffness at every evaluation"), std::string::npos) << out;
   EXPECT_NE(out.find("compression (fitted by the bed stiffness)"), std::string::npos) << out;
 
   auto store = rig::db::Store::open(db.string(), rig::db::OpenMode::read_only);
@@ -44,7 +44,7 @@ TEST(EndToEnd, CalibrateFitsTheBedStiffnessPerConditionAndReplaysUseIt) {
     ASSERT_TRUE(k.bed_shear_modulus_pa.has_value()) << k.water_content_pct;
     EXPECT_GE(*k.bed_shear_modulus_pa, cal.bed_shear_modulus_min_pa);
     EXPECT_LE(*k.bed_shear_modulus_pa, 2e7);
-    EXPECT_GE(k.compression_evaluations, 1);
+    EXPECT_GE(k.compression_evaluations, 1);  // one adhesion evaluation, at most 2 penetration replays
     EXPECT_LE(k.compression_evaluations, 2);
     EXPECT_GT(k.compressive_sim_mean_n, 0);
   }

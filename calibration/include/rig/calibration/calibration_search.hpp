@@ -30,6 +30,7 @@
 // surrogate prediction), so the stored simulated values are real runs.
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,16 @@ struct SearchOptions {
   double initial_adhesion_per_pull_off = 0;
 };
 
+// What an evaluator that also fits compression found inside one evaluation: the bed
+// stiffness at which the evaluation ran (compression_search.hpp; calibrate.cpp).
+struct StiffnessAtEvaluation {
+  double shear_modulus_pa = 0;
+  double rel_error = 0;   // (F̄_sim − F_exp) / F_exp of the compressive peak there
+  bool converged = false;
+  int evaluations = 0;    // penetration replays of that inner search
+  std::string note;
+};
+
 // The result of running the seeds of one condition at one parameter point.
 struct Evaluation {
   double surface_energy_j_m2 = 0;
@@ -79,6 +90,7 @@ struct Evaluation {
   std::vector<std::string> failures; // why runs failed (they are left out of the means)
   double wall_s = 0;
   std::vector<long long> run_ids;  // the simulation runs behind it, as the Evaluate numbers them (if any)
+  std::optional<StiffnessAtEvaluation> stiffness;  // set by an evaluator that fits compression
 };
 
 using Evaluate = std::function<Evaluation(const CalibrationTarget&, double surface_energy_j_m2,
