@@ -48,6 +48,21 @@ def alive(rig):
     assert rig.status()["ok"], "rigd stopped answering"
 
 
+def head_has_no_body(rig):
+    """HEAD then GET of the same page on one kept-alive connection: the HEAD answer is the
+    GET's header (its Content-Length) and no body, so the next bytes are the GET's answer."""
+    get = raw(rig, b"GET /index.html HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    get_head, get_body = get.split(b"\r\n\r\n", 1)
+    both = raw(rig, b"HEAD /index.html HTTP/1.1\r\nHost: x\r\n\r\n"
+                    b"GET /index.html HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    head, rest = both.split(b"\r\n\r\n", 1)
+    assert status_code(head) == 200, head
+    assert f"Content-Length: {len(get_body)}".encode() in head.split(b"\r\n"), (head, len(get_body))
+    assert rest.startswith(b"HTTP/1.1 200 "), f"HEAD sent a body: {rest[:80]!r}"
+    assert rest.split(b"\r\n\r\n", 1)[1] == get_body
+    print(f"HEAD: 200, Content-Length {len(get_body)}, no body")
+
+
 def main():
     rig = Rig(sys.argv[1], extra_web='unix = "{home}/web.sock"\n')
     try:
@@ -74,6 +89,7 @@ def main():
             assert b"root:" not in reply, name
             alive(rig)
             print(f"{name}: {got}")
+        head_has_no_body(rig)
         # Through the Unix socket (the reverse proxy's side) control needs no token.
         reply = raw(rig, b"POST /api/abort HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\n\r\n{}", unix=rig.home + "/web.sock")
         assert status_code(reply) == 200, reply[:300]

@@ -167,23 +167,41 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
       spdlog::error("web: {} {}: {}", r.method, r.target, e.what());
       reply = {500, "application/json", R"({"ok":false,"error":"internal error"})", {}};
     }
-    respond(std::move(reply), req.version(), req.keep_alive() && req.method() != http::verb::head);
+    respond(std::move(reply), req.version(), req.keep_alive(), req.method() == http::verb::head);
   }
 
   void fail(int status, const std::string& why) {
-    respond({status, "application/json", R"({"ok":false,"error":")" + why + R"("})", {}}, 11, false);
+    respond({status, "application/json", R"({"ok":false,"error":")" + why + R"("})", {}}, 11, false, false);
   }
 
-  void respond(WebReply reply, unsigned version, bool keep_alive) {
-    auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(reply.status), version);
+  // A HEAD answer is the GET's header, Content-Length included, with no body (RFC 9110
+  // 9.3.2): an empty_body response whose length is set by hand.
+  void respond(WebReply reply, unsigned version, bool keep_alive, bool head) {
+    if (!head) {
+      auto res = make_response<http::string_body>(reply, version, keep_alive);
+      res->body() = std::move(reply.body);
+      res->prepare_payload();
+      return write(std::move(res), keep_alive);
+    }
+    auto res = make_response<http::empty_body>(reply, version, keep_alive);
+    res->content_length(reply.body.size());
+    write(std::move(res), keep_alive);
+  }
+
+  template <class Body>
+  static std::shared_ptr<http::response<Body>> make_response(const WebReply& reply, unsigned version, bool keep_alive) {
+    auto res = std::make_shared<http::response<Body>>(static_cast<http::status>(reply.status), version);
     res->set(http::field::server, "rigd");
     res->set(http::field::content_type, reply.content_type);
     res->set(http::field::cache_control, "no-store");
     res->set("X-Content-Type-Options", "nosniff");
     if (!reply.disposition.empty()) res->set(http::field::content_disposition, reply.disposition);
     res->keep_alive(keep_alive);
-    res->body() = std::move(reply.body);
-    res->prepare_payload();
+    return res;
+  }
+
+  template <class Response>
+  void write(std::shared_ptr<Response> res, bool keep_alive) {
     auto self = this->shared_from_this();
     http::async_write(sock_, *res, [this, self, res, keep_alive](beast::error_code ec, std::size_t) {
       if (ec || !keep_alive) return close();
