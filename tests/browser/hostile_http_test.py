@@ -2,7 +2,7 @@
 bodies, path traversal, a wrong token, a WebSocket flood and a live client that never
 reads - each refused or dropped while rigd keeps serving and a trial keeps running.
   hostile_http_test.py BIN_DIR"""
-import base64, json, os, socket, struct, sys, time, urllib.request
+import base64, json, os, socket, sqlite3, struct, sys, tempfile, time, urllib.request
 
 from rig_env import Rig, TOKEN
 
@@ -63,8 +63,24 @@ def head_has_no_body(rig):
     print(f"HEAD: 200, Content-Length {len(get_body)}, no body")
 
 
+ANNA = "anna-token-0123456789abcdef"
+
+
+def stored_operator(rig, trial_id):
+    db = sqlite3.connect(f"file:{rig.home}/soilrig.db?mode=ro", uri=True)
+    op, = db.execute("SELECT operator FROM trials WHERE id = ?", (trial_id,)).fetchone()
+    db.close()
+    return op
+
+
 def main():
-    rig = Rig(sys.argv[1], extra_web='unix = "{home}/web.sock"\n')
+    # anna's token in a token file ("USER TOKEN"); behind the Unix socket the proxy names
+    # the user in X-Remote-User.
+    tokens = tempfile.NamedTemporaryFile("w", suffix=".tokens", delete=False)
+    tokens.write(f"# user token\nanna {ANNA}\n")
+    tokens.close()
+    rig = Rig(sys.argv[1], extra_web=f'unix = "{{home}}/web.sock"\ntoken_file = "{tokens.name}"\n'
+                                     'proxy_user_header = "X-Remote-User"\n')
     try:
         cases = {
             "malformed request line": (b"GARBAGE\r\n\r\n", 400),
@@ -79,6 +95,13 @@ def main():
             "bad escape": (b"GET /%zz HTTP/1.1\r\nHost: x\r\n\r\n", 400),
             "wrong token": (b"POST /api/abort HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer wrong-token-wrong-token\r\n"
                             b"Content-Length: 2\r\n\r\n{}", 403),
+            "wrong token on start": (b"POST /api/start HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                                     ANNA[:-1].encode() + b"X\r\nContent-Length: 2\r\n\r\n{}", 403),
+            "the proxy's header on TCP": (b"POST /api/abort HTTP/1.1\r\nHost: x\r\nX-Remote-User: anna\r\n"
+                                          b"Content-Length: 2\r\n\r\n{}", 403),
+            "anna's token, someone else's operator": (
+                b"POST /api/start HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + ANNA.encode() +
+                b"\r\nContent-Length: 45\r\n\r\n" + b'{"specimen_id":1,"method":"x","operator":"b"}', 403),
             "start not JSON": (b"POST /api/start HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + TOKEN.encode() +
                                b"\r\nContent-Length: 3\r\n\r\n{{{", 400),
         }
@@ -90,10 +113,14 @@ def main():
             alive(rig)
             print(f"{name}: {got}")
         head_has_no_body(rig)
-        # Through the Unix socket (the reverse proxy's side) control needs no token.
-        reply = raw(rig, b"POST /api/abort HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\n\r\n{}", unix=rig.home + "/web.sock")
+        # Through the Unix socket (the reverse proxy's side) control needs no token but the
+        # proxy's user header, since proxy_user_header is set.
+        abort = b"POST /api/abort HTTP/1.1\r\nHost: x\r\n%sContent-Length: 2\r\n\r\n{}"
+        reply = raw(rig, abort % b"", unix=rig.home + "/web.sock")
+        assert status_code(reply) == 403 and b"X-Remote-User" in reply, reply[:300]
+        reply = raw(rig, abort % b"X-Remote-User: dora\r\n", unix=rig.home + "/web.sock")
         assert status_code(reply) == 200, reply[:300]
-        print("abort through the Unix socket: 200")
+        print("abort through the Unix socket: 403 without X-Remote-User, 200 with it")
 
         # A flood of WebSocket messages closes that client only.
         flood = ws_open(rig)
@@ -117,19 +144,23 @@ def main():
         # A live client that never reads does not hold the trial (nor a reading client).
         dead = ws_open(rig)
         dead.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        # Started with anna's token (and a user header, which TCP ignores): stored as anna.
         req = urllib.request.Request(rig.url + "/api/start", method="POST",
                                      data=json.dumps({"specimen_id": rig.specimen, "method": "web-quick"}).encode(),
-                                     headers={"Authorization": "Bearer " + TOKEN})
+                                     headers={"Authorization": "Bearer " + ANNA, "X-Remote-User": "mallory"})
         trial = json.load(urllib.request.urlopen(req, timeout=5))["trial_id"]
         Rig.wait(lambda: rig.status()["state"] == "idle", 60, "the trial to end with a client that never reads")
         last = rig.status()["last_trial"]
         assert last["id"] == trial and last["status"] == "completed", last
         print("a live client that never reads: trial", trial, "completed")
+        assert stored_operator(rig, trial) == "anna", stored_operator(rig, trial)
+        print("a start with anna's token: stored as operator anna")
         dead.close()
         alive(rig)
         return 0
     finally:
         rig.close()
+        os.unlink(tokens.name)
 
 
 if __name__ == "__main__":

@@ -56,6 +56,7 @@ target_compile_options(rig_daq_wire_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG
 add_library(rig_readers_fuzz STATIC
   ${CMAKE_SOURCE_DIR}/tools/rigd/config.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_protocol.cpp
   ${CMAKE_SOURCE_DIR}/tools/rigd/web_routes.cpp
+  ${CMAKE_SOURCE_DIR}/tools/rigd/web_access.cpp
   ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/method_io.cpp
   ${CMAKE_SOURCE_DIR}/common/src/paths.cpp)
 target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rigd ${CMAKE_SOURCE_DIR}/common/include)

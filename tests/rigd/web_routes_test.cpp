@@ -10,13 +10,14 @@ using rig::rigd::WebRequest;
 
 struct FakeDaemon {
   int starts = 0, aborts = 0;
-  std::string asked_file;
+  std::string asked_file, started_by;
   std::map<std::string, std::string> filters;
   rig::rigd::WebApi api() {
     rig::rigd::WebApi a;
     a.status = [] { return std::string(R"({"ok":true})"); };
-    a.start = [this](std::int64_t, const std::string&, const std::string&) {
+    a.start = [this](std::int64_t, const std::string&, const std::string& op) {
       ++starts;
+      started_by = op;
       return std::string(R"({"ok":false,"error":"trial 3 is running"})");
     };
     a.abort = [this](const std::string&) {
@@ -40,7 +41,7 @@ struct FakeDaemon {
   }
 };
 
-const rig::rigd::WebAccess kAccess{{"lab-token-0123456789"}};
+const rig::rigd::WebAccess kAccess{{{"", "lab-token-0123456789"}}, ""};
 
 TEST(WebRoutes, ControlNeedsTheTokenOrTheUnixSocket) {
   FakeDaemon d;
@@ -95,6 +96,68 @@ TEST(WebRoutes, TrialsFiltersAndDownloads) {
   EXPECT_EQ(route(WebRequest{"GET", "/api/trials/8"}, api, kAccess).status, 404);
   EXPECT_EQ(route(WebRequest{"GET", "/api/trials/7/passwd"}, api, kAccess).status, 404);
   EXPECT_EQ(route(WebRequest{"GET", "/api/trials/99999999999999999999"}, api, kAccess).status, 404);
+}
+
+// anna's token stores anna, whatever the body's operator or a user header on TCP says;
+// behind the proxy (Unix socket, proxy_user_header set) the header names the user.
+TEST(WebRoutes, AStartIsStoredAsTheTokensOrTheProxysUser) {
+  const rig::rigd::WebAccess access{{{"anna", "anna-token-0123456789"}, {"", "lab-token-0123456789"}}, "X-Remote-User"};
+  const std::string start = R"({"specimen_id":1,"method":"paper-500"})";
+  FakeDaemon d;
+  auto api = d.api();
+  auto tcp = [&](const std::string& body, const std::string& token, const std::string& header) {
+    return route(WebRequest{"POST", "/api/start", body, token, false, header}, api, access).status;
+  };
+  EXPECT_EQ(tcp(start, "anna-token-0123456789", "bob"), 409);  // the fake daemon refuses: it was asked
+  EXPECT_EQ(d.started_by, "anna");
+  EXPECT_EQ(tcp(R"({"specimen_id":1,"method":"paper-500","operator":"anna"})", "anna-token-0123456789", ""), 409);
+  EXPECT_EQ(d.started_by, "anna");
+  EXPECT_EQ(tcp(R"({"specimen_id":1,"method":"paper-500","operator":"bob"})", "anna-token-0123456789", ""), 403);
+  EXPECT_EQ(tcp(start, "anna-token-012345678X", ""), 403);  // a wrong token
+  EXPECT_EQ(tcp(start, "", "anna"), 403);                    // the header on TCP names nobody
+  EXPECT_EQ(d.starts, 2);
+  // A plain token: the body's operator, else "web" (as before tokens had users).
+  EXPECT_EQ(tcp(R"({"specimen_id":1,"method":"paper-500","operator":"carl"})", "lab-token-0123456789", ""), 409);
+  EXPECT_EQ(d.started_by, "carl");
+  EXPECT_EQ(tcp(start, "lab-token-0123456789", ""), 409);
+  EXPECT_EQ(d.started_by, "web");
+  // The Unix socket: the proxy's header, which a token does not override; none: refused.
+  auto unix_start = [&](const std::string& token, const std::string& header) {
+    return route(WebRequest{"POST", "/api/start", start, token, true, header}, api, access).status;
+  };
+  EXPECT_EQ(unix_start("anna-token-0123456789", "dora"), 409);
+  EXPECT_EQ(d.started_by, "dora");
+  EXPECT_EQ(unix_start("anna-token-0123456789", ""), 403);
+  EXPECT_EQ(unix_start("", "dora smith"), 403);
+  EXPECT_EQ(d.starts, 5);
+  auto who = route(WebRequest{"GET", "/api/access", "", "anna-token-0123456789"}, api, access);
+  EXPECT_NE(who.body.find(R"("user":"anna")"), std::string::npos) << who.body;
+  // Without proxy_user_header the Unix socket controls unnamed, as before.
+  EXPECT_EQ(route(WebRequest{"POST", "/api/start", start, "", true, "dora"}, api, kAccess).status, 409);
+  EXPECT_EQ(d.started_by, "web");
+}
+
+TEST(WebConfig, TokensHaveUsersInTheTomlAndTheTokenFile) {
+  const auto c = rig::rigd::parse_config(
+      "[web]\nproxy_user_header = \"X-Remote-User\"\n"
+      "control_tokens = [\"0123456789abcdef\", {user = \"anna\", token = \"anna-0123456789ab\"}]\n", "rigd.toml");
+  ASSERT_EQ(c.web.control_tokens.size(), 2u);
+  EXPECT_EQ(c.web.control_tokens[0].user, "");
+  EXPECT_EQ(c.web.control_tokens[1].user, "anna");
+  EXPECT_EQ(c.web.control_tokens[1].token, "anna-0123456789ab");
+  EXPECT_EQ(c.web.proxy_user_header, "X-Remote-User");
+  for (const char* bad : {"control_tokens = [{user = \"anna\"}]", "control_tokens = [{user = \"a b\", token = \"0123456789abcdef\"}]",
+                          "control_tokens = [{user = \"anna\", token = \"0123456789abcdef\", role = 1}]",
+                          "control_tokens = [1]", "proxy_user_header = \"X Remote\""})
+    EXPECT_THROW(rig::rigd::parse_config(std::string("[web]\n") + bad + "\n", "rigd.toml"), std::runtime_error) << bad;
+  const auto f = rig::rigd::parse_token_lines("# lab\n\nanna  anna-0123456789ab\n0123456789abcdef\n", "tokens");
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].user, "anna");
+  EXPECT_EQ(f[0].token, "anna-0123456789ab");
+  EXPECT_EQ(f[1].user, "");
+  EXPECT_THROW(rig::rigd::parse_token_lines("anna short\n", "tokens"), std::runtime_error);
+  EXPECT_THROW(rig::rigd::parse_token_lines("a b c\n", "tokens"), std::runtime_error);
+  EXPECT_THROW(rig::rigd::parse_token_lines("an\"na 0123456789abcdef\n", "tokens"), std::runtime_error);
 }
 
 TEST(WebConfig, OffByDefaultOnLoopbackAndTokensChecked) {

@@ -2,7 +2,7 @@
 # so tests and fuzzers reach them, and so `rig --config` reads rigd's TOML with the
 # parser rigd uses (tools/rig links rigd_core). The config holds daq's enums (frame
 # format, indicator mode) and parses them with daq's functions: it links rig::daq.
-add_library(rigd_core STATIC config.cpp control_protocol.cpp web_routes.cpp)
+add_library(rigd_core STATIC config.cpp control_protocol.cpp web_access.cpp web_routes.cpp)
 target_include_directories(rigd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rigd_core PUBLIC rig::common rig::daq PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 

@@ -136,8 +136,29 @@ void socket_mode(Reader& r, const toml::table* ct, int& out) {
   }
 }
 
+// control_tokens: "TOKEN" (a plain token) or {user = "anna", token = "TOKEN"}.
+ControlToken read_control_token(Reader& r, const toml::node& e) {
+  const char* key = "web.control_tokens";
+  ControlToken t;
+  if (const auto* tt = e.as_table()) {
+    for (const auto& [k, v] : *tt)
+      if (k.str() != "user" && k.str() != "token") fail(r.src(), &v, key, "an entry has user and token only");
+    t.user = (*tt)["user"].value<std::string>().value_or("");
+    t.token = (*tt)["token"].value<std::string>().value_or("");
+    if (!is_user_name(t.user)) fail(r.src(), &e, key, "user '" + t.user + "' is not 1-64 of [A-Za-z0-9._@-]");
+  } else if (auto v = e.value<std::string>()) {
+    t.token = *v;
+  } else {
+    fail(r.src(), &e, key, "each entry is a token string or {user = \"NAME\", token = \"TOKEN\"}");
+  }
+  // A short token is guessable from a lab network: 16 characters at least.
+  if (t.token.size() < 16) fail(r.src(), &e, key, "each token must be a string of >= 16 characters");
+  return t;
+}
+
 void read_web(Reader& r, WebConfig& w) {
-  const auto* t = r.table("web", {"enabled", "listen", "unix", "static_dir", "control_tokens", "token_file"});
+  const auto* t = r.table("web", {"enabled", "listen", "unix", "static_dir", "control_tokens", "token_file",
+                                  "proxy_user_header"});
   if (!t) return;
   if (const toml::node* n = t->get("enabled")) {
     if (!n->is_boolean()) fail(r.src(), n, "web.enabled", "must be true or false");
@@ -147,18 +168,16 @@ void read_web(Reader& r, WebConfig& w) {
   r.str(t, "web", "unix", w.unix_socket);
   r.str(t, "web", "static_dir", w.static_dir);
   r.str(t, "web", "token_file", w.token_file);
+  r.str(t, "web", "proxy_user_header", w.proxy_user_header);
   if (const toml::node* n = t->get("control_tokens")) {
     const auto* a = n->as_array();
-    if (!a) fail(r.src(), n, "web.control_tokens", "must be an array of strings");
-    for (const auto& e : *a) {
-      auto v = e.value<std::string>();
-      // A short token is guessable from a lab network: 16 characters at least.
-      if (!v || v->size() < 16) fail(r.src(), &e, "web.control_tokens", "each token must be a string of >= 16 characters");
-      w.control_tokens.push_back(*v);
-    }
+    if (!a) fail(r.src(), n, "web.control_tokens", "must be an array");
+    for (const auto& e : *a) w.control_tokens.push_back(read_control_token(r, e));
   }
   if (!w.listen.empty() && w.listen.rfind(':') == std::string::npos)
     fail(r.src(), t->get("listen"), "web.listen", "'" + w.listen + "' is not HOST:PORT");
+  if (!w.proxy_user_header.empty() && !is_header_name(w.proxy_user_header))
+    fail(r.src(), t->get("proxy_user_header"), "web.proxy_user_header", "'" + w.proxy_user_header + "' is not a header name");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "rig/daq/ci600_command.hpp"  // IndicatorMode
 #include "rig/daq/ci600_frame.hpp"    // FrameFormat
+#include "web_access.hpp"              // ControlToken
 
 namespace rig::rigd {
 
@@ -46,8 +47,9 @@ struct WebConfig {
   std::string listen = "127.0.0.1:8080";  // HOST:PORT; "" = no TCP listener
   std::string unix_socket;                // [web] unix: for a reverse proxy; "" = none
   std::string static_dir;                 // pages and uPlot; default: beside the rigd binary
-  std::vector<std::string> control_tokens;
-  std::string token_file;                 // one token a line (readable by the soilrig group)
+  std::vector<ControlToken> control_tokens;  // web_access.hpp: a token and its user
+  std::string token_file;                 // "USER TOKEN" (or "TOKEN") a line, readable by the soilrig group
+  std::string proxy_user_header;          // on the Unix socket only: the proxy's header naming the user
 };
 
 struct Config {

@@ -206,11 +206,13 @@ void Daemon::start_web() {
   if (!cfg_.web.enabled) return;
   WebAccess access;
   access.control_tokens = cfg_.web.control_tokens;
+  access.proxy_user_header = cfg_.web.proxy_user_header;
   if (!cfg_.web.token_file.empty()) {
     std::ifstream in(cfg_.web.token_file);
     if (!in) throw std::runtime_error("web: token_file " + cfg_.web.token_file + ": cannot read it");
-    for (std::string line; std::getline(in, line);)
-      if (line.size() >= 16 && line[0] != '#') access.control_tokens.push_back(line);
+    std::stringstream text;
+    text << in.rdbuf();
+    for (auto& t : parse_token_lines(text.str(), cfg_.web.token_file)) access.control_tokens.push_back(std::move(t));
   }
   web_ = std::make_unique<WebServer>(io_, make_web_api(), access);
   if (!cfg_.web.listen.empty()) web_->listen_tcp(cfg_.web.listen);

@@ -53,9 +53,8 @@ std::vector<std::string> segments(const std::string& path) {
 
 WebReply control(const WebRequest& r, const WebApi& api, const WebAccess& access, const std::string& what) {
   if (r.method != "POST") return error_reply(405, what + " takes POST");
-  if (!may_control(r, access))
-    return error_reply(403, "control needs a token: send 'Authorization: Bearer TOKEN' with a token from [web] "
-                            "control_tokens or token_file, or come through the Unix socket [web] unix");
+  const auto grant = control_grant(r, access);
+  if (!grant.allowed) return error_reply(403, grant.refusal);
   json body;
   try {
     body = r.body.empty() ? json::object() : json::parse(r.body);
@@ -70,8 +69,12 @@ WebReply control(const WebRequest& r, const WebApi& api, const WebAccess& access
     if (spec == body.end() || !spec->is_number_integer() || method == body.end() || !method->is_string())
       return error_reply(400, "start needs {\"specimen_id\": N, \"method\": \"NAME\"}");
     const auto op = body.find("operator");
+    const bool has_op = op != body.end() && op->is_string();
+    if (grant.named && has_op && op->get<std::string>() != grant.user)
+      return error_reply(403, "operator '" + op->get<std::string>() + "' is not " + grant.user +
+                                  ", whom this token (or the proxy) names: a start is stored as that user");
     reply = api.start(spec->get<std::int64_t>(), method->get<std::string>(),
-                      op != body.end() && op->is_string() ? op->get<std::string>() : std::string("web"));
+                      grant.named || !has_op ? grant.user : op->get<std::string>());
   } else {
     const auto reason = body.find("reason");
     reply = api.abort(reason != body.end() && reason->is_string() ? reason->get<std::string>() : "aborted from the web page");
@@ -183,13 +186,25 @@ std::string content_type_for(const std::string& file) {
   return "application/octet-stream";
 }
 
-bool may_control(const WebRequest& r, const WebAccess& access) {
-  if (r.via_unix_socket) return true;  // the reverse proxy in front of it authenticates
-  if (r.token.empty()) return false;
-  bool ok = false;
-  for (const auto& t : access.control_tokens) ok |= !t.empty() && same_secret(t, r.token);
-  return ok;
+ControlGrant control_grant(const WebRequest& r, const WebAccess& access) {
+  const std::string& header = access.proxy_user_header;
+  if (r.via_unix_socket && !header.empty()) {  // the reverse proxy in front logs users in
+    if (is_user_name(r.proxy_user)) return {true, true, r.proxy_user, {}};
+    return {false, false, {}, r.proxy_user.empty() ? "control through the Unix socket needs the proxy's " + header + " header"
+                                                   : "the proxy's " + header + " is not a user name"};
+  }
+  const ControlToken* match = nullptr;
+  if (!r.token.empty())
+    for (const auto& t : access.control_tokens)  // every token compared: the time does not say which matched
+      if (same_secret(t.token, r.token) && !match) match = &t;
+  if (match && !match->user.empty()) return {true, true, match->user, {}};
+  if (match || r.via_unix_socket) return {true, false, std::string(kUnnamedWebUser), {}};
+  return {false, false, {},
+          "control needs a token: send 'Authorization: Bearer TOKEN' with a token from [web] control_tokens or "
+          "token_file, or come through the Unix socket [web] unix"};
 }
+
+bool may_control(const WebRequest& r, const WebAccess& access) { return control_grant(r, access).allowed; }
 
 WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access) {
   const auto t = parse_target(r.target);
@@ -201,8 +216,10 @@ WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access) 
     if (seg.size() == 2 && seg[1] == "status") return json_reply(200, api.status());
     if (seg.size() == 2 && seg[1] == "catalogue") return json_reply(200, api.specimens_and_methods());
     if (seg.size() == 2 && seg[1] == "calibration") return json_reply(200, api.calibration());
-    if (seg.size() == 2 && seg[1] == "access")
-      return json_reply(200, json_line({{"ok", true}, {"control", may_control(r, access)}}));
+    if (seg.size() == 2 && seg[1] == "access") {
+      const auto g = control_grant(r, access);
+      return json_reply(200, json_line({{"ok", true}, {"control", g.allowed}, {"user", g.named ? json(g.user) : json()}}));
+    }
     if (seg.size() >= 2 && seg[1] == "trials") return trial_routes(seg, *t, api);
     return error_reply(404, "no such API route");
   }

@@ -4,12 +4,14 @@
 // Pure so that tests and the fuzzer (tests/fuzz/fuzz_web_routes.cpp) drive it directly.
 // Viewing (pages, status, trials, downloads) is open to whoever can reach the listener
 // (127.0.0.1 by default); start and abort need a control token from [web] or the Unix
-// socket behind a reverse proxy, else 403 with the reason.
+// socket behind a reverse proxy, else 403 with the reason (web_access.hpp: as whom).
 #include <functional>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "web_access.hpp"
 
 namespace rig::rigd {
 
@@ -19,6 +21,8 @@ struct WebRequest {
   std::string body;
   std::string token;   // Authorization: Bearer TOKEN, or the X-Rig-Token header
   bool via_unix_socket = false;
+  // The value of [web] proxy_user_header; web_server.cpp reads it on the Unix socket only.
+  std::string proxy_user;
 };
 
 struct WebReply {
@@ -42,10 +46,6 @@ struct WebApi {
   std::function<std::optional<std::string>(const std::string& relative_path)> static_file;
 };
 
-struct WebAccess {
-  std::vector<std::string> control_tokens;
-};
-
 // "/a/b?x=1&y=%20z" -> path "/a/b", query {x: "1", y: " z"}; nullopt if malformed (bad
 // percent escape, NUL, not starting with '/').
 struct Target {
@@ -60,6 +60,21 @@ std::optional<std::string> percent_decode(const std::string& s);
 std::optional<std::string> static_relative_path(const std::string& path);
 std::string content_type_for(const std::string& file);
 
+// Whether a request may start and abort, and the operator a start is stored as:
+//  - on the Unix socket with [web] proxy_user_header set: the header's user (no header,
+//    or not a user name: refused; the proxy in front logs users in and sets it);
+//  - else a matching control token: its user (a plain token: unnamed);
+//  - else the Unix socket (no header configured): unnamed;
+//  - else refused: a token is needed. The header is never read on TCP.
+// Unnamed, a start's operator is its body's "operator", else "web"; named, the body's
+// operator must be absent or that user (another name is a 403).
+struct ControlGrant {
+  bool allowed = false;
+  bool named = false;
+  std::string user;     // named: the token's or the proxy's user; else "web"
+  std::string refusal;  // why not, when !allowed
+};
+ControlGrant control_grant(const WebRequest& r, const WebAccess& access);
 bool may_control(const WebRequest& r, const WebAccess& access);
 WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access);
 

@@ -44,7 +44,8 @@ void WebServer::listen_unix(const std::string& path) {
   if (!ec) unix_->listen(asio::socket_base::max_listen_connections, ec);
   if (ec) throw std::runtime_error("web: unix socket " + path + ": " + ec.message());
   unix_path_ = path;
-  spdlog::info("web: unix socket {} (for a reverse proxy; control allowed through it)", path);
+  spdlog::info("web: unix socket {} (for a reverse proxy; control allowed through it{})", path,
+               access_.proxy_user_header.empty() ? "" : ", as the user in " + access_.proxy_user_header);
   accept_unix();
 }
 

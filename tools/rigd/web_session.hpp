@@ -160,6 +160,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
     const auto auth = req[http::field::authorization];
     if (auth.starts_with("Bearer ")) r.token = std::string(auth.substr(7));
     else r.token = std::string(req["X-Rig-Token"]);
+    // The proxy's user header only where a proxy is (the Unix socket): on TCP anyone could set it.
+    const auto& user_header = server_.access().proxy_user_header;
+    if (via_unix_ && !user_header.empty()) r.proxy_user = std::string(req[user_header]);
     WebReply reply;
     try {
       reply = route(r, server_.api(), server_.access());
