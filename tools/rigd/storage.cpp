@@ -115,7 +115,8 @@ nlohmann::json Daemon::storage_status() const {
   nlohmann::json j{{"database", cfg_.database}, {"ok", !ws.failing && !stalled},
                    {"error", ws.failing ? ws.last_error : (stalled ? "no commit for over " +
                                  std::to_string(cfg_.commit_stall_ms) + " ms" : "")},
-                   {"pending", ws.pending}, {"commit_p99_ms", ws.latency.p99_ms}};
+                   {"pending", ws.pending}, {"commit_p50_ms", ws.latency.p50_ms}, {"commit_p99_ms", ws.latency.p99_ms},
+                   {"commit_samples", ws.latency.count}};
   if (ws.failing || stalled) {
     j["held_in_memory"] = ws.pending;
     j["message"] = fmt::format("storage: {} samples held in memory, not yet written: {}", ws.pending,

@@ -4,8 +4,11 @@
 # each over BENCH_SECONDS (default 20). Prints % of one core for rigd and, measured over
 # the same seconds, for the emulator that feeds it; run it several times and quote the
 # median. Uses an existing build (RIG_BUILD_DIR, default build).
-# BENCH_WEB_CLIENTS="0 1 5": rigd with its browser view on, and the trial measured once
-# per count of WebSocket clients on /ws (each reads every message, as a browser does).
+# Also prints the trial's frame arrival -> commit p50/p99 (rigd's status: storage
+# commit_p50_ms / commit_p99_ms, over the daemon's life, i.e. that one trial).
+# BENCH_WEB_CLIENTS="0 1 5": rigd with its browser view on, once per count of WebSocket
+# clients on /ws (each reads every message, as a browser does): a fresh rigd each time,
+# the clients connected before its trial starts, so the commit figures are all theirs.
 #   tools/scripts/bench-rigd.sh
 #   BENCH_SECONDS=5 BENCH_WEB_CLIENTS="0 1 5" tools/scripts/bench-rigd.sh
 set -euo pipefail
@@ -44,11 +47,22 @@ s.sendall(f"GET /ws HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upg
 while s.recv(65536):
     pass
 PY
-"$bin/rigd/rigd" --config "$home/rigd.toml" 2> "$home/rigd.log" &
-rigd=$!
-pids+=($rigd)
-for _ in $(seq 100); do "$bin/rig/rig" status --json 2>/dev/null | grep -q '"frame_rate_hz": [1-9]' && break; sleep 0.2; done
-hz=$("$bin/rig/rig" status --json | sed -n 's/.*"frame_rate_hz": \([0-9.]*\).*/\1/p' | head -1)
+start_rigd() {
+  "$bin/rigd/rigd" --config "$home/rigd.toml" 2>> "$home/rigd.log" &
+  rigd=$!
+  pids+=($rigd)
+  for _ in $(seq 100); do "$bin/rig/rig" status --json 2>/dev/null | grep -q '"frame_rate_hz": [1-9]' && break; sleep 0.2; done
+  hz=$("$bin/rig/rig" status --json | sed -n 's/.*"frame_rate_hz": \([0-9.]*\).*/\1/p' | head -1)
+}
+stop_rigd() { kill "$rigd" 2>/dev/null || true; wait "$rigd" 2>/dev/null || true; }
+# "p50 X ms, p99 Y ms (N samples)" from rigd's status (n/a from a rigd without them).
+commit_latency() {
+  "$bin/rig/rig" status --json | python3 -c 'import json, sys
+s = json.load(sys.stdin)["storage"]
+f = lambda k: "%.1f" % s[k] if k in s else "n/a"
+print("p50 %s ms, p99 %s ms (%s samples)" % (f("commit_p50_ms"), f("commit_p99_ms"), s.get("commit_samples", "n/a")))'
+}
+start_rigd
 tck=$(getconf CLK_TCK)
 cpu() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 # Sets rigd_pct and emu_pct: both processes over the same interval.
@@ -61,25 +75,33 @@ measure() {
 measure
 idle=$rigd_pct idle_emu=$emu_pct
 spec=$("$bin/rig/rig" specimen add --from-reference "sandy loam" --water 20 | sed -n 's/^specimen \([0-9]*\).*/\1/p')
-# paper-50 with web clients: 30 mm at 50 mm/min outlasts the three measurements.
-"$bin/rig/rig" run --specimen "$spec" --method "$([ -n "$web_clients" ] && echo paper-50 || echo paper-500)" --yes > "$home/run.txt" 2>&1 &
-pids+=($!)
-sleep 3
+# paper-50 with web clients: 30 mm at 50 mm/min outlasts a measurement.
+run_trial() {
+  "$bin/rig/rig" run --specimen "$spec" --method "$1" --yes > "$home/run.txt" 2>&1 &
+  pids+=($!)
+  sleep 3
+}
 if [ -n "$web_clients" ]; then
   for n in $web_clients; do
+    stop_rigd
+    start_rigd
     readers=()
     for _ in $(seq "$n"); do python3 "$home/ws_reader.py" "$web_port" & readers+=($!); pids+=($!); done
     sleep 1
+    run_trial paper-50
     measure
     state=$("$bin/rig/rig" status --json | grep -c '"state": *"running"' || true)
-    echo "rigd CPU during a trial with $n WebSocket client(s): ${rigd_pct} % of one core (emulator ${emu_pct} %)$([ "$state" = 0 ] && echo " WARNING: the trial ended before the measurement did: $(tail -1 "$home/run.txt")")"
+    echo "rigd CPU during a trial with $n WebSocket client(s): ${rigd_pct} % of one core (emulator ${emu_pct} %); frame -> commit $(commit_latency)$([ "$state" = 0 ] && echo " WARNING: the trial ended before the measurement did: $(tail -1 "$home/run.txt")")"
+    "$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true
     for r in "${readers[@]}"; do kill "$r" 2>/dev/null || true; done
   done
-  "$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true
   exit 0
 fi
+run_trial paper-500
 measure
 busy=$rigd_pct busy_emu=$emu_pct
+latency=$(commit_latency)
 "$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true
 echo "rigd CPU at ${hz} frames/s: idle ${idle} % of one core, during a trial ${busy} % (over ${secs} s each; goal < 2 %)"
 echo "rig-emulate CPU, same intervals: idle ${idle_emu} %, during the trial ${busy_emu} %"
+echo "frame arrival -> commit during the trial: ${latency}"
