@@ -23,3 +23,12 @@ if(TARGET rig)
     set_tests_properties(SimContactGolden.${pair} PROPERTIES LABELS unit)
   endforeach()
 endif()
+
+# `rig sim bed --height-mm` keeps the specimen's water content (the water mass scales with
+# the dry mass): the override used to fail the specimen's own mass check.
+if(TARGET rig)
+  add_test(NAME SimCli.HeightOverrideKeepsTheWaterContent
+           COMMAND rig sim bed --texture "sandy loam" --water 15 --height-mm 35 --seed 1)
+  set_tests_properties(SimCli.HeightOverrideKeepsTheWaterContent PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "\"water_content_pct\":15\\.0,\"height_mm\":35\\.0")
+endif()

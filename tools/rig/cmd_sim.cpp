@@ -54,12 +54,16 @@ struct SpecimenOptions {
   }
   rig::common::Specimen build() const {
     rig::common::Specimen s = rig::common::reference_specimen(texture, water_pct);
+    // Either override keeps the specimen's water content (dry basis): the water mass is
+    // rescaled with the dry mass, so the specimen's own consistency check still holds.
+    const double water_fraction = s.water_mass_g / s.dry_mass_g;
     if (height_mm > 0) {
       const double rho = s.dry_bulk_density_g_cm3();
       s.height_mm = height_mm;
       s.dry_mass_g = rho * s.volume_cm3();
     }
     if (density_g_cm3 > 0) s.dry_mass_g = density_g_cm3 * s.volume_cm3();
+    s.water_mass_g = water_fraction * s.dry_mass_g;
     return s;
   }
 };
