@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <set>
 #include <spdlog/spdlog.h>
 #include <stdexcept>
@@ -72,6 +73,14 @@ std::string job_script(const std::string& rig, const std::string& folder) {
          "exec '" + rig + "' sim task '" + folder + "/tasks/'\"$hash\".json '" + folder + "/results/'\"$hash\".json\n";
 }
 
+std::string random_token() {
+  std::random_device rd;
+  std::uniform_int_distribution<unsigned> hex(0, 15);
+  std::string token;
+  for (int i = 0; i < 16; ++i) token += "0123456789abcdef"[hex(rd)];
+  return token;
+}
+
 std::string element_name(const std::string& job, int index) { return job + "_" + std::to_string(index); }
 
 }  // namespace
@@ -105,8 +114,50 @@ SlurmExecutor::SlurmExecutor(SlurmConfig config) : config_(std::move(config)) {
 
 std::string SlurmExecutor::result_path(const std::string& hash) const { return folder_ + "/results/" + hash + ".json"; }
 
-// One sbatch --array per max_array_size elements; each gets its job id and index.
+std::vector<std::string> SlurmExecutor::placement_options() const {
+  std::vector<std::string> argv;
+  if (!config_.partition.empty()) argv.push_back("--partition=" + config_.partition);
+  if (!config_.account.empty()) argv.push_back("--account=" + config_.account);
+  argv.insert(argv.end(), config_.sbatch_options.begin(), config_.sbatch_options.end());
+  return argv;
+}
+
+// Refuses a folder the compute nodes do not see before any task is submitted: a folder on
+// the head node's local disk is writable here (check_writable) but every worker would fail
+// to read its task, after queueing. One job with the campaign's own partition, account and
+// options (so it lands where the tasks would) tests for a file only the head node has just
+// written, under a random name so a stale copy cannot pass.
+void SlurmExecutor::check_shared() {
+  const std::string probe = folder_ + "/.share-probe-" + random_token();
+  write_file_atomic(probe, "ok\n");
+  std::vector<std::string> argv = {"sbatch", "--wait", "--parsable", "--output=/dev/null",
+                                   "--job-name=rig-probe-" + manifest_.id, "--time=1", "--ntasks=1",
+                                   "--cpus-per-task=1"};
+  const auto placement = placement_options();
+  argv.insert(argv.end(), placement.begin(), placement.end());
+  argv.push_back("--wrap=test -f '" + probe + "'");
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_command(argv);
+  std::error_code ec;
+  fs::remove(probe, ec);
+  const std::string job = r.out.substr(0, r.out.find_first_of(";\n"));
+  spdlog::debug("campaign {}: probe job {} took {:.2f} s (exit {})", manifest_.id, job,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), r.exit_code);
+  if (r.exit_code == 0) return;
+  if (job.empty())  // sbatch refused the job itself: nothing ran
+    throw std::runtime_error("sbatch failed (exit " + std::to_string(r.exit_code) + "): " + r.err + r.out);
+  throw std::runtime_error("campaign folder '" + folder_ + "' is not visible from the compute nodes (the probe job " +
+                           job + " could not read " + probe +
+                           "): put --campaign-root on a file system every node mounts; nothing was submitted");
+}
+
+// One sbatch --array per max_array_size elements; each gets its job id and index. The first
+// call checks that the compute nodes see the folder.
 std::vector<SlurmExecutor::Element> SlurmExecutor::submit(std::vector<Element> elements) {
+  if (!elements.empty() && !shared_checked_) {
+    check_shared();
+    shared_checked_ = true;
+  }
   for (std::size_t first = 0; first < elements.size(); first += config_.max_array_size) {
     const std::size_t n = std::min(config_.max_array_size, elements.size() - first);
     const std::string list = folder_ + "/rounds/round-" + std::to_string(++rounds_) + ".txt";
@@ -117,9 +168,8 @@ std::vector<SlurmExecutor::Element> SlurmExecutor::submit(std::vector<Element> e
                                      "--job-name=rig-" + manifest_.id, "--output=" + folder_ + "/logs/%A_%a.out",
                                      "--time=" + std::to_string(config_.time_limit_min), "--ntasks=1",
                                      "--cpus-per-task=1"};
-    if (!config_.partition.empty()) argv.push_back("--partition=" + config_.partition);
-    if (!config_.account.empty()) argv.push_back("--account=" + config_.account);
-    argv.insert(argv.end(), config_.sbatch_options.begin(), config_.sbatch_options.end());
+    const auto placement = placement_options();
+    argv.insert(argv.end(), placement.begin(), placement.end());
     argv.push_back(folder_ + "/job.sh");
     argv.push_back(list);
     const auto r = run_command(argv);

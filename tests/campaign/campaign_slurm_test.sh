@@ -3,7 +3,8 @@
 # calibration (loam, 2 seeds, one evaluation per condition, 0.5 mm extraction window, coarse
 # beds) through Slurm equals the local one bit for bit; a failing worker and one killed by
 # scancel are retried; a head node killed mid-campaign resumes and completes; a corrupt
-# result file and an unwritable campaign folder are refused. Exit 77: skipped (no cluster).
+# result file, an unwritable campaign folder and one the compute nodes do not see (under
+# slurm-local.sh's head-only directory) are refused. Exit 77: skipped (no cluster).
 set -uo pipefail
 rig=$1
 dir=${RIG_SLURM_DIR:-/tmp/rig-slurm}
@@ -56,6 +57,26 @@ before=$(squeue -h | wc -l)
 grep -q "not writable" nw.log || fail "no 'not writable' error: $(tail -3 nw.log)"
 [ "$(squeue -h | wc -l)" = "$before" ] || fail "jobs submitted for an unwritable folder"
 echo "ok: unwritable folder refused"
+
+# 3b. A folder only the head node sees (slurm-local.sh hides $RIG_SLURM_PRIVATE_DIR from the
+# jobs): refused after the probe job, before any task is submitted.
+if [ -n "${RIG_SLURM_PRIVATE_DIR:-}" ]; then
+  hidden=$(mktemp -d "$RIG_SLURM_PRIVATE_DIR/camp.XXXXXX")
+  "$rig" --db slurm.db "${cheap[@]}" --name t3b --executor slurm --campaign-root "$hidden" --campaign hid > hid.log 2>&1 && { rm -rf "$hidden"; fail "a folder the nodes do not see was accepted"; }
+  grep -q "campaign folder '$hidden/hid' is not visible from the compute nodes (the probe job [0-9]* could not read $hidden/hid/.share-probe-" hid.log || { rm -rf "$hidden"; fail "no 'not visible' error: $(tail -3 hid.log)"; }
+  jobs=$(python3 -c "import json;print(len(json.load(open('$hidden/hid/manifest.json'))['jobs']))")
+  left=$(ls -A "$hidden/hid/rounds" | wc -l; ls -A "$hidden/hid" | grep -c share-probe)
+  queued=$(squeue -h -n rig-hid | wc -l)
+  rm -rf "$hidden"
+  [ "$jobs" = 0 ] || fail "$jobs jobs in the manifest of a folder the nodes do not see"
+  [ "$left" = "$(printf '0\n0')" ] || fail "a round file or the probe file was left behind"
+  [ "$queued" = 0 ] || fail "task jobs queued for a folder the nodes do not see"
+  echo "ok: folder the compute nodes do not see refused"
+elif [ "${RIG_REQUIRE_ALL:-}" = 1 ]; then
+  fail "RIG_SLURM_PRIVATE_DIR not set (slurm-local.sh start as root) and RIG_REQUIRE_ALL=1"
+else
+  echo "skip: not-shared folder (no RIG_SLURM_PRIVATE_DIR from slurm-local.sh)"
+fi
 
 # 4. Ctrl-C on the head node cancels what it submitted (scancel).
 new_db int.db

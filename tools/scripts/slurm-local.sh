@@ -4,6 +4,11 @@
 #                                  multiple-slurmd mode, one CPU each; waits until sinfo shows
 #                                  them idle; writes $RIG_SLURM_DIR/env (source it: SLURM_CONF)
 #   slurm-local.sh stop            stops them (by the pid files it wrote)
+# As root, the slurmd daemons (and so every job) run in a private mount namespace where
+# $RIG_SLURM_PRIVATE_DIR (default $RIG_SLURM_DIR/head-only) is an empty tmpfs: a folder
+# under it exists on this "head node" but not for the jobs, as a head node's local disk on a
+# real cluster (the campaign test's not-shared case). Without unshare/mount permission the
+# daemons run as before and env does not export RIG_SLURM_PRIVATE_DIR.
 # Installs nothing: slurm-wlm and munge come from install-deps.sh (Debian 12: Slurm 22.05).
 # Everything lives in $RIG_SLURM_DIR (default /tmp/rig-slurm): key, config, state, logs.
 set -euo pipefail
@@ -93,7 +98,18 @@ CONF
   echo "export SLURM_CONF=$dir/slurm.conf" > "$dir/env"
   export SLURM_CONF="$dir/slurm.conf"
   slurmctld -c
-  for i in $(seq 1 "$nodes"); do slurmd -N "n$i"; done
+  local private=${RIG_SLURM_PRIVATE_DIR:-$dir/head-only}
+  mkdir -p "$private"
+  # slurmd forks into the background inside the namespace; the namespace lives as long as
+  # the daemons (and their jobs) do.
+  if unshare -m --propagation private true 2>/dev/null &&
+     unshare -m --propagation private sh -c 'mount -t tmpfs none "$1" && shift && for n in "$@"; do slurmd -N "$n" || exit 1; done' \
+       sh "$private" $(seq -f 'n%g' 1 "$nodes"); then
+    echo "export RIG_SLURM_PRIVATE_DIR=$private" >> "$dir/env"
+  else
+    echo "slurm-local: no private mount namespace (not root?): $private is visible to the jobs" >&2
+    for i in $(seq 1 "$nodes"); do pgrep -F "$dir/slurmd-n$i.pid" >/dev/null 2>&1 || slurmd -N "n$i"; done
+  fi
   for _ in $(seq 1 60); do
     if [ "$(sinfo -h -N -o '%T' 2>/dev/null | grep -c '^idle$' || true)" -ge "$nodes" ]; then
       echo "slurm-local: $nodes nodes idle (source $dir/env)"

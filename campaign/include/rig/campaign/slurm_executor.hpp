@@ -38,7 +38,8 @@ struct TaskTiming {
 class SlurmExecutor final : public Executor {
  public:
   // Creates (or reopens) the campaign folder; throws std::runtime_error before anything is
-  // submitted when it cannot be written.
+  // submitted when it cannot be written. Before its first sbatch, run() also throws when a
+  // probe job cannot see the folder from a compute node (check_shared).
   explicit SlurmExecutor(SlurmConfig config);
   std::vector<TaskResult> run(std::span<const Task> tasks) override;
   void cancel();                           // scancel of every job of the campaign
@@ -57,6 +58,8 @@ class SlurmExecutor final : public Executor {
     double submitted_unix_s = 0;
   };
   std::vector<Element> submit(std::vector<Element> elements);
+  std::vector<std::string> placement_options() const;  // partition, account, sbatch_options
+  void check_shared();                                   // the probe job, before the first sbatch
   std::vector<Element> adopt_running(const std::vector<std::string>& hashes);
   bool wait_interval(const std::function<bool()>& ready);
   std::optional<TaskResult> retry_or_give_up(Element& e, const Task& task, std::vector<Element>& again);
@@ -66,6 +69,7 @@ class SlurmExecutor final : public Executor {
   std::string folder_;
   Manifest manifest_;
   std::size_t rounds_ = 0;
+  bool shared_checked_ = false;
   std::vector<TaskTiming> timings_;
 };
 
