@@ -143,6 +143,12 @@ void SlurmExecutor::check_shared() {
   const std::string job = r.out.substr(0, r.out.find_first_of(";\n"));
   spdlog::debug("campaign {}: probe job {} took {:.2f} s (exit {})", manifest_.id, job,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), r.exit_code);
+  // Ctrl-C reaches sbatch --wait too (it exits non-zero, the job stays queued): that is not
+  // an unshared folder.
+  if (config_.interrupted && config_.interrupted()) {
+    if (!job.empty()) run_command({"scancel", job});
+    throw std::runtime_error("interrupted: campaign " + manifest_.id + " stopped during its probe job (scancel)");
+  }
   if (r.exit_code == 0) return;
   if (job.empty())  // sbatch refused the job itself: nothing ran
     throw std::runtime_error("sbatch failed (exit " + std::to_string(r.exit_code) + "): " + r.err + r.out);
