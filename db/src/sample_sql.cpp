@@ -55,4 +55,11 @@ void SampleInserter::phase(Id trial, std::int64_t seq, const common::PhaseEvent&
   phase_.reset();
 }
 
+void SampleInserter::reset() {
+  for (auto* q : {&force_, &position_, &phase_}) {
+    q->tryReset();
+    q->clearBindings();
+  }
+}
+
 }  // namespace rig::db::detail

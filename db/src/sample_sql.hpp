@@ -20,6 +20,8 @@ class SampleInserter {
   void force(Id trial, std::int64_t seq, const common::ForceSample& s);
   void position(Id trial, std::int64_t seq, const common::PositionSample& s);
   void phase(Id trial, std::int64_t seq, const common::PhaseEvent& e);
+  // Back to the start with no bindings (after an insert threw before its own reset).
+  void reset();
 
  private:
   SQLite::Statement force_, position_, phase_;

@@ -18,6 +18,18 @@
 
 namespace rig::db {
 
+struct SampleWriter::Statements {
+  explicit Statements(SQLite::Database& db) : insert(db), trial_exists(db, "SELECT 1 FROM trials WHERE id = :id") {}
+  // A batch that threw mid-statement leaves it stepped: reset so the retry can bind again.
+  void reset() {
+    insert.reset();
+    trial_exists.tryReset();
+    trial_exists.clearBindings();
+  }
+  detail::SampleInserter insert;
+  SQLite::Statement trial_exists;
+};
+
 namespace {
 template <class T>
 void move_append(std::vector<T>& dst, std::vector<T>& src) {
@@ -293,7 +305,10 @@ void SampleWriter::run() {
       last_flush_ok_ = ok;
       flushed_.notify_all();
     }
-    if (stopping) return;
+    if (stopping) {
+      stmts_.reset();  // finalized on the writer thread, before db_ closes
+      return;
+    }
     next = clock::now() + (ok ? interval : opt_.retry_interval);
   }
 }
@@ -327,13 +342,16 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
   try {
     if (durable) db.exec("PRAGMA synchronous = FULL");  // this commit fsyncs the WAL
     SQLite::Transaction tx(db, SQLite::TransactionBehavior::IMMEDIATE);
+    if (!stmts_) stmts_ = std::make_unique<Statements>(db);
+    stmts_->reset();
     std::map<Id, bool> known;
     auto exists = [&](Id trial) {
       auto it = known.find(trial);
       if (it != known.end()) return it->second;
-      SQLite::Statement q(db, "SELECT 1 FROM trials WHERE id = :id");
-      q.bind(":id", trial);
+      auto& q = stmts_->trial_exists;
+      q.bind(1, trial);
       const bool e = q.executeStep();
+      q.reset();
       if (!e) spdlog::error("sample writer: records for unknown trial {} rejected", trial);
       known[trial] = e;
       return e;
@@ -343,7 +361,7 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
       if (it == m.end()) it = m.emplace(trial, detail::next_seq(db, t, trial)).first;
       return it->second;
     };
-    detail::SampleInserter ins(db);
+    auto& ins = stmts_->insert;
     for (const auto& r : b.force) {
       if (!exists(r.trial)) { ++rejected; continue; }
       ins.force(r.trial, seq(f_seq, detail::RawTable::force, r.trial)++, r.s);

@@ -154,6 +154,10 @@ class SampleWriter {
   SampleWriterOptions opt_;
   ErrorCallback on_error_;
   std::unique_ptr<Database> db_;
+  // The writer thread's prepared statements, kept from its first batch to its end (a batch
+  // every commit interval re-prepared them: SQL parsing on every commit). Writer thread only.
+  struct Statements;
+  std::unique_ptr<Statements> stmts_;
 
   mutable std::mutex queue_mutex_;       // guards pending_ (held by enqueue for a push_back)
   Batch pending_;
