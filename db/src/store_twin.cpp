@@ -154,15 +154,20 @@ Id insert_simulation_run(SQLite::Database& db, const SimulationRun& r) {
   }
   return id;
 }
+
+std::vector<Id> insert_simulation_runs(SQLite::Database& db, const std::vector<SimulationRun>& runs) {
+  std::vector<Id> ids;
+  ids.reserve(runs.size());
+  for (const auto& r : runs) ids.push_back(insert_simulation_run(db, r));
+  return ids;
+}
 }  // namespace
 
 Id Store::add_simulation_run(const SimulationRun& r) { return add_simulation_runs({r}).front(); }
 
 std::vector<Id> Store::add_simulation_runs(const std::vector<SimulationRun>& runs) {
   SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
-  std::vector<Id> ids;
-  ids.reserve(runs.size());
-  for (const auto& r : runs) ids.push_back(insert_simulation_run(sql(), r));
+  const auto ids = insert_simulation_runs(sql(), runs);
   tx.commit();
   return ids;
 }
@@ -240,10 +245,7 @@ Id Store::add_calibration(std::string_view name, const std::vector<SimulationRun
   if (calibration(name))
     throw StoreError("calibration '" + std::string(name) + "' already exists: calibrations are immutable, "
                      "store the new one under another name");
-  std::vector<Id> run_ids;
-  run_ids.reserve(runs.size());
-  for (const auto& r : runs) run_ids.push_back(insert_simulation_run(sql(), r));
-  const std::string payload_json = payload_for(run_ids);
+  const std::string payload_json = payload_for(insert_simulation_runs(sql(), runs));
   detail::require_json_object(payload_json, "calibration payload");
   const auto now = detail::stamp();
   SQLite::Statement q(sql(), "INSERT INTO calibrations (name, created_wall_ns, created_at, payload) "

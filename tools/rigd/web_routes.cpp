@@ -166,7 +166,7 @@ std::optional<std::string> static_relative_path(const std::string& path) {
       segment_start = true;
       continue;
     }
-    if (!plain || (segment_start && c == '.')) return std::nullopt;  // "..", ".hidden"
+    if (!plain || (segment_start && c == '.')) return std::nullopt;  // ".hidden"
     segment_start = false;
   }
   if (segment_start) return std::nullopt;  // a trailing '/'
@@ -203,8 +203,6 @@ ControlGrant control_grant(const WebRequest& r, const WebAccess& access) {
           "control needs a token: send 'Authorization: Bearer TOKEN' with a token from [web] control_tokens or "
           "token_file, or come through the Unix socket [web] unix"};
 }
-
-bool may_control(const WebRequest& r, const WebAccess& access) { return control_grant(r, access).allowed; }
 
 WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access) {
   const auto t = parse_target(r.target);

@@ -75,7 +75,6 @@ struct ControlGrant {
   std::string refusal;  // why not, when !allowed
 };
 ControlGrant control_grant(const WebRequest& r, const WebAccess& access);
-bool may_control(const WebRequest& r, const WebAccess& access);
 WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access);
 
 }  // namespace rig::rigd
