@@ -13,6 +13,9 @@ constexpr double kR = 5e-3, kRho = 2700.0;
 
 SimConfig config(NormalModel model, double e, double dgamma = 0.0, double f0 = 0.0, double mu = 0.0) {
   SimConfig c;
+  // The closed forms below are checked at a stated stiffness (G = 10 MPa), not at whatever
+  // the twin's default soil is: the step counts per contact they quote assume it.
+  c.soil.shear_modulus_pa = 1.0e7;
   for (ContactParams* p : {&c.particle_particle, &c.particle_container, &c.particle_tool}) {
     p->model = model;
     p->restitution = e;
