@@ -86,7 +86,7 @@ struct TwinEvaluator {
   std::size_t beds_settled = 0;
   double settle_wall_s = 0;
   // Runs whose adhesion peak lies in the last millimetre of the extraction window: the
-  // window may be cutting those peaks short (sim/README.md "Extraction window").
+  // window may be cutting those peaks short (sim/README.md "Extraction window and speed-up").
   std::size_t late_peaks = 0, windowed_runs = 0;
   std::vector<db::SimulationRun> runs{};
 

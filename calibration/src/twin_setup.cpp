@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "rig/common/reference.hpp"
+#include "rig/sim/params.hpp"
 
 namespace rig::calibration {
 
@@ -41,9 +42,11 @@ TwinOptions options_from_overlay_json(const std::string& text, double extraction
 std::string describe_extraction(const TwinOptions& o) {
   char buf[160];
   const double w = std::max(0.0, o.extraction_window_mm);
+  char factor[32];
+  std::snprintf(factor, sizeof factor, "%g", o.extraction_speedup);
   std::string speed = o.extraction_speedup == 1.0 ? std::string("extraction at real speed")
-                                                  : "extraction sped up x" + std::to_string(o.extraction_speedup).substr(0, 6) +
-                                                        " (unvalidated)";
+                      : std::string("extraction sped up x") + factor +
+                            (o.extraction_speedup > sim::kQuasiStaticSpeedupMax ? " (unvalidated)" : "");
   if (w > 0) std::snprintf(buf, sizeof buf, "%s over the first %g mm", speed.c_str(), w);
   else std::snprintf(buf, sizeof buf, "%s over the whole stroke", speed.c_str());
   return buf;

@@ -389,9 +389,17 @@ void validate(const TwinParams& p) {
   req(b.density_tolerance > 0 && b.density_tolerance < 0.5, "bed.density_tolerance", "must be in (0, 0.5)");
   req(b.surface_probe_mm > 0.05 && b.surface_probe_mm < 50, "bed.surface_probe_mm", "must be in (0.05, 50) mm");
   req(p.replay.extraction_speedup >= 1 && p.replay.extraction_speedup <= 1000, "replay.extraction_speedup", "must be in [1, 1000] (1 = real speed)");
-  req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup, "replay.extraction_speedup",
-      "a quasi-static speed-up is not validated (at x100 the twin's adhesion peak is about 1.7 times the "
-      "real-speed one; tests/sim/speedup_slow.cpp); set replay.allow_unvalidated_speedup = true to use it anyway");
+  const bool rolling_spring = p.particle_particle.rolling_model == RollingModel::elastic_plastic &&
+                              p.particle_container.rolling_model == RollingModel::elastic_plastic &&
+                              p.particle_tool.rolling_model == RollingModel::elastic_plastic;
+  req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup ||
+          (rolling_spring && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),
+      "replay.extraction_speedup",
+      rolling_spring ? "a quasi-static speed-up is validated up to x10 (sim/README.md \"Defaults\"); set "
+                       "replay.allow_unvalidated_speedup = true to go beyond it anyway"
+                     : "a quasi-static speed-up is validated only with the elastic-plastic rolling on all three "
+                       "contact families (with the constant torque it is not quasi-static: -12 % at x2; "
+                       "tests/sim/speedup_slow.cpp); set replay.allow_unvalidated_speedup = true to use it anyway");
   req(p.replay.extraction_window_mm >= 0 && p.replay.extraction_window_mm <= 100, "replay.extraction_window_mm",
       "must be in [0, 100] mm (0 = the whole stroke)");
   req(p.replay.end_when_free_mm >= 0 && p.replay.end_when_free_mm <= 100, "replay.end_when_free_mm",

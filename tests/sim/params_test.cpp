@@ -84,6 +84,17 @@ TEST(Params, ErrorsNameTheKeyOrLine) {
   expect_error([] { TwinParams::from_json(R"({"particle_particle": {"model": "jkr"}})"); }, "particle_particle.model");
 }
 
+TEST(Params, ExtractionSpeedUpOnlyWhereItIsQuasiStatic) {
+  // Up to x10 with the elastic-plastic rolling on every family (the default): accepted.
+  EXPECT_NO_THROW(TwinParams::from_json(R"({"replay": {"extraction_speedup": 10}})"));
+  // Beyond it, or with the constant torque on any family: refused unless allowed.
+  expect_error([] { TwinParams::from_json(R"({"replay": {"extraction_speedup": 10.5}})"); }, "replay.extraction_speedup");
+  expect_error([] {
+    TwinParams::from_json(R"({"replay": {"extraction_speedup": 2}, "particle_tool": {"rolling_model": "constant_torque"}})");
+  }, "replay.extraction_speedup");
+  EXPECT_NO_THROW(TwinParams::from_json(R"({"replay": {"extraction_speedup": 50, "allow_unvalidated_speedup": true}})"));
+}
+
 TEST(Params, RayleighStepOfTheBenchmarkReference) {
   // G = 1e7 Pa, ρ ≈ 2700 kg/m³, R = 5 mm, ν = 0.32: 20 % of the Rayleigh step is the
   // 5.56e-5 s of the LIGGGHTS 3.8.0 reference run (bench_sim's reference bed).

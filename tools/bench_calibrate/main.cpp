@@ -21,10 +21,10 @@ int main(int argc, char** argv) {
   std::string db;
   bool keep = false;
   app.add_option("--seeds", o.seeds, "seeds per evaluation")->capture_default_str();
-  app.add_option("--extraction-speedup", o.twin.extraction_speedup, "quasi-static extraction speed-up (1 = real)")
+  app.add_option("--extraction-speedup", o.twin.extraction_speedup, "quasi-static extraction speed-up (1 = real; default: calibrate's 10)")
       ->capture_default_str();
   app.add_flag("--allow-unvalidated-speedup", o.twin.allow_unvalidated_speedup,
-               "allow a speed-up although it is not quasi-static (needed for any factor > 1)");
+               "allow a speed-up that is not validated as quasi-static (above 10)");
   app.add_option("--extraction-window-mm", o.twin.extraction_window_mm,
                  "replay only the first MM of the extraction (default: calibrate's 10 mm; 0 = whole stroke)");
   app.add_option("--dgamma-max", o.search.bounds.surface_energy_max_j_m2, "upper bound of the surface energy, J/m^2")

@@ -16,16 +16,17 @@ inline void add_twin_options(CLI::App* cmd, rig::calibration::TwinOptions& t, bo
   cmd->add_option("--threads", t.threads, "seeds run in parallel (default: all cores)");
   if (speedup_option)
     cmd->add_option("--extraction-speedup", t.extraction_speedup,
-                    "extraction speed-up factor (1 = the real 5 mm/min; > 1 needs --allow-unvalidated-speedup: "
-                    "see sim/README.md)")
+                    "extraction speed-up factor (1 = the real 5 mm/min; up to 10 is quasi-static with the "
+                    "elastic-plastic rolling, beyond needs --allow-unvalidated-speedup: sim/README.md; default: "
+                    "calibrate 10, replay and validate the calibration's)")
         ->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--extraction-window-mm", t.extraction_window_mm,
                   "replay only the first MM of the extraction (0 = the whole stroke; default: calibrate 5 mm, "
                   "validate the calibration's, replay the whole stroke)")
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--allow-unvalidated-speedup", t.allow_unvalidated_speedup,
-                "use an extraction speed-up although it is not quasi-static (at x100 the twin's adhesion "
-                "peak is about 1.7x the real-speed one)");
+                "use an extraction speed-up that is not validated as quasi-static (above 10, or with the "
+                "constant-torque rolling)");
 }
 
 }  // namespace rig::cli

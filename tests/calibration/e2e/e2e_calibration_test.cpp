@@ -4,9 +4,10 @@
 // the twelve conditions (the paper's own figures), the compressive peak (the bed's stiffness
 // fitted first) with R² >= 0.8.
 // Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) instead of the
-// benchmark's ten. The twin runs the real extraction speed (5 mm/min) over the first 10 mm
-// of the pull-out, `rig calibrate`'s default (calibration/workflows.hpp). RIG_E2E_SPEEDUP > 1
-// opts into the unvalidated extraction speed-up instead (quicker, not the product's twin).
+// benchmark's ten. The twin runs `rig calibrate`'s default extraction: the first 10 mm of
+// the pull-out at ×10 (50 mm/min), the largest speed-up validated as quasi-static
+// (calibration/workflows.hpp); RIG_E2E_SPEEDUP=1 runs the real 5 mm/min (about 8 times
+// dearer per evaluation).
 // The search stops at 5 % (RIG_E2E_TOLERANCE) instead of the default 2 %: two seeds know
 // their mean adhesion only to about 5-15 % (one standard error, from the seeds' SD in this
 // test's own log), so below 5 % the search spends its budget chasing seed noise (44
@@ -44,10 +45,10 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   fs::create_directories(dir);
   const fs::path db = dir / "fresh.db", log = dir / "log.txt";
   const std::string rig = std::string(RIG_EXE) + " --db " + db.string();
-  const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "1");
+  const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "10");
   const std::string tolerance = env_or("RIG_E2E_TOLERANCE", "0.05");
   const std::string speed_opts =
-      std::stod(speedup) > 1 ? " --extraction-speedup " + speedup + " --allow-unvalidated-speedup" : std::string();
+      " --extraction-speedup " + speedup + (std::stod(speedup) > 10 ? " --allow-unvalidated-speedup" : "");
   ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " calibrate --speed 500 --seeds " + seeds + " --tolerance " + tolerance + speed_opts + " --name e2e", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);

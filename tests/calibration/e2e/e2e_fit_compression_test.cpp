@@ -3,6 +3,7 @@
 // compressive peak first, stored per condition within its bounds and mapped in water
 // content; replays build the twin with it. `--no-fit-compression` leaves the stiffness alone.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <filesystem>
 #include <string>
@@ -24,7 +25,7 @@ TEST(EndToEnd, CalibrateFitsTheBedStiffnessPerConditionAndReplaysUseIt) {
   const std::string rig = std::string(RIG_EXE) + " --db " + db.string();
   ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
   // A bound that is no modulus is refused before anything runs.
-  EXPECT_EQ(run_logged(rig + " calibrate --texture loam --seeds 1 --bed-g-min 0 --name bad", log), 2) << read_file(log);
+  EXPECT_EQ(WEXITSTATUS(run_logged(rig + " calibrate --texture loam --seeds 1 --bed-g-min 0 --name bad", log)), 2) << read_file(log);
   EXPECT_NE(read_file(log).find("--bed-g-min"), std::string::npos) << read_file(log);
   ASSERT_EQ(run_logged(rig + " calibrate --texture loam --seeds 1 --max-evals 1 --max-compression-evals 2 "
                       "--extraction-window-mm 1 --bed-g-max 2e7 --name fitc",

@@ -29,11 +29,12 @@ struct TwinOptions {
   ApplyTo apply_to = ApplyTo::soil;
   std::string params_file;            // TOML or JSON overlay (see layered_twin_params)
   std::vector<std::string> set;       // "key=value" overlays, applied after the file
-  // TwinParams::replay.extraction_speedup: 1 = the real 5 mm/min (default, no silent
-  // speed-up). At x100 the twin's adhesion peak is about 1.7x the real-speed one.
+  // TwinParams::replay.extraction_speedup: 1 = the real 5 mm/min (the default here;
+  // CalibrateOptions default to kCalibrationExtractionSpeedup = 10, the largest factor
+  // validated as quasi-static with the elastic–plastic rolling).
   double extraction_speedup = 1.0;
-  // rig::sim refuses a speed-up unless told; this is that explicit permission (stored with
-  // the calibration, so replay/validate reuse it).
+  // rig::sim refuses a speed-up it has not validated unless told; this is that explicit
+  // permission (stored with the calibration, so replay/validate reuse it).
   bool allow_unvalidated_speedup = false;
   // TwinParams::replay.extraction_window_mm: replay only the first this-many mm of the
   // extraction (0 = the whole stroke). < 0: not given (replay/validate take the

@@ -74,8 +74,20 @@ inline SearchOptions default_calibration_search() {
 // the elastic–plastic rolling spring the bed holds the particles stuck to the cone longer
 // than with the constant torque: sandy loam 15 %, G = 3 MPa, 4 seeds, Δγ 1 J/m² and f0
 // −1.5 N on the soil's and the tool's contacts, the peaks came at 5.3–6.9 mm (tool only:
-// 6.3–8.4 mm). Measured with bench_extraction_window (sim/README.md "Extraction window").
+// 6.3–8.4 mm). Measured with bench_extraction_window (sim/README.md "Extraction window and speed-up").
 inline constexpr double kCalibrationExtractionWindowMm = 10.0;
+
+// The extraction speed-up a calibration uses unless told (TwinOptions::extraction_speedup):
+// ×10 (50 mm/min), the largest one validated as quasi-static (rig::sim::kQuasiStaticSpeedupMax,
+// sim/README.md "Defaults"). It makes a full evaluation about 8 times cheaper; the
+// compressive peak is unchanged by it (the push-in runs at the method's speed), the
+// adhesion peak within the seed spread.
+inline constexpr double kCalibrationExtractionSpeedup = 10.0;
+inline TwinOptions default_calibration_twin() {
+  TwinOptions t;
+  t.extraction_speedup = kCalibrationExtractionSpeedup;
+  return t;
+}
 
 struct CalibrateOptions {
   std::string name;                  // empty: "cal-<UTC timestamp>"
@@ -92,7 +104,7 @@ struct CalibrateOptions {
   CompressionOptions compression;
   // The compression phase replays the penetration, the hold and this much of the extraction.
   double compression_extraction_window_mm = 0.1;
-  TwinOptions twin;
+  TwinOptions twin = default_calibration_twin();
   bool activate = true;
   bool store_runs = true;
 };

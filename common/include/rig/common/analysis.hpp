@@ -29,7 +29,7 @@ TrialResults analyse(const Curve& c);
 // The adhesive force over the first `travel_mm` of the extraction only: the largest tension
 // (−force, >= 0) among extraction samples at most travel_mm above `start_depth_mm` (the
 // depth the extraction starts from). What a twin run whose extraction stops after
-// travel_mm would record (sim/README.md "Extraction window").
+// travel_mm would record (sim/README.md "Extraction window and speed-up").
 double adhesive_within_travel(const Curve& c, double start_depth_mm, double travel_mm);
 
 }  // namespace rig::common

@@ -94,13 +94,21 @@ struct BedParams {
   double surface_probe_mm = 2.0;           // grid of the surface-height probes (bed height)
 };
 
+// The largest extraction speed-up validated as quasi-static (ReplayParams::extraction_speedup).
+inline constexpr double kQuasiStaticSpeedupMax = 10.0;
+
 // Protocol replay (paper §2.6).
 struct ReplayParams {
-  // Opt-in quasi-static speed-up of the extraction (1 = real speed, the default). A factor
-  // s multiplies the extraction speed. It is NOT quasi-static on these beds: at ×100 the
-  // seed-mean adhesion peak was about 1.7× the real-speed one, and the slow
-  // test (tests/sim/speedup_slow.cpp) finds −12 % at ×2 and +4 % at ×4 on a small bed.
-  // validate() refuses a speed-up unless allow_unvalidated_speedup is set (quick tests).
+  // Quasi-static speed-up of the extraction (1 = real speed, the default). A factor s
+  // multiplies the extraction speed. With the elastic–plastic rolling spring on all three
+  // contact families it is quasi-static up to kQuasiStaticSpeedupMax: sandy loam 15 %,
+  // G = 2.49 MPa, Δγ 0.75 J/m² and f0 −0.61 N on the soil's and the tool's contacts, 6 seeds
+  // on the same beds, 10 mm of extraction: the seed-mean adhesion peak +2.4 % at ×5 and
+  // ×10 (median seed +0.4 %, one seed +21 %), the compressive peak identical (it comes
+  // before the extraction); tests/sim/speedup_slow.cpp checks ×2, ×4 and ×10 within 3 % on a
+  // small bed (−0.25, +0.34, −2.55 %). With the constant-torque rolling it is not (−12 % at ×2, about 1.7× at ×100:
+  // the torque's creep depends on the rate). validate() refuses any other speed-up unless
+  // allow_unvalidated_speedup is set (quick tests).
   double extraction_speedup = 1.0;
   bool allow_unvalidated_speedup = false;
   // Replay only the first this-many mm of the extraction (0 = the whole stroke back to the
