@@ -1,7 +1,8 @@
 // bench_rate — the twin's rate behaviour: compressive and adhesive peaks against the
 // penetration speed (paper §3.1: measured compression about three-fold higher at 500 than at
 // 50 mm/min, adhesion within 5 %), on the same settled beds at every speed (common random
-// numbers), extraction always at the method's 5 mm/min over the first --window-mm.
+// numbers), the extraction over the first --window-mm at the method's 5 mm/min times
+// replay.extraction_speedup (--set replay.extraction_speedup=10: quasi-static, sim/README.md).
 //
 // Prints a table (mean ± SD over seeds, CV, ratio to the fastest speed) and writes it as CSV
 // and as an SVG figure (two panels, error bars = 1 SD). Never asserts. Example (sandy loam
@@ -112,8 +113,9 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < seeds.size(); ++i) seeds[i] = first_seed + i;
     const auto t0 = std::chrono::steady_clock::now();
     const auto beds = sim::settle_beds(bed_params, spec, seeds, threads);
-    std::printf("%s %g %%, %d seeds from %llu, extraction over the first %g mm at 5 mm/min; beds settled in %.0f s\n",
+    std::printf("%s %g %%, %d seeds from %llu, extraction over the first %g mm at %g mm/min; beds settled in %.0f s\n",
                 texture.c_str(), water, n_seeds, static_cast<unsigned long long>(first_seed), window_mm,
+                common::paper_method_at_speed(500).extraction_speed_mm_min * p.replay.extraction_speedup,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     std::vector<SpeedRow> rows;
     for (double v : speeds) rows.push_back(run_speed(beds, p, v, threads));
