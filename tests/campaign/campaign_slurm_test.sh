@@ -126,7 +126,10 @@ grep -q "resuming" res2.log || fail "resume did not reopen the campaign"
 diff <(grep -E '^  loam' local.log) <(grep -E '^  loam' res2.log) || fail "resumed calibration differs from local"
 # Each run stored once: the first attempt's runs are not in the database next to the resumed ones.
 [ "$(runs resume.db)" = "$(runs local.db)" ] || fail "resumed runs differ from local ($(sqlite3 resume.db 'select count(*) from simulation_runs') stored, $(runs local.db | wc -l) expected): $(diff <(runs local.db) <(runs resume.db) | head -5)"
+# Tasks: the penetration replays of the stiffness fit and the whole runs, 2 seeds each.
+tasks=$(ls camp/res/results | wc -l)
+[ "$tasks" -ge 8 ] || fail "only $tasks results after the resume"
 submitted=$(python3 -c "import json;print(sum(j['tasks'] for j in json.load(open('camp/res/manifest.json'))['jobs']))")
-[ "$submitted" -lt $((8 + done_before)) ] || fail "resume submitted finished tasks again ($submitted elements, $done_before done before)"
-"$rig" campaign --campaign-root "$tmp/camp" list | grep -E "^res +done +tasks 8 +done 8" || fail "list: $("$rig" campaign --campaign-root "$tmp/camp" list)"
+[ "$submitted" -lt $((tasks + done_before)) ] || fail "resume submitted finished tasks again ($submitted elements for $tasks tasks, $done_before done before)"
+"$rig" campaign --campaign-root "$tmp/camp" list | grep -E "^res +done +tasks $tasks +done $tasks" || fail "list: $("$rig" campaign --campaign-root "$tmp/camp" list)"
 echo "ok: killed head resumed ($done_before results before the kill, $submitted elements submitted in all)"

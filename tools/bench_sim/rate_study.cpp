@@ -52,7 +52,8 @@ void write_csv(const std::vector<SpeedRow>& rows, const std::string& path) {
   if (!f) throw std::runtime_error("cannot write " + path);
 }
 
-void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, const std::string& path) {
+void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, const std::string& note,
+               const std::string& path) {
   report::Series c, a;
   c.label = a.label = "twin, mean ± SD";
   for (const auto& r : rows) {
@@ -66,13 +67,13 @@ void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, cons
   fig.columns = 2;
   fig.panel_width_px = 480;
   fig.panel_height_px = 360;
-  auto panel = [](const std::string& title, const report::Series& s) {
+  auto panel = [&note](const std::string& title, const report::Series& s) {
     report::Plot p;
     p.title = title;
     p.x = {"Penetration speed", "mm/min", 0.0, std::nullopt};
     p.y = {"Force", "N", 0.0, std::nullopt};
     p.series = {s};
-    p.notes = {"extraction at 5 mm/min at every speed"};
+    p.notes = {note};
     return p;
   };
   fig.panels = {panel("Compressive peak", c), panel("Adhesive peak", a)};
@@ -129,8 +130,13 @@ int main(int argc, char** argv) {
                   r.adhesive.mean > 0 ? 100 * r.adhesive.sd / r.adhesive.mean : 0.0,
                   ref.adhesive.mean > 0 ? r.adhesive.mean / ref.adhesive.mean : 0.0, r.wall_s);
     if (!csv.empty()) write_csv(rows, csv);
-    if (!svg.empty())
-      write_svg(rows, "Twin: peaks against penetration speed, " + texture + " " + std::to_string(int(water)) + " %", svg);
+    if (!svg.empty()) {
+      char note[96];
+      std::snprintf(note, sizeof note, "%d seeds; extraction at %g mm/min at every speed", n_seeds,
+                    common::paper_method_at_speed(500).extraction_speed_mm_min * p.replay.extraction_speedup);
+      write_svg(rows, "Twin: peaks against penetration speed, " + texture + " " + std::to_string(int(water)) + " %",
+                note, svg);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_rate: %s\n", e.what());
     return 2;
