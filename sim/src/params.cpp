@@ -395,7 +395,7 @@ void validate(const TwinParams& p) {
   req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup ||
           (rolling_spring && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),
       "replay.extraction_speedup",
-      rolling_spring ? "a quasi-static speed-up is validated up to x10 (sim/README.md \"Defaults\"); set "
+      rolling_spring ? "a quasi-static speed-up is validated up to x10 (sim/README.md \"Extraction window and speed-up\"); set "
                        "replay.allow_unvalidated_speedup = true to go beyond it anyway"
                      : "a quasi-static speed-up is validated only with the elastic-plastic rolling on all three "
                        "contact families (with the constant torque it is not quasi-static: -12 % at x2; "

@@ -21,7 +21,7 @@ inline void add_twin_options(CLI::App* cmd, rig::calibration::TwinOptions& t, bo
                     "calibrate 10, replay and validate the calibration's)")
         ->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--extraction-window-mm", t.extraction_window_mm,
-                  "replay only the first MM of the extraction (0 = the whole stroke; default: calibrate 5 mm, "
+                  "replay only the first MM of the extraction (0 = the whole stroke; default: calibrate 10 mm, "
                   "validate the calibration's, replay the whole stroke)")
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--allow-unvalidated-speedup", t.allow_unvalidated_speedup,
