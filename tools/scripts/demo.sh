@@ -83,13 +83,13 @@ csv="$RIG_HOME/exports/trial-$trial.csv"
 # 5. Its replay in the twin and the comparison report. The twin's Δγ and f0
 #    come from the active calibration; a fresh database has none, so the demo calibrates
 #    the demo specimen's texture against the shipped Table 10 first - cheaply: 2 seeds
-#    instead of 10, the twin at the real 5 mm/min over the first 5 mm of the extraction
-#    (rig calibrate's default; sim/README.md "Extraction window").
+#    instead of 10, the first 10 mm of the extraction at x10, which is quasi-static in the
+#    twin (rig calibrate's default; sim/README.md "Extraction window and speed-up").
 replay_note=""
 "$RIG" import-reference > "$RIG_HOME/logs/import.txt" 2>&1 || true
 ncal=$(sqlite3 "$RIG_HOME/soilrig.db" "SELECT count(*) FROM calibrations" 2>/dev/null || echo 0)
 if [ "${ncal:-0}" = "0" ]; then
-  echo "demo: no calibration yet: calibrating $DEMO_TEXTURE on the paper's Table 10 (2 seeds, about 10 minutes)"
+  echo "demo: no calibration yet: calibrating $DEMO_TEXTURE on the paper's Table 10 (2 seeds, about 4 minutes on 2 cores)"
   "$RIG" calibrate --texture "$DEMO_TEXTURE" --seeds 2 --name "demo-${DEMO_TEXTURE// /-}" > "$RIG_HOME/logs/calibrate.txt" 2>&1 || echo "demo: calibration failed (see $RIG_HOME/logs/calibrate.txt)"
 fi
 if "$RIG" replay "$trial" --seeds "$SEEDS" --out "$RIG_HOME/reports/trial-$trial" > "$RIG_HOME/logs/replay.txt" 2>&1; then
