@@ -114,9 +114,11 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < seeds.size(); ++i) seeds[i] = first_seed + i;
     const auto t0 = std::chrono::steady_clock::now();
     const auto beds = sim::settle_beds(bed_params, spec, seeds, threads);
+    const double extraction_mm_min =
+        common::paper_method_at_speed(500).extraction_speed_mm_min * p.replay.extraction_speedup;
     std::printf("%s %g %%, %d seeds from %llu, extraction over the first %g mm at %g mm/min; beds settled in %.0f s\n",
                 texture.c_str(), water, n_seeds, static_cast<unsigned long long>(first_seed), window_mm,
-                common::paper_method_at_speed(500).extraction_speed_mm_min * p.replay.extraction_speedup,
+                extraction_mm_min,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     std::vector<SpeedRow> rows;
     for (double v : speeds) rows.push_back(run_speed(beds, p, v, threads));
@@ -132,8 +134,7 @@ int main(int argc, char** argv) {
     if (!csv.empty()) write_csv(rows, csv);
     if (!svg.empty()) {
       char note[96];
-      std::snprintf(note, sizeof note, "%d seeds; extraction at %g mm/min at every speed", n_seeds,
-                    common::paper_method_at_speed(500).extraction_speed_mm_min * p.replay.extraction_speedup);
+      std::snprintf(note, sizeof note, "%d seeds; extraction at %g mm/min at every speed", n_seeds, extraction_mm_min);
       write_svg(rows, "Twin: peaks against penetration speed, " + texture + " " + std::to_string(int(water)) + " %",
                 note, svg);
     }

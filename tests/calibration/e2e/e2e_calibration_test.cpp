@@ -25,6 +25,7 @@
 #include "rig/db/store.hpp"
 #include "rig/test/files.hpp"
 #include "rig/calibration/workflows.hpp"
+#include "rig/sim/params.hpp"
 
 namespace fs = std::filesystem;
 using rig::test::read_file;
@@ -48,7 +49,7 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   const std::string seeds = env_or("RIG_E2E_SEEDS", "2"), speedup = env_or("RIG_E2E_SPEEDUP", "10");
   const std::string tolerance = env_or("RIG_E2E_TOLERANCE", "0.05");
   const std::string speed_opts =
-      " --extraction-speedup " + speedup + (std::stod(speedup) > 10 ? " --allow-unvalidated-speedup" : "");
+      " --extraction-speedup " + speedup + (std::stod(speedup) > rig::sim::kQuasiStaticSpeedupMax ? " --allow-unvalidated-speedup" : "");
   ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " calibrate --speed 500 --seeds " + seeds + " --tolerance " + tolerance + speed_opts + " --name e2e", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);

@@ -79,7 +79,7 @@ inline constexpr double kCalibrationExtractionWindowMm = 10.0;
 
 // The extraction speed-up a calibration uses unless told (TwinOptions::extraction_speedup):
 // ×10 (50 mm/min), the largest one validated as quasi-static (rig::sim::kQuasiStaticSpeedupMax,
-// sim/README.md "Defaults"). It makes a full evaluation about 8 times cheaper; the
+// sim/README.md "Extraction window and speed-up"). It makes a full evaluation about 8 times cheaper; the
 // compressive peak is unchanged by it (the push-in runs at the method's speed), the
 // adhesion peak within the seed spread.
 inline constexpr double kCalibrationExtractionSpeedup = 10.0;
