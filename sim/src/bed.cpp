@@ -14,6 +14,7 @@
 
 #include "bed_internal.hpp"
 #include "rig/common/build_info.hpp"
+#include "rig/sim/contact/viscous_overstress.hpp"
 #include "rig/sim/state.hpp"
 #include "rig/sim/twin.hpp"
 #include "rng.hpp"
@@ -46,8 +47,14 @@ SimConfig sim_config(const TwinParams& p, const Geometry& g, double dt_s, bool w
 
 double time_step_s(const TwinParams& p, double density_kg_m3, double r_min_m) {
   if (p.numerics.fixed_dt_s > 0) return p.numerics.fixed_dt_s;
+  // A viscous overstress stiffens the unloading line from k2 to k2 + κ k1: the step
+  // shortens as √ of that ratio (contact/viscous_overstress.hpp).
+  double stiffness = 1.0;
+  for (const ContactParams* c : {&p.particle_particle, &p.particle_container, &p.particle_tool})
+    stiffness = std::max(stiffness, contact::ViscousOverstress::stiffness_factor(*c));
   return p.numerics.rayleigh_fraction *
-         rayleigh_time_step_s(r_min_m, density_kg_m3, p.soil.shear_modulus_pa, p.soil.poisson);
+         rayleigh_time_step_s(r_min_m, density_kg_m3, p.soil.shear_modulus_pa, p.soil.poisson) /
+         std::sqrt(stiffness);
 }
 
 // Random sequential insertion in the container column (the wall continues upwards as a

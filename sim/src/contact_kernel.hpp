@@ -54,8 +54,16 @@ template <class Normal>
                                                     ContactHistory& h, ContactOutput& out) {
   const double sqrt_d = std::sqrt(c.delta);
   if (!h.active) M.normal.start(h.normal);
-  const contact::NormalForce f = M.normal.force(c.k1, c.ri, c.rj, c.delta, sqrt_d, h.normal);
-  if (!h.active) { h.shear = ShearDisplacement{}; h.roll = RollingSpring{}; h.active = true; }
+  const double delta_prev = h.normal.delta_prev;
+  contact::NormalForce f = M.normal.force(c.k1, c.ri, c.rj, c.delta, sqrt_d, h.normal);
+  if (!h.active) {
+    h.shear = ShearDisplacement{};
+    h.roll = RollingSpring{};
+    h.overstress_n = 0.0;
+    h.active = true;
+  }
+  if (M.overstress.active())
+    f.force_n += M.overstress.advance(h.overstress_n, c.k1, M.normal.power_change(c.delta, delta_prev));
   const double vn = fused::dot3(c.vrx, c.vry, c.vrz, c.nx, c.ny, c.nz);  // > 0 separating
   const double dpow = M.normal.damping_power(c.delta, sqrt_d);
   const double fn = M.damping.normal_force(f.force_n, c.sqrt_mk1, dpow, vn);

@@ -113,6 +113,8 @@ template <class V> void fields(ContactParams& c, V&& v) {
   v("damping", c.damping);
   v("rolling_model", c.rolling_model);
   v("rolling_damping_ratio", c.rolling_damping_ratio);
+  v("overstress_ratio", c.overstress_ratio);
+  v("overstress_relaxation_s", c.overstress_relaxation_s);
 }
 template <class V> void fields(ContainerParams& c, V&& v) {
   v("diameter_mm", c.diameter_mm);
@@ -392,14 +394,24 @@ void validate(const TwinParams& p) {
   const bool rolling_spring = p.particle_particle.rolling_model == RollingModel::elastic_plastic &&
                               p.particle_container.rolling_model == RollingModel::elastic_plastic &&
                               p.particle_tool.rolling_model == RollingModel::elastic_plastic;
+  // The speed-up was measured with the rate-independent law; the viscous overstress makes the
+  // extraction's resistance depend on its speed, so it is not assumed quasi-static there.
+  const bool rate_free = p.particle_particle.overstress_ratio == 0 && p.particle_container.overstress_ratio == 0 &&
+                         p.particle_tool.overstress_ratio == 0;
+  const std::string max_speedup = contact::num(kQuasiStaticSpeedupMax);
   req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup ||
-          (rolling_spring && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),
+          (rolling_spring && rate_free && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),
       "replay.extraction_speedup",
-      rolling_spring ? "a quasi-static speed-up is validated up to x10 (sim/README.md \"Extraction window and speed-up\"); set "
-                       "replay.allow_unvalidated_speedup = true to go beyond it anyway"
-                     : "a quasi-static speed-up is validated only with the elastic-plastic rolling on all three "
-                       "contact families (with the constant torque it is not quasi-static: -12 % at x2; "
-                       "tests/sim/speedup_slow.cpp); set replay.allow_unvalidated_speedup = true to use it anyway");
+      !rate_free ? "a quasi-static speed-up is validated only without the viscous overstress (overstress_ratio = 0 on "
+                   "all three contact families): with it the extraction's resistance depends on its speed; set "
+                   "replay.allow_unvalidated_speedup = true to use it anyway"
+      : rolling_spring ? "a quasi-static speed-up is validated up to x" + max_speedup +
+                             " (sim/README.md \"Extraction window and speed-up\"); set "
+                             "replay.allow_unvalidated_speedup = true to go beyond it anyway"
+                       : std::string("a quasi-static speed-up is validated only with the elastic-plastic rolling on all "
+                                     "three contact families (with the constant torque it is not quasi-static: -12 % at "
+                                     "x2; tests/sim/speedup_slow.cpp); set replay.allow_unvalidated_speedup = true to use "
+                                     "it anyway"));
   req(p.replay.extraction_window_mm >= 0 && p.replay.extraction_window_mm <= 100, "replay.extraction_window_mm",
       "must be in [0, 100] mm (0 = the whole stroke)");
   req(p.replay.end_when_free_mm >= 0 && p.replay.end_when_free_mm <= 100, "replay.end_when_free_mm",

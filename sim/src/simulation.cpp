@@ -20,9 +20,9 @@ void Particles::resize(std::size_t n) {
 
 Simulation::Simulation(const SimConfig& cfg)
     : cfg_(cfg),
-      law_pp_(make_law(cfg.particle_particle, "particle_particle")),
-      law_pc_(make_law(cfg.particle_container, "particle_container")),
-      law_pt_(make_law(cfg.particle_tool, "particle_tool")),
+      law_pp_(make_law(cfg.particle_particle, "particle_particle", cfg.dt_s)),
+      law_pc_(make_law(cfg.particle_container, "particle_container", cfg.dt_s)),
+      law_pt_(make_law(cfg.particle_tool, "particle_tool", cfg.dt_s)),
       estar_pp_(effective_youngs_pa(cfg.soil, cfg.soil)),
       gstar_pp_(effective_shear_pa(cfg.soil, cfg.soil)),
       estar_pw_(effective_youngs_pa(cfg.soil, cfg.steel)),

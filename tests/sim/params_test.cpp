@@ -93,6 +93,12 @@ TEST(Params, ExtractionSpeedUpOnlyWhereItIsQuasiStatic) {
     TwinParams::from_json(R"({"replay": {"extraction_speedup": 2}, "particle_tool": {"rolling_model": "constant_torque"}})");
   }, "replay.extraction_speedup");
   EXPECT_NO_THROW(TwinParams::from_json(R"({"replay": {"extraction_speedup": 50, "allow_unvalidated_speedup": true}})"));
+  // The speed-up was measured on the rate-independent law: not with the viscous overstress.
+  expect_error([] {
+    TwinParams::from_json(R"({"replay": {"extraction_speedup": 2}, "particle_container": {"overstress_ratio": 1}})");
+  }, "overstress_ratio = 0");
+  // The message names the validated factor itself.
+  expect_error([] { TwinParams::from_json(R"({"replay": {"extraction_speedup": 11}})"); }, "up to x10 ");
 }
 
 TEST(Params, RayleighStepOfTheBenchmarkReference) {

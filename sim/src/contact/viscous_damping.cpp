@@ -17,6 +17,10 @@ using contact::num;
 double free_collision_restitution(const ContactParams& c, double gamma, bool elastic_hertz) {
   // Dimensionless: u'' = −f(u) − γ u^((n−1)/2) u', u(0) = 0, u'(0) = 1, k1 = m = 1.
   // Velocity Verlet with the half-step velocity in the damping term, as the simulation.
+  // A viscous overstress arm (contact/viscous_overstress.hpp) is part of the complete law: a
+  // collision lasts about a millisecond, far shorter than its relaxation time, so the arm
+  // acts as the elastic spring κ u^n beside the EEPA spring (which makes the contact less
+  // plastic: γ is solved with it, so the collision still rebounds at e).
   ContactParams q = c;
   q.surface_energy_j_m2 = 0.0;
   q.pull_off_force_n = 0.0;
@@ -26,10 +30,11 @@ double free_collision_restitution(const ContactParams& c, double gamma, bool ela
   if (eepa) L = contact::EepaNormal(q, "damping");
   const double n = eepa ? L.n : 1.5;
   const double p = 0.5 * (n - 1.0);
+  const double arm = eepa ? q.overstress_ratio : 0.0;
   EepaState st;
   auto force = [&](double u, double v) {
     if (u <= 0.0) return 0.0;
-    const double spring = eepa ? L.force(1.0, 1.0, 1.0, u, 0.0, st).force_n : u * std::sqrt(u);
+    const double spring = eepa ? L.force(1.0, 1.0, 1.0, u, 0.0, st).force_n + arm * L.pow_n(u) : u * std::sqrt(u);
     const double up = p == 0.25 ? std::sqrt(std::sqrt(u)) : std::pow(u, p);
     return spring + gamma * up * v;  // v = du/dt, force resists approach
   };
@@ -68,19 +73,20 @@ double damping_gamma_uncached(const ContactParams& c) {
 }
 }  // namespace
 
-// γ depends only on (model, damping mode, e, n, λp): cached, as every Simulation builds
+// γ depends only on (model, damping mode, e, n, λp, κ): cached, as every Simulation builds
 // three laws and a bed builds several Simulations.
 double damping_gamma(const ContactParams& c) {
   struct Key {
     int model, mode;
-    double e, n, lp;
+    double e, n, lp, kappa;
     bool operator==(const Key&) const = default;
   };
   static std::mutex mu;
   static std::vector<std::pair<Key, double>> cache;
   const Key k{static_cast<int>(c.model), static_cast<int>(c.damping), c.restitution,
               c.model == NormalModel::eepa ? c.slope_exponent : 1.5,
-              c.model == NormalModel::eepa ? c.plasticity_ratio : 0.0};
+              c.model == NormalModel::eepa ? c.plasticity_ratio : 0.0,
+              c.model == NormalModel::eepa && c.damping == DampingMode::total ? c.overstress_ratio : 0.0};
   {
     std::lock_guard lock(mu);
     for (const auto& [key, g] : cache)

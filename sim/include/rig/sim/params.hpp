@@ -68,6 +68,13 @@ struct ContactParams {
   // η_r of the rolling dashpot, a fraction of its critical damping 2√(I_r k_r), active
   // only below the cap (Ai et al. 2011 recommend 0.3).
   double rolling_damping_ratio = 0.3;
+  // Viscous overstress on the EEPA spring (rig/sim/contact/viscous_overstress.hpp, sim/README.md
+  // "Rate behaviour"): the excess pore pressure of compression faster than the relaxation time
+  // τ, a Maxwell arm κ k1 beside the spring (loading far faster than τ meets (1 + κ) k1).
+  // κ = 0 (default): the rate-independent EEPA of the paper's §2.4. Neither value is in the
+  // paper; `rig calibrate` fits κ where trials at two penetration speeds exist.
+  double overstress_ratio = 0.0;           // κ >= 0
+  double overstress_relaxation_s = 1.0;    // τ > 0, s
 };
 
 // The container (paper §2.6): flat rigid base at z = 0, inner cylinder wall about the z axis.

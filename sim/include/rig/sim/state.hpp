@@ -7,12 +7,13 @@
 
 namespace rig::sim {
 
-// Per-contact history: EEPA normal state, the tangential spring (shear displacement) and
-// the rolling spring (torque).
+// Per-contact history: EEPA normal state, the tangential spring (shear displacement), the
+// rolling spring (torque) and the viscous overstress.
 struct ContactHistory {
   EepaState normal;         // the normal law's history (EEPA; Hertz has none)
   ShearDisplacement shear;  // the tangential spring's
   RollingSpring roll;       // the rolling spring's (RollingModel::elastic_plastic)
+  double overstress_n = 0.0;  // the overstress arm's force, N (ContactParams::overstress_ratio > 0)
   bool active = false;  // in contact at the last evaluation (dropped at separation)
 };
 

@@ -11,6 +11,7 @@
 #include "rig/sim/contact/hertz_normal.hpp"
 #include "rig/sim/contact/rolling_resistance.hpp"
 #include "rig/sim/contact/tangential_spring.hpp"
+#include "rig/sim/contact/viscous_overstress.hpp"
 #include "rig/sim/contact/viscous_damping.hpp"
 
 namespace rig::sim {
@@ -21,6 +22,7 @@ struct ContactModel {
   contact::ViscousDamping damping;
   contact::TangentialSpring tangential;
   contact::RollingResistance rolling;
+  contact::ViscousOverstress overstress;  // off unless ContactParams::overstress_ratio > 0
 };
 using EepaContact = ContactModel<contact::EepaNormal>;
 using HertzMindlinContact = ContactModel<contact::HertzNormal>;
@@ -29,7 +31,8 @@ using HertzMindlinContact = ContactModel<contact::HertzNormal>;
 // per force loop, not per contact.
 using ContactLaw = std::variant<EepaContact, HertzMindlinContact>;
 
-// Validates `c` (throws std::invalid_argument naming `where`.key) and builds its model.
-ContactLaw make_law(const ContactParams& c, std::string_view where);
+// Validates `c` (throws std::invalid_argument naming `where`.key) and builds its model for a
+// simulation of time step dt_s (needed only by the viscous overstress's integrator).
+ContactLaw make_law(const ContactParams& c, std::string_view where, double dt_s = 0.0);
 
 }  // namespace rig::sim

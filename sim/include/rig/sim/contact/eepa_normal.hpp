@@ -94,6 +94,12 @@ struct EepaNormal {
   [[gnu::always_inline]] NormalForce force(double k1, double ri, double rj, double delta, double /*sqrt_d*/,
                                            EepaState& st) const;
 
+  // How much x = δ^n changed since the previous evaluation at δ_prev (the viscous
+  // overstress's drive; EepaState::delta_prev before force() updates it).
+  [[gnu::always_inline]] double power_change(double delta, double delta_prev) const {
+    return pow_n(delta) - pow_n(delta_prev);
+  }
+
   // δ^((n−1)/2) (normal and tangential damping) and δ^(n−1) (tangential stiffness).
   [[gnu::always_inline]] double damping_power(double delta, double sqrt_d) const {
     return n_is_three_halves ? std::sqrt(sqrt_d) : std::pow(delta, 0.5 * (n - 1.0));

@@ -26,6 +26,8 @@ struct HertzNormal {
   [[gnu::always_inline]] NormalForce force(double k1, double, double, double delta, double sqrt_d, State&) const {
     return {k1 * delta * sqrt_d, 0.0, 0.0};
   }
+  // No overlap history: the viscous overstress is refused with this law.
+  [[gnu::always_inline]] double power_change(double, double) const { return 0.0; }
   // δ^((n−1)/2) (normal and tangential damping) and δ^(n−1) (tangential stiffness).
   [[gnu::always_inline]] double damping_power(double, double sqrt_d) const { return std::sqrt(sqrt_d); }
   [[gnu::always_inline]] double tangent_power(double, double sqrt_d) const { return sqrt_d; }
