@@ -268,6 +268,28 @@ Calibration calibration_record(const std::string& name, const CalibrateOptions& 
 
 }  // namespace
 
+std::string rate_identifiability_note(const CalibrateOptions& o, const sim::TwinParams& p,
+                                      const std::vector<std::size_t>& other_series) {
+  char kt[160];
+  std::snprintf(kt, sizeof kt, "soil contacts' overstress_ratio %g%s, overstress_relaxation_s %g s",
+                p.particle_particle.overstress_ratio,
+                p.particle_particle.overstress_ratio == 0 ? ": rate-independent" : "",
+                p.particle_particle.overstress_relaxation_s);
+  std::string s = "  rate: ";
+  if (o.other_speeds_mm_min.empty())
+    return s + "one speed: the twin's rate parameters cannot be identified from it and keep the twin's values (" + kt +
+           ")\n";
+  for (std::size_t i = 0; i < o.other_speeds_mm_min.size(); ++i) {
+    char b[96];
+    const std::size_t n = i < other_series.size() ? other_series[i] : 0;
+    std::snprintf(b, sizeof b, "%s%zu series at %g mm/min", i ? ", " : "", n, o.other_speeds_mm_min[i]);
+    s += b;
+  }
+  return s + " not fitted: no value of the twin's rate parameters gives the paper's rate effect (sim/README.md \"Rate "
+             "behaviour\"), so they keep the twin's values (" + kt + "); `rig validate` compares those series with "
+             "the twin's prediction\n";
+}
+
 Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std::ostream& out) {
   CalibrateOptions o = o_in;
   if (o.twin.extraction_window_mm < 0) o.twin.extraction_window_mm = kCalibrationExtractionWindowMm;
@@ -283,6 +305,9 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   for (const auto& m : measured)
     targets.push_back({m.texture, m.water_content_pct, m.adhesive_n.mean, m.compressive_n.mean});
   print_calibrate_header(name, targets.size(), o, method, out);
+  std::vector<std::size_t> other_series;
+  for (double v : o.other_speeds_mm_min) other_series.push_back(measured_conditions(store, v, o.source).size());
+  out << rate_identifiability_note(o, twin_params_for(targets.front().texture, o.twin), other_series);
 
   TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}};
   for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;

@@ -23,7 +23,11 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto o = std::make_shared<rig::calibration::CalibrateOptions>();
   auto no_activate = std::make_shared<bool>(false);
   auto& b = o->search.bounds;
-  cmd->add_option("--speed", o->speed_mm_min, "calibration penetration speed, mm/min (paper: 500)")->capture_default_str();
+  auto speeds = std::make_shared<std::vector<double>>(1, o->speed_mm_min);
+  cmd->add_option("--speed", *speeds,
+                  "calibration penetration speed, mm/min (paper: 500); repeated, the first is calibrated on and the "
+                  "others are named: the twin has no rate parameter they could fit (sim/README.md \"Rate behaviour\")")
+      ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--seeds", o->seeds, "beds (seeds) per condition, settled once and reused (paper: 10)")->capture_default_str()
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", o->first_seed, "first seed")->capture_default_str();
@@ -79,7 +83,9 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
             }
           },
           "soil|tool"));
-  cmd->callback([o, no_activate, &global, exec] {
+  cmd->callback([o, no_activate, speeds, &global, exec] {
+    o->speed_mm_min = speeds->front();
+    o->other_speeds_mm_min.assign(speeds->begin() + 1, speeds->end());
     o->twin.executor = exec->make();
     o->activate = !*no_activate;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));

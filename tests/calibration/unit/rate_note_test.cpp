@@ -1,0 +1,30 @@
+// What `rig calibrate` says of the twin's rate parameters for the speeds it is given.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "rig/calibration/workflows.hpp"
+
+using namespace rig::calibration;
+
+TEST(RateNote, OneSpeedIdentifiesNoRateParameterAndKeepsTheTwins) {
+  CalibrateOptions o;
+  rig::sim::TwinParams p;
+  const std::string s = rate_identifiability_note(o, p, {});
+  EXPECT_NE(s.find("one speed"), std::string::npos) << s;
+  EXPECT_NE(s.find("cannot be identified"), std::string::npos) << s;
+  EXPECT_NE(s.find("overstress_ratio 0: rate-independent, overstress_relaxation_s 1 s"), std::string::npos) << s;
+}
+
+TEST(RateNote, FurtherSpeedsAreNamedWithTheirSeriesAndNotFitted) {
+  CalibrateOptions o;
+  o.other_speeds_mm_min = {50, 250};
+  rig::sim::TwinParams p;
+  p.particle_particle.overstress_ratio = 2;
+  p.particle_particle.overstress_relaxation_s = 0.3;
+  const std::string s = rate_identifiability_note(o, p, {12, 0});
+  EXPECT_NE(s.find("12 series at 50 mm/min, 0 series at 250 mm/min not fitted"), std::string::npos) << s;
+  EXPECT_NE(s.find("overstress_ratio 2, overstress_relaxation_s 0.3 s"), std::string::npos) << s;
+  EXPECT_EQ(s.find("rate-independent"), std::string::npos) << s;
+  EXPECT_NE(s.find("rig validate"), std::string::npos) << s;
+}
