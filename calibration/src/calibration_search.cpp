@@ -201,14 +201,9 @@ class ConditionSearch {
 
   // The answer: the evaluated point with the smallest error.
   ConditionFit finish() {
-    const auto best = std::min_element(fit_.history.begin(), fit_.history.end(), [&](const auto& l, const auto& r) {
-      return std::abs(l.adhesive_mean_n - t_.adhesive_n) < std::abs(r.adhesive_mean_n - t_.adhesive_n);
-    });
-    fit_.best = *best;
-    fit_.rel_error = (best->adhesive_mean_n - t_.adhesive_n) / t_.adhesive_n;
-    fit_.converged = close_enough(*best, t_.adhesive_n, o_);
-    fit_.note = reason_;
-    return std::move(fit_);
+    return detail::best_of_history(
+        std::move(fit_), &Evaluation::adhesive_mean_n, t_.adhesive_n,
+        [&](const Evaluation& e) { return close_enough(e, t_.adhesive_n, o_); }, reason_);
   }
 
   const CalibrationTarget& t_;

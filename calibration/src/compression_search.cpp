@@ -79,14 +79,9 @@ class OneCondition {
   }
 
   CompressionFit finish(const char* why) {
-    const auto best = std::min_element(fit_.history.begin(), fit_.history.end(), [&](const auto& l, const auto& r) {
-      return std::abs(l.compressive_mean_n - t_.compressive_n) < std::abs(r.compressive_mean_n - t_.compressive_n);
-    });
-    fit_.best = *best;
-    fit_.rel_error = (best->compressive_mean_n - t_.compressive_n) / t_.compressive_n;
-    fit_.converged = close_enough(*best, t_.compressive_n, o_);
-    fit_.note = why;
-    return std::move(fit_);
+    return detail::best_of_history(
+        std::move(fit_), &CompressionEvaluation::compressive_mean_n, t_.compressive_n,
+        [&](const CompressionEvaluation& e) { return close_enough(e, t_.compressive_n, o_); }, why);
   }
 
   const CalibrationTarget& t_;

@@ -5,6 +5,8 @@
 // bisected, and expansion is proportional. Internal to rig_calibration.
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace rig::calibration::detail {
@@ -71,6 +73,21 @@ inline double next_x(const std::vector<Point>& pts, double target, double lo, do
   const auto& p = *std::min_element(pts.begin(), pts.end(), [](auto& l, auto& r) { return l.x < r.x; });
   const double f = p.a > 0 ? std::min(target / p.a, 1.0 / 1.3) : 0.5;
   return std::clamp(p.x * f, lo, hi);
+}
+
+// A search's answer: the evaluated point of `fit.history` whose `mean` is closest to
+// `target`, its relative error, whether it meets the search's tolerance (`close`) and why the
+// search stopped (`note`).
+template <class Fit, class Evaluation, class Close>
+Fit best_of_history(Fit fit, double Evaluation::*mean, double target, Close&& close, std::string note) {
+  const auto best = std::min_element(fit.history.begin(), fit.history.end(), [&](const Evaluation& l, const Evaluation& r) {
+    return std::abs(l.*mean - target) < std::abs(r.*mean - target);
+  });
+  fit.best = *best;
+  fit.rel_error = (fit.best.*mean - target) / target;
+  fit.converged = close(fit.best);
+  fit.note = std::move(note);
+  return fit;
 }
 
 }  // namespace rig::calibration::detail

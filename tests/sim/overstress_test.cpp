@@ -56,6 +56,20 @@ TEST(Overstress, OffByDefault) {
   EXPECT_FALSE(arm.active());
 }
 
+// A head-on contact of two equal 10 mm spheres of 1.4 g along x (E* 8 MPa, G* 3 MPa).
+constexpr double kPairMass = 0.7e-3;  // m* = m/2, kg
+detail::ContactInput head_on_pair(const EepaContact& law, double dt) {
+  detail::ContactInput in{};
+  in.nx = 1.0;
+  in.ri = in.rj = 5e-3;
+  in.e_star = 8e6;
+  in.g_star = 3e6;
+  in.dt = dt;
+  in.inv_ii = in.inv_ij = 1.0 / (0.4 * 1.4e-3 * 25e-6);
+  detail::pair_constants(in, law, 2.5e-3, kPairMass);
+  return in;
+}
+
 // Two equal spheres, x = δ^n growing at a constant rate, then receding at it: the kernel's
 // normal force with the arm minus the same contact's without it is the arm's closed form,
 // f_L e^(−t/τ) − κ k1 ẋ τ (1 − e^(−t/τ)) on the way back, held at 0 once that is negative.
@@ -71,14 +85,7 @@ TEST(Overstress, KernelAddsTheMaxwellArmToTheSpring) {
   const auto with = std::get<EepaContact>(make_law(c, "t", dt));
   const auto without = std::get<EepaContact>(make_law(plain, "t", dt));
 
-  detail::ContactInput in{};
-  in.nx = 1.0;
-  in.ri = in.rj = 5e-3;
-  in.e_star = 8e6;
-  in.g_star = 3e6;
-  in.dt = dt;
-  in.inv_ii = in.inv_ij = 1.0 / (0.4 * 1.4e-3 * 25e-6);
-  detail::pair_constants(in, with, 2.5e-3, 0.7e-3);
+  detail::ContactInput in = head_on_pair(with, dt);
   ContactHistory h_with, h_without;
   detail::ContactOutput o_with{}, o_without{};
   auto step = [&](double x) {
@@ -116,15 +123,7 @@ TEST(Overstress, AFreeCollisionStillReboundsAtTheRestitution) {
     c.pull_off_force_n = 0.0;
     const double dt = 2e-6, v = 0.5;
     const auto law = std::get<EepaContact>(make_law(c, "t", dt));
-    detail::ContactInput in{};
-    in.nx = 1.0;
-    in.ri = in.rj = 5e-3;
-    in.e_star = 8e6;
-    in.g_star = 3e6;
-    in.dt = dt;
-    in.inv_ii = in.inv_ij = 1.0 / (0.4 * 1.4e-3 * 25e-6);
-    const double m_star = 0.7e-3;
-    detail::pair_constants(in, law, 2.5e-3, m_star);
+    detail::ContactInput in = head_on_pair(law, dt);
     ContactHistory h;
     detail::ContactOutput o{};
     double delta = 0.0, vrel = -v;  // vrel = d(separation)/dt: < 0 approaching
@@ -134,7 +133,7 @@ TEST(Overstress, AFreeCollisionStillReboundsAtTheRestitution) {
       in.delta = delta;
       in.vrx = vrel;
       detail::evaluate_contact(law, in, h, o);
-      vrel += o.fx / m_star * dt;  // relative motion of the pair, reduced mass
+      vrel += o.fx / kPairMass * dt;  // relative motion of the pair, reduced mass
     }
     return vrel / v;
   };
