@@ -391,13 +391,14 @@ void validate(const TwinParams& p) {
   req(b.density_tolerance > 0 && b.density_tolerance < 0.5, "bed.density_tolerance", "must be in (0, 0.5)");
   req(b.surface_probe_mm > 0.05 && b.surface_probe_mm < 50, "bed.surface_probe_mm", "must be in (0.05, 50) mm");
   req(p.replay.extraction_speedup >= 1 && p.replay.extraction_speedup <= 1000, "replay.extraction_speedup", "must be in [1, 1000] (1 = real speed)");
-  const bool rolling_spring = p.particle_particle.rolling_model == RollingModel::elastic_plastic &&
-                              p.particle_container.rolling_model == RollingModel::elastic_plastic &&
-                              p.particle_tool.rolling_model == RollingModel::elastic_plastic;
+  auto every_family = [&p](auto&& holds) {
+    return holds(p.particle_particle) && holds(p.particle_container) && holds(p.particle_tool);
+  };
+  const bool rolling_spring =
+      every_family([](const ContactParams& c) { return c.rolling_model == RollingModel::elastic_plastic; });
   // The speed-up was measured with the rate-independent law; the viscous overstress makes the
   // extraction's resistance depend on its speed, so it is not assumed quasi-static there.
-  const bool rate_free = p.particle_particle.overstress_ratio == 0 && p.particle_container.overstress_ratio == 0 &&
-                         p.particle_tool.overstress_ratio == 0;
+  const bool rate_free = every_family([](const ContactParams& c) { return c.overstress_ratio == 0; });
   const std::string max_speedup = contact::num(kQuasiStaticSpeedupMax);
   req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup ||
           (rolling_spring && rate_free && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),

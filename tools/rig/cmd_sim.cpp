@@ -184,13 +184,13 @@ void add_contact_command(CLI::App* sim) {
       const double e_star = wall ? rig::sim::effective_youngs_pa(p.soil, p.steel)
                                  : rig::sim::effective_youngs_pa(p.soil, p.soil);
       const double k1 = rig::sim::hertz_k1(e_star, wall ? r : r / 2);
-      // The family's normal law, the very type the simulation's kernel evaluates: its
-      // rate-independent spring (a viscoplastic overstress, overstress_ratio > 0, needs a
-      // loading rate and is not drawn; the law is built for the twin's time step all the same).
-      const double dt = p.numerics.rayleigh_fraction *
-                        rig::sim::rayleigh_time_step_s(r, p.soil.density_kg_m3, p.soil.shear_modulus_pa, p.soil.poisson);
+      // The family's normal law, the very type the simulation's kernel evaluates. The curve is
+      // the rate-independent spring: a viscous overstress (overstress_ratio > 0) needs a
+      // loading rate and a time step, so it is left out of the law drawn here.
+      rig::sim::ContactParams spring = cp;
+      spring.overstress_ratio = 0.0;
       std::visit([&](const auto& model) { print_contact_curve(model.normal, family, k1, r, wall ? 0.0 : r, drive); },
-                 rig::sim::make_law(cp, family, dt));
+                 rig::sim::make_law(spring, family));
     });
   }
 }

@@ -72,7 +72,8 @@ struct ContactParams {
   // "Rate behaviour"): the excess pore pressure of compression faster than the relaxation time
   // τ, a Maxwell arm κ k1 beside the spring (loading far faster than τ meets (1 + κ) k1).
   // κ = 0 (default): the rate-independent EEPA of the paper's §2.4. Neither value is in the
-  // paper; `rig calibrate` fits κ where trials at two penetration speeds exist.
+  // paper, and none gives the paper's rate effect in this twin (measured), so `rig calibrate`
+  // fits neither and says so.
   double overstress_ratio = 0.0;           // κ >= 0
   double overstress_relaxation_s = 1.0;    // τ > 0, s
 };
