@@ -70,7 +70,10 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
       : io(io_),
         settings(std::move(s)),
         link(io_, "stand", settings.serial,
-             {[this](Bytes b, std::int64_t mono, std::int64_t wall) { on_bytes(b, mono, wall); },
+             {[this](Bytes b, const detail::PortLink::ReadInfo& r) {
+                on_bytes(b, r.mono_ns, r.wall_ns);
+                return detail::PortLink::Next::on_data;  // replies are awaited: read them as they come
+              },
               [this](const common::Error& e) { fault(e, true); }}),
         reply_timer(io_),
         poll_timer(io_) {}
@@ -270,6 +273,13 @@ struct Esm303Impl : std::enable_shared_from_this<Esm303Impl> {
     });
   }
 
+  void set_poll_interval(std::chrono::milliseconds interval) {
+    if (interval.count() <= 0 || interval == settings.poll_interval) return;
+    const bool sooner = interval < settings.poll_interval;
+    settings.poll_interval = interval;
+    if (sooner && polling && link.is_open()) arm_poll(interval);  // replaces the later query
+  }
+
   // ---- safety
   common::Status stop_now() {
     if (!link.is_open()) return make_error(errc::not_open, "stand port " + name() + " is not open: stop not sent");
@@ -376,6 +386,7 @@ class Esm303Stand final : public Stand {
     impl_->polling = false;
     impl_->poll_timer.cancel();
   }
+  void set_poll_interval(std::chrono::milliseconds interval) override { impl_->set_poll_interval(interval); }
   void on_position(std::function<void(const common::PositionSample&)> cb) override { impl_->position_cb = std::move(cb); }
   void on_fault(std::function<void(const common::Error&)> cb) override { impl_->fault_cb = std::move(cb); }
   std::int64_t last_reply_mono_ns() const override { return impl_->last_reply_ns; }

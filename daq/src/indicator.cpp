@@ -12,10 +12,23 @@
 
 #include "port_link.hpp"
 #include "rig/daq/ci600_framer.hpp"
+#include "rig/daq/frame_clock.hpp"
 
 namespace rig::daq {
 
 namespace asio = boost::asio;
+
+namespace {
+// With read_hold, the reader waits for a frame as it arrives (a prompt read: an anchor of
+// FrameClock) at least this often; the frames between anchors are stamped from them.
+constexpr std::int64_t kAnchorEveryNs = 100'000'000;
+
+std::int64_t line_byte_ns(const SerialSettings& s) {
+  const auto fr = parse_framing(s.framing);
+  if (!fr || s.baud <= 0) return 0;  // refused at open()
+  return byte_time_ns(s.baud, fr->data_bits, fr->parity != 'N', fr->stop_bits);
+}
+}  // namespace
 
 struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   struct Op {
@@ -27,6 +40,8 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   IndicatorSettings settings;
   detail::PortLink link;
   IndicatorFramer framer;
+  FrameClock clock;
+  std::int64_t last_anchor_ns = 0;
   Stats stats;
   std::function<void(const common::ForceSample&)> sample_cb;
   std::function<void(const IndicatorFrame&, const common::ForceSample&)> frame_cb;
@@ -45,10 +60,12 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
       : io(io_),
         settings(std::move(s)),
         link(io_, "indicator", settings.serial,
-             {[this](Bytes b, std::int64_t mono, std::int64_t wall) { on_bytes(b, mono, wall); },
-              [this](const common::Error& e) { fault(e); }}),
+             {[this](Bytes b, const detail::PortLink::ReadInfo& r) { return on_bytes(b, r); },
+              [this](const common::Error& e) { fault(e); }},
+             settings.mode == IndicatorMode::stream ? settings.read_hold : std::chrono::milliseconds(0)),
         framer(settings.format, settings.cas10_unit, true,
                !settings.serial.framing.empty() && settings.serial.framing[0] == '7'),
+        clock(line_byte_ns(settings.serial)),
         poll_timer(io_),
         reply_timer(io_) {}
 
@@ -59,8 +76,13 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     if (settings.mode == IndicatorMode::command && (settings.device_id < 0 || settings.device_id > 99))
       return make_error(errc::bad_settings, "indicator device_id " + std::to_string(settings.device_id) +
                                                 " must be 0..99 in command mode (ASCII dd)");
+    if (settings.read_hold.count() < 0 || settings.read_hold > std::chrono::milliseconds(kMaxReadHoldMs))
+      return make_error(errc::bad_settings, "indicator read_hold " + std::to_string(settings.read_hold.count()) +
+                                                " ms must be 0.." + std::to_string(kMaxReadHoldMs) + " ms");
     if (auto st = link.open(shared_from_this()); !st) return st;
     framer.reset();
+    clock.reset();
+    last_anchor_ns = 0;
     spdlog::info("indicator: opened {} ({} baud {}, {} frames, {} mode)", name(), settings.serial.baud,
                  settings.serial.framing, to_string(settings.format), to_string(settings.mode));
     if (settings.mode == IndicatorMode::command) arm_poll(std::chrono::milliseconds(0));
@@ -93,20 +115,42 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     if (auto cb = fault_cb) cb(e);
   }
 
-  // Every frame completed by one read gets that read's time stamps.
-  void on_bytes(Bytes bytes, std::int64_t mono, std::int64_t wall) {
+  // The frames of a read, stamped (FrameClock), then handed on in stream order.
+  detail::PortLink::Next on_bytes(Bytes bytes, const detail::PortLink::ReadInfo& r) {
     const std::uint64_t g = link.generation();
+    ++stats.reads;
     std::vector<IndicatorFramer::Event> events;
-    framer.push(bytes, events);
+    std::vector<std::size_t> frame_after;  // per frame: the read's bytes after its last byte
+    if (r.prompt) {
+      framer.push(bytes, events);  // all stamped with the read's time: offsets not needed
+      for (const auto& ev : events)
+        if (std::holds_alternative<IndicatorFrame>(ev)) frame_after.push_back(0);
+    } else {
+      for (std::size_t i = 0; i < bytes.size(); ++i) {
+        const std::size_t before = events.size();
+        framer.push(bytes.subspan(i, 1), events);
+        for (std::size_t e = before; e < events.size(); ++e)
+          if (std::holds_alternative<IndicatorFrame>(events[e])) frame_after.push_back(bytes.size() - 1 - i);
+      }
+    }
     stats.bad_bytes = framer.discarded_bytes();
+    std::vector<std::int64_t> stamps(frame_after.size());
+    clock.stamp({r.mono_ns, r.drained_mono_ns, bytes.size(), r.prompt}, frame_after, stamps);
+    if (r.prompt && !frame_after.empty() && framer.buffered_bytes() == 0) last_anchor_ns = r.mono_ns;
+    std::size_t f = 0;
     for (auto& ev : events) {
       if (auto* fr = std::get_if<IndicatorFrame>(&ev)) {
-        on_frame_event(*fr, mono, wall);
+        const std::int64_t mono = stamps[f++];
+        on_frame_event(*fr, mono, r.wall_ns - (r.mono_ns - mono));
       } else {
         on_reply(std::get<CommandReply>(ev));
       }
-      if (g != link.generation()) return;  // a callback closed (or reopened) the port
+      if (g != link.generation()) return detail::PortLink::Next::on_data;  // a callback closed the port
     }
+    // A frame half in, or an anchor due: read the next one as it arrives.
+    if (r.prompt && framer.buffered_bytes() > 0) return detail::PortLink::Next::on_data;
+    if (!r.prompt && r.mono_ns - last_anchor_ns >= kAnchorEveryNs) return detail::PortLink::Next::on_data;
+    return detail::PortLink::Next::after_hold;
   }
 
   void on_frame_event(const IndicatorFrame& fr, std::int64_t mono, std::int64_t wall) {

@@ -334,6 +334,13 @@ std::optional<std::string> stand_poll_problem(double poll_interval_ms, const com
   return std::string(buf);
 }
 
+std::chrono::milliseconds travel_poll_interval(std::chrono::milliseconds configured, double speed_mm_min) {
+  if (!(speed_mm_min > 0.0) || configured.count() >= kSlowPollMaxMs) return configured;
+  const double per_digit_ms = kTravelDigitMm / speed_mm_min * 60'000.0;
+  const auto ms = static_cast<std::int64_t>(std::floor(std::min(per_digit_ms, double(kSlowPollMaxMs))));
+  return std::chrono::milliseconds(std::max<std::int64_t>(configured.count(), ms));
+}
+
 std::optional<std::string> zero_preload_problem(double force_n, double limit_n) {
   if (std::abs(force_n) <= limit_n) return std::nullopt;
   char buf[320];

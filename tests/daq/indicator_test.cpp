@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "pty_pair.hpp"
 #include "rig/common/time.hpp"
@@ -55,6 +58,62 @@ TEST(IndicatorDriver, StreamFramesBecomeStampedSamples) {
   EXPECT_EQ(ind.stats().frames, 3u);
   EXPECT_EQ(ind.stats().bad_bytes, 8u);
   EXPECT_EQ(ind.stats().last_frame_mono_ns, got[2].mono_ns);
+}
+
+// read_hold: the stream is read in batches (a few reads for many frames), every frame still
+// arrives, in order, stamped close to when it was written, not when its batch was read.
+TEST(IndicatorDriver, ReadHoldBatchesReadsAndKeepsArrivalTimes) {
+  PtyPair pty;
+  boost::asio::io_context io;
+  auto st = settings_for(pty);
+  st.serial.baud = 115200;  // 22 bytes take 1.9 ms of a 5 ms period
+  st.read_hold = 20ms;
+  Indicator ind(io, st);
+  std::vector<rig::common::ForceSample> got;
+  ind.on_sample([&](const rig::common::ForceSample& s) { got.push_back(s); });
+  ASSERT_TRUE(ind.open().ok());
+
+  constexpr int kFrames = 300;  // 1.5 s at A/D 200/s
+  std::vector<std::int64_t> written(kFrames);
+  std::thread instrument([&] {
+    auto next = std::chrono::steady_clock::now();
+    for (int i = 0; i < kFrames; ++i) {
+      std::this_thread::sleep_until(next += 5ms);
+      char w[16];
+      std::snprintf(w, sizeof w, "%8.2f", i * 0.01);
+      const std::string f = frame(w);
+      written[static_cast<std::size_t>(i)] = rig::common::monotonic_ns_now();
+      pty.write(f);
+    }
+  });
+  const bool all = run_until(io, [&] { return got.size() >= kFrames; }, 5000ms);
+  instrument.join();
+  ASSERT_TRUE(all) << got.size() << " of " << kFrames << " frames";
+  std::vector<double> off_ms;
+  for (int i = 0; i < kFrames; ++i) {
+    const auto& s = got[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(s.force_n, i * 0.01 * rig::common::kNewtonPerKgf, 1e-9) << "frame " << i;  // none lost, in order
+    if (i > 0) EXPECT_GE(s.mono_ns, got[static_cast<std::size_t>(i - 1)].mono_ns) << "frame " << i;
+    off_ms.push_back(std::abs(s.mono_ns - written[static_cast<std::size_t>(i)]) / 1e6);
+  }
+  std::sort(off_ms.begin(), off_ms.end());
+  std::printf("read_hold 20 ms: %llu reads for %d frames; stamp - write time: median %.2f ms, max %.2f ms\n",
+              static_cast<unsigned long long>(ind.stats().reads), kFrames, off_ms[off_ms.size() / 2], off_ms.back());
+  EXPECT_LT(ind.stats().reads * 2, static_cast<std::uint64_t>(kFrames));
+  EXPECT_LT(off_ms[off_ms.size() / 2], 1.0);  // the read's own time would be ~2-10 ms off
+  EXPECT_LT(off_ms.back(), 25.0);             // never worse than the hold (plus a late wake-up)
+}
+
+TEST(IndicatorDriver, ReadHoldOutOfRangeIsRefused) {
+  PtyPair pty;
+  boost::asio::io_context io;
+  auto st = settings_for(pty);
+  st.read_hold = std::chrono::milliseconds(kMaxReadHoldMs + 1);
+  Indicator ind(io, st);
+  const auto r = ind.open();
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, errc::bad_settings);
+  EXPECT_NE(r.error().message.find("read_hold"), std::string::npos) << r.error().message;
 }
 
 TEST(IndicatorDriver, OtherFormatsAndFraming) {

@@ -71,6 +71,40 @@ TEST(StandDriver, PollsTravelWithOneQueryOutstanding) {
   EXPECT_EQ(pty.read_available(20ms), "");
 }
 
+// A slow phase polls less often; a faster one takes effect at once, not after the query
+// already scheduled at the slow rate (at 500 mm/min, 100 ms is 0.83 mm unwatched).
+TEST(StandDriver, PollIntervalChangesWhilePolling) {
+  PtyPair pty;
+  boost::asio::io_context io;
+  auto stand = make_esm303_stand(io, settings_for(pty, 10ms, 500ms));
+  ASSERT_TRUE(stand->open().ok());
+  int queries = 0;
+  auto stand_side = [&] {
+    for (char c : pty.read_available())
+      if (c == 'x') {
+        ++queries;
+        pty.write("-1.00 mm\r\n");
+      }
+  };
+  stand->start_polling();
+  run_until(io, [] { return false; }, stand_side, 300ms);
+  const int fast = queries;
+  stand->set_poll_interval(100ms);
+  run_until(io, [] { return false; }, stand_side, 60ms);  // the query already scheduled goes out
+  queries = 0;
+  run_until(io, [] { return false; }, stand_side, 500ms);
+  const int slow = queries;
+  EXPECT_GE(fast, 15);  // ~30 at 10 ms
+  EXPECT_GE(slow, 3);   // ~5 at 100 ms
+  EXPECT_LE(slow, 7);
+  // Back to 10 ms: the next query within a few ms, not at the 100 ms one scheduled.
+  run_until(io, [] { return false; }, stand_side, 20ms);
+  stand->set_poll_interval(10ms);
+  queries = 0;
+  ASSERT_TRUE(run_until(io, [&] { return queries > 0; }, stand_side, 50ms));
+  stand->stop_polling();
+}
+
 TEST(StandDriver, StopNowIsWrittenBeforeAnyQueuedCommand) {
   PtyPair pty;
   boost::asio::io_context io;

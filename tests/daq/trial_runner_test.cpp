@@ -474,3 +474,20 @@ TEST(StandPoll, RefusesASpeedThePollIntervalCannotWatch) {
   EXPECT_NE(msg->find("0.83 mm"), std::string::npos) << *msg;
   EXPECT_NE(msg->find("poll_interval_ms to 60"), std::string::npos) << *msg;
 }
+
+// Slow phases are polled once per display digit (0.01 mm), never slower than 100 ms apart,
+// never faster than configured; travel between readings stays within one digit or the
+// configured interval's travel, so stand_poll_problem's bound still holds.
+TEST(StandPoll, SlowPhasesArePolledOncePerDisplayDigit) {
+  using std::chrono::milliseconds;
+  EXPECT_EQ(daq::travel_poll_interval(milliseconds(20), 500.0), milliseconds(20));  // 0.17 mm a reading
+  EXPECT_EQ(daq::travel_poll_interval(milliseconds(20), 50.0), milliseconds(20));   // a digit takes 12 ms
+  EXPECT_EQ(daq::travel_poll_interval(milliseconds(20), 20.0), milliseconds(30));   // a digit takes 30 ms
+  EXPECT_EQ(daq::travel_poll_interval(milliseconds(20), 5.0), milliseconds(100));   // 120 ms, capped: 8.3 um
+  EXPECT_EQ(daq::travel_poll_interval(milliseconds(20), 0.0), milliseconds(20));    // not moving: as configured
+  EXPECT_EQ(daq::travel_poll_interval(milliseconds(150), 5.0), milliseconds(150));  // never faster than configured
+  for (double v : {0.5, 5.0, 20.0, 50.0, 100.0, 500.0, 1100.0}) {
+    const double per_poll_mm = v / 60'000.0 * daq::travel_poll_interval(milliseconds(20), v).count();
+    EXPECT_LE(per_poll_mm, std::max(daq::kTravelDigitMm, v / 60'000.0 * 20) + 1e-12) << v << " mm/min";
+  }
+}

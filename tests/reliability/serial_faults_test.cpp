@@ -26,7 +26,8 @@ using namespace std::chrono_literals;
 
 namespace {
 // Frames in flight when the trial starts and ends: sent by the emulator but not yet
-// (or no longer) part of a trial. 200 frames/s, a few ms each side.
+// (or no longer) part of a trial. 200 frames/s, rigd's read_hold (20 ms: the frames of a
+// read may have been sent up to then) and a few ms each side.
 constexpr std::int64_t kEdgeFrames = 6;
 }  // namespace
 
@@ -74,7 +75,7 @@ TEST_F(SerialFault, BurstsOfFramesAreAllStored) {
   std::printf("bursts: %d burst request(s) of 200 frames; emulator sent %lld frames in the trial window, "
               "%lld stored\n", bursts / 4 + 1, static_cast<long long>(sent), static_cast<long long>(c.force));
   EXPECT_GE(c.force, sent - 2 * kEdgeFrames - 200);  // a burst may straddle the start or the end
-  EXPECT_LE(c.force, sent);
+  EXPECT_LE(c.force, sent + kEdgeFrames);  // sent before the window, read after the start
   EXPECT_EQ(c.force_max_seq + 1, c.force);
 }
 

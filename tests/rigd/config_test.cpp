@@ -53,6 +53,11 @@ TEST(Config, ErrorsNameTheKeyAndTheLine) {
   EXPECT_NE(e.find("storage.commit_stall_ms"), std::string::npos) << e;
   EXPECT_EQ(rig::rigd::parse_config("[storage]\ncommit_stall_ms = 1500\n", "t.toml").commit_stall_ms, 1500);
 
+  e = error_of("[indicator]\nread_hold_ms = 80\n");  // at most 50 ms
+  EXPECT_NE(e.find("indicator.read_hold_ms"), std::string::npos) << e;
+  EXPECT_EQ(rig::rigd::parse_config("[indicator]\nread_hold_ms = 0\n", "t.toml").indicator.read_hold_ms, 0);
+  EXPECT_EQ(rig::rigd::parse_config("", "t.toml").indicator.read_hold_ms, 20);
+
   e = error_of("[indicator]\nbaud = \"fast\"\n");
   EXPECT_NE(e.find("must be an integer"), std::string::npos) << e;
 

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "rig/common/paths.hpp"
+#include "rig/daq/indicator.hpp"  // kMaxReadHoldMs
 
 namespace rig::rigd {
 
@@ -264,12 +265,13 @@ Config parse_config(const std::string& text, const std::string& src) {
   socket_mode(r, ct, c.socket_mode);
   r.str(ct, "control", "socket_group", c.socket_group);
 
-  const auto* it = r.table("indicator", {"port", "baud", "framing", "format", "mode", "device_id", "poll_interval_ms"});
+  const auto* it = r.table("indicator", {"port", "baud", "framing", "format", "mode", "device_id", "poll_interval_ms", "read_hold_ms"});
   r.port(it, "indicator", c.indicator);
   r.enumerated(it, "indicator", "format", c.indicator.format, daq::frame_format_from_string, "and18, cas10, cas22");
   r.enumerated(it, "indicator", "mode", c.indicator.mode, daq::indicator_mode_from_string, "command, stream");
   r.integer(it, "indicator", "device_id", c.indicator.device_id, 0, 99);
   r.integer(it, "indicator", "poll_interval_ms", c.indicator.poll_interval_ms, 1, 1000);
+  r.integer(it, "indicator", "read_hold_ms", c.indicator.read_hold_ms, 0, daq::kMaxReadHoldMs);
 
   const auto* sd = r.table("stand", {"port", "baud", "framing", "protocol", "poll_interval_ms"});
   r.port(sd, "stand", c.stand);

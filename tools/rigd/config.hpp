@@ -25,6 +25,10 @@ struct IndicatorConfig : PortConfig {
   daq::IndicatorMode mode = daq::IndicatorMode::stream;  // "stream" | "command" (menu 2207)
   int device_id = 0;
   int poll_interval_ms = 10;     // command mode: RW period
+  // Stream mode: read the stream every this many ms, not on every frame (daq::Indicator's
+  // read_hold): a fifth of the wake-ups at 200 frames/s, each frame still stamped to its
+  // arrival (daq::FrameClock). 0 reads every frame as it comes.
+  int read_hold_ms = 20;
 };
 
 struct StandConfig : PortConfig {

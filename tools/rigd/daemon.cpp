@@ -97,6 +97,7 @@ void Daemon::make_instruments() {
   is.mode = cfg_.indicator.mode;
   is.device_id = cfg_.indicator.device_id;
   is.poll_interval = std::chrono::milliseconds(cfg_.indicator.poll_interval_ms);
+  is.read_hold = std::chrono::milliseconds(cfg_.indicator.read_hold_ms);
   indicator_ = std::make_unique<daq::Indicator>(io_, is);
   indicator_->on_sample([this](const common::ForceSample& s) { on_force(s); });
   indicator_->on_fault([this](const common::Error& e) { on_indicator_fault(e); });

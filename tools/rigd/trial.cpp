@@ -35,6 +35,8 @@ void Daemon::execute_actions() {
         break;
       case daq::ActionKind::set_speed:
         stand_->set_speed(a.speed_mm_min);
+        stand_->set_poll_interval(
+            daq::travel_poll_interval(std::chrono::milliseconds(cfg_.stand.poll_interval_ms), a.speed_mm_min));
         break;
       case daq::ActionKind::move_down:
         stand_->move_down();
@@ -99,6 +101,8 @@ void Daemon::finish_trial_if_done() {
   if (r.contact_found()) last_contact_ = LastContact{id, r.contact_travel_mm(), r.config().method.return_height_mm};
   const daq::TrialRunner runner = r;
   trial_.reset();
+  // The stop confirmation and the idle watch read the travel at the configured rate.
+  if (stand_) stand_->set_poll_interval(std::chrono::milliseconds(cfg_.stand.poll_interval_ms));
   arm_stop_confirmation();
   if (!ok) retreat_after_abort(runner, id);
 }

@@ -36,6 +36,7 @@ for _ in $(seq 100); do grep -q '^READY' "$home/emulate.out" 2>/dev/null && brea
 web_clients=${BENCH_WEB_CLIENTS:-}
 web_port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 printf '[indicator]\nbaud = 115200\n' > "$home/rigd.toml"
+[ -n "${BENCH_READ_HOLD_MS:-}" ] && printf 'read_hold_ms = %s\n' "$BENCH_READ_HOLD_MS" >> "$home/rigd.toml"
 [ -n "$web_clients" ] && printf '[web]\nenabled = true\nlisten = "127.0.0.1:%s"\n' "$web_port" >> "$home/rigd.toml"
 # A WebSocket client that reads and drops every message (stdlib only).
 cat > "$home/ws_reader.py" <<'PY'
@@ -63,17 +64,21 @@ f = lambda k: "%.1f" % s[k] if k in s else "n/a"
 print("p50 %s ms, p99 %s ms (%s samples)" % (f("commit_p50_ms"), f("commit_p99_ms"), s.get("commit_samples", "n/a")))'
 }
 start_rigd
-tck=$(getconf CLK_TCK)
-cpu() { awk '{print $14 + $15}' "/proc/$1/stat"; }
-# Sets rigd_pct and emu_pct: both processes over the same interval.
+# CPU time in ns from the scheduler's own accounting (schedstat: exact, where /proc/PID/stat
+# counts 10 ms ticks), summed over the process's threads; and its threads' context switches,
+# i.e. its wake-ups, which the machine's noise does not change.
+cpu() { cat /proc/"$1"/task/*/schedstat 2>/dev/null | awk '{ s += $1 } END { printf "%d", s }'; }
+wakeups() { cat /proc/"$1"/task/*/status 2>/dev/null | awk '/ctxt_switches/ { s += $2 } END { printf "%d", s }'; }
+# Sets rigd_pct, emu_pct and rigd_wps (rigd's wake-ups a second): both over the same interval.
 measure() {
-  local a b ea eb
-  a=$(cpu $rigd); ea=$(cpu $emu); sleep "$secs"; b=$(cpu $rigd); eb=$(cpu $emu)
-  rigd_pct=$(awk -v d=$((b - a)) -v t="$tck" -v s="$secs" 'BEGIN { printf "%.2f", 100 * d / t / s }')
-  emu_pct=$(awk -v d=$((eb - ea)) -v t="$tck" -v s="$secs" 'BEGIN { printf "%.2f", 100 * d / t / s }')
+  local a b ea eb wa wb
+  a=$(cpu $rigd); ea=$(cpu $emu); wa=$(wakeups $rigd); sleep "$secs"; b=$(cpu $rigd); eb=$(cpu $emu); wb=$(wakeups $rigd)
+  rigd_pct=$(awk -v d=$((b - a)) -v s="$secs" 'BEGIN { printf "%.2f", 100 * d / 1e9 / s }')
+  emu_pct=$(awk -v d=$((eb - ea)) -v s="$secs" 'BEGIN { printf "%.2f", 100 * d / 1e9 / s }')
+  rigd_wps=$(awk -v d=$((wb - wa)) -v s="$secs" 'BEGIN { printf "%.0f", d / s }')
 }
 measure
-idle=$rigd_pct idle_emu=$emu_pct
+idle=$rigd_pct idle_emu=$emu_pct idle_wps=$rigd_wps
 spec=$("$bin/rig/rig" specimen add --from-reference "sandy loam" --water 20 | sed -n 's/^specimen \([0-9]*\).*/\1/p')
 # paper-50 with web clients: 30 mm at 50 mm/min outlasts a measurement.
 run_trial() {
@@ -91,7 +96,7 @@ if [ -n "$web_clients" ]; then
     run_trial paper-50
     measure
     state=$("$bin/rig/rig" status --json | grep -c '"state": *"running"' || true)
-    echo "rigd CPU during a trial with $n WebSocket client(s): ${rigd_pct} % of one core (emulator ${emu_pct} %); frame -> commit $(commit_latency)$([ "$state" = 0 ] && echo " WARNING: the trial ended before the measurement did: $(tail -1 "$home/run.txt")")"
+    echo "rigd CPU during a trial with $n WebSocket client(s): ${rigd_pct} % of one core (emulator ${emu_pct} %, rigd ${rigd_wps} wake-ups/s); frame -> commit $(commit_latency)$([ "$state" = 0 ] && echo " WARNING: the trial ended before the measurement did: $(tail -1 "$home/run.txt")")"
     "$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true
     for r in "${readers[@]}"; do kill "$r" 2>/dev/null || true; done
   done
@@ -99,9 +104,10 @@ if [ -n "$web_clients" ]; then
 fi
 run_trial paper-500
 measure
-busy=$rigd_pct busy_emu=$emu_pct
+busy=$rigd_pct busy_emu=$emu_pct busy_wps=$rigd_wps
 latency=$(commit_latency)
 "$bin/rig/rig" abort --reason "benchmark done" > /dev/null 2>&1 || true
 echo "rigd CPU at ${hz} frames/s: idle ${idle} % of one core, during a trial ${busy} % (over ${secs} s each; goal < 2 %)"
 echo "rig-emulate CPU, same intervals: idle ${idle_emu} %, during the trial ${busy_emu} %"
+echo "rigd wake-ups: idle ${idle_wps}/s, during the trial ${busy_wps}/s"
 echo "frame arrival -> commit during the trial: ${latency}"

@@ -27,7 +27,14 @@ struct IndicatorSettings {
   std::chrono::milliseconds poll_interval{10};  // command mode: RW request period
   std::chrono::milliseconds reply_timeout{200};  // command mode: wait for a reply this long
   WeightUnit cas10_unit = WeightUnit::kg;   // the 10-byte frame carries no unit
+  // Stream mode: after a read, wait this long and read what came meanwhile, so that one
+  // wake-up brings several frames (FrameClock stamps them); 0 reads every frame as it
+  // arrives. Every frame still arrives; each reaches on_sample up to this much later.
+  std::chrono::milliseconds read_hold{0};
 };
+// The longest read_hold open() accepts: the trial's force checks then see a frame at most
+// 50 ms after it arrived, 0.42 mm of travel at the fastest speed (500 mm/min).
+inline constexpr int kMaxReadHoldMs = 50;
 
 class Indicator {
  public:
@@ -41,8 +48,9 @@ class Indicator {
   void close();  // idempotent; pending zero/tare callbacks get errc::not_open
   bool is_open() const;
 
-  // Each frame, stamped with the host monotonic/wall clock when the read that completed
-  // the frame (its last byte) returned. force_n as the indicator shows it (after its zero).
+  // Each frame, stamped with the host monotonic/wall clock when its last byte arrived: the
+  // time of the read that completed it, or with read_hold, FrameClock's estimate of it.
+  // force_n as the indicator shows it (after its zero).
   void on_sample(std::function<void(const common::ForceSample&)> cb);
   // The full decoded frame (device id, lamp, unit...), for diagnostics and the emulator tests.
   void on_frame(std::function<void(const IndicatorFrame&, const common::ForceSample&)> cb);
@@ -58,6 +66,7 @@ class Indicator {
 
   struct Stats {
     std::uint64_t frames = 0, bad_bytes = 0, replies = 0;
+    std::uint64_t reads = 0;  // reads that brought bytes (fewer than frames with read_hold)
     std::int64_t last_frame_mono_ns = 0;
     std::uint64_t request_timeouts = 0;  // command mode: RW requests that got no frame
   };

@@ -68,6 +68,9 @@ class Stand {
 
   virtual void start_polling() = 0;  // travel query every poll_interval, at most one outstanding
   virtual void stop_polling() = 0;
+  // A new travel query period (StandSettings::poll_interval at open); a shorter one takes
+  // effect at once, not after the query already scheduled.
+  virtual void set_poll_interval(std::chrono::milliseconds interval) = 0;
   // Stamped when the reply line completes (the read that brought its LF returned).
   virtual void on_position(std::function<void(const common::PositionSample&)> cb) = 0;
   // Port vanished (errc::port_vanished) or a read/write error (errc::io_error): the driver

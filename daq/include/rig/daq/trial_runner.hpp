@@ -4,6 +4,7 @@
 // readings, clock ticks and faults, and executes the actions it returns (stand commands,
 // indicator zero) right away. Keeping it pure lets every safety rule be unit-tested
 // without ports, and the stop-on-fault latency is the daemon's call overhead only.
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -156,6 +157,15 @@ std::optional<std::string> frame_rate_problem(double measured_frames_per_s, cons
 // the speed and the interval that would do), or nothing if the interval is short enough.
 inline constexpr double kMaxTravelPerPollMm = 0.5;
 std::optional<std::string> stand_poll_problem(double poll_interval_ms, const common::TestMethod& m);
+
+// The travel query period for a phase that moves at `speed_mm_min`: the configured period,
+// unless the crosshead needs longer than that to move one display digit (0.01 mm, the
+// ESM303's resolution in mm); then once a digit, at most kSlowPollMaxMs apart. A reading
+// polled sooner could not show a change: at the paper's 5 mm/min extraction the stand is
+// asked 10 times a second instead of 50, 8 um of travel between readings.
+inline constexpr double kTravelDigitMm = 0.01;
+inline constexpr int kSlowPollMaxMs = 100;
+std::chrono::milliseconds travel_poll_interval(std::chrono::milliseconds configured, double speed_mm_min);
 
 // Refuses to zero a reading above `limit_n` (see RunnerConfig::zero_preload_limit_n): the
 // message names the force and how to clear it, or nothing if the reading is small enough.
