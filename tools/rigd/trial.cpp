@@ -211,9 +211,12 @@ std::string Daemon::instrument_settings_json(const daq::RunnerConfig& rc, double
       {"indicator", {{"port", cfg_.indicator.port}, {"baud", cfg_.indicator.baud},
                      {"framing", cfg_.indicator.framing}, {"format", std::string(daq::to_string(cfg_.indicator.format))},
                      {"mode", std::string(daq::to_string(cfg_.indicator.mode))}, {"device_id", cfg_.indicator.device_id},
-                     {"measured_frame_rate_hz", rate}, {"zero", rc.software_zero ? "software" : "ddMZ"}}},
+                     {"measured_frame_rate_hz", rate}, {"zero", rc.software_zero ? "software" : "ddMZ"},
+                     {"read_hold_ms", cfg_.indicator.mode == daq::IndicatorMode::stream ? cfg_.indicator.read_hold_ms : 0}}},
       {"stand", {{"port", cfg_.stand.port}, {"protocol", cfg_.stand.protocol}, {"baud", cfg_.stand.baud},
-                 {"poll_interval_ms", cfg_.stand.poll_interval_ms}}},
+                 {"poll_interval_ms", cfg_.stand.poll_interval_ms},
+                 // slow phases: once per 0.01 mm digit, at most this far apart (travel_poll_interval)
+                 {"slow_phase_poll_max_ms", daq::kSlowPollMaxMs}}},
       {"safety", {{"soft_lower_mm", rc.soft_lower_mm}, {"soft_upper_mm", rc.soft_upper_mm},
                   {"indicator_timeout_ms", rc.indicator_timeout_ns / 1'000'000},
                   {"stand_timeout_ms", cfg_.safety.stand_timeout_ms}}}};
