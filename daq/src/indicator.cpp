@@ -41,7 +41,6 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
   detail::PortLink link;
   IndicatorFramer framer;
   FrameClock clock;
-  std::int64_t last_anchor_ns = 0;
   Stats stats;
   std::function<void(const common::ForceSample&)> sample_cb;
   std::function<void(const IndicatorFrame&, const common::ForceSample&)> frame_cb;
@@ -62,7 +61,7 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
         link(io_, "indicator", settings.serial,
              {[this](Bytes b, const detail::PortLink::ReadInfo& r) { return on_bytes(b, r); },
               [this](const common::Error& e) { fault(e); }},
-             settings.mode == IndicatorMode::stream ? settings.read_hold : std::chrono::milliseconds(0)),
+             settings.effective_read_hold()),
         framer(settings.format, settings.cas10_unit, true,
                !settings.serial.framing.empty() && settings.serial.framing[0] == '7'),
         clock(line_byte_ns(settings.serial)),
@@ -82,7 +81,6 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     if (auto st = link.open(shared_from_this()); !st) return st;
     framer.reset();
     clock.reset();
-    last_anchor_ns = 0;
     spdlog::info("indicator: opened {} ({} baud {}, {} frames, {} mode)", name(), settings.serial.baud,
                  settings.serial.framing, to_string(settings.format), to_string(settings.mode));
     if (settings.mode == IndicatorMode::command) arm_poll(std::chrono::milliseconds(0));
@@ -135,8 +133,7 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     }
     stats.bad_bytes = framer.discarded_bytes();
     std::vector<std::int64_t> stamps(frame_after.size());
-    clock.stamp({r.mono_ns, r.drained_mono_ns, bytes.size(), r.prompt}, frame_after, stamps);
-    if (r.prompt && !frame_after.empty() && framer.buffered_bytes() == 0) last_anchor_ns = r.mono_ns;
+    clock.stamp({r.mono_ns, r.drained_mono_ns, r.prompt}, frame_after, stamps);
     std::size_t f = 0;
     for (auto& ev : events) {
       if (auto* fr = std::get_if<IndicatorFrame>(&ev)) {
@@ -149,7 +146,7 @@ struct Indicator::Impl : std::enable_shared_from_this<Indicator::Impl> {
     }
     // A frame half in, or an anchor due: read the next one as it arrives.
     if (r.prompt && framer.buffered_bytes() > 0) return detail::PortLink::Next::on_data;
-    if (!r.prompt && r.mono_ns - last_anchor_ns >= kAnchorEveryNs) return detail::PortLink::Next::on_data;
+    if (!r.prompt && r.mono_ns - clock.last_anchor_ns() >= kAnchorEveryNs) return detail::PortLink::Next::on_data;
     return detail::PortLink::Next::after_hold;
   }
 

@@ -335,7 +335,7 @@ std::optional<std::string> stand_poll_problem(double poll_interval_ms, const com
 }
 
 std::chrono::milliseconds travel_poll_interval(std::chrono::milliseconds configured, double speed_mm_min) {
-  if (!(speed_mm_min > 0.0) || configured.count() >= kSlowPollMaxMs) return configured;
+  if (!(speed_mm_min > 0.0)) return configured;
   const double per_digit_ms = kTravelDigitMm / speed_mm_min * 60'000.0;
   const auto ms = static_cast<std::int64_t>(std::floor(std::min(per_digit_ms, double(kSlowPollMaxMs))));
   return std::chrono::milliseconds(std::max<std::int64_t>(configured.count(), ms));

@@ -25,7 +25,7 @@ TEST(FrameClock, PromptReadsKeepTheReadTime) {
   FrameClock c(byte_time_ns(115200, 8, false, 1));
   const std::vector<std::size_t> after{22, 0};
   std::vector<std::int64_t> out(2);
-  c.stamp({1'000'000'000, 0, 44, true}, after, out);
+  c.stamp({1'000'000'000, 0, true}, after, out);
   EXPECT_EQ(out[0], 1'000'000'000);
   EXPECT_EQ(out[1], 1'000'000'000);
   EXPECT_EQ(c.anchors(), 1u);  // the read's last frame only
@@ -36,7 +36,7 @@ TEST(FrameClock, HeldReadWithoutHistoryUsesTheLineTime) {
   FrameClock c(b);
   const std::vector<std::size_t> after{44, 22, 0};
   std::vector<std::int64_t> out(3);
-  c.stamp({2'000'000'000, 1'980'000'000, 66, false}, after, out);
+  c.stamp({2'000'000'000, 1'980'000'000, false}, after, out);
   // No period known yet: each frame at the latest it can have ended.
   EXPECT_EQ(out[0], 2'000'000'000 - 44 * b);
   EXPECT_EQ(out[1], 2'000'000'000 - 22 * b);
@@ -103,7 +103,7 @@ Errors replay(const Stream& s, std::int64_t hold_ns, std::uint32_t seed, std::si
     std::vector<std::size_t> after;
     for (auto end : ends) after.push_back(bytes - end);
     std::vector<std::int64_t> out(after.size());
-    clock.stamp({t, drained, bytes, prompt}, after, out);
+    clock.stamp({t, drained, prompt}, after, out);
     ++e.reads;
     for (std::size_t k = 0; k < out.size(); ++k) {
       const std::size_t f = next + k;

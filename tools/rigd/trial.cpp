@@ -212,7 +212,7 @@ std::string Daemon::instrument_settings_json(const daq::RunnerConfig& rc, double
                      {"framing", cfg_.indicator.framing}, {"format", std::string(daq::to_string(cfg_.indicator.format))},
                      {"mode", std::string(daq::to_string(cfg_.indicator.mode))}, {"device_id", cfg_.indicator.device_id},
                      {"measured_frame_rate_hz", rate}, {"zero", rc.software_zero ? "software" : "ddMZ"},
-                     {"read_hold_ms", cfg_.indicator.mode == daq::IndicatorMode::stream ? cfg_.indicator.read_hold_ms : 0}}},
+                     {"read_hold_ms", indicator_->settings().effective_read_hold().count()}}},
       {"stand", {{"port", cfg_.stand.port}, {"protocol", cfg_.stand.protocol}, {"baud", cfg_.stand.baud},
                  {"poll_interval_ms", cfg_.stand.poll_interval_ms},
                  // slow phases: once per 0.01 mm digit, at most this far apart (travel_poll_interval)

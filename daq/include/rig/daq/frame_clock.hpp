@@ -7,12 +7,13 @@
 // one from two facts:
 // - bounds: a frame whose last byte is followed by `bytes_after` bytes in a read that
 //   returned at read_ns cannot have ended later than read_ns - bytes_after * byte time, nor
-//   earlier than the previous read plus the bytes up to it (they all arrived after it);
+//   before the port was last found empty (every byte of the read arrived after that);
 // - the indicator's own clock: in stream mode it sends a frame every A/D period, so a frame
 //   arrived one period after the one before it. Reads made the moment data arrived
 //   ("prompt" reads: the reader was waiting on an empty port) stamp their frames exactly as
-//   a per-frame reader does; these are the anchors. Every other frame is the last anchor
-//   plus its frame count times the period measured between anchors, held within its bounds.
+//   a per-frame reader does; these are the anchors. Every other frame is the earliest time
+//   the anchors give it (an anchor plus the frames since times the period measured between
+//   anchors: the least-delayed anchor wins), held within its bounds.
 // A lost frame or a changed rate shows as an anchor far off the prediction: the history is
 // then dropped and the estimate starts again from that anchor.
 // Pure: no clock is read here; the driver passes the read times in.
@@ -32,7 +33,6 @@ class FrameClock {
   struct Read {
     std::int64_t read_ns = 0;        // when the read returned
     std::int64_t drained_ns = 0;     // when a read last found the port empty (0: never)
-    std::size_t bytes = 0;           // bytes it brought
     bool prompt = false;             // it returned as soon as data arrived on an empty port
   };
 
@@ -47,6 +47,8 @@ class FrameClock {
   // The frame period measured between anchors (0 until they span kMinSpanFrames).
   double period_ns() const;
   std::size_t anchors() const { return anchors_.size(); }
+  // When the newest anchor arrived (0: none since reset()).
+  std::int64_t last_anchor_ns() const { return anchors_.empty() ? 0 : anchors_.back().t_ns; }
   // Forget the history (the port was reopened).
   void reset();
 

@@ -31,6 +31,10 @@ struct IndicatorSettings {
   // wake-up brings several frames (FrameClock stamps them); 0 reads every frame as it
   // arrives. Every frame still arrives; each reaches on_sample up to this much later.
   std::chrono::milliseconds read_hold{0};
+  // The hold the driver applies: read_hold in stream mode; command mode reads each reply.
+  std::chrono::milliseconds effective_read_hold() const {
+    return mode == IndicatorMode::stream ? read_hold : std::chrono::milliseconds(0);
+  }
 };
 // The longest read_hold open() accepts: the trial's force checks then see a frame at most
 // 50 ms after it arrived, 0.42 mm of travel at the fastest speed (500 mm/min).
