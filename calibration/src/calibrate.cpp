@@ -270,11 +270,14 @@ Calibration calibration_record(const std::string& name, const CalibrateOptions& 
 
 std::string rate_identifiability_note(const CalibrateOptions& o, const sim::TwinParams& p,
                                       const std::vector<std::size_t>& other_series) {
-  char kt[160];
-  std::snprintf(kt, sizeof kt, "soil contacts' overstress_ratio %g%s, overstress_relaxation_s %g s",
+  char kt[320];
+  std::snprintf(kt, sizeof kt,
+                "soil contacts' overstress_ratio %g%s, overstress_relaxation_s %g s; pore.storage_modulus_pa %g%s, "
+                "pore.consolidation_m2_s %g",
                 p.particle_particle.overstress_ratio,
                 p.particle_particle.overstress_ratio == 0 ? ": rate-independent" : "",
-                p.particle_particle.overstress_relaxation_s);
+                p.particle_particle.overstress_relaxation_s, p.pore.storage_modulus_pa,
+                p.pore.storage_modulus_pa == 0 ? ": no pore field" : "", p.pore.consolidation_m2_s);
   std::string s = "  rate: ";
   if (o.other_speeds_mm_min.empty())
     return s + "one speed: the twin's rate parameters cannot be identified from it and keep the twin's values (" + kt +

@@ -152,6 +152,11 @@ template <class V> void fields(ReplayParams& r, V&& v) {
   v("vtk_dir", r.vtk_dir);
   v("progress_interval_s", r.progress_interval_s);
 }
+template <class V> void fields(PoreParams& p, V&& v) {
+  v("storage_modulus_pa", p.storage_modulus_pa);
+  v("consolidation_m2_s", p.consolidation_m2_s);
+  v("cell_mm", p.cell_mm);
+}
 template <class V> void fields(NumericsParams& n, V&& v) {
   v("rayleigh_fraction", n.rayleigh_fraction);
   v("fixed_dt_s", n.fixed_dt_s);
@@ -170,6 +175,7 @@ template <class F> void groups(TwinParams& p, F&& f) {
   f("cone", p.cone);
   f("bed", p.bed);
   f("replay", p.replay);
+  f("pore", p.pore);
   f("numerics", p.numerics);
 }
 
@@ -399,6 +405,11 @@ void validate(const TwinParams& p) {
   // The speed-up was measured with the rate-independent law; the viscous overstress makes the
   // extraction's resistance depend on its speed, so it is not assumed quasi-static there.
   const bool rate_free = every_family([](const ContactParams& c) { return c.overstress_ratio == 0; });
+  // Nor with the pore field: a faster extraction drains less (V = v d / c_v grows with it).
+  req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup || p.pore.storage_modulus_pa == 0,
+      "replay.extraction_speedup",
+      "a quasi-static speed-up is validated only without the pore field (pore.storage_modulus_pa = 0): with it a "
+      "faster extraction drains less; set replay.allow_unvalidated_speedup = true to use it anyway");
   const std::string max_speedup = contact::num(kQuasiStaticSpeedupMax);
   req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup ||
           (rolling_spring && rate_free && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),
@@ -422,6 +433,12 @@ void validate(const TwinParams& p) {
   req(p.replay.force_average_s >= 0 && p.replay.force_average_s <= 1, "replay.force_average_s", "must be in [0, 1] s");
   req(p.replay.vtk_interval_s >= 0, "replay.vtk_interval_s", "must be >= 0 s");
   req(p.replay.progress_interval_s > 0, "replay.progress_interval_s", "must be > 0 s");
+  req(std::isfinite(p.pore.storage_modulus_pa) && p.pore.storage_modulus_pa >= 0 && p.pore.storage_modulus_pa <= 1e8,
+      "pore.storage_modulus_pa", "must be in [0, 1e8] Pa (0: no pore field)");
+  req(std::isfinite(p.pore.consolidation_m2_s) && p.pore.consolidation_m2_s >= 1e-8 && p.pore.consolidation_m2_s <= 1e-1,
+      "pore.consolidation_m2_s", "must be in [1e-8, 0.1] m^2/s");
+  req(std::isfinite(p.pore.cell_mm) && p.pore.cell_mm >= 2 && p.pore.cell_mm <= 50, "pore.cell_mm",
+      "must be in [2, 50] mm");
   req(p.numerics.rayleigh_fraction > 0 && p.numerics.rayleigh_fraction <= 1, "numerics.rayleigh_fraction", "must be in (0, 1]");
   req(p.numerics.fixed_dt_s >= 0 && p.numerics.fixed_dt_s < 1e-2, "numerics.fixed_dt_s", "must be in [0, 0.01) s (0: Rayleigh rule)");
   req(p.numerics.skin_m >= 0 && p.numerics.skin_m < p.bed.particle_radius_m * 2, "numerics.skin_m", "must be in [0, particle diameter) m");

@@ -261,7 +261,9 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
       rec.push({t, mp.depth_mm, f, mp.phase});
     }
     vtk.maybe_write(t, sim);
-    if (mp.phase == common::Phase::extraction && watch.done(mp.depth_mm, sim.tool_contacts())) {
+    // A pore pressure still on the tool counts as a touch: the force is not yet zero.
+    const std::size_t touching = sim.tool_contacts() + (sim.tool_pore_force_z() != 0.0 ? 1 : 0);
+    if (mp.phase == common::Phase::extraction && watch.done(mp.depth_mm, touching)) {
       out.ended_free = true;
       break;
     }
@@ -318,6 +320,17 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   Simulation sim(detail::sim_config(params, g, dt, true));
   sim.load(*bed.state);
   const double z_contact = first_touch_tip_z(sim);
+  if (params.pore.storage_modulus_pa > 0) {
+    // The water table at the settled bed's surface; the settled bed is the field's
+    // reference (no excess pressure before the tool arrives).
+    PoreFieldConfig pc;
+    pc.storage_modulus_pa = params.pore.storage_modulus_pa;
+    pc.consolidation_m2_s = params.pore.consolidation_m2_s;
+    pc.cell_m = params.pore.cell_mm * 1e-3;
+    pc.radius_m = g.diameter_mm * 0.5e-3;
+    pc.drained_level_m = bed.height_mm * 1e-3;
+    sim.start_pore_field(pc);
+  }
 
   const double v_pen = method.penetration_speed_mm_min / 60.0;  // mm/s
   const ToolPath path{profile, plan, v_pen, -params.replay.approach_gap_mm / v_pen};

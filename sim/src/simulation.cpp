@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <variant>
 
 #include "cell_grid.hpp"
@@ -196,10 +197,34 @@ void Simulation::carry_histories() {
   }
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double field_dt_s) {
   clear_forces();
   std::visit([&](const auto& pp) { pair_forces(pp); }, law_pp_);
   std::visit([&](const auto& pc, const auto& pt) { surface_forces(pc, pt); }, law_pc_, law_pt_);
+  if (pore_) {
+    const double tip = tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity();
+    pore_->advance(p_, tip, field_dt_s);
+    tool_pore_fz_ = pore_->add_forces(p_, tip);
+    tool_fz_ += tool_pore_fz_;
+  }
+}
+
+void Simulation::start_pore_field(const PoreFieldConfig& cfg) {
+  PoreField field(cfg, tool_ ? &*tool_ : nullptr);
+  // The field's stiffness on one particle must leave the explicit step stable with a wide
+  // margin (velocity Verlet: ω dt < 2); 0.5 is required.
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double omega_dt = std::sqrt(field.particle_stiffness_n_m(p_.r[i]) * p_.inv_m[i]) * cfg_.dt_s;
+    if (omega_dt > 0.5)
+      throw std::invalid_argument("parameter 'pore.storage_modulus_pa': " + std::to_string(cfg.storage_modulus_pa) +
+                                  " Pa makes the pore field too stiff for the time step (omega dt = " +
+                                  std::to_string(omega_dt) + " > 0.5 on particle " + std::to_string(i) +
+                                  "); lower it or coarsen pore.cell_mm");
+  }
+  const double tip = tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity();
+  field.reset_reference(p_, tip);
+  pore_.emplace(std::move(field));
+  tool_pore_fz_ = 0.0;
 }
 
 // Gravity only; the contacts add to it.
@@ -368,7 +393,7 @@ void Simulation::step() {
   const double dt = cfg_.dt_s, h = 0.5 * cfg_.dt_s;
   if (!forces_valid_) {  // first step after adding particles: forces of the start state
     build_list();
-    compute_forces();
+    compute_forces(0.0);
     forces_valid_ = true;
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -381,7 +406,7 @@ void Simulation::step() {
     p_.z[i] = fused::mul_add(dt, p_.vz[i], p_.z[i]);
   }
   if (need_rebuild()) build_list();
-  compute_forces();
+  compute_forces(dt);
   for (std::size_t i = 0; i < n; ++i) {
     const double a = h * p_.inv_m[i], b = h * p_.inv_i[i];
     p_.vx[i] = fused::mul_add(a, p_.fx[i], p_.vx[i]); p_.vy[i] = fused::mul_add(a, p_.fy[i], p_.vy[i]);

@@ -143,6 +143,25 @@ struct ReplayParams {
   double progress_interval_s = 5.0;        // wall seconds between progress reports
 };
 
+// The excess pore pressure of the specimen's water (rig/sim/pore_field.hpp; sim/README.md
+// "Rate behaviour"): the bed-scale mechanism by which penetration faster than the water
+// drains meets more resistance. Neither value is in the paper; both are calibrated from
+// trials at two or more speeds (`rig calibrate --speed 500 --speed 50`).
+struct PoreParams {
+  // M, Pa: the pore fluid's storage modulus (1/M the mixture's storage per unit pressure;
+  // water with occluded air). 0 (default) = no pore field: the skeleton alone, drained at
+  // every speed.
+  double storage_modulus_pa = 0.0;
+  // c_v, m²/s: the coefficient of consolidation k M / γ_w. The drainage number
+  // V = v d / c_v (cone base diameter d, speed v) sets how undrained a penetration is.
+  // 1e-4 m²/s: a silty soil's range 1e-6–1e-4 (its upper end for an unsaturated specimen),
+  // V ≈ 2.7 at 500 mm/min and 0.27 at 50 mm/min for the Ø32 mm cone.
+  double consolidation_m2_s = 1.0e-4;
+  // The field's cell, mm: about two particle diameters (the mixture's continuum scale;
+  // rig/sim/pore_field.hpp says why not finer).
+  double cell_mm = 11.0;
+};
+
 struct NumericsParams {
   double rayleigh_fraction = 0.2;          // §2.6: dt = 20 % of the Rayleigh time step
   double fixed_dt_s = 0.0;                 // > 0 overrides the Rayleigh rule
@@ -161,6 +180,7 @@ struct TwinParams {
   common::ConeGeometry cone;                // Table 3 (rig/common/cone.hpp)
   BedParams bed;
   ReplayParams replay;
+  PoreParams pore;
   NumericsParams numerics;
 
   // Named sets: "sandy-loam" (Table 6), "cohesive" (Table 7, sandy clay loam and loam).

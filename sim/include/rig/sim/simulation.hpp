@@ -10,6 +10,7 @@
 #include "rig/sim/contact_laws.hpp"
 #include "rig/sim/geometry.hpp"
 #include "rig/sim/params.hpp"
+#include "rig/sim/pore_field.hpp"
 #include "rig/sim/state.hpp"
 
 namespace rig::sim {
@@ -52,8 +53,17 @@ class Simulation {
   void step();
   void run(std::uint64_t steps) { for (std::uint64_t k = 0; k < steps; ++k) step(); }
 
-  // Axial force the particles exert on the tool at the last step (+z = soil pushing it up).
+  // The excess pore pressure field (rig/sim/pore_field.hpp), from the present state on:
+  // the solids' present volumes are its reference. Throws std::invalid_argument when its
+  // stiffness on a particle would make this time step unstable (naming the key).
+  void start_pore_field(const PoreFieldConfig& cfg);
+  const PoreField* pore_field() const { return pore_ ? &*pore_ : nullptr; }
+
+  // Axial force the soil exerts on the tool at the last step (+z = soil pushing it up):
+  // the particles' contacts plus the pore pressure on its surface.
   double tool_force_z() const { return tool_fz_; }
+  // The pore pressure's part of it (0 without a pore field).
+  double tool_pore_force_z() const { return tool_pore_fz_; }
   // Particles overlapping the tool at the last step (0: the tool force is exactly zero).
   std::size_t tool_contacts() const { return tool_contacts_; }
   double time_s() const { return time_; }
@@ -77,8 +87,9 @@ class Simulation {
   void collect_pairs_of(std::size_t i, const detail::CellGrid& grid, long cell);
   void carry_histories();
   bool need_rebuild() const;
-  // Gravity plus every contact's force and torque; one step's force evaluation.
-  void compute_forces();
+  // Gravity plus every contact's force and torque, and the pore pressure's; one step's
+  // force evaluation (the pore field advances by field_dt_s).
+  void compute_forces(double field_dt_s);
   void clear_forces();
   template <class Model> void pair_forces(const Model& model);
   template <class ContainerModel, class ToolModel> void surface_forces(const ContainerModel& pc, const ToolModel& pt);
@@ -99,7 +110,8 @@ class Simulation {
   std::vector<double> x0_, y0_, z0_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cand_;
   std::optional<ToolSurface> tool_;
-  double tool_vz_ = 0.0, tool_fz_ = 0.0;
+  std::optional<PoreField> pore_;
+  double tool_vz_ = 0.0, tool_fz_ = 0.0, tool_pore_fz_ = 0.0;
   std::size_t tool_contacts_ = 0;
   double time_ = 0.0;
   std::uint64_t steps_ = 0, builds_ = 0;

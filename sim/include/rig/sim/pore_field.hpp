@@ -1,0 +1,115 @@
+#pragma once
+// The excess pore pressure of the specimen's water, on a coarse axisymmetric grid over the
+// container: the bed-scale mechanism of the twin's rate behaviour (sim/README.md "Rate
+// behaviour").
+//
+// A wet soil compressed faster than its water can drain carries part of the load in its
+// pore water. Consolidation theory (Terzaghi 1943; Biot 1941) with incompressible grains
+// and a pore fluid of storage modulus M (water with occluded air: 1/M is the mixture's
+// storage per unit pressure):
+//
+//     ∂u/∂t = M ∂φ/∂t + c_v ∇²u,        c_v = k M / γ_w,
+//
+// u the excess pore pressure, φ the solid (grain and tool) volume fraction. The solid
+// volume in each node is deposited from the particles and from the tool with the grid's
+// bilinear hat functions w_k in (r, z); a node's pressure rises by M ΔS_k / V_k when
+// solid volume enters it (V_k = ∫ w_k dV) and drains by Darcy flow (the c_v term,
+// conservative fluxes between nodes). The nodes sit at the cells' centres (r = (a + ½) h,
+// z = (j + ½) h) and on the free surface: u = 0 there and above (drained); the wall
+// (r = R) and the base (z = 0) are impermeable, as the steel container is.
+//
+// The cells are coarse on purpose, about two particle diameters: the field is the
+// mixture's, a continuum over several particles. On cells finer than a particle the
+// field would resist the motion of single particles (its stiffness on one particle grows
+// as h⁻⁵), which pore water does not: it drains around one grain at once.
+//
+// The pressure acts on each solid as −V ∇u (the buoyancy of an excess pressure field;
+// over the tool this is −∮ u n dA), with ∇u taken from the same hat functions. So the work
+// done on the field is exactly the energy it stores, Σ V_k u_k² / (2M), until drainage
+// dissipates it (tests/sim/pore_field_test.cpp).
+//
+// The rate effect follows from the drainage number V = v d / c_v (Randolph & Hope 2004;
+// d the cone's base diameter, v its speed): penetration far faster than the water drains
+// (V ≫ 1) meets the undrained mixture; far slower (V ≪ 1) the skeleton alone.
+#include <cstddef>
+#include <vector>
+
+#include "rig/sim/geometry.hpp"
+#include "rig/sim/state.hpp"
+
+namespace rig::sim {
+
+struct PoreFieldConfig {
+  double storage_modulus_pa = 0.0;     // M > 0
+  double consolidation_m2_s = 1e-4;    // c_v > 0
+  double radius_m = 0.044;             // the container's inner radius (no-flow wall)
+  double drained_level_m = 0.04;       // u = 0 at and above (the bed's free surface)
+  double cell_m = 11e-3;               // target cell size (both directions)
+};
+
+class PoreField {
+ public:
+  // tool: the tool's solid (may be null: no tool). Throws std::invalid_argument on a
+  // nonsensical configuration, naming the pore.* key.
+  PoreField(const PoreFieldConfig& cfg, const ToolSurface* tool);
+
+  // Take the solids' present volumes as the reference (no pressure change from them).
+  void reset_reference(const Particles& p, double tool_tip_z_m);
+  // One time step: the solids' volume changes since the last call raise the pressure,
+  // then the water drains over dt.
+  void advance(const Particles& p, double tool_tip_z_m, double dt_s);
+  // Drainage alone over dt (explicit, sub-stepped below the stability limit).
+  void drain(double dt_s);
+  // Adds −V ∇u to the particles' forces; returns the axial force on the tool (+z: up).
+  double add_forces(Particles& p, double tool_tip_z_m) const;
+
+  // Radial nodes nr (cell centres); axial nodes nz + 1 (nz cell centres, then the drained
+  // surface, j = nz).
+  std::size_t radial_nodes() const { return nr_; }
+  std::size_t axial_nodes() const { return nz_ + 1; }
+  double dr_m() const { return dr_; }
+  double dz_m() const { return dz_; }
+  double pressure_pa(std::size_t a, std::size_t j) const { return u_[index(a, j)]; }
+  double node_volume_m3(std::size_t a, std::size_t j) const { return vr_[a] * vz_[j]; }
+  double node_z_m(std::size_t j) const { return zn_[j]; }
+  // Sets u on every undrained node (tests: consolidation from a uniform excess pressure).
+  void set_uniform_pressure(double u_pa);
+  // Σ V_k u_k / M: the water volume the field holds back (m³); Σ V_k u_k² / (2M): its energy (J).
+  double stored_volume_m3() const;
+  double stored_energy_j() const;
+  // Volume-weighted mean excess pressure over the undrained nodes, Pa.
+  double mean_pressure_pa() const;
+  // The tool's volume below the drained level at this tip height, as the field sees it;
+  // and the part of it on the undrained nodes (what the surface node gets drains at once).
+  double tool_volume_below_m3(double tool_tip_z_m) const;
+  double tool_volume_held_m3(double tool_tip_z_m) const;
+  // The largest stiffness the field gives one particle of radius r against a displacement
+  // (N/m): the time-step check of Simulation::start_pore_field.
+  double particle_stiffness_n_m(double radius_m) const;
+
+ private:
+  struct ToolRow {             // a slice of the tool at height h above the tip
+    double h_m;
+    std::vector<double> q_m3;  // Σ over the slice of V · w_a(r), per radial node a
+  };
+  // Where a coordinate falls between two nodes: w = 1 − t on node i, t on node i + 1; the
+  // hat's slope 1/(x_{i+1} − x_i), 0 beyond the outermost nodes (the hats are flat there).
+  struct Hat {
+    std::size_t i;
+    double t, inv_len;
+  };
+  static Hat locate(const std::vector<double>& nodes, double x);
+  std::size_t index(std::size_t a, std::size_t j) const { return j * nr_ + a; }
+  void deposit(const Particles& p, double tool_tip_z_m, std::vector<double>& s) const;
+
+  PoreFieldConfig cfg_;
+  std::size_t nr_ = 0, nz_ = 0;   // radial nodes; axial cells (node nz_ is the drained surface)
+  double dr_ = 0, dz_ = 0;
+  std::vector<double> rn_, zn_;   // node positions
+  std::vector<double> vr_, vz_;   // node volume = vr_[a] · vz_[j] = ∫ w_a(r) w_j(z) dV
+  std::vector<double> u_, s_prev_, s_now_, scratch_;
+  std::vector<ToolRow> tool_rows_;
+  double dt_stable_s_ = 0;
+};
+
+}  // namespace rig::sim
