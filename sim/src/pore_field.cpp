@@ -107,7 +107,7 @@ void PoreField::deposit(const Particles& p, double tip_z, std::vector<double>& s
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!(p.z[i] < top)) continue;  // in the drained layer
     const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
-    const double v = 4.0 / 3.0 * kPi * p.r[i] * p.r[i] * p.r[i];
+    const double v = grain_weight_ * 4.0 / 3.0 * kPi * p.r[i] * p.r[i] * p.r[i];
     const Hat a = locate(rn_, r), j = locate(zn_, p.z[i]);
     s[index(a.i, j.i)] += v * (1 - a.t) * (1 - j.t);
     s[index(a.i + 1, j.i)] += v * a.t * (1 - j.t);
@@ -126,7 +126,16 @@ void PoreField::deposit(const Particles& p, double tip_z, std::vector<double>& s
   }
 }
 
-void PoreField::reset_reference(const Particles& p, double tip_z) { deposit(p, tip_z, s_prev_); }
+void PoreField::reset_reference(const Particles& p, double tip_z) {
+  // The bed's solid fraction below the surface: a particle stands for its grains and
+  // their share of the pores (Biot: the skeleton's strain is Δφ / φ0).
+  double v = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.z[i] < cfg_.drained_level_m) v += 4.0 / 3.0 * kPi * p.r[i] * p.r[i] * p.r[i];
+  const double phi = v / (kPi * cfg_.radius_m * cfg_.radius_m * cfg_.drained_level_m);
+  grain_weight_ = phi > 0.05 ? 1.0 / std::min(phi, 1.0) : 1.0;
+  deposit(p, tip_z, s_prev_);
+}
 
 void PoreField::advance(const Particles& p, double tip_z, double dt_s) {
   deposit(p, tip_z, s_now_);
@@ -171,7 +180,7 @@ double PoreField::add_forces(Particles& p, double tip_z) const {
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!(p.z[i] < top)) continue;
     const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
-    const double v = 4.0 / 3.0 * kPi * p.r[i] * p.r[i] * p.r[i];
+    const double v = grain_weight_ * 4.0 / 3.0 * kPi * p.r[i] * p.r[i] * p.r[i];
     const Hat a = locate(rn_, r), j = locate(zn_, p.z[i]);
     const double u00 = u_[index(a.i, j.i)], u10 = u_[index(a.i + 1, j.i)];
     const double u01 = u_[index(a.i, j.i + 1)], u11 = u_[index(a.i + 1, j.i + 1)];
@@ -255,7 +264,7 @@ double PoreField::particle_stiffness_n_m(double radius_m) const {
   // A displacement dx moves V_p dx / h of solid between the (at most four) nodes under the
   // particle; the smallest node reacts the most, and the top cell's half-length slope is
   // the steepest.
-  const double v = 4.0 / 3.0 * kPi * radius_m * radius_m * radius_m;
+  const double v = grain_weight_ * 4.0 / 3.0 * kPi * radius_m * radius_m * radius_m;
   double v_min = vr_[0] * vz_[0];
   for (std::size_t j = 0; j < nz_; ++j)
     for (std::size_t a = 0; a < nr_; ++a) v_min = std::min(v_min, vr_[a] * vz_[j]);

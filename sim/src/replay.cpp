@@ -229,6 +229,7 @@ struct ReplayOutcome {
   common::Curve curve;
   bool ended_free = false;
   double travel_mm = 0.0;
+  double pore_force_at_peak_n = 0.0, pore_pressure_at_peak_pa = 0.0;
 };
 
 // The step loop: move the tool, step, record the averaged axial force per phase.
@@ -240,6 +241,8 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
   const PhaseBuckets buckets(path, dt, params.replay.curve_max_points);
   detail::CurveRecorder rec;
   BoxcarMean mean(std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(params.replay.force_average_s / dt))));
+  BoxcarMean pore_mean(mean.window());
+  double push_peak_n = -std::numeric_limits<double>::infinity();
   VtkFrames vtk(params, g, t_start);
   ProgressReporter report(progress, seed, params.replay.progress_interval_s, t0);
   FreeToolWatch watch{params.replay.end_when_free_mm, path.plan.stroke_mm, mean.window()};
@@ -256,6 +259,14 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
     place_tool(mp);
     sim.step();
     const double f = mean.push(sim.tool_force_z());
+    if (const PoreField* field = sim.pore_field()) {
+      const double fp = pore_mean.push(sim.tool_pore_force_z());
+      if (mp.phase == common::Phase::penetration && f > push_peak_n) {
+        push_peak_n = f;
+        out.pore_force_at_peak_n = fp;
+        out.pore_pressure_at_peak_pa = field->mean_pressure_pa();
+      }
+    }
     if (mp.phase != common::Phase::approach) {
       rec.set_bucket(buckets.of(mp.phase));
       rec.push({t, mp.depth_mm, f, mp.phase});
@@ -297,6 +308,9 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
                 {"adhesive_n", run.peaks.adhesive_n}, {"adhesive_at_mm", run.peaks.adhesive_at_mm},
                 {"penetration_work_j", run.peaks.penetration_work_j},
                 {"extraction_work_j", run.peaks.extraction_work_j}};
+  if (params.pore.storage_modulus_pa > 0)
+    j["pore_at_compressive_peak"] = {{"tool_force_n", run.pore_force_at_compressive_peak_n},
+                                     {"mean_excess_pressure_pa", run.pore_pressure_at_compressive_peak_pa}};
   j["bed"] = json::parse(bed.metadata_json);
   j["bed"].erase("params");
   j["params"] = json::parse(params.to_json());
@@ -343,6 +357,8 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   run.peaks = common::analyse(run.curve);
   run.extraction_end_mm = o.ended_free ? o.travel_mm : plan.window_mm;
   run.ended_when_free = o.ended_free;
+  run.pore_force_at_compressive_peak_n = o.pore_force_at_peak_n;
+  run.pore_pressure_at_compressive_peak_pa = o.pore_pressure_at_peak_pa;
   run.extraction_window_mm = plan.window_mm;
   run.dt_s = dt;
   run.steps = sim.steps();

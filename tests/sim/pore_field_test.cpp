@@ -97,6 +97,31 @@ TEST(PoreField, DrainageOnlyThroughTheSurfaceConservesWater) {
   EXPECT_GT(before, 0.5 * v_particle);  // 0.1 s: little has reached the surface yet
 }
 
+TEST(PoreField, AParticleStandsForItsGrainsAndTheirShareOfThePores) {
+  // Biot: the skeleton's volumetric strain is Δφ / φ0, so one more particle in a bed of
+  // solid fraction φ0 stores V_p / φ0 of water (undrained).
+  PoreField f(config(1e6, 1e-8, 11e-3), nullptr);
+  Particles bed;
+  const int n = 100;
+  bed.resize(n);
+  for (int i = 0; i < n; ++i) {
+    bed.x[i] = 0.03 * std::cos(i * 0.7);
+    bed.y[i] = 0.03 * std::sin(i * 0.7);
+    bed.z[i] = 0.003 + 0.0003 * i;
+    bed.r[i] = 5e-3;
+  }
+  f.reset_reference(bed, 1.0);
+  const double vp = 4.0 / 3.0 * kPi * 125e-9;
+  const double phi0 = n * vp / (kPi * 0.044 * 0.044 * 0.04);
+  Particles more = bed;
+  more.resize(n + 1);
+  more.x = bed.x; more.y = bed.y; more.z = bed.z; more.r = bed.r;
+  more.x.push_back(0.01); more.y.push_back(0.0); more.z.push_back(0.02); more.r.push_back(5e-3);
+  more.resize(n + 1);
+  f.advance(more, 1.0, 0.0);
+  EXPECT_NEAR(f.stored_volume_m3() / (vp / phi0), 1.0, 1e-9);
+}
+
 TEST(PoreField, UndrainedToolHoldsItsVolumeAndTheWorkDoneOnIt) {
   common::ConeGeometry cone;  // Table 3: Ø32 mm, 54.4°
   ToolSurface tool(cone);
@@ -220,6 +245,11 @@ TEST(PoreField, ReplayCarriesThePorePressureOnTheTool) {
   // The same bed and motion with the field: a different curve, and the stored parameters
   // say so.
   EXPECT_NE(wet.peaks.compressive_n, dry.peaks.compressive_n);
+  // The water's part of the force at the push-in's peak is reported, and only with the field.
+  EXPECT_EQ(dry.pore_force_at_compressive_peak_n, 0.0);
+  EXPECT_NE(wet.pore_force_at_compressive_peak_n, 0.0);
+  EXPECT_LT(std::abs(wet.pore_force_at_compressive_peak_n), 2 * wet.peaks.compressive_n);
+  EXPECT_NE(wet.metadata_json.find("pore_at_compressive_peak"), std::string::npos);
   EXPECT_NE(wet.metadata_json.find("\"storage_modulus_pa\":200000.0"), std::string::npos) << wet.metadata_json;
 }
 

@@ -29,15 +29,19 @@ namespace {
 struct SpeedRow {
   double speed_mm_min = 0;
   common::Summary compressive, adhesive;
+  common::Summary pore_force, pore_pressure;  // at the compressive peak (pore field only)
   double wall_s = 0;
 };
 
 SpeedRow run_speed(const std::vector<sim::Bed>& beds, const sim::TwinParams& p, double speed, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto runs = sim::run_on_beds(beds, p, common::paper_method_at_speed(speed), threads);
-  std::vector<double> c, a;
-  for (const auto& r : runs) c.push_back(r.peaks.compressive_n), a.push_back(r.peaks.adhesive_n);
-  return {speed, common::summarize(c), common::summarize(a),
+  std::vector<double> c, a, pf, pu;
+  for (const auto& r : runs) {
+    c.push_back(r.peaks.compressive_n), a.push_back(r.peaks.adhesive_n);
+    pf.push_back(r.pore_force_at_compressive_peak_n), pu.push_back(r.pore_pressure_at_compressive_peak_pa);
+  }
+  return {speed, common::summarize(c), common::summarize(a), common::summarize(pf), common::summarize(pu),
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
@@ -131,6 +135,14 @@ int main(int argc, char** argv) {
                   r.compressive.mean / ref.compressive.mean, r.adhesive.mean, r.adhesive.sd,
                   r.adhesive.mean > 0 ? 100 * r.adhesive.sd / r.adhesive.mean : 0.0,
                   ref.adhesive.mean > 0 ? r.adhesive.mean / ref.adhesive.mean : 0.0, r.wall_s);
+    if (p.pore.storage_modulus_pa > 0) {
+      std::printf("\nat the compressive peak (pore field M = %g Pa, c_v = %g m^2/s): the water's part of the force "
+                  "and the bed's mean excess pressure\nspeed mm/min  pore force N (SD)   mean excess pressure kPa (SD)\n",
+                  p.pore.storage_modulus_pa, p.pore.consolidation_m2_s);
+      for (const auto& r : rows)
+        std::printf("%12g  %7.2f (%6.2f)    %7.2f (%6.2f)\n", r.speed_mm_min, r.pore_force.mean, r.pore_force.sd,
+                    r.pore_pressure.mean * 1e-3, r.pore_pressure.sd * 1e-3);
+    }
     if (!csv.empty()) write_csv(rows, csv);
     if (!svg.empty()) {
       char note[96];

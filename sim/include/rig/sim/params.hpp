@@ -152,10 +152,11 @@ struct PoreParams {
   // water with occluded air). 0 (default) = no pore field: the skeleton alone, drained at
   // every speed.
   double storage_modulus_pa = 0.0;
-  // c_v, m²/s: the coefficient of consolidation k M / γ_w. The drainage number
-  // V = v d / c_v (cone base diameter d, speed v) sets how undrained a penetration is.
-  // 1e-4 m²/s: a silty soil's range 1e-6–1e-4 (its upper end for an unsaturated specimen),
-  // V ≈ 2.7 at 500 mm/min and 0.27 at 50 mm/min for the Ø32 mm cone.
+  // c_v, m²/s: k M / γ_w, the fluid storage's coefficient of consolidation. The bed drains
+  // with Biot's c_v K / (K + M), K the skeleton's constrained modulus (an outcome of the
+  // coupling: slower for a soft skeleton); the drainage number V = v d / c (cone base
+  // diameter d, speed v) sets how undrained a penetration is. 1e-4 m²/s: the upper end of a
+  // silty soil's 1e-6–1e-4 (an unsaturated specimen drains fast).
   double consolidation_m2_s = 1.0e-4;
   // The field's cell, mm: about two particle diameters (the mixture's continuum scale;
   // rig/sim/pore_field.hpp says why not finer).

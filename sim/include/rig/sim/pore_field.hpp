@@ -4,19 +4,34 @@
 // behaviour").
 //
 // A wet soil compressed faster than its water can drain carries part of the load in its
-// pore water. Consolidation theory (Terzaghi 1943; Biot 1941) with incompressible grains
-// and a pore fluid of storage modulus M (water with occluded air: 1/M is the mixture's
-// storage per unit pressure):
+// pore water. Biot's consolidation (Biot 1941; Terzaghi 1943 in one dimension) with
+// incompressible grains and a pore fluid of storage modulus M (water with occluded air;
+// 1/M the mixture's storage per unit pressure):
 //
-//     ∂u/∂t = M ∂φ/∂t + c_v ∇²u,        c_v = k M / γ_w,
+//     ∂u/∂t = −M ε̇_v + c_v ∇²u,        c_v = k M / γ_w,
 //
-// u the excess pore pressure, φ the solid (grain and tool) volume fraction. The solid
-// volume in each node is deposited from the particles and from the tool with the grid's
-// bilinear hat functions w_k in (r, z); a node's pressure rises by M ΔS_k / V_k when
-// solid volume enters it (V_k = ∫ w_k dV) and drains by Darcy flow (the c_v term,
-// conservative fluxes between nodes). The nodes sit at the cells' centres (r = (a + ½) h,
+// u the excess pore pressure, ε̇_v the skeleton's volumetric strain rate (compression
+// negative). The grid takes it from the solid volume in each node, deposited from the
+// particles and from the tool with bilinear hat functions w_k in (r, z): a node's pressure
+// rises by M ΔS_k / V_k (V_k = ∫ w_k dV) and drains by Darcy flow (the c_v term,
+// conservative fluxes between nodes). A particle deposits its volume over the bed's solid
+// fraction φ0 (its grains and their share of the pores: the skeleton's strain is Δφ/φ0;
+// the advection of φ is left out, as the confined bed does not translate); the
+// impermeable tool its own volume. The nodes sit at the cells' centres (r = (a + ½) h,
 // z = (j + ½) h) and on the free surface: u = 0 there and above (drained); the wall
 // (r = R) and the base (z = 0) are impermeable, as the steel container is.
+//
+// On the skeleton the pressure acts as −∇u per unit volume (buoyancy −φ∇u plus the drag of
+// the seeping water −n∇u), so −(V_p/φ0) ∇u on a particle; on the tool −∮ u n dA = −V ∇u.
+// ∇u comes from the same hat functions, so the work done on the field is exactly the energy
+// it stores, Σ V_k u_k² / (2M), until drainage dissipates it (tests/sim/pore_field_test.cpp).
+//
+// The rate effect follows from the drainage number V = v d / c (Randolph & Hope 2004;
+// d the cone's base diameter, v its speed, c = c_v K / (K + M) the bed's consolidation
+// coefficient with K the skeleton's constrained modulus, which the coupling brings in):
+// penetration far faster than the water drains (V ≫ 1) meets the undrained mixture; far
+// slower (V ≪ 1) the skeleton alone. What that does in the twin's bed is measured in
+// sim/README.md "Rate behaviour".
 //
 // The cells are coarse on purpose, about two particle diameters: the field is the
 // mixture's, a continuum over several particles. On cells finer than a particle the
@@ -28,9 +43,12 @@
 // done on the field is exactly the energy it stores, Σ V_k u_k² / (2M), until drainage
 // dissipates it (tests/sim/pore_field_test.cpp).
 //
-// The rate effect follows from the drainage number V = v d / c_v (Randolph & Hope 2004;
-// d the cone's base diameter, v its speed): penetration far faster than the water drains
-// (V ≫ 1) meets the undrained mixture; far slower (V ≪ 1) the skeleton alone.
+// The rate effect follows from the drainage number V = v d / c (Randolph & Hope 2004;
+// d the cone's base diameter, v its speed, c = c_v K / (K + M) the bed's consolidation
+// coefficient with K the skeleton's constrained modulus, which the coupling brings in):
+// penetration far faster than the water drains (V ≫ 1) meets the undrained mixture; far
+// slower (V ≪ 1) the skeleton alone. What that does in the twin's bed is measured in
+// sim/README.md "Rate behaviour".
 #include <cstddef>
 #include <vector>
 
@@ -53,7 +71,8 @@ class PoreField {
   // nonsensical configuration, naming the pore.* key.
   PoreField(const PoreFieldConfig& cfg, const ToolSurface* tool);
 
-  // Take the solids' present volumes as the reference (no pressure change from them).
+  // Take the solids' present volumes as the reference (no pressure change from them) and
+  // the particles' solid fraction below the surface as φ0.
   void reset_reference(const Particles& p, double tool_tip_z_m);
   // One time step: the solids' volume changes since the last call raise the pressure,
   // then the water drains over dt.
@@ -110,6 +129,7 @@ class PoreField {
   std::vector<double> u_, s_prev_, s_now_, scratch_;
   std::vector<ToolRow> tool_rows_;
   double dt_stable_s_ = 0;
+  double grain_weight_ = 1.0;     // 1/φ0 (1 with no particles at the reference)
 };
 
 }  // namespace rig::sim

@@ -70,6 +70,11 @@ struct TwinRun {
   double extraction_window_mm = 0.0;  // travel the extraction was to cover (the stroke, or the window)
   double extraction_end_mm = 0.0;     // travel when it ended
   bool ended_when_free = false;       // ended before that: no particle on the tool any more
+  // With a pore field (TwinParams::pore): at the step where the recorded (averaged) force
+  // was largest in the push-in, the water's part of it (N, averaged alike) and the bed's
+  // volume-mean excess pore pressure (Pa). 0 without a field.
+  double pore_force_at_compressive_peak_n = 0.0;
+  double pore_pressure_at_compressive_peak_pa = 0.0;
 };
 
 // Random insertion from `seed`, gravity settling, count and density tuned to the specimen
