@@ -288,9 +288,10 @@ std::string rate_identifiability_note(const CalibrateOptions& o, const sim::Twin
     std::snprintf(b, sizeof b, "%s%zu series at %g mm/min", i ? ", " : "", n, o.other_speeds_mm_min[i]);
     s += b;
   }
-  return s + " not fitted: no value of the twin's rate parameters gives the paper's rate effect (sim/README.md \"Rate "
-             "behaviour\"), so they keep the twin's values (" + kt + "); `rig validate` compares those series with "
-             "the twin's prediction\n";
+  return s + " not fitted: no value of the twin's rate parameters gives the paper's rate effect, and two speeds do "
+             "not identify the pore field's c_v (its compression ratio between them moves within the beds' noise; "
+             "sim/README.md \"Rate behaviour\"), so they keep the twin's values (" + kt + "); `rig validate` compares "
+             "those series with the twin's prediction\n";
 }
 
 Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std::ostream& out) {

@@ -26,7 +26,8 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto speeds = std::make_shared<std::vector<double>>(1, o->speed_mm_min);
   cmd->add_option("--speed", *speeds,
                   "calibration penetration speed, mm/min (paper: 500); repeated, the first is calibrated on and the "
-                  "others are named: the twin has no rate parameter they could fit (sim/README.md \"Rate behaviour\")")
+                  "others are named, not fitted: two speeds identify none of the twin's rate parameters (sim/README.md \"Rate "
+                  "behaviour\")")
       ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--seeds", o->seeds, "beds (seeds) per condition, settled once and reused (paper: 10)")->capture_default_str()
       ->check(CLI::Range(1, 1000));

@@ -93,9 +93,9 @@ inline TwinOptions default_calibration_twin() {
 struct CalibrateOptions {
   std::string name;                  // empty: "cal-<UTC timestamp>"
   double speed_mm_min = 500;         // calibration speed (paper §3.2.1)
-  // Further penetration speeds whose series were offered (`--speed 500 --speed 50`). The twin
-  // has no rate parameter they could fit (rate_identifiability_note); they are named and left
-  // to `rig validate`.
+  // Further penetration speeds whose series were offered (`--speed 500 --speed 50`). They
+  // identify none of the twin's rate parameters (rate_identifiability_note); they are named
+  // and left to `rig validate`.
   std::vector<double> other_speeds_mm_min;
   std::size_t seeds = 10;            // paper §2.6: ten beds per condition
   std::uint64_t first_seed = 1;
@@ -119,7 +119,8 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::os
 // overstress's κ and τ, rig/sim/contact/viscous_overstress.hpp), for the header it prints:
 // from one speed neither, and they keep the twin's values `p`; series at further speeds
 // (`other_series`: how many each) are not fitted either, because no value of them gives the
-// paper's rate effect in this twin (sim/README.md "Rate behaviour").
+// paper's rate effect in this twin and two speeds do not identify the pore field's c_v
+// (sim/README.md "Rate behaviour").
 std::string rate_identifiability_note(const CalibrateOptions& o, const sim::TwinParams& p,
                                       const std::vector<std::size_t>& other_series);
 
