@@ -114,16 +114,12 @@ void PoreField::deposit(const Particles& p, double tip_z, std::vector<double>& s
     s[index(a.i, j.i + 1)] += v * (1 - a.t) * j.t;
     s[index(a.i + 1, j.i + 1)] += v * a.t * j.t;
   }
-  for (const ToolRow& row : tool_rows_) {
-    const double z = tip_z + row.h_m;
-    if (!(z < top)) break;  // rows go upwards
-    if (z < 0) continue;
-    const Hat j = locate(zn_, z);
+  for_tool_rows_below(tip_z, [&](const ToolRow& row, const Hat& j) {
     for (std::size_t a = 0; a < nr_; ++a) {
       s[index(a, j.i)] += row.q_m3[a] * (1 - j.t);
       s[index(a, j.i + 1)] += row.q_m3[a] * j.t;
     }
-  }
+  });
 }
 
 void PoreField::reset_reference(const Particles& p, double tip_z) {
@@ -193,14 +189,10 @@ double PoreField::add_forces(Particles& p, double tip_z) const {
     p.fz[i] -= v * dudz;
   }
   double fz = 0;  // radial parts cancel over the axisymmetric tool
-  for (const ToolRow& row : tool_rows_) {
-    const double z = tip_z + row.h_m;
-    if (!(z < top)) break;
-    if (z < 0) continue;
-    const Hat j = locate(zn_, z);
+  for_tool_rows_below(tip_z, [&](const ToolRow& row, const Hat& j) {
     for (std::size_t a = 0; a < nr_; ++a)
       fz -= row.q_m3[a] * (u_[index(a, j.i + 1)] - u_[index(a, j.i)]) * j.inv_len;
-  }
+  });
   return fz;
 }
 
@@ -238,25 +230,18 @@ double PoreField::mean_pressure_pa() const {
 
 double PoreField::tool_volume_below_m3(double tip_z) const {
   double v = 0;
-  for (const ToolRow& row : tool_rows_) {
-    const double z = tip_z + row.h_m;
-    if (!(z < cfg_.drained_level_m)) break;
-    if (z < 0) continue;
+  for_tool_rows_below(tip_z, [&](const ToolRow& row, const Hat&) {
     for (double q : row.q_m3) v += q;
-  }
+  });
   return v;
 }
 
 double PoreField::tool_volume_held_m3(double tip_z) const {
   double v = 0;
-  for (const ToolRow& row : tool_rows_) {
-    const double z = tip_z + row.h_m;
-    if (!(z < cfg_.drained_level_m)) break;
-    if (z < 0) continue;
-    const Hat j = locate(zn_, z);
+  for_tool_rows_below(tip_z, [&](const ToolRow& row, const Hat& j) {
     const double held = (1 - j.t) + (j.i + 1 < nz_ ? j.t : 0.0);  // the surface node drains at once
     for (double q : row.q_m3) v += q * held;
-  }
+  });
   return v;
 }
 

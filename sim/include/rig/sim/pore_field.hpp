@@ -119,6 +119,14 @@ class PoreField {
   };
   static Hat locate(const std::vector<double>& nodes, double x);
   std::size_t index(std::size_t a, std::size_t j) const { return j * nr_ + a; }
+  // f(row, hat) for each slice of the tool below the drained surface (and above the base).
+  template <class F> void for_tool_rows_below(double tool_tip_z_m, F&& f) const {
+    for (const ToolRow& row : tool_rows_) {
+      const double z = tool_tip_z_m + row.h_m;
+      if (!(z < cfg_.drained_level_m)) break;  // slices go upwards
+      if (z >= 0) f(row, locate(zn_, z));
+    }
+  }
   void deposit(const Particles& p, double tool_tip_z_m, std::vector<double>& s) const;
 
   PoreFieldConfig cfg_;
