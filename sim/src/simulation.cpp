@@ -211,6 +211,8 @@ void Simulation::compute_forces(double field_dt_s) {
 
 void Simulation::start_pore_field(const PoreFieldConfig& cfg) {
   PoreField field(cfg, tool_ ? &*tool_ : nullptr);
+  const double tip = tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity();
+  field.reset_reference(p_, tip);  // first: it sets the bed's solid fraction the stiffness depends on
   // The field's stiffness on one particle must leave the explicit step stable with a wide
   // margin (velocity Verlet: ω dt < 2); 0.5 is required.
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -221,8 +223,6 @@ void Simulation::start_pore_field(const PoreFieldConfig& cfg) {
                                   std::to_string(omega_dt) + " > 0.5 on particle " + std::to_string(i) +
                                   "); lower it or coarsen pore.cell_mm");
   }
-  const double tip = tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity();
-  field.reset_reference(p_, tip);
   pore_.emplace(std::move(field));
   tool_pore_fz_ = 0.0;
 }

@@ -232,6 +232,23 @@ TEST(PoreField, TooStiffForTheTimeStepIsRefused) {
   }
 }
 
+TEST(PoreField, TheStabilityCheckCountsTheBedsSolidFraction) {
+  // A particle stands for V_p/φ0 of mixture, so the field's stiffness on it grows as 1/φ0²:
+  // an M that is stable for a lone particle is not for the same particle in a bed.
+  SimConfig c;
+  c.dt_s = 1e-4;
+  PoreFieldConfig pc = config(1.0, 1e-4, 11e-3);
+  const double k_per_pa = PoreField(pc, nullptr).particle_stiffness_n_m(5e-3);
+  const double mass = 2700 * 4.0 / 3.0 * kPi * 125e-9;
+  pc.storage_modulus_pa = std::pow(0.4 / c.dt_s, 2) * mass / k_per_pa;  // ω dt = 0.4 alone
+  Simulation lone(c);
+  lone.add_particle(0.01, 0, 0.01, 5e-3);
+  EXPECT_NO_THROW(lone.start_pore_field(pc));
+  Simulation bed(c);
+  for (int i = 0; i < 60; ++i) bed.add_particle(0.03 * std::cos(i), 0.03 * std::sin(i), 0.005 + 0.0005 * i, 5e-3);
+  EXPECT_THROW(bed.start_pore_field(pc), std::invalid_argument);  // φ0 = 0.13: ω dt ≈ 3
+}
+
 TEST(PoreField, ReplayCarriesThePorePressureOnTheTool) {
   using namespace testing;
   TwinParams p = small_params();
