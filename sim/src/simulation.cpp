@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -213,15 +214,19 @@ void Simulation::start_pore_field(const PoreFieldConfig& cfg) {
   PoreField field(cfg, tool_ ? &*tool_ : nullptr);
   const double tip = tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity();
   field.reset_reference(p_, tip);  // first: it sets the bed's solid fraction the stiffness depends on
-  // The field's stiffness on one particle must leave the explicit step stable with a wide
-  // margin (velocity Verlet: ω dt < 2); 0.5 is required.
+  // The field's stiffness on one particle must leave the explicit step stable: velocity
+  // Verlet is stable for ω dt < 2, and particle_stiffness_n_m is an upper bound (the
+  // smallest node, the steepest slope); ω dt <= 1 is required.
   for (std::size_t i = 0; i < p_.size(); ++i) {
     const double omega_dt = std::sqrt(field.particle_stiffness_n_m(p_.r[i]) * p_.inv_m[i]) * cfg_.dt_s;
-    if (omega_dt > 0.5)
-      throw std::invalid_argument("parameter 'pore.storage_modulus_pa': " + std::to_string(cfg.storage_modulus_pa) +
-                                  " Pa makes the pore field too stiff for the time step (omega dt = " +
-                                  std::to_string(omega_dt) + " > 0.5 on particle " + std::to_string(i) +
-                                  "); lower it or coarsen pore.cell_mm");
+    if (omega_dt > 1.0) {
+      char why[240];
+      std::snprintf(why, sizeof why,
+                    "parameter 'pore.storage_modulus_pa': %g Pa makes the pore field too stiff for the time step "
+                    "(omega dt = %.2f > 1 on particle %zu); lower it or coarsen pore.cell_mm",
+                    cfg.storage_modulus_pa, omega_dt, i);
+      throw std::invalid_argument(why);
+    }
   }
   pore_.emplace(std::move(field));
   tool_pore_fz_ = 0.0;

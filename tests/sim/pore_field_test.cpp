@@ -240,13 +240,13 @@ TEST(PoreField, TheStabilityCheckCountsTheBedsSolidFraction) {
   PoreFieldConfig pc = config(1.0, 1e-4, 11e-3);
   const double k_per_pa = PoreField(pc, nullptr).particle_stiffness_n_m(5e-3);
   const double mass = 2700 * 4.0 / 3.0 * kPi * 125e-9;
-  pc.storage_modulus_pa = std::pow(0.4 / c.dt_s, 2) * mass / k_per_pa;  // ω dt = 0.4 alone
+  pc.storage_modulus_pa = std::pow(0.8 / c.dt_s, 2) * mass / k_per_pa;  // ω dt = 0.8 alone (the limit is 1)
   Simulation lone(c);
   lone.add_particle(0.01, 0, 0.01, 5e-3);
   EXPECT_NO_THROW(lone.start_pore_field(pc));
   Simulation bed(c);
   for (int i = 0; i < 60; ++i) bed.add_particle(0.03 * std::cos(i), 0.03 * std::sin(i), 0.005 + 0.0005 * i, 5e-3);
-  EXPECT_THROW(bed.start_pore_field(pc), std::invalid_argument);  // φ0 = 0.13: ω dt ≈ 3
+  EXPECT_THROW(bed.start_pore_field(pc), std::invalid_argument);  // φ0 = 0.13: ω dt ≈ 6
 }
 
 TEST(PoreField, ReplayCarriesThePorePressureOnTheTool) {
