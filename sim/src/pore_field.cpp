@@ -64,17 +64,29 @@ PoreField::PoreField(const PoreFieldConfig& c, const ToolSurface* tool) : cfg_(c
   s_prev_.assign(n, 0.0);
   s_now_.assign(n, 0.0);
   scratch_.assign(n, 0.0);
+  vol_.assign(n, 0.0);
+  g_radial_.assign(n, 0.0);
+  g_axial_.assign(n, 0.0);
+  for (std::size_t j = 0; j <= nz_; ++j)
+    for (std::size_t a = 0; a < nr_; ++a) vol_[index(a, j)] = vr_[a] * vz_[j];
+  // Conservative fluxes: a radial face halfway between two nodes, as tall as the node's hat
+  // (vz); an axial face as wide as the ring's hat (vr).
+  for (std::size_t j = 0; j < nz_; ++j)
+    for (std::size_t a = 0; a < nr_; ++a) {
+      const std::size_t k = index(a, j);
+      if (a + 1 < nr_) g_radial_[k] = c.consolidation_m2_s * 2 * kPi * static_cast<double>(a + 1) * dr_ * vz_[j] / dr_;
+      g_axial_[k] = c.consolidation_m2_s * vr_[a] / (zn_[j + 1] - zn_[j]);
+    }
   // Explicit drainage is stable while dt · 2 Σ(conductances) / V <= 1 at every node
   // (Gershgorin bound of the conservative flux operator); 0.9 of it is used.
   double rate_max = 0;
-  for (std::size_t a = 0; a < nr_; ++a)
-    for (std::size_t j = 0; j < nz_; ++j) {
-      double g = 0;
-      if (a > 0) g += 2 * kPi * static_cast<double>(a) * dr_ * vz_[j] / dr_;
-      if (a + 1 < nr_) g += 2 * kPi * static_cast<double>(a + 1) * dr_ * vz_[j] / dr_;
-      if (j > 0) g += vr_[a] / (zn_[j] - zn_[j - 1]);
-      g += vr_[a] / (zn_[j + 1] - zn_[j]);
-      rate_max = std::max(rate_max, 2.0 * c.consolidation_m2_s * g / (vr_[a] * vz_[j]));
+  for (std::size_t j = 0; j < nz_; ++j)
+    for (std::size_t a = 0; a < nr_; ++a) {
+      const std::size_t k = index(a, j);
+      double g = g_radial_[k] + g_axial_[k];
+      if (a > 0) g += g_radial_[k - 1];
+      if (j > 0) g += g_axial_[index(a, j - 1)];
+      rate_max = std::max(rate_max, 2.0 * g / vol_[k]);
     }
   dt_stable_s_ = 0.9 / rate_max;
 
@@ -101,14 +113,23 @@ PoreField::PoreField(const PoreFieldConfig& c, const ToolSurface* tool) : cfg_(c
   }
 }
 
+double PoreField::mixture_volume_m3(double r) const { return grain_weight_ * 4.0 / 3.0 * kPi * r * r * r; }
+
+bool PoreField::hats_of(const Particles& p, std::size_t i, ParticleHats& out) const {
+  if (!(p.z[i] < cfg_.drained_level_m)) return false;  // in the drained layer
+  out.r_m = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
+  out.a = locate(rn_, out.r_m);
+  out.j = locate(zn_, p.z[i]);
+  return true;
+}
+
 void PoreField::deposit(const Particles& p, double tip_z, std::vector<double>& s) const {
   std::fill(s.begin(), s.end(), 0.0);
-  const double top = cfg_.drained_level_m;
+  ParticleHats h;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!(p.z[i] < top)) continue;  // in the drained layer
-    const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
-    const double v = grain_weight_ * 4.0 / 3.0 * kPi * p.r[i] * p.r[i] * p.r[i];
-    const Hat a = locate(rn_, r), j = locate(zn_, p.z[i]);
+    if (!hats_of(p, i, h)) continue;
+    const double v = mixture_volume_m3(p.r[i]);
+    const Hat &a = h.a, &j = h.j;
     s[index(a.i, j.i)] += v * (1 - a.t) * (1 - j.t);
     s[index(a.i + 1, j.i)] += v * a.t * (1 - j.t);
     s[index(a.i, j.i + 1)] += v * (1 - a.t) * j.t;
@@ -136,11 +157,7 @@ void PoreField::reset_reference(const Particles& p, double tip_z) {
 void PoreField::advance(const Particles& p, double tip_z, double dt_s) {
   deposit(p, tip_z, s_now_);
   const double m = cfg_.storage_modulus_pa;
-  for (std::size_t j = 0; j < nz_; ++j)
-    for (std::size_t a = 0; a < nr_; ++a) {
-      const std::size_t k = index(a, j);
-      u_[k] += m * (s_now_[k] - s_prev_[k]) / (vr_[a] * vz_[j]);
-    }
+  for (std::size_t k = 0; k < undrained_nodes(); ++k) u_[k] += m * (s_now_[k] - s_prev_[k]) / vol_[k];
   s_prev_.swap(s_now_);
   drain(dt_s);
 }
@@ -148,36 +165,29 @@ void PoreField::advance(const Particles& p, double tip_z, double dt_s) {
 void PoreField::drain(double dt_s) {
   if (!(dt_s > 0)) return;
   const int sub = std::max(1, static_cast<int>(std::ceil(dt_s / dt_stable_s_)));
-  const double h = dt_s / sub, cv = cfg_.consolidation_m2_s;
+  const double h = dt_s / sub;
   for (int s = 0; s < sub; ++s) {
     std::fill(scratch_.begin(), scratch_.end(), 0.0);  // net inflow per node, m³·Pa/s
-    for (std::size_t j = 0; j < nz_; ++j)
-      for (std::size_t a = 0; a < nr_; ++a) {
-        const std::size_t k = index(a, j);
-        if (a + 1 < nr_) {  // radial face halfway between the nodes, as tall as the node's hat (vz)
-          const double g = cv * 2 * kPi * static_cast<double>(a + 1) * dr_ * vz_[j] / dr_;
-          const double f = g * (u_[k + 1] - u_[k]);
-          scratch_[k] += f;
-          scratch_[k + 1] -= f;
-        }
-        // Axial face to the node above (the drained row for j = nz_ − 1).
-        const double g = cv * vr_[a] / (zn_[j + 1] - zn_[j]);
-        const double f = g * (u_[index(a, j + 1)] - u_[k]);
+    for (std::size_t k = 0; k < undrained_nodes(); ++k) {
+      if (g_radial_[k] > 0) {
+        const double f = g_radial_[k] * (u_[k + 1] - u_[k]);
         scratch_[k] += f;
-        scratch_[index(a, j + 1)] -= f;
+        scratch_[k + 1] -= f;
       }
-    for (std::size_t j = 0; j < nz_; ++j)
-      for (std::size_t a = 0; a < nr_; ++a) u_[index(a, j)] += h * scratch_[index(a, j)] / (vr_[a] * vz_[j]);
+      const double f = g_axial_[k] * (u_[k + nr_] - u_[k]);
+      scratch_[k] += f;
+      scratch_[k + nr_] -= f;
+    }
+    for (std::size_t k = 0; k < undrained_nodes(); ++k) u_[k] += h * scratch_[k] / vol_[k];
   }
 }
 
 double PoreField::add_forces(Particles& p, double tip_z) const {
-  const double top = cfg_.drained_level_m;
+  ParticleHats h;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!(p.z[i] < top)) continue;
-    const double r = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
-    const double v = grain_weight_ * 4.0 / 3.0 * kPi * p.r[i] * p.r[i] * p.r[i];
-    const Hat a = locate(rn_, r), j = locate(zn_, p.z[i]);
+    if (!hats_of(p, i, h)) continue;
+    const double v = mixture_volume_m3(p.r[i]), r = h.r_m;
+    const Hat &a = h.a, &j = h.j;
     const double u00 = u_[index(a.i, j.i)], u10 = u_[index(a.i + 1, j.i)];
     const double u01 = u_[index(a.i, j.i + 1)], u11 = u_[index(a.i + 1, j.i + 1)];
     const double dudr = ((u10 - u00) * (1 - j.t) + (u11 - u01) * j.t) * a.inv_len;
@@ -197,34 +207,27 @@ double PoreField::add_forces(Particles& p, double tip_z) const {
 }
 
 void PoreField::set_uniform_pressure(double u_pa) {
-  for (std::size_t j = 0; j < nz_; ++j)
-    for (std::size_t a = 0; a < nr_; ++a) u_[index(a, j)] = u_pa;
+  std::fill(u_.begin(), u_.begin() + static_cast<std::ptrdiff_t>(undrained_nodes()), u_pa);
 }
 
 double PoreField::stored_volume_m3() const {
   double s = 0;
-  for (std::size_t j = 0; j < nz_; ++j)
-    for (std::size_t a = 0; a < nr_; ++a) s += vr_[a] * vz_[j] * u_[index(a, j)];
+  for (std::size_t k = 0; k < undrained_nodes(); ++k) s += vol_[k] * u_[k];
   return s / cfg_.storage_modulus_pa;
 }
 
 double PoreField::stored_energy_j() const {
   double s = 0;
-  for (std::size_t j = 0; j < nz_; ++j)
-    for (std::size_t a = 0; a < nr_; ++a) {
-      const double u = u_[index(a, j)];
-      s += vr_[a] * vz_[j] * u * u;
-    }
+  for (std::size_t k = 0; k < undrained_nodes(); ++k) s += vol_[k] * u_[k] * u_[k];
   return s / (2.0 * cfg_.storage_modulus_pa);
 }
 
 double PoreField::mean_pressure_pa() const {
   double s = 0, v = 0;
-  for (std::size_t j = 0; j < nz_; ++j)
-    for (std::size_t a = 0; a < nr_; ++a) {
-      s += vr_[a] * vz_[j] * u_[index(a, j)];
-      v += vr_[a] * vz_[j];
-    }
+  for (std::size_t k = 0; k < undrained_nodes(); ++k) {
+    s += vol_[k] * u_[k];
+    v += vol_[k];
+  }
   return s / v;
 }
 
@@ -249,10 +252,8 @@ double PoreField::particle_stiffness_n_m(double radius_m) const {
   // A displacement dx moves V_p dx / h of solid between the (at most four) nodes under the
   // particle; the smallest node reacts the most, and the top cell's half-length slope is
   // the steepest.
-  const double v = grain_weight_ * 4.0 / 3.0 * kPi * radius_m * radius_m * radius_m;
-  double v_min = vr_[0] * vz_[0];
-  for (std::size_t j = 0; j < nz_; ++j)
-    for (std::size_t a = 0; a < nr_; ++a) v_min = std::min(v_min, vr_[a] * vz_[j]);
+  const double v = mixture_volume_m3(radius_m);
+  const double v_min = *std::min_element(vol_.begin(), vol_.begin() + static_cast<std::ptrdiff_t>(undrained_nodes()));
   const double hz = zn_[nz_] - zn_[nz_ - 1];
   return 4.0 * cfg_.storage_modulus_pa * v * v * (1.0 / (dr_ * dr_) + 1.0 / (hz * hz)) / v_min;
 }

@@ -203,7 +203,7 @@ void Simulation::compute_forces(double field_dt_s) {
   std::visit([&](const auto& pp) { pair_forces(pp); }, law_pp_);
   std::visit([&](const auto& pc, const auto& pt) { surface_forces(pc, pt); }, law_pc_, law_pt_);
   if (pore_) {
-    const double tip = tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity();
+    const double tip = pore_tool_tip_z();
     pore_->advance(p_, tip, field_dt_s);
     tool_pore_fz_ = pore_->add_forces(p_, tip);
     tool_fz_ += tool_pore_fz_;
@@ -212,8 +212,7 @@ void Simulation::compute_forces(double field_dt_s) {
 
 void Simulation::start_pore_field(const PoreFieldConfig& cfg) {
   PoreField field(cfg, tool_ ? &*tool_ : nullptr);
-  const double tip = tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity();
-  field.reset_reference(p_, tip);  // first: it sets the bed's solid fraction the stiffness depends on
+  field.reset_reference(p_, pore_tool_tip_z());  // first: it sets the bed's solid fraction the stiffness depends on
   // The field's stiffness on one particle must leave the explicit step stable: velocity
   // Verlet is stable for ω dt < 2, and particle_stiffness_n_m is an upper bound (the
   // smallest node, the steepest slope); ω dt <= 1 is required.

@@ -89,7 +89,7 @@ class PoreField {
   double dr_m() const { return dr_; }
   double dz_m() const { return dz_; }
   double pressure_pa(std::size_t a, std::size_t j) const { return u_[index(a, j)]; }
-  double node_volume_m3(std::size_t a, std::size_t j) const { return vr_[a] * vz_[j]; }
+  double node_volume_m3(std::size_t a, std::size_t j) const { return vol_[index(a, j)]; }
   double node_z_m(std::size_t j) const { return zn_[j]; }
   // Sets u on every undrained node (tests: consolidation from a uniform excess pressure).
   void set_uniform_pressure(double u_pa);
@@ -118,7 +118,18 @@ class PoreField {
     double t, inv_len;
   };
   static Hat locate(const std::vector<double>& nodes, double x);
+  // Rows j < nz_ come first, so the undrained nodes are k < undrained_nodes().
   std::size_t index(std::size_t a, std::size_t j) const { return j * nr_ + a; }
+  std::size_t undrained_nodes() const { return nr_ * nz_; }
+  // The mixture volume a particle of radius r stands for (its grains over φ0).
+  double mixture_volume_m3(double r) const;
+  // Where particle i sits on the grid (its hats) and how far it is from the axis; false
+  // when it is in the drained layer (no deposit, no force).
+  struct ParticleHats {
+    Hat a, j;
+    double r_m;
+  };
+  bool hats_of(const Particles& p, std::size_t i, ParticleHats& out) const;
   // f(row, hat) for each slice of the tool below the drained surface (and above the base).
   template <class F> void for_tool_rows_below(double tool_tip_z_m, F&& f) const {
     for (const ToolRow& row : tool_rows_) {
@@ -134,6 +145,10 @@ class PoreField {
   double dr_ = 0, dz_ = 0;
   std::vector<double> rn_, zn_;   // node positions
   std::vector<double> vr_, vz_;   // node volume = vr_[a] · vz_[j] = ∫ w_a(r) w_j(z) dV
+  std::vector<double> vol_;       // that product per node k
+  // c_v times the conductance of the face from node k to its radial neighbour a + 1 (0 at
+  // the wall) and to the node above (the drained row for j = nz_ − 1), m³/s.
+  std::vector<double> g_radial_, g_axial_;
   std::vector<double> u_, s_prev_, s_now_, scratch_;
   std::vector<ToolRow> tool_rows_;
   double dt_stable_s_ = 0;

@@ -4,6 +4,7 @@
 // that survives rebuilds, the container's base and wall and the tool as analytic
 // surfaces, velocity-Verlet integration. One thread per simulation (seeds run in parallel).
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -98,6 +99,8 @@ class Simulation {
                        ContactHistory& h, double nx, double ny, double nz, double delta, double svx, double svy,
                        double svz);
   void recompute_mass(std::size_t i);
+  // The tip height the pore field sees: above everything when there is no tool.
+  double pore_tool_tip_z() const { return tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity(); }
   void update_uniform();
 
   SimConfig cfg_;
