@@ -402,21 +402,22 @@ void validate(const TwinParams& p) {
   };
   const bool rolling_spring =
       every_family([](const ContactParams& c) { return c.rolling_model == RollingModel::elastic_plastic; });
-  // The speed-up was measured with the rate-independent law; the viscous overstress makes the
-  // extraction's resistance depend on its speed, so it is not assumed quasi-static there.
-  const bool rate_free = every_family([](const ContactParams& c) { return c.overstress_ratio == 0; });
-  // Nor with the pore field: a faster extraction drains less (V = v d / c_v grows with it).
-  req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup || p.pore.storage_modulus_pa == 0,
-      "replay.extraction_speedup",
-      "a quasi-static speed-up is validated only without the pore field (pore.storage_modulus_pa = 0): with it a "
-      "faster extraction drains less; set replay.allow_unvalidated_speedup = true to use it anyway");
+  // The speed-up was measured with the rate-independent twin. The viscous overstress makes
+  // the extraction's resistance depend on its speed, and with the pore field a faster
+  // extraction drains less (V = v d / c grows with it): neither is assumed quasi-static.
+  const bool overstress_free = every_family([](const ContactParams& c) { return c.overstress_ratio == 0; });
+  const bool pore_free = p.pore.storage_modulus_pa == 0;
   const std::string max_speedup = contact::num(kQuasiStaticSpeedupMax);
   req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup ||
-          (rolling_spring && rate_free && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),
+          (rolling_spring && overstress_free && pore_free && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),
       "replay.extraction_speedup",
-      !rate_free ? "a quasi-static speed-up is validated only without the viscous overstress (overstress_ratio = 0 on "
-                   "all three contact families): with it the extraction's resistance depends on its speed; set "
-                   "replay.allow_unvalidated_speedup = true to use it anyway"
+      !pore_free ? "a quasi-static speed-up is validated only without the pore field (pore.storage_modulus_pa = 0): "
+                   "with it a faster extraction drains less; set replay.allow_unvalidated_speedup = true to use it "
+                   "anyway"
+      : !overstress_free
+          ? "a quasi-static speed-up is validated only without the viscous overstress (overstress_ratio = 0 on "
+            "all three contact families): with it the extraction's resistance depends on its speed; set "
+            "replay.allow_unvalidated_speedup = true to use it anyway"
       : rolling_spring ? "a quasi-static speed-up is validated up to x" + max_speedup +
                              " (sim/README.md \"Extraction window and speed-up\"); set "
                              "replay.allow_unvalidated_speedup = true to go beyond it anyway"
