@@ -167,9 +167,10 @@ struct FreeToolWatch {
   double last_touch_travel_mm = 0.0, travel_mm = 0.0;
   std::uint64_t free_steps = 0;
   // After an extraction step: true when the run may end here.
-  bool done(double depth_mm, std::size_t tool_contacts) {
+  // touched: anything acted on the tool at this step (a particle, or the pore pressure).
+  bool done(double depth_mm, bool touched) {
     travel_mm = stroke_mm - depth_mm;
-    if (tool_contacts > 0) {
+    if (touched) {
       last_touch_travel_mm = travel_mm;
       free_steps = 0;
     } else {
@@ -273,8 +274,8 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
     }
     vtk.maybe_write(t, sim);
     // A pore pressure still on the tool counts as a touch: the force is not yet zero.
-    const std::size_t touching = sim.tool_contacts() + (sim.tool_pore_force_z() != 0.0 ? 1 : 0);
-    if (mp.phase == common::Phase::extraction && watch.done(mp.depth_mm, touching)) {
+    const bool touched = sim.tool_contacts() > 0 || sim.tool_pore_force_z() != 0.0;
+    if (mp.phase == common::Phase::extraction && watch.done(mp.depth_mm, touched)) {
       out.ended_free = true;
       break;
     }
