@@ -115,9 +115,7 @@ TEST(PoreField, AParticleStandsForItsGrainsAndTheirShareOfThePores) {
   const double phi0 = n * vp / (kPi * 0.044 * 0.044 * 0.04);
   Particles more = bed;
   more.resize(n + 1);
-  more.x = bed.x; more.y = bed.y; more.z = bed.z; more.r = bed.r;
-  more.x.push_back(0.01); more.y.push_back(0.0); more.z.push_back(0.02); more.r.push_back(5e-3);
-  more.resize(n + 1);
+  more.x[n] = 0.01; more.y[n] = 0.0; more.z[n] = 0.02; more.r[n] = 5e-3;
   f.advance(more, 1.0, 0.0);
   EXPECT_NEAR(f.stored_volume_m3() / (vp / phi0), 1.0, 1e-9);
 }
@@ -127,12 +125,11 @@ TEST(PoreField, UndrainedToolHoldsItsVolumeAndTheWorkDoneOnIt) {
   ToolSurface tool(cone);
   const double m_pa = 1e5;
   PoreField f(config(m_pa, 1e-8, 11e-3), &tool);
-  const Particles none;
-  double tip = 0.05;
-  f.reset_reference(none, tip);
-  double work = 0, force = f.add_forces(const_cast<Particles&>(none), tip);
-  const double step = 1e-5;
   Particles empty;
+  double tip = 0.05;
+  f.reset_reference(empty, tip);
+  double work = 0, force = f.add_forces(empty, tip);
+  const double step = 1e-5;
   while (tip > 0.005) {
     tip -= step;
     f.advance(empty, tip, 0.0);
@@ -166,18 +163,16 @@ TEST(PoreField, ParticleForceIsTheGradientOfTheStoredEnergy) {
   // Move particle 1 along a diagonal; −F · dx integrates to the stored energy's change.
   const double dx = 2e-6, dy = -1e-6, dz = 1.5e-6;
   double work = 0, e0 = f.stored_energy_j();
-  for (int k = 0; k < 4000; ++k) {
-    std::fill(p.fx.begin(), p.fx.end(), 0.0);
-    std::fill(p.fy.begin(), p.fy.end(), 0.0);
-    std::fill(p.fz.begin(), p.fz.end(), 0.0);
+  auto field_forces = [&] {
+    for (auto* v : {&p.fx, &p.fy, &p.fz}) std::fill(v->begin(), v->end(), 0.0);
     f.add_forces(p, 1.0);
+  };
+  for (int k = 0; k < 4000; ++k) {
+    field_forces();
     const double fx = p.fx[1], fy = p.fy[1], fz = p.fz[1];
     p.x[1] += dx; p.y[1] += dy; p.z[1] += dz;
     f.advance(p, 1.0, 0.0);
-    std::fill(p.fx.begin(), p.fx.end(), 0.0);
-    std::fill(p.fy.begin(), p.fy.end(), 0.0);
-    std::fill(p.fz.begin(), p.fz.end(), 0.0);
-    f.add_forces(p, 1.0);
+    field_forces();
     work -= 0.5 * ((fx + p.fx[1]) * dx + (fy + p.fy[1]) * dy + (fz + p.fz[1]) * dz);
   }
   const double de = f.stored_energy_j() - e0;
