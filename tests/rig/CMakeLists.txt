@@ -56,3 +56,10 @@ if(TARGET rig)
   add_dependencies(test_rig_records rig)
   gtest_discover_tests(test_rig_records PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
+
+# rig sim run: the per-seed summary, curve and metadata files; the pore field's columns.
+if(TARGET rig)
+  add_test(NAME RigCli.SimRunSummaryAndPoreColumns
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_sim_run_test.sh $<TARGET_FILE:rig>)
+  set_tests_properties(RigCli.SimRunSummaryAndPoreColumns PROPERTIES LABELS unit TIMEOUT 120)
+endif()

@@ -260,13 +260,20 @@ void add_run_command(CLI::App* sim) {
         runs = rig::sim::run_seeds(p, m, spec, list, threads, print_progress);
       }
       std::fprintf(stderr, "\n");
-      std::printf("seed,particles,bulk_density_g_cm3,compressive_n,compressive_at_mm,adhesive_n,adhesive_at_mm,wall_s\n");
+      // With the pore field on, the water's part of the compressive peak and the bed's mean
+      // excess pressure there (TwinRun) follow: what the field did to this run.
+      const bool pore = p.pore.storage_modulus_pa > 0;
+      std::printf("seed,particles,bulk_density_g_cm3,compressive_n,compressive_at_mm,adhesive_n,adhesive_at_mm,wall_s%s\n",
+                  pore ? ",pore_force_at_compressive_peak_n,pore_pressure_at_compressive_peak_kpa" : "");
       for (const auto& r : runs) {
         write_file(out + "-" + std::to_string(r.seed) + ".csv", rig::sim::curve_csv(r.curve));
         write_file(out + "-" + std::to_string(r.seed) + ".json", r.metadata_json + "\n");
-        std::printf("%llu,%zu,%.4f,%.4f,%.3f,%.4f,%.3f,%.1f\n", static_cast<unsigned long long>(r.seed),
+        std::printf("%llu,%zu,%.4f,%.4f,%.3f,%.4f,%.3f,%.1f", static_cast<unsigned long long>(r.seed),
                     r.bed.particle_count, r.bed.bulk_density_g_cm3, r.peaks.compressive_n, r.peaks.compressive_at_mm,
                     r.peaks.adhesive_n, r.peaks.adhesive_at_mm, r.wall_s);
+        if (pore)
+          std::printf(",%.4f,%.4f", r.pore_force_at_compressive_peak_n, r.pore_pressure_at_compressive_peak_pa / 1e3);
+        std::printf("\n");
       }
     });
   }
