@@ -45,6 +45,20 @@ SimConfig sim_config(const TwinParams& p, const Geometry& g, double dt_s, bool w
   return c;
 }
 
+// The settling's contacts: the test's, or with bed.frictionless_settling the soil's and the
+// container's without friction, rolling friction and adhesion (a dense pack).
+SimConfig settle_config(const TwinParams& p, const Geometry& g, double dt_s) {
+  SimConfig c = sim_config(p, g, dt_s, false);
+  if (p.bed.frictionless_settling)
+    for (ContactParams* f : {&c.particle_particle, &c.particle_container}) {
+      f->friction = 0.0;
+      f->rolling_friction = 0.0;
+      f->surface_energy_j_m2 = 0.0;
+      f->pull_off_force_n = 0.0;
+    }
+  return c;
+}
+
 double time_step_s(const TwinParams& p, double density_kg_m3, double r_min_m) {
   if (p.numerics.fixed_dt_s > 0) return p.numerics.fixed_dt_s;
   // A viscous overstress stiffens the unloading line from k2 to k2 + κ k1: the step
@@ -208,7 +222,7 @@ Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::
   double peak = 0.0, h = 0.0;
   std::vector<std::string> log;
   for (int it = 0; it < (auto_count ? params.bed.count_iterations : 1); ++it) {
-    sim = std::make_unique<Simulation>(sim_config(params, g, dt_settle, false));
+    sim = std::make_unique<Simulation>(settle_config(params, g, dt_settle));
     sim->set_density(params.soil.density_kg_m3);
     insert_particles(*sim, params, g, count, seed);
     peak = settle(*sim, params.bed, 0.0, seed, progress, params.bed.settle_min_s, t0);
@@ -256,6 +270,7 @@ Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::
   bed.bulk_density_g_cm3 = bulk / 1000.0;
   bed.target_bulk_density_g_cm3 = rho_b / 1000.0;
   bed.bulk_density_error_pct = 100.0 * (bulk - rho_b) / rho_b;
+  bed.solid_fraction = particle_volume_m3(P) / (area * h);
   bed.container_diameter_mm = g.diameter_mm;
   bed.container_height_mm = g.height_mm;
   bed.settle_time_s = sim->time_s();
@@ -278,6 +293,7 @@ Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::
   j["height_mm"] = bed.height_mm;
   j["bulk_density_g_cm3"] = bed.bulk_density_g_cm3;
   j["bulk_density_error_pct"] = bed.bulk_density_error_pct;
+  j["solid_fraction"] = bed.solid_fraction;
   j["settle_time_s"] = bed.settle_time_s;
   j["settle_dt_s"] = dt_settle;
   j["count_iterations"] = log;

@@ -12,6 +12,7 @@ struct Geometry {
 };
 Geometry geometry_of(const TwinParams& p, const common::Specimen& s);
 SimConfig sim_config(const TwinParams& p, const Geometry& g, double dt_s, bool with_tool);
+SimConfig settle_config(const TwinParams& p, const Geometry& g, double dt_s);
 double time_step_s(const TwinParams& p, double density_kg_m3, double r_min_m);
 void insert_particles(Simulation& sim, const TwinParams& p, const Geometry& g, int count, std::uint64_t seed);
 double settle(Simulation& sim, const BedParams& b, double peak_in, std::uint64_t seed, const ProgressFn& progress,

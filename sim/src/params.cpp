@@ -139,6 +139,7 @@ template <class V> void fields(BedParams& b, V&& v) {
   v("tune_density", b.tune_density);
   v("density_tolerance", b.density_tolerance);
   v("surface_probe_mm", b.surface_probe_mm);
+  v("frictionless_settling", b.frictionless_settling);
 }
 template <class V> void fields(ReplayParams& r, V&& v) {
   v("extraction_speedup", r.extraction_speedup);

@@ -30,6 +30,28 @@ TEST(Bed, ReachesTheSpecimenHeightAndBulkDensity) {
               bed.bulk_density_g_cm3, 1e-3);
 }
 
+TEST(Bed, FrictionlessSettlingPacksDenserAtTheSameHeightAndBulkDensity) {
+  // Without friction, rolling friction and adhesion while settling the spheres slide into a
+  // denser pack (a tamped specimen); the bed still meets the specimen's height and bulk
+  // density, with more and lighter particles. Same seeds, so the difference is the settling's.
+  const auto spec = small_specimen();
+  auto dense = small_params();
+  dense.bed.frictionless_settling = true;
+  for (std::uint64_t seed : {7u, 8u}) {
+    const Bed loose = settle_bed(small_params(), spec, seed);
+    const Bed tamped = settle_bed(dense, spec, seed);
+    EXPECT_LE(std::abs(tamped.bulk_density_error_pct), 2.0);
+    EXPECT_NEAR(tamped.height_mm, spec.height_mm, 2.5);
+    // A random loose pack of frictional spheres is about 0.55, a frictionless random dense
+    // pack about 0.64 (lower in a narrow container: wall layers). Expect at least +0.04.
+    EXPECT_GT(tamped.solid_fraction, loose.solid_fraction + 0.04) << "seed " << seed;
+    EXPECT_GT(tamped.particle_count, loose.particle_count);
+    EXPECT_LT(tamped.particle_density_kg_m3, loose.particle_density_kg_m3);
+    // The solid fraction is the particles' volume over the bed's: bulk = ρ_p φ.
+    EXPECT_NEAR(tamped.bulk_density_g_cm3, tamped.particle_density_kg_m3 / 1000 * tamped.solid_fraction, 1e-6);
+  }
+}
+
 TEST(Replay, NoParticleLeavesTheContainerAndTheCurveIsAnalysed) {
   auto p = small_params();
   p.replay.extraction_speedup = 50;  // fast test (the speed-up is not validated: speedup_slow.cpp)

@@ -109,8 +109,10 @@ int main(int argc, char** argv) {
   try {
     const auto spec = common::reference_specimen(texture, water);
     auto p = sim::TwinParams::named(common::normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive");
-    auto bed_params = p;  // beds are settled with the set's values, as rig calibrate does
+    auto bed_params = p;  // beds are settled with the set's contacts, as rig calibrate does ...
     for (const auto& kv : sets) p.assign(kv);
+    bed_params.bed = p.bed;  // ... but with the bed and container asked for
+    bed_params.container = p.container;
     p.replay.extraction_window_mm = window_mm;
     p.replay.progress_interval_s = 1e9;
     sim::validate(p);

@@ -100,6 +100,13 @@ struct BedParams {
   bool tune_density = true;                // Table 9: particle density tuned to the bulk density
   double density_tolerance = 0.02;         // ±2 % (§2.5)
   double surface_probe_mm = 2.0;           // grid of the surface-height probes (bed height)
+  // Settle without friction, rolling friction and adhesion on the soil's and the container's
+  // contacts (the replay then has them all): the spheres pack densely, as a specimen tamped
+  // into its container (paper §2.2) is packed, instead of the loose pack that a cohesive,
+  // frictional pour settles into. The count and density tuning still reach the specimen's
+  // height and bulk density (Table 9), with more, lighter particles. Off by default: the
+  // paper's §2.6 settles with the contact parameters of the test.
+  bool frictionless_settling = false;
 };
 
 // The largest extraction speed-up validated as quasi-static (ReplayParams::extraction_speedup).

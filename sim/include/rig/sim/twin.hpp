@@ -46,6 +46,7 @@ struct Bed {
   double bulk_density_g_cm3 = 0.0;         // particle mass / (container area × height)
   double target_bulk_density_g_cm3 = 0.0;  // the specimen's dry bulk density
   double bulk_density_error_pct = 0.0;     // 100 (sim − target) / target
+  double solid_fraction = 0.0;             // particle volume / (container area × height)
   double container_diameter_mm = 0.0;
   double container_height_mm = 0.0;
   double settle_time_s = 0.0;              // simulated settling time (last settle)
