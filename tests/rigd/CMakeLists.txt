@@ -10,18 +10,13 @@ if(TARGET rig)
   set_tests_properties(RigConfig.PathsComeFromRigdToml PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
-# The control socket server against real Unix-socket clients. control_server.cpp is
-# compiled in (it belongs to the rigd executable, not to rigd_core).
-add_executable(test_rigd_control_server control_server_test.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_server.cpp)
-target_include_directories(test_rigd_control_server PRIVATE ${CMAKE_SOURCE_DIR}/tools/rigd)
-target_link_libraries(test_rigd_control_server PRIVATE rigd_core spdlog::spdlog nlohmann_json::nlohmann_json
-                      Threads::Threads GTest::gtest_main)
+# The control socket server against real Unix-socket clients (rigd_servers, the library
+# rigd links).
+add_executable(test_rigd_control_server control_server_test.cpp)
+target_link_libraries(test_rigd_control_server PRIVATE rigd_servers GTest::gtest_main)
 gtest_discover_tests(test_rigd_control_server PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
-# The browser view's live stream against real WebSocket clients (web_server.cpp compiled in,
-# like control_server.cpp above).
-add_executable(test_rigd_web_live web_live_test.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/web_server.cpp)
-target_include_directories(test_rigd_web_live PRIVATE ${CMAKE_SOURCE_DIR}/tools/rigd)
-target_link_libraries(test_rigd_web_live PRIVATE rigd_core spdlog::spdlog nlohmann_json::nlohmann_json
-                      Threads::Threads GTest::gtest_main)
+# The browser view's live stream against real WebSocket clients (rigd_servers, as above).
+add_executable(test_rigd_web_live web_live_test.cpp)
+target_link_libraries(test_rigd_web_live PRIVATE rigd_servers GTest::gtest_main)
 gtest_discover_tests(test_rigd_web_live PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)

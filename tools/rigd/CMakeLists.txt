@@ -6,9 +6,16 @@ add_library(rigd_core STATIC config.cpp control_protocol.cpp web_access.cpp web_
 target_include_directories(rigd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rigd_core PUBLIC rig::common rig::daq PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
+# The control socket's and the browser view's servers (Boost.Asio, Beast): their own library
+# because the tests drive them with real clients, and compiled once for rigd and the tests
+# (they are the slowest files of the build).
+add_library(rigd_servers STATIC control_server.cpp web_server.cpp)
+target_include_directories(rigd_servers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rigd_servers PUBLIC rigd_core spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+
 add_executable(rigd main.cpp rigd_main.cpp daemon.cpp instance_lock.cpp instruments.cpp trial.cpp control_handlers.cpp
-                    stand_control.cpp control_server.cpp notify.cpp storage.cpp web_server.cpp web_api.cpp)
-target_link_libraries(rigd PRIVATE rigd_core rig::daq rig::db rig::report rig::cli_docs CLI11::CLI11 spdlog::spdlog
+                    stand_control.cpp notify.cpp storage.cpp web_api.cpp)
+target_link_libraries(rigd PRIVATE rigd_servers rigd_core rig::daq rig::db rig::report rig::cli_docs CLI11::CLI11 spdlog::spdlog
                       nlohmann_json::nlohmann_json PkgConfig::LIBSYSTEMD Threads::Threads)
 install(TARGETS rigd RUNTIME DESTINATION bin)
 
