@@ -277,7 +277,7 @@ std::string rate_identifiability_note(const CalibrateOptions& o, const sim::Twin
                 p.particle_particle.overstress_ratio,
                 p.particle_particle.overstress_ratio == 0 ? ": rate-independent" : "",
                 p.particle_particle.overstress_relaxation_s, p.pore.storage_modulus_pa,
-                p.pore.storage_modulus_pa == 0 ? ": no pore field" : "", p.pore.consolidation_m2_s);
+                !p.pore.enabled() ? ": no pore field" : "", p.pore.consolidation_m2_s);
   std::string s = "  rate: ";
   if (o.other_speeds_mm_min.empty())
     return s + "one speed: the twin's rate parameters cannot be identified from it and keep the twin's values (" + kt +

@@ -407,7 +407,7 @@ void validate(const TwinParams& p) {
   // the extraction's resistance depend on its speed, and with the pore field a faster
   // extraction drains less (V = v d / c grows with it): neither is assumed quasi-static.
   const bool overstress_free = every_family([](const ContactParams& c) { return c.overstress_ratio == 0; });
-  const bool pore_free = p.pore.storage_modulus_pa == 0;
+  const bool pore_free = !p.pore.enabled();
   const std::string max_speedup = contact::num(kQuasiStaticSpeedupMax);
   req(p.replay.extraction_speedup == 1.0 || p.replay.allow_unvalidated_speedup ||
           (rolling_spring && overstress_free && pore_free && p.replay.extraction_speedup <= kQuasiStaticSpeedupMax),

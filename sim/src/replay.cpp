@@ -309,7 +309,7 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
                 {"adhesive_n", run.peaks.adhesive_n}, {"adhesive_at_mm", run.peaks.adhesive_at_mm},
                 {"penetration_work_j", run.peaks.penetration_work_j},
                 {"extraction_work_j", run.peaks.extraction_work_j}};
-  if (params.pore.storage_modulus_pa > 0)
+  if (params.pore.enabled())
     j["pore_at_compressive_peak"] = {{"tool_force_n", run.pore_force_at_compressive_peak_n},
                                      {"mean_excess_pressure_pa", run.pore_pressure_at_compressive_peak_pa}};
   j["bed"] = json::parse(bed.metadata_json);
@@ -335,7 +335,7 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   Simulation sim(detail::sim_config(params, g, dt, true));
   sim.load(*bed.state);
   const double z_contact = first_touch_tip_z(sim);
-  if (params.pore.storage_modulus_pa > 0) {
+  if (params.pore.enabled()) {
     // The water table at the settled bed's surface; the settled bed is the field's
     // reference (no excess pressure before the tool arrives).
     PoreFieldConfig pc;

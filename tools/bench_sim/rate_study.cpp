@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
                   r.compressive.mean / ref.compressive.mean, r.adhesive.mean, r.adhesive.sd,
                   r.adhesive.mean > 0 ? 100 * r.adhesive.sd / r.adhesive.mean : 0.0,
                   ref.adhesive.mean > 0 ? r.adhesive.mean / ref.adhesive.mean : 0.0, r.wall_s);
-    if (p.pore.storage_modulus_pa > 0) {
+    if (p.pore.enabled()) {
       std::printf("\nat the compressive peak (pore field M = %g Pa, c_v = %g m^2/s): the water's part of the force "
                   "and the bed's mean excess pressure\nspeed mm/min  pore force N (SD)   mean excess pressure kPa (SD)\n",
                   p.pore.storage_modulus_pa, p.pore.consolidation_m2_s);

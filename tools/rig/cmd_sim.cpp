@@ -262,7 +262,7 @@ void add_run_command(CLI::App* sim) {
       std::fprintf(stderr, "\n");
       // With the pore field on, the water's part of the compressive peak and the bed's mean
       // excess pressure there (TwinRun) follow: what the field did to this run.
-      const bool pore = p.pore.storage_modulus_pa > 0;
+      const bool pore = p.pore.enabled();
       std::printf("seed,particles,bulk_density_g_cm3,compressive_n,compressive_at_mm,adhesive_n,adhesive_at_mm,wall_s%s\n",
                   pore ? ",pore_force_at_compressive_peak_n,pore_pressure_at_compressive_peak_kpa" : "");
       for (const auto& r : runs) {

@@ -159,6 +159,7 @@ struct PoreParams {
   // water with occluded air). 0 (default) = no pore field: the skeleton alone, drained at
   // every speed.
   double storage_modulus_pa = 0.0;
+  bool enabled() const { return storage_modulus_pa > 0; }  // the field is on (M > 0)
   // c_v, m²/s: k M / γ_w, the fluid storage's coefficient of consolidation. The bed drains
   // with Biot's c_v K / (K + M), K the skeleton's constrained modulus (an outcome of the
   // coupling: slower for a soft skeleton); the drainage number V = v d / c (cone base
