@@ -9,6 +9,8 @@
 #include "rig/daq/serial_port.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <libserialport.h>
 #include <termios.h>
 #include <unistd.h>
@@ -99,8 +101,14 @@ common::Result<OpenPort> open_pty(const std::string& path, int baud, Framing fr)
 
 common::Result<OpenPort> open_libserialport(const std::string& path, int baud, Framing fr) {
   sp_port* port = nullptr;
-  if (sp_get_port_by_name(path.c_str(), &port) != SP_OK)
-    return make_error(errc::port_not_found, "serial port " + path + " not found: " + sp_err());
+  if (sp_get_port_by_name(path.c_str(), &port) != SP_OK) {
+    // libserialport looks the name up in sysfs: an absent device and one it does not take
+    // for a serial port both fail here, with an errno message of no use (ENOENT, EINVAL).
+    if (::access(path.c_str(), F_OK) != 0)
+      return make_error(errc::port_not_found, "serial port " + path + " does not exist (unplugged? see `rig ports`)");
+    return make_error(errc::port_not_found,
+                      "serial port " + path + ": exists, but libserialport does not know it as a serial port");
+  }
   auto fail = [&](errc code, const std::string& what) -> common::Result<OpenPort> {
     const std::string msg = what + " on " + path + ": " + sp_err();
     sp_close(port);
@@ -207,6 +215,48 @@ std::optional<common::Result<UsbSelector>> parse_usb_selector(std::string_view p
     sel.serial = std::string(rest.substr(1));
   }
   return common::Result<UsbSelector>(sel);
+}
+
+namespace {
+// The subsystem the kernel files character device major:minor under (the last element of
+// /sys/dev/char/MAJ:MIN/subsystem), "" if sysfs does not say. UNIX 98 pty slaves (majors
+// 136-143, Documentation/admin-guide/devices.txt) have no sysfs entry: tty.
+std::string char_device_subsystem(dev_t rdev) {
+  const unsigned maj = major(rdev), min = minor(rdev);
+  if (maj >= 136 && maj <= 143) return "tty";
+  const std::string link = "/sys/dev/char/" + std::to_string(maj) + ":" + std::to_string(min) + "/subsystem";
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink(link.c_str(), buf, sizeof buf - 1);
+  if (n <= 0) return "";
+  const std::string target(buf, static_cast<std::size_t>(n));
+  return target.substr(target.rfind('/') + 1);
+}
+}  // namespace
+
+std::optional<std::string> never_a_serial_port(std::string_view port) {
+  if (port.empty()) return "no port given (leave the key out for the default, or name the device)";
+  if (auto sel = parse_usb_selector(port)) {
+    if (!sel->ok()) return sel->error().message;
+    return std::nullopt;
+  }
+  const std::string path(port);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return std::nullopt;  // not plugged in (yet): rigd keeps trying
+    if (errno == ENOTDIR) return path + ": a part of the path is not a folder";
+    return std::nullopt;  // EACCES and the like: the open says why, and it may change
+  }
+  if (S_ISDIR(st.st_mode)) return path + " is a folder, not a serial device";
+  if (S_ISREG(st.st_mode)) return path + " is a regular file, not a serial device";
+  if (S_ISFIFO(st.st_mode)) return path + " is a fifo, not a serial device";
+  if (S_ISSOCK(st.st_mode)) return path + " is a socket, not a serial device";
+  if (S_ISBLK(st.st_mode)) return path + " is a block device (a disk), not a serial device";
+  if (S_ISCHR(st.st_mode)) {
+    const std::string sub = char_device_subsystem(st.st_rdev);
+    if (!sub.empty() && sub != "tty")
+      return path + " is a character device of the kernel's '" + sub + "' subsystem, not a serial (tty) device";
+  }
+  return std::nullopt;
 }
 
 std::vector<PortInfo> list_ports() {

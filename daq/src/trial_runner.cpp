@@ -154,8 +154,8 @@ void TrialRunner::on_force(const common::ForceSample& s) {
       }
       break;
     case Phase::extraction:
-      // Clear when back at the contact point with the force at baseline.
-      if (depth_mm() <= 0.0 && std::abs(f) <= m.baseline_band_n) {
+      // Clear when back at the contact point with the force settled at baseline.
+      if (depth_mm() <= 0.0 && at_baseline(s.mono_ns, f)) {
         push(ActionKind::stop);
         enter(Phase::return_home, s.mono_ns);
       }
@@ -163,6 +163,27 @@ void TrialRunner::on_force(const common::ForceSample& s) {
     default:
       break;
   }
+}
+
+// The baseline is a sustained state, not one sample: the soil still pulling at -0.4 N with
+// one indicator step of noise has single readings inside a 0.2 N band long before it lets
+// go. So the force's median over the last kBaselineWindowNs (forces taken back at or above
+// the contact point) must be inside the band, and the window must be covered: its oldest
+// sample at least kBaselineWindowNs old and kBaselineMinSamples in it.
+bool TrialRunner::at_baseline(std::int64_t now_ns, double force_n) {
+  baseline_window_.emplace_back(now_ns, force_n);
+  while (baseline_window_.size() > 1 && now_ns - baseline_window_[1].first >= kBaselineWindowNs)
+    baseline_window_.pop_front();
+  if (now_ns - baseline_window_.front().first < kBaselineWindowNs) return false;
+  if (baseline_window_.size() < static_cast<std::size_t>(kBaselineMinSamples)) return false;
+  std::vector<double> forces;
+  forces.reserve(baseline_window_.size());
+  for (const auto& [t, f] : baseline_window_) forces.push_back(f);
+  const auto mid = forces.begin() + static_cast<std::ptrdiff_t>(forces.size() / 2);
+  std::nth_element(forces.begin(), mid, forces.end());
+  double median = *mid;
+  if (forces.size() % 2 == 0) median = 0.5 * (median + *std::max_element(forces.begin(), mid));
+  return std::abs(median) <= cfg_.method.baseline_band_n;
 }
 
 void TrialRunner::finish_software_zero(std::int64_t now_ns) {

@@ -2,9 +2,11 @@
 // triggers refuse UPDATE and DELETE, so a version a trial used never changes.
 #include <SQLiteCpp/Transaction.h>
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "rig/common/units.hpp"
 #include "rig/db/store.hpp"
 #include "store_util.hpp"
 
@@ -20,6 +22,16 @@ Store::MethodAdded Store::add_method_version(const common::TestMethod& wanted) {
     common::validate(m);
   } catch (const std::invalid_argument& e) {
     throw StoreError(e.what());
+  }
+  // validate() reads records up to the indicator's overload (older ones may hold more); a
+  // new method must stay under the load cell's limit, which rigd applies over it anyway.
+  if (m.force_limit_n > common::kLoadCellSafeLimit_n) {
+    char why[300];
+    std::snprintf(why, sizeof why,
+                  "method field 'force_limit_n': %.1f N is above the load cell's limit of %.1f N (90 %% of the "
+                  "981 N capacity, paper Table 2; rigd's [safety] force_limit_n applies over any method's)",
+                  m.force_limit_n, common::kLoadCellSafeLimit_n);
+    throw StoreError(why);
   }
   SQLite::Transaction tx(sql(), SQLite::TransactionBehavior::IMMEDIATE);
   const auto latest = find_method(m.name);

@@ -123,7 +123,20 @@ int Store::abort_running_trials(std::string_view reason) {
     SQLite::Statement q(sql(), "SELECT id FROM trials WHERE status = 'running' ORDER BY id");
     while (q.executeStep()) ids.push_back(q.getColumn(0).getInt64());
   }
-  for (Id id : ids) detail::finish_trial(sql(), operator_, caller_, id, TrialStatus::aborted, reason, 0);
+  // A trial left running by a killed daemon ended when its last sample was taken, not when
+  // rigd came back: its end is the newest force or position sample's wall time (its start
+  // if it has none).
+  SQLite::Statement last(sql(),
+                         "SELECT MAX(t.started_wall_ns, COALESCE((SELECT MAX(wall_ns) FROM force_samples WHERE "
+                         "trial_id = t.id), 0), COALESCE((SELECT MAX(wall_ns) FROM position_samples WHERE trial_id "
+                         "= t.id), 0)) FROM trials t WHERE t.id = :id");
+  for (Id id : ids) {
+    last.reset();
+    last.bind(":id", id);
+    last.executeStep();
+    const std::int64_t ended_wall_ns = last.getColumn(0).getInt64();
+    detail::finish_trial(sql(), operator_, caller_, id, TrialStatus::aborted, reason, ended_wall_ns);
+  }
   tx.commit();
   return static_cast<int>(ids.size());
 }

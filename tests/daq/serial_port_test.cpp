@@ -3,6 +3,10 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
 #include "pty_pair.hpp"
 #include "rig/daq/errors.hpp"
 #include "rig/daq/serial_port.hpp"
@@ -39,6 +43,40 @@ TEST(SerialSettings, UsbSelectors) {
   }
   EXPECT_EQ(resolve_port("/dev/ttyS7").value(), "/dev/ttyS7");
   EXPECT_EQ(resolve_port("usb:dead:beef").error().code, errc::port_not_found);
+}
+
+// Values that can never be a serial port are refused with the reason (rigd refuses them at
+// start-up); an absent device may still be plugged in, and a tty is a tty.
+TEST(SerialPort, ValuesThatCanNeverBeASerialPortAreNamedAsSuch) {
+  char dir_template[] = "/tmp/rig-port-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template, file = dir + "/regular";
+  { FILE* f = std::fopen(file.c_str(), "w"); ASSERT_NE(f, nullptr); std::fclose(f); }
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"", "no port given"},
+      {"usb:ZZZZ:1234", "expected usb:VVVV:PPPP"},
+      {dir, "is a folder"},
+      {file, "is a regular file"},
+      {file + "/tty0", "not a folder"},
+      {"/dev/null", "'mem' subsystem"},
+  };
+  for (const auto& [port, why] : refused) {
+    const auto problem = never_a_serial_port(port);
+    ASSERT_TRUE(problem) << "'" << port << "' accepted";
+    EXPECT_NE(problem->find(why), std::string::npos) << port << ": " << *problem;
+  }
+  test::PtyPair pty;
+  for (const std::string port : {pty.slave_path(), std::string("/dev/ttyUSB-not-plugged-in"), std::string("usb:0403:6001")})
+    EXPECT_FALSE(never_a_serial_port(port)) << port << ": " << never_a_serial_port(port).value_or("");
+  // What the open says of a path libserialport does not take for a port: not "not found".
+  const auto opened = open_serial({"/dev/null", 9600, "8N1"});
+  ASSERT_FALSE(opened.ok());
+  EXPECT_EQ(opened.error().message.find("No such file"), std::string::npos) << opened.error().message;
+  const auto absent = open_serial({"/dev/ttyUSB-not-plugged-in", 9600, "8N1"});
+  ASSERT_FALSE(absent.ok());
+  EXPECT_NE(absent.error().message.find("does not exist"), std::string::npos) << absent.error().message;
+  std::remove(file.c_str());
+  ::rmdir(dir.c_str());
 }
 
 TEST(SerialPort, PseudoTerminalGetsRawTermios) {

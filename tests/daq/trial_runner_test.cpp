@@ -134,6 +134,31 @@ TEST(TrialRunner, SpeedsFollowTheMethod) {
                                          cfg.method.extraction_speed_mm_min, cfg.method.return_speed_mm_min}));
 }
 
+// The soil still pulls at -0.4 N for the first 1 mm above the contact point, with one
+// reading in four 0.3 N higher (inside the 0.2 N band): the extraction must not end on such
+// a reading, only once the force has settled (the median of 0.5 s within the band).
+TEST(TrialRunner, ExtractionEndsOnASettledBaselineNotOneNoisySample) {
+  TrialRunner r(fast_config());
+  Plant p;
+  int reading = 0;
+  p.extra_force = [&reading](double depth) {
+    const double noise = (++reading % 4 == 0) ? 0.3 : 0.0;
+    return depth > -1.25 ? -0.4 + noise : 0.02 * ((reading % 3) - 1);  // then 0 +- 0.02 N
+  };
+  double above_contact_at_end_mm = -1.0;
+  run(r, p, 120, [&](std::int64_t) {
+    if (r.phase() == Phase::return_home && above_contact_at_end_mm < 0)
+      above_contact_at_end_mm = p.travel_mm - r.contact_travel_mm();
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::completed) << r.abort_reason();
+  // The pull ends 1.25 mm above the surface, 1.5 mm above contact (0.25 mm below it); the
+  // median settles once half the 0.5 s window (0.25 s at 120 mm/min: 0.5 mm) is at zero.
+  // The first noisy reading, at the surface, would have ended it 0.25 mm above contact.
+  EXPECT_GT(above_contact_at_end_mm, 1.5);
+  EXPECT_LT(above_contact_at_end_mm, 2.0 + 0.1);
+  EXPECT_LT(above_contact_at_end_mm, fast_config().method.extraction_overtravel_mm) << "ended on the overtravel";
+}
+
 TEST(TrialRunner, OverloadFrameStopsFirst) {
   TrialRunner r(fast_config());
   Plant p;

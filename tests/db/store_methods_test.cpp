@@ -93,5 +93,23 @@ TEST_F(StoreMethodsTest, AddedVersionsAreAuditedWithTheCallerAndCountTheirTrials
   EXPECT_EQ(s().trial_count_of_method(v1.record.id), 1);
 }
 
+// The load cell's 981 N capacity (paper Table 2): a method may not ask for more than 90 % of
+// it; the refusal names both values (validate() alone accepts up to the 1471 N overload).
+TEST_F(StoreMethodsTest, ForceLimitAboveTheLoadCellsLimitIsRefusedNamingBoth) {
+  auto m = slow();
+  m.force_limit_n = 1400;
+  try {
+    s().add_method_version(m);
+    FAIL() << "force_limit_n 1400 N stored";
+  } catch (const StoreError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("1400.0 N"), std::string::npos) << what;
+    EXPECT_NE(what.find("882.6 N"), std::string::npos) << what;
+  }
+  EXPECT_TRUE(s().list_methods().empty());
+  m.force_limit_n = 882.5;
+  EXPECT_TRUE(s().add_method_version(m).created);
+}
+
 }  // namespace
 }  // namespace rig::db

@@ -183,6 +183,23 @@ TEST_F(StoreTest, AbortRunningTrialsAtStartUp) {
   EXPECT_EQ(s().abort_running_trials("daemon restart"), 0);
 }
 
+// A trial left running by a killed rigd ended with its last sample: the restart's recovery
+// stamps that time, not its own (which may be seconds to hours later).
+TEST_F(StoreTest, AbortRunningTrialsEndsThemAtTheirLastSample) {
+  const Id with_samples = new_trial(), without = new_trial();
+  const auto started = s().trial(with_samples)->started_wall_ns;
+  std::vector<common::ForceSample> force(3);
+  std::vector<common::PositionSample> position(2);
+  for (std::size_t i = 0; i < force.size(); ++i) force[i].wall_ns = started + 1'000'000'000LL * (1 + i);
+  position[0].wall_ns = started + 500'000'000LL;
+  position[1].wall_ns = started + 3'500'000'000LL;  // the newest sample of all
+  s().append_force(with_samples, force);
+  s().append_position(with_samples, position);
+  ASSERT_EQ(s().abort_running_trials("daemon restart"), 2);
+  EXPECT_EQ(s().trial(with_samples)->ended_wall_ns, started + 3'500'000'000LL);
+  EXPECT_EQ(s().trial(without)->ended_wall_ns, s().trial(without)->started_wall_ns);
+}
+
 TEST_F(StoreTest, RawSamplesRoundTripExactly) {
   const Id t = new_trial();
   const auto syn = test::synthetic_trial();

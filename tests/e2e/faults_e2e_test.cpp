@@ -130,6 +130,31 @@ TEST_F(FaultTest, ForceLimit) {
   expect_retreated();
 }
 
+// rigd's own load-cell limit ([safety] force_limit_n) applies over a method's: a method
+// allowing 800 N still aborts at the 20 N the daemon is configured with, and the trial's
+// stored settings say which limit it ran under.
+TEST_F(FaultTest, SafetyForceLimitAppliesOverTheMethods) {
+  auto m = quick_method();
+  m.name = "e2e-lenient";
+  m.force_limit_n = 800.0;
+  start_emulator(kSoil);
+  start_daemon("[safety]\nforce_limit_n = 20.0\n");
+  wait_connected();
+  const auto spec = add_specimen();
+  add_method(m);
+  json fin = start_and_follow(spec, "e2e-lenient");
+  EXPECT_EQ(fin.value("status", ""), "aborted") << fin.dump();
+  EXPECT_NE(fin.value("reason", "").find("beyond the limit 20.0 N"), std::string::npos) << fin.dump();
+  trial_id_ = fin.value("trial_id", 0L);
+  const auto t = open_store()->trial(trial_id_);
+  ASSERT_TRUE(t);
+  EXPECT_DOUBLE_EQ(json::parse(t->instrument_settings_json)["safety"].value("force_limit_n", 0.0), 20.0);
+  const auto raw = open_store()->load_raw(trial_id_);
+  double peak = 0;
+  for (auto& f : raw.force) peak = std::max(peak, f.force_n);
+  EXPECT_LT(peak, 30.0) << "the method's 800 N was used";
+}
+
 TEST_F(FaultTest, RigAbortFromTheOperator) {
   run_fault("extraction", [&] {
     cli::ControlClient c(socket_path_);

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <tuple>
+#include <vector>
 
 #include "rig/common/alignment.hpp"
 #include "rig/common/analysis.hpp"
 #include "rig/common/units.hpp"
+#include "rig/test/files.hpp"
 #include "rig/test/rig_fixture.hpp"
 
 using namespace rig;
@@ -120,6 +123,29 @@ TEST_F(RigTest, RefusesAFrameRateTooCoarseForTheMethod) {
   const std::string err = r.value("error", "");
   EXPECT_NE(err.find("2202"), std::string::npos) << err;
   EXPECT_TRUE(open_store()->list_trials().empty());
+}
+
+// A port that can never be a serial port stops start-up (exit 2) with the file, the section
+// and the reason; one that is only absent is waited for (the next test).
+TEST_F(RigTest, PortsThatCanNeverBeSerialStopStartUpWithTheReason) {
+  const std::string folder = (dir_ / "a-folder").string();
+  std::filesystem::create_directories(folder);
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"stand", "", "no port given"},
+      {"indicator", "/dev/null", "'mem' subsystem"},
+      {"stand", folder, "is a folder"},
+      {"indicator", "usb:ZZZZ:1234", "expected usb:VVVV:PPPP"},
+  };
+  int n = 0;
+  for (const auto& [section, port, why] : cases) {
+    const auto cfg = write_daemon_config("[" + section + "]\nport = \"" + port + "\"\n");
+    const auto log = dir_ / ("rigd-" + std::to_string(++n) + ".log");
+    Child rigd({RIGD_BIN, "--config", cfg}, log.string());
+    EXPECT_EQ(rigd.wait(10s), 2) << section << " port '" << port << "'";
+    const std::string text = read_file(log);
+    EXPECT_NE(text.find("[" + section + "] port '" + port + "': "), std::string::npos) << text;
+    EXPECT_NE(text.find(why), std::string::npos) << text;
+  }
 }
 
 TEST_F(RigTest, InstrumentsSwitchedOnLaterAreFoundAndTrialsWaitForThem) {

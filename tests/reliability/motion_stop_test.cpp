@@ -107,6 +107,38 @@ TEST_F(MotionStop, StandStopsItselfAtTheLimitsRigdProgrammed) {
   EXPECT_EQ(emu("stand-mute off"), "ok");
 }
 
+// Once the cone touches the soil rigd moves the stand's lower limit up to the contact point
+// less the method's depth and the 2 mm margin: a stand that stops listening in the
+// penetration stops itself 2 mm past the depth, not at the approach's far end (here the
+// soft limit 27 mm further down).
+TEST_F(MotionStop, StandsLowerLimitTightensToTheDepthAtContact) {
+  bring_up();
+  const auto m = short_method();
+  surface_below(kSurfaceBelowStartMm);
+  const double start_mm = emu_status().value("travel_mm", 0.0);
+  const double approach_lower = std::max(kSoftLowerMm, start_mm - (m.max_approach_mm + m.penetration_depth_mm)) - 2.0;
+  json fin = start_and_follow(spec_, "rel-short", [&](const json& ev) {
+    if (ev.value("event", "") != "phase" || ev.value("phase", "") != "penetration") return;
+    // Muted once the stand has the tightened limit (it follows the penetration's speed).
+    for (int i = 0; i < 100 && emu_status().value("lower_limit_mm", approach_lower) <= approach_lower + 0.5; ++i)
+      std::this_thread::sleep_for(5ms);
+    emu("stand-mute on");
+  }, 60s);
+  EXPECT_EQ(fin.value("status", ""), "aborted") << fin.dump();
+  const auto t = open_store()->trial(fin.value("trial_id", 0L));
+  ASSERT_TRUE(t && t->contact_travel_mm);
+  const double expect_lower = *t->contact_travel_mm - m.penetration_depth_mm - 2.0;
+  json s;
+  for (int i = 0; i < 150 && !(s = emu_status()).value("at_limit", false); ++i) std::this_thread::sleep_for(100ms);
+  EXPECT_NEAR(s.value("lower_limit_mm", 0.0), expect_lower, 0.011) << s.dump();
+  EXPECT_TRUE(s.value("at_limit", false)) << "the stand did not stop itself: " << s.dump();
+  EXPECT_NEAR(s.value("travel_mm", 0.0), expect_lower, 0.011) << s.dump();
+  std::printf("backstop: contact at %.2f mm, depth %.1f mm: the mute stand stopped itself at %.2f mm "
+              "(before the contact: %.2f mm)\n",
+              *t->contact_travel_mm, m.penetration_depth_mm, s.value("travel_mm", 0.0), approach_lower);
+  EXPECT_EQ(emu("stand-mute off"), "ok");
+}
+
 TEST_F(MotionStop, StartIsRefusedWithAPreloadOnTheCone) {
   bring_up();
   surface_below(-8.0);  // the cone 8 mm deep in 4 N/mm soil: 32 N

@@ -279,12 +279,13 @@ Config parse_config(const std::string& text, const std::string& src) {
   r.integer(sd, "stand", "poll_interval_ms", c.stand.poll_interval_ms, 5, 1000);
 
   const auto* sf = r.table("safety", {"soft_lower_mm", "soft_upper_mm", "indicator_timeout_ms", "stand_timeout_ms",
-                                       "zero_preload_limit_n"});
+                                       "zero_preload_limit_n", "force_limit_n"});
   r.number(sf, "safety", "soft_lower_mm", c.safety.soft_lower_mm, -1000, 1000);
   r.number(sf, "safety", "soft_upper_mm", c.safety.soft_upper_mm, -1000, 1000);
   r.integer(sf, "safety", "indicator_timeout_ms", c.safety.indicator_timeout_ms, 50, 10000);
   r.integer(sf, "safety", "stand_timeout_ms", c.safety.stand_timeout_ms, 50, 10000);
   r.number(sf, "safety", "zero_preload_limit_n", c.safety.zero_preload_limit_n, 0, 981);
+  r.number(sf, "safety", "force_limit_n", c.safety.force_limit_n, 1, common::kIndicatorCapacity_n);
   if (c.safety.soft_lower_mm >= c.safety.soft_upper_mm)
     fail(src, sf ? sf->get("soft_lower_mm") : nullptr, "safety.soft_lower_mm", "must be below safety.soft_upper_mm");
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "campaign_config.hpp"
+#include "rig/common/units.hpp"        // kLoadCellSafeLimit_n
 #include "rig/daq/ci600_command.hpp"  // IndicatorMode
 #include "rig/daq/ci600_frame.hpp"    // FrameFormat
 #include "web_access.hpp"              // ControlToken
@@ -44,6 +45,10 @@ struct SafetyConfig {
   // No zero (nor start) above this reading: 2 % of the 981 N (100 kgf) load cell (paper
   // Table 2). A clear cone reads the load cell's offset, a few indicator steps of 0.196 N.
   double zero_preload_limit_n = 0.02 * 981.0;
+  // The load cell's protection, over any method's force_limit_n: a trial or a motion aborts
+  // beyond the smaller of the two. 90 % of the 981 N (100 kgf) capacity, paper Table 2
+  // (common::kLoadCellSafeLimit_n); a lab may set it lower, never above the capacity.
+  double force_limit_n = common::kLoadCellSafeLimit_n;
 };
 
 // The browser view (web_server.hpp). Off unless enabled; TCP on loopback only by default.

@@ -10,6 +10,7 @@
 
 #include "notify.hpp"
 #include "rig/daq/errors.hpp"
+#include "rig/daq/serial_port.hpp"
 #include "rig/common/build_info.hpp"
 #include "rig/common/time.hpp"
 
@@ -42,6 +43,10 @@ Daemon::~Daemon() = default;
 // a stand left moving by a crashed daemon has been told to stop.
 void Daemon::start_up() {
   spdlog::info("rigd {} ({}) config {}", common::version(), common::build_id(), cfg_.source);
+  // A port that can never be a serial port is a configuration error: refused, with the
+  // reason (the stand's before anything, the indicator's once the stand is told to stop).
+  // One that is only absent (an adapter not plugged in) is a warning: rigd keeps trying.
+  refuse_impossible_port("stand", cfg_.stand.port);
   try {
     lock_ = std::make_unique<InstanceLock>(cfg_.database, cfg_.socket);
   } catch (const InstanceBusy&) {
@@ -55,6 +60,7 @@ void Daemon::start_up() {
   }
   make_instruments();
   stop_stand_first();
+  refuse_impossible_port("indicator", cfg_.indicator.port);
   open_storage();
   control_.listen(cfg_.socket, cfg_.socket_mode, cfg_.socket_group);
   start_web();
@@ -63,6 +69,11 @@ void Daemon::start_up() {
   if (auto wd = watchdog_interval()) schedule_watchdog(*wd / 2);
   notify("READY=1\nSTATUS=serving " + cfg_.socket);
   spdlog::info("ready: database {}, control socket {}", cfg_.database, cfg_.socket);
+}
+
+void Daemon::refuse_impossible_port(const char* section, const std::string& port) const {
+  if (auto why = daq::never_a_serial_port(port))
+    throw std::runtime_error(cfg_.source + ": [" + section + "] port '" + port + "': " + *why);
 }
 
 // An absent stand is retried by try_connect; one held by another process (a second rigd

@@ -28,6 +28,7 @@
 #include "control_server.hpp"
 #include "web_server.hpp"
 #include "instance_lock.hpp"
+#include "log_throttle.hpp"
 #include "rig/daq/indicator.hpp"
 #include "rig/daq/stand.hpp"
 #include "rig/daq/stand_motion.hpp"
@@ -54,6 +55,7 @@ class Daemon {
     std::size_t n_force = 0, n_position = 0;
     std::int64_t last_live_ns = 0;
     std::optional<db::Caller> aborted_by;  // a control client's abort; else rigd itself ends it
+    daq::StandLimits stand_limits;         // the stand's own limits now programmed (g/h)
   };
 
   // Start-up and shutdown (daemon.cpp).
@@ -61,6 +63,7 @@ class Daemon {
   void open_storage();
   void make_instruments();
   void stop_stand_first();
+  void refuse_impossible_port(const char* section, const std::string& port) const;
   void wait_signal();
   void on_signal(int sig);
   void confirm_rest_then_exit(std::int64_t deadline_ns);
@@ -107,6 +110,7 @@ class Daemon {
   std::string instrument_settings_json(const daq::RunnerConfig& rc, double frame_rate_hz) const;
   daq::StandLimits stand_limits_for(const common::TestMethod& method) const;
   static daq::StandLimits stand_limits_around(double lower_mm, double upper_mm);
+  void tighten_stand_limits_at_contact();
 
   // Motion outside a trial: `rig stand ...` and the retreat after an abort (stand_control.cpp).
   std::string stand_request(const StandRequest& r, const db::Caller& caller);
@@ -173,6 +177,7 @@ class Daemon {
     double travel_mm = 0.0, return_height_mm = 10.0;
   };
   std::optional<LastContact> last_contact_;
+  LogThrottle stand_timeout_log_;  // a mute stand's reply timeouts: one line per 10 s, counted
 
   bool stopping_ = false;
   std::int64_t last_tick_ns_ = 0;  // monotonic; the last run of the tick (timer or inline)

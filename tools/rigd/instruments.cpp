@@ -186,7 +186,7 @@ void Daemon::on_stand_fault(const common::Error& e) {
     // One unanswered query is not yet a fault: the runner aborts when the stand has been
     // silent for [safety] stand_timeout_ms (a loaded host can delay a reply past the
     // driver's 200 ms). The port stays open so a stop can still be written to it.
-    spdlog::warn("stand: {}", e.message);
+    if (auto line = stand_timeout_log_.admit(e.message, monotonic_ns_now())) spdlog::warn("stand: {}", *line);
     return;
   }
   spdlog::error("stand fault: {}", e.message);

@@ -56,7 +56,7 @@ daq::MotionWatch Daemon::motion_watch(double tension_limit_n) const {
   daq::MotionWatch w;
   w.soft_lower_mm = cfg_.safety.soft_lower_mm;
   w.soft_upper_mm = cfg_.safety.soft_upper_mm;
-  w.tension_limit_n = tension_limit_n;
+  w.tension_limit_n = std::min(tension_limit_n, cfg_.safety.force_limit_n);  // [safety] over any method's
   w.compression_limit_n = cfg_.safety.zero_preload_limit_n;
   const double rate = frame_rate_hz();
   // As a trial's (runner_config): several frame periods of silence, at least the configured timeout.

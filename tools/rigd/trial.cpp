@@ -61,8 +61,10 @@ void Daemon::execute_actions() {
 void Daemon::publish_phase_events() {
   for (const auto& ev : trial_->runner.take_phase_events()) {
     writer_->enqueue(trial_->id, ev);
-    if (ev.phase == common::Phase::penetration && trial_->runner.contact_found())
+    if (ev.phase == common::Phase::penetration && trial_->runner.contact_found()) {
       writer_->enqueue_contact(trial_->id, trial_->runner.contact_travel_mm(), trial_->runner.contact_mono_ns());
+      tighten_stand_limits_at_contact();
+    }
     spdlog::info("trial {}: {}", trial_->id, common::to_string(ev.phase));
     publish(json_line({{"event", "phase"}, {"trial_id", trial_->id}, {"phase", common::to_string(ev.phase)}}));
   }
@@ -171,6 +173,8 @@ std::optional<common::TestMethod> Daemon::method_for_start(const StartRequest& r
 daq::RunnerConfig Daemon::runner_config(const common::TestMethod& method, double rate) const {
   daq::RunnerConfig rc;
   rc.method = method;
+  // The load cell's limit ([safety] force_limit_n) applies over the method's.
+  rc.method.force_limit_n = std::min(method.force_limit_n, cfg_.safety.force_limit_n);
   rc.soft_lower_mm = cfg_.safety.soft_lower_mm;
   rc.soft_upper_mm = cfg_.safety.soft_upper_mm;
   // Several frame periods of silence, never less than the configured timeout.
@@ -196,6 +200,22 @@ daq::StandLimits Daemon::stand_limits_for(const common::TestMethod& m) const {
                              std::min(cfg_.safety.soft_upper_mm, last_travel_mm_ + up_mm));
 }
 
+// Once the soil is found, the deepest the trial may go is known: the contact point less the
+// depth. The stand's lower limit moves up to there (less the margin), so a stand that no
+// longer obeys rigd (or a rigd that is gone) stops kStandLimitMarginMm below the method's
+// depth instead of after the whole unused approach: 72 mm into the soil for a 15 mm method
+// with the default 60 mm approach. The upper limit stays.
+void Daemon::tighten_stand_limits_at_contact() {
+  const auto& m = trial_->runner.config().method;
+  const double deepest_mm =
+      std::max(cfg_.safety.soft_lower_mm, trial_->runner.contact_travel_mm() - m.penetration_depth_mm);
+  const daq::StandLimits tight = stand_limits_around(deepest_mm, trial_->stand_limits.upper_mm);
+  trial_->stand_limits.lower_mm = tight.lower_mm;  // the upper one was programmed with its margin already
+  stand_->set_limits(trial_->stand_limits.lower_mm, trial_->stand_limits.upper_mm);
+  spdlog::info("trial {}: contact at {:.2f} mm: stand lower limit tightened to {:.2f} mm", trial_->id,
+               trial_->runner.contact_travel_mm(), trial_->stand_limits.lower_mm);
+}
+
 // The stand's limits for a motion using [lower_mm, upper_mm]: kStandLimitMarginMm further
 // out, in the limit commands' NNN.NN field.
 daq::StandLimits Daemon::stand_limits_around(double lower_mm, double upper_mm) {
@@ -219,7 +239,8 @@ std::string Daemon::instrument_settings_json(const daq::RunnerConfig& rc, double
                  {"slow_phase_poll_max_ms", daq::kSlowPollMaxMs}}},
       {"safety", {{"soft_lower_mm", rc.soft_lower_mm}, {"soft_upper_mm", rc.soft_upper_mm},
                   {"indicator_timeout_ms", rc.indicator_timeout_ns / 1'000'000},
-                  {"stand_timeout_ms", cfg_.safety.stand_timeout_ms}}}};
+                  {"stand_timeout_ms", cfg_.safety.stand_timeout_ms},
+                  {"force_limit_n", rc.method.force_limit_n}}}};
   return json_line(settings);
 }
 
@@ -261,6 +282,7 @@ std::string Daemon::start_trial(const StartRequest& r, const db::Caller& caller)
                method->name, method->version, rate);
   // The stand's own limits go out before any motion (the commands are sent in order).
   const daq::StandLimits limits = stand_limits_for(*method);
+  trial_->stand_limits = limits;
   stand_->set_limits(limits.lower_mm, limits.upper_mm);
   spdlog::info("trial {}: stand limits set to [{:.2f}, {:.2f}] mm", id, limits.lower_mm, limits.upper_mm);
   trial_->runner.start(now);

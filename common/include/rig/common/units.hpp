@@ -17,6 +17,11 @@ inline constexpr double kNewtonPerTonneForce = 1000.0 * 9.80665;
 inline constexpr double kIndicatorCapacity_n = 100.0 * kNewtonPerKgf;      // 980.665 N
 inline constexpr double kIndicatorResolution_n = 0.020 * kNewtonPerKgf;    // 0.196 N
 inline constexpr double kIndicatorOverload_n = 150.0 * kNewtonPerKgf;      // 1471 N
+// The most a method may load the cell with, and rigd's default [safety] force_limit_n: 90 %
+// of the capacity, a margin for the stop's overrun (the force keeps rising until the
+// crosshead stops) below the rated load.
+// 0.9 x 980.665 N = 882.5985 N, to the 0.1 N methods are written in (TestMethod's default).
+inline constexpr double kLoadCellSafeLimit_n = 882.6;
 
 constexpr double mm_per_min_to_mm_per_s(double v_mm_min) { return v_mm_min / 60.0; }
 constexpr double mm_per_min_to_m_per_s(double v_mm_min) { return v_mm_min / 60000.0; }

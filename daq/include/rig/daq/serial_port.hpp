@@ -51,6 +51,13 @@ struct PortInfo {
   std::string product;
 };
 std::vector<PortInfo> list_ports();
+// Why `port` can never be a serial port, or nothing if it may be one (now or once
+// plugged in): empty; a malformed usb: selector; a path that is a directory, a regular
+// file, a fifo, a socket or a block device; a character device the kernel files under
+// another subsystem than tty (/dev/null is "mem"). An absent path is not refused: an
+// adapter may be plugged in later. Looks at the file system only, never opens the port.
+std::optional<std::string> never_a_serial_port(std::string_view port);
+
 // "usb:VVVV:PPPP[:SERIAL]" -> the device path; a path is returned unchanged.
 common::Result<std::string> resolve_port(const std::string& port);
 

@@ -6,8 +6,10 @@
 // without ports, and the stop-on-fault latency is the daemon's call overhead only.
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rig/common/method.hpp"
@@ -50,6 +52,13 @@ inline constexpr std::int64_t kPhaseMarginNs = 2'000'000'000;
 inline double motion_time_bound_s(double distance_mm, double speed_mm_min) {
   return kPhaseTimeFactor * distance_mm / speed_mm_min * 60.0 + kPhaseMarginNs * 1e-9;
 }
+
+// The extraction ends at the contact point once the force has settled at baseline: the
+// median of the forces of the last kBaselineWindowNs within the method's baseline_band_n,
+// over at least kBaselineMinSamples frames (TrialRunner::at_baseline). 0.5 s is 0.04 mm of
+// the paper's 5 mm/min extraction, and 5 frames at the slowest 10 frames/s A/D rate.
+inline constexpr std::int64_t kBaselineWindowNs = 500'000'000;
+inline constexpr int kBaselineMinSamples = 5;
 
 enum class ActionKind { stop, set_speed, move_down, move_up, zero_indicator };
 struct Action {
@@ -109,6 +118,7 @@ class TrialRunner {
   void check_phase_deadline(std::int64_t now_ns);
   void finish_software_zero(std::int64_t now_ns);
   double travel_estimate_at(std::int64_t t_ns) const;
+  bool at_baseline(std::int64_t now_ns, double force_n);
 
   RunnerConfig cfg_;
   common::Phase phase_ = common::Phase::idle;
@@ -145,6 +155,7 @@ class TrialRunner {
   std::int64_t phase_deadline_ns_ = 0;  // 0 = none (zeroing and hold have their own)
   double phase_deadline_s_ = 0.0, phase_distance_mm_ = 0.0, phase_speed_mm_min_ = 0.0;
   double hold_travel_mm_ = 0.0;
+  std::deque<std::pair<std::int64_t, double>> baseline_window_;  // (mono ns, force N) back at contact
 };
 
 // Refuses a method the indicator's frame rate cannot resolve: returns the

@@ -76,7 +76,8 @@ class Store {
   void set_contact(Id trial, double contact_travel_mm, std::int64_t t0_mono_ns);
   void complete_trial(Id trial, std::int64_t ended_wall_ns = 0);  // running -> completed
   void abort_trial(Id trial, std::string_view reason, std::int64_t ended_wall_ns = 0);  // running -> aborted
-  // Start-up recovery: every trial still `running` is aborted with `reason`. Returns how many.
+  // Start-up recovery: every trial still `running` is aborted with `reason`, ended at its
+  // newest force or position sample (its start if it has none). Returns how many.
   int abort_running_trials(std::string_view reason);
   std::optional<TrialRecord> trial(Id id);
   std::vector<TrialRecord> list_trials();
