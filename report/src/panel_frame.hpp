@@ -23,6 +23,8 @@ struct Rect {
 };
 
 constexpr double kTitlePx = 16, kNotePx = 11, kLegendPx = 12, kPeakPx = 11;
+// A peak's ring: its radius and stroke width; its label this far above or below it.
+constexpr double kPeakRingPx = 6, kPeakRingStrokePx = 2, kPeakLabelGapPx = 9;
 
 // Where a panel's plot area is, how data map onto it, and its fitted title lines.
 struct PanelFrame {

@@ -42,12 +42,14 @@ std::size_t data_hits(const Plot& p, const PanelFrame& f, const Rect& r) {
   return hits;
 }
 
+double peak_label_height(const PeakMark& m) { return 1.25 * kPeakPx * m.label.size() + 4; }
+
 // A peak label's box: lines of kPeakPx text beside the mark at (px, py), in quadrant q
 // (0 right-above, 1 left-above, 2 right-below, 3 left-below), `gap` px from it vertically.
 static Rect peak_label_box(const PeakMark& m, double px, double py, int q, double gap) {
   double w = 0;
   for (const auto& l : m.label) w = std::max(w, text_width_px(l, kPeakPx));
-  const double h = 1.25 * kPeakPx * m.label.size() + 4;
+  const double h = peak_label_height(m);
   const double x0 = q % 2 == 0 ? px + 9 : px - 9 - w - 4, y0 = q < 2 ? py - gap - h : py + gap;
   return {x0, y0, x0 + w + 4, y0 + h};
 }
@@ -58,12 +60,12 @@ std::vector<PlacedPeak> place_peaks(const Plot& p, const PanelFrame& f) {
     if (!f.x_inside(m.x) || !f.y_inside(m.y)) continue;
     const double px = f.X(m.x), py = f.Y(m.y);
     double best = std::numeric_limits<double>::infinity();
-    PlacedPeak chosen{&m, px, py, peak_label_box(m, px, py, 0, 9), false};
-    for (double gap : {9.0, 30.0, 60.0})
+    PlacedPeak chosen{&m, px, py, peak_label_box(m, px, py, 0, kPeakLabelGapPx), false};
+    for (double gap : {kPeakLabelGapPx, 30.0, 60.0})
       for (int q = 0; q < 4; ++q) {
         const Rect box = peak_label_box(m, px, py, q, gap);
         const double cost = (box.inside(f.area()) ? 0.0 : 1e6) + static_cast<double>(data_hits(p, f, box));
-        if (cost < best) best = cost, chosen = {&m, px, py, box, gap > 9};
+        if (cost < best) best = cost, chosen = {&m, px, py, box, gap > kPeakLabelGapPx};
       }
     out.push_back(chosen);
   }
@@ -99,7 +101,7 @@ std::optional<Rect> legend_corner(const Plot& p, const PanelFrame& f, double lw,
                           {a.x1 - lw - 8, a.y1 - 8 - lh, a.x1 - 8, a.y1 - 8},
                           {a.x0 + 8, a.y1 - 8 - lh, a.x0 + 8 + lw, a.y1 - 8}};
   for (const auto& c : corners) {
-    if (c.x0 < a.x0 || c.y0 < a.y0) continue;  // the plot area is smaller than the legend
+    if (c.x0 < a.x0 || c.y0 < a.y0 || c.x1 > a.x1 || c.y1 > a.y1) continue;  // the plot area is smaller than the legend
     bool clear = data_hits(p, f, c) == 0;
     for (const auto& pk : peaks)
       clear = clear && !(pk.box.x0 < c.x1 && pk.box.x1 > c.x0 && pk.box.y0 < c.y1 && pk.box.y1 > c.y0) &&

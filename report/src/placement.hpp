@@ -20,6 +20,9 @@ struct PlacedPeak {
   bool leader = false;  // the label is away from the ring: a line joins them
 };
 
+// The height of a peak's label box (its lines of kPeakPx text).
+double peak_label_height(const PeakMark& m);
+
 // Each peak in view, its label inside the plot area where it crosses the fewest data
 // points: beside the ring first, then further up or down (ties: the nearest, then quadrant
 // order).

@@ -80,6 +80,39 @@ void data_ranges(const Plot& p, Range& rx, Range& ry) {
   if (p.y.max) ry.hi = *p.y.max;
 }
 
+// Whole ticks added to an automatic force range, below or above, until every peak's ring
+// lies inside the plot area and its label fits above or below it: a peak at the end of the
+// range (an adhesive peak at a round force is a tick, and so the range's bottom) would have
+// its ring cut by the axis. A fixed limit is the caller's and stays.
+void make_room_for_peaks(const Plot& p, PanelFrame& f) {
+  constexpr int kMaxTicksAdded = 4;
+  for (int added = 0; added < kMaxTicksAdded; ++added) {
+    const Rect a = f.area();
+    const double mid = (a.y0 + a.y1) / 2, ring = kPeakRingPx + kPeakRingStrokePx / 2;
+    bool lower = false, upper = false;
+    for (const auto& m : p.peaks) {
+      if (!f.x_inside(m.x) || !f.y_inside(m.y)) continue;
+      const double py = f.Y(m.y), label = kPeakLabelGapPx + peak_label_height(m);
+      const bool label_fits = py - label >= a.y0 || py + label <= a.y1;
+      lower = lower || py + ring > a.y1 || (!label_fits && py > mid);
+      upper = upper || py - ring < a.y0 || (!label_fits && py <= mid);
+    }
+    lower = lower && !p.y.min;
+    upper = upper && !p.y.max;
+    if (!lower && !upper) return;
+    if (lower) {
+      f.ty.lo -= f.ty.step;
+      f.ty.values.insert(f.ty.values.begin(), f.ty.lo);
+      f.y0 = f.ty.lo;
+    }
+    if (upper) {
+      f.ty.hi += f.ty.step;
+      f.ty.values.push_back(f.ty.hi);
+      f.y1 = f.ty.hi;
+    }
+  }
+}
+
 // reserve_right: room for a legend outside the plot area.
 PanelFrame frame_for(const Plot& p, double ox, double oy, double w, double h, double reserve_right) {
   PanelFrame f;
@@ -108,6 +141,7 @@ PanelFrame frame_for(const Plot& p, double ox, double oy, double w, double h, do
   f.x1 = p.x.max ? *p.x.max : rx.hi + xpad;
   f.y0 = p.y.min ? *p.y.min : f.ty.lo;
   f.y1 = p.y.max ? *p.y.max : f.ty.hi;
+  make_room_for_peaks(p, f);
   return f;
 }
 
@@ -228,8 +262,8 @@ void draw_peaks(std::ostringstream& o, const std::vector<PlacedPeak>& peaks) {
   for (const auto& pk : peaks) {
     const auto& m = *pk.mark;
     o << "<g class=\"peak\" data-x=\"" << m.x << "\" data-y=\"" << m.y << "\">\n<circle class=\"peak-mark\" cx=\""
-      << num(pk.px) << "\" cy=\"" << num(pk.py) << "\" r=\"6\" fill=\"none\" stroke=\"" << xml_escape(m.color)
-      << "\" stroke-width=\"2\"/>\n";
+      << num(pk.px) << "\" cy=\"" << num(pk.py) << "\" r=\"" << num(kPeakRingPx) << "\" fill=\"none\" stroke=\""
+      << xml_escape(m.color) << "\" stroke-width=\"" << num(kPeakRingStrokePx) << "\"/>\n";
     if (pk.leader) {
       const double lx = pk.box.x0 > pk.px ? pk.box.x0 : pk.box.x1, ly = pk.box.y0 > pk.py ? pk.box.y0 : pk.box.y1;
       o << "<line x1=\"" << num(pk.px) << "\" y1=\"" << num(pk.py) << "\" x2=\"" << num(lx) << "\" y2=\"" << num(ly)

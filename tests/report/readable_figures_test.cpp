@@ -307,3 +307,76 @@ TEST(SeriesBand, SeriesFigureDrawsTheBandUnderTheReplicatesWithTheLegendOutside)
 }
 
 }  // namespace
+
+namespace {
+
+// The plot areas of an SVG (each panel's frame: the axes' unfilled rectangle).
+std::vector<Box> plot_areas(const std::string& svg) {
+  std::vector<Box> out;
+  for (const auto& r : elements(svg, "rect"))
+    if (r.attr.count("fill") && r.attr.at("fill") == "none" && r.attr.count("stroke") && r.attr.at("stroke") == "#222")
+      out.push_back({num(r, "x"), num(r, "y"), num(r, "x") + num(r, "width"), num(r, "y") + num(r, "height")});
+  return out;
+}
+
+}  // namespace
+
+// Peaks at the ends of the force range (a compressive peak of 5 N and an adhesive one of
+// 2 N, both round numbers and so the range's last ticks): every ring is whole inside its plot
+// area, not cut by the axis, and every label box is inside it too.
+TEST(ReadableFigures, APeakAtTheEndOfTheForceRangeIsDrawnWholeInsideThePlotArea) {
+  Curve c;
+  for (int i = 0; i <= 300; ++i) c.push_back({0, 30.0 * i / 300, 5.0 * i / 300, Phase::penetration});
+  for (int i = 0; i <= 300; ++i) {
+    const double d = 30.0 - 30.0 * i / 300;
+    c.push_back({0, d, -2.0 * std::sin(3.141592653589793 * (30 - d) / 30), Phase::extraction});
+  }
+  const auto r = rig::common::analyse(c);
+  ASSERT_DOUBLE_EQ(r.adhesive_n, 2.0);
+  const std::string svg = render_svg(trial_figure("Trial 1", c, r));
+  const auto areas = plot_areas(svg);
+  ASSERT_EQ(areas.size(), 2u);
+  const auto rings = elements(svg, "circle class=\"peak-mark\"");
+  ASSERT_EQ(rings.size(), 3u);
+  const auto labels = elements(svg, "rect class=\"peak-label-box\"");
+  ASSERT_EQ(labels.size(), 3u);
+  for (std::size_t i = 0; i < rings.size(); ++i) {
+    const double cx = num(rings[i], "cx"), cy = num(rings[i], "cy");
+    const double reach = num(rings[i], "r") + num(rings[i], "stroke-width") / 2;
+    const Box* area = nullptr;
+    for (const auto& a : areas)
+      if (cx >= a.x0 && cx <= a.x1 && cy >= a.y0 - reach && cy <= a.y1 + reach) area = &a;
+    ASSERT_NE(area, nullptr) << "ring " << i << " at " << cx << "," << cy << " is in no plot area";
+    EXPECT_GE(cy - reach, area->y0) << "ring " << i << " cut by the top axis";
+    EXPECT_LE(cy + reach, area->y1) << "ring " << i << " cut by the bottom axis";
+    EXPECT_GE(cx - reach, area->x0) << "ring " << i << " cut by the left axis";
+    EXPECT_LE(cx + reach, area->x1) << "ring " << i << " cut by the right axis";
+    const Box label{num(labels[i], "x"), num(labels[i], "y"), num(labels[i], "x") + num(labels[i], "width"),
+                    num(labels[i], "y") + num(labels[i], "height")};
+    EXPECT_TRUE(label.x0 >= area->x0 && label.x1 <= area->x1 && label.y0 >= area->y0 && label.y1 <= area->y1)
+        << "label " << i << " outside its plot area";
+  }
+}
+
+// A legend wider than the plot area goes outside it, on the right, never across its frame.
+TEST(ReadableFigures, ALegendWiderThanThePlotAreaGoesOutsideIt) {
+  Plot p;
+  p.x = {"Water content", "%", {}, {}};
+  p.y = {"Force", "N", {}, {}};
+  Series s;
+  s.label = "paper-500-deep v1, 40 mm (n = 1, no SD), a long legend";
+  s.x = {10};
+  s.y = {0.3};
+  s.marker = Marker::triangle;
+  s.line_width_px = 0;
+  p.series.push_back(s);
+  const std::string svg = render_svg(p, 420, 300);
+  const auto areas = plot_areas(svg);
+  ASSERT_EQ(areas.size(), 1u);
+  const auto legends = elements(svg, "rect class=\"legend-box\"");
+  ASSERT_EQ(legends.size(), 1u);
+  const double x0 = num(legends[0], "x"), x1 = x0 + num(legends[0], "width");
+  const bool inside = x0 >= areas[0].x0 && x1 <= areas[0].x1;
+  EXPECT_TRUE(inside || x0 >= areas[0].x1) << "legend " << x0 << ".." << x1 << " across the plot area's frame "
+                                           << areas[0].x0 << ".." << areas[0].x1;
+}
