@@ -117,7 +117,9 @@ std::size_t write_data_csv(const common::RawTrialData& raw, double contact, std:
   w.row({"t_s", "displacement_mm", "force_n", "phase", "wall_time_iso8601", "travel_mm", "stable",
          "overload", "net", "seq", "mono_ns"});
   std::size_t ev = 0, rows = 0;
-  std::string phase;
+  // A frame read just before the trial's start is stamped before its first phase event, but
+  // the runner took it in that first phase (zeroing, or the approach): it is labelled so.
+  std::string phase = raw.phases.empty() ? "" : std::string(common::to_string(raw.phases.front().phase));
   for (std::size_t i = 0; i < raw.force.size(); ++i) {
     const auto& f = raw.force[i];
     while (ev < raw.phases.size() && raw.phases[ev].mono_ns <= f.mono_ns)
