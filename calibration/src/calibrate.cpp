@@ -45,6 +45,10 @@ std::vector<MeasuredCondition> calibration_series(db::Store& store, const Calibr
         if (common::normalize_texture(t) == m.texture) keep.push_back(m);
     measured = std::move(keep);
   }
+  // Two methods' series at one condition: which one the twin is fitted to, said here and
+  // stored with the calibration (calibration_record).
+  for (const auto& m : measured)
+    if (!m.selection_note.empty()) out << "calibrate: " << m.selection_note << "\n";
   std::erase_if(measured, [&](const MeasuredCondition& m) {
     if (m.specimen_error.empty()) return false;
     out << "calibrate: left out (no specimen for the twin): " << m.specimen_error << "\n";
@@ -256,6 +260,7 @@ Calibration calibration_record(const std::string& name, const CalibrateOptions& 
   for (std::size_t i = 0; i < sr.fits.size(); ++i) {
     c.conditions.push_back(calibrated_condition(sr.fits[i], measured[i].source));
     add_compression_fit(c.conditions.back(), sr.fits[i]);
+    if (!measured[i].selection_note.empty()) c.notes.push_back(measured[i].selection_note);
   }
   finish(c);
   c.evaluations = sr.evaluations;

@@ -213,7 +213,8 @@ std::string to_json(const Calibration& c) {
             {"eq6_objective", c.objective},
             {"wall_s", c.wall_s},
             {"build_id", c.build_id},
-            {"created_at", c.created_at}};
+            {"created_at", c.created_at},
+            {"notes", c.notes}};
   return j.dump(1);
 }
 
@@ -310,6 +311,8 @@ Calibration calibration_from_json(const std::string& text) {
     c.wall_s = j.value("wall_s", 0.0);
     c.build_id = j.value("build_id", "");
     c.created_at = j.value("created_at", "");
+    key = "notes";
+    if (j.contains("notes")) c.notes = j["notes"].get<std::vector<std::string>>();  // older records: none
     key = "adhesion_fit";
     if (j.contains("adhesion_fit")) c.adhesion_fit = fit_from(j["adhesion_fit"]);
     if (j.contains("compression_fit")) c.compression_fit = fit_from(j["compression_fit"]);

@@ -2,12 +2,14 @@
 // calibration and the validation compare the twin against.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
+#include "rig/common/method.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/calibration/workflows.hpp"
 
@@ -92,6 +94,12 @@ MeasuredCondition condition_from_trials(db::Store& store, const db::ReplicateSer
   const auto sp = t ? store.specimen(t->specimen_id) : std::nullopt;
   if (!sp) throw std::runtime_error("trial " + std::to_string(rs.trial_ids.front()) + " has no specimen");
   m.specimen = sp->specimen;
+  m.method_name = rs.key.method_name;
+  m.method_version = rs.key.method_version;
+  const auto method = store.method(t->method_id);
+  if (!method) throw std::runtime_error("trial " + std::to_string(t->id) + " has no method record");
+  m.penetration_depth_mm = method->method.penetration_depth_mm;
+  m.extraction_speed_mm_min = method->method.extraction_speed_mm_min;
   return m;
 }
 
@@ -116,37 +124,112 @@ MeasuredCondition condition_from_reference(const db::ReferenceSeries& r) {
 
 }  // namespace
 
+namespace {
+
+bool same_speed(double a, double b) { return std::abs(a - b) < 1e-6; }
+
+void sort_by_condition(std::vector<MeasuredCondition>& v) {
+  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.penetration_speed_mm_min, a.texture, a.water_content_pct, a.method_name, a.method_version) <
+           std::tie(b.penetration_speed_mm_min, b.texture, b.water_content_pct, b.method_name, b.method_version);
+  });
+}
+
+std::string g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// "trials 3,4 (paper-500 v1, 30 mm deep, extraction 5 mm/min)"
+std::string series_name(const MeasuredCondition& m) {
+  std::string ids;
+  for (auto id : m.trial_ids) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+  return (m.trial_ids.size() == 1 ? "trial " : "trials ") + ids + " (" + m.method_name + " v" +
+         std::to_string(m.method_version) + ", " + g(m.penetration_depth_mm) + " mm deep, extraction " +
+         g(m.extraction_speed_mm_min) + " mm/min)";
+}
+
+// Of several series of one condition (different methods), the one the calibration and the
+// validation compare the twin with: the one that follows the paper's protocol (the twin
+// replays that protocol, common::paper_method_at_speed); with none or several such, the
+// largest of those (the earliest among equals). The taken series says what was left out.
+MeasuredCondition choose_series(std::vector<MeasuredCondition> series) {
+  if (series.size() == 1) return std::move(series.front());
+  std::vector<std::size_t> paper;
+  for (std::size_t i = 0; i < series.size(); ++i)
+    if (follows_paper_protocol(series[i])) paper.push_back(i);
+  std::vector<std::size_t> candidates = paper;
+  if (candidates.empty())
+    for (std::size_t i = 0; i < series.size(); ++i) candidates.push_back(i);
+  std::size_t best = candidates.front();
+  for (auto i : candidates)
+    if (series[i].trial_ids.size() > series[best].trial_ids.size() ||
+        (series[i].trial_ids.size() == series[best].trial_ids.size() && series[i].trial_ids < series[best].trial_ids))
+      best = i;
+  const auto& b = series[best];
+  std::string note = b.texture + " " + g(b.water_content_pct) + " % at " + g(b.penetration_speed_mm_min) +
+                     " mm/min has " + std::to_string(series.size()) + " series: took " + series_name(b);
+  if (paper.size() == 1)
+    note += ", the one that follows the paper's protocol (30 mm deep, extraction 5 mm/min, §2.3)";
+  else if (paper.empty())
+    note += ", the largest: none follows the paper's protocol (30 mm deep, extraction 5 mm/min, §2.3)";
+  else
+    note += ", the largest of the " + std::to_string(paper.size()) + " that follow the paper's protocol";
+  note += "; left out ";
+  bool first = true;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    if (i == best) continue;
+    note += (first ? "" : ", ") + series_name(series[i]);
+    first = false;
+  }
+  MeasuredCondition taken = std::move(series[best]);
+  taken.selection_note = std::move(note);
+  return taken;
+}
+
+}  // namespace
+
+bool follows_paper_protocol(const MeasuredCondition& m) {
+  if (!m.from_trials) return false;
+  // The paper's three protocols differ in the penetration speed only, and a series' speed is
+  // its condition's: what remains to match is the depth and the extraction speed.
+  const auto paper = *common::find_builtin_method("paper-500");
+  return std::abs(m.penetration_depth_mm - paper.penetration_depth_mm) < 1e-6 &&
+         std::abs(m.extraction_speed_mm_min - paper.extraction_speed_mm_min) < 1e-6;
+}
+
+std::vector<MeasuredCondition> measured_series(db::Store& store, std::optional<double> speed) {
+  std::vector<MeasuredCondition> out;
+  for (const auto& rs : store.replicate_series()) {
+    if ((speed && !same_speed(rs.key.penetration_speed_mm_min, *speed)) || rs.trial_ids.empty()) continue;
+    out.push_back(condition_from_trials(store, rs));
+  }
+  sort_by_condition(out);
+  return out;
+}
+
 std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::optional<double> speed,
                                                    const std::string& source) {
   if (source != "auto" && source != "trials" && source != "reference")
     throw std::invalid_argument("--source must be auto, trials or reference (got '" + source + "')");
-  auto speed_ok = [&](double v) { return !speed || std::abs(v - *speed) < 1e-6; };
-  std::map<ConditionKey, MeasuredCondition> trials, refs;
-  if (source != "reference") {
-    for (const auto& rs : store.replicate_series()) {
-      if (!speed_ok(rs.key.penetration_speed_mm_min) || rs.trial_ids.empty()) continue;
-      MeasuredCondition m = condition_from_trials(store, rs);
-      const ConditionKey k = key_of(m);
-      // Several methods at one speed: keep the larger series.
-      if (!trials.count(k) || trials[k].trial_ids.size() < m.trial_ids.size()) trials[k] = std::move(m);
-    }
-  }
+  std::map<ConditionKey, std::vector<MeasuredCondition>> series_of;
+  std::map<ConditionKey, MeasuredCondition> refs;
+  if (source != "reference")
+    for (auto& m : measured_series(store, speed)) series_of[key_of(m)].push_back(std::move(m));
   if (source != "trials") {
     for (const auto& r : store.list_reference_series()) {
-      if (!speed_ok(r.penetration_speed_mm_min)) continue;
+      if (speed && !same_speed(r.penetration_speed_mm_min, *speed)) continue;
       MeasuredCondition m = condition_from_reference(r);
       const ConditionKey k = key_of(m);
       if (!refs.count(k)) refs[k] = std::move(m);
     }
   }
   std::vector<MeasuredCondition> out;
-  for (auto& [k, m] : trials) out.push_back(std::move(m));
+  for (auto& [k, series] : series_of) out.push_back(choose_series(std::move(series)));
   for (auto& [k, m] : refs)
-    if (!trials.count(k)) out.push_back(std::move(m));
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
-    return std::tie(a.penetration_speed_mm_min, a.texture, a.water_content_pct) <
-           std::tie(b.penetration_speed_mm_min, b.texture, b.water_content_pct);
-  });
+    if (!series_of.count(k)) out.push_back(std::move(m));
+  sort_by_condition(out);
   return out;
 }
 

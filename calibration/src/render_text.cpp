@@ -165,6 +165,7 @@ void print_calibration_summary(const Calibration& c, double settle_wall_s, std::
                 c.compression_fit.rmse, c.compression_fit.mape_pct, c.objective, c.evaluations, c.simulations,
                 c.beds_settled, settle_wall_s, c.wall_s, c.wall_s / 3600.0);
   out << buf;
+  for (const auto& n : c.notes) out << "  note: " << n << "\n";
 }
 
 void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out) {

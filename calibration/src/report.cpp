@@ -32,19 +32,32 @@ std::string speed_str(double v) {
   return b;
 }
 
-// Measured vs simulated peaks per texture, one panel per texture (Figs. 7 and 10).
+// A legend entry for points that are means: "what (mean ± SD)" only where there is an SD to
+// draw. At n = 1 there is none: "what (n = 1, no SD)"; some points of each: both said.
+std::string spread_label(const std::string& what, const std::vector<std::size_t>& ns,
+                         const std::string& mean_words = "mean ± SD") {
+  const bool all_single = std::all_of(ns.begin(), ns.end(), [](std::size_t n) { return n <= 1; });
+  const bool any_single = std::any_of(ns.begin(), ns.end(), [](std::size_t n) { return n <= 1; });
+  if (all_single) return what + " (n = 1, no SD)";
+  return what + " (" + mean_words + (any_single ? "; n = 1: no SD" : "") + ")";
+}
+
+// Measured vs simulated peaks per texture, one panel per texture (Figs. 7 and 10). The
+// simulated points are seed means: sim_what is labelled with their spread (spread_label).
 std::vector<report::TexturePeaks> peaks_by_texture(
     const std::vector<std::tuple<std::string, double, common::Summary, common::Summary>>& rows,
-    const std::string& sim_label, const std::string& measured_label = "measured") {
+    const std::string& sim_what, const std::string& sim_mean_words, const std::string& measured_label = "measured") {
   std::map<std::string, report::TexturePeaks> m;
+  std::map<std::string, std::vector<std::size_t>> seeds;
   for (const auto& [tex, w, meas, sim] : rows) {
     auto& t = m[tex];
     t.texture = tex;
-    t.simulated_label = sim_label;
     t.measured_label = measured_label;
     t.measured.push_back({w, meas.mean, meas.n > 1 ? meas.sd : 0.0});
-    t.simulated.push_back({w, sim.mean, sim.sd});
+    t.simulated.push_back({w, sim.mean, sim.n > 1 ? sim.sd : 0.0});
+    seeds[tex].push_back(sim.n);
   }
+  for (auto& [tex, t] : m) t.simulated_label = spread_label(sim_what, seeds[tex], sim_mean_words);
   std::vector<report::TexturePeaks> out;
   for (const char* tex : {"sandy loam", "sandy clay loam", "loam"})
     if (m.count(tex)) out.push_back(std::move(m[tex])), m.erase(tex);
@@ -67,11 +80,11 @@ struct ReportFiles {
   }
 };
 
-// Every measured condition: the lab's trials and the imported reference series (the
-// paper's Table 10 and any file imported next to it), both listed where both exist, each
-// row saying which it is.
+// Every measured series: each method's series of the lab's trials (two methods at one
+// condition are two rows) and the imported reference series (the paper's Table 10 and any
+// file imported next to it), both listed where both exist, each row saying which it is.
 std::vector<MeasuredCondition> measured_rows(db::Store& store) {
-  auto rows = measured_conditions(store, std::nullopt, "trials");
+  auto rows = measured_series(store, std::nullopt);
   for (auto& r : measured_conditions(store, std::nullopt, "reference")) rows.push_back(std::move(r));
   return rows;
 }
@@ -86,6 +99,11 @@ std::string source_label(const std::string& source) {
   if (source.rfind("trials ", 0) != 0) return source;
   const auto ids = source.substr(7, source.find(' ', 7) - 7);
   return "lab trials (n=" + std::to_string(std::count(ids.begin(), ids.end(), ',') + 1) + ")";
+}
+
+// "paper-500 v1" for a series of trials, "" for a reference series.
+std::string method_label(const MeasuredCondition& m) {
+  return m.from_trials ? m.method_name + " v" + std::to_string(m.method_version) : "";
 }
 
 std::string trial_list(const MeasuredCondition& m) {
@@ -104,8 +122,9 @@ double cv_pct(const common::Summary& s) { return s.mean != 0 ? 100 * s.sd / std:
 void add_measured_table(ReportFiles& written, const std::vector<MeasuredCondition>& measured) {
   std::ostringstream s;
   common::CsvWriter w(s);
-  w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "n", "compressive_mean_n", "compressive_sd_n",
-         "compressive_cv_pct", "adhesive_mean_n", "adhesive_sd_n", "adhesive_cv_pct", "source", "trials"});
+  w.row({"texture", "water_content_pct", "penetration_speed_mm_min", "method", "penetration_depth_mm", "n",
+         "compressive_mean_n", "compressive_sd_n", "compressive_cv_pct", "adhesive_mean_n", "adhesive_sd_n",
+         "adhesive_cv_pct", "source", "trials"});
   auto spread = [](const MeasuredCondition& m, const common::Summary& x) -> std::pair<std::string, std::string> {
     if (!has_spread(m, x)) return {"", ""};
     return {csv_number(x.sd), csv_number(cv_pct(x))};
@@ -113,13 +132,14 @@ void add_measured_table(ReportFiles& written, const std::vector<MeasuredConditio
   for (const auto& m : measured) {
     const auto [csd, ccv] = spread(m, m.compressive_n);
     const auto [asd, acv] = spread(m, m.adhesive_n);
-    w.row({m.texture, csv_number(m.water_content_pct), csv_number(m.penetration_speed_mm_min),
-           std::to_string(m.compressive_n.n), csv_number(m.compressive_n.mean), csd, ccv, csv_number(m.adhesive_n.mean),
-           asd, acv, source_label(m), trial_list(m)});
+    w.row({m.texture, csv_number(m.water_content_pct), csv_number(m.penetration_speed_mm_min), method_label(m),
+           m.from_trials ? csv_number(m.penetration_depth_mm) : "", std::to_string(m.compressive_n.n),
+           csv_number(m.compressive_n.mean), csd, ccv, csv_number(m.adhesive_n.mean), asd, acv, source_label(m),
+           trial_list(m)});
   }
   written.add("table10_measured_forces.csv", s.str(),
-      "Measured compressive and adhesive forces per texture, water content and speed (n, mean, SD, CV; source: "
-      "the lab's trials or the paper's Table 10)");
+      "Measured compressive and adhesive forces per texture, water content, speed and method (n, mean, SD, CV; "
+      "source: the lab's trials or the paper's Table 10)");
 }
 
 // The measured table as text cells: SD and CV "–" where there is no spread.
@@ -129,10 +149,14 @@ std::vector<std::vector<std::string>> measured_cells(const std::vector<MeasuredC
     std::snprintf(b, sizeof b, "%.*f", decimals, v);
     return std::string(b);
   };
-  std::vector<std::vector<std::string>> rows{{"texture", "water %", "speed mm/min", "n", "compressive N", "SD", "CV %",
-                                              "adhesive N", "SD", "CV %", "source"}};
+  std::vector<std::vector<std::string>> rows{{"texture", "water %", "speed mm/min", "method", "depth mm", "n",
+                                              "compressive N", "SD", "CV %", "adhesive N", "SD", "CV %", "source"}};
   for (const auto& m : measured) {
-    std::vector<std::string> r{m.texture, f(m.water_content_pct, 1), f(m.penetration_speed_mm_min, 0),
+    std::vector<std::string> r{m.texture,
+                               f(m.water_content_pct, 1),
+                               f(m.penetration_speed_mm_min, 0),
+                               m.from_trials ? method_label(m) : "–",
+                               m.from_trials ? f(m.penetration_depth_mm, 0) : "–",
                                std::to_string(m.compressive_n.n)};
     for (const auto* x : {&m.compressive_n, &m.adhesive_n}) {
       const int d = x == &m.compressive_n ? 2 : 3;
@@ -175,19 +199,35 @@ void add_measured_peak_figures(ReportFiles& written, const std::vector<MeasuredC
     if (m.from_trials) speeds.insert(m.penetration_speed_mm_min);
   for (double speed : speeds) {
     for (const bool adhesive : {true, false}) {
+      // Per texture: the reference points, and each method's lab series as its own line.
       std::map<std::string, report::TexturePeaks> by_texture;
+      std::map<std::string, std::map<std::string, std::pair<std::vector<report::PeakPoint>, std::vector<std::size_t>>>>
+          lab;  // texture -> method -> points, n per point
       for (const auto& m : measured) {
         if (std::abs(m.penetration_speed_mm_min - speed) > 1e-6) continue;
         const auto& x = adhesive ? m.adhesive_n : m.compressive_n;
         auto& t = by_texture[m.texture];
         t.texture = m.texture;
-        t.measured_label = "lab trials (mean ± SD)";
         t.simulated_label = "reference (paper Table 10)";
-        (m.from_trials ? t.measured : t.simulated).push_back({m.water_content_pct, x.mean, has_spread(m, x) ? x.sd : 0.0});
+        const report::PeakPoint p{m.water_content_pct, x.mean, has_spread(m, x) ? x.sd : 0.0};
+        if (!m.from_trials) {
+          t.simulated.push_back(p);
+          continue;
+        }
+        auto& [points, ns] = lab[m.texture][method_label(m) + ", " + speed_str(m.penetration_depth_mm) + " mm"];
+        points.push_back(p);
+        ns.push_back(x.n);
       }
       std::vector<report::TexturePeaks> panels;
-      for (auto& [tex, t] : by_texture)
-        if (!t.measured.empty()) panels.push_back(std::move(t));
+      for (auto& [tex, t] : by_texture) {
+        if (!lab.count(tex)) continue;
+        for (auto& [method, pn] : lab[tex]) {
+          const std::string label = spread_label(method, pn.second);
+          if (t.measured.empty()) t.measured = std::move(pn.first), t.measured_label = label;
+          else t.more_measured.push_back({label, std::move(pn.first)});
+        }
+        panels.push_back(std::move(t));
+      }
       const std::string q = adhesive ? "Adhesive force" : "Compressive force", sp = speed_str(speed);
       written.add(std::string("fig_measured_") + (adhesive ? "adhesive_" : "compressive_") + sp + "mm_min.svg",
                   report::render_svg(report::peak_vs_water_figure(q + " at " + sp + " mm/min: the lab's trials and the reference", q, panels)),
@@ -201,7 +241,8 @@ void add_trial_figures(ReportFiles& written, db::Store& store, const std::vector
   for (const auto& m : measured) {
     if (!m.from_trials) continue;
     written.add("series_" + condition_stem(m) + ".svg", report::render_svg(stored_series_figure(store, m)),
-                "Replicates of " + condition_title(m) + " overlaid, mean ± SD (trials " + trial_list(m) + ")");
+                "Replicates of " + condition_title(m) + " overlaid" +
+                    (m.trial_ids.size() > 1 ? ", mean ± SD" : " (n = 1, no SD)") + " (trials " + trial_list(m) + ")");
     for (auto id : m.trial_ids)
       written.add("trial_" + std::to_string(id) + ".svg", report::render_svg(stored_trial_figure(store, id)),
                   "Trial " + std::to_string(id) + " (" + condition_title(m) + "): force against depth, peaks marked");
@@ -265,11 +306,11 @@ void add_calibration_figures(ReportFiles& written, const Calibration& c) {
                 c.penetration_speed_mm_min, c.adhesion_fit.r2, c.adhesion_fit.rmse);
   written.add("fig7_adhesion_calibration.svg",
       report::render_svg(report::peak_vs_water_figure("Adhesive force: measured vs DEM" + std::string(sub), "Adhesive force",
-                                      peaks_by_texture(adh, "DEM (seed mean ± SD)", measured))),
+                                      peaks_by_texture(adh, "DEM", "seed mean ± SD", measured))),
       "Adhesive force against water content per texture, measured vs calibrated DEM (Fig. 7)");
   written.add("fig_compressive_calibration.svg",
       report::render_svg(report::peak_vs_water_figure("Compressive force: measured vs DEM at the calibration speed",
-                                      "Compressive force", peaks_by_texture(comp, "DEM (seed mean ± SD)", measured))),
+                                      "Compressive force", peaks_by_texture(comp, "DEM", "seed mean ± SD", measured))),
       "Compressive force against water content per texture, measured vs DEM (not fitted)");
 }
 
@@ -302,11 +343,11 @@ void add_validation_figures(ReportFiles& written, db::Store& store, const Calibr
     const std::string sp = speed_str(speed);
     written.add("fig10_validation_" + sp + "mm_min_adhesive.svg",
         report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: adhesive force", "Adhesive force",
-                                        peaks_by_texture(va, "DEM prediction (mean ± SD)"))),
+                                        peaks_by_texture(va, "DEM prediction", "mean ± SD"))),
         "Validation at " + sp + " mm/min, adhesive force, measured vs predicted (Fig. 10B)");
     written.add("fig10_validation_" + sp + "mm_min_compressive.svg",
         report::render_svg(report::peak_vs_water_figure("Validation at " + sp + " mm/min: compressive force", "Compressive force",
-                                        peaks_by_texture(vc, "DEM prediction (mean ± SD)"))),
+                                        peaks_by_texture(vc, "DEM prediction", "mean ± SD"))),
         "Validation at " + sp + " mm/min, compressive force, measured vs predicted (Fig. 10A)");
   }
 }
@@ -352,6 +393,8 @@ std::string index_html(const std::optional<Calibration>& cal, bool measured_only
     h << "<p>Calibration <b>" << report::xml_escape(cal->name) << "</b> (" << cal->created_at << "): adhesion R² = "
       << cal->adhesion_fit.r2 << ", RMSE = " << cal->adhesion_fit.rmse << " N over " << cal->conditions.size()
       << " conditions; " << cal->simulations << " simulations, " << cal->wall_s << " s.</p>\n";
+  if (cal)
+    for (const auto& n : cal->notes) h << "<p>Calibration note: " << report::xml_escape(n) << "</p>\n";
   if (measured.size() > 1) {
     h << "<h2>Measured forces per condition</h2>\n<table border=\"1\" cellpadding=\"4\" "
       << "style=\"border-collapse:collapse\">\n";

@@ -1,5 +1,6 @@
 #include "rig/calibration/trial_figures.hpp"
 
+#include <cctype>
 #include <cstdio>
 #include <stdexcept>
 
@@ -34,14 +35,22 @@ report::Figure stored_series_figure(db::Store& store, const MeasuredCondition& m
 }
 
 std::string condition_title(const MeasuredCondition& m) {
-  return m.texture + ", " + g(m.water_content_pct) + " % water, " + g(m.penetration_speed_mm_min) + " mm/min";
+  std::string t = m.texture + ", " + g(m.water_content_pct) + " % water, " + g(m.penetration_speed_mm_min) + " mm/min";
+  if (m.from_trials)
+    t += ", " + m.method_name + " v" + std::to_string(m.method_version) + " (" + g(m.penetration_depth_mm) + " mm deep)";
+  return t;
 }
 
 std::string condition_stem(const MeasuredCondition& m) {
-  std::string tex = m.texture;
-  for (auto& ch : tex)
-    if (ch == ' ') ch = '-';
-  return tex + "_" + g(m.water_content_pct) + "pct_" + g(m.penetration_speed_mm_min) + "mm-min";
+  // A file name: method names may hold any character a method file allows.
+  auto safe = [](std::string s) {
+    for (auto& ch : s)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '.') ch = '-';
+    return s;
+  };
+  std::string stem = safe(m.texture) + "_" + g(m.water_content_pct) + "pct_" + g(m.penetration_speed_mm_min) + "mm-min";
+  if (m.from_trials) stem += "_" + safe(m.method_name) + "-v" + std::to_string(m.method_version);
+  return stem;
 }
 
 }  // namespace rig::calibration

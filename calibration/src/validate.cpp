@@ -229,6 +229,11 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
   const TwinOptions twin = twin_options_with_calibration(cal, o.twin, o.speedup_from_calibration);
 
   std::vector<MeasuredCondition> held = held_out_series(store, cal, o);
+  for (const auto& m : held)  // two methods' series at one condition: which one is compared
+    if (!m.selection_note.empty()) {
+      rep.notes.push_back(m.selection_note);
+      out << "validate: " << m.selection_note << "\n";
+    }
   leave_out_unpredictable(held, cal, rep, out);
   TwinReplicates twin_seeds;
   if (held.empty()) {

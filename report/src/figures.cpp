@@ -121,6 +121,8 @@ Figure peak_vs_water_figure(const std::string& title, const std::string& quantit
     if (!t.measured.empty()) p.series.push_back(series(t.measured, t.measured_label, "#222222", Marker::square, ""));
     if (!t.simulated.empty())
       p.series.push_back(series(t.simulated, t.simulated_label, palette(2), Marker::circle, "6 3"));
+    for (std::size_t i = 0; i < t.more_measured.size(); ++i)
+      p.series.push_back(series(t.more_measured[i].points, t.more_measured[i].label, palette(4 + i), Marker::triangle, ""));
     f.panels.push_back(std::move(p));
   }
   return f;

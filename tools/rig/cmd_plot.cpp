@@ -28,7 +28,7 @@ using rig::calibration::MeasuredCondition;
 struct PlotArgs {
   std::optional<rig::db::Id> trial;
   bool series = false;
-  std::string texture, out;
+  std::string texture, method, out;
   std::optional<double> water, speed;
 };
 
@@ -77,32 +77,37 @@ void write_figure(const rig::report::Figure& f, const std::string& out) {
   std::cout << "plot: " << out << "\n";
 }
 
-// The one condition of the lab's trials the filters select; several: a usage error listing them.
-MeasuredCondition one_condition(rig::db::Store& store, const PlotArgs& a) {
+// The one replicate series of the lab's trials the filters select (a series is one method
+// at one condition); several: a usage error listing them.
+MeasuredCondition one_series(rig::db::Store& store, const PlotArgs& a) {
   const std::string texture = a.texture.empty() ? "" : rig::common::normalize_texture(a.texture);
   std::vector<MeasuredCondition> hits;
-  for (auto& m : rig::calibration::measured_conditions(store, a.speed, "trials"))
-    if ((texture.empty() || m.texture == texture) && (!a.water || std::abs(m.water_content_pct - *a.water) < 0.05))
+  for (auto& m : rig::calibration::measured_series(store, a.speed))
+    if ((texture.empty() || m.texture == texture) && (!a.water || std::abs(m.water_content_pct - *a.water) < 0.05) &&
+        (a.method.empty() || m.method_name == a.method))
       hits.push_back(std::move(m));
   if (hits.size() == 1) return std::move(hits.front());
   std::string list;
   for (const auto& m : hits)
     list += "\n  --texture \"" + m.texture + "\" --water " + rig::common::csv_number(m.water_content_pct) +
-            " --speed " + rig::common::csv_number(m.penetration_speed_mm_min) + "  (" +
+            " --speed " + rig::common::csv_number(m.penetration_speed_mm_min) + " --method " + m.method_name + "  (v" +
+            std::to_string(m.method_version) + ", " + rig::common::csv_number(m.penetration_depth_mm) + " mm deep, " +
             std::to_string(m.trial_ids.size()) + (m.trial_ids.size() == 1 ? " trial)" : " trials)");
   if (hits.empty()) throw CLI::ValidationError("--series", "no completed trials match (see `rig series`)");
-  throw CLI::ValidationError("--series", std::to_string(hits.size()) + " conditions match; choose one:" + list);
+  throw CLI::ValidationError("--series", std::to_string(hits.size()) + " series match; choose one:" + list);
 }
 
 void add_plot_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto a = std::make_shared<PlotArgs>();
   auto* cmd = app.add_subcommand("plot", "Plot a trial (force against depth, peaks, extraction zoom) or, with "
-                                         "--series, the replicates of one condition with their mean ± SD");
+                                         "--series, the replicates of one series (a method at a condition) with their mean ± SD");
   auto* trial = cmd->add_option("trial", a->trial, "trial id");
-  auto* series = cmd->add_flag("--series", a->series, "the replicates of one condition (see --texture, --water, --speed)");
+  auto* series = cmd->add_flag("--series", a->series, "the replicates of one series (see --texture, --water, --speed, --method)");
   cmd->add_option("--texture", a->texture, "with --series: texture, e.g. \"sandy loam\"")->needs(series);
   cmd->add_option("--water", a->water, "with --series: water content, % dry basis")->needs(series);
   cmd->add_option("--speed", a->speed, "with --series: penetration speed, mm/min")->needs(series);
+  cmd->add_option("--method", a->method, "with --series: the method's name (two methods at one condition are two series)")
+      ->needs(series);
   cmd->add_option("--out", a->out, "output file, .svg or .png (default trial-N.svg or series-CONDITION.svg)");
   trial->excludes(series);
   cmd->callback([a, &global] {
@@ -115,7 +120,7 @@ void add_plot_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
       write_figure(f, a->out.empty() ? "trial-" + std::to_string(*a->trial) + ".svg" : a->out);
       return;
     }
-    const auto m = one_condition(store, *a);
+    const auto m = one_series(store, *a);
     write_figure(rig::calibration::stored_series_figure(store, m),
                  a->out.empty() ? "series-" + rig::calibration::condition_stem(m) + ".svg" : a->out);
   });

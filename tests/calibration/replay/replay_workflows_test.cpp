@@ -128,6 +128,7 @@ TEST(MeasuredConditions, AnExcludedTrialLeavesTheSeriesCalibrationAndValidationU
     throw std::runtime_error("no sandy loam 10 % condition");
   };
   EXPECT_NEAR(sandy_loam_10().adhesive_n.mean, 2.5, 1e-9);
+  EXPECT_EQ(sandy_loam_10().selection_note, "");  // one series at the condition: nothing to choose
   store.exclude_trial(ids[2], "cone hit a stone");
   auto c = sandy_loam_10();
   EXPECT_TRUE(c.from_trials);
@@ -143,6 +144,127 @@ TEST(MeasuredConditions, AnExcludedTrialLeavesTheSeriesCalibrationAndValidationU
   EXPECT_EQ(c.source, "paper Table 10");
   for (auto id : ids) store.include_trial(id);
   EXPECT_EQ(sandy_loam_10().trial_ids.size(), 3u);
+}
+
+namespace {
+
+// paper-500 with another depth (and name): the paper's speed, not the paper's protocol.
+rig::common::TestMethod paper_500_at_depth(const std::string& name, double depth_mm) {
+  auto m = *rig::common::find_builtin_method("paper-500");
+  m.name = name;
+  m.penetration_depth_mm = depth_mm;
+  return m;
+}
+
+std::vector<rig::db::Id> add_trials(rig::db::Store& store, rig::db::Id specimen, rig::db::Id method,
+                                    const std::vector<double>& adhesions) {
+  std::vector<rig::db::Id> ids;
+  for (double a : adhesions) {
+    const auto id = store.begin_trial(rig::test::start(specimen, method));
+    rig::test::store_raw(store, id, rig::test::synthetic_trial(2.0, a).raw);
+    store.complete_trial(id);
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+}  // namespace
+
+// Two methods at one texture, water content and speed are two series: both are listed
+// (measured_series, what the report shows), and the calibration's condition is the series
+// of the paper's protocol (30 mm, 5 mm/min out) even when the other has more trials, with a
+// note naming the series left out.
+TEST(MeasuredConditions, TwoMethodsAtOneConditionAreTwoSeriesAndThePaperProtocolIsCalibrated) {
+  TempDb t;
+  auto store = rig::db::Store::open(t.db());
+  std::ostringstream log;
+  import_reference(store, {}, log);
+  const auto sp = store.add_specimen(rig::common::reference_specimen("sandy loam", 10));
+  const auto paper = add_trials(store, sp, store.ensure_method(*rig::common::find_builtin_method("paper-500")), {1.0, 1.5});
+  const auto deep = add_trials(store, sp, store.ensure_method(paper_500_at_depth("paper-500-deep", 40)), {3.0, 3.2, 3.4});
+
+  const auto all = measured_series(store, 500.0);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].method_name, "paper-500");
+  EXPECT_DOUBLE_EQ(all[0].penetration_depth_mm, 30);
+  EXPECT_EQ(all[0].trial_ids, paper);
+  EXPECT_TRUE(follows_paper_protocol(all[0]));
+  EXPECT_EQ(all[1].method_name, "paper-500-deep");
+  EXPECT_DOUBLE_EQ(all[1].penetration_depth_mm, 40);
+  EXPECT_EQ(all[1].trial_ids, deep);
+  EXPECT_FALSE(follows_paper_protocol(all[1]));
+
+  for (const char* source : {"trials", "auto"}) {
+    std::vector<MeasuredCondition> sandy;
+    for (auto& c : measured_conditions(store, 500.0, source))
+      if (c.texture == "sandy loam" && c.water_content_pct == 10.0) sandy.push_back(c);
+    ASSERT_EQ(sandy.size(), 1u) << source;
+    const auto& c = sandy.front();
+    EXPECT_EQ(c.method_name, "paper-500") << source;
+    EXPECT_EQ(c.trial_ids, paper) << source;
+    EXPECT_NEAR(c.adhesive_n.mean, 1.25, 1e-9);
+    const std::string left_out = "left out trials " + std::to_string(deep[0]) + "," + std::to_string(deep[1]) + "," +
+                                 std::to_string(deep[2]) + " (paper-500-deep v1, 40 mm deep";
+    EXPECT_NE(c.selection_note.find(left_out), std::string::npos) << c.selection_note;
+    EXPECT_NE(c.selection_note.find("took trials " + std::to_string(paper[0]) + "," + std::to_string(paper[1]) +
+                                    " (paper-500 v1, 30 mm deep"),
+              std::string::npos)
+        << c.selection_note;
+    EXPECT_NE(c.selection_note.find("follows the paper's protocol"), std::string::npos) << c.selection_note;
+  }
+}
+
+// No series of the paper's protocol at the condition: the largest is taken, and the note
+// says that none follows the protocol and which series was left out.
+TEST(MeasuredConditions, WithoutThePaperProtocolTheLargestSeriesIsTakenAndTheNoteSaysSo) {
+  TempDb t;
+  auto store = rig::db::Store::open(t.db());
+  const auto sp = store.add_specimen(rig::common::reference_specimen("loam", 20));
+  const auto shallow = add_trials(store, sp, store.ensure_method(paper_500_at_depth("shallow", 20)), {1.0});
+  const auto deep = add_trials(store, sp, store.ensure_method(paper_500_at_depth("deep", 40)), {2.0, 2.2});
+  const auto m = measured_conditions(store, 500.0, "trials");
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].method_name, "deep");
+  EXPECT_EQ(m[0].trial_ids, deep);
+  EXPECT_NE(m[0].selection_note.find("none follows the paper's protocol"), std::string::npos) << m[0].selection_note;
+  EXPECT_NE(m[0].selection_note.find("left out trial " + std::to_string(shallow[0]) + " (shallow v1, 20 mm deep"),
+            std::string::npos)
+      << m[0].selection_note;
+  EXPECT_EQ(measured_series(store, 500.0).size(), 2u);
+  EXPECT_TRUE(measured_series(store, 50.0).empty());
+}
+
+// rig calibrate on a condition with two methods' series: the twin is fitted to the paper
+// protocol's series (the smaller here), and the run says and stores which series it left
+// out. Kept cheap: one seed, one evaluation, 1 mm of extraction, no compression fit (~4 s).
+TEST(Calibrate, TakesThePaperProtocolsSeriesAndNamesTheOneLeftOut) {
+  TempDb t;
+  auto store = rig::db::Store::open(t.db());
+  const auto sp = store.add_specimen(rig::common::reference_specimen("loam", 20));
+  const auto paper = add_trials(store, sp, store.ensure_method(*rig::common::find_builtin_method("paper-500")), {1.0});
+  const auto deep = add_trials(store, sp, store.ensure_method(paper_500_at_depth("paper-500-deep", 40)), {3.0, 3.2});
+  CalibrateOptions o;
+  o.name = "two-methods";
+  o.source = "trials";
+  o.seeds = 1;
+  o.search.max_evaluations_per_condition = 1;
+  o.fit_compression = false;
+  o.twin.extraction_window_mm = 1;
+  std::ostringstream out;
+  const auto c = run_calibration(store, o, out);
+  ASSERT_EQ(c.conditions.size(), 1u);
+  EXPECT_EQ(c.conditions[0].source.rfind("trials " + std::to_string(paper[0]) + " (paper-500 v1", 0), 0u)
+      << c.conditions[0].source;
+  EXPECT_DOUBLE_EQ(c.conditions[0].adhesive_exp_n, 1.0);
+  const std::string left_out =
+      "left out trials " + std::to_string(deep[0]) + "," + std::to_string(deep[1]) + " (paper-500-deep v1, 40 mm deep";
+  EXPECT_NE(out.str().find("calibrate: loam 20 % at 500 mm/min has 2 series: took trial " + std::to_string(paper[0])),
+            std::string::npos)
+      << out.str();
+  EXPECT_NE(out.str().find(left_out), std::string::npos) << out.str();
+  const auto stored = load_calibration(store, "two-methods");
+  ASSERT_EQ(stored.notes.size(), 1u);
+  EXPECT_NE(stored.notes[0].find(left_out), std::string::npos) << stored.notes[0];
 }
 
 TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {

@@ -87,6 +87,20 @@ TEST(CalibrationModel, JsonRoundTrip) {
   EXPECT_THROW(calibration_from_json("{\"conditions\":[{\"texture\":\"x\"}]}"), std::runtime_error);
 }
 
+// What the calibration chose among the measured series is stored with it; older records
+// have no notes.
+TEST(CalibrationModel, NotesAreStoredAndOlderRecordsHaveNone) {
+  auto c = sample();
+  c.notes = {"sandy loam 10 % at 500 mm/min has 2 series: took trials 1,2 (paper-500 v1, ...); left out trial 3 (...)"};
+  const std::string j = to_json(c);
+  EXPECT_EQ(calibration_from_json(j).notes, c.notes);
+  const std::string key = "\"notes\"";
+  const auto at = j.find(key);
+  ASSERT_NE(at, std::string::npos);
+  // A record without the key (renamed to one the reader does not know) loads with none.
+  EXPECT_TRUE(calibration_from_json(std::string(j).replace(at, key.size(), "\"older_key\"")).notes.empty());
+}
+
 // The record keeps the strings stored calibrations have ("soil", "tool").
 TEST(CalibrationModel, ContactsAreStoredAsTheirNames) {
   Calibration c = sample();

@@ -86,6 +86,9 @@ struct Calibration {
   double wall_s = 0;
   std::string build_id;
   std::string created_at;
+  // What the calibration chose among the measured series and left out, in words (e.g. of
+  // two methods' series at one condition, which one it took); empty in older records.
+  std::vector<std::string> notes;
 
   // Δγ, f0 for a texture and water content from the mapping; throws std::runtime_error
   // naming the calibration and the textures it has if the texture is not calibrated.

@@ -16,7 +16,8 @@ report::Figure stored_trial_figure(db::Store& store, db::Id trial);
 // The trials of one measured condition (m.from_trials) overlaid with their mean ± SD.
 report::Figure stored_series_figure(db::Store& store, const MeasuredCondition& m);
 
-// "sandy loam, 10 % water, 500 mm/min" and a file-name stem "sandy-loam_10pct_500mm-min".
+// "sandy loam, 10 % water, 500 mm/min, paper-500 v1 (30 mm deep)" and a file-name stem
+// "sandy-loam_10pct_500mm-min_paper-500-v1" (a reference series: without the method).
 std::string condition_title(const MeasuredCondition& m);
 std::string condition_stem(const MeasuredCondition& m);
 

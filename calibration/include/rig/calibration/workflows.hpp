@@ -49,9 +49,32 @@ struct MeasuredCondition {
   // range): why; the twin cannot build its bed, so calibrate and validate leave it out and
   // say so, while the report still tabulates its measurements.
   std::string specimen_error;
+  // Trials only: the method of the series (a series is one method at one condition, as
+  // `rig series` lists them), its depth and extraction speed.
+  std::string method_name;
+  int method_version = 0;
+  double penetration_depth_mm = 0, extraction_speed_mm_min = 0;
+  // measured_conditions: when other series of the same condition were left out, which
+  // series was taken, which were left out and why (empty when the condition has one series).
+  std::string selection_note;
 };
 
-// source: "auto" (trials where a condition has them, else reference), "trials", "reference".
+// Every replicate series of completed trials, one per method and condition (texture, water
+// content, method name and version; db::Store::replicate_series), at the speed if given,
+// sorted by speed, texture, water content and method: none is left out, two methods at one
+// condition are two series.
+std::vector<MeasuredCondition> measured_series(db::Store& store, std::optional<double> speed_mm_min);
+
+// True if the series' method is the paper's protocol at the series' penetration speed
+// (§2.3: 30 mm depth, 5 mm/min extraction; the twin replays that protocol).
+bool follows_paper_protocol(const MeasuredCondition& m);
+
+// One measured condition per texture, water content and speed, for the calibration and the
+// validation. source: "auto" (trials where a condition has them, else reference), "trials",
+// "reference". Where several methods' series share a condition, the one that follows the
+// paper's protocol is taken; with none or several such, the largest of them (the one with
+// the lowest trial ids among equals). Either way its selection_note names the series taken
+// and the ones left out.
 std::vector<MeasuredCondition> measured_conditions(db::Store& store, std::optional<double> speed_mm_min,
                                                    const std::string& source = "auto");
 

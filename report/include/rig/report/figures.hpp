@@ -46,12 +46,20 @@ struct PeakPoint {
   double sd_n = 0;
 };
 
+struct LabelledPeaks {
+  std::string label;
+  std::vector<PeakPoint> points;
+};
+
 struct TexturePeaks {
   std::string texture;
   std::vector<PeakPoint> measured;
   std::vector<PeakPoint> simulated;
   std::string measured_label = "measured";
   std::string simulated_label = "DEM (seed mean ± SD)";
+  // Further measured series of the texture (e.g. the lab's trials of another method at the
+  // same conditions), each its own line and legend entry.
+  std::vector<LabelledPeaks> more_measured{};
 };
 
 // quantity: e.g. "Adhesive force" or "Compressive force"; one panel per texture.
