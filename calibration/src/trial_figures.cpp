@@ -23,8 +23,10 @@ report::Figure stored_trial_figure(db::Store& store, db::Id trial) {
   if (!t) throw std::runtime_error("no trial " + std::to_string(trial) + " (see `rig trials`)");
   const common::Curve c = common::align(store.load_raw(trial));
   const std::string status = t->status == db::TrialStatus::completed ? "" : std::string(", ") + std::string(db::to_string(t->status));
+  const auto method = store.method(t->method_id);
+  const std::string depth = method ? " (" + g(method->method.penetration_depth_mm) + " mm deep)" : "";
   const std::string title = "Trial " + std::to_string(trial) + ": " + t->texture + ", " + g(t->water_content_pct) +
-                            " % water, " + t->method_name + " v" + std::to_string(t->method_version) + status;
+                            " % water, " + t->method_name + " v" + std::to_string(t->method_version) + depth + status;
   return report::trial_figure(title, c, common::analyse(c));
 }
 

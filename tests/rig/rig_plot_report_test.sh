@@ -69,6 +69,7 @@ grep -F '<td>paper-500-deep v1</td>' "$tmp/rep/index.html" | grep -qF '<td>40</t
   || fail "HTML table: no paper-500-deep row with its depth"
 grep -qF 'paper-500-deep v1 (40 mm deep)' "$tmp/rep/series_sandy-loam_10pct_500mm-min_paper-500-deep-v1.svg" \
   || fail "series figure does not name its method and depth"
+grep -qF 'paper-500-deep v1 (40 mm deep)' "$tmp/rep/trial_5.svg" || fail "trial figure does not name its method and depth"
 grep -qF '>paper-500-deep v1, 40 mm (n = 1, no SD)<' "$tmp/rep/fig_measured_adhesive_500mm_min.svg" \
   || fail "peak figure: no legend entry for the paper-500-deep series"
 # n = 1 (loam 20 %): the legend does not promise an SD it cannot draw.
