@@ -164,3 +164,16 @@ TEST(Config, CampaignErrorsNameTheFileSectionAndKey) {
   e = error_of("[campaign]\nqueue = \"short\"\n");
   EXPECT_NE(e.find("rigd.toml:2: key 'campaign.queue': unknown key"), std::string::npos) << e;
 }
+
+// Numbers in messages are the shortest that read back the same: std::to_string printed
+// 1e308 as 309 digits and the range as "[-1000.000000, 1000.000000]".
+TEST(Config, OutOfRangeNumbersArePrintedShortest) {
+  auto e = error_of("[safety]\nsoft_lower_mm = 1e308\n");
+  EXPECT_NE(e.find("rigd.toml:2: key 'safety.soft_lower_mm': 1e+308 is outside [-1000, 1000]"), std::string::npos)
+      << e;
+  EXPECT_LT(e.size(), 120u) << e;
+  e = error_of("[safety]\nzero_preload_limit_n = 981.5\n");
+  EXPECT_NE(e.find("981.5 is outside [0, 981]"), std::string::npos) << e;
+  e = error_of("[safety]\nsoft_upper_mm = inf\n");
+  EXPECT_NE(e.find("must be a finite number in [-1000, 1000] (not nan or inf)"), std::string::npos) << e;
+}

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "rig/common/paths.hpp"
+#include "rig/common/text.hpp"  // shortest_number
 #include "rig/daq/indicator.hpp"  // kMaxReadHoldMs
 
 namespace rig::rigd {
@@ -76,11 +77,11 @@ class Reader {
       if (!v) fail(src_, n, sect + "." + key, "must be a number");
       // TOML has nan and inf literals; a NaN passes every comparison below (a NaN soft
       // limit would disable the limit), so a non-finite value is refused first.
-      if (!std::isfinite(*v))
-        fail(src_, n, sect + "." + key,
-             "must be a finite number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (not nan or inf)");
-      if (*v < lo || *v > hi)
-        fail(src_, n, sect + "." + key, std::to_string(*v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      // Shortest round-trip numbers: "1e+308 is outside [-1000, 1000]", not 309 digits.
+      using common::shortest_number;
+      const std::string range = "[" + shortest_number(lo) + ", " + shortest_number(hi) + "]";
+      if (!std::isfinite(*v)) fail(src_, n, sect + "." + key, "must be a finite number in " + range + " (not nan or inf)");
+      if (*v < lo || *v > hi) fail(src_, n, sect + "." + key, shortest_number(*v) + " is outside " + range);
       out = *v;
     }
   }
