@@ -59,3 +59,31 @@ TEST(ControlProtocol, ParsesStandActions) {
   EXPECT_NE(msg(R"({"cmd":"stand","action":"jog","mm":"2"})").find("'mm'"), std::string::npos);
   EXPECT_NE(msg(R"({"cmd":"stand","action":"up","speed_mm_min":"fast"})").find("speed_mm_min"), std::string::npos);
 }
+
+// The operator is stored with the trial and printed by `rig show`: ESC, CR and LF in it
+// forged a line and cleared the screen. A start is refused with the reason; an abort never
+// is (a stop must get through), its reason is kept with the control characters escaped.
+TEST(ControlProtocol, StartRefusesControlCharactersAndOverlongOperatorAndMethod) {
+  auto msg = [](const std::string& l) {
+    auto r = parse_request(l);
+    return r ? std::string() : r.error().message;
+  };
+  const std::string start = R"({"cmd":"start","specimen_id":3,"method":"paper-500","operator":)";
+  EXPECT_EQ(msg(start + R"("kim\u001b[2J\r\ntrial 9: completed"})"),
+            "key 'operator': contains the control character ESC (0x1b) at character 4: one line of printable text only");
+  EXPECT_NE(msg(start + R"("kim\rx"})").find("CR (0x0d)"), std::string::npos);
+  EXPECT_NE(msg(start + R"("kim\nx"})").find("LF (0x0a)"), std::string::npos);
+  EXPECT_NE(msg(start + R"("kim\u202e"})").find("U+202E"), std::string::npos);
+  EXPECT_EQ(msg(start + "\"" + std::string(101, 'k') + "\"}"), "key 'operator': 101 characters: at most 100");
+  std::string hundred;
+  for (int i = 0; i < 100; ++i) hundred += "ü";  // 100 characters, 200 bytes: accepted whole
+  auto ok = parse_request(start + "\"" + hundred + "\"}");
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_EQ(std::get<StartRequest>(*ok).operator_name, hundred);
+  EXPECT_NE(msg(R"({"cmd":"start","specimen_id":3,"method":"paper\u001b500"})").find("key 'method': contains"),
+            std::string::npos);
+
+  auto a = parse_request(R"({"cmd":"abort","reason":"cable\u001b[2J\r\nforged"})");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(std::get<AbortRequest>(*a).reason, "cable\\e[2J\\r\\nforged");
+}

@@ -10,6 +10,7 @@
 #include "daemon.hpp"
 #include "json_line.hpp"
 #include "rig/common/build_info.hpp"
+#include "rig/common/text.hpp"
 #include "rig/common/time.hpp"
 
 namespace rig::rigd {
@@ -29,7 +30,10 @@ std::string Daemon::handle(const Request& req, ControlSession& s) {
   return start_trial(std::get<StartRequest>(req), caller);
 }
 
-std::string Daemon::abort_trial(const AbortRequest& a, const db::Caller& caller) {
+std::string Daemon::abort_trial(const AbortRequest& request, const db::Caller& caller) {
+  // Never refused for its reason (a stop must always get through, from the socket or the
+  // web): control characters in it are escaped, as it is logged, stored and printed.
+  const AbortRequest a{common::escape_controls(request.reason)};
   if (!trial_) {
     // A motion outside a trial (`rig stand`, a retreat) is stopped and watched to rest.
     if (motion_) {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "rig/common/text.hpp"
+
 namespace rig::rigd {
 
 namespace {
@@ -62,7 +64,8 @@ common::Result<Request> parse_request(std::string_view line) {
     AbortRequest a{"rig abort"};
     if (auto r = j.find("reason"); r != j.end()) {
       if (!r->is_string()) return bad("key 'reason' must be a string");
-      a.reason = utf8_prefix(r->get<std::string>(), 200);
+      // An abort is never refused for its reason: control characters are escaped instead.
+      a.reason = utf8_prefix(common::escape_controls(r->get<std::string>()), 200);
     }
     return Request{a};
   }
@@ -75,9 +78,12 @@ common::Result<Request> parse_request(std::string_view line) {
     auto m = j.find("method");
     if (m == j.end() || !m->is_string()) return bad("missing string key 'method'");
     s.method = m->get<std::string>();
+    if (auto p = common::text_problem(s.method, common::kMaxNameChars)) return bad("key 'method': " + *p);
     if (auto o = j.find("operator"); o != j.end()) {
       if (!o->is_string()) return bad("key 'operator' must be a string");
-      s.operator_name = utf8_prefix(o->get<std::string>(), 100);
+      // Stored with the trial and printed by `rig show`: one line of printable text.
+      s.operator_name = o->get<std::string>();
+      if (auto p = common::text_problem(s.operator_name, common::kMaxNameChars)) return bad("key 'operator': " + *p);
     }
     return Request{s};
   }
@@ -93,7 +99,7 @@ common::Result<Request> parse_request(std::string_view line) {
     else return bad("key 'storage' must be readonly, full or clear");
     return Request{in};
   }
-  return bad("unknown command '" + utf8_prefix(c, 40) + "' (status, start, abort, subscribe, stand)");
+  return bad("unknown command '" + common::escape_controls(utf8_prefix(c, 40)) + "' (status, start, abort, subscribe, stand)");
 }
 
 }  // namespace rig::rigd

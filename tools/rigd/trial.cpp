@@ -8,6 +8,7 @@
 
 #include "daemon.hpp"
 #include "json_line.hpp"
+#include "rig/common/text.hpp"
 #include "rig/common/time.hpp"
 
 namespace rig::rigd {
@@ -224,6 +225,9 @@ std::string Daemon::instrument_settings_json(const daq::RunnerConfig& rc, double
 }
 
 std::string Daemon::start_trial(const StartRequest& r, const db::Caller& caller) {
+  // Checked here for both transports (the control socket's parser checks it too, the web's
+  // does not): the operator's name is stored and printed on terminals.
+  if (auto p = common::text_problem(r.operator_name, common::kMaxNameChars)) return refusal("operator: " + *p);
   if (auto why = not_ready_to_start()) return refusal(*why);
   std::string why;
   const auto method = method_for_start(r, why);
