@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "rig/common/reference.hpp"
+#include "rig/common/text.hpp"
 
 namespace rig::common {
 
@@ -16,6 +17,10 @@ double Specimen::volume_cm3() const {
 }
 double Specimen::dry_bulk_density_g_cm3() const { return dry_mass_g / volume_cm3(); }
 double Specimen::wet_bulk_density_g_cm3() const { return (dry_mass_g + water_mass_g) / volume_cm3(); }
+double Specimen::max_water_content_pct() const {
+  // Pore volume per gram of grains, 1/rho_d - 1/G_s, filled with water of density rho_w.
+  return 100.0 * kWaterDensityGCm3 * (1.0 / dry_bulk_density_g_cm3() - 1.0 / kMaxParticleDensityGCm3);
+}
 double Specimen::measured_water_content_pct() const {
   return dry_mass_g > 0 ? 100.0 * water_mass_g / dry_mass_g : 0.0;
 }
@@ -38,11 +43,23 @@ std::string num(double v) {
   os << v;
   return os.str();
 }
+std::string fixed(double v, int decimals) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(decimals);
+  os << v;
+  return os.str();
+}
 void require(bool ok, const char* field, const std::string& problem) {
   if (!ok) throw SpecimenError(field, problem);
 }
 void pct(double v, const char* field) {
   require(std::isfinite(v) && v >= 0 && v <= 100, field, num(v) + ": must be 0-100 %");
+}
+// Label and notes are printed in tables and on terminals: one line of printable text.
+void text(const std::string& v, const char* field, std::size_t max_chars) {
+  if (auto p = text_problem(v, max_chars)) throw SpecimenError(field, "'" + escape_controls(v.substr(0, 40)) +
+                                                                        (v.size() > 40 ? "...'" : "'") + ": " + *p);
 }
 std::string known_textures() {
   std::string s;
@@ -52,6 +69,8 @@ std::string known_textures() {
 }  // namespace
 
 void validate(const Specimen& s) {
+  text(s.label, "label", kMaxNameChars);
+  text(s.notes, "notes", kMaxNotesChars);
   const auto& classes = usda_texture_classes();
   require(std::find(classes.begin(), classes.end(), normalize_texture(s.texture)) != classes.end(), "texture",
           "'" + s.texture + "': not a USDA texture class (" + known_textures() + ")");
@@ -87,9 +106,20 @@ void validate(const Specimen& s) {
               num(s.container.height_mm) + " mm container plus " + num(100 * kHeightAboveRimFraction) +
               " % heaped above its rim)");
   const double rho = s.dry_bulk_density_g_cm3();
-  // Mineral soils: solids ~2.65 g/cm^3, so a dry bulk density outside 0.3..2.65 is a typo.
-  require(rho >= 0.3 && rho <= 2.65, "dry_mass_g/height_mm",
-          num(rho) + " g/cm^3: the dry bulk density (dry mass / volume) must be 0.3..2.65");
+  // The grains alone cannot be denser than the mineral they are made of.
+  require(rho >= kMinDryBulkDensityGCm3 && rho <= kMaxDryBulkDensityGCm3, "dry_mass_g/height_mm",
+          num(rho) + " g/cm^3: the dry bulk density (dry mass / volume) must be " + num(kMinDryBulkDensityGCm3) +
+              ".." + num(kMaxDryBulkDensityGCm3) + " (at most the particle density of mineral soils, " +
+              num(kMaxDryBulkDensityGCm3) + " g/cm^3 for quartz; " + std::string(kPhaseRelationsSource) + ")");
+  // The water must fit in the pores: at most saturation, wet density rho_d + rho_w (1 - rho_d / G_s).
+  const double max_water_pct = s.max_water_content_pct();
+  const double saturated_wet = rho + kWaterDensityGCm3 * (1.0 - rho / kMaxParticleDensityGCm3);
+  require(s.water_content_pct <= max_water_pct, "water_content_pct/pore_volume",
+          num(s.water_content_pct) + ": the water does not fit in the soil's pores: wet bulk density " +
+              fixed(s.wet_bulk_density_g_cm3(), 3) + " g/cm^3, over the " + fixed(saturated_wet, 3) +
+              " g/cm^3 of this soil saturated (dry bulk density " + fixed(rho, 3) + " g/cm^3), which holds at most " +
+              fixed(max_water_pct, 1) + " % water (saturation 100 % with a particle density of at most " +
+              num(kMaxParticleDensityGCm3) + " g/cm^3; " + std::string(kPhaseRelationsSource) + ")");
 }
 
 }  // namespace rig::common

@@ -186,7 +186,7 @@ TEST_F(RigRecordsTest, SpecimenEditInPlaceUntilATrialUsesItThenAsANewVersion) {
   EXPECT_EQ(r.out.rfind("specimen 2 added, superseding specimen 1: water_mass_g 64.3 -> 64.5\n"
                         "  specimen 1 stays as trial(s) 1 used it; run the next trials on specimen 2\n", 0), 0u)
       << r.out;
-  const json v1 = rig_json("specimen show 1"), v2 = rig_json("specimen show 2");
+  const json v1 = rig_json("specimen show 1 --json"), v2 = rig_json("specimen show 2 --json");
   EXPECT_DOUBLE_EQ(v1["water_mass_g"].get<double>(), 64.3);
   EXPECT_EQ(v1["superseded_by_id"], 2);
   EXPECT_EQ(v2["supersedes_id"], 1);

@@ -8,8 +8,11 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "field_text.hpp"
+#include "input_checks.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/specimen.hpp"
+#include "rig/common/text.hpp"
 #include "rig/db/store.hpp"
 
 namespace {
@@ -35,6 +38,9 @@ std::string flag_of(const std::string& field) {
       {"dry_mass_g/height_mm", "--dry-mass / --height"},
       {"container.diameter_mm", "--container-diameter"},
       {"container.height_mm", "--container-height"},
+      {"water_content_pct/pore_volume", "--water (with --dry-mass, --water-mass and --height)"},
+      {"label", "--label"},
+      {"notes", "--notes"},
   };
   for (const auto& [f, flag] : k)
     if (field == f) return flag;
@@ -128,9 +134,17 @@ SpecimenFlags add_specimen_flags(CLI::App* cmd, AddArgs& args) {
   f.height = cmd->add_option("--height", s.height_mm, "soil height in the container, mm");
   f.cd = cmd->add_option("--container-diameter", s.container.diameter_mm, "container diameter, mm (default 88)");
   f.ch = cmd->add_option("--container-height", s.container.height_mm, "container height, mm (default 40)");
-  f.label = cmd->add_option("--label", s.label, "technician's identifier");
-  f.notes = cmd->add_option("--notes", s.notes, "free text");
-  cmd->add_option("--operator", args.operator_name, "who prepared or corrected it (audit log; default: the OS user)");
+  f.label = cmd->add_option("--label", s.label,
+                            "technician's identifier (one line, at most " + std::to_string(rig::common::kMaxNameChars) +
+                                " characters)");
+  f.notes = cmd->add_option("--notes", s.notes,
+                            "free text (one line, at most " + std::to_string(rig::common::kMaxNotesChars) +
+                                " characters)");
+  cmd->add_option("--operator", args.operator_name, "who prepared or corrected it (audit log; default: the OS user)")
+      ->check(rig::cli::single_line_text(rig::common::kMaxNameChars));
+  // Decimal numbers only (input_checks.hpp): "--water 0x14" is refused, not read as 20.
+  for (auto* o : {f.sand, f.silt, f.clay, f.pl, f.ll, f.water, f.dry, f.wmass, f.height, f.cd, f.ch})
+    o->check(rig::cli::decimal_number());
   return f;
 }
 
@@ -267,7 +281,8 @@ void add_specimen_list(CLI::App* spec, rig::cli::GlobalOptions& global) {
       std::ostringstream line;
       line << std::left << std::setw(5) << r.id << std::setw(18) << s.texture << std::setw(9) << s.water_content_pct
            << std::fixed << std::setprecision(3) << std::setw(11) << r.dry_bulk_density_g_cm3() << std::setw(11)
-           << r.wet_bulk_density_g_cm3() << std::setprecision(1) << std::setw(10) << s.height_mm << s.label;
+           << r.wet_bulk_density_g_cm3() << std::setprecision(1) << std::setw(10) << s.height_mm
+           << rig::cli::shown(s.label);
       if (r.supersedes_id) line << (s.label.empty() ? "" : " ") << "(supersedes " << *r.supersedes_id << ")";
       if (r.superseded_by_id) line << (s.label.empty() ? "" : " ") << "(superseded by " << *r.superseded_by_id << ")";
       std::cout << line.str() << "\n";
@@ -275,15 +290,62 @@ void add_specimen_list(CLI::App* spec, rig::cli::GlobalOptions& global) {
   });
 }
 
+std::string number(double v, const char* unit) {
+  std::ostringstream os;
+  os << v << " " << unit;
+  return os.str();
+}
+std::string density(double v) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << v << " g/cm3";
+  return os.str();
+}
+
+// What a technician reads: one "key: value" line per property, stored text escaped.
+void print_specimen(const rig::db::SpecimenRecord& r) {
+  using rig::cli::shown;
+  const auto& s = r.specimen;
+  std::ostringstream tex;
+  tex << s.sand_pct << " / " << s.silt_pct << " / " << s.clay_pct << " %";
+  std::ostringstream container;
+  container << s.container.diameter_mm << " mm diameter, " << s.container.height_mm << " mm high";
+  rig::cli::Fields f{{"label", s.label.empty() ? "-" : shown(s.label)},
+                     {"texture", shown(s.texture)},
+                     {"sand / silt / clay", tex.str()},
+                     {"plastic limit", number(s.plastic_limit_pct, "%")},
+                     {"liquid limit", number(s.liquid_limit_pct, "%")},
+                     {"plasticity index", number(s.plasticity_index_pct(), "%")},
+                     {"water content", number(s.water_content_pct, "% (dry basis)")},
+                     {"dry mass", number(s.dry_mass_g, "g")},
+                     {"water mass", number(s.water_mass_g, "g")},
+                     {"container", container.str()},
+                     {"height", number(s.height_mm, "mm")},
+                     {"dry bulk density", density(r.dry_bulk_density_g_cm3())},
+                     {"wet bulk density", density(r.wet_bulk_density_g_cm3())},
+                     {"notes", s.notes.empty() ? "-" : shown(s.notes)},
+                     {"created", shown(r.created_at)}};
+  if (r.supersedes_id) f.emplace_back("supersedes", "specimen " + std::to_string(*r.supersedes_id));
+  if (r.superseded_by_id)
+    f.emplace_back("superseded by", "specimen " + std::to_string(*r.superseded_by_id) + " (run new trials on that one)");
+  std::cout << "specimen " << r.id << "\n";
+  rig::cli::print_fields(std::cout, f);
+}
+
 void add_specimen_show(CLI::App* spec, rig::cli::GlobalOptions& global) {
-  auto show_id = std::make_shared<rig::db::Id>(0);
-  auto* show = spec->add_subcommand("show", "Show one specimen as JSON");
-  show->add_option("id", *show_id, "specimen id")->required();
-  show->callback([show_id, &global] {
+  struct ShowArgs {
+    rig::db::Id id = 0;
+    bool json = false;
+  };
+  auto a = std::make_shared<ShowArgs>();
+  auto* show = spec->add_subcommand("show", "Show one specimen: its properties and derived densities");
+  show->add_option("id", a->id, "specimen id")->required();
+  show->add_flag("--json", a->json, "as JSON");
+  show->callback([a, &global] {
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global), rig::db::OpenMode::read_only);
-    const auto r = store.specimen(*show_id);
-    if (!r) throw std::runtime_error("no specimen " + std::to_string(*show_id) + " (see `rig specimen list`)");
-    std::cout << to_json(*r).dump(2) << "\n";
+    const auto r = store.specimen(a->id);
+    if (!r) throw std::runtime_error("no specimen " + std::to_string(a->id) + " (see `rig specimen list`)");
+    if (a->json) std::cout << to_json(*r).dump(2) << "\n";
+    else print_specimen(*r);
   });
 }
 

@@ -33,6 +33,9 @@ struct Specimen {
   double dry_bulk_density_g_cm3() const;  // dry mass / volume (paper §2.5)
   double wet_bulk_density_g_cm3() const;  // (dry + water) / volume
   double measured_water_content_pct() const;  // 100 * water / dry
+  // The water content at which the pores are full (saturation 1) for this dry bulk density
+  // and the densest mineral grains (kMaxParticleDensityGCm3): no more water fits.
+  double max_water_content_pct() const;
 };
 
 // The twelve USDA soil texture classes (USDA Soil Survey Manual, texture triangle), in
@@ -61,11 +64,25 @@ inline constexpr double kWaterContentTolerancePct = 0.5;
 // Table 8 prints 43.4 mm of sandy loam in the 40 mm container (paper §2.1), 8.5 % above.
 inline constexpr double kHeightAboveRimFraction = 0.10;
 
-// Throws SpecimenError naming the field: a texture outside the USDA classes, negative
-// masses, texture fractions not summing to 100 % (+-1), plastic limit above liquid limit,
-// a water content that disagrees with the masses (kWaterContentTolerancePct), a height
-// outside (0, container height x (1 + kHeightAboveRimFraction)], a dry bulk density
-// outside 0.3..2.65 g/cm^3.
+// What a soil can be (phase relations: Knappett & Craig, Craig's Soil Mechanics, 8th ed.,
+// 2012, §1.5, where the particle specific gravity G_s of most soils lies in 2.6-2.8). The dry
+// bulk density is at most the grains' own density, 2.65 g/cm^3 for quartz, the usual value
+// for mineral soils; the water fits in the pores only, so the water content is at most
+// rho_w (1/rho_d - 1/G_s) and the wet density at most rho_d + rho_w (1 - rho_d/G_s), taken
+// with G_s = 2.75 (the densest common soils) so that only the impossible is refused.
+inline constexpr double kMinDryBulkDensityGCm3 = 0.3;
+inline constexpr double kMaxDryBulkDensityGCm3 = 2.65;
+inline constexpr double kMaxParticleDensityGCm3 = 2.75;
+inline constexpr double kWaterDensityGCm3 = 1.0;
+inline constexpr const char* kPhaseRelationsSource = "phase relations, Craig's Soil Mechanics, 8th ed., §1.5";
+
+// Throws SpecimenError naming the field: a label or notes that are not one line of
+// printable text (rig/common/text.hpp) or longer than kMaxNameChars / kMaxNotesChars, a
+// texture outside the USDA classes, negative masses, texture fractions not summing to
+// 100 % (+-1), plastic limit above liquid limit, a water content that disagrees with the
+// masses (kWaterContentTolerancePct), a height outside (0, container height x
+// (1 + kHeightAboveRimFraction)], a dry bulk density outside 0.3..2.65 g/cm^3, more water
+// than the pores hold (max_water_content_pct).
 void validate(const Specimen& s);
 
 }  // namespace rig::common
