@@ -10,9 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "rig/common/alignment.hpp"
 #include "rig/common/csv.hpp"
+#include "rig/common/text.hpp"
 #include "rig/common/time.hpp"
 
 namespace rig::db {
@@ -46,8 +48,16 @@ void refuse_database(const std::string& path, const std::string& db_path) {
 
 // A symbolic link at the destination is refused (lstat, not stat: a link planted at the
 // export path must not redirect the write); an existing file only replaced with --force.
+// A missing folder is not created: a typo in it ("/nonexistent/dir/x.csv") must not make
+// a new tree of folders and succeed; the folder named is the one that is not there.
 void check_destination(const std::string& path, const std::string& db_path, bool force) {
   refuse_database(path, db_path);
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    refuse(path, (fs::exists(parent, ec) ? "folder " + parent.string() + " is not a folder"
+                                         : "folder " + parent.string() + " does not exist") +
+                     ": create it first, or choose another file");
   struct stat st {};
   if (::lstat(path.c_str(), &st) != 0) return;  // does not exist: fine
   if (S_ISLNK(st.st_mode)) refuse(path, "is a symbolic link: refusing to write through it");
@@ -61,9 +71,6 @@ void check_destination(const std::string& path, const std::string& db_path, bool
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path) : path_(std::move(path)) {
-    const auto parent = fs::path(path_).parent_path();
-    std::error_code ec;
-    if (!parent.empty()) fs::create_directories(parent, ec);  // like the database: created if missing
     std::string tmpl = path_ + ".tmp-XXXXXX";
     const int fd = ::mkstemp(tmpl.data());
     if (fd < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
@@ -108,7 +115,9 @@ class AtomicFile {
 };
 
 std::string num(double v, int precision = 6) { return common::csv_number(v, precision); }
-std::string txt(const std::string& s) { return common::csv_text(s); }
+// Stored text as a cell: formula-neutralised, and control characters (a record stored before
+// input was checked) written as visible escapes, not raw bytes a viewer would act on.
+std::string txt(const std::string& s) { return common::csv_text(common::escape_controls(s)); }
 
 // One row per force sample: time from contact, depth below contact (from the stand travel
 // at that instant), the indicator flags, and the phase the runner was in.
@@ -139,7 +148,7 @@ void write_meta_csv(Store& store, const TrialRecord& t, const common::TrialResul
   common::CsvWriter w(os);
   w.row({"key", "value"});
   auto kv = [&](const std::string& k, const std::string& v) { w.row({k, v}); };
-  kv("data_file", txt(out.data_csv));
+  kv("data_file", txt(out.data_csv == "-" ? "(standard output)" : out.data_csv));
   kv("trial_id", std::to_string(t.id));
   kv("status", std::string(to_string(t.status)));
   kv("abort_reason", txt(t.abort_reason));
@@ -200,12 +209,19 @@ void write_meta_csv(Store& store, const TrialRecord& t, const common::TrialResul
                 "travel_mm: stand travel (up +); stable/overload/net: indicator flags 0/1");
 }
 
+void audit_export(Store& store, Id trial, const ExportPaths& out) {
+  if (store.database().read_only()) return;
+  nlohmann::json d = {{"trial_id", trial}, {"data_csv", out.data_csv}, {"meta_csv", out.meta_csv}, {"rows", out.rows}};
+  store.audit("export.written", d.dump(), trial);
+}
+
 }  // namespace
 
 ExportPaths export_trial_csv(Store& store, Id trial, const std::string& data_csv, const ExportOptions& options) {
   const auto t = store.trial(trial);
   if (!t) throw StoreError("no trial " + std::to_string(trial));
-  ExportPaths out{data_csv, meta_path_for(data_csv), 0};
+  ExportPaths out{data_csv, options.meta_csv.empty() ? meta_path_for(data_csv) : options.meta_csv, 0};
+  if (out.meta_csv == out.data_csv) refuse(out.meta_csv, "the metadata file must not be the data file");
   // Both destinations are checked before either is written.
   check_destination(out.data_csv, store.database().path(), options.force);
   check_destination(out.meta_csv, store.database().path(), options.force);
@@ -217,12 +233,28 @@ ExportPaths export_trial_csv(Store& store, Id trial, const std::string& data_csv
   write_meta_csv(store, *t, results, out, meta.stream());
   data.commit();
   meta.commit();
+  audit_export(store, trial, out);
+  return out;
+}
 
-  if (!store.database().read_only()) {
-    nlohmann::json d = {{"trial_id", trial}, {"data_csv", out.data_csv}, {"meta_csv", out.meta_csv},
-                        {"rows", out.rows}};
-    store.audit("export.written", d.dump(), trial);
+ExportPaths export_trial_csv(Store& store, Id trial, std::ostream& data, const ExportOptions& options) {
+  const auto t = store.trial(trial);
+  if (!t) throw StoreError("no trial " + std::to_string(trial));
+  ExportPaths out{"-", options.meta_csv, 0};
+  if (!out.meta_csv.empty()) check_destination(out.meta_csv, store.database().path(), options.force);
+  const auto raw = store.load_raw(trial);
+  const auto results = common::analyse(common::align(raw));
+
+  std::optional<AtomicFile> meta;
+  if (!out.meta_csv.empty()) meta.emplace(out.meta_csv);
+  out.rows = write_data_csv(raw, t->contact_travel_mm.value_or(raw.contact_travel_mm), data);
+  data.flush();
+  if (!data) throw std::runtime_error("export: error writing the samples to the output stream");
+  if (meta) {
+    write_meta_csv(store, *t, results, out, meta->stream());
+    meta->commit();
   }
+  audit_export(store, trial, out);
   return out;
 }
 

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "synthetic_trial.hpp"
 #include "rig/common/reference.hpp"
@@ -65,8 +67,8 @@ TEST_F(ExportTest, DataAndMetadataFiles) {
   EXPECT_NEAR(std::stod(meta["compressive_n"]), 60.0, 1e-6);
   EXPECT_NEAR(std::stod(meta["adhesive_n"]), 1.5, 1e-6);
   EXPECT_EQ(store.audit_log().back().action, "export.written");
-  // A missing directory is created; an unwritable path (a directory in its place) is an error.
-  EXPECT_EQ(export_trial_csv(store, t, path("exports/x.csv")).rows, syn.raw.force.size());
+  // An unwritable path (a directory in its place) is an error; a missing folder too
+  // (AMissingFolderIsRefusedAndNamed).
   std::filesystem::create_directories(path("taken.csv"));
   EXPECT_THROW(export_trial_csv(store, t, path("taken.csv")), std::runtime_error);
 }
@@ -194,6 +196,58 @@ TEST_F(ExportTest, ExportOntoTheDatabaseIsRefused) {
   }
   // The database still opens and holds the trial.
   EXPECT_TRUE(Store::open(path("e.db")).trial(t).has_value());
+}
+
+
+// A missing folder is not created (a typo in it made a new tree and exited 0): refused,
+// naming the folder, nothing written.
+TEST_F(ExportTest, AMissingFolderIsRefusedAndNamed) {
+  auto store = Store::open(path("e.db"));
+  const Id t = trial_with_text(store, "s", "o");
+  const std::string target = path("nonexistent/dir/x.csv");
+  const auto e = error_of_export(store, t, target);
+  EXPECT_NE(e.find("folder " + path("nonexistent/dir") + " does not exist"), std::string::npos) << e;
+  EXPECT_FALSE(std::filesystem::exists(path("nonexistent")));
+  test::write_file(path("plain"), "a file");
+  EXPECT_NE(error_of_export(store, t, path("plain/x.csv")).find("is not a folder"), std::string::npos);
+  // A missing folder for the metadata alone is refused before the data file is written.
+  EXPECT_NE(error_of_export(store, t, path("ok.csv"), ExportOptions{.meta_csv = path("none/m.csv")})
+                .find("folder " + path("none") + " does not exist"),
+            std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(path("ok.csv")));
+}
+
+// To a stream (rig export --csv -): the samples' table alone, the metadata in its own file
+// if one is named, else nowhere; audited either way.
+TEST_F(ExportTest, SamplesToAStreamMetadataToItsOwnFileOrNowhere) {
+  auto store = Store::open(path("e.db"));
+  const Id t = trial_with_text(store, "s", "o");
+  std::ostringstream os;
+  auto out = export_trial_csv(store, t, os);
+  EXPECT_EQ(out.data_csv, "-");
+  EXPECT_EQ(out.meta_csv, "");
+  const auto rows = common::parse_csv(os.str());
+  EXPECT_EQ(rows.size(), out.rows + 1);
+  EXPECT_EQ(rows[0][0], "t_s");
+  EXPECT_EQ(test::read_file(export_trial_csv(store, t, path("f.csv")).data_csv), os.str());  // the same table
+  std::ostringstream os2;
+  out = export_trial_csv(store, t, os2, ExportOptions{.meta_csv = path("m.csv")});
+  EXPECT_EQ(out.meta_csv, path("m.csv"));
+  EXPECT_EQ(meta_of(path("m.csv"))["data_file"], "(standard output)");
+  EXPECT_EQ(meta_of(path("m.csv"))["trial_id"], std::to_string(t));
+  int audited = 0;
+  for (const auto& e : store.audit_log(0)) audited += e.action == "export.written";
+  EXPECT_EQ(audited, 3);
+}
+
+// A record stored before input was checked (an operator with ESC, CR, LF) is written with
+// the control characters as visible escapes, not raw bytes.
+TEST_F(ExportTest, ControlCharactersOfStoredTextAreEscapedInTheMetadata) {
+  auto store = Store::open(path("e.db"));
+  const Id t = trial_with_text(store, "s", "kim\x1b[2J\r\ntrial 9: completed");
+  const auto meta = meta_of(export_trial_csv(store, t, path("t.csv")).meta_csv);
+  EXPECT_EQ(meta.at("operator"), "kim\\e[2J\\r\\ntrial 9: completed");
+  EXPECT_EQ(test::read_file(path("t.meta.csv")).find('\x1b'), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
+#include <filesystem>
 #include <sstream>
 #include <utility>
 
@@ -32,6 +33,13 @@ class RigRecordsTest : public test::TempDirTest {
   Outcome rig(const std::string& args) {
     const std::string cmd = std::string("'") + RIG_EXE + "' --db '" + db() + "' " + args + " >'" + path("out") +
                             "' 2>'" + path("err") + "'";
+    const int st = std::system(cmd.c_str());
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, test::read_file(path("out")), test::read_file(path("err"))};
+  }
+  // rig run in `dir` (a relative --csv lands there).
+  Outcome rig_in(const std::string& dir, const std::string& args) {
+    const std::string cmd = "cd '" + dir + "' && '" + std::string(RIG_EXE) + "' --db '" + db() + "' " + args + " >'" +
+                            path("out") + "' 2>'" + path("err") + "'";
     const int st = std::system(cmd.c_str());
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, test::read_file(path("out")), test::read_file(path("err"))};
   }
@@ -218,6 +226,149 @@ TEST_F(RigRecordsTest, SpecimenEditInPlaceUntilATrialUsesItThenAsANewVersion) {
   EXPECT_EQ(edits[1]["action"], "specimen.superseded");
   EXPECT_EQ(edits[1]["details"]["new_specimen_id"], 2);
   EXPECT_DOUBLE_EQ(edits[1]["details"]["before"]["water_mass_g"].get<double>(), 64.3);
+}
+
+
+// `rig export N --csv -`: the samples to stdout (it wrote files named "-" and "-.meta.csv"),
+// the metadata only with --meta; a missing folder is refused and named (it was created).
+TEST_F(RigRecordsTest, ExportDashIsStandardOutputAndAMissingFolderIsRefused) {
+  Id t;
+  {
+    auto s = db::Store::open(db());
+    t = trial(s, s.add_specimen(common::reference_specimen("sandy loam", 10)), 2.0, 1.0, db::TrialStatus::completed);
+  }
+  const std::string id = std::to_string(t);
+  std::filesystem::create_directory(path("cwd"));
+  Outcome r = rig_in(path("cwd"), "export " + id + " --csv -");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("t_s,displacement_mm,force_n,phase,", 0), 0u) << r.out.substr(0, 200);
+  EXPECT_EQ(r.out.find("rows ->"), std::string::npos);  // the table alone on stdout
+  EXPECT_NE(r.err.find("rows -> standard output"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("metadata not written (add --meta FILE to have it)"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::is_empty(path("cwd")));  // no "-", no "-.meta.csv"
+  // Again: not refused as "exists".
+  r = rig_in(path("cwd"), "export " + id + " --csv - --meta m.csv");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(test::read_file(path("cwd/m.csv")).find("trial_id," + id), std::string::npos);
+  EXPECT_NE(r.err.find("metadata -> m.csv"), std::string::npos) << r.err;
+
+  r = rig("export " + id + " --csv '" + path("nonexistent/dir/x.csv") + "'");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("folder " + path("nonexistent/dir") + " does not exist"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("nonexistent")));
+}
+
+// Records stored before input was checked: control characters are printed as visible
+// escapes, so a stored operator cannot clear the screen or forge a line of `rig show`.
+TEST_F(RigRecordsTest, ControlCharactersInStoredRecordsArePrintedEscaped) {
+  const std::string forged = "kim\x1b[2J\r\nstatus:     completed";
+  Id t;
+  {
+    auto s = db::Store::open(db());
+    const Id sp = s.add_specimen(common::reference_specimen("sandy loam", 10));
+    s.database().sql().exec("UPDATE specimens SET label = 'B-7' || char(27) || '[2J' || char(13) || char(10) || 'x'");
+    const Id m = s.ensure_method(*common::find_builtin_method("paper-500"));
+    auto start = test::start(sp, m);
+    start.operator_name = forged;
+    t = s.begin_trial(start);
+    test::store_raw(s, t, test::synthetic_trial(2.0, 1.0).raw);
+    s.complete_trial(t);
+  }
+  for (const std::string& cmd : std::vector<std::string>{"show " + std::to_string(t), "trials", "specimen list",
+                                                         "specimen show 1", "audit --limit 0"}) {
+    const Outcome r = rig(cmd);
+    ASSERT_EQ(r.rc, 0) << cmd << ": " << r.err;
+    EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << cmd << ": " << r.out;
+    EXPECT_EQ(r.out.find('\r'), std::string::npos) << cmd << ": " << r.out;
+  }
+  const std::string show = rig("show " + std::to_string(t)).out;
+  EXPECT_NE(show.find("kim\\e[2J\\r\\nstatus:     completed"), std::string::npos) << show;
+  EXPECT_EQ(line_of(show, "status:"), "") << show;  // no forged line
+  EXPECT_NE(rig("specimen list").out.find("B-7\\e[2J\\r\\nx"), std::string::npos);
+  EXPECT_NE(rig("specimen show 1").out.find("B-7\\e[2J\\r\\nx"), std::string::npos);
+  EXPECT_EQ(rig_json("show " + std::to_string(t) + " --json")["operator"], forged);  // JSON keeps the value
+}
+
+// Free text typed at the CLI is refused when it is not one line of printable text or too
+// long, naming the flag (exit 2, nothing stored); numbers must be decimal.
+TEST_F(RigRecordsTest, FreeTextAndNumbersAreCheckedAtInput) {
+  const std::string ref = "specimen add --from-reference 'sandy loam' --water 10 ";
+  struct Refused {
+    std::string args, want;
+  };
+  const std::vector<Refused> refused = {
+      {ref + "--label $'B-7\\e[2J'", "--label 'B-7\\e[2J': contains the control character ESC (0x1b) at character 4"},
+      {ref + "--label " + std::string(101, 'x'), "--label '" + std::string(40, 'x') + "...': 101 characters: at most 100"},
+      {ref + "--notes $'sieved\\nstatus: ok'", "--notes 'sieved\\nstatus: ok': contains the control character LF"},
+      {ref + "--operator $'kim\\r'", "--operator: contains the control character CR (0x0d) at character 4"},
+      {"specimen add --from-reference 'sandy loam' --water 0x14", "--water: '0x14' is not a decimal number"},
+      {ref + "--height inf", "--height: 'inf' is not a decimal number"},
+      {ref + "--dry-mass nan", "--dry-mass: 'nan' is not a decimal number"},
+      {ref + "--water-mass ' 31.44'", "--water-mass: ' 31.44' is not a decimal number"},
+      {"specimen add --texture loam --sand 70 --silt 20 --clay 10 --pl 20 --ll 30 --dry-mass 325.5 --height 40 "
+       "--water 150 --water-mass 488.25",
+       "--water (with --dry-mass, --water-mass and --height) 150: the water does not fit in the soil's pores"},
+  };
+  // Through bash for $'...': the control characters reach rig as bytes.
+  for (const auto& x : refused) {
+    std::string script = "'" + std::string(RIG_EXE) + "' --db '" + db() + "' " + x.args;
+    test::write_file(path("cmd.sh"), script + "\n");
+    const int st = std::system(("bash '" + path("cmd.sh") + "' >'" + path("out") + "' 2>'" + path("err") + "'").c_str());
+    const std::string err = test::read_file(path("err"));
+    EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << x.args << ": " << err;
+    EXPECT_NE(err.find(x.want), std::string::npos) << x.args << "\n want: " << x.want << "\n got: " << err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(db()) && !rig_json("specimen list --json").empty());
+
+  // The decimal forms still work.
+  Outcome r = rig(ref + "--label B-7 --height 43.4 --water-mass 3.144e1");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  {
+    auto s = db::Store::open(db());
+    trial(s, 1, 2.0, 1.0, db::TrialStatus::completed);
+  }
+  for (const std::string& args : {std::string("trial exclude 1 --reason $'slipped\\r\\nforged'"),
+                                  std::string("trial exclude 1 --reason ") + std::string(201, 'r'),
+                                  std::string("trial exclude 1 --reason slipped --operator $'\\e[2Jkim'")}) {
+    test::write_file(path("cmd.sh"), "'" + std::string(RIG_EXE) + "' --db '" + db() + "' " + args + "\n");
+    const int st = std::system(("bash '" + path("cmd.sh") + "' >'" + path("out") + "' 2>'" + path("err") + "'").c_str());
+    EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << args << ": " << test::read_file(path("err"));
+  }
+  EXPECT_NE(test::read_file(path("err")).find("--operator: contains the control character ESC"), std::string::npos);
+  EXPECT_TRUE(rig_json("show 1 --json")["excluded"].is_null());  // nothing stored
+  test::write_file(path("cmd.sh"), "'" + std::string(RIG_EXE) + "' --db '" + db() +
+                                       "' method copy paper-500 mine --set $'description=a\\nb'\n");
+  const int st = std::system(("bash '" + path("cmd.sh") + "' >'" + path("out") + "' 2>'" + path("err") + "'").c_str());
+  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << test::read_file(path("err"));
+  EXPECT_NE(test::read_file(path("err")).find("method mine: description: contains the control character LF"),
+            std::string::npos)
+      << test::read_file(path("err"));
+}
+
+// `rig show` and `rig specimen show` print aligned "key: value" lines; --json the JSON.
+TEST_F(RigRecordsTest, ShowAndSpecimenShowPrintReadableText) {
+  ASSERT_EQ(rig("specimen add --from-reference 'sandy loam' --water 10 --label B-7").rc, 0);
+  Outcome r = rig("specimen show 1");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("specimen 1\n", 0), 0u) << r.out;
+  EXPECT_EQ(line_of(r.out, "  label:"), "  label:              B-7") << r.out;
+  EXPECT_EQ(line_of(r.out, "  water content:"), "  water content:      10 % (dry basis)") << r.out;
+  EXPECT_EQ(line_of(r.out, "  dry mass:"), "  dry mass:           314.37 g") << r.out;
+  EXPECT_NE(line_of(r.out, "  dry bulk density:").find(" g/cm3"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find('{'), std::string::npos) << r.out;
+  EXPECT_EQ(rig_json("specimen show 1 --json")["label"], "B-7");
+
+  {
+    auto s = db::Store::open(db());
+    trial(s, 1, 2.0, 1.0, db::TrialStatus::completed);
+  }
+  r = rig("show 1");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("trial 1: completed\n", 0), 0u) << r.out;
+  EXPECT_EQ(line_of(r.out, "  method:"), "  method:     paper-500 v1") << r.out;
+  EXPECT_EQ(line_of(r.out, "  specimen:").rfind("  specimen:   1 B-7 (sandy loam, 10 % water)", 0), 0u) << r.out;
+  EXPECT_EQ(r.out.find('{'), std::string::npos) << r.out;  // the settings as text, not JSON
+  EXPECT_EQ(rig_json("show 1 --json")["method"], "paper-500");
 }
 
 }  // namespace

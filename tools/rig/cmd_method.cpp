@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "input_checks.hpp"
 #include "rig/common/method.hpp"
+#include "rig/common/text.hpp"
 #include "rig/db/store.hpp"
 
 namespace {
@@ -81,6 +83,9 @@ TestMethod read_method_file(const std::string& path) {
 // Stores m as a new version of its name (or says it is unchanged), as `rig specimen add`
 // does: written directly, audited with the caller (README, "Who may write the database").
 void store_method(const TestMethod& m, const std::string& db_path, const std::string& operator_name) {
+  // The description is printed by `rig method show` and in reports: one line of text.
+  if (auto p = rig::common::text_problem(m.description, rig::common::kMaxNotesChars))
+    throw CLI::ValidationError("method " + m.name + ": description: " + *p);
   auto store = rig::db::Store::open(db_path);
   store.set_operator(operator_name);
   const auto added = store.add_method_version(m);
@@ -104,7 +109,8 @@ void add_method_add(CLI::App* method, rig::cli::GlobalOptions& global) {
   auto a = std::make_shared<Args>();
   auto* add = method->add_subcommand("add", "Add a custom method from a TOML or JSON file (a new name, or a new version)");
   add->add_option("file", a->file, "FILE.toml or FILE.json (keys: rig method show paper-500)")->required();
-  add->add_option("--operator", a->operator_name, "who adds it (audit log; default: the OS user)");
+  add->add_option("--operator", a->operator_name, "who adds it (audit log; default: the OS user)")
+      ->check(rig::cli::single_line_text(rig::common::kMaxNameChars));
   add->callback([a, &global] {
     store_method(read_method_file(a->file), rig::cli::resolve_db_path(global), a->operator_name);
   });
@@ -144,7 +150,8 @@ void add_method_copy(CLI::App* method, rig::cli::GlobalOptions& global) {
   copy->add_option("source", a->source, "NAME or NAME@VERSION (rig method list)")->required();
   copy->add_option("name", a->name, "the new method's name")->required();
   copy->add_option("--set", a->sets, "key=value, e.g. penetration_speed_mm_min=100 (repeatable)");
-  copy->add_option("--operator", a->operator_name, "who adds it (audit log; default: the OS user)");
+  copy->add_option("--operator", a->operator_name, "who adds it (audit log; default: the OS user)")
+      ->check(rig::cli::single_line_text(rig::common::kMaxNameChars));
   copy->callback([a, &global] {
     const std::string db = rig::cli::resolve_db_path(global);
     store_method(copy_with_settings(resolve(a->source, db), a->name, a->sets), db, a->operator_name);

@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "command_registry.hpp"
+#include "field_text.hpp"
+#include "input_checks.hpp"
 #include "rig/db/store.hpp"
 
 namespace {
@@ -18,7 +20,8 @@ struct ExclusionArgs {
 
 void print(const rig::db::ExclusionRecord& x) {
   std::cout << "trial " << x.trial_id << (x.excluded ? " excluded: " : " included again")
-            << (x.excluded ? x.reason : (x.reason.empty() ? "" : ": " + x.reason)) << ", by " << x.caller.user << ", "
+            << rig::cli::shown(x.excluded ? x.reason : (x.reason.empty() ? "" : ": " + x.reason)) << ", by "
+            << rig::cli::shown(x.caller.user) << ", "
             << x.at << "\n"
             << (x.excluded ? "  stays stored and listed; left out of rig series, rig calibrate and rig validate\n"
                            : "  counts again in rig series, rig calibrate and rig validate\n");
@@ -28,7 +31,10 @@ CLI::App* add_command(CLI::App* trial, const char* name, const char* what, bool 
                       const std::shared_ptr<ExclusionArgs>& args) {
   auto* cmd = trial->add_subcommand(name, what);
   cmd->add_option("id", args->id, "trial id")->required();
-  auto* reason = cmd->add_option("--reason", args->reason, "why (stored with the decision and in the audit log)");
+  auto* reason = cmd->add_option("--reason", args->reason,
+                                 "why (stored with the decision and in the audit log; one line, at most " +
+                                     std::to_string(rig::common::kMaxReasonChars) + " characters)");
+  reason->check(rig::cli::single_line_text(rig::common::kMaxReasonChars));
   if (reason_required) {
     reason->required();
     // A reason of blanks says nothing: refused as a usage error, like a missing one.
@@ -36,7 +42,8 @@ CLI::App* add_command(CLI::App* trial, const char* name, const char* what, bool 
       return v.find_first_not_of(" \t\r\n") == std::string::npos ? std::string("must not be blank") : std::string();
     });
   }
-  cmd->add_option("--operator", args->operator_name, "who decided (audit log; default: the OS user)");
+  cmd->add_option("--operator", args->operator_name, "who decided (audit log; default: the OS user)")
+      ->check(rig::cli::single_line_text(rig::common::kMaxNameChars));
   return cmd;
 }
 

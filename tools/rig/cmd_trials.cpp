@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "field_text.hpp"
 #include "rig/db/export.hpp"
 #include "rig/db/store.hpp"
 
@@ -17,6 +18,7 @@ namespace {
 using json = nlohmann::ordered_json;
 using rig::db::Id;
 using rig::db::Store;
+using rig::cli::shown;
 
 Store open_ro(const rig::cli::GlobalOptions& g) {
   return Store::open(rig::cli::resolve_db_path(g), rig::db::OpenMode::read_only);
@@ -33,9 +35,10 @@ json exclusion_json(const rig::db::TrialRecord& t) {
           {"at", x.at}};
 }
 
+// Stored text, escaped: a reason typed before input was checked cannot forge a line.
 std::string exclusion_text(const json& x) {
-  return "excluded: " + x["reason"].get<std::string>() + ", by " + x["by"].get<std::string>() + ", " +
-         x["at"].get<std::string>();
+  return "excluded: " + shown(x["reason"].get<std::string>()) + ", by " + shown(x["by"].get<std::string>()) + ", " +
+         shown(x["at"].get<std::string>());
 }
 
 // Left-aligned in `width` columns, counting characters rather than bytes (std::setw counts
@@ -93,6 +96,53 @@ std::string fmt(const json& v, int precision = 3) {
   return os.str();
 }
 
+// instrument_settings_json as "section: key value, key value" lines (one per instrument).
+void add_settings_fields(rig::cli::Fields& f, const std::string& settings_json) {
+  const json s = json::parse(settings_json, nullptr, false);
+  if (!s.is_object()) {
+    f.emplace_back("settings", shown(settings_json));
+    return;
+  }
+  for (const auto& [section, values] : s.items()) {
+    if (!values.is_object()) {
+      f.emplace_back(section, shown(values.dump()));
+      continue;
+    }
+    std::string line;
+    for (const auto& [k, v] : values.items())
+      line += (line.empty() ? "" : ", ") + k + " " + (v.is_string() ? v.get<std::string>() : v.dump());
+    f.emplace_back(section, shown(line));
+  }
+}
+
+// `rig show`'s text: a headline, then one aligned "key: value" line per property.
+void print_trial(const rig::db::TrialRecord& t, const json& j) {
+  std::cout << "trial " << t.id << ": " << j["status"].get<std::string>();
+  if (!t.abort_reason.empty()) std::cout << " (reason: " << shown(t.abort_reason) << ")";
+  if (!j["excluded"].is_null()) std::cout << ", " << exclusion_text(j["excluded"]);
+  std::cout << "\n";
+  std::ostringstream water;
+  water << t.water_content_pct;
+  rig::cli::Fields f{
+      {"specimen", std::to_string(t.specimen_id) + (t.specimen_label.empty() ? "" : " " + shown(t.specimen_label)) +
+                       " (" + shown(t.texture) + ", " + water.str() + " % water)"},
+      {"method", shown(t.method_name) + " v" + std::to_string(t.method_version)},
+      {"started", shown(t.started_at)},
+      {"ended", t.ended_at.empty() ? "-" : shown(t.ended_at)},
+      {"operator", (t.operator_name.empty() ? "-" : shown(t.operator_name)) + " (OS user " + shown(t.os_user) + ")"},
+      {"started by", t.caller.uid >= 0 ? shown(t.caller.user) + " (uid " + std::to_string(t.caller.uid) + ")" : "-"},
+      {"build", shown(t.build_id)},
+      {"contact", t.contact_travel_mm ? fmt(json(*t.contact_travel_mm)) + " mm stand travel" : "-"},
+      {"samples", std::to_string(t.n_force) + " force, " + std::to_string(t.n_position) + " position, " +
+                      std::to_string(t.n_phase) + " phase events"},
+      {"results", "compressive " + fmt(j["compressive_n"]) + " N at " + fmt(j["compressive_at_mm"]) + " mm, adhesive " +
+                      fmt(j["adhesive_n"]) + " N at " + fmt(j["adhesive_at_mm"]) + " mm"},
+      {"work", "penetration " + fmt(j["penetration_work_j"], 4) + " J, extraction " + fmt(j["extraction_work_j"], 4) +
+                   " J" + (j["results_stored"].get<bool>() ? "" : " (computed now)")}};
+  add_settings_fields(f, t.instrument_settings_json);
+  rig::cli::print_fields(std::cout, f);
+}
+
 void add_trials_command(CLI::App& app, rig::cli::GlobalOptions& global) {
   // rig trials [--json]
   auto trials_json = std::make_shared<bool>(false);
@@ -113,9 +163,9 @@ void add_trials_command(CLI::App& app, rig::cli::GlobalOptions& global) {
       std::ostringstream line;
       line << std::left << std::setw(6) << j["id"].get<Id>() << std::setw(11) << j["status"].get<std::string>()
            << std::setw(10) << j["specimen"].get<Id>() << std::setw(18)
-           << (j["method"].get<std::string>() + " v" + std::to_string(j["method_version"].get<int>()))
+           << (shown(j["method"].get<std::string>()) + " v" + std::to_string(j["method_version"].get<int>()))
            << std::setw(9) << j["sample_count"].get<std::int64_t>() << cell(fmt(j["compressive_n"]), 15)
-           << cell(fmt(j["adhesive_n"]), 13) << j["started_at"].get<std::string>();
+           << cell(fmt(j["adhesive_n"]), 13) << shown(j["started_at"].get<std::string>());
       if (!j["excluded"].is_null()) line << "  " << exclusion_text(j["excluded"]);
       std::cout << line.str() << "\n";
     }
@@ -153,43 +203,39 @@ void add_show_command(CLI::App& app, rig::cli::GlobalOptions& global) {
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::cout << "trial " << t->id << ": " << j["status"].get<std::string>();
-    if (!t->abort_reason.empty()) std::cout << " (reason: " << t->abort_reason << ")";
-    if (!j["excluded"].is_null()) std::cout << ", " << exclusion_text(j["excluded"]);
-    std::cout << "\n  specimen   " << t->specimen_id << " " << t->specimen_label << " (" << t->texture << ", "
-              << t->water_content_pct << " % water)"
-              << "\n  method     " << t->method_name << " v" << t->method_version
-              << "\n  started    " << t->started_at << "\n  ended      " << (t->ended_at.empty() ? "-" : t->ended_at)
-              << "\n  operator   " << t->operator_name << " (OS user " << t->os_user << ")"
-              << "\n  started by " << (t->caller.uid >= 0 ? t->caller.user + " (uid " + std::to_string(t->caller.uid) + ")"
-                                                          : std::string("-"))
-              << "\n  build      " << t->build_id << "\n  contact    "
-              << (t->contact_travel_mm ? fmt(json(*t->contact_travel_mm)) + " mm stand travel" : "-")
-              << "\n  samples    " << t->n_force << " force, " << t->n_position << " position, " << t->n_phase
-              << " phase events"
-              << "\n  results    compressive " << fmt(j["compressive_n"]) << " N at " << fmt(j["compressive_at_mm"])
-              << " mm, adhesive " << fmt(j["adhesive_n"]) << " N at " << fmt(j["adhesive_at_mm"]) << " mm"
-              << "\n             work: penetration " << fmt(j["penetration_work_j"], 4) << " J, extraction "
-              << fmt(j["extraction_work_j"], 4) << " J" << (j["results_stored"].get<bool>() ? "" : " (computed now)")
-              << "\n  settings   " << t->instrument_settings_json << "\n";
+    print_trial(*t, j);
   });
 }
 
 void add_export_command(CLI::App& app, rig::cli::GlobalOptions& global) {
-  // rig export TRIAL --csv FILE [--force]
+  // rig export TRIAL --csv FILE|- [--meta FILE] [--force]
   struct ExportArgs {
     Id id = 0;
-    std::string csv;
+    std::string csv, meta;
     bool force = false;
   };
   auto ea = std::make_shared<ExportArgs>();
   auto* exp = app.add_subcommand("export", "Export a trial: FILE (one row per force sample) + FILE.meta.csv");
   exp->add_option("trial", ea->id, "trial id")->required();
-  exp->add_option("--csv", ea->csv, "data file (RFC 4180); metadata goes to <name>.meta.csv beside it")->required();
+  exp->add_option("--csv", ea->csv,
+                  "data file (RFC 4180) in an existing folder; metadata goes to <name>.meta.csv beside it. "
+                  "'-': the samples to standard output, the metadata only with --meta")
+      ->required();
+  exp->add_option("--meta", ea->meta, "metadata file (key,value CSV) instead of <name>.meta.csv");
   exp->add_flag("--force", ea->force, "replace existing export files (never the database, never through a symlink)");
   exp->callback([ea, &global] {
     auto store = Store::open(rig::cli::resolve_db_path(global));  // read-write: the export is audited
-    const auto out = rig::db::export_trial_csv(store, ea->id, ea->csv, rig::db::ExportOptions{.force = ea->force});
+    const rig::db::ExportOptions options{.force = ea->force, .meta_csv = ea->meta};
+    if (ea->csv == "-") {
+      // stdout carries the table alone, so a pipe into a spreadsheet or pandas reads it as is.
+      const auto out = rig::db::export_trial_csv(store, ea->id, std::cout, options);
+      std::cerr << "trial " << ea->id << ": " << out.rows << " rows -> standard output\n"
+                << (out.meta_csv.empty() ? std::string("metadata not written (add --meta FILE to have it)")
+                                         : "metadata -> " + out.meta_csv)
+                << "\n";
+      return;
+    }
+    const auto out = rig::db::export_trial_csv(store, ea->id, ea->csv, options);
     std::cout << "trial " << ea->id << ": " << out.rows << " rows -> " << out.data_csv << "\n"
               << "metadata -> " << out.meta_csv << "\n";
   });
@@ -235,8 +281,8 @@ void add_series_command(CLI::App& app, rig::cli::GlobalOptions& global) {
       const auto& c = s["compressive_n"];
       const auto& a = s["adhesive_n"];
       std::ostringstream line;
-      line << std::left << std::setw(18) << s["texture"].get<std::string>() << std::setw(9)
-           << s["water_content_pct"].get<double>() << std::setw(16) << s["method"].get<std::string>() << std::setw(4)
+      line << std::left << std::setw(18) << shown(s["texture"].get<std::string>()) << std::setw(9)
+           << s["water_content_pct"].get<double>() << std::setw(16) << shown(s["method"].get<std::string>()) << std::setw(4)
            << s["trials"].size() << cell(fmt(c["mean"]) + " +- " + fmt(c["sd"]), 26) << cell(fmt(c["cv_pct"], 1), 8)
            << cell(fmt(a["mean"]) + " +- " + fmt(a["sd"]), 24) << fmt(a["cv_pct"], 1);
       std::cout << line.str() << "\n";
@@ -244,8 +290,8 @@ void add_series_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     // Excluded trials are named, so the table is never silently smaller than the lab book.
     for (const auto& t : store.list_trials())
       if (t.exclusion)
-        std::cout << "trial " << t.id << " (" << t.texture << ", " << t.water_content_pct << " % water, "
-                  << t.method_name << " v" << t.method_version << ") " << exclusion_text(exclusion_json(t)) << "\n";
+        std::cout << "trial " << t.id << " (" << shown(t.texture) << ", " << t.water_content_pct << " % water, "
+                  << shown(t.method_name) << " v" << t.method_version << ") " << exclusion_text(exclusion_json(t)) << "\n";
   });
 }
 
@@ -278,10 +324,11 @@ void add_audit_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     }
     for (const auto& e : all) {
       const std::string op = e["operator"].get<std::string>();
-      std::cout << e["at"].get<std::string>() << "  " << std::left << std::setw(12)
-                << (op.empty() ? e["os_user"].get<std::string>() : op) << std::setw(12)
-                << e["caller_user"].get<std::string>() << std::setw(22)
-                << e["action"].get<std::string>() << e["details"].dump() << "\n";
+      // Stored text escaped (field_text.hpp); the details' JSON escapes C0 itself, not C1.
+      std::cout << shown(e["at"].get<std::string>()) << "  " << std::left << std::setw(12)
+                << shown(op.empty() ? e["os_user"].get<std::string>() : op) << std::setw(12)
+                << shown(e["caller_user"].get<std::string>()) << std::setw(22)
+                << shown(e["action"].get<std::string>()) << shown(e["details"].dump()) << "\n";
     }
   });
 }
