@@ -63,3 +63,12 @@ if(TARGET rig)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_sim_run_test.sh $<TARGET_FILE:rig>)
   set_tests_properties(RigCli.SimRunSummaryAndPoreColumns PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+
+# The web page's Start refuses an operator with control characters or over 100 characters
+# (rigd's Daemon::start_trial, the check the control socket's parser also makes).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND AND TARGET rigd AND TARGET rig AND TARGET rig-emulate)
+  add_test(NAME Web.StartRefusesControlCharactersInTheOperator
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web_start_text_test.py ${CMAKE_BINARY_DIR}/tools)
+  set_tests_properties(Web.StartRefusesControlCharactersInTheOperator PROPERTIES LABELS e2e TIMEOUT 120)
+endif()
