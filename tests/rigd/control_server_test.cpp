@@ -1,5 +1,6 @@
 // rigd's control socket server (tools/rigd/control_server.cpp) against real Unix-socket
-// clients: a subscriber that stops reading, accept errors, the client cap, idle clients.
+// clients: a subscriber that stops reading, accept errors, the client cap (the longest idle
+// makes room, the reserved path for a stop), idle clients.
 // The server runs on this thread's io_context; clients are plain blocking sockets.
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -185,32 +186,84 @@ TEST(ControlServer, AcceptResumesAfterFileDescriptorsRunOut) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
 }
 
-// Over the client cap a new client gets one JSON error line and is closed; when a client
-// leaves, a new one is served again.
-TEST(ControlServer, ClientsOverTheCapGetAnErrorLineAndAreClosed) {
+// Over the client cap a new client is still served: the longest-idle client that does not
+// subscribe is closed to make room (a flood of idle connections cannot lock out a stop).
+TEST(ControlServer, OverTheCapTheLongestIdleClientMakesRoom) {
   asio::io_context io;
   rig::rigd::ControlLimits limits;
-  limits.max_clients = 2;
+  limits.max_clients = 3;
   ControlServer server(io, ok_reply, limits);
   const auto path = socket_path("cap.sock");
   server.listen(path, 0600, "");
   auto pump = [&] { io.run_for(1ms); };
-  auto a = std::make_unique<Client>(path);
-  Client b(path);
-  for (Client* c : {a.get(), &b}) {
+  Client oldest(path), middle(path), subscriber(path);
+  for (Client* c : {&oldest, &middle}) {
     c->send_line(R"({"cmd":"status"})");
     ASSERT_EQ(c->read_line(5s, pump), R"({"ok":true})");
+    io.run_for(20ms);  // oldest's last request is the oldest
   }
-  Client extra(path);
-  const auto line = extra.read_line(5s, pump);
-  EXPECT_NE(line.find(R"("ok":false)"), std::string::npos) << line;
-  EXPECT_NE(line.find("too many"), std::string::npos) << line;
-  EXPECT_EQ(extra.read_line(5s, pump), "");  // then closed
-  a.reset();  // one leaves
-  io.run_for(50ms);
-  Client next(path);
-  next.send_line(R"({"cmd":"status"})");
-  EXPECT_EQ(next.read_line(5s, pump), R"({"ok":true})");
+  subscriber.send_line(R"({"cmd":"subscribe"})");
+  ASSERT_EQ(subscriber.read_line(5s, pump), R"({"ok":true})");
+  io.run_for(20ms);
+  Client newcomer(path);
+  newcomer.send_line(R"({"cmd":"abort","reason":"flood"})");
+  EXPECT_EQ(newcomer.read_line(5s, pump), R"({"ok":true})") << "the newcomer is served";
+  EXPECT_EQ(oldest.read_line(2s, pump), "") << "the longest-idle client was closed for it";
+  middle.send_line(R"({"cmd":"status"})");
+  EXPECT_EQ(middle.read_line(5s, pump), R"({"ok":true})");
+  // The next newcomer: middle has just asked, the subscriber waits for events (not idle,
+  // never the one to go): the first newcomer is now the longest idle.
+  io.run_for(20ms);
+  Client second(path);
+  second.send_line(R"({"cmd":"status"})");
+  EXPECT_EQ(second.read_line(5s, pump), R"({"ok":true})");
+  EXPECT_EQ(newcomer.read_line(2s, pump), "");
+  EXPECT_EQ(server.subscriber_count(), 1u);
+  server.broadcast(R"({"event":"tick"})");
+  EXPECT_EQ(subscriber.read_line(5s, pump), R"({"event":"tick"})");
+}
+
+// Every slot a subscriber: a newcomer takes the reserved path. It may send one stop-class
+// request (abort, stand stop), which is answered; anything else gets the "too many" error;
+// either way it is closed after, and one that says nothing within the deadline too.
+TEST(ControlServer, WithEverySlotSubscribedANewcomerMayStillStop) {
+  asio::io_context io;
+  rig::rigd::ControlLimits limits;
+  limits.max_clients = 2;
+  limits.reserved_deadline = 300ms;
+  ControlServer server(io, ok_reply, limits);
+  const auto path = socket_path("reserved.sock");
+  server.listen(path, 0600, "");
+  auto pump = [&] { io.run_for(1ms); };
+  Client s1(path), s2(path);
+  for (Client* c : {&s1, &s2}) {
+    c->send_line(R"({"cmd":"subscribe"})");
+    ASSERT_EQ(c->read_line(5s, pump), R"({"ok":true})");
+  }
+  {
+    Client asks_status(path);
+    asks_status.send_line(R"({"cmd":"status"})");
+    const auto line = asks_status.read_line(5s, pump);
+    EXPECT_NE(line.find(R"("ok":false)"), std::string::npos) << line;
+    EXPECT_NE(line.find("too many control clients (at most 2)"), std::string::npos) << line;
+    EXPECT_NE(line.find("only abort and stand stop"), std::string::npos) << line;
+    EXPECT_EQ(asks_status.read_line(5s, pump), "");  // then closed
+  }
+  for (const char* stop : {R"({"cmd":"abort","reason":"x"})", R"({"cmd":"stand","action":"stop"})"}) {
+    Client stops(path);
+    stops.send_line(stop);
+    EXPECT_EQ(stops.read_line(5s, pump), R"({"ok":true})") << stop;
+    EXPECT_EQ(stops.read_line(5s, pump), "") << stop;
+  }
+  {
+    Client silent(path);
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(silent.read_line(5s, pump), "") << "closed at the reserved deadline";
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);
+  }
+  EXPECT_EQ(server.subscriber_count(), 2u) << "no subscriber was dropped";
+  server.broadcast(R"({"event":"tick"})");
+  EXPECT_EQ(s1.read_line(5s, pump), R"({"event":"tick"})");
 }
 
 // A client that sends nothing is closed after the idle bound; one that keeps asking, and a

@@ -62,14 +62,7 @@ void ControlServer::accept() {
     }
     if (accept_failing_) spdlog::info("control socket: accepting clients again");
     accept_failing_ = false;
-    if (sessions_.size() >= limits_.max_clients) {
-      refuse(std::move(sock));
-    } else {
-      refusing_ = false;
-      auto s = std::make_shared<ControlSession>(std::move(sock), *this);
-      sessions_.insert(s);
-      s->start();
-    }
+    admit(std::move(sock));
     accept();
   });
 }
@@ -88,18 +81,43 @@ void ControlServer::accept_failed(const boost::system::error_code& ec) {
   });
 }
 
-// Over the cap: one error line (a fresh socket's buffer takes it without blocking), close.
-void ControlServer::refuse(stream_protocol::socket sock) {
-  if (!refusing_)
-    spdlog::warn("control socket: {} clients connected (the maximum): refusing new ones", sessions_.size());
-  refusing_ = true;
-  const std::string line = R"({"ok":false,"error":"too many control clients (at most )" +
-                           std::to_string(limits_.max_clients) + R"(): try again later"})" "\n";
-  boost::system::error_code ec;
-  sock.non_blocking(true, ec);
-  asio::write(sock, asio::buffer(line), ec);
-  sock.shutdown(stream_protocol::socket::shutdown_both, ec);
-  sock.close(ec);
+// Every newcomer gets in, so that `rig abort` and `rig stand stop` always do (header: the
+// policy). Over the cap the longest-idle non-subscriber is closed for it; with every slot
+// a subscriber it takes a reserved slot (the oldest reserved one closed if none is free).
+void ControlServer::admit(stream_protocol::socket sock) {
+  const bool full = sessions_.size() - reserved_.size() >= limits_.max_clients;
+  bool reserved = false;
+  if (full) {
+    if (!over_cap_)
+      spdlog::warn("control socket: {} clients connected (the maximum): the longest idle ones make room for new "
+                   "ones", limits_.max_clients);
+    over_cap_ = true;
+    if (!evict_longest_idle(false)) {
+      reserved = true;
+      if (reserved_.size() >= limits_.max_reserved) evict_longest_idle(true);
+    }
+  } else {
+    over_cap_ = false;
+  }
+  auto s = std::make_shared<ControlSession>(std::move(sock), *this, reserved);
+  sessions_.insert(s);
+  if (reserved) reserved_.insert(s);
+  s->start();
+}
+
+// reserved = false: among the clients in a normal slot that do not subscribe; true: among
+// the reserved ones. Returns whether one was closed.
+bool ControlServer::evict_longest_idle(bool reserved) {
+  std::shared_ptr<ControlSession> oldest;
+  for (const auto& s : reserved ? reserved_ : sessions_) {
+    if (!reserved && (s->subscriber() || s->reserved())) continue;
+    if (!oldest || s->last_activity() < oldest->last_activity()) oldest = s;
+  }
+  if (!oldest) return false;
+  spdlog::debug("control client uid {}: the longest idle{}: closed to make room", oldest->peer_uid(),
+                reserved ? " on the reserved path" : "");
+  oldest->close();
+  return true;
 }
 
 void ControlServer::close() {
@@ -115,6 +133,7 @@ void ControlServer::close() {
   for (auto& s : all) s->close();
   sessions_.clear();
   subscribers_.clear();
+  reserved_.clear();
 }
 
 void ControlServer::broadcast(const std::string& line) {
@@ -132,13 +151,15 @@ void ControlServer::forget(ControlSession* s) {
   for (auto it = sessions_.begin(); it != sessions_.end(); ++it)
     if (it->get() == s) {
       subscribers_.erase(*it);
+      reserved_.erase(*it);
       sessions_.erase(it);
       return;
     }
 }
 
-ControlSession::ControlSession(stream_protocol::socket sock, ControlServer& server)
-    : sock_(std::move(sock)), server_(server), idle_timer_(sock_.get_executor()), buf_(kMaxMessageBytes + 1) {}
+ControlSession::ControlSession(stream_protocol::socket sock, ControlServer& server, bool reserved)
+    : sock_(std::move(sock)), server_(server), idle_timer_(sock_.get_executor()), reserved_(reserved),
+      buf_(kMaxMessageBytes + 1) {}
 
 void ControlSession::start() {
   ucred cred{};
@@ -154,9 +175,9 @@ void ControlSession::start() {
 
 // Idle: nothing read from the client and nothing written to it for idle_timeout. A
 // subscriber with no events queued is waiting, not idle; one whose queued events do not
-// move is.
+// move is. A reserved client has reserved_deadline for its one request.
 void ControlSession::arm_idle_timer() {
-  const auto idle = server_.limits().idle_timeout;
+  const auto idle = reserved_ ? server_.limits().reserved_deadline : server_.limits().idle_timeout;
   if (idle.count() <= 0) return;
   const auto now = std::chrono::steady_clock::now();
   idle_timer_.expires_at(std::max(last_activity_ + idle, now + std::chrono::milliseconds(1)));
@@ -191,28 +212,47 @@ void ControlSession::read() {
     std::string line(asio::buffers_begin(buf_.data()), asio::buffers_begin(buf_.data()) + static_cast<long>(n) - 1);
     buf_.consume(n);
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    // Nothing a client sends may take the daemon down: an exception out of this handler
-    // would leave io_context::run() and end rigd mid-trial. Replies are dumped with
-    // invalid UTF-8 replaced (a port path or a message from the system may carry any byte).
-    try {
-      auto req = parse_request(line);
-      if (!req) {
-        nlohmann::json j{{"ok", false}, {"error", req.error().message}};
-        send(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-      } else {
-        if (std::holds_alternative<SubscribeRequest>(*req)) {
-          subscriber_ = true;
-          server_.subscribe(self);
-        }
-        send(server_.handle(*req, *this));
-      }
-    } catch (const std::exception& e) {
-      spdlog::error("control client uid {}: request failed: {}", uid_, e.what());
-      nlohmann::json j{{"ok", false}, {"error", std::string("internal error: ") + e.what()}};
-      send(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    answer(line);
+    if (reserved_) {
+      closed_after_write_ = true;  // one request on the reserved path
+      if (!writing_) close();
+      return;
     }
     read();
   });
+}
+
+namespace {
+bool stop_class(const Request& r) {
+  if (std::holds_alternative<AbortRequest>(r)) return true;
+  const auto* st = std::get_if<StandRequest>(&r);
+  return st && st->action == StandRequest::Action::stop;
+}
+}  // namespace
+
+// Nothing a client sends may take the daemon down: an exception out of this handler
+// would leave io_context::run() and end rigd mid-trial. Replies are dumped with invalid
+// UTF-8 replaced (a port path or a message from the system may carry any byte).
+void ControlSession::answer(const std::string& line) {
+  auto error = [this](const std::string& why) {
+    nlohmann::json j{{"ok", false}, {"error", why}};
+    send(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  };
+  try {
+    auto req = parse_request(line);
+    if (!req) return error(req.error().message);
+    if (reserved_ && !stop_class(*req))
+      return error("too many control clients (at most " + std::to_string(server_.limits().max_clients) +
+                   "): only abort and stand stop are served now; try again later");
+    if (std::holds_alternative<SubscribeRequest>(*req)) {
+      subscriber_ = true;
+      server_.subscribe(shared_from_this());
+    }
+    send(server_.handle(*req, *this));
+  } catch (const std::exception& e) {
+    spdlog::error("control client uid {}: request failed: {}", uid_, e.what());
+    error(std::string("internal error: ") + e.what());
+  }
 }
 
 void ControlSession::send(const std::string& line) {
