@@ -67,10 +67,11 @@ ANNA = "anna-token-0123456789abcdef"
 
 
 def stored_operator(rig, trial_id):
+    """(operator, caller_user) of the trial's record."""
     db = sqlite3.connect(f"file:{rig.home}/soilrig.db?mode=ro", uri=True)
-    op, = db.execute("SELECT operator FROM trials WHERE id = ?", (trial_id,)).fetchone()
+    row = db.execute("SELECT operator, caller_user FROM trials WHERE id = ?", (trial_id,)).fetchone()
     db.close()
-    return op
+    return row
 
 
 def main():
@@ -153,8 +154,8 @@ def main():
         last = rig.status()["last_trial"]
         assert last["id"] == trial and last["status"] == "completed", last
         print("a live client that never reads: trial", trial, "completed")
-        assert stored_operator(rig, trial) == "anna", stored_operator(rig, trial)
-        print("a start with anna's token: stored as operator anna")
+        assert stored_operator(rig, trial) == ("anna", "anna (web)"), stored_operator(rig, trial)
+        print("a start with anna's token: stored as operator anna, caller 'anna (web)'")
         dead.close()
         alive(rig)
         return 0

@@ -29,12 +29,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string started_by;
   rig::rigd::WebApi api;
   api.status = [] { return std::string("{}"); };
-  api.start = [&](std::int64_t, const std::string&, const std::string& op) {
+  api.start = [&](std::int64_t, const std::string&, const std::string& op, const std::string&) {
     controlled = true;
     started_by = op;
     return std::string(R"({"ok":true})");
   };
-  api.abort = [&](const std::string&) {
+  api.abort = [&](const std::string&, const std::string&) {
     controlled = true;
     return std::string(R"({"ok":false})");
   };

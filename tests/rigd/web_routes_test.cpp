@@ -10,18 +10,20 @@ using rig::rigd::WebRequest;
 
 struct FakeDaemon {
   int starts = 0, aborts = 0;
-  std::string asked_file, started_by;
+  std::string asked_file, started_by, caller;
   std::map<std::string, std::string> filters;
   rig::rigd::WebApi api() {
     rig::rigd::WebApi a;
     a.status = [] { return std::string(R"({"ok":true})"); };
-    a.start = [this](std::int64_t, const std::string&, const std::string& op) {
+    a.start = [this](std::int64_t, const std::string&, const std::string& op, const std::string& who) {
       ++starts;
       started_by = op;
+      caller = who;
       return std::string(R"({"ok":false,"error":"trial 3 is running"})");
     };
-    a.abort = [this](const std::string&) {
+    a.abort = [this](const std::string&, const std::string& who) {
       ++aborts;
+      caller = who;
       return std::string(R"({"ok":true,"aborted":true})");
     };
     a.specimens_and_methods = a.calibration = a.status;
@@ -110,6 +112,7 @@ TEST(WebRoutes, AStartIsStoredAsTheTokensOrTheProxysUser) {
   };
   EXPECT_EQ(tcp(start, "anna-token-0123456789", "bob"), 409);  // the fake daemon refuses: it was asked
   EXPECT_EQ(d.started_by, "anna");
+  EXPECT_EQ(d.caller, "anna (web)") << "the record's caller: the token's user and the transport";
   EXPECT_EQ(tcp(R"({"specimen_id":1,"method":"paper-500","operator":"anna"})", "anna-token-0123456789", ""), 409);
   EXPECT_EQ(d.started_by, "anna");
   EXPECT_EQ(tcp(R"({"specimen_id":1,"method":"paper-500","operator":"bob"})", "anna-token-0123456789", ""), 403);
@@ -121,12 +124,16 @@ TEST(WebRoutes, AStartIsStoredAsTheTokensOrTheProxysUser) {
   EXPECT_EQ(d.started_by, "carl");
   EXPECT_EQ(tcp(start, "lab-token-0123456789", ""), 409);
   EXPECT_EQ(d.started_by, "web");
+  EXPECT_EQ(d.caller, "web") << "a plain token names nobody: the caller is the transport";
   // The Unix socket: the proxy's header, which a token does not override; none: refused.
   auto unix_start = [&](const std::string& token, const std::string& header) {
     return route(WebRequest{"POST", "/api/start", start, token, true, header}, api, access).status;
   };
   EXPECT_EQ(unix_start("anna-token-0123456789", "dora"), 409);
   EXPECT_EQ(d.started_by, "dora");
+  EXPECT_EQ(d.caller, "dora (web)");
+  EXPECT_EQ(route(WebRequest{"POST", "/api/abort", "{}", "anna-token-0123456789"}, api, access).status, 200);
+  EXPECT_EQ(d.caller, "anna (web)") << "an abort names its caller too";
   EXPECT_EQ(unix_start("anna-token-0123456789", ""), 403);
   EXPECT_EQ(unix_start("", "dora smith"), 403);
   EXPECT_EQ(d.starts, 5);

@@ -65,16 +65,21 @@ fs::path Daemon::web_static_dir() const {
 
 WebApi Daemon::make_web_api() {
   WebApi api;
-  const db::Caller web_caller = db::this_process_caller();
+  // The record names whom the token (or the proxy) names, with the transport: rigd's own
+  // uid asked nothing. No uid: the kernel names none for a browser.
+  auto web_caller = [](const std::string& name) { return db::Caller{-1, name}; };
   api.status = [this] { return status_json(); };
-  api.start = [this, web_caller](std::int64_t specimen, const std::string& method, const std::string& op) {
+  api.start = [this, web_caller](std::int64_t specimen, const std::string& method, const std::string& op,
+                                 const std::string& caller) {
     StartRequest r;
     r.specimen_id = specimen;
     r.method = method;
     r.operator_name = op;
-    return start_trial(r, web_caller);
+    return start_trial(r, web_caller(caller));
   };
-  api.abort = [this, web_caller](const std::string& reason) { return abort_trial(AbortRequest{reason}, web_caller); };
+  api.abort = [this, web_caller](const std::string& reason, const std::string& caller) {
+    return abort_trial(AbortRequest{reason}, web_caller(caller));
+  };
   api.specimens_and_methods = [this] {
     json specs = json::array(), methods = json::array();
     for (const auto& s : store_->list_specimens())

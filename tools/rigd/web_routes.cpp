@@ -74,10 +74,11 @@ WebReply control(const WebRequest& r, const WebApi& api, const WebAccess& access
       return error_reply(403, "operator '" + op->get<std::string>() + "' is not " + grant.user +
                                   ", whom this token (or the proxy) names: a start is stored as that user");
     reply = api.start(spec->get<std::int64_t>(), method->get<std::string>(),
-                      grant.named || !has_op ? grant.user : op->get<std::string>());
+                      grant.named || !has_op ? grant.user : op->get<std::string>(), grant.caller());
   } else {
     const auto reason = body.find("reason");
-    reply = api.abort(reason != body.end() && reason->is_string() ? reason->get<std::string>() : "aborted from the web page");
+    reply = api.abort(reason != body.end() && reason->is_string() ? reason->get<std::string>() : "aborted from the web page",
+                      grant.caller());
   }
   // The control socket's reply, as is: {"ok":false,...} (refused while running, an
   // instrument missing) is a 409 so the page shows the reason.

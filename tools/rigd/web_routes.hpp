@@ -35,8 +35,10 @@ struct WebReply {
 // What the routes need from the daemon; each returns a JSON document (or CSV/SVG text).
 struct WebApi {
   std::function<std::string()> status;
-  std::function<std::string(std::int64_t specimen, const std::string& method, const std::string& operator_name)> start;
-  std::function<std::string(const std::string& reason)> abort;
+  // caller: who asked, as the record names them (ControlGrant::caller).
+  std::function<std::string(std::int64_t specimen, const std::string& method, const std::string& operator_name,
+                            const std::string& caller)> start;
+  std::function<std::string(const std::string& reason, const std::string& caller)> abort;
   std::function<std::string()> specimens_and_methods;
   std::function<std::string(const std::map<std::string, std::string>& filters)> trials;
   std::function<std::optional<std::string>(std::int64_t id)> trial;  // none: no such trial
@@ -73,6 +75,10 @@ struct ControlGrant {
   bool named = false;
   std::string user;     // named: the token's or the proxy's user; else "web"
   std::string refusal;  // why not, when !allowed
+  // The caller a start or abort is stored as (the trial's and the audit log's caller_user;
+  // no uid: over TCP the kernel names nobody): the user with the transport, "anna (web)";
+  // unnamed, "web". The operator field stays what was typed.
+  std::string caller() const { return named ? user + " (web)" : std::string(kUnnamedWebUser); }
 };
 ControlGrant control_grant(const WebRequest& r, const WebAccess& access);
 WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access);
