@@ -2,7 +2,8 @@
 (HTTP JSON to chromedriver) against rigd on the emulated instruments. A trial started
 from the rig page runs to completion with the live plot receiving every point (count and
 last point checked against the database), a user without the token is refused, an abort
-from the page stops the emulated stand, screenshots of the rig page mid-trial and of the
+from the page stops the emulated stand within 1 s even with the web flooded to its
+connection limit (64 idle connections), screenshots of the rig page mid-trial and of the
 trial page are saved under the build dir, and the frame-arrival -> point-drawn latency
 is printed (p99 < 250 ms). A missing chromium skips (exit 77), and fails under
 RIG_REQUIRE_ALL=1 (CI).
@@ -48,6 +49,26 @@ class WebDriver:
 
 def wait(cond, timeout_s, what):
     Rig.wait(cond, timeout_s, what)
+
+
+def emu_request(rig, line):
+    """One line to rig-emulate's control socket; its one-line reply."""
+    with socket.socket(socket.AF_UNIX) as s:
+        s.settimeout(3)
+        s.connect(rig.home + "/emulate.sock")
+        s.sendall(line.encode() + b"\n")
+        out = b""
+        while not out.endswith(b"\n"):
+            b = s.recv(65536)
+            if not b:
+                break
+            out += b
+    return out.decode().strip()
+
+
+def emu_status(rig):
+    """rig-emulate's own status: the stand as the emulator moves it."""
+    return json.loads(emu_request(rig, "status"))
 
 
 def main():
@@ -116,13 +137,27 @@ def main():
         size = wd.screenshot(out_dir + "/trial-page.png")
         assert size > 20000, f"trial page screenshot only {size} bytes"
 
-        # An abort from the page stops the emulated stand (during the approach: no retreat).
+        # An abort from the page stops the emulated stand (during the approach: no retreat;
+        # the soil put 30 mm below the cone, 6 s of approach, so the flood below fits in it).
+        emu_request(rig, "set surface-mm %f" % (emu_status(rig)["absolute_travel_mm"] - 30.0))
         wd.go(rig.url + "/")
         wait(lambda: wd.js("return document.getElementById('specimen').options.length") > 0, 10, "the specimens")
         wd.js(pick, rig.specimen)
         wd.click("#startButton")
         wait(lambda: rig.status().get("trial", {}).get("phase") == "approach", 20, "the approach")
+        wait(lambda: emu_status(rig)["direction"] == "down", 10, "the stand moving down")
+        # ... with the web flooded to its connection limit (64 idle connections): the page's
+        # Abort still gets through (web_server.hpp: the longest idle makes room).
+        flood = [socket.create_connection(("127.0.0.1", rig.port)) for _ in range(64)]
+        time.sleep(0.3)
+        t0 = time.monotonic()
         wd.click("#abortButton")
+        wait(lambda: emu_status(rig)["direction"] == "stopped", 5, "the stand to stop")
+        ms = (time.monotonic() - t0) * 1000
+        print(f"abort from the page with the web flooded (64 idle connections): stand stopped in {ms:.0f} ms")
+        assert ms < 1000, ms
+        for f in flood:
+            f.close()
         wait(lambda: rig.status()["state"] == "idle", 10, "the abort")
         assert rig.status()["last_trial"]["status"] == "aborted"
         time.sleep(0.5)

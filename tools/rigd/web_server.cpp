@@ -54,18 +54,48 @@ std::uint16_t WebServer::tcp_port() const {
   return tcp_ ? tcp_->local_endpoint(ec).port() : 0;
 }
 
-// Past max_connections a new connection is closed at once: a flood of connections costs
-// the loop one accept each, no memory.
+// Every newcomer gets in (header: the policy): over the cap the longest-idle connection
+// is closed for it, or it takes a reserved slot (the oldest reserved one closed if none is
+// free). Closed connections leave the set when their handlers end: not counted meanwhile.
 bool WebServer::admit() {
-  if (*connections_ >= limits_.max_connections) return false;
-  ++*connections_;
+  std::size_t normal = 0, reserved = 0;
+  for (const auto* c : connections_->all)
+    if (c->open()) ++(c->reserved() ? reserved : normal);
+  if (normal < limits_.max_connections) {
+    over_cap_ = false;
+    return false;
+  }
+  if (!over_cap_)
+    spdlog::warn("web: {} connections (the maximum): the longest idle ones make room for new ones",
+                 limits_.max_connections);
+  over_cap_ = true;
+  if (evict_longest_idle(false)) return false;
+  if (reserved >= limits_.max_reserved) evict_longest_idle(true);
+  return true;
+}
+
+bool WebServer::evict_longest_idle(bool reserved) {
+  WebConnection* oldest = nullptr;
+  std::chrono::steady_clock::time_point oldest_since{};
+  for (auto* c : connections_->all) {
+    if (!c->open() || c->reserved() != reserved) continue;
+    const auto since = c->idle_since();
+    if (!since) continue;
+    if (!oldest || *since < oldest_since) {
+      oldest = c;
+      oldest_since = *since;
+    }
+  }
+  if (!oldest) return false;
+  spdlog::debug("web: the longest idle connection{} closed to make room", reserved ? " on the reserved path" : "");
+  oldest->evict();
   return true;
 }
 
 void WebServer::accept_tcp() {
   tcp_->async_accept([this](boost::system::error_code ec, tcp::socket sock) {
     if (!tcp_ || ec == asio::error::operation_aborted) return;
-    if (!ec && admit()) std::make_shared<web::HttpSession<tcp::socket>>(std::move(sock), *this, false)->start();
+    if (!ec) std::make_shared<web::HttpSession<tcp::socket>>(std::move(sock), *this, false, admit())->start();
     accept_tcp();
   });
 }
@@ -73,8 +103,7 @@ void WebServer::accept_tcp() {
 void WebServer::accept_unix() {
   unix_->async_accept([this](boost::system::error_code ec, stream_protocol::socket sock) {
     if (!unix_ || ec == asio::error::operation_aborted) return;
-    if (!ec && admit())
-      std::make_shared<web::HttpSession<stream_protocol::socket>>(std::move(sock), *this, true)->start();
+    if (!ec) std::make_shared<web::HttpSession<stream_protocol::socket>>(std::move(sock), *this, true, admit())->start();
     accept_unix();
   });
 }

@@ -19,11 +19,27 @@ namespace http = beast::http;
 namespace asio = boost::asio;
 
 template <class Socket>
-class LiveSession : public LiveClient, public std::enable_shared_from_this<LiveSession<Socket>> {
+class LiveSession : public LiveClient, public WebConnection, public std::enable_shared_from_this<LiveSession<Socket>> {
  public:
   LiveSession(Socket sock, WebServer& server)
-      : ws_(std::move(sock)), server_(server), connections_(server.connection_count()) {}
-  ~LiveSession() override { --*connections_; }
+      : ws_(std::move(sock)), server_(server), connections_(server.connections()),
+        last_progress_(std::chrono::steady_clock::now()) {
+    connections_->all.insert(this);
+  }
+  ~LiveSession() override { connections_->all.erase(this); }
+
+  bool open() const override { return !closed_; }
+  bool reserved() const override { return false; }
+  // Being read: nothing queued, or a message written within the last second.
+  std::optional<std::chrono::steady_clock::time_point> idle_since() const override {
+    if (closed_ || out_.empty() || std::chrono::steady_clock::now() - last_progress_ < std::chrono::seconds(1))
+      return std::nullopt;
+    return last_progress_;
+  }
+  void evict() override {
+    spdlog::info("web: a live client whose messages do not move closed to make room");
+    close();
+  }
 
   void start(http::request<http::string_body> req) {
     ws_.read_message_max(server_.limits().ws_message_bytes);
@@ -91,6 +107,7 @@ class LiveSession : public LiveClient, public std::enable_shared_from_this<LiveS
     ws_.async_write(asio::buffer(*out_.front()), [this, self](beast::error_code ec, std::size_t) {
       if (closed_) return;
       if (ec) return close();
+      last_progress_ = std::chrono::steady_clock::now();
       out_.pop_front();
       write_next();
     });
@@ -98,7 +115,8 @@ class LiveSession : public LiveClient, public std::enable_shared_from_this<LiveS
 
   beast::websocket::stream<Socket> ws_;
   WebServer& server_;
-  std::shared_ptr<std::size_t> connections_;
+  std::shared_ptr<WebConnections> connections_;
+  std::chrono::steady_clock::time_point last_progress_;  // accepted, or the last message written
   beast::flat_buffer in_;
   std::deque<std::shared_ptr<const std::string>> out_;
   bool writing_ = false, closed_ = false, accepted_ = false;
@@ -107,16 +125,27 @@ class LiveSession : public LiveClient, public std::enable_shared_from_this<LiveS
 };
 
 template <class Socket>
-class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
+class HttpSession : public WebConnection, public std::enable_shared_from_this<HttpSession<Socket>> {
  public:
-  HttpSession(Socket sock, WebServer& server, bool via_unix)
-      : sock_(std::move(sock)), server_(server), connections_(server.connection_count()), via_unix_(via_unix),
-        timer_(sock_.get_executor()) {}
-  ~HttpSession() {
-    if (!upgraded_) --*connections_;  // an upgraded one is counted by its LiveSession
+  // reserved: over the cap (web_server.hpp): one POST /api/abort, then closed.
+  HttpSession(Socket sock, WebServer& server, bool via_unix, bool reserved)
+      : sock_(std::move(sock)), server_(server), connections_(server.connections()), via_unix_(via_unix),
+        reserved_(reserved), timer_(sock_.get_executor()), last_activity_(std::chrono::steady_clock::now()) {
+    connections_->all.insert(this);
   }
+  ~HttpSession() override { connections_->all.erase(this); }
 
   void start() { read(); }
+
+  bool open() const override { return !closed_ && !upgraded_; }  // an upgraded one is its LiveSession
+  bool reserved() const override { return reserved_; }
+  // Waiting for a request (keep-alive), reading one, or writing a reply: idle since the
+  // last request read or reply written.
+  std::optional<std::chrono::steady_clock::time_point> idle_since() const override {
+    if (!open()) return std::nullopt;
+    return last_activity_;
+  }
+  void evict() override { close(); }
 
  private:
   void read() {
@@ -127,6 +156,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
     auto self = this->shared_from_this();
     http::async_read(sock_, buf_, *parser_, [this, self](beast::error_code ec, std::size_t) {
       timer_.cancel();
+      if (closed_) return;
+      last_activity_ = std::chrono::steady_clock::now();
       if (ec == http::error::end_of_stream || ec == asio::error::operation_aborted) return close();
       if (ec == http::error::header_limit) return fail(431, "request header over the limit");
       if (ec == http::error::body_limit) return fail(413, "request body over the limit");
@@ -137,14 +168,24 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
 
   // A connection that sends nothing (or a header a byte at a time) is closed.
   void arm_timer() {
-    timer_.expires_after(server_.limits().request_timeout);
+    timer_.expires_after(reserved_ ? server_.limits().reserved_deadline : server_.limits().request_timeout);
     auto self = this->shared_from_this();
     timer_.async_wait([this, self](beast::error_code ec) {
       if (!ec) close();
     });
   }
 
+  // On the reserved path only the abort is served (web_server.hpp).
+  bool served_when_reserved(const http::request<http::string_body>& req) const {
+    const std::string_view target(req.target().data(), req.target().size());
+    return req.method() == http::verb::post && !beast::websocket::is_upgrade(req) &&
+           target.substr(0, target.find('?')) == "/api/abort";
+  }
+
   void on_request(http::request<http::string_body> req) {
+    if (reserved_ && !served_when_reserved(req))
+      return fail(503, "too many connections (at most " + std::to_string(server_.limits().max_connections) +
+                           "): only POST /api/abort is served now; try again later");
     if (beast::websocket::is_upgrade(req)) {
       if (req.target() != "/ws") return fail(404, "the live stream is /ws");
       upgraded_ = true;
@@ -170,7 +211,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
       spdlog::error("web: {} {}: {}", r.method, r.target, e.what());
       reply = {500, "application/json", R"({"ok":false,"error":"internal error"})", {}};
     }
-    respond(std::move(reply), req.version(), req.keep_alive(), req.method() == http::verb::head);
+    respond(std::move(reply), req.version(), req.keep_alive() && !reserved_, req.method() == http::verb::head);
   }
 
   void fail(int status, const std::string& why) {
@@ -207,12 +248,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
   void write(std::shared_ptr<Response> res, bool keep_alive) {
     auto self = this->shared_from_this();
     http::async_write(sock_, *res, [this, self, res, keep_alive](beast::error_code ec, std::size_t) {
+      last_activity_ = std::chrono::steady_clock::now();
       if (ec || !keep_alive) return close();
       read();
     });
   }
 
   void close() {
+    closed_ = true;
     beast::error_code ec;
     timer_.cancel();
     sock_.shutdown(Socket::shutdown_both, ec);
@@ -221,10 +264,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Socket>> {
 
   Socket sock_;
   WebServer& server_;
-  std::shared_ptr<std::size_t> connections_;
+  std::shared_ptr<WebConnections> connections_;
   bool via_unix_;
+  bool reserved_;
   bool upgraded_ = false;
+  bool closed_ = false;
   asio::steady_timer timer_;
+  std::chrono::steady_clock::time_point last_activity_;
   beast::flat_buffer buf_;  // bounded by the parser's header and body limits
   std::optional<http::request_parser<http::string_body>> parser_;
 };
