@@ -1,6 +1,6 @@
 """Hostile HTTP against rigd's browser view: malformed requests, oversized headers and
-bodies, path traversal, a wrong token, a WebSocket flood and a live client that never
-reads - each refused or dropped while rigd keeps serving and a trial keeps running.
+bodies, path traversal, a wrong token, another site's Host (DNS rebinding), a WebSocket
+flood and a live client that never reads - each refused or dropped while rigd keeps serving and a trial keeps running.
   hostile_http_test.py BIN_DIR"""
 import base64, json, os, socket, sqlite3, struct, sys, tempfile, time, urllib.request
 
@@ -32,7 +32,7 @@ def status_code(reply):
 def ws_open(rig):
     s = socket.create_connection(("127.0.0.1", rig.port))
     key = base64.b64encode(os.urandom(16)).decode()
-    s.sendall(f"GET /ws HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+    s.sendall(f"GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
               f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n".encode())
     head = s.recv(4096)
     assert b" 101 " in head, head
@@ -51,10 +51,10 @@ def alive(rig):
 def head_has_no_body(rig):
     """HEAD then GET of the same page on one kept-alive connection: the HEAD answer is the
     GET's header (its Content-Length) and no body, so the next bytes are the GET's answer."""
-    get = raw(rig, b"GET /index.html HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    get = raw(rig, b"GET /index.html HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n")
     get_head, get_body = get.split(b"\r\n\r\n", 1)
-    both = raw(rig, b"HEAD /index.html HTTP/1.1\r\nHost: x\r\n\r\n"
-                    b"GET /index.html HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    both = raw(rig, b"HEAD /index.html HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
+                    b"GET /index.html HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n")
     head, rest = both.split(b"\r\n\r\n", 1)
     assert status_code(head) == 200, head
     assert f"Content-Length: {len(get_body)}".encode() in head.split(b"\r\n"), (head, len(get_body))
@@ -86,24 +86,29 @@ def main():
         cases = {
             "malformed request line": (b"GARBAGE\r\n\r\n", 400),
             "bad header": (b"GET / HTTP/1.1\r\nHost x\r\n\r\n", 400),
-            "header over 8 KiB": (b"GET /api/status HTTP/1.1\r\nHost: x\r\nX-Big: " + b"a" * 20000 + b"\r\n\r\n", 431),
-            "body over 64 KiB": (b"POST /api/start HTTP/1.1\r\nHost: x\r\nContent-Length: 200000\r\n\r\n" + b"{" * 200000, 413),
-            "traversal": (b"GET /../../../../etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
-            "encoded traversal": (b"GET /%2e%2e/%2e%2e/etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
-            "download traversal": (b"GET /api/trials/1/..%2f..%2fetc%2fpasswd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
-            "dot file": (b"GET /.git/config HTTP/1.1\r\nHost: x\r\n\r\n", 404),
-            "NUL in path": (b"GET /index.html%00.png HTTP/1.1\r\nHost: x\r\n\r\n", 400),
-            "bad escape": (b"GET /%zz HTTP/1.1\r\nHost: x\r\n\r\n", 400),
-            "wrong token": (b"POST /api/abort HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer wrong-token-wrong-token\r\n"
+            "header over 8 KiB": (b"GET /api/status HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + b"a" * 20000 + b"\r\n\r\n", 431),
+            "body over 64 KiB": (b"POST /api/start HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 200000\r\n\r\n" + b"{" * 200000, 413),
+            "traversal": (b"GET /../../../../etc/passwd HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", 404),
+            "encoded traversal": (b"GET /%2e%2e/%2e%2e/etc/passwd HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", 404),
+            "download traversal": (b"GET /api/trials/1/..%2f..%2fetc%2fpasswd HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", 404),
+            "dot file": (b"GET /.git/config HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", 404),
+            "NUL in path": (b"GET /index.html%00.png HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", 400),
+            "bad escape": (b"GET /%zz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", 400),
+            "wrong token": (b"POST /api/abort HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer wrong-token-wrong-token\r\n"
                             b"Content-Length: 2\r\n\r\n{}", 403),
-            "wrong token on start": (b"POST /api/start HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+            "wrong token on start": (b"POST /api/start HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " +
                                      ANNA[:-1].encode() + b"X\r\nContent-Length: 2\r\n\r\n{}", 403),
-            "the proxy's header on TCP": (b"POST /api/abort HTTP/1.1\r\nHost: x\r\nX-Remote-User: anna\r\n"
+            "the proxy's header on TCP": (b"POST /api/abort HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Remote-User: anna\r\n"
                                           b"Content-Length: 2\r\n\r\n{}", 403),
             "anna's token, someone else's operator": (
-                b"POST /api/start HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + ANNA.encode() +
+                b"POST /api/start HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " + ANNA.encode() +
                 b"\r\nContent-Length: 45\r\n\r\n" + b'{"specimen_id":1,"method":"x","operator":"b"}', 403),
-            "start not JSON": (b"POST /api/start HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + TOKEN.encode() +
+            "another site's Host (DNS rebinding)": (b"GET /api/trials HTTP/1.1\r\nHost: evil.example\r\n\r\n", 421),
+            "another site's Host, with the token": (b"POST /api/abort HTTP/1.1\r\nHost: evil.example:8080\r\n"
+                                                   b"Authorization: Bearer " + ANNA.encode() +
+                                                   b"\r\nContent-Length: 2\r\n\r\n{}", 421),
+            "no Host": (b"GET /api/status HTTP/1.1\r\n\r\n", 400),
+            "start not JSON": (b"POST /api/start HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " + TOKEN.encode() +
                                b"\r\nContent-Length: 3\r\n\r\n{{{", 400),
         }
         for name, (req, want) in cases.items():
@@ -116,7 +121,7 @@ def main():
         head_has_no_body(rig)
         # Through the Unix socket (the reverse proxy's side) control needs no token but the
         # proxy's user header, since proxy_user_header is set.
-        abort = b"POST /api/abort HTTP/1.1\r\nHost: x\r\n%sContent-Length: 2\r\n\r\n{}"
+        abort = b"POST /api/abort HTTP/1.1\r\nHost: 127.0.0.1\r\n%sContent-Length: 2\r\n\r\n{}"
         reply = raw(rig, abort % b"", unix=rig.home + "/web.sock")
         assert status_code(reply) == 403 and b"X-Remote-User" in reply, reply[:300]
         reply = raw(rig, abort % b"X-Remote-User: dora\r\n", unix=rig.home + "/web.sock")

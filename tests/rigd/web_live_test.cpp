@@ -2,7 +2,7 @@
 // reading is dropped once its queue passes max_queued_messages, and the event loop goes on
 // serving a client that reads every message (web_server.hpp: never wait for a browser);
 // over the connection cap the longest idle makes room, or the reserved path lets an abort
-// through.
+// through; the Host header is checked (DNS rebinding).
 #include <gtest/gtest.h>
 
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
@@ -210,6 +210,31 @@ TEST(WebServerCap, WithEveryConnectionALiveViewAnAbortStillGetsThrough) {
   }));
   EXPECT_EQ(status_of(no_token), 403) << no_token;
   EXPECT_EQ(server.live_clients(), 2u);
+  server.close();
+}
+
+// DNS rebinding: a page on another name that resolves to 127.0.0.1 sends that name as Host.
+TEST(WebServerHost, OnlyLocalhostTheListenAddressAndAllowedNamesAreServed) {
+  asio::io_context io;
+  ApiCalls calls;
+  WebAccess access;
+  access.allowed_hosts = {"rig.lab.example"};
+  WebServer server(io, calls.api(), access);
+  server.listen_tcp("127.0.0.1:0");
+  const auto port = server.tcp_port();
+  auto get = [&](const std::string& host) {
+    return pumped(io, std::async(std::launch::async, [&] { return http_exchange(port, request("GET", "/api/status", host)); }));
+  };
+  const std::string p = ":" + std::to_string(port);
+  for (const std::string& ok : std::vector<std::string>{"127.0.0.1" + p, "localhost" + p, "LocalHost", "rig.lab.example" + p,
+                                                         "RIG.lab.example"})
+    EXPECT_EQ(status_of(get(ok)), 200) << ok;
+  for (const std::string& bad : std::vector<std::string>{"evil.example" + p, "10.1.2.3" + p, "[::1]" + p,
+                                                          "rig.lab.example.evil.example", "localhost.evil.example"}) {
+    const auto r = get(bad);
+    EXPECT_EQ(status_of(r), 421) << bad << ": " << r;
+    EXPECT_NE(r.find("allowed_hosts"), std::string::npos) << r;
+  }
   server.close();
 }
 

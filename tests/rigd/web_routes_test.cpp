@@ -182,4 +182,65 @@ TEST(WebConfig, OffByDefaultOnLoopbackAndTokensChecked) {
   EXPECT_FALSE(rig::rigd::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml").web.enabled);
 }
 
+TEST(WebHost, LocalhostTheListenAddressAndTheAllowedNames) {
+  using rig::rigd::host_allowed;
+  const std::vector<std::string> names{"rig.lab.example"};
+  EXPECT_TRUE(host_allowed("127.0.0.1:8080", "127.0.0.1", {}));
+  EXPECT_TRUE(host_allowed("localhost:8080", "127.0.0.1", {}));
+  EXPECT_TRUE(host_allowed("localhost.", "127.0.0.1", {}));
+  EXPECT_TRUE(host_allowed("Rig.Lab.Example:8080", "127.0.0.1", names));
+  EXPECT_TRUE(host_allowed("[::1]:8080", "::1", {}));
+  EXPECT_TRUE(host_allowed("192.168.1.20:8080", "0.0.0.0", {})) << "listening on every address: any address";
+  EXPECT_TRUE(host_allowed("[fe80::1]", "::", {}));
+  EXPECT_FALSE(host_allowed("evil.example", "127.0.0.1", {}));
+  EXPECT_FALSE(host_allowed("evil.example", "0.0.0.0", names)) << "a name is never implied by the address";
+  EXPECT_FALSE(host_allowed("127.0.0.2", "127.0.0.1", {}));
+  EXPECT_FALSE(host_allowed("rig.lab.example.evil.example", "127.0.0.1", names));
+  EXPECT_FALSE(host_allowed("", "127.0.0.1", {}));
+  EXPECT_FALSE(host_allowed("[::1", "::1", {}));
+  EXPECT_FALSE(host_allowed("a:b:c", "0.0.0.0", {}));
+}
+
+TEST(WebConfig, AllowedHostsAreRead) {
+  const auto c = rig::rigd::parse_config("[web]\nallowed_hosts = [\"rig.lab.example\", \"rig\"]\n", "rigd.toml");
+  EXPECT_EQ(c.web.allowed_hosts, (std::vector<std::string>{"rig.lab.example", "rig"}));
+  auto error_of = [](const std::string& toml) {
+    try {
+      rig::rigd::parse_config(toml, "rigd.toml");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const auto port = error_of("[web]\nallowed_hosts = [\"rig.lab.example:8080\"]\n");
+  EXPECT_NE(port.find("rigd.toml:2"), std::string::npos) << port;
+  EXPECT_NE(port.find("web.allowed_hosts"), std::string::npos) << port;
+  EXPECT_NE(port.find("not a host name"), std::string::npos) << port;
+  EXPECT_NE(error_of("[web]\nallowed_hosts = \"rig\"\n").find("array"), std::string::npos);
+}
+
+// Start-up warnings: a control socket others may open, tokens over plain HTTP off loopback.
+TEST(WebConfig, ExposureIsWarnedAbout) {
+  using rig::rigd::exposure_warnings;
+  auto warnings = [](const std::string& toml) { return exposure_warnings(rig::rigd::parse_config(toml, "rigd.toml")); };
+  EXPECT_TRUE(warnings("").empty());
+  EXPECT_TRUE(warnings("[control]\nsocket_mode = \"0660\"\n").empty());
+  EXPECT_TRUE(warnings("[control]\nsocket_mode = \"0600\"\n").empty());
+  for (const char* wide : {"0666", "0661", "0664", "0777"}) {
+    const auto w = warnings(std::string("[control]\nsocket_mode = \"") + wide + "\"\n");
+    ASSERT_EQ(w.size(), 1u) << wide;
+    EXPECT_NE(w[0].find(std::string("socket_mode ") + wide), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("every local user"), std::string::npos) << w[0];
+  }
+  const std::string tokens = "control_tokens = [\"0123456789abcdef\"]\n";
+  const auto off = warnings("[web]\nenabled = true\nlisten = \"0.0.0.0:8080\"\n" + tokens);
+  ASSERT_EQ(off.size(), 1u);
+  EXPECT_NE(off[0].find("[web] listen 0.0.0.0:8080 is off loopback over plain HTTP"), std::string::npos) << off[0];
+  EXPECT_EQ(warnings("[web]\nenabled = true\nlisten = \"192.168.1.20:8080\"\ntoken_file = \"/etc/t\"\n").size(), 1u);
+  EXPECT_TRUE(warnings("[web]\nenabled = true\nlisten = \"127.0.0.1:8080\"\n" + tokens).empty());
+  EXPECT_TRUE(warnings("[web]\nenabled = true\nlisten = \"[::1]:8080\"\n" + tokens).empty());
+  EXPECT_TRUE(warnings("[web]\nenabled = true\nlisten = \"0.0.0.0:8080\"\n").empty()) << "no tokens: nothing to leak";
+  EXPECT_TRUE(warnings("[web]\nlisten = \"0.0.0.0:8080\"\n" + tokens).empty()) << "the web is off";
+}
+
 }  // namespace

@@ -1,6 +1,7 @@
 #include "config.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -176,12 +177,18 @@ ControlToken read_control_token(Reader& r, const toml::node& e) {
 
 void read_web(Reader& r, WebConfig& w) {
   const auto* t = r.table("web", {"enabled", "listen", "unix", "static_dir", "control_tokens", "token_file",
-                                  "proxy_user_header"});
+                                  "proxy_user_header", "allowed_hosts"});
   if (!t) return;
   if (const toml::node* n = t->get("enabled")) {
     if (!n->is_boolean()) fail(r.src(), n, "web.enabled", "must be true or false");
     w.enabled = n->value<bool>().value_or(false);
   }
+  std::optional<std::vector<std::string>> hosts;
+  r.strings(t, "web", "allowed_hosts", hosts, [](const std::string& h) {
+    return is_host_name(h) ? std::string()
+                           : "'" + h + "' is not a host name (letters, digits, '.' and '-'; no port, no address)";
+  });
+  if (hosts) w.allowed_hosts = *hosts;
   r.str(t, "web", "listen", w.listen);
   r.str(t, "web", "unix", w.unix_socket);
   r.str(t, "web", "static_dir", w.static_dir);
@@ -294,6 +301,32 @@ Config parse_config(const std::string& text, const std::string& src) {
   read_web(r, c.web);
   read_campaign(r, c.campaign);
   return c;
+}
+
+namespace {
+// The address part of HOST:PORT, brackets off: "127.0.0.1", "::1".
+std::string listen_host(const std::string& listen) {
+  std::string h = listen.substr(0, listen.rfind(':'));
+  if (h.size() >= 2 && h.front() == '[' && h.back() == ']') h = h.substr(1, h.size() - 2);
+  return h;
+}
+bool is_loopback(const std::string& host) { return host.rfind("127.", 0) == 0 || host == "::1" || host == "localhost"; }
+}  // namespace
+
+std::vector<std::string> exposure_warnings(const Config& c) {
+  std::vector<std::string> out;
+  if (c.socket_mode & 0007) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(c.socket_mode));
+    out.push_back(std::string("[control] socket_mode ") + mode + " lets every local user connect to " + c.socket +
+                  " and move the stand: give the rig's users a group ([control] socket_group) and use \"0660\"");
+  }
+  const bool tokens = !c.web.control_tokens.empty() || !c.web.token_file.empty();
+  if (c.web.enabled && !c.web.listen.empty() && tokens && !is_loopback(listen_host(c.web.listen)))
+    out.push_back("[web] listen " + c.web.listen +
+                  " is off loopback over plain HTTP: the control tokens cross the network in clear. Listen on "
+                  "127.0.0.1, or put a TLS reverse proxy in front ([web] unix)");
+  return out;
 }
 
 Config load_config(const std::string& path) {

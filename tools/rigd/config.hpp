@@ -55,6 +55,9 @@ struct WebConfig {
   std::vector<ControlToken> control_tokens;  // web_access.hpp: a token and its user
   std::string token_file;                 // "USER TOKEN" (or "TOKEN") a line, readable by the soilrig group
   std::string proxy_user_header;          // on the Unix socket only: the proxy's header naming the user
+  // More names than localhost and the listen address that a TCP request's Host header may
+  // carry (the DNS-rebinding guard, web_access.hpp host_allowed): "rig.lab.example".
+  std::vector<std::string> allowed_hosts;
 };
 
 struct Config {
@@ -81,5 +84,10 @@ struct Config {
 Config default_config();
 Config load_config(const std::string& path);   // throws std::runtime_error("FILE:LINE: key 'x': ...")
 Config parse_config(const std::string& toml_text, const std::string& source_name);
+// What the configuration opens wider than the lab likely means, one sentence each, for
+// rigd to log as warnings at start-up: [control] socket_mode with any bit for others (any
+// local user could move the stand), and [web] listen off loopback with tokens configured
+// (rigd speaks plain HTTP: the tokens cross the network in clear).
+std::vector<std::string> exposure_warnings(const Config& c);
 
 }  // namespace rig::rigd

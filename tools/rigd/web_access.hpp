@@ -21,7 +21,19 @@ struct ControlToken {
 struct WebAccess {
   std::vector<ControlToken> control_tokens;
   std::string proxy_user_header;  // e.g. "X-Remote-User"; read only on the Unix socket; "" = none
+  std::vector<std::string> allowed_hosts;  // [web] allowed_hosts: more names a TCP request's Host may be
 };
+
+// The DNS-rebinding check (a page on evil.example whose name its owner then points at
+// 127.0.0.1 reaches the listener with "Host: evil.example"). A request on the TCP listener
+// is served when its Host header, without the port, is "localhost", the IP address the
+// listener is bound to (any IP address when it listens on every address, 0.0.0.0 or ::),
+// or one of allowed_names (case-insensitive); an empty Host is not. listen_host: the
+// address part of [web] listen ("127.0.0.1", "::").
+bool host_allowed(std::string_view host_header, std::string_view listen_host,
+                  const std::vector<std::string>& allowed_names);
+// What [web] allowed_hosts may hold: a DNS name, 1..253 of [A-Za-z0-9.-], no port.
+bool is_host_name(std::string_view s);
 
 // 1..64 of [A-Za-z0-9._@-]: what a token's user, the proxy's header and the stored
 // operator may be (no spaces or quotes: it goes into logs and the CSV metadata).

@@ -207,11 +207,15 @@ void Daemon::publish(const std::string& event_line) {
   if (web_) web_->broadcast(event_line);
 }
 
+// After the control socket is up: the exposure warnings of both ([control] and [web]) are
+// logged here, once, before the web starts.
 void Daemon::start_web() {
+  for (const auto& w : exposure_warnings(cfg_)) spdlog::warn("exposure: {}", w);
   if (!cfg_.web.enabled) return;
   WebAccess access;
   access.control_tokens = cfg_.web.control_tokens;
   access.proxy_user_header = cfg_.web.proxy_user_header;
+  access.allowed_hosts = cfg_.web.allowed_hosts;
   if (!cfg_.web.token_file.empty()) {
     std::ifstream in(cfg_.web.token_file);
     if (!in) throw std::runtime_error("web: token_file " + cfg_.web.token_file + ": cannot read it");

@@ -30,6 +30,7 @@ void WebServer::listen_tcp(const std::string& host_port) {
   if (!ec) tcp_->bind(ep, ec);
   if (!ec) tcp_->listen(asio::socket_base::max_listen_connections, ec);
   if (ec) throw std::runtime_error("web: listen " + host_port + ": " + ec.message());
+  listen_host_ = addr.to_string();
   spdlog::info("web: http://{}:{}/", addr.to_string(), tcp_port());
   accept_tcp();
 }
@@ -47,6 +48,10 @@ void WebServer::listen_unix(const std::string& path) {
   spdlog::info("web: unix socket {} (for a reverse proxy; control allowed through it{})", path,
                access_.proxy_user_header.empty() ? "" : ", as the user in " + access_.proxy_user_header);
   accept_unix();
+}
+
+bool WebServer::host_allowed(std::string_view host) const {
+  return rig::rigd::host_allowed(host, listen_host_, access_.allowed_hosts);
 }
 
 std::uint16_t WebServer::tcp_port() const {

@@ -22,6 +22,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 
 #include "web_routes.hpp"
 
@@ -73,6 +74,9 @@ class WebServer {
   void broadcast(const std::string& message);     // to every live client
   std::size_t live_clients() const { return live_.size(); }
   std::uint16_t tcp_port() const;                 // the bound port (0 = none)
+  // A TCP request's Host header against the listen address and [web] allowed_hosts
+  // (web_access.hpp host_allowed: the DNS-rebinding guard).
+  bool host_allowed(std::string_view host) const;
 
   // internal (web_session.hpp)
   const WebApi& api() const { return api_; }
@@ -92,6 +96,7 @@ class WebServer {
   WebAccess access_;
   WebLimits limits_;
   std::unique_ptr<boost::asio::ip::tcp::acceptor> tcp_;
+  std::string listen_host_;  // the address part of listen_tcp's HOST:PORT
   std::unique_ptr<boost::asio::local::stream_protocol::acceptor> unix_;
   std::string unix_path_;
   std::shared_ptr<WebConnections> connections_ = std::make_shared<WebConnections>();

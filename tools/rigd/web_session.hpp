@@ -182,7 +182,23 @@ class HttpSession : public WebConnection, public std::enable_shared_from_this<Ht
            target.substr(0, target.find('?')) == "/api/abort";
   }
 
+  // On TCP only: behind the Unix socket the proxy answers for the names it serves.
+  bool host_refused(const http::request<http::string_body>& req) {
+    if (via_unix_) return false;
+    const auto host = req[http::field::host];
+    if (host.empty()) {
+      fail(400, "the request has no Host header");
+      return true;
+    }
+    if (server_.host_allowed(std::string_view(host.data(), host.size()))) return false;
+    spdlog::warn("web: a request for another host name refused (DNS-rebinding guard; [web] allowed_hosts)");
+    fail(421, "this server does not answer to that Host name: only localhost, the address it listens on, and the "
+              "names in [web] allowed_hosts (a guard against DNS rebinding); add the name there if it is this rig's");
+    return true;
+  }
+
   void on_request(http::request<http::string_body> req) {
+    if (host_refused(req)) return;
     if (reserved_ && !served_when_reserved(req))
       return fail(503, "too many connections (at most " + std::to_string(server_.limits().max_connections) +
                            "): only POST /api/abort is served now; try again later");
