@@ -1,6 +1,8 @@
 """Hostile HTTP against rigd's browser view: malformed requests, oversized headers and
 bodies, path traversal, a wrong token, another site's Host (DNS rebinding), a WebSocket
-flood and a live client that never reads - each refused or dropped while rigd keeps serving and a trial keeps running.
+flood and a live client that never reads, viewing without a token under
+[web] view_needs_token - each refused or dropped while rigd keeps serving and a trial
+keeps running.
   hostile_http_test.py BIN_DIR"""
 import base64, json, os, socket, sqlite3, struct, sys, tempfile, time, urllib.request
 
@@ -169,5 +171,27 @@ def main():
         os.unlink(tokens.name)
 
 
+def viewing_needs_token(bin_dir):
+    """[web] view_needs_token = true: the data (here the trial list and a raw CSV) needs the
+    token, in the header or as ?token=; the page itself stays open."""
+    rig = Rig(bin_dir, extra_web="view_needs_token = true\n")
+    try:
+        get = lambda target, extra=b"": status_code(raw(rig, b"GET " + target + b" HTTP/1.1\r\nHost: 127.0.0.1\r\n" + extra +
+                                                             b"Connection: close\r\n\r\n"))
+        bearer = b"Authorization: Bearer " + TOKEN.encode() + b"\r\n"
+        for target in (b"/api/trials", b"/api/status", b"/api/trials/1/csv"):
+            assert get(target) == 403, target
+        assert get(b"/api/trials", bearer) == 200
+        assert get(b"/api/trials?token=" + TOKEN.encode()) == 200
+        assert get(b"/api/trials/1/csv", bearer) == 404  # let in: there is no trial 1
+        assert get(b"/") == 200
+        print("view_needs_token: data 403 without the token, 200 with it (header or ?token=); the page 200")
+    finally:
+        rig.close()
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    rc = main()
+    if rc == 0:
+        viewing_needs_token(sys.argv[1])
+    sys.exit(rc)

@@ -61,7 +61,9 @@ class Rig:
         raise AssertionError("timed out waiting for " + what)
 
     def status(self):
-        with urllib.request.urlopen(self.url + "/api/status", timeout=5) as r:
+        # With the token: under [web] view_needs_token viewing needs one too.
+        req = urllib.request.Request(self.url + "/api/status", headers={"Authorization": "Bearer " + TOKEN})
+        with urllib.request.urlopen(req, timeout=5) as r:
             return json.load(r)
 
     def stored_force(self, trial_id):

@@ -2,7 +2,8 @@
 // reading is dropped once its queue passes max_queued_messages, and the event loop goes on
 // serving a client that reads every message (web_server.hpp: never wait for a browser);
 // over the connection cap the longest idle makes room, or the reserved path lets an abort
-// through; the Host header is checked (DNS rebinding).
+// through; the Host header is checked (DNS rebinding); the live stream needs a token when
+// [web] view_needs_token says so.
 #include <gtest/gtest.h>
 
 #include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange without it
@@ -235,6 +236,34 @@ TEST(WebServerHost, OnlyLocalhostTheListenAddressAndAllowedNamesAreServed) {
     EXPECT_EQ(status_of(r), 421) << bad << ": " << r;
     EXPECT_NE(r.find("allowed_hosts"), std::string::npos) << r;
   }
+  server.close();
+}
+
+// [web] view_needs_token: the live stream needs a token (?token=, a browser's WebSocket
+// cannot send a header).
+TEST(WebServerView, TheLiveStreamNeedsATokenWhenViewingDoes) {
+  asio::io_context io;
+  WebAccess access = token_access();
+  access.view_needs_token = true;
+  WebServer server(io, WebApi{}, access);
+  server.listen_tcp("127.0.0.1:0");
+  const auto port = server.tcp_port();
+  std::atomic<int> outcome{0};  // 1 refused, 2 accepted
+  Client refused, accepted;  // outlive the thread: the accepted one stays connected
+  std::thread client([&] {
+    refused.ws.next_layer().connect({asio::ip::make_address("127.0.0.1"), port});
+    beast::error_code ec;
+    refused.ws.handshake("127.0.0.1", "/ws", ec);
+    if (!ec) return;
+    accepted.ws.next_layer().connect({asio::ip::make_address("127.0.0.1"), port});
+    accepted.ws.handshake("127.0.0.1", std::string("/ws?token=") + kToken, ec);
+    outcome = ec ? 1 : 2;
+  });
+  ASSERT_TRUE(run_until(io, [&] { return outcome != 0 || server.live_clients() == 1; }, 10s));
+  run_until(io, [&] { return outcome != 0; }, 10s);
+  client.join();
+  EXPECT_EQ(outcome.load(), 2) << "without a token refused, with ?token= accepted";
+  EXPECT_EQ(server.live_clients(), 1u);
   server.close();
 }
 

@@ -182,6 +182,33 @@ TEST(WebConfig, OffByDefaultOnLoopbackAndTokensChecked) {
   EXPECT_FALSE(rig::rigd::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml").web.enabled);
 }
 
+// [web] view_needs_token: the data (status, trials, the raw CSVs) needs a token as control
+// does - in the header or as ?token= (a download link) - or the Unix socket; the pages
+// (no data) and /api/access stay open. Off, as before: open to whoever reaches the listener.
+TEST(WebRoutes, ViewingNeedsATokenWhenTheConfigSaysSo) {
+  FakeDaemon d;
+  auto api = d.api();
+  rig::rigd::WebAccess closed;
+  closed.control_tokens = {{"anna", "anna-token-0123456789"}};
+  closed.view_needs_token = true;
+  for (const char* data : {"/api/trials/7/csv", "/api/trials/7/meta.csv", "/api/trials", "/api/trials/7", "/api/status",
+                           "/api/catalogue", "/api/calibration"}) {
+    EXPECT_EQ(route(WebRequest{"GET", data}, api, kAccess).status, 200) << data << ": open by default";
+    const auto r = route(WebRequest{"GET", data}, api, closed);
+    EXPECT_EQ(r.status, 403) << data;
+    EXPECT_NE(r.body.find("view_needs_token"), std::string::npos) << r.body;
+    EXPECT_EQ(route(WebRequest{"GET", data, "", "anna-token-0123456789"}, api, closed).status, 200) << data;
+    EXPECT_EQ(route(WebRequest{"GET", data, "", "", true}, api, closed).status, 200) << data << ": the Unix socket";
+    EXPECT_EQ(route(WebRequest{"GET", data, "", "wrong-token-0123456789"}, api, closed).status, 403) << data;
+  }
+  EXPECT_EQ(route(WebRequest{"GET", "/api/trials/7/csv?token=anna-token-0123456789"}, api, closed).status, 200);
+  EXPECT_EQ(route(WebRequest{"GET", "/api/trials/7/csv?token=nope"}, api, closed).status, 403);
+  EXPECT_EQ(route(WebRequest{"GET", "/"}, api, closed).status, 200) << "the page itself holds no data";
+  EXPECT_EQ(route(WebRequest{"GET", "/api/access"}, api, closed).status, 200);
+  EXPECT_FALSE(rig::rigd::may_view(WebRequest{"GET", "/ws"}, closed));
+  EXPECT_TRUE(rig::rigd::may_view(WebRequest{"GET", "/ws"}, kAccess));
+}
+
 TEST(WebHost, LocalhostTheListenAddressAndTheAllowedNames) {
   using rig::rigd::host_allowed;
   const std::vector<std::string> names{"rig.lab.example"};
@@ -201,9 +228,12 @@ TEST(WebHost, LocalhostTheListenAddressAndTheAllowedNames) {
   EXPECT_FALSE(host_allowed("a:b:c", "0.0.0.0", {}));
 }
 
-TEST(WebConfig, AllowedHostsAreRead) {
-  const auto c = rig::rigd::parse_config("[web]\nallowed_hosts = [\"rig.lab.example\", \"rig\"]\n", "rigd.toml");
+TEST(WebConfig, AllowedHostsAndViewNeedsTokenAreRead) {
+  const auto c = rig::rigd::parse_config("[web]\nallowed_hosts = [\"rig.lab.example\", \"rig\"]\nview_needs_token = true\n",
+                                         "rigd.toml");
   EXPECT_EQ(c.web.allowed_hosts, (std::vector<std::string>{"rig.lab.example", "rig"}));
+  EXPECT_TRUE(c.web.view_needs_token);
+  EXPECT_FALSE(rig::rigd::default_config().web.view_needs_token);
   auto error_of = [](const std::string& toml) {
     try {
       rig::rigd::parse_config(toml, "rigd.toml");
@@ -217,6 +247,7 @@ TEST(WebConfig, AllowedHostsAreRead) {
   EXPECT_NE(port.find("web.allowed_hosts"), std::string::npos) << port;
   EXPECT_NE(port.find("not a host name"), std::string::npos) << port;
   EXPECT_NE(error_of("[web]\nallowed_hosts = \"rig\"\n").find("array"), std::string::npos);
+  EXPECT_NE(error_of("[web]\nview_needs_token = \"yes\"\n").find("web.view_needs_token"), std::string::npos);
 }
 
 // Start-up warnings: a control socket others may open, tokens over plain HTTP off loopback.

@@ -177,12 +177,16 @@ ControlToken read_control_token(Reader& r, const toml::node& e) {
 
 void read_web(Reader& r, WebConfig& w) {
   const auto* t = r.table("web", {"enabled", "listen", "unix", "static_dir", "control_tokens", "token_file",
-                                  "proxy_user_header", "allowed_hosts"});
+                                  "proxy_user_header", "allowed_hosts", "view_needs_token"});
   if (!t) return;
-  if (const toml::node* n = t->get("enabled")) {
-    if (!n->is_boolean()) fail(r.src(), n, "web.enabled", "must be true or false");
-    w.enabled = n->value<bool>().value_or(false);
-  }
+  auto boolean = [&](const char* key, bool& out) {
+    if (const toml::node* n = t->get(key)) {
+      if (!n->is_boolean()) fail(r.src(), n, std::string("web.") + key, "must be true or false");
+      out = n->value<bool>().value_or(false);
+    }
+  };
+  boolean("enabled", w.enabled);
+  boolean("view_needs_token", w.view_needs_token);
   std::optional<std::vector<std::string>> hosts;
   r.strings(t, "web", "allowed_hosts", hosts, [](const std::string& h) {
     return is_host_name(h) ? std::string()

@@ -58,6 +58,9 @@ struct WebConfig {
   // More names than localhost and the listen address that a TCP request's Host header may
   // carry (the DNS-rebinding guard, web_access.hpp host_allowed): "rig.lab.example".
   std::vector<std::string> allowed_hosts;
+  // Viewing (status, trials, the raw CSVs, the live stream) needs a token as control does;
+  // false: open to whoever reaches the listener (on loopback: every local user).
+  bool view_needs_token = false;
 };
 
 struct Config {

@@ -22,6 +22,7 @@ struct WebAccess {
   std::vector<ControlToken> control_tokens;
   std::string proxy_user_header;  // e.g. "X-Remote-User"; read only on the Unix socket; "" = none
   std::vector<std::string> allowed_hosts;  // [web] allowed_hosts: more names a TCP request's Host may be
+  bool view_needs_token = false;           // [web] view_needs_token: viewing needs a token too
 };
 
 // The DNS-rebinding check (a page on evil.example whose name its owner then points at

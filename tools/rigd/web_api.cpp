@@ -216,6 +216,7 @@ void Daemon::start_web() {
   access.control_tokens = cfg_.web.control_tokens;
   access.proxy_user_header = cfg_.web.proxy_user_header;
   access.allowed_hosts = cfg_.web.allowed_hosts;
+  access.view_needs_token = cfg_.web.view_needs_token;
   if (!cfg_.web.token_file.empty()) {
     std::ifstream in(cfg_.web.token_file);
     if (!in) throw std::runtime_error("web: token_file " + cfg_.web.token_file + ": cannot read it");

@@ -205,13 +205,21 @@ ControlGrant control_grant(const WebRequest& r, const WebAccess& access) {
           "token_file, or come through the Unix socket [web] unix"};
 }
 
-WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access) {
-  const auto t = parse_target(r.target);
+bool may_view(const WebRequest& r, const WebAccess& access) {
+  return !access.view_needs_token || control_grant(r, access).allowed;
+}
+
+WebReply route(const WebRequest& request, const WebApi& api, const WebAccess& access) {
+  const auto t = parse_target(request.target);
   if (!t) return error_reply(400, "malformed request target");
+  WebRequest r = request;
+  if (const auto q = t->query.find("token"); r.token.empty() && q != t->query.end()) r.token = q->second;
   const auto seg = segments(t->path);
   if (!seg.empty() && seg[0] == "api") {
     if (seg.size() == 2 && (seg[1] == "start" || seg[1] == "abort")) return control(r, api, access, seg[1]);
     if (r.method != "GET" && r.method != "HEAD") return error_reply(405, "the API takes GET (start and abort: POST)");
+    // Whether this browser may control: asked by the page before it has shown any data.
+    if (!(seg.size() == 2 && seg[1] == "access") && !may_view(r, access)) return error_reply(403, kViewNeedsToken);
     if (seg.size() == 2 && seg[1] == "status") return json_reply(200, api.status());
     if (seg.size() == 2 && seg[1] == "catalogue") return json_reply(200, api.specimens_and_methods());
     if (seg.size() == 2 && seg[1] == "calibration") return json_reply(200, api.calibration());

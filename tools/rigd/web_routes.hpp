@@ -2,9 +2,13 @@
 // The browser view's routing: a request (method, target, body, who sent it) to a reply,
 // with no I/O (web_server.cpp reads and writes the sockets; WebApi reaches the daemon).
 // Pure so that tests and the fuzzer (tests/fuzz/fuzz_web_routes.cpp) drive it directly.
-// Viewing (pages, status, trials, downloads) is open to whoever can reach the listener
-// (127.0.0.1 by default); start and abort need a control token from [web] or the Unix
-// socket behind a reverse proxy, else 403 with the reason (web_access.hpp: as whom).
+// Viewing (status, trials, downloads, the live stream) is open to whoever can reach the
+// listener (127.0.0.1 by default: every local user) unless [web] view_needs_token is set:
+// then it needs what control needs (may_view), else 403; the pages themselves stay open
+// (they hold no data). Start and abort need a control token from [web] or the Unix socket
+// behind a reverse proxy, else 403 with the reason (web_access.hpp: as whom). A token
+// comes in 'Authorization: Bearer TOKEN', X-Rig-Token, or (for links and the WebSocket,
+// which a browser cannot give headers) a ?token= query parameter.
 #include <functional>
 #include <map>
 #include <optional>
@@ -81,6 +85,11 @@ struct ControlGrant {
   std::string caller() const { return named ? user + " (web)" : std::string(kUnnamedWebUser); }
 };
 ControlGrant control_grant(const WebRequest& r, const WebAccess& access);
+// Whether the request may read data: always, or with view_needs_token what control_grant allows.
+bool may_view(const WebRequest& r, const WebAccess& access);
+inline constexpr const char* kViewNeedsToken =
+    "viewing needs a token ([web] view_needs_token): send 'Authorization: Bearer TOKEN' or ?token=TOKEN with a "
+    "token from [web] control_tokens or token_file, or come through the Unix socket [web] unix";
 WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access);
 
 }  // namespace rig::rigd

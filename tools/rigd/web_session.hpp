@@ -203,12 +203,26 @@ class HttpSession : public WebConnection, public std::enable_shared_from_this<Ht
       return fail(503, "too many connections (at most " + std::to_string(server_.limits().max_connections) +
                            "): only POST /api/abort is served now; try again later");
     if (beast::websocket::is_upgrade(req)) {
-      if (req.target() != "/ws") return fail(404, "the live stream is /ws");
+      const std::string_view target(req.target().data(), req.target().size());
+      if (target.substr(0, target.find('?')) != "/ws") return fail(404, "the live stream is /ws");
+      if (!may_view(with_query_token(web_request(req)), server_.access())) return fail(403, kViewNeedsToken);
       upgraded_ = true;
       auto live = std::make_shared<LiveSession<Socket>>(std::move(sock_), server_);
       live->start(std::move(req));
       return;
     }
+    const WebRequest r = web_request(req);
+    WebReply reply;
+    try {
+      reply = route(r, server_.api(), server_.access());
+    } catch (const std::exception& e) {
+      spdlog::error("web: {} {}: {}", r.method, r.target, e.what());
+      reply = {500, "application/json", R"({"ok":false,"error":"internal error"})", {}};
+    }
+    respond(std::move(reply), req.version(), req.keep_alive() && !reserved_, req.method() == http::verb::head);
+  }
+
+  WebRequest web_request(const http::request<http::string_body>& req) const {
     WebRequest r;
     r.method = std::string(req.method_string());
     r.target = std::string(req.target());
@@ -220,14 +234,14 @@ class HttpSession : public WebConnection, public std::enable_shared_from_this<Ht
     // The proxy's user header only where a proxy is (the Unix socket): on TCP anyone could set it.
     const auto& user_header = server_.access().proxy_user_header;
     if (via_unix_ && !user_header.empty()) r.proxy_user = std::string(req[user_header]);
-    WebReply reply;
-    try {
-      reply = route(r, server_.api(), server_.access());
-    } catch (const std::exception& e) {
-      spdlog::error("web: {} {}: {}", r.method, r.target, e.what());
-      reply = {500, "application/json", R"({"ok":false,"error":"internal error"})", {}};
-    }
-    respond(std::move(reply), req.version(), req.keep_alive() && !reserved_, req.method() == http::verb::head);
+    return r;
+  }
+  // The WebSocket's token: a browser cannot set headers on it, so ?token= (route() does
+  // the same for the other requests).
+  static WebRequest with_query_token(WebRequest r) {
+    if (!r.token.empty()) return r;
+    if (const auto t = parse_target(r.target); t && t->query.count("token")) r.token = t->query.at("token");
+    return r;
   }
 
   void fail(int status, const std::string& why) {

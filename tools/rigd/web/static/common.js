@@ -2,10 +2,13 @@
 // and a uPlot chart of force against one x series.
 "use strict";
 function token() { return localStorage.getItem("rigToken") || ""; }
-async function getJSON(url) { const r = await fetch(url); return r.json(); }
+// The token goes with every request: with [web] view_needs_token viewing needs it too.
+// Links and the WebSocket cannot carry a header: withToken() adds it as ?token=.
+function authHeaders() { return token() ? { "Authorization": "Bearer " + token() } : {}; }
+function withToken(url) { return token() ? url + (url.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(token()) : url; }
+async function getJSON(url) { const r = await fetch(url, { headers: authHeaders() }); return r.json(); }
 async function postJSON(url, body) {
-  const h = { "Content-Type": "application/json" };
-  if (token()) h["Authorization"] = "Bearer " + token();
+  const h = Object.assign({ "Content-Type": "application/json" }, authHeaders());
   const r = await fetch(url, { method: "POST", headers: h, body: JSON.stringify(body) });
   return { status: r.status, body: await r.json() };
 }

@@ -51,7 +51,7 @@ function onEvent(ev) {
   }
 }
 function connect() {
-  const ws = new WebSocket((location.protocol === "https:" ? "wss://" : "ws://") + location.host + "/ws");
+  const ws = new WebSocket((location.protocol === "https:" ? "wss://" : "ws://") + location.host + withToken("/ws"));
   ws.onmessage = m => onEvent(JSON.parse(m.data));
   ws.onclose = () => setTimeout(connect, 1000);
 }
