@@ -65,16 +65,21 @@ fs::path Daemon::web_static_dir() const {
 
 WebApi Daemon::make_web_api() {
   WebApi api;
-  const db::Caller web_caller = db::this_process_caller();
+  // The record names whom the token (or the proxy) names, with the transport: rigd's own
+  // uid asked nothing. No uid: the kernel names none for a browser.
+  auto web_caller = [](const std::string& name) { return db::Caller{-1, name}; };
   api.status = [this] { return status_json(); };
-  api.start = [this, web_caller](std::int64_t specimen, const std::string& method, const std::string& op) {
+  api.start = [this, web_caller](std::int64_t specimen, const std::string& method, const std::string& op,
+                                 const std::string& caller) {
     StartRequest r;
     r.specimen_id = specimen;
     r.method = method;
     r.operator_name = op;
-    return start_trial(r, web_caller);
+    return start_trial(r, web_caller(caller));
   };
-  api.abort = [this, web_caller](const std::string& reason) { return abort_trial(AbortRequest{reason}, web_caller); };
+  api.abort = [this, web_caller](const std::string& reason, const std::string& caller) {
+    return abort_trial(AbortRequest{reason}, web_caller(caller));
+  };
   api.specimens_and_methods = [this] {
     json specs = json::array(), methods = json::array();
     for (const auto& s : store_->list_specimens())
@@ -202,11 +207,16 @@ void Daemon::publish(const std::string& event_line) {
   if (web_) web_->broadcast(event_line);
 }
 
+// After the control socket is up: the exposure warnings of both ([control] and [web]) are
+// logged here, once, before the web starts.
 void Daemon::start_web() {
+  for (const auto& w : exposure_warnings(cfg_)) spdlog::warn("exposure: {}", w);
   if (!cfg_.web.enabled) return;
   WebAccess access;
   access.control_tokens = cfg_.web.control_tokens;
   access.proxy_user_header = cfg_.web.proxy_user_header;
+  access.allowed_hosts = cfg_.web.allowed_hosts;
+  access.view_needs_token = cfg_.web.view_needs_token;
   if (!cfg_.web.token_file.empty()) {
     std::ifstream in(cfg_.web.token_file);
     if (!in) throw std::runtime_error("web: token_file " + cfg_.web.token_file + ": cannot read it");

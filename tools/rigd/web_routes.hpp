@@ -2,9 +2,13 @@
 // The browser view's routing: a request (method, target, body, who sent it) to a reply,
 // with no I/O (web_server.cpp reads and writes the sockets; WebApi reaches the daemon).
 // Pure so that tests and the fuzzer (tests/fuzz/fuzz_web_routes.cpp) drive it directly.
-// Viewing (pages, status, trials, downloads) is open to whoever can reach the listener
-// (127.0.0.1 by default); start and abort need a control token from [web] or the Unix
-// socket behind a reverse proxy, else 403 with the reason (web_access.hpp: as whom).
+// Viewing (status, trials, downloads, the live stream) is open to whoever can reach the
+// listener (127.0.0.1 by default: every local user) unless [web] view_needs_token is set:
+// then it needs what control needs (may_view), else 403; the pages themselves stay open
+// (they hold no data). Start and abort need a control token from [web] or the Unix socket
+// behind a reverse proxy, else 403 with the reason (web_access.hpp: as whom). A token
+// comes in 'Authorization: Bearer TOKEN', X-Rig-Token, or (for links and the WebSocket,
+// which a browser cannot give headers) a ?token= query parameter.
 #include <functional>
 #include <map>
 #include <optional>
@@ -35,8 +39,10 @@ struct WebReply {
 // What the routes need from the daemon; each returns a JSON document (or CSV/SVG text).
 struct WebApi {
   std::function<std::string()> status;
-  std::function<std::string(std::int64_t specimen, const std::string& method, const std::string& operator_name)> start;
-  std::function<std::string(const std::string& reason)> abort;
+  // caller: who asked, as the record names them (ControlGrant::caller).
+  std::function<std::string(std::int64_t specimen, const std::string& method, const std::string& operator_name,
+                            const std::string& caller)> start;
+  std::function<std::string(const std::string& reason, const std::string& caller)> abort;
   std::function<std::string()> specimens_and_methods;
   std::function<std::string(const std::map<std::string, std::string>& filters)> trials;
   std::function<std::optional<std::string>(std::int64_t id)> trial;  // none: no such trial
@@ -73,8 +79,17 @@ struct ControlGrant {
   bool named = false;
   std::string user;     // named: the token's or the proxy's user; else "web"
   std::string refusal;  // why not, when !allowed
+  // The caller a start or abort is stored as (the trial's and the audit log's caller_user;
+  // no uid: over TCP the kernel names nobody): the user with the transport, "anna (web)";
+  // unnamed, "web". The operator field stays what was typed.
+  std::string caller() const { return named ? user + " (web)" : std::string(kUnnamedWebUser); }
 };
 ControlGrant control_grant(const WebRequest& r, const WebAccess& access);
+// Whether the request may read data: always, or with view_needs_token what control_grant allows.
+bool may_view(const WebRequest& r, const WebAccess& access);
+inline constexpr const char* kViewNeedsToken =
+    "viewing needs a token ([web] view_needs_token): send 'Authorization: Bearer TOKEN' or ?token=TOKEN with a "
+    "token from [web] control_tokens or token_file, or come through the Unix socket [web] unix";
 WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access);
 
 }  // namespace rig::rigd
