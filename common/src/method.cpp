@@ -60,10 +60,16 @@ void validate(const TestMethod& m) {
   for (auto [v, field] : {std::pair{m.approach_speed_mm_min, "approach_speed_mm_min"},
                           std::pair{m.penetration_speed_mm_min, "penetration_speed_mm_min"},
                           std::pair{m.extraction_speed_mm_min, "extraction_speed_mm_min"},
-                          std::pair{m.return_speed_mm_min, "return_speed_mm_min"}})
+                          std::pair{m.return_speed_mm_min, "return_speed_mm_min"},
+                          std::pair{m.fast_approach_speed_mm_min, "fast_approach_speed_mm_min"}})
     range(v, field, kStandMinSpeed_mm_min, kStandMaxSpeed_mm_min, "mm/min (the ESM303's speed range)");
   range(m.contact_threshold_n, "contact_threshold_n", 0.05, 100, "N");
   range(m.max_approach_mm, "max_approach_mm", 0.1, 500, "mm");
+  range(m.fast_approach_mm, "fast_approach_mm", 0, 500, "mm");
+  // The slow part finds the contact: some of the approach must be left for it.
+  require(m.fast_approach_mm < m.max_approach_mm, "fast_approach_mm",
+          detail::shortest_number(m.fast_approach_mm) + " mm must be below max_approach_mm (" +
+              detail::shortest_number(m.max_approach_mm) + " mm)");
   // The cone is 31.1 mm tall on a 30 mm cylinder: deeper than 61 mm buries the holder.
   range(m.penetration_depth_mm, "penetration_depth_mm", 0.1, 61.0, "mm");
   range(m.hold_s, "hold_s", 0, 3600, "s");

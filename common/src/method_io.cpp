@@ -17,6 +17,7 @@ namespace rig::common {
 
 #define RIG_METHOD_FIELDS(X)                                                             \
   X(zero_indicator) X(approach_speed_mm_min) X(contact_threshold_n) X(max_approach_mm)   \
+  X(fast_approach_mm) X(fast_approach_speed_mm_min)                                      \
   X(penetration_depth_mm) X(penetration_speed_mm_min) X(hold_s) X(extraction_speed_mm_min) \
   X(baseline_band_n) X(extraction_overtravel_mm) X(return_speed_mm_min) X(return_height_mm) \
   X(force_limit_n) X(min_samples_per_mm)
@@ -31,6 +32,8 @@ const std::vector<MethodKey>& method_keys() {
       {"approach_speed_mm_min", "mm/min", "down until contact"},
       {"contact_threshold_n", "N", "force that means contact"},
       {"max_approach_mm", "mm", "give up without contact after this travel"},
+      {"fast_approach_mm", "mm", "first travel of the approach at the fast speed (0: off)"},
+      {"fast_approach_speed_mm_min", "mm/min", "speed of that first travel"},
       {"penetration_depth_mm", "mm", "depth below the contact point"},
       {"penetration_speed_mm_min", "mm/min", "down to the depth (paper §2.3: 50, 250, 500)"},
       {"hold_s", "s", "wait at depth"},

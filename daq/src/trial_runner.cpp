@@ -28,10 +28,7 @@ void TrialRunner::enter(Phase p, std::int64_t now_ns) {
       if (!cfg_.software_zero) push(ActionKind::zero_indicator);
       break;
     case Phase::approach:
-      approach_started_ = false;  // the travel at the first reading in this phase
-      push(ActionKind::set_speed, m.approach_speed_mm_min);
-      push(ActionKind::move_down);
-      arm_phase_deadline(m.max_approach_mm, m.approach_speed_mm_min, now_ns);
+      begin_approach(now_ns);
       break;
     case Phase::penetration:
       push(ActionKind::set_speed, m.penetration_speed_mm_min);
@@ -64,6 +61,33 @@ void TrialRunner::enter(Phase p, std::int64_t now_ns) {
     case Phase::idle:
       break;
   }
+}
+
+// The approach, down until contact (on_force), in up to two parts: the method's
+// fast_approach_mm at fast_approach_speed_mm_min, then the rest of max_approach_mm at
+// approach_speed_mm_min. Each part has its own deadline (the second armed when it begins),
+// so a stand that stalls in either aborts; a contact in either part ends the approach.
+void TrialRunner::begin_approach(std::int64_t now_ns) {
+  const auto& m = cfg_.method;
+  approach_started_ = false;  // the travel at the first reading in this phase
+  approach_travel_mm_ = 0.0;
+  fast_part_ = m.fast_approach_mm > 0.0;
+  const double speed = fast_part_ ? m.fast_approach_speed_mm_min : m.approach_speed_mm_min;
+  push(ActionKind::set_speed, speed);
+  push(ActionKind::move_down);
+  arm_phase_deadline(fast_part_ ? m.fast_approach_mm : m.max_approach_mm, speed, now_ns);
+}
+
+// At fast_approach_mm of travel, down to the approach speed for the rest. The move command
+// is repeated after the speed: the stand then runs at the new speed whether it applies a
+// speed change at once or only with the next motion command.
+void TrialRunner::end_fast_approach_when_covered(std::int64_t now_ns) {
+  const auto& m = cfg_.method;
+  if (!fast_part_ || approach_travel_mm_ < m.fast_approach_mm) return;
+  fast_part_ = false;
+  push(ActionKind::set_speed, m.approach_speed_mm_min);
+  push(ActionKind::move_down);
+  arm_phase_deadline(m.max_approach_mm - approach_travel_mm_, m.approach_speed_mm_min, now_ns);
 }
 
 void TrialRunner::arm_phase_deadline(double distance_mm, double speed_mm_min, std::int64_t now_ns) {
@@ -214,12 +238,16 @@ void TrialRunner::advance_on_position(std::int64_t now_ns) {
       if (!approach_started_) {
         approach_started_ = true;
         approach_start_travel_mm_ = last_travel_mm_;
-      } else if (approach_start_travel_mm_ - last_travel_mm_ > m.max_approach_mm) {
+      }
+      approach_travel_mm_ = approach_start_travel_mm_ - last_travel_mm_;
+      if (approach_travel_mm_ > m.max_approach_mm) {
         char buf[128];
         std::snprintf(buf, sizeof buf, "no contact within %.1f mm of approach (threshold %.2f N)",
                       m.max_approach_mm, m.contact_threshold_n);
         fail(buf, now_ns);
+        break;
       }
+      end_fast_approach_when_covered(now_ns);
       break;
     case Phase::penetration: {
       const double d = depth_mm();
@@ -321,7 +349,7 @@ std::optional<std::string> frame_rate_problem(double rate, const common::TestMet
 
 std::optional<std::string> stand_poll_problem(double poll_interval_ms, const common::TestMethod& m) {
   const double fastest = std::max({m.approach_speed_mm_min, m.penetration_speed_mm_min, m.extraction_speed_mm_min,
-                                   m.return_speed_mm_min});
+                                   m.return_speed_mm_min, m.fast_approach_mm > 0.0 ? m.fast_approach_speed_mm_min : 0.0});
   const double per_poll_mm = fastest / 60'000.0 * poll_interval_ms;
   if (per_poll_mm <= kMaxTravelPerPollMm) return std::nullopt;
   char buf[320];

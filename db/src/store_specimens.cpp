@@ -185,8 +185,13 @@ Id Store::ensure_method(const common::TestMethod& m) {
     q.bind(":name", m.name);
     q.bind(":version", m.version);
     if (!q.executeStep()) return std::nullopt;
-    // Compare parsed JSON so key order / number formatting of an older writer don't matter.
-    if (nlohmann::json::parse(q.getColumn(1).getString()) != nlohmann::json::parse(json))
+    // Compare parsed JSON so key order / number formatting of an older writer don't matter,
+    // and a key added since (missing from its JSON) counts as its default, as method_from_json reads it.
+    auto stored = nlohmann::json::parse(q.getColumn(1).getString());
+    const auto defaults = nlohmann::json::parse(common::to_json(common::TestMethod{}));
+    for (const auto& [key, value] : defaults.items())
+      if (!stored.contains(key)) stored[key] = value;
+    if (stored != nlohmann::json::parse(json))
       throw StoreError("method '" + m.name + "' v" + std::to_string(m.version) +
                        " is already stored with different content: methods are immutable, "
                        "give the changed method a new version");

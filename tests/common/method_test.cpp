@@ -95,3 +95,45 @@ TEST(Method, JsonNumbersOutOfRangeAreRefusedNotUndefined) {
   EXPECT_THROW(method_from_json(R"({"name":"x","hold_s":8.8e80000000000})"), std::invalid_argument);
   EXPECT_EQ(method_from_json(R"({"name":"x","version":3})").version, 3);
 }
+
+// The fast part of the approach: off by default (today's approach), refused when it would
+// leave no slow part to find the contact, its speed held to the ESM303's range, and
+// carried by every file format.
+TEST(Method, FastApproachIsOffByDefaultAndMustLeaveASlowPart) {
+  const TestMethod d;
+  EXPECT_DOUBLE_EQ(d.fast_approach_mm, 0.0);
+  EXPECT_DOUBLE_EQ(d.fast_approach_speed_mm_min, 100.0);
+  auto expect_refused = [](const TestMethod& m, const std::string& field, const std::string& text) {
+    try {
+      validate(m);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("'" + field + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find(text), std::string::npos) << what;
+    }
+  };
+  auto m = *find_builtin_method("paper-500");
+  m.fast_approach_mm = 60.0;  // = max_approach_mm: nothing left at the approach speed
+  expect_refused(m, "fast_approach_mm", "60 mm must be below max_approach_mm (60 mm)");
+  m.fast_approach_mm = -1.0;
+  expect_refused(m, "fast_approach_mm", "outside [0, 500] mm");
+  m.fast_approach_mm = 25.0;
+  m.fast_approach_speed_mm_min = 1200.0;
+  expect_refused(m, "fast_approach_speed_mm_min", "the ESM303's speed range");
+  m.fast_approach_speed_mm_min = 0.4;
+  expect_refused(m, "fast_approach_speed_mm_min", "the ESM303's speed range");
+  m.fast_approach_speed_mm_min = 300.0;
+  EXPECT_NO_THROW(validate(m));
+  const auto back = method_from_json(to_json(m));
+  EXPECT_DOUBLE_EQ(back.fast_approach_mm, 25.0);
+  EXPECT_DOUBLE_EQ(back.fast_approach_speed_mm_min, 300.0);
+  const auto from_toml = method_from_toml(to_toml(m));
+  EXPECT_DOUBLE_EQ(from_toml.fast_approach_mm, 25.0);
+  EXPECT_DOUBLE_EQ(from_toml.fast_approach_speed_mm_min, 300.0);
+  const auto set = with_settings(*find_builtin_method("paper-500"), {{"fast_approach_mm", "40"}});
+  EXPECT_DOUBLE_EQ(set.fast_approach_mm, 40.0);
+  // A method stored before these keys existed reads back with the approach as it ran.
+  const auto old = method_from_json(R"({"name":"old","max_approach_mm":30.0})");
+  EXPECT_DOUBLE_EQ(old.fast_approach_mm, 0.0);
+}

@@ -491,3 +491,167 @@ TEST(StandPoll, SlowPhasesArePolledOncePerDisplayDigit) {
     EXPECT_LE(per_poll_mm, std::max(daq::kTravelDigitMm, v / 60'000.0 * 20) + 1e-12) << v << " mm/min";
   }
 }
+
+// The approach's fast part (TestMethod::fast_approach_mm): from the start down
+// fast_approach_mm at fast_approach_speed_mm_min, then at approach_speed_mm_min to the
+// contact. The plant's surface is 5 mm below the start.
+namespace {
+daq::RunnerConfig fast_approach_config(double fast_mm) {
+  auto c = fast_config();
+  c.method.fast_approach_mm = fast_mm;
+  c.method.fast_approach_speed_mm_min = 300.0;  // 5 mm/s, 0.05 mm per 10 ms reading
+  return c;
+}
+// The time of the first event of `phase`, or -1.
+std::int64_t time_of(const std::vector<common::PhaseEvent>& events, Phase phase) {
+  for (const auto& e : events)
+    if (e.phase == phase) return e.mono_ns;
+  return -1;
+}
+}  // namespace
+
+TEST(FastApproach, CoversItsDistanceFastThenFindsTheContactAtTheApproachSpeed) {
+  TrialRunner r(fast_approach_config(3.0));
+  Plant p;
+  double slowed_at_mm = 1.0;  // the plant's travel when the approach speed went out
+  std::vector<common::PhaseEvent> events;
+  run_losing(r, p, 120, [&](const daq::Action& a, Phase ph, std::int64_t) {
+    if (ph == Phase::approach && a.kind == ActionKind::set_speed && a.speed_mm_min == 60.0) slowed_at_mm = p.travel_mm;
+    for (auto& e : r.take_phase_events()) events.push_back(e);
+    return false;
+  });
+  ASSERT_EQ(r.outcome(), daq::Outcome::completed) << r.abort_reason();
+  std::vector<double> speeds;
+  for (auto a : p.log)
+    if (a.kind == ActionKind::set_speed) speeds.push_back(a.speed_mm_min);
+  EXPECT_EQ(speeds, (std::vector<double>{300.0, 60.0, 500.0, 120.0, 100.0}));
+  // Slowed once 3 mm were covered since the approach's first reading, at most one reading
+  // (0.05 mm at 300 mm/min) late; that first reading itself is up to one reading in.
+  EXPECT_LE(slowed_at_mm, -3.0);
+  EXPECT_GE(slowed_at_mm, -3.0 - 2 * 0.05 - 1e-9);
+  // The contact is found at the approach speed, as precisely as without the fast part.
+  EXPECT_NEAR(r.contact_travel_mm(), -5.25, 0.006);
+  // 3 mm at 5 mm/s and 2.25 mm at 1 mm/s: 2.85 s instead of 5.25 s. Up to two readings
+  // (0.1 mm) of fast travel more: the one before the approach's first reading, the one
+  // that crosses 3 mm.
+  const double approach_s = (time_of(events, Phase::penetration) - time_of(events, Phase::approach)) * 1e-9;
+  EXPECT_GE(approach_s, 0.6 + 2.25 - 0.1 * (1.0 - 1.0 / 5.0) - 0.005);
+  EXPECT_LE(approach_s, 0.6 + 2.25 + 0.005);
+}
+
+TEST(FastApproach, AContactDuringTheFastPartIsTheContact) {
+  TrialRunner r(fast_approach_config(8.0));  // the surface is 5 mm down: met while fast
+  Plant p;
+  run(r, p, 120);
+  ASSERT_EQ(r.outcome(), daq::Outcome::completed) << r.abort_reason();
+  ASSERT_TRUE(r.contact_found());
+  // 0.5 N at 2 N/mm is 0.25 mm into the soil; at 300 mm/min one 5 ms frame is 0.025 mm.
+  EXPECT_NEAR(r.contact_travel_mm(), -5.25, 0.026);
+  for (auto a : p.log) EXPECT_NE(a.speed_mm_min, 60.0) << "slowed down after the contact";
+}
+
+TEST(FastApproach, TheForceLimitIsWatchedDuringTheFastPart) {
+  TrialRunner r(fast_approach_config(8.0));
+  Plant p;
+  // Something hard 2 mm below the start: the first frame on it reads far over the limit.
+  p.extra_force = [](double depth) { return depth > -3.0 ? 1000.0 : 0.0; };
+  run(r, p, 30);
+  ASSERT_EQ(r.outcome(), daq::Outcome::aborted);
+  EXPECT_NE(r.abort_reason().find("beyond the limit"), std::string::npos) << r.abort_reason();
+  EXPECT_EQ(p.dir, 0);
+  EXPECT_GT(p.travel_mm, -2.0 - 0.03) << "stopped on the first frame";
+}
+
+// Off (0, the default) the approach is today's, action for action, whatever the fast speed.
+TEST(FastApproach, OffByDefaultTheApproachIsUnchanged) {
+  auto cfg = fast_config();
+  ASSERT_EQ(cfg.method.fast_approach_mm, 0.0);
+  TrialRunner plain(cfg);
+  Plant a;
+  run(plain, a, 120);
+  cfg.method.fast_approach_speed_mm_min = 900.0;
+  TrialRunner with_speed(cfg);
+  Plant b;
+  run(with_speed, b, 120);
+  ASSERT_EQ(a.log.size(), b.log.size());
+  for (std::size_t i = 0; i < a.log.size(); ++i) {
+    EXPECT_EQ(a.log[i].kind, b.log[i].kind) << i;
+    EXPECT_EQ(a.log[i].speed_mm_min, b.log[i].speed_mm_min) << i;
+  }
+  EXPECT_EQ(plain.contact_travel_mm(), with_speed.contact_travel_mm());
+}
+
+// Each part has its deadline: a move lost in the fast part aborts after 1.5 x its distance
+// at its speed + 2 s; one lost in the slow part after 1.5 x the rest of max_approach_mm at
+// the approach speed + 2 s from the switch.
+TEST(FastApproach, EachPartHasItsOwnDeadline) {
+  {
+    TrialRunner r(fast_approach_config(3.0));
+    Plant p;
+    std::int64_t approach_at = -1;
+    run_losing(r, p, 200, [&](const daq::Action& a, Phase ph, std::int64_t t) {
+      if (ph != Phase::approach) return false;
+      if (approach_at < 0) approach_at = t;
+      return a.kind == ActionKind::move_down || a.kind == ActionKind::set_speed;
+    });
+    ASSERT_EQ(r.outcome(), daq::Outcome::aborted);
+    EXPECT_NE(r.abort_reason().find("approach did not end within 2.9 s (1.5 x 3.00 mm at 300.0 mm/min"),
+              std::string::npos)
+        << r.abort_reason();
+    EXPECT_NEAR((abort_time(r) - approach_at) * 1e-9, 1.5 * 3.0 / 5.0 + 2.0, 0.02);
+  }
+  {
+    auto cfg = fast_approach_config(3.0);
+    cfg.method.max_approach_mm = 20.0;
+    TrialRunner r(cfg);
+    Plant p;
+    std::int64_t slowed_at = -1;
+    double travelled_mm = 0;
+    run_losing(r, p, 200, [&](const daq::Action& a, Phase ph, std::int64_t t) {
+      if (ph != Phase::approach || a.kind == ActionKind::stop || slowed_at >= 0) return slowed_at >= 0;
+      if (a.kind == ActionKind::set_speed && a.speed_mm_min == 60.0) {
+        slowed_at = t;
+        travelled_mm = r.approach_travel_mm();  // from the approach's first reading
+        p.dir = 0;  // the stand stalls as it slows down, its commands from here on lost
+        return true;
+      }
+      return false;
+    });
+    ASSERT_EQ(r.outcome(), daq::Outcome::aborted);
+    ASSERT_GE(slowed_at, 0);
+    EXPECT_FALSE(r.contact_found());
+    EXPECT_NE(r.abort_reason().find("at 60.0 mm/min + 2 s"), std::string::npos) << r.abort_reason();
+    EXPECT_GE(travelled_mm, 3.0);
+    EXPECT_NEAR((abort_time(r) - slowed_at) * 1e-9, 1.5 * (20.0 - travelled_mm) + 2.0, 0.006);  // one tick
+  }
+}
+
+// The live display's peaks follow the stored results' rules (common::analyse).
+TEST(RunningPeaks, CompressiveInPenetrationAndHoldAdhesiveInExtraction) {
+  daq::RunningPeaks peaks;
+  peaks.add(Phase::approach, 0.4);
+  EXPECT_FALSE(peaks.compressive_n);
+  peaks.add(Phase::penetration, 12.0);
+  peaks.add(Phase::hold, 15.5);
+  peaks.add(Phase::hold, 14.0);
+  EXPECT_EQ(peaks.compressive_n, std::optional<double>(15.5));
+  EXPECT_FALSE(peaks.adhesive_n);
+  peaks.add(Phase::extraction, 3.0);  // still compressed: no adhesion yet, but the phase is reached
+  EXPECT_EQ(peaks.adhesive_n, std::optional<double>(0.0));
+  peaks.add(Phase::extraction, -0.8);
+  peaks.add(Phase::extraction, -0.3);
+  peaks.add(Phase::return_home, -2.0);  // clear of the soil: not adhesion
+  EXPECT_EQ(peaks.adhesive_n, std::optional<double>(0.8));
+  EXPECT_EQ(peaks.compressive_n, std::optional<double>(15.5));
+}
+
+// The fast part's speed counts for the poll check only when the fast part is on.
+TEST(StandPoll, TheFastApproachSpeedCountsWhenItIsUsed) {
+  auto m = *common::find_builtin_method("paper-500");
+  m.fast_approach_speed_mm_min = 1100.0;
+  EXPECT_FALSE(daq::stand_poll_problem(40.0, m));  // off: 500 mm/min x 40 ms = 0.33 mm
+  m.fast_approach_mm = 20.0;
+  auto msg = daq::stand_poll_problem(40.0, m);     // 1100 mm/min x 40 ms = 0.73 mm
+  ASSERT_TRUE(msg);
+  EXPECT_NE(msg->find("up to 1100 mm/min"), std::string::npos) << *msg;
+}

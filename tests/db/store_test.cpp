@@ -2,6 +2,7 @@
 #include "rig/db/store.hpp"
 
 #include <SQLiteCpp/Exception.h>
+#include <SQLiteCpp/Statement.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -77,6 +78,24 @@ TEST_F(StoreTest, MethodsAreImmutable) {
   // Even raw SQL cannot change a stored method.
   EXPECT_THROW(s().sql().exec("UPDATE methods SET json = '{}' WHERE id = " + std::to_string(a)), SQLite::Exception);
   EXPECT_EQ(s().list_methods().size(), 2u);
+}
+
+// A database written before a method key existed holds the built-ins without it: they are
+// still the same methods (the key reads as its default), not "different content".
+TEST_F(StoreTest, AMethodStoredBeforeANewKeyIsStillTheSameMethod) {
+  const auto m = *common::find_builtin_method("paper-500");
+  auto old_json = nlohmann::json::parse(common::to_json(m));
+  old_json.erase("fast_approach_mm");
+  old_json.erase("fast_approach_speed_mm_min");
+  SQLite::Statement ins(s().sql(), "INSERT INTO methods (name, version, json, created_wall_ns, created_at) "
+                                   "VALUES ('paper-500', 1, :json, 0, '2026-01-01T00:00:00.000Z')");
+  ins.bind(":json", old_json.dump());
+  ins.exec();
+  const Id old_id = s().sql().getLastInsertRowid();
+  EXPECT_EQ(s().ensure_method(m), old_id);
+  auto changed = m;
+  changed.fast_approach_mm = 20.0;  // a real difference is still refused
+  EXPECT_THROW(s().ensure_method(changed), StoreError);
 }
 
 TEST_F(StoreTest, TrialLifecycle) {

@@ -19,6 +19,12 @@ struct TestMethod {
   double approach_speed_mm_min = 20.0;     // not in the paper: at 20 mm/min and >= 10 frames/s contact is caught within 0.04 mm
   double contact_threshold_n = 0.5;        // ~2.5 indicator steps (0.196 N) above zero: a touch, not noise
   double max_approach_mm = 60.0;           // give up if no contact within this travel (stand has ~ container + clearance)
+  // The approach's first part, optional: this much travel at fast_approach_speed_mm_min, then
+  // the rest at approach_speed_mm_min. Set it to the start height minus a margin above the
+  // expected surface: a contact during the fast part still counts and the force limit is
+  // watched throughout. Default 0: off, the whole approach at approach_speed_mm_min.
+  double fast_approach_mm = 0.0;
+  double fast_approach_speed_mm_min = 100.0;  // the return speed's default: the crosshead already moves so, clear of the soil
   double penetration_depth_mm = 30.0;      // paper §2.3: 30 mm
   double penetration_speed_mm_min = 500.0; // paper §2.3: 50, 250 or 500 mm/min
   double hold_s = 0.0;                     // paper: none

@@ -4,6 +4,7 @@
 // readings, clock ticks and faults, and executes the actions it returns (stand commands,
 // indicator zero) right away. Keeping it pure lets every safety rule be unit-tested
 // without ports, and the stop-on-fault latency is the daemon's call overhead only.
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -94,6 +95,10 @@ class TrialRunner {
   double zero_offset_n() const { return zero_offset_n_; }
   double depth_mm() const;  // below the contact point (0 before contact)
   double last_travel_mm() const { return last_travel_mm_; }
+  // The approach's travel so far, down from its first reading (0 before it), and whether it
+  // still runs its fast part (TestMethod::fast_approach_mm); for the live display.
+  double approach_travel_mm() const { return approach_travel_mm_; }
+  bool in_fast_approach() const { return phase_ == common::Phase::approach && fast_part_; }
   double max_depth_mm() const { return max_depth_mm_; }
   const RunnerConfig& config() const { return cfg_; }
 
@@ -105,6 +110,8 @@ class TrialRunner {
   void advance_on_position(std::int64_t now_ns);
   void push(ActionKind k, double speed = 0.0) { actions_.push_back({k, speed}); }
   void arm_phase_deadline(double distance_mm, double speed_mm_min, std::int64_t now_ns);
+  void begin_approach(std::int64_t now_ns);
+  void end_fast_approach_when_covered(std::int64_t now_ns);
   void repeat_stop_if_moving(std::int64_t now_ns);
   void check_phase_deadline(std::int64_t now_ns);
   void finish_software_zero(std::int64_t now_ns);
@@ -128,6 +135,8 @@ class TrialRunner {
   double last_travel_mm_ = 0.0;
   double approach_start_travel_mm_ = 0.0;
   bool approach_started_ = false;
+  double approach_travel_mm_ = 0.0;
+  bool fast_part_ = false;  // the approach's fast part (fast_approach_mm) still runs
   double zero_sum_n_ = 0.0;
   int zero_count_ = 0;
   double zero_offset_n_ = 0.0;
@@ -145,6 +154,20 @@ class TrialRunner {
   std::int64_t phase_deadline_ns_ = 0;  // 0 = none (zeroing and hold have their own)
   double phase_deadline_s_ = 0.0, phase_distance_mm_ = 0.0, phase_speed_mm_min_ = 0.0;
   double hold_travel_mm_ = 0.0;
+};
+
+// The peaks so far, for the live display (rig run, rig watch), by the rules of the stored
+// results (common::analyse): the compressive peak is the largest force in penetration and
+// hold, the adhesive peak the most tensile force in extraction, reported positive (0 when
+// the extraction never pulls). Empty until the trial reaches the phase. `force_n` is zeroed.
+struct RunningPeaks {
+  std::optional<double> compressive_n, adhesive_n;
+  void add(common::Phase phase, double force_n) {
+    if (phase == common::Phase::penetration || phase == common::Phase::hold)
+      compressive_n = compressive_n ? std::max(*compressive_n, force_n) : force_n;
+    else if (phase == common::Phase::extraction)
+      adhesive_n = std::max(adhesive_n.value_or(0.0), -force_n);
+  }
 };
 
 // Refuses a method the indicator's frame rate cannot resolve: returns the
