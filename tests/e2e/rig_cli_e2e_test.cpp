@@ -1,8 +1,12 @@
 // The rig executable against a real rigd and rig-emulate: Ctrl-C (or SIGHUP, a closed
-// terminal) on `rig run` aborts the trial and stops the stand, `--detach` leaves it
-// running for `rig watch`, and `rig status` fails (exit 1), without a stale reading, when
-// the stand is gone.
+// terminal) on `rig run` aborts the trial and stops the stand, `--detach` returns at once
+// and leaves the trial to `rig watch`, the live line on a terminal shows the approach's
+// travel and the peaks, a killed rigd is reported with how to stop the stand, and
+// `rig status` fails (exit 1), without a stale reading, when the stand is gone.
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -109,16 +113,20 @@ TEST_F(RigCliTest, ClosingTheTerminalOfRunAbortsTheTrial) {
   interrupt_run_in_penetration(SIGHUP, "interrupted by SIGHUP (terminal closed) (rig run)");
 }
 
-TEST_F(RigCliTest, DetachedRunGoesOnAndWatchFollowsItToTheEnd) {
+// `rig run --detach` returns as soon as rigd has started the trial (the quick trial takes
+// ~17 s), naming it and `rig watch`; the trial goes on to its end.
+TEST_F(RigCliTest, DetachedRunReturnsAtOnceAndWatchFollowsItToTheEnd) {
   const auto spec = add_specimen();
   add_method(quick_method());
-  cli::ControlClient events(socket_path_);
-  events.request({{"cmd", "subscribe"}});
   auto run = start_run(spec, {"--detach"});
-  const long id = wait_for_phase(events, "penetration");
-  run->signal(SIGINT);
-  EXPECT_EQ(run->wait(5s), std::optional<int>(0)) << log("run");
-  EXPECT_NE(log("run").find("rig watch " + std::to_string(id)), std::string::npos) << log("run");
+  EXPECT_EQ(run->wait(3s), std::optional<int>(0)) << "rig run --detach did not return: " << log("run");
+  auto printed = run->read_line(1s);
+  ASSERT_TRUE(printed) << log("run");
+  const long id = status()["trial"].value("id", 0L);
+  ASSERT_NE(id, 0) << "no trial running after the detached start: " << log("run");
+  EXPECT_EQ(*printed, "trial " + std::to_string(id) + " running: `rig watch " + std::to_string(id) +
+                          "` follows it, `rig abort` stops it");
+  EXPECT_NE(log("run").find("trial " + std::to_string(id) + " started"), std::string::npos) << log("run");
   EXPECT_EQ(status().value("state", ""), "running");
 
   auto watch = rig("watch", {"watch"});
@@ -141,6 +149,116 @@ TEST_F(RigCliTest, DetachedRunGoesOnAndWatchFollowsItToTheEnd) {
                               std::to_string(id) + " completed"),
             std::string::npos)
       << log("by_id");
+}
+
+namespace {
+
+// A pseudo-terminal for rig's stderr, so that rig shows its live line; read from the master.
+class Terminal {
+ public:
+  Terminal() {
+    master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
+    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0) throw std::runtime_error("posix_openpt");
+    path_ = ::ptsname(master_);
+    ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
+  }
+  ~Terminal() { ::close(master_); }
+  const std::string& path() const { return path_; }
+  // Reads what rig wrote until `child` exits (or `timeout`): the terminal must be drained.
+  std::string read_until_exit(Child& child, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end && child.running()) drain(100);
+    drain(100);
+    return text_;
+  }
+
+ private:
+  void drain(int wait_ms) {
+    pollfd p{master_, POLLIN, 0};
+    ::poll(&p, 1, wait_ms);
+    char buf[4096];
+    for (ssize_t n; (n = ::read(master_, buf, sizeof buf)) > 0;) text_.append(buf, static_cast<std::size_t>(n));
+  }
+  int master_ = -1;
+  std::string path_, text_;
+};
+
+// The live lines of phase `phase` in a terminal's text (each begins after a \r).
+std::vector<std::string> live_lines(const std::string& text, const std::string& phase) {
+  std::vector<std::string> out;
+  for (std::size_t at = text.find('\r'); at != std::string::npos; at = text.find('\r', at + 1)) {
+    const auto end = text.find_first_of("\r\n\x1b", at + 1);
+    const std::string line = text.substr(at + 1, end == std::string::npos ? std::string::npos : end - at - 1);
+    if (line.rfind(phase + " ", 0) == 0) out.push_back(line);
+  }
+  return out;
+}
+
+bool any_contains(const std::vector<std::string>& lines, const std::string& what) {
+  return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
+}
+
+}  // namespace
+
+// On a terminal the live line shows, in the approach, the travel so far (the fast part's
+// remainder, then the approach's bound, and from the second replicate on the distance to
+// the surface expected at the last contact) instead of "depth 0.00", and from the
+// penetration on the peak so far, with the adhesive peak in the extraction.
+TEST_F(RigCliTest, LiveLineShowsTheApproachsTravelAndTheRunningPeaks) {
+  const auto spec = add_specimen();
+  auto m = quick_method();  // the soil's surface is 3 mm below the start
+  m.name = "e2e-live";
+  m.fast_approach_mm = 2.0;
+  m.fast_approach_speed_mm_min = 300.0;
+  m.approach_speed_mm_min = 60.0;
+  m.penetration_depth_mm = 3.0;
+  m.extraction_speed_mm_min = 120.0;
+  add_method(m);
+  Terminal term;
+  auto run = std::make_unique<Child>(std::vector<std::string>{RIG_BIN, "--socket", socket_path_, "run", "--specimen",
+                                                              std::to_string(spec), "--method", "e2e-live",
+                                                              "--replicates", "2", "--yes"},
+                                     term.path());
+  const std::string text = term.read_until_exit(*run, 90s);
+  ASSERT_EQ(run->wait(1s), std::optional<int>(0)) << text;
+  const auto approach = live_lines(text, "approach");
+  ASSERT_FALSE(approach.empty()) << text;
+  EXPECT_FALSE(any_contains(approach, "depth")) << text;
+  EXPECT_TRUE(any_contains(approach, " mm down (fast, ")) << text;
+  EXPECT_TRUE(any_contains(approach, " mm down of at most 60 mm")) << text;
+  // The second replicate starts 3 mm (the return height) above the first one's contact.
+  EXPECT_TRUE(any_contains(approach, "surface expected in ")) << text;
+  const auto penetration = live_lines(text, "penetration");
+  ASSERT_FALSE(penetration.empty()) << text;
+  EXPECT_TRUE(any_contains(penetration, "  peak ")) << text;
+  const auto extraction = live_lines(text, "extraction");
+  ASSERT_FALSE(extraction.empty()) << text;
+  EXPECT_TRUE(any_contains(extraction, "  adhesive peak ")) << text;
+  // The peak shown at the end of the extraction is the stored compressive peak (3 decimals).
+  char stored[64];
+  std::snprintf(stored, sizeof stored, "  peak %.3f N", open_store()->compute_results(2).compressive_n);
+  EXPECT_NE(extraction.back().find(stored), std::string::npos) << extraction.back() << " / " << stored;
+}
+
+// kill -9 of rigd under a following `rig run`: rig says the stand may still be moving and
+// how to stop it, not only that the connection closed.
+TEST_F(RigCliTest, RunTellsHowToStopTheStandWhenRigdDies) {
+  const auto spec = add_specimen();
+  add_method(quick_method());
+  cli::ControlClient events(socket_path_);
+  events.request({{"cmd", "subscribe"}});
+  auto run = start_run(spec);
+  const long id = wait_for_phase(events, "penetration");
+  rigd_->signal(SIGKILL);
+  EXPECT_EQ(run->wait(5s), std::optional<int>(1)) << log("run");
+  const std::string err = log("run");
+  EXPECT_NE(err.find("rig: error: rigd closed the connection during trial " + std::to_string(id) +
+                     ": the stand may still be moving. Press its STOP key now"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("`rig stand stop`"), std::string::npos) << err;
+  rigd_->wait(5s);
+  rigd_.reset();
 }
 
 TEST_F(RigCliTest, StatusFailsWithoutAStaleReadingWhenTheStandIsGone) {

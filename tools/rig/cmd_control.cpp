@@ -39,7 +39,7 @@ struct RunOptions {
 struct RunEnd {
   json finished;            // the "finished" event (empty when detached)
   bool interrupted = false;  // aborted by rig run on a signal
-  bool detached = false;     // --detach: left running on a signal
+  bool detached = false;     // --detach: left running once started
 };
 
 std::string operator_of(const RunOptions& o) {
@@ -49,15 +49,10 @@ std::string operator_of(const RunOptions& o) {
   return {};
 }
 
-// A signal while rig run follows trial `id`: without --detach the trial is aborted (the
-// existing abort request: rigd stops the stand first) and its end awaited, at most
-// kAbortWait; a second signal while waiting only ends the wait (the stop is out already).
-RunEnd interrupted(ControlClient& c, long id, int sig, const RunOptions& o, bool tty, SignalPipe& signals) {
-  if (o.detach) {
-    std::fprintf(stderr, "rig: %s: trial %ld goes on without this terminal: `rig watch %ld` follows it, `rig abort` stops it\n",
-                 rig::cli::signal_description(sig), id, id);
-    return {json{}, false, true};
-  }
+// A signal while rig run follows trial `id`: the trial is aborted (the existing abort
+// request: rigd stops the stand first) and its end awaited, at most kAbortWait; a second
+// signal while waiting only ends the wait (the stop is out already).
+RunEnd interrupted(ControlClient& c, long id, int sig, bool tty, SignalPipe& signals) {
   const std::string reason = std::string("interrupted by ") + rig::cli::signal_description(sig) + " (rig run)";
   json r = c.request({{"cmd", "abort"}, {"reason", reason}});
   if (!r.value("ok", false)) throw std::runtime_error("trial " + std::to_string(id) + ": abort refused: " + r.value("error", "?"));
@@ -71,18 +66,24 @@ RunEnd interrupted(ControlClient& c, long id, int sig, const RunOptions& o, bool
                            " (rig status shows it)");
 }
 
-// Starts one trial and follows it to the end (or to a signal).
+// Starts one trial and follows it to the end (or to a signal); with --detach returns as
+// soon as rigd has acknowledged the start.
 RunEnd run_one(ControlClient& c, const RunOptions& o, bool tty, SignalPipe& signals) {
-  c.request({{"cmd", "subscribe"}});
+  if (!o.detach) c.request({{"cmd", "subscribe"}});
   json start{{"cmd", "start"}, {"specimen_id", o.specimen}, {"method", o.method}};
   if (auto who = operator_of(o); !who.empty()) start["operator"] = who;
   json reply = c.request(start);
   if (!reply.value("ok", false)) throw std::runtime_error("rigd refused the trial: " + reply.value("error", "?"));
   const long id = reply.value("trial_id", 0L);
   std::fprintf(stderr, "trial %ld started (indicator %.1f frames/s)\n", id, reply.value("frame_rate_hz", 0.0));
+  if (o.detach) {  // on stdout, for a script: which trial runs, and how to follow it
+    if (o.json_out) std::cout << json{{"trial_id", id}, {"status", "running"}}.dump() << std::endl;
+    else std::cout << "trial " << id << " running: `rig watch " << id << "` follows it, `rig abort` stops it" << std::endl;
+    return {json{}, false, true};
+  }
   auto end = rig::cli::follow_trial(c, id, tty, &signals);
   if (end.finished) return {*end.finished};
-  return interrupted(c, id, *end.signal, o, tty, signals);
+  return interrupted(c, id, *end.signal, tty, signals);
 }
 
 // Between replicates: true on Enter, false on "q", end of input or a signal.
@@ -117,14 +118,15 @@ void add_run_command(CLI::App& app, rig::cli::GlobalOptions& g) {
   run->add_option("--operator", ro.operator_name, "who runs the trial (default: your user name)");
   run->add_flag("--json", ro.json_out, "print each result as JSON");
   run->add_flag("-y,--yes", ro.yes, "do not wait for Enter between replicates");
-  run->add_flag("--detach", ro.detach,
-                "on Ctrl-C, SIGTERM or a closed terminal leave the trial running (follow it with rig watch N) "
-                "instead of aborting it");
+  auto* detach = run->add_flag("--detach", ro.detach,
+                               "start the trial and return at once, printing its id (follow it with rig watch N)");
+  detach->excludes(run->get_option("--replicates"));
   run->footer(
       "Ctrl-C, SIGTERM or closing the terminal (SIGHUP) aborts the running trial: the stand stops, the\n"
       "trial is stored aborted with the reason \"interrupted by Ctrl-C (rig run)\" and rig exits 1. A\n"
-      "second Ctrl-C stops waiting for rigd to confirm (the stop is sent already). With --detach the\n"
-      "trial goes on and rig exits 0; `rig watch N` follows it from any terminal.");
+      "second Ctrl-C stops waiting for rigd to confirm (the stop is sent already). With --detach rig\n"
+      "exits 0 once rigd has started the trial; `rig watch N` follows it from any terminal, `rig abort`\n"
+      "stops it.");
   run->callback([&g] {
     ControlClient c(rig::cli::resolve_socket_path(g));
     SignalPipe signals;  // before the start: a Ctrl-C from here on aborts, never orphans, a trial

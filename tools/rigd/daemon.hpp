@@ -54,6 +54,8 @@ class Daemon {
     std::size_t n_force = 0, n_position = 0;
     std::int64_t last_live_ns = 0;
     std::optional<db::Caller> aborted_by;  // a control client's abort; else rigd itself ends it
+    daq::RunningPeaks peaks;               // for the live display
+    std::optional<double> expected_surface_mm;  // travel of the last contact, when one is known
   };
 
   // Start-up and shutdown (daemon.cpp).
@@ -99,6 +101,7 @@ class Daemon {
   void feed_runner(const std::function<void(daq::TrialRunner&)>& event);
   void execute_actions();
   void publish_phase_events();
+  std::string live_sample_event(const ActiveTrial& t, const common::ForceSample& zeroed) const;
   void finish_trial_if_done();
   std::string start_trial(const StartRequest& r, const db::Caller& caller);
   std::optional<std::string> not_ready_to_start() const;

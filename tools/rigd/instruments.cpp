@@ -81,6 +81,7 @@ void Daemon::on_force(const common::ForceSample& raw) {
   common::ForceSample s = raw;
   s.force_n = raw.force_n - t.runner.zero_offset_n();  // stored after the (software) zero
   last_force_n_ = s.force_n;
+  t.peaks.add(t.runner.phase(), s.force_n);
   writer_->enqueue(t.id, s, raw.mono_ns);
   ++t.n_force;
   web_point(s.mono_ns, s.force_n);
@@ -88,9 +89,7 @@ void Daemon::on_force(const common::ForceSample& raw) {
   // Live stream, at most 20 lines/s, for `rig run`.
   if (s.mono_ns - t.last_live_ns >= 50'000'000 && (control_.subscriber_count() > 0 || (web_ && web_->live_clients() > 0))) {
     t.last_live_ns = s.mono_ns;
-    publish(json_line({{"event", "sample"}, {"trial_id", t.id}, {"phase", common::to_string(t.runner.phase())},
-                                  {"depth_mm", t.runner.depth_mm()}, {"force_n", s.force_n},
-                                  {"travel_mm", last_travel_mm_}, {"t_s", (s.mono_ns - t.started_mono_ns) * 1e-9}}));
+    publish(live_sample_event(t, s));
   }
   finish_trial_if_done();
 }

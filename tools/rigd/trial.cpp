@@ -68,6 +68,25 @@ void Daemon::publish_phase_events() {
   }
 }
 
+// The live line's event (rig run, rig watch; at most 20 a second, see on_force): the phase,
+// depth and force, the peaks so far, and in the approach how far the cone has come, how
+// much of the fast part is left and how far the surface is expected (at the last contact).
+std::string Daemon::live_sample_event(const ActiveTrial& t, const common::ForceSample& zeroed) const {
+  const auto& r = t.runner;
+  json ev{{"event", "sample"}, {"trial_id", t.id}, {"phase", common::to_string(r.phase())},
+          {"depth_mm", r.depth_mm()}, {"force_n", zeroed.force_n}, {"travel_mm", last_travel_mm_},
+          {"t_s", (zeroed.mono_ns - t.started_mono_ns) * 1e-9},
+          {"compressive_peak_n", nullable(t.peaks.compressive_n)}, {"adhesive_peak_n", nullable(t.peaks.adhesive_n)}};
+  if (r.phase() == common::Phase::approach) {
+    const auto& m = r.config().method;
+    ev["approach_mm"] = r.approach_travel_mm();
+    ev["max_approach_mm"] = m.max_approach_mm;
+    if (r.in_fast_approach()) ev["fast_left_mm"] = std::max(0.0, m.fast_approach_mm - r.approach_travel_mm());
+    if (t.expected_surface_mm) ev["surface_in_mm"] = last_travel_mm_ - *t.expected_surface_mm;
+  }
+  return json_line(ev);
+}
+
 void Daemon::finish_trial_if_done() {
   if (!trial_ || !trial_->runner.finished()) return;
   flush_web_points();  // the last points before "finished"
@@ -257,6 +276,7 @@ std::string Daemon::start_trial(const StartRequest& r, const db::Caller& caller)
   }
   const auto now = monotonic_ns_now();
   trial_.emplace(id, method->name, daq::TrialRunner(rc), now);
+  if (last_contact_) trial_->expected_surface_mm = last_contact_->travel_mm;
   spdlog::info("trial {} started: specimen {}, method {} v{}, indicator {:.1f} frames/s", id, r.specimen_id,
                method->name, method->version, rate);
   // The stand's own limits go out before any motion (the commands are sent in order).
