@@ -30,7 +30,7 @@ std::string not_watchable(const json& s, long wanted) {
 
 void add_watch_command(CLI::App& app, rig::cli::GlobalOptions& g) {
   static long trial = 0;
-  auto* watch = app.add_subcommand("watch", "Follow the running trial's live display (phase, depth, force) to its end");
+  auto* watch = app.add_subcommand("watch", "Follow the running trial's live display (phase, travel or depth, force, peaks) to its end");
   watch->add_option("trial", trial, "trial id (default: the running trial)");
   watch->footer(
       "Ctrl-C stops watching only: the trial goes on (rig abort stops it). Exit status: 0 the trial\n"
