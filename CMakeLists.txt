@@ -25,6 +25,20 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# RelWithDebInfo (the README's build and CI's) keeps line tables and function names (gcc
+# -g1, clang -gline-tables-only: backtraces, perf, sanitizer reports with file:line), not
+# full debug info: that is 25-40 % of the compile time of a file that includes Asio, Beast,
+# nlohmann-json or CLI11 (measured on tools/rig/cmd_trials.cpp and
+# tools/rigd/control_server.cpp, README "Figures"). -DRIG_FULL_DEBUG_INFO=ON for gdb's locals.
+option(RIG_FULL_DEBUG_INFO "RelWithDebInfo with full -g (locals for gdb) instead of line tables" OFF)
+if(NOT RIG_FULL_DEBUG_INFO)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options($<$<CONFIG:RelWithDebInfo>:-gline-tables-only>)
+  else()
+    add_compile_options($<$<CONFIG:RelWithDebInfo>:-g1>)
+  endif()
+endif()
+
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Boost 1.74 REQUIRED)

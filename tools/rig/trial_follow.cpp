@@ -51,7 +51,7 @@ std::string live_line(const json& ev) {
 std::string connection_lost_message(long id) {
   return "rigd closed the connection during trial " + std::to_string(id) +
          ": the stand may still be moving. Press its STOP key now; rigd stops the stand first thing "
-         "when it starts again (under systemd within seconds), or run `rig stand stop` once `rig status` "
+         "when it starts again (under systemd half a second after the crash), or run `rig stand stop` once `rig status` "
          "answers";
 }
 
