@@ -177,3 +177,13 @@ TEST(Config, OutOfRangeNumbersArePrintedShortest) {
   e = error_of("[safety]\nsoft_upper_mm = inf\n");
   EXPECT_NE(e.find("must be a finite number in [-1000, 1000] (not nan or inf)"), std::string::npos) << e;
 }
+
+// [safety] force_limit_n: the load cell's 90 % by default, never above its 981 N capacity
+// (paper Table 2), whatever a lab writes.
+TEST(Config, SafetyForceLimitDefaultsToTheLoadCellsAndStaysUnderItsCapacity) {
+  EXPECT_DOUBLE_EQ(parse_config("", "x.toml").safety.force_limit_n, 882.6);
+  EXPECT_DOUBLE_EQ(parse_config("[safety]\nforce_limit_n = 300.0\n", "x.toml").safety.force_limit_n, 300.0);
+  const auto e = error_of("[safety]\nforce_limit_n = 1400.0\n");
+  EXPECT_NE(e.find("rigd.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("safety.force_limit_n"), std::string::npos) << e;
+}
