@@ -156,8 +156,8 @@ TEST(WebServerCap, OverTheCapTheLongestIdleConnectionMakesRoom) {
   WebServer server(io, calls.api(), token_access(), limits);
   server.listen_tcp("127.0.0.1:0");
   const auto port = server.tcp_port();
+  asio::io_context cio;  // before the sockets on it: destroyed after them
   std::vector<std::unique_ptr<tcp::socket>> idle;
-  asio::io_context cio;
   for (int i = 0; i < 4; ++i) {
     idle.push_back(std::make_unique<tcp::socket>(cio));
     idle.back()->connect({asio::ip::make_address("127.0.0.1"), port});
