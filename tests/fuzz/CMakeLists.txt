@@ -58,7 +58,8 @@ add_library(rig_readers_fuzz STATIC
   ${CMAKE_SOURCE_DIR}/tools/rigd/web_routes.cpp
   ${CMAKE_SOURCE_DIR}/tools/rigd/web_access.cpp
   ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/method_io.cpp
-  ${CMAKE_SOURCE_DIR}/common/src/paths.cpp)
+  ${CMAKE_SOURCE_DIR}/common/src/paths.cpp
+  ${CMAKE_SOURCE_DIR}/common/src/text.cpp)  # the operator/reason checks of the control requests and the config's numbers
 target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rigd ${CMAKE_SOURCE_DIR}/common/include)
 # The config parses the frame format and indicator mode with daq's wire functions.
 target_link_libraries(rig_readers_fuzz PUBLIC rig_daq_wire_fuzz tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
