@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "rig/common/units.hpp"
-#include "shortest_number.hpp"
+#include "rig/common/text.hpp"  // shortest_number
 
 namespace rig::common {
 
@@ -28,7 +28,6 @@ void require(bool ok, const char* field, const std::string& why) {
   if (!ok) throw std::invalid_argument(std::string("method field '") + field + "': " + why);
 }
 void range(double v, const char* field, double lo, double hi, const char* unit) {
-  using detail::shortest_number;
   require(std::isfinite(v) && v >= lo && v <= hi, field,
           shortest_number(v) + " is outside [" + shortest_number(lo) + ", " + shortest_number(hi) + "] " + unit);
 }
@@ -68,8 +67,8 @@ void validate(const TestMethod& m) {
   range(m.fast_approach_mm, "fast_approach_mm", 0, 500, "mm");
   // The slow part finds the contact: some of the approach must be left for it.
   require(m.fast_approach_mm < m.max_approach_mm, "fast_approach_mm",
-          detail::shortest_number(m.fast_approach_mm) + " mm must be below max_approach_mm (" +
-              detail::shortest_number(m.max_approach_mm) + " mm)");
+          shortest_number(m.fast_approach_mm) + " mm must be below max_approach_mm (" +
+              shortest_number(m.max_approach_mm) + " mm)");
   // The cone is 31.1 mm tall on a 30 mm cylinder: deeper than 61 mm buries the holder.
   range(m.penetration_depth_mm, "penetration_depth_mm", 0.1, 61.0, "mm");
   range(m.hold_s, "hold_s", 0, 3600, "s");

@@ -11,7 +11,7 @@
 #include <type_traits>
 
 #include "rig/common/method.hpp"
-#include "shortest_number.hpp"
+#include "rig/common/text.hpp"  // shortest_number
 
 namespace rig::common {
 
@@ -151,7 +151,7 @@ std::string toml_string(const std::string& s) {
 
 // A TOML float that reads back bit-identical ("500.0", "0.2", "1e-05").
 std::string toml_float(double v) {
-  std::string s = detail::shortest_number(v);
+  std::string s = shortest_number(v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // "n": inf, nan
   return s;
 }
@@ -186,7 +186,7 @@ std::string to_toml(const TestMethod& m) {
     o << k.key << " = " << text << "  # " << k.doc;
     const auto& d = defaults.at(k.key);
     if (!d.is_string() && std::string_view(k.key) != "version")
-      o << "; default " << (d.is_boolean() ? (d.get<bool>() ? "true" : "false") : detail::shortest_number(d.get<double>()))
+      o << "; default " << (d.is_boolean() ? (d.get<bool>() ? "true" : "false") : shortest_number(d.get<double>()))
         << (*k.unit ? " " : "") << k.unit;
     o << "\n";
   }

@@ -44,7 +44,7 @@ void check_text(std::string_view field, std::string_view text, std::size_t max_c
 std::string escape_controls(std::string_view text);
 
 // The shortest text that reads back as the same double: "1e+308", "-1000", "0.2", not
-// std::to_string's 309 digits or "-1000.000000". For messages.
+// std::to_string's 309 digits or "-1000.000000". For messages and method files.
 std::string shortest_number(double v);
 
 }  // namespace rig::common
