@@ -70,7 +70,11 @@ TEST(IndicatorDriver, ReadHoldBatchesReadsAndKeepsArrivalTimes) {
   st.read_hold = 20ms;
   Indicator ind(io, st);
   std::vector<rig::common::ForceSample> got;
-  ind.on_sample([&](const rig::common::ForceSample& s) { got.push_back(s); });
+  std::vector<std::int64_t> delivered_ns;  // when each sample reached us: about its read's time
+  ind.on_sample([&](const rig::common::ForceSample& s) {
+    got.push_back(s);
+    delivered_ns.push_back(rig::common::monotonic_ns_now());
+  });
   ASSERT_TRUE(ind.open().ok());
 
   constexpr int kFrames = 300;  // 1.5 s at A/D 200/s
@@ -90,18 +94,33 @@ TEST(IndicatorDriver, ReadHoldBatchesReadsAndKeepsArrivalTimes) {
   instrument.join();
   ASSERT_TRUE(all) << got.size() << " of " << kFrames << " frames";
   std::vector<double> off_ms;
+  std::vector<double> read_off_ms;  // what stamping each frame with its read's time would give
   for (int i = 0; i < kFrames; ++i) {
-    const auto& s = got[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i);
+    const auto& s = got[k];
     EXPECT_NEAR(s.force_n, i * 0.01 * rig::common::kNewtonPerKgf, 1e-9) << "frame " << i;  // none lost, in order
-    if (i > 0) EXPECT_GE(s.mono_ns, got[static_cast<std::size_t>(i - 1)].mono_ns) << "frame " << i;
-    off_ms.push_back(std::abs(s.mono_ns - written[static_cast<std::size_t>(i)]) / 1e6);
+    if (i > 0) EXPECT_GE(s.mono_ns, got[k - 1].mono_ns) << "frame " << i;
+    off_ms.push_back(std::abs(s.mono_ns - written[k]) / 1e6);
+    read_off_ms.push_back(std::abs(delivered_ns[k] - written[k]) / 1e6);
   }
   std::sort(off_ms.begin(), off_ms.end());
-  std::printf("read_hold 20 ms: %llu reads for %d frames; stamp - write time: median %.2f ms, max %.2f ms\n",
-              static_cast<unsigned long long>(ind.stats().reads), kFrames, off_ms[off_ms.size() / 2], off_ms.back());
+  std::sort(read_off_ms.begin(), read_off_ms.end());
+  const double median_ms = off_ms[off_ms.size() / 2];
+  const double read_median_ms = read_off_ms[read_off_ms.size() / 2];
+  std::printf(
+      "read_hold 20 ms: %llu reads for %d frames; stamp - write time: median %.2f ms, max %.2f ms; "
+      "read time - write time: median %.2f ms\n",
+      static_cast<unsigned long long>(ind.stats().reads), kFrames, median_ms, off_ms.back(), read_median_ms);
   EXPECT_LT(ind.stats().reads * 2, static_cast<std::uint64_t>(kFrames));
-  EXPECT_LT(off_ms[off_ms.size() / 2], 1.0);  // the read's own time would be ~2-10 ms off
-  EXPECT_LT(off_ms.back(), 25.0);             // never worse than the hold (plus a late wake-up)
+  // On a quiet machine the median is ~0.1 ms against ~5 ms for the read's own time. The test's
+  // writer thread is not the indicator's crystal: on a loaded machine (6 busy processes on 2
+  // cores) its 5 ms period jitters by milliseconds, no estimator built on the indicator's clock
+  // can follow that, and the median rises to ~3.5 ms against ~9 ms. The exact stamping is
+  // FrameClock's own test (pure, with a jitter-free source); here the claim is relative: the
+  // stamps are closer to the truth than the read's time by a third at least, and a stamp is
+  // never later than its read.
+  EXPECT_LT(median_ms * 1.5, read_median_ms);
+  EXPECT_LE(off_ms.back(), read_off_ms.back() + 1.0);
 }
 
 TEST(IndicatorDriver, ReadHoldOutOfRangeIsRefused) {
