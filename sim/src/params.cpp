@@ -32,6 +32,12 @@ double rayleigh_time_step_s(double radius_m, double density_kg_m3, double shear_
          (0.1631 * poisson + 0.8766);
 }
 
+double RateParams::stiffness_factor(double speed_mm_min, double cone_diameter_mm) const {
+  if (exponent == 0.0) return 1.0;
+  const double strain_rate_per_s = speed_mm_min / 60.0 / cone_diameter_mm;
+  return std::pow(strain_rate_per_s / reference_strain_rate_per_s, exponent);
+}
+
 namespace {
 
 // ---- a tiny reflection: each struct lists its fields once, for both directions.
@@ -158,6 +164,10 @@ template <class V> void fields(PoreParams& p, V&& v) {
   v("consolidation_m2_s", p.consolidation_m2_s);
   v("cell_mm", p.cell_mm);
 }
+template <class V> void fields(RateParams& r, V&& v) {
+  v("exponent", r.exponent);
+  v("reference_strain_rate_per_s", r.reference_strain_rate_per_s);
+}
 template <class V> void fields(NumericsParams& n, V&& v) {
   v("rayleigh_fraction", n.rayleigh_fraction);
   v("fixed_dt_s", n.fixed_dt_s);
@@ -177,6 +187,7 @@ template <class F> void groups(TwinParams& p, F&& f) {
   f("bed", p.bed);
   f("replay", p.replay);
   f("pore", p.pore);
+  f("rate", p.rate);
   f("numerics", p.numerics);
 }
 
@@ -441,6 +452,10 @@ void validate(const TwinParams& p) {
       "pore.consolidation_m2_s", "must be in [1e-8, 0.1] m^2/s");
   req(std::isfinite(p.pore.cell_mm) && p.pore.cell_mm >= 2 && p.pore.cell_mm <= 50, "pore.cell_mm",
       "must be in [2, 50] mm");
+  req(std::isfinite(p.rate.exponent) && p.rate.exponent >= 0 && p.rate.exponent < 1, "rate.exponent",
+      "must be in [0, 1) (0: rate-independent; 1 would make compression proportional to the speed)");
+  req(std::isfinite(p.rate.reference_strain_rate_per_s) && p.rate.reference_strain_rate_per_s > 0,
+      "rate.reference_strain_rate_per_s", "must be > 0 1/s");
   req(p.numerics.rayleigh_fraction > 0 && p.numerics.rayleigh_fraction <= 1, "numerics.rayleigh_fraction", "must be in (0, 1]");
   req(p.numerics.fixed_dt_s >= 0 && p.numerics.fixed_dt_s < 1e-2, "numerics.fixed_dt_s", "must be in [0, 0.01) s (0: Rayleigh rule)");
   req(p.numerics.skin_m >= 0 && p.numerics.skin_m < p.bed.particle_radius_m * 2, "numerics.skin_m", "must be in [0, particle diameter) m");

@@ -234,9 +234,11 @@ struct ReplayOutcome {
 };
 
 // The step loop: move the tool, step, record the averaged axial force per phase.
+// penetration_stiffness: the rate law's factor on the soil's stiffness in the approach and the
+// penetration (RateParams; 1: none); the hold and the extraction run at the soil's own G.
 ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const ToolPath& path, double z_contact,
                            const detail::Geometry& g, std::uint64_t seed, const ProgressFn& progress,
-                           Clock::time_point t0) {
+                           Clock::time_point t0, double penetration_stiffness) {
   const double dt = sim.dt_s();
   const double t_start = path.t_start_s, t_end = path.plan.t_end_s;
   const PhaseBuckets buckets(path, dt, params.replay.curve_max_points);
@@ -251,6 +253,7 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
     sim.set_tool(z_contact - mp.depth_mm * 1e-3, -mp.velocity_mm_s * 1e-3);
   };
   place_tool(path.at(t_start));
+  if (penetration_stiffness != 1.0) sim.set_soil_stiffness_factor(penetration_stiffness);
   vtk.maybe_write(t_start, sim);
   ReplayOutcome out;
   const std::uint64_t total = static_cast<std::uint64_t>(std::ceil((t_end - t_start) / dt));
@@ -258,6 +261,9 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
     const double t = t_start + static_cast<double>(k + 1) * dt;
     const auto mp = path.at(std::min(t, t_end - 1e-12));
     place_tool(mp);
+    if (sim.soil_stiffness_factor() != 1.0 && mp.phase != common::Phase::approach &&
+        mp.phase != common::Phase::penetration)
+      sim.set_soil_stiffness_factor(1.0);  // the law acts in the penetration only
     sim.step();
     const double f = mean.push(sim.tool_force_z());
     if (const PoreField* field = sim.pore_field()) {
@@ -299,6 +305,9 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
   j["ended_when_free"] = run.ended_when_free;
   j["extraction_end_mm"] = run.extraction_end_mm;
   j["force_average_s"] = params.replay.force_average_s;
+  if (params.rate.active())
+    j["penetration_stiffness_factor"] =
+        params.rate.stiffness_factor(method.penetration_speed_mm_min, params.cone.base_diameter_mm);
   j["dt_s"] = run.dt_s;
   j["steps"] = run.steps;
   j["neighbour_list_builds"] = list_builds;
@@ -331,7 +340,12 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   const detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
   double rmin = std::numeric_limits<double>::infinity();
   for (double r : bed.state->p.r) rmin = std::min(rmin, r);
-  const double dt = detail::time_step_s(params, bed.particle_density_kg_m3, rmin);
+  // The rate law stiffens (or softens) the soil in the penetration; a stiffer soil needs the
+  // Rayleigh step shortened by the square root of the factor, a softer one keeps the step of G.
+  const double penetration_stiffness =
+      params.rate.stiffness_factor(method.penetration_speed_mm_min, params.cone.base_diameter_mm);
+  double dt = detail::time_step_s(params, bed.particle_density_kg_m3, rmin);
+  if (penetration_stiffness > 1.0 && params.numerics.fixed_dt_s <= 0) dt /= std::sqrt(penetration_stiffness);
   Simulation sim(detail::sim_config(params, g, dt, true));
   sim.load(*bed.state);
   const double z_contact = first_touch_tip_z(sim);
@@ -349,7 +363,7 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
 
   const double v_pen = method.penetration_speed_mm_min / 60.0;  // mm/s
   const ToolPath path{profile, plan, v_pen, -params.replay.approach_gap_mm / v_pen};
-  ReplayOutcome o = replay_steps(sim, params, path, z_contact, g, bed.seed, progress, t0);
+  ReplayOutcome o = replay_steps(sim, params, path, z_contact, g, bed.seed, progress, t0, penetration_stiffness);
   check_contained(sim.particles(), g.diameter_mm * 0.5e-3, bed.seed);
 
   TwinRun run;

@@ -35,6 +35,18 @@ Simulation::Simulation(const SimConfig& cfg)
   if (cfg.tool) tool_.emplace(*cfg.tool);
 }
 
+void Simulation::set_soil_stiffness_factor(double factor) {
+  if (!(factor > 0.0) || !std::isfinite(factor))
+    throw std::invalid_argument("simulation: the soil's stiffness factor must be finite and > 0");
+  soil_factor_ = factor;
+  Material soil = cfg_.soil;
+  soil.shear_modulus_pa *= factor;  // times exactly 1.0: the configured moduli, bit for bit
+  estar_pp_ = effective_youngs_pa(soil, soil);
+  gstar_pp_ = effective_shear_pa(soil, soil);
+  estar_pw_ = effective_youngs_pa(soil, cfg_.steel);
+  gstar_pw_ = effective_shear_pa(soil, cfg_.steel);
+}
+
 void Simulation::update_uniform() {
   uniform_ = true;
   for (std::size_t i = 1; i < p_.size(); ++i)

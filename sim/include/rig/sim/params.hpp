@@ -171,6 +171,30 @@ struct PoreParams {
   double cell_mm = 11.0;
 };
 
+// The soil's empirical rate law (sim/README.md "Rate law"). The twin's skeleton of elastic–
+// plastic spheres is rate-independent between 50 and 500 mm/min (measured: 3 % on the same
+// beds), where the specimens' compression rises with the speed (paper Tables 10 and 11:
+// 500/50 = 1.2–2.6 per condition). No physical mechanism built into the twin gives that
+// (contact overstress, pore field: sim/README.md "Rate behaviour"), so the rise is imposed,
+// and stated as empirical:
+//   G_pen = G (ε̇ / ε̇_ref)^β,  ε̇ = v_pen / D  (the cone's nominal strain rate),
+// on the soil's shear modulus — every spring of every soil contact: normal, tangential and
+// rolling — during the approach and the penetration only. The hold and the extraction (always
+// 5 mm/min) run at G, so the adhesion does not depend on the penetration speed through the
+// stiffness of the pull-out. G is the stiffness at ε̇_ref; β = 0 (the default) is the
+// rate-independent twin, bit for bit. Neither value is in the paper: `rig calibrate` fits β
+// per condition from trials at two or more speeds.
+struct RateParams {
+  double exponent = 0.0;  // β in [0, 1): compression grows slower than the speed
+  // ε̇_ref, 1/s: 500 mm/min over the Ø32 mm cone base (Table 3), the speed of Table 10 at
+  // which the twin's G has been calibrated since it had one.
+  double reference_strain_rate_per_s = 500.0 / 60.0 / 32.0;
+  bool active() const { return exponent != 0.0; }
+  // (ε̇ / ε̇_ref)^β for a penetration at speed_mm_min with a cone of base diameter
+  // cone_diameter_mm: exactly 1 when β = 0.
+  double stiffness_factor(double speed_mm_min, double cone_diameter_mm) const;
+};
+
 struct NumericsParams {
   double rayleigh_fraction = 0.2;          // §2.6: dt = 20 % of the Rayleigh time step
   double fixed_dt_s = 0.0;                 // > 0 overrides the Rayleigh rule
@@ -190,6 +214,7 @@ struct TwinParams {
   BedParams bed;
   ReplayParams replay;
   PoreParams pore;
+  RateParams rate;
   NumericsParams numerics;
 
   // Named sets: "sandy-loam" (Table 6), "cohesive" (Table 7, sandy clay loam and loam).

@@ -81,6 +81,12 @@ class Simulation {
   const SimConfig& config() const { return cfg_; }
   double density() const { return density_; }
   void set_gravity(double g) { cfg_.gravity_m_s2 = g; }
+  // The soil's shear modulus times `factor` on every contact with a soil side (E* and G* of
+  // the particle–particle, –container and –tool families), from the next step on; 1 restores
+  // the configured soil (RateParams: the rate law's stiffening in the penetration). The time
+  // step is the caller's: a factor above 1 needs a step shortened by its square root.
+  void set_soil_stiffness_factor(double factor);
+  double soil_stiffness_factor() const { return soil_factor_; }
 
  private:
   void build_list();
@@ -106,6 +112,7 @@ class Simulation {
   SimConfig cfg_;
   ContactLaw law_pp_, law_pc_, law_pt_;
   double estar_pp_, gstar_pp_, estar_pw_, gstar_pw_;
+  double soil_factor_ = 1.0;
   Particles p_;
   double density_ = 2700.0;
   std::vector<PairEntry> pairs_, pairs_tmp_;
