@@ -2,17 +2,20 @@
 // eq. 6) with the search of calibration_search.hpp, over the twin; with
 // CalibrateOptions::fit_compression (the default) every evaluation first fits the bed's
 // stiffness G to the compressive peak at its Δγ and f0 (compression_search.hpp).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 #include "rig/common/build_info.hpp"
 #include "rig/common/curve.hpp"
 #include "rig/common/descriptive.hpp"
 #include "rig/common/reference.hpp"
+#include "rig/calibration/rate_fit.hpp"
 #include "rig/calibration/render.hpp"
 #include "rig/calibration/stored_run.hpp"
 #include "rig/calibration/workflows.hpp"
@@ -81,6 +84,10 @@ struct TwinEvaluator {
   std::vector<std::uint64_t> seeds;
   std::ostream& out;
   std::map<std::pair<std::string, double>, const MeasuredCondition*> by_key;
+  // The condition's series at the further speeds (calibrations at two or more speeds), and the
+  // last G fitted at each (where its next fit starts).
+  std::map<std::pair<std::string, double>, std::vector<const MeasuredCondition*>> other_series;
+  std::map<std::tuple<std::string, double, double>, double> other_shear_modulus;
   std::map<std::pair<std::string, double>, std::vector<sim::Bed>> beds;
   // The last fitted bed stiffness G per condition, and of any condition (where the next
   // compression fit starts; empty when compression is not fitted).
@@ -131,7 +138,36 @@ struct TwinEvaluator {
         {t}, c, [&](const CalibrationTarget& ct, double g) { return evaluate_compression(*this, ct, g, dg, f0); },
         on_compression).front();
     bed_shear_modulus[key] = last_shear_modulus_pa = f.best.shear_modulus_pa;
-    return {f.best.shear_modulus_pa, f.rel_error, f.converged, static_cast<int>(f.history.size()), f.note};
+    StiffnessAtEvaluation s{f.best.shear_modulus_pa, f.rel_error, f.converged, static_cast<int>(f.history.size()),
+                            f.note, f.best.compressive_n, {}};
+    if (auto it = other_series.find(key); it != other_series.end())
+      for (const MeasuredCondition* m : it->second) s.other_speeds.push_back(fit_stiffness_at_speed(t, *m, s, dg, f0));
+    return s;
+  }
+
+  // The stiffness G_k at a further speed: the same compression search to that speed's
+  // measured peak, replayed at the reference speed on the same beds. The twin's skeleton is
+  // rate-independent (sim/README.md "Rate law": 3 % between 50 and 500 mm/min on the same
+  // beds), so the compression at v_k with G_k is the compression at the reference speed with
+  // G_k, at a tenth of the cost for 50 mm/min. The first step follows F ∝ G^p from the
+  // reference's G.
+  StiffnessAtSpeed fit_stiffness_at_speed(const CalibrationTarget& t, const MeasuredCondition& m,
+                                          const StiffnessAtEvaluation& ref, double dg, double f0) {
+    const auto key = std::make_tuple(t.texture, t.water_content_pct, m.penetration_speed_mm_min);
+    CalibrationTarget tk = t;
+    tk.compressive_n = m.compressive_n.mean;
+    CompressionOptions c = o.compression;
+    if (auto it = other_shear_modulus.find(key); it != other_shear_modulus.end()) c.first_shear_modulus_pa = it->second;
+    else
+      c.first_shear_modulus_pa = std::clamp(
+          ref.shear_modulus_pa * std::pow(tk.compressive_n / t.compressive_n, 1.0 / c.force_exponent),
+          c.shear_modulus_min_pa, c.shear_modulus_max_pa);
+    const CompressionFit f = compression_search(
+        {tk}, c, [&](const CalibrationTarget& ct, double g) { return evaluate_compression(*this, ct, g, dg, f0); },
+        on_compression).front();
+    other_shear_modulus[key] = f.best.shear_modulus_pa;
+    return {m.penetration_speed_mm_min, tk.compressive_n, f.best.shear_modulus_pa, f.rel_error, f.converged,
+            static_cast<int>(f.history.size()), f.best.compressive_n};
   }
 
   Evaluation operator()(const CalibrationTarget& t, double dg, double f0) {
@@ -190,13 +226,44 @@ CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const Calibratio
   CompressionEvaluation e;
   e.seeds = batch.runs.size();
   for (const auto& f : batch.failed) e.failures.push_back(f.error);
-  std::vector<double> comp;
-  for (const auto& r : batch.runs) comp.push_back(r.peaks.compressive_n);
-  const auto sc = common::summarize(comp);
+  for (const auto& r : batch.runs) e.compressive_n.push_back(r.peaks.compressive_n);
+  const auto sc = common::summarize(e.compressive_n);
   e.compressive_mean_n = sc.mean;
   e.compressive_sd_n = sc.sd;
   e.wall_s = seconds_since(t1);
   return e;
+}
+
+double standard_error(const std::vector<double>& v) {
+  const auto s = common::summarize(v);
+  return v.size() > 1 ? s.sd / std::sqrt(static_cast<double>(v.size())) : 0.0;
+}
+
+// The condition's rate law from the stiffness at each speed of the chosen point (rate_fit.hpp).
+std::optional<CalibratedCondition::Rate> rate_of(const ConditionFit& f, double reference_speed_mm_min,
+                                                 double force_exponent,
+                                                 const std::vector<const MeasuredCondition*>& others,
+                                                 const MeasuredCondition& reference) {
+  if (!f.best.stiffness || f.best.stiffness->other_speeds.empty()) return std::nullopt;
+  const StiffnessAtEvaluation& s = *f.best.stiffness;
+  std::vector<SpeedCompression> at{{reference_speed_mm_min, s.shear_modulus_pa, s.compressive_n, f.target.compressive_n}};
+  for (const auto& k : s.other_speeds) at.push_back({k.speed_mm_min, k.shear_modulus_pa, k.compressive_n, k.measured_n});
+  const RateFit r = fit_rate_exponent(at, force_exponent);
+  CalibratedCondition::Rate out{r.exponent, r.se, r.ci_low, r.ci_high, r.raw_exponent, r.note, {}, {}, {}, {}, {}, {}, {}};
+  for (const auto& a : at) {
+    out.speeds_mm_min.push_back(a.speed_mm_min);
+    out.shear_modulus_pa.push_back(a.shear_modulus_pa);
+    out.compressive_exp_n.push_back(a.measured_n);
+    out.compressive_sim_mean_n.push_back(common::summarize(a.compressive_n).mean);
+    out.compressive_sim_se_n.push_back(standard_error(a.compressive_n));
+  }
+  out.adhesive_exp_n.push_back(reference.adhesive_n.mean);
+  out.sources.push_back(reference.source);
+  for (const MeasuredCondition* m : others) {
+    out.adhesive_exp_n.push_back(m->adhesive_n.mean);
+    out.sources.push_back(m->source);
+  }
+  return out;
 }
 
 CalibratedCondition calibrated_condition(const ConditionFit& f, const std::string& source) {
@@ -237,11 +304,15 @@ void add_compression_fit(CalibratedCondition& k, const ConditionFit& f) {
 
 // The stored record of a finished search (how it was made, per condition, the fits).
 Calibration calibration_record(const std::string& name, const CalibrateOptions& o, const common::TestMethod& method,
-                               const SearchResult& sr,
-                               const std::vector<MeasuredCondition>& measured) {
+                               const SearchResult& sr, const std::vector<MeasuredCondition>& measured,
+                               const TwinEvaluator& twin, double cone_diameter_mm) {
   Calibration c;
   c.name = name;
   c.penetration_speed_mm_min = o.speed_mm_min;
+  c.speeds_mm_min.push_back(o.speed_mm_min);
+  c.speeds_mm_min.insert(c.speeds_mm_min.end(), o.other_speeds_mm_min.begin(), o.other_speeds_mm_min.end());
+  std::sort(c.speeds_mm_min.begin(), c.speeds_mm_min.end());
+  c.rate_reference_strain_rate_per_s = o.speed_mm_min / 60.0 / cone_diameter_mm;
   c.method_name = method.name;
   c.seeds = o.seeds;
   c.extraction_speedup = o.twin.extraction_speedup;
@@ -260,6 +331,10 @@ Calibration calibration_record(const std::string& name, const CalibrateOptions& 
   for (std::size_t i = 0; i < sr.fits.size(); ++i) {
     c.conditions.push_back(calibrated_condition(sr.fits[i], measured[i].source));
     add_compression_fit(c.conditions.back(), sr.fits[i]);
+    const auto key = std::make_pair(measured[i].texture, measured[i].water_content_pct);
+    const auto others = twin.other_series.count(key) ? twin.other_series.at(key) : std::vector<const MeasuredCondition*>{};
+    c.conditions.back().rate =
+        rate_of(sr.fits[i], o.speed_mm_min, o.compression.force_exponent, others, measured[i]);
     if (!measured[i].selection_note.empty()) c.notes.push_back(measured[i].selection_note);
   }
   finish(c);
@@ -285,18 +360,22 @@ std::string rate_identifiability_note(const CalibrateOptions& o, const sim::Twin
                 !p.pore.enabled() ? ": no pore field" : "", p.pore.consolidation_m2_s);
   std::string s = "  rate: ";
   if (o.other_speeds_mm_min.empty())
-    return s + "one speed: the twin's rate parameters cannot be identified from it and keep the twin's values (" + kt +
+    return s + "one speed: the rate law's exponent beta cannot be identified from it and stays 0 (the twin predicts "
+               "the same compression at every speed); the physical rate parameters keep the twin's values (" + kt +
            ")\n";
+  char ref[96];
+  std::snprintf(ref, sizeof ref, "beta fitted per condition from the compression at %g mm/min (the reference) and ",
+                o.speed_mm_min);
+  s += ref;
   for (std::size_t i = 0; i < o.other_speeds_mm_min.size(); ++i) {
     char b[96];
     const std::size_t n = i < other_series.size() ? other_series[i] : 0;
-    std::snprintf(b, sizeof b, "%s%zu series at %g mm/min", i ? ", " : "", n, o.other_speeds_mm_min[i]);
+    std::snprintf(b, sizeof b, "%s%g mm/min (%zu series)", i ? ", " : "", o.other_speeds_mm_min[i], n);
     s += b;
   }
-  return s + " not fitted: no value of the twin's rate parameters gives the paper's rate effect, and two speeds do "
-             "not identify the pore field's c_v (its compression ratio between them moves within the beds' noise; "
-             "sim/README.md \"Rate behaviour\"), so they keep the twin's values (" + kt + "); `rig validate` compares "
-             "those series with the twin's prediction\n";
+  return s + "; the adhesion target is the mean of the speeds' measured adhesion. The physical rate parameters are "
+             "not fitted: none gives the measured rate effect in this twin, and two speeds do not identify the pore "
+             "field's c_v (sim/README.md \"Rate behaviour\"); they keep the twin's values (" + kt + ")\n";
 }
 
 Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std::ostream& out) {
@@ -310,16 +389,37 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     throw std::runtime_error("a calibration named '" + name + "' exists already (calibrations are immutable): "
                              "choose another --name");
   const common::TestMethod method = common::paper_method_at_speed(o.speed_mm_min);
-  std::vector<CalibrationTarget> targets;
-  for (const auto& m : measured)
-    targets.push_back({m.texture, m.water_content_pct, m.adhesive_n.mean, m.compressive_n.mean});
-  print_calibrate_header(name, targets.size(), o, method, out);
+  // The further speeds' series of the same conditions (a condition measured at the reference
+  // speed only keeps β = 0 unless the law is pooled later).
+  std::vector<std::vector<MeasuredCondition>> other_measured;
   std::vector<std::size_t> other_series;
-  for (double v : o.other_speeds_mm_min) other_series.push_back(measured_conditions(store, v, o.source).size());
-  out << rate_identifiability_note(o, twin_params_for(targets.front().texture, o.twin), other_series);
-
-  TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}};
+  for (double v : o.other_speeds_mm_min) {
+    other_measured.push_back(measured_conditions(store, v, o.source));
+    std::erase_if(other_measured.back(), [](const MeasuredCondition& m) { return !m.specimen_error.empty(); });
+    other_series.push_back(other_measured.back().size());
+  }
+  TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}, {}, {}};
   for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;
+  for (const auto& list : other_measured)
+    for (const auto& m : list)
+      if (twin.by_key.count({m.texture, m.water_content_pct}))
+        twin.other_series[{m.texture, m.water_content_pct}].push_back(&m);
+  std::vector<CalibrationTarget> targets;
+  for (const auto& m : measured) {
+    // Δγ and f0 fit the adhesion at every speed together: the twin's extraction is the same
+    // after any penetration speed (the law acts in the penetration only), so the target is the
+    // mean of the speeds' measured adhesion (Tables 10 and 11 differ by less than 5 %).
+    double adhesion = m.adhesive_n.mean;
+    std::size_t speeds = 1;
+    if (auto it = twin.other_series.find({m.texture, m.water_content_pct}); it != twin.other_series.end())
+      for (const MeasuredCondition* k : it->second) {
+        adhesion += k->adhesive_n.mean;
+        ++speeds;
+      }
+    targets.push_back({m.texture, m.water_content_pct, adhesion / static_cast<double>(speeds), m.compressive_n.mean});
+  }
+  print_calibrate_header(name, targets.size(), o, method, out);
+  out << rate_identifiability_note(o, twin_params_for(targets.front().texture, o.twin), other_series);
   std::size_t done = 0;
   twin.on_compression = [&](const CompressionFit& f, const CompressionEvaluation& e) {
     print_compression_evaluation(++done, f, e, seconds_since(t_start), out);
@@ -328,7 +428,8 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
       targets, o.search, [&](const CalibrationTarget& t, double dg, double f0) { return twin(t, dg, f0); },
       [&](const ConditionFit& f, const Evaluation& e) { print_evaluation(++done, f, e, seconds_since(t_start), out); });
 
-  Calibration c = calibration_record(name, o, method, sr, measured);
+  Calibration c = calibration_record(name, o, method, sr, measured, twin,
+                                     twin_params_for(targets.front().texture, o.twin).cone.base_diameter_mm);
   c.beds_settled = twin.beds_settled;
   c.wall_s = seconds_since(t_start);
   store.add_calibration(name, twin.runs, [&](const std::vector<db::Id>& ids) {

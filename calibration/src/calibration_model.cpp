@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "rig/common/reference.hpp"
+#include "rig/calibration/rate_fit.hpp"
 
 namespace rig::calibration {
 namespace {
@@ -66,6 +67,44 @@ std::optional<common::QuadraticFit> quad_from(const json& j) {
   return q;
 }
 
+json rate_json(const std::optional<CalibratedCondition::Rate>& r) {
+  if (!r) return nullptr;
+  return {{"exponent", r->exponent},
+          {"se", r->se},
+          {"ci95", {r->ci_low, r->ci_high}},
+          {"raw_exponent", r->raw_exponent},
+          {"note", r->note},
+          {"speeds_mm_min", r->speeds_mm_min},
+          {"shear_modulus_pa", r->shear_modulus_pa},
+          {"compressive_exp_n", r->compressive_exp_n},
+          {"compressive_sim_mean_n", r->compressive_sim_mean_n},
+          {"compressive_sim_se_n", r->compressive_sim_se_n},
+          {"adhesive_exp_n", r->adhesive_exp_n},
+          {"sources", r->sources}};
+}
+CalibratedCondition::Rate rate_from(const json& j) {
+  CalibratedCondition::Rate r;
+  r.exponent = j.at("exponent");
+  r.se = j.value("se", 0.0);
+  if (j.contains("ci95")) {
+    r.ci_low = j["ci95"].at(0);
+    r.ci_high = j["ci95"].at(1);
+  }
+  r.raw_exponent = j.value("raw_exponent", r.exponent);
+  r.note = j.value("note", "");
+  auto vec = [&](const char* k) {
+    return j.contains(k) ? j[k].get<std::vector<double>>() : std::vector<double>{};
+  };
+  r.speeds_mm_min = vec("speeds_mm_min");
+  r.shear_modulus_pa = vec("shear_modulus_pa");
+  r.compressive_exp_n = vec("compressive_exp_n");
+  r.compressive_sim_mean_n = vec("compressive_sim_mean_n");
+  r.compressive_sim_se_n = vec("compressive_sim_se_n");
+  r.adhesive_exp_n = vec("adhesive_exp_n");
+  if (j.contains("sources")) r.sources = j["sources"].get<std::vector<std::string>>();
+  return r;
+}
+
 }  // namespace
 
 const CalibratedCondition* Calibration::condition(const std::string& texture, double w) const {
@@ -73,6 +112,23 @@ const CalibratedCondition* Calibration::condition(const std::string& texture, do
   for (const auto& c : conditions)
     if (c.texture == t && std::abs(c.water_content_pct - w) < 1e-6) return &c;
   return nullptr;
+}
+
+double Calibration::min_speed_mm_min() const {
+  return speeds_mm_min.empty() ? penetration_speed_mm_min : *std::min_element(speeds_mm_min.begin(), speeds_mm_min.end());
+}
+double Calibration::max_speed_mm_min() const {
+  return speeds_mm_min.empty() ? penetration_speed_mm_min : *std::max_element(speeds_mm_min.begin(), speeds_mm_min.end());
+}
+
+bool Calibration::used_series(const std::string& texture, double w, double speed, const std::string& source) const {
+  const CalibratedCondition* k = condition(texture, w);
+  if (!k) return false;
+  if (std::abs(speed - penetration_speed_mm_min) < 1e-6) return k->source == source;
+  if (!k->rate) return false;
+  for (std::size_t i = 0; i < k->rate->speeds_mm_min.size() && i < k->rate->sources.size(); ++i)
+    if (std::abs(k->rate->speeds_mm_min[i] - speed) < 1e-6 && k->rate->sources[i] == source) return true;
+  return false;
 }
 
 const TextureMapping* Calibration::mapping_for(const std::string& texture) const {
@@ -91,6 +147,10 @@ ToolParameters Calibration::at(const std::string& texture, double w) const {
       p.bed_shear_modulus_pa = interp(m->water_content_pct, m->bed_shear_modulus_pa, w, p.clamped);
     if (!m->bed_pull_off_force_n.empty())
       p.bed_pull_off_force_n = interp(m->water_content_pct, m->bed_pull_off_force_n, w, p.clamped);
+    if (!m->rate_exponent.empty()) {
+      p.rate_exponent = interp(m->water_content_pct, m->rate_exponent, w, p.clamped);
+      p.rate_reference_strain_rate_per_s = rate_reference_strain_rate_per_s;
+    }
     return p;
   }
   std::string known;
@@ -116,9 +176,27 @@ void finish(Calibration& c) {
       all_g = all_g && k->bed_shear_modulus_pa.has_value();
       all_f0 = all_f0 && k->bed_pull_off_force_n.has_value();
     }
+    const bool all_rate = std::all_of(list.begin(), list.end(), [](auto* k) { return k->rate.has_value(); });
+    std::vector<RateFit> rates;
     for (auto* k : list) {
       if (all_g) m.bed_shear_modulus_pa.push_back(*k->bed_shear_modulus_pa);
       if (all_f0) m.bed_pull_off_force_n.push_back(*k->bed_pull_off_force_n);
+      if (all_rate) {
+        m.rate_exponent.push_back(k->rate->exponent);
+        RateFit r;
+        r.exponent = k->rate->exponent;
+        r.se = k->rate->se;
+        rates.push_back(r);
+      }
+    }
+    if (all_rate) {
+      const PooledRate pr = pool_rate_exponents(rates);
+      m.pooled_rate_exponent = pr.exponent;
+      m.pooled_rate_se = pr.se;
+      m.pooled_rate_ci_low = pr.ci_low;
+      m.pooled_rate_ci_high = pr.ci_high;
+      m.pooled_rate_between_sd = pr.between_sd;
+      m.pooled_rate_conditions = pr.conditions;
     }
     if (list.size() >= 3) {
       m.surface_energy_quadratic = common::fit_quadratic(m.water_content_pct, m.surface_energy_j_m2);
@@ -167,7 +245,8 @@ std::string to_json(const Calibration& c) {
                      {"compressive_fit_error", k.compressive_rel_error},
                      {"compressive_converged", k.compressive_converged},
                      {"compression_evaluations", k.compression_evaluations},
-                     {"compression_note", k.compression_note}});
+                     {"compression_note", k.compression_note},
+                     {"rate", rate_json(k.rate)}});
   json mapping = json::object();
   for (const auto& m : c.mapping)
     mapping[m.texture] = {{"interpolation", "piecewise-linear in water content, constant outside"},
@@ -177,7 +256,16 @@ std::string to_json(const Calibration& c) {
                           {"bed_shear_modulus_pa", m.bed_shear_modulus_pa},
                           {"bed_pull_off_force_n", m.bed_pull_off_force_n},
                           {"surface_energy_quadratic", quad_json(m.surface_energy_quadratic)},
-                          {"pull_off_quadratic", quad_json(m.pull_off_quadratic)}};
+                          {"pull_off_quadratic", quad_json(m.pull_off_quadratic)},
+                          {"rate_exponent", m.rate_exponent},
+                          {"pooled_rate",
+                           m.pooled_rate_conditions == 0
+                               ? json(nullptr)
+                               : json{{"exponent", m.pooled_rate_exponent},
+                                      {"se", m.pooled_rate_se},
+                                      {"ci95", {m.pooled_rate_ci_low, m.pooled_rate_ci_high}},
+                                      {"between_conditions_sd", m.pooled_rate_between_sd},
+                                      {"conditions", m.pooled_rate_conditions}}}};
   json j = {{"format", "soilrig-calibration-1"},
             {"name", c.name},
             {"objective", c.fits_compression
@@ -186,6 +274,13 @@ std::string to_json(const Calibration& c) {
                                 "sum of squared relative errors of the seed-mean adhesion"
                               : "paper eq. 6: sum of squared relative errors of the seed-mean adhesion"},
             {"penetration_speed_mm_min", c.penetration_speed_mm_min},
+            {"speeds_mm_min", c.speeds_mm_min},
+            {"rate_law",
+             c.speeds_mm_min.size() < 2
+                 ? json("one speed: beta not identified, 0")
+                 : json("G_pen = G (strain rate / reference)^beta in the penetration, strain rate = speed / cone "
+                        "base diameter; G at the reference")},
+            {"rate_reference_strain_rate_per_s", c.rate_reference_strain_rate_per_s},
             {"method", c.method_name},
             {"seeds", c.seeds},
             {"extraction_speedup", c.extraction_speedup},
@@ -234,6 +329,10 @@ Calibration calibration_from_json(const std::string& text) {
     c.name = j.value("name", "");
     key = "penetration_speed_mm_min";
     c.penetration_speed_mm_min = j.value("penetration_speed_mm_min", 500.0);
+    key = "speeds_mm_min";  // older records: one speed, the reference
+    c.speeds_mm_min = j.contains("speeds_mm_min") ? j["speeds_mm_min"].get<std::vector<double>>()
+                                                  : std::vector<double>{c.penetration_speed_mm_min};
+    c.rate_reference_strain_rate_per_s = j.value("rate_reference_strain_rate_per_s", 0.0);
     c.method_name = j.value("method", "");
     c.seeds = j.value("seeds", std::size_t{0});
     c.extraction_speedup = j.value("extraction_speedup", 1.0);
@@ -290,6 +389,8 @@ Calibration calibration_from_json(const std::string& text) {
       // Records of the earlier cohesion fit name these cohesion_*.
       x.compression_evaluations = k.value("compression_evaluations", k.value("cohesion_evaluations", 0));
       x.compression_note = k.value("compression_note", k.value("cohesion_note", std::string()));
+      key = "rate";  // older records: none
+      if (k.contains("rate") && !k["rate"].is_null()) x.rate = rate_from(k["rate"]);
       key = "conditions";
       c.conditions.push_back(std::move(x));
     }

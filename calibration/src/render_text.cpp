@@ -1,10 +1,12 @@
 // The text the commands print, from the structs their use cases return.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <tuple>
 #include <string>
 
 #include "rig/calibration/render.hpp"
+#include "rig/sim/params.hpp"
 
 namespace rig::calibration {
 namespace {
@@ -43,13 +45,15 @@ void print_envelope_rmse(const TwinEnvelope& env, std::ostream& out) {
 
 void print_validation_row(const ValidationRow& r, double wall_s, std::ostream& out) {
   const auto& m = r.measured;
-  char buf[256];
+  char buf[320];
+  // The prediction is the seed mean: its standard error says how well the twin knows it.
+  auto se = [](const common::Summary& s) { return s.n > 1 ? s.sd / std::sqrt(static_cast<double>(s.n)) : 0.0; };
   std::snprintf(buf, sizeof buf,
-                "  %-16s %4g %% @ %g mm/min: adhesion %.3f vs %.3f +- %.3f N, compression %.2f vs %.2f +- %.2f N "
-                "(%.0f s)\n",
+                "  %-16s %4g %% @ %g mm/min: adhesion %.3f vs %.3f +- %.3f N (SE; SD %.3f), compression %.2f vs "
+                "%.2f +- %.2f N (SE; SD %.2f), beta %.3f (%.0f s)\n",
                 m.texture.c_str(), m.water_content_pct, m.penetration_speed_mm_min, m.adhesive_n.mean,
-                r.adhesive_sim.mean, r.adhesive_sim.sd, m.compressive_n.mean, r.compressive_sim.mean,
-                r.compressive_sim.sd, wall_s);
+                r.adhesive_sim.mean, se(r.adhesive_sim), r.adhesive_sim.sd, m.compressive_n.mean, r.compressive_sim.mean,
+                se(r.compressive_sim), r.compressive_sim.sd, r.tool.rate_exponent.value_or(0.0), wall_s);
   out << buf << std::flush;
 }
 
@@ -165,7 +169,81 @@ void print_calibration_summary(const Calibration& c, double settle_wall_s, std::
                 c.compression_fit.rmse, c.compression_fit.mape_pct, c.objective, c.evaluations, c.simulations,
                 c.beds_settled, settle_wall_s, c.wall_s, c.wall_s / 3600.0);
   out << buf;
+  print_rate_summary(c, out);
   for (const auto& n : c.notes) out << "  note: " << n << "\n";
+}
+
+std::string describe_rate(const Calibration& c, const ToolParameters& tool, double speed_mm_min,
+                          double cone_diameter_mm) {
+  char b[320];
+  if (c.speeds_mm_min.size() < 2 || !tool.rate_exponent) {
+    std::snprintf(b, sizeof b,
+                  "rate law: calibration at one speed (%g mm/min): beta not identified, 0 (the same compression at "
+                  "every speed)",
+                  c.penetration_speed_mm_min);
+    return b;
+  }
+  sim::RateParams r;
+  r.exponent = *tool.rate_exponent;
+  r.reference_strain_rate_per_s = tool.rate_reference_strain_rate_per_s;
+  std::string speeds;
+  for (double v : c.speeds_mm_min) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%s%g", speeds.empty() ? "" : ", ", v);
+    speeds += s;
+  }
+  const bool outside = speed_mm_min < c.min_speed_mm_min() - 1e-6 || speed_mm_min > c.max_speed_mm_min() + 1e-6;
+  std::snprintf(b, sizeof b, "rate law: calibrated at %s mm/min, beta = %.3f: G x %.3f in this penetration at %g mm/min%s",
+                speeds.c_str(), r.exponent, r.stiffness_factor(speed_mm_min, cone_diameter_mm), speed_mm_min,
+                outside ? " (outside the calibrated speeds: extrapolated)" : "");
+  return b;
+}
+
+void print_rate_summary(const Calibration& c, std::ostream& out) {
+  if (c.speeds_mm_min.size() < 2) return;
+  char buf[512];
+  out << "\n  rate law G_pen = G (v/v_ref)^beta in the penetration (v_ref " << c.penetration_speed_mm_min
+      << " mm/min); per condition, measured compression and the twin's at each speed's fitted G:\n"
+         "  texture          w %   speeds mm/min   C_exp N           C_sim N (SE)                 ratio exp   G MPa"
+         "            beta   [95 % CI]\n";
+  for (const auto& k : c.conditions) {
+    if (!k.rate) continue;
+    const auto& r = *k.rate;
+    std::string speeds, cexp, csim, gs;
+    for (std::size_t i = 0; i < r.speeds_mm_min.size(); ++i) {
+      char b[64];
+      const char* sep = i ? " / " : "";
+      std::snprintf(b, sizeof b, "%s%g", sep, r.speeds_mm_min[i]);
+      speeds += b;
+      std::snprintf(b, sizeof b, "%s%.1f", sep, r.compressive_exp_n[i]);
+      cexp += b;
+      std::snprintf(b, sizeof b, "%s%.1f (%.1f)", sep, r.compressive_sim_mean_n[i], r.compressive_sim_se_n[i]);
+      csim += b;
+      std::snprintf(b, sizeof b, "%s%.2f", sep, r.shear_modulus_pa[i] / 1e6);
+      gs += b;
+    }
+    // The ratio of the reference speed's measured compression to the slowest speed's.
+    double ratio = 0;
+    if (r.compressive_exp_n.size() >= 2) {
+      std::size_t slow = 0;
+      for (std::size_t i = 1; i < r.speeds_mm_min.size(); ++i)
+        if (r.speeds_mm_min[i] < r.speeds_mm_min[slow]) slow = i;
+      ratio = r.compressive_exp_n.front() / r.compressive_exp_n[slow];
+    }
+    std::snprintf(buf, sizeof buf, "  %-16s %4.0f   %-14s  %-16s  %-27s  %5.2f       %-15s  %.3f  [%.3f, %.3f]%s%s\n",
+                  k.texture.c_str(), k.water_content_pct, speeds.c_str(), cexp.c_str(), csim.c_str(), ratio, gs.c_str(),
+                  r.exponent, r.ci_low, r.ci_high, r.note.empty() ? "" : "  ", r.note.c_str());
+    out << buf;
+  }
+  for (const auto& m : c.mapping) {
+    if (m.pooled_rate_conditions == 0) continue;
+    std::snprintf(buf, sizeof buf,
+                  "  %s pooled: beta = %.3f +- %.3f (SE), 95 %% CI [%.3f, %.3f], over %zu conditions; between them SD "
+                  "%.3f\n",
+                  m.texture.c_str(), m.pooled_rate_exponent, m.pooled_rate_se, m.pooled_rate_ci_low,
+                  m.pooled_rate_ci_high, m.pooled_rate_conditions, m.pooled_rate_between_sd);
+    out << buf;
+  }
 }
 
 void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out) {

@@ -147,7 +147,8 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
       << ") with calibration '" << cal.name << "': dgamma = " << rep.tool.surface_energy_j_m2
       << " J/m^2, f0 = " << rep.tool.pull_off_force_n << " N"
       << (rep.tool.clamped ? " (water content outside the calibrated range: nearest calibrated value)" : "")
-      << "; " << seeds.size() << " seeds, " << describe_extraction(twin) << "\n";
+      << "; " << seeds.size() << " seeds, " << describe_extraction(twin) << "\n  "
+      << describe_rate(cal, rep.tool, meth.method.penetration_speed_mm_min, params.cone.base_diameter_mm) << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto batch = run_condition(spec.specimen.texture, spec.specimen, meth.method, twin, rep.tool, seeds);

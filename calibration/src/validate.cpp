@@ -29,29 +29,58 @@ std::string wstr(double w) {
   return b;
 }
 
-// Held-out series: other speeds (or the ones asked for), and at the calibration speed the
-// series of a condition that the calibration did not use (other replicates).
+// Held-out series: every series the calibration did not fit (at its speeds, the series of a
+// condition it did not use: other replicates; at other speeds, all), of the speeds asked for
+// if any.
 std::vector<MeasuredCondition> held_out_series(db::Store& store, const Calibration& cal, const ValidateOptions& o) {
   std::vector<MeasuredCondition> held;
   for (auto& m : measured_conditions(store, std::nullopt, o.source)) {
-    const bool cal_speed = std::abs(m.penetration_speed_mm_min - cal.penetration_speed_mm_min) < 1e-6;
-    bool take;
+    bool take = !cal.used_series(m.texture, m.water_content_pct, m.penetration_speed_mm_min, m.source);
     if (!o.speeds.empty()) {
-      take = false;
-      for (double s : o.speeds) take = take || std::abs(s - m.penetration_speed_mm_min) < 1e-6;
-      if (take && cal_speed) {
-        const auto* used = cal.condition(m.texture, m.water_content_pct);
-        take = !used || used->source != m.source;
-      }
-    } else if (!cal_speed) {
-      take = true;
-    } else {
-      const auto* used = cal.condition(m.texture, m.water_content_pct);
-      take = used && used->source != m.source;
+      bool asked = false;
+      for (double s : o.speeds) asked = asked || std::abs(s - m.penetration_speed_mm_min) < 1e-6;
+      take = take && asked;
     }
     if (take) held.push_back(std::move(m));
   }
   return held;
+}
+
+std::string speed_range(const Calibration& cal) {
+  char b[160];
+  if (cal.min_speed_mm_min() == cal.max_speed_mm_min())
+    std::snprintf(b, sizeof b, "calibration '%s' has one speed, %g mm/min (beta not identified)", cal.name.c_str(),
+                  cal.min_speed_mm_min());
+  else
+    std::snprintf(b, sizeof b, "calibration '%s' covers %g-%g mm/min", cal.name.c_str(), cal.min_speed_mm_min(),
+                  cal.max_speed_mm_min());
+  return b;
+}
+
+// Series outside the calibrated speeds: the rate law is not extrapolated unless asked. A speed
+// asked for by name is refused (an error naming the range), others are left out with a note.
+void keep_within_calibrated_speeds(std::vector<MeasuredCondition>& held, const Calibration& cal,
+                                   const ValidateOptions& o, ValidationReport& rep, std::ostream& out) {
+  const double lo = cal.min_speed_mm_min() - 1e-6, hi = cal.max_speed_mm_min() + 1e-6;
+  std::set<double> outside;
+  for (const auto& m : held)
+    if (m.penetration_speed_mm_min < lo || m.penetration_speed_mm_min > hi) outside.insert(m.penetration_speed_mm_min);
+  if (outside.empty()) return;
+  std::string list;
+  for (double v : outside) list += (list.empty() ? "" : ", ") + wstr(v);
+  if (o.extrapolate) {
+    rep.notes.push_back("extrapolated: series at " + list + " mm/min lie outside the calibrated speeds (" +
+                        speed_range(cal) + "); the rate law was applied there anyway (--extrapolate)");
+    out << "validate: " << rep.notes.back() << "\n";
+    return;
+  }
+  if (!o.speeds.empty())
+    throw std::runtime_error("validate: " + list + " mm/min is outside the calibrated speeds: " + speed_range(cal) +
+                             "; the rate law is not extrapolated (pass --extrapolate to predict there anyway)");
+  std::erase_if(held, [&](const MeasuredCondition& m) { return m.penetration_speed_mm_min < lo || m.penetration_speed_mm_min > hi; });
+  rep.notes.push_back("left out: the series at " + list + " mm/min, outside the calibrated speeds (" + speed_range(cal) +
+                      "; --extrapolate predicts there anyway)");
+  out << "validate: " << rep.notes.back() << "\n";
 }
 
 // Series the calibrated twin cannot predict are named and left out before any simulation
@@ -235,6 +264,7 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
       out << "validate: " << m.selection_note << "\n";
     }
   leave_out_unpredictable(held, cal, rep, out);
+  keep_within_calibrated_speeds(held, cal, o, rep, out);
   TwinReplicates twin_seeds;
   if (held.empty()) {
     if (!o.in_sample_if_none)

@@ -1,5 +1,6 @@
 // rig calibrate: Δγ and f0 per texture x water content (paper eq. 6), stored as a named,
 // immutable calibration that becomes the active one.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -25,9 +26,9 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto& b = o->search.bounds;
   auto speeds = std::make_shared<std::vector<double>>(1, o->speed_mm_min);
   cmd->add_option("--speed", *speeds,
-                  "calibration penetration speed, mm/min (paper: 500); repeated, the first is calibrated on and the "
-                  "others are named, not fitted: two speeds identify none of the twin's rate parameters (sim/README.md \"Rate "
-                  "behaviour\")")
+                  "calibration penetration speed, mm/min (paper: 500); repeated (--speed 50 --speed 500), the fastest is "
+                  "the reference at which G is fitted and the others fit the rate law's exponent beta per condition "
+                  "(sim/README.md \"Rate law\")")
       ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--seeds", o->seeds, "beds (seeds) per condition, settled once and reused (paper: 10)")->capture_default_str()
       ->check(CLI::Range(1, 1000));
@@ -85,8 +86,13 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
           },
           "soil|tool"));
   cmd->callback([o, no_activate, speeds, &global, exec] {
-    o->speed_mm_min = speeds->front();
-    o->other_speeds_mm_min.assign(speeds->begin() + 1, speeds->end());
+    // The fastest speed is the reference (the rate law's G; the slower speeds soften it, so the
+    // time step of G holds for all of them); each speed once.
+    std::vector<double> v = *speeds;
+    std::sort(v.begin(), v.end(), std::greater<>());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    o->speed_mm_min = v.front();
+    o->other_speeds_mm_min.assign(v.begin() + 1, v.end());
     o->twin.executor = exec->make();
     o->activate = !*no_activate;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));

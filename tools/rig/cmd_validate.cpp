@@ -22,7 +22,11 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--calibration", a->o.calibration, "calibration name (default: the active one)");
-  cmd->add_option("--speed", a->o.speeds, "validate on series at these speeds (default: all but the calibration's)");
+  cmd->add_option("--speed", a->o.speeds,
+                  "validate on series at these speeds (default: every series the calibration did not fit, within its "
+                  "speeds); the twin predicts each from the calibration's rate law");
+  cmd->add_flag("--extrapolate", a->o.extrapolate,
+                "predict series outside the calibrated speeds too (the rate law extrapolated) instead of refusing them");
   cmd->add_option("--seeds", a->o.seeds, "beds (seeds) per held-out condition")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", a->o.first_seed, "first seed (default differs from the calibration's)")->capture_default_str();
   cmd->add_option("--source", a->o.source, "auto, trials or reference")->capture_default_str()

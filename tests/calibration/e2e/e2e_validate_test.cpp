@@ -52,6 +52,21 @@ TEST(EndToEnd, ValidateSimulatesHeldOutSeriesAtTheirSpeedAndNamesWhatItLeavesOut
   o.seeds = 2;
   o.twin.allow_unvalidated_speedup = true;  // x100: plumbing test, see the header comment
   o.csv_out = (dir / "validate.csv").string();
+  // A one-speed calibration does not extrapolate to 250 mm/min unless told: asked by name, the
+  // speed is refused naming the calibration's speed; otherwise the series are left out.
+  {
+    auto asked = o;
+    asked.speeds = {250};
+    std::ostringstream refused;
+    try {
+      calibration::validate_calibration(store, asked, refused);
+      ADD_FAILURE() << "250 mm/min validated against a calibration at 500 mm/min only";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("has one speed, 500 mm/min"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("--extrapolate"), std::string::npos) << e.what();
+    }
+  }
+  o.extrapolate = true;
   std::ostringstream log;
   const auto rep = calibration::validate_calibration(store, o, log);
   std::cout << log.str();

@@ -209,3 +209,62 @@ TEST(CalibrationModel, EarlierBedCohesionRecordsStillLoadAndApplyToTheSoilContac
   EXPECT_FALSE(old.fits_compression);
   EXPECT_FALSE(old.at("sandy loam", 15).bed_pull_off_force_n.has_value());
 }
+
+// A calibration at two speeds stores β per condition with its interval, the speeds and
+// sources, maps β in water content, pools it per texture, and puts it into the twin.
+TEST(CalibrationModel, RateLawIsStoredMappedPooledAndAppliedToTheTwin) {
+  Calibration c = sample();
+  c.penetration_speed_mm_min = 500;
+  c.speeds_mm_min = {50, 500};
+  c.rate_reference_strain_rate_per_s = 500.0 / 60.0 / 32.0;
+  const double beta[] = {0.1, 0.3, 0.4, 0.6};
+  for (int i = 0; i < 4; ++i) {
+    CalibratedCondition::Rate r;
+    r.exponent = beta[i];
+    r.se = 0.05;
+    r.ci_low = beta[i] - 0.1;
+    r.ci_high = beta[i] + 0.1;
+    r.raw_exponent = beta[i];
+    r.speeds_mm_min = {500, 50};
+    r.shear_modulus_pa = {2e6, 2e6 * std::pow(0.1, beta[i])};
+    r.compressive_exp_n = {50, 30};
+    r.compressive_sim_mean_n = {51, 29};
+    r.compressive_sim_se_n = {3, 2};
+    r.adhesive_exp_n = {1.2, 1.1};
+    r.sources = {"paper Table 10", "paper Table 11"};
+    c.conditions[static_cast<std::size_t>(i)].rate = r;
+    c.conditions[static_cast<std::size_t>(i)].source = "paper Table 10";
+  }
+  finish(c);
+  const Calibration back = calibration_from_json(to_json(c));
+  ASSERT_EQ(back.speeds_mm_min, (std::vector<double>{50, 500}));
+  EXPECT_DOUBLE_EQ(back.min_speed_mm_min(), 50);
+  EXPECT_DOUBLE_EQ(back.max_speed_mm_min(), 500);
+  ASSERT_TRUE(back.conditions[1].rate);
+  EXPECT_DOUBLE_EQ(back.conditions[1].rate->exponent, 0.3);
+  EXPECT_DOUBLE_EQ(back.conditions[1].rate->ci_high, 0.4);
+  EXPECT_EQ(back.conditions[1].rate->sources[1], "paper Table 11");
+  EXPECT_TRUE(back.used_series("sandy loam", 15, 50, "paper Table 11"));
+  EXPECT_FALSE(back.used_series("sandy loam", 15, 50, "held-out.csv"));
+  EXPECT_FALSE(back.used_series("sandy loam", 15, 250, "paper Table 11"));
+  EXPECT_TRUE(back.used_series("sandy loam", 15, 500, "paper Table 10"));
+  // β mapped piecewise-linearly in water content, with the reference strain rate.
+  const ToolParameters t = back.at("sandy loam", 17.5);
+  ASSERT_TRUE(t.rate_exponent);
+  EXPECT_NEAR(*t.rate_exponent, 0.35, 1e-12);
+  EXPECT_DOUBLE_EQ(t.rate_reference_strain_rate_per_s, 500.0 / 60.0 / 32.0);
+  // Pooled per texture: equal SEs, so the mean of the four (0.35), random effects (τ > 0).
+  const TextureMapping* m = back.mapping_for("sandy loam");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->pooled_rate_conditions, 4u);
+  EXPECT_NEAR(m->pooled_rate_exponent, 0.35, 1e-12);
+  EXPECT_GT(m->pooled_rate_between_sd, 0.1);
+  // Into the twin: rate.exponent and the reference strain rate.
+  const auto p = twin_params_for("sandy loam", TwinOptions{}, t);
+  EXPECT_NEAR(p.rate.exponent, 0.35, 1e-12);
+  EXPECT_DOUBLE_EQ(p.rate.reference_strain_rate_per_s, 500.0 / 60.0 / 32.0);
+  // A one-speed calibration: no β anywhere, the twin rate-independent.
+  const Calibration one = calibration_from_json(to_json(sample()));
+  EXPECT_FALSE(one.at("sandy loam", 15).rate_exponent);
+  EXPECT_EQ(twin_params_for("sandy loam", TwinOptions{}, one.at("sandy loam", 15)).rate.exponent, 0.0);
+}

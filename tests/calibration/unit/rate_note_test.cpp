@@ -12,12 +12,12 @@ TEST(RateNote, OneSpeedIdentifiesNoRateParameterAndKeepsTheTwins) {
   rig::sim::TwinParams p;
   const std::string s = rate_identifiability_note(o, p, {});
   EXPECT_NE(s.find("one speed"), std::string::npos) << s;
-  EXPECT_NE(s.find("cannot be identified"), std::string::npos) << s;
+  EXPECT_NE(s.find("beta cannot be identified from it and stays 0"), std::string::npos) << s;
   EXPECT_NE(s.find("overstress_ratio 0: rate-independent, overstress_relaxation_s 1 s"), std::string::npos) << s;
   EXPECT_NE(s.find("pore.storage_modulus_pa 0: no pore field, pore.consolidation_m2_s 0.0001"), std::string::npos) << s;
 }
 
-TEST(RateNote, FurtherSpeedsAreNamedWithTheirSeriesAndNotFitted) {
+TEST(RateNote, FurtherSpeedsFitBetaAndThePhysicalRateParametersKeepTheTwins) {
   CalibrateOptions o;
   o.other_speeds_mm_min = {50, 250};
   rig::sim::TwinParams p;
@@ -25,9 +25,13 @@ TEST(RateNote, FurtherSpeedsAreNamedWithTheirSeriesAndNotFitted) {
   p.particle_particle.overstress_relaxation_s = 0.3;
   p.pore.storage_modulus_pa = 3e5;
   const std::string s = rate_identifiability_note(o, p, {12, 0});
-  EXPECT_NE(s.find("12 series at 50 mm/min, 0 series at 250 mm/min not fitted"), std::string::npos) << s;
+  EXPECT_NE(s.find("beta fitted per condition from the compression at 500 mm/min (the reference) and 50 mm/min (12 "
+                   "series), 250 mm/min (0 series)"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("mean of the speeds' measured adhesion"), std::string::npos) << s;
   EXPECT_NE(s.find("overstress_ratio 2, overstress_relaxation_s 0.3 s"), std::string::npos) << s;
   EXPECT_EQ(s.find("rate-independent"), std::string::npos) << s;
   EXPECT_NE(s.find("pore.storage_modulus_pa 300000, pore.consolidation_m2_s"), std::string::npos) << s;
-  EXPECT_NE(s.find("rig validate"), std::string::npos) << s;
+  EXPECT_NE(s.find("physical rate parameters are not fitted"), std::string::npos) << s;
 }

@@ -39,6 +39,18 @@ struct CalibratedCondition {
   std::size_t failed_runs = 0;         // twin runs of this condition that failed (not in the means)
   std::string note;
   std::vector<long long> run_ids;      // the stored simulation runs of the chosen point
+  // Calibrations at two or more speeds: the rate law's β (rig::sim::RateParams) fitted from
+  // the stiffness at each speed (rate_fit.hpp), with those stiffnesses and the measured
+  // compression at each speed (the reference speed's are the fields above).
+  struct Rate {
+    double exponent = 0, se = 0, ci_low = 0, ci_high = 0, raw_exponent = 0;
+    std::string note;
+    std::vector<double> speeds_mm_min, shear_modulus_pa, compressive_exp_n, compressive_sim_mean_n;
+    std::vector<double> compressive_sim_se_n;  // at each speed's G, the seed mean's SE
+    std::vector<double> adhesive_exp_n;        // the measured adhesion at each speed
+    std::vector<std::string> sources;          // the series behind each speed ("paper Table 11", ...)
+  };
+  std::optional<Rate> rate;
 };
 
 // Piecewise-linear in water content through the calibrated points, held constant
@@ -51,6 +63,12 @@ struct TextureMapping {
   std::vector<double> bed_shear_modulus_pa;  // empty unless every condition has one
   std::vector<double> bed_pull_off_force_n;  // likewise (earlier cohesion fits only)
   std::optional<common::QuadraticFit> surface_energy_quadratic, pull_off_quadratic;  // >= 3 points
+  std::vector<double> rate_exponent;  // β per water content; empty unless every condition has one
+  // The texture's conditions pooled (rate_fit.hpp: inverse-variance mean, 95 % interval, the
+  // spread between conditions); conditions = 0 without a rate fit.
+  double pooled_rate_exponent = 0, pooled_rate_se = 0, pooled_rate_ci_low = 0, pooled_rate_ci_high = 0;
+  double pooled_rate_between_sd = 0;
+  std::size_t pooled_rate_conditions = 0;
 };
 
 struct ToolParameters {
@@ -59,11 +77,18 @@ struct ToolParameters {
   bool clamped = false;  // w outside the calibrated range
   std::optional<double> bed_shear_modulus_pa;  // soil G, if calibrated
   std::optional<double> bed_pull_off_force_n;  // particle–particle f0 (earlier cohesion fits)
+  // The rate law (rig::sim::RateParams) of a calibration at two or more speeds: β and the
+  // strain rate at which G was fitted (the calibration's reference speed over the cone).
+  std::optional<double> rate_exponent;
+  double rate_reference_strain_rate_per_s = 0;
 };
 
 struct Calibration {
   std::string name;
-  double penetration_speed_mm_min = 500;
+  double penetration_speed_mm_min = 500;  // the reference speed: G is the stiffness there
+  // Every speed the calibration fitted (the reference among them); one speed: β not identified.
+  std::vector<double> speeds_mm_min;
+  double rate_reference_strain_rate_per_s = 0;  // the reference speed over the cone's base diameter
   std::string method_name;             // the protocol the twin replayed ("paper-500")
   std::size_t seeds = 0;
   double extraction_speedup = 1.0;     // TwinParams::replay.extraction_speedup used
@@ -96,6 +121,13 @@ struct Calibration {
   // The texture's mapping, nullptr if the texture is not calibrated (`at` throws then).
   const TextureMapping* mapping_for(const std::string& texture) const;
   const CalibratedCondition* condition(const std::string& texture, double water_content_pct) const;
+  // The slowest and fastest calibrated speeds (one speed: both the reference).
+  double min_speed_mm_min() const;
+  double max_speed_mm_min() const;
+  // True if the calibration fitted this series: its condition, at one of its speeds, from
+  // this source.
+  bool used_series(const std::string& texture, double water_content_pct, double speed_mm_min,
+                   const std::string& source) const;
 };
 
 // Builds `mapping`, `adhesion_fit` and `compression_fit` from `conditions`.

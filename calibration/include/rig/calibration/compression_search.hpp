@@ -51,6 +51,7 @@ struct CompressionEvaluation {
   std::size_t seeds = 0;
   std::vector<std::string> failures;
   double wall_s = 0;
+  std::vector<double> compressive_n;  // per completed run, in bed order
 };
 
 using EvaluateCompression = std::function<CompressionEvaluation(const CalibrationTarget&, double shear_modulus_pa)>;

@@ -25,6 +25,13 @@ void print_compression_evaluation(std::size_t index, const CompressionFit& f, co
                                double total_wall_s, std::ostream& out);
 // calibrate: the per-condition table and the fit figures.
 void print_calibration_summary(const Calibration& c, double settle_wall_s, std::ostream& out);
+// Per condition the speeds, the measured and the twin's compression at each, G and β with its
+// interval, and the pooled β per texture (calibrations at two or more speeds; else nothing).
+void print_rate_summary(const Calibration& c, std::ostream& out);
+// One line on the rate law a replay at speed_mm_min gets from the calibration: its speeds, β
+// and the factor on G in this penetration, or that one speed identifies no β.
+std::string describe_rate(const Calibration& c, const ToolParameters& tool, double speed_mm_min,
+                          double cone_diameter_mm);
 // replay: measured against simulated peaks, the curve RMSE per seed and, per phase, against
 // the seed mean.
 void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out);

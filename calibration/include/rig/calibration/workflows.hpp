@@ -190,6 +190,10 @@ struct ValidateOptions {
   TwinOptions twin;
   bool speedup_from_calibration = true;
   bool in_sample_if_none = true;     // no held-out series: report the calibration fit, labelled
+  // Predict series outside the calibrated speeds too (the rate law extrapolated; one-speed
+  // calibrations: β = 0 at any other speed). Without it such series are refused when their
+  // speed is asked for, else left out, naming the range.
+  bool extrapolate = false;
   std::string csv_out;               // optional per-condition CSV
 };
 struct ValidationRow {
