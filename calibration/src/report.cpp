@@ -250,6 +250,8 @@ void add_trial_figures(ReportFiles& written, db::Store& store, const std::vector
 }
 
 // Tables 12 and 13 (calibrated values, measured vs DEM) and ours next to the paper's.
+void add_rate_table(ReportFiles& written, const Calibration& c);
+
 void add_calibration_tables(ReportFiles& written, const Calibration& c) {
   std::ostringstream t12, t13, map;
   common::CsvWriter w12(t12), w13(t13), wm(map);
@@ -286,6 +288,38 @@ void add_calibration_tables(ReportFiles& written, const Calibration& c) {
       "Calibrated pull-off force f0 (N) and adhesive force, measured vs DEM (Table 13 shape; fitted, eq. 6)");
   written.add("calibration_vs_paper.csv", map.str(),
       "Our calibrated values next to the paper's (Table 12's surface energy as printed, see reference README)");
+  add_rate_table(written, c);
+}
+
+// Calibrations at two or more speeds: per condition and speed the measured and the twin's
+// compression at that speed's fitted G, and β with its interval; then the pooled β per texture.
+void add_rate_table(ReportFiles& written, const Calibration& c) {
+  if (c.speeds_mm_min.size() < 2) return;
+  std::ostringstream t;
+  common::CsvWriter w(t);
+  w.row({"texture", "water_content_pct", "speed_mm_min", "compressive_exp_n", "compressive_dem_mean_n",
+         "compressive_dem_se_n", "shear_modulus_pa", "adhesive_exp_n", "beta", "beta_se", "beta_ci95_low",
+         "beta_ci95_high", "exp_source", "note"});
+  for (const auto& k : c.conditions) {
+    if (!k.rate) continue;
+    const auto& r = *k.rate;
+    for (std::size_t i = 0; i < r.speeds_mm_min.size(); ++i) {
+      auto at = [&](const std::vector<double>& v) { return i < v.size() ? csv_number(v[i]) : std::string(); };
+      w.row({k.texture, csv_number(k.water_content_pct), csv_number(r.speeds_mm_min[i]), at(r.compressive_exp_n),
+             at(r.compressive_sim_mean_n), at(r.compressive_sim_se_n), at(r.shear_modulus_pa), at(r.adhesive_exp_n),
+             csv_number(r.exponent), csv_number(r.se), csv_number(r.ci_low), csv_number(r.ci_high),
+             i < r.sources.size() ? source_label(r.sources[i]) : std::string(), r.note});
+    }
+  }
+  for (const auto& m : c.mapping)
+    if (m.pooled_rate_conditions > 0)
+      w.row({m.texture, "pooled", "", "", "", "", "", "", csv_number(m.pooled_rate_exponent),
+             csv_number(m.pooled_rate_se), csv_number(m.pooled_rate_ci_low), csv_number(m.pooled_rate_ci_high), "",
+             "random-effects mean of " + std::to_string(m.pooled_rate_conditions) +
+                 " conditions; between-condition SD " + csv_number(m.pooled_rate_between_sd)});
+  written.add("rate_law.csv", t.str(),
+              "The rate law G_pen = G (v/v_ref)^beta per condition: compression measured and simulated at each "
+              "calibrated speed, beta with its bootstrap interval over the seeds, and pooled per texture");
 }
 
 // Figs. 7 and the compressive counterpart: measured vs calibrated DEM per texture.

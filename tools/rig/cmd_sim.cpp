@@ -11,6 +11,9 @@
 
 #include "command_registry.hpp"
 #include "rig/calibration/twin_params.hpp"
+#include "rig/calibration/twin_setup.hpp"
+#include "rig/calibration/workflows.hpp"
+#include "rig/db/store.hpp"
 #include "rig/campaign/task.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
@@ -223,7 +226,32 @@ void add_bed_command(CLI::App* sim) {
   }
 }
 
-void add_run_command(CLI::App* sim) {
+// rig sim run --calibration: the texture's parameter set with the calibration's overlay and
+// contacts, then its values at the specimen's water content (G, Δγ, f0, β; interpolated as
+// for a replay), then --params-file and --set on top. The whole stroke at the real extraction
+// speed unless --set says otherwise.
+rig::sim::TwinParams calibrated_params(const rig::cli::GlobalOptions& g, const std::string& name,
+                                       const ParamOptions& po, const rig::common::Specimen& spec) {
+  auto store = rig::db::Store::open(rig::cli::resolve_db_path(g));
+  const auto cal = rig::calibration::load_calibration(store, name == "active" ? "" : name);
+  rig::calibration::TwinOptions given;
+  given.params_file = po.file;
+  given.set = po.overrides;
+  given.extraction_window_mm = 0;
+  const auto twin = rig::calibration::twin_options_with_calibration(cal, given, false);
+  const auto tool = cal.at(spec.texture, spec.water_content_pct);
+  auto p = rig::calibration::twin_params_for(spec.texture, twin, tool);
+  std::fprintf(stderr,
+               "calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f (reference %.4g "
+               "1/s)\n",
+               cal.name.c_str(), spec.texture.c_str(), spec.water_content_pct,
+               tool.clamped ? " (outside the calibrated water contents: nearest values)" : "",
+               p.soil.shear_modulus_pa / 1e6, p.particle_tool.surface_energy_j_m2, p.particle_tool.pull_off_force_n,
+               p.rate.exponent, p.rate.reference_strain_rate_per_s);
+  return p;
+}
+
+void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {
   // --- rig sim run
   {
     auto* c = sim->add_subcommand("run", "Settle beds and replay a test method on them, one per seed, in parallel");
@@ -234,17 +262,21 @@ void add_run_command(CLI::App* sim) {
     static int seeds = 1, threads = 0;
     static std::string out = "twin";
     static double vtk_interval = 0;
+    static std::string calibration;
     po.add(c);
     so.add(c);
+    c->add_option("--calibration", calibration,
+                  "replay with a stored calibration's values at the specimen's texture and water content (G, dgamma, "
+                  "f0, the rate law's beta; 'active' for the active one); --params is then the texture's set");
     c->add_option("--method", method, "test method (rig method list)");
     c->add_option("--seed", seed, "first seed");
     c->add_option("--seeds", seeds, "number of seeds (seed, seed+1, ...)");
     c->add_option("--threads", threads, "threads (0: all cores)");
     c->add_option("--out", out, "output prefix: <out>-<seed>.csv, <out>-<seed>.json, <out>-<seed>-vtk/");
     c->add_option("--vtk-interval", vtk_interval, "VTK output every this many simulated seconds (0: none)");
-    c->callback([] {
-      auto p = po.build();
+    c->callback([&global] {
       const auto spec = so.build();
+      auto p = calibration.empty() ? po.build() : calibrated_params(global, calibration, po, spec);
       const auto m = method_named(method);
       std::vector<std::uint64_t> list;
       for (int k = 0; k < seeds; ++k) list.push_back(seed + static_cast<std::uint64_t>(k));
@@ -279,13 +311,13 @@ void add_run_command(CLI::App* sim) {
   }
 }
 
-void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions&) {
+void add_sim_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* sim = app.add_subcommand("sim", "DEM twin: parameters, single contacts, beds, replays");
   sim->require_subcommand(1);
   add_params_command(sim);
   add_contact_command(sim);
   add_bed_command(sim);
-  add_run_command(sim);
+  add_run_command(sim, global);
   // --- rig sim task: one campaign task (the Slurm worker; no database)
   auto* task = sim->add_subcommand("task", "Run one campaign task file and write its result file atomically");
   static std::string task_in, task_out;
