@@ -1,25 +1,97 @@
-// bench_calibrate: a full calibration on a fresh temporary database (the shipped Table 10,
-// twelve conditions), printing the wall time, the number of simulations and the fit.
-//   bench_calibrate [--seeds 10] [--extraction-window-mm 10] [--threads N] [--db FILE]
+// bench_calibrate: a full calibration on a fresh temporary database (the shipped Tables 10 and
+// 11, twelve conditions), printing the wall time, the number of simulations and the fit.
+//   bench_calibrate [--speed 500 [--speed 50]] [--seeds 10] [--extraction-window-mm 10] [--threads N] [--db FILE]
 // The goal: a ten-seed calibration (paper §2.6: ten beds per condition) in under 2 h on two cores.
+// With two speeds it then replays every condition's penetration at each slower speed at that
+// speed, with the calibrated G and β (the law as `rig replay` applies it), on the same seeds:
+// the twin's compression there against the measured, and the measured 500/50 ratio beside the
+// twin's. The calibration itself fits the slower speed's G on replays at the reference speed
+// (rate-independent skeleton); this check is what makes that assumption visible.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <thread>
 
+#include "rig/calibration/twin_setup.hpp"
 #include "rig/calibration/workflows.hpp"
+#include "rig/common/descriptive.hpp"
+#include "rig/common/method.hpp"
+#include "rig/common/reference.hpp"
+#include "rig/common/specimen.hpp"
+
+namespace {
+
+double standard_error(const std::vector<double>& v) {
+  const auto s = rig::common::summarize(v);
+  return v.size() > 1 ? s.sd / std::sqrt(static_cast<double>(v.size())) : 0.0;
+}
+
+// The penetration of every calibrated condition at each slower speed, replayed at that speed
+// with the calibration's G and β (penetration and hold, 0.1 mm of the extraction), on the
+// calibration's seeds: compression against the measured, and the ratios.
+void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calibration::CalibrateOptions& o,
+                        const std::vector<double>& speeds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  rig::calibration::TwinOptions twin = o.twin;
+  twin.extraction_window_mm = 0.1;
+  const auto seeds = rig::calibration::seed_list(o.seeds, o.first_seed);
+  std::printf("\n  each slower speed replayed at its own speed with the calibrated G and beta (%zu seeds, the "
+              "calibration's):\n  texture          w %%   beta   v mm/min  C_exp N  C_twin N (SE)    err %%   "
+              "ratio exp  ratio twin (SE)\n",
+              seeds.size());
+  std::vector<double> errs;
+  for (const auto& k : c.conditions) {
+    if (!k.rate) continue;
+    const auto tool = c.at(k.texture, k.water_content_pct);
+    const auto spec = rig::common::reference_specimen(k.texture, k.water_content_pct);
+    for (std::size_t i = 1; i < k.rate->speeds_mm_min.size(); ++i) {
+      const double v = k.rate->speeds_mm_min[i];
+      const auto batch = rig::calibration::run_condition(k.texture, spec, rig::common::paper_method_at_speed(v), twin,
+                                                         tool, seeds);
+      std::vector<double> comp;
+      for (const auto& r : batch.runs) comp.push_back(r.peaks.compressive_n);
+      const double mean = rig::common::summarize(comp).mean, se = standard_error(comp);
+      const double exp = k.rate->compressive_exp_n[i];
+      const double ratio_exp = k.rate->compressive_exp_n[0] / exp;
+      const double ref = k.compressive_sim_mean_n;
+      // The ratio's SE from both seed means' relative SEs (the same beds: an upper bound).
+      const double ratio = ref / mean;
+      const double ratio_se =
+          ratio * std::hypot(k.rate->compressive_sim_se_n.empty() ? 0.0 : k.rate->compressive_sim_se_n[0] / ref, se / mean);
+      errs.push_back(100.0 * (mean - exp) / exp);
+      std::printf("  %-16s %4.0f   %.3f  %6g   %7.2f  %7.2f (%5.2f)  %+6.1f   %5.2f      %5.2f (%4.2f)%s\n",
+                  k.texture.c_str(), k.water_content_pct, k.rate->exponent, v, exp, mean, se, errs.back(), ratio_exp,
+                  ratio, ratio_se, batch.failed.empty() ? "" : "  (runs failed)");
+    }
+  }
+  double mape = 0;
+  for (double e : errs) mape += std::abs(e);
+  if (!errs.empty()) mape /= static_cast<double>(errs.size());
+  std::printf("  at their own speed: compressive MAPE %.2f %% over %zu conditions (%.0f s)\n", mape, errs.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+}  // namespace
 
 // Options, one run, one printed summary (~70 lines): a benchmark's main read top to bottom.
 int main(int argc, char** argv) {
-  CLI::App app{"Benchmark: full twelve-condition calibration of the twin against Table 10"};
+  CLI::App app{"Benchmark: full twelve-condition calibration of the twin against Tables 10 and 11"};
   rig::calibration::CalibrateOptions o;
   o.seeds = 10;
   std::string db;
   bool keep = false;
+  std::vector<double> speeds{500};
+  bool check_speeds = true;
+  app.add_option("--speed", speeds, "calibration speeds, mm/min (repeated: --speed 50 --speed 500; the fastest is the "
+                                    "reference)")->capture_default_str();
+  app.add_flag("--check-speeds,!--no-check-speeds", check_speeds,
+               "with two speeds, replay each condition's penetration at the slower speeds at their own speed (default)");
   app.add_option("--seeds", o.seeds, "seeds per evaluation")->capture_default_str();
   app.add_option("--extraction-speedup", o.twin.extraction_speedup, "quasi-static extraction speed-up (1 = real; default: calibrate's 10)")
       ->capture_default_str();
@@ -48,6 +120,10 @@ int main(int argc, char** argv) {
     auto store = rig::db::Store::open(db);
     rig::calibration::import_reference(store, {}, std::cout);
     o.name = "bench";
+    std::sort(speeds.begin(), speeds.end(), std::greater<>());
+    speeds.erase(std::unique(speeds.begin(), speeds.end()), speeds.end());
+    o.speed_mm_min = speeds.front();
+    o.other_speeds_mm_min.assign(speeds.begin() + 1, speeds.end());
     const auto t0 = std::chrono::steady_clock::now();
     const auto c = rig::calibration::run_calibration(store, o, std::cout);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -68,6 +144,7 @@ int main(int argc, char** argv) {
       std::printf(" %s %g%% %.0f%%;", k.texture.c_str(), k.water_content_pct,
                   k.compressive_sim_mean_n > 0 ? 100.0 * k.compressive_sim_sd_n / k.compressive_sim_mean_n : 0.0);
     std::printf("\n");
+    if (check_speeds && speeds.size() > 1) check_at_own_speed(c, o, speeds);
     if (temp && !keep) {
       std::filesystem::remove(db);
       std::filesystem::remove(db + "-wal");
