@@ -1,8 +1,9 @@
 // End to end on a fresh database, through the `rig` executable:
-//   rig import-reference && rig calibrate && rig validate && rig report
-// and the bar: simulated adhesion matches Table 10 with R² >= 0.93 and RMSE <= 0.1 N across
-// the twelve conditions (the paper's own figures), the compressive peak (the bed's stiffness
-// fitted first) with R² >= 0.8.
+//   rig import-reference && rig calibrate --speed 50 --speed 500 && rig validate && rig report
+// and the bar: simulated adhesion matches Tables 10 and 11 (their mean per condition) with
+// R² >= 0.93 and RMSE <= 0.1 N across the twelve conditions (the paper's own figures), the
+// compressive peak (the bed's stiffness fitted first) with R² >= 0.8, and a rate law per
+// condition from the compression at both speeds.
 // Cost control (stated, not hidden): RIG_E2E_SEEDS seeds (default 2) instead of the
 // benchmark's ten. The twin runs `rig calibrate`'s default extraction: the first 10 mm of
 // the pull-out at ×10 (50 mm/min), the largest speed-up validated as quasi-static
@@ -24,6 +25,7 @@
 
 #include "rig/db/store.hpp"
 #include "rig/test/files.hpp"
+#include "rig/calibration/rate_fit.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/sim/params.hpp"
 
@@ -51,7 +53,7 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   const std::string speed_opts =
       " --extraction-speedup " + speedup + (std::stod(speedup) > rig::sim::kQuasiStaticSpeedupMax ? " --allow-unvalidated-speedup" : "");
   ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
-  ASSERT_EQ(run_logged(rig + " calibrate --speed 500 --seeds " + seeds + " --tolerance " + tolerance + speed_opts + " --name e2e", log), 0) << read_file(log);
+  ASSERT_EQ(run_logged(rig + " calibrate --speed 50 --speed 500 --seeds " + seeds + " --tolerance " + tolerance + speed_opts + " --name e2e", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " report --out " + (dir / "report").string(), log), 0) << read_file(log);
   std::cout << read_file(log);
@@ -67,6 +69,24 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   EXPECT_LE(cal.adhesion_fit.rmse, 0.1);
   EXPECT_TRUE(cal.fits_compression);
   EXPECT_GE(cal.compression_fit.r2, 0.8);
+  // Both speeds: Tables 10 and 11 give every condition a β, the mapping pools it per texture.
+  EXPECT_EQ(cal.speeds_mm_min, (std::vector<double>{50, 500}));
+  for (const auto& k : cal.conditions) {
+    ASSERT_TRUE(k.rate) << k.texture << " " << k.water_content_pct;
+    EXPECT_GE(k.rate->exponent, 0.0);
+    EXPECT_LE(k.rate->exponent, rig::calibration::kMaxRateExponent);
+    EXPECT_LE(k.rate->ci_low, k.rate->exponent);
+    EXPECT_GE(k.rate->ci_high, k.rate->exponent);
+    ASSERT_EQ(k.rate->compressive_exp_n.size(), 2u);
+    // The slower speed's compression is fitted like the reference's (5 % tolerance, budget).
+    EXPECT_NEAR(k.rate->compressive_sim_mean_n[1] / k.rate->compressive_exp_n[1], 1.0, 0.25) << k.texture << " "
+                                                                                              << k.water_content_pct;
+  }
+  for (const auto& m : cal.mapping) {
+    EXPECT_EQ(m.pooled_rate_conditions, 4u) << m.texture;
+    // Tables 10/11: 500/50 = 1.2-2.6 per condition; β pooled per texture is positive.
+    EXPECT_GT(m.pooled_rate_exponent, 0.0) << m.texture;
+  }
   // Δγ monotone non-decreasing in water content per texture, within the default bounds.
   std::map<std::string, std::map<double, double>> dg;
   for (const auto& k : cal.conditions) {
@@ -94,7 +114,7 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
   // The runs are stored, the report has the paper-shaped tables and figures.
   EXPECT_GE(store.list_simulation_runs().size(), cal.simulations);
   for (const char* f : {"table10_measured_forces.csv", "table12_surface_energy.csv", "table13_pull_off_force.csv",
-                        "fig7_adhesion_calibration.svg", "index.html"})
+                        "fig7_adhesion_calibration.svg", "rate_law.csv", "index.html"})
     EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
   const std::string t13 = read_file(dir / "report" / "table13_pull_off_force.csv");
   EXPECT_NE(t13.find("sandy clay loam,20,"), std::string::npos);
