@@ -156,6 +156,7 @@ struct TwinEvaluator {
     const auto key = std::make_tuple(t.texture, t.water_content_pct, m.penetration_speed_mm_min);
     CalibrationTarget tk = t;
     tk.compressive_n = m.compressive_n.mean;
+    tk.speed_mm_min = m.penetration_speed_mm_min;
     CompressionOptions c = o.compression;
     if (auto it = other_shear_modulus.find(key); it != other_shear_modulus.end()) c.first_shear_modulus_pa = it->second;
     else

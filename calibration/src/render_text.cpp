@@ -113,11 +113,14 @@ void print_calibrate_header(const std::string& name, std::size_t conditions, con
 void print_compression_evaluation(std::size_t index, const CompressionFit& f, const CompressionEvaluation& e,
                                double total_wall_s, std::ostream& out) {
   char line[320];
+  char at_speed[48] = "";
+  if (f.target.speed_mm_min > 0)
+    std::snprintf(at_speed, sizeof at_speed, " (%g mm/min's)", f.target.speed_mm_min);
   std::snprintf(line, sizeof line,
-                "  [%zu] %s %g %%: bed G=%.3f MPa -> compression %.2f +- %.2f N (target %.2f, %+.1f %%) "
+                "  [%zu] %s %g %%: bed G=%.3f MPa -> compression %.2f +- %.2f N (target%s %.2f, %+.1f %%) "
                 "[%zu sims%s, %.1f s, total %.0f s]\n",
                 index, f.target.texture.c_str(), f.target.water_content_pct, e.shear_modulus_pa / 1e6,
-                e.compressive_mean_n, e.compressive_sd_n, f.target.compressive_n,
+                e.compressive_mean_n, e.compressive_sd_n, at_speed, f.target.compressive_n,
                 100.0 * (e.compressive_mean_n - f.target.compressive_n) / f.target.compressive_n, e.seeds,
                 e.failures.empty() ? "" : (", " + std::to_string(e.failures.size()) + " failed").c_str(), e.wall_s,
                 total_wall_s);

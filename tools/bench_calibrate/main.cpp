@@ -21,6 +21,7 @@
 #include "rig/calibration/twin_setup.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/common/descriptive.hpp"
+#include "rig/common/fit_metrics.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/specimen.hpp"
@@ -75,6 +76,30 @@ void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calib
   if (!errs.empty()) mape /= static_cast<double>(errs.size());
   std::printf("  at their own speed: compressive MAPE %.2f %% over %zu conditions (%.0f s)\n", mape, errs.size(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+// The fit at each calibrated speed against its own table: compression at the speed's fitted
+// G, adhesion of the twin (one extraction for every speed) against that speed's measured.
+void print_fit_per_speed(const rig::calibration::Calibration& c) {
+  if (c.speeds_mm_min.size() < 2) return;
+  for (double v : c.speeds_mm_min) {
+    std::vector<double> ce, cs, ae, as;
+    for (const auto& k : c.conditions) {
+      if (!k.rate) continue;
+      for (std::size_t i = 0; i < k.rate->speeds_mm_min.size(); ++i)
+        if (k.rate->speeds_mm_min[i] == v) {
+          ce.push_back(k.rate->compressive_exp_n[i]);
+          cs.push_back(k.rate->compressive_sim_mean_n[i]);
+          ae.push_back(k.rate->adhesive_exp_n[i]);
+          as.push_back(k.adhesive_sim_mean_n);
+        }
+    }
+    if (ce.size() < 2) continue;
+    const auto fc = rig::common::fit_metrics(ce, cs), fa = rig::common::fit_metrics(ae, as);
+    std::printf("  at %g mm/min (%zu conditions): compression R^2 = %.4f, MAPE = %.2f %% (bar: >= 0.90, <= 8 %%); "
+                "adhesion R^2 = %.4f, RMSE = %.4f N (bar: >= 0.93, <= 0.10 N)\n",
+                v, ce.size(), fc.r2, fc.mape_pct, fa.r2, fa.rmse);
+  }
 }
 
 }  // namespace
@@ -144,6 +169,7 @@ int main(int argc, char** argv) {
       std::printf(" %s %g%% %.0f%%;", k.texture.c_str(), k.water_content_pct,
                   k.compressive_sim_mean_n > 0 ? 100.0 * k.compressive_sim_sd_n / k.compressive_sim_mean_n : 0.0);
     std::printf("\n");
+    print_fit_per_speed(c);
     if (check_speeds && speeds.size() > 1) check_at_own_speed(c, o, speeds);
     if (temp && !keep) {
       std::filesystem::remove(db);

@@ -41,6 +41,9 @@ struct CalibrationTarget {
   double water_content_pct = 0;
   double adhesive_n = 0;     // A_exp, > 0
   double compressive_n = 0;  // measured, for the report only (not fitted, paper §2.7)
+  // The compression fit at a further speed (the rate law): the speed whose series gave
+  // compressive_n; 0 at the calibration's reference speed.
+  double speed_mm_min = 0;
 };
 
 struct SearchBounds {
