@@ -1,6 +1,7 @@
 // The shipped reference tables: embedded, parsed, and consistent with the paper.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -22,6 +23,31 @@ TEST(Reference, Table10IsEmbeddedAndParses) {
     EXPECT_DOUBLE_EQ(r.extraction_speed_mm_min, 5.0);
     EXPECT_LT(r.adhesive_sd_n, 0.0);  // not given by the paper
   }
+}
+
+// Table 11: the same twelve conditions at 50 mm/min penetration (5 mm/min extraction).
+// The paper's tables, not its Discussion's "three-fold", give the rate effect: compression
+// 1.2-2.6 times higher at 500 than at 50 mm/min per condition.
+TEST(Reference, Table11IsEmbeddedAndMatchesTable10sConditions) {
+  const auto t11 = parse_force_table(reference_csv("forces_50mm_min.csv"), "forces_50mm_min.csv");
+  const auto t10 = parse_force_table(reference_csv("forces_500mm_min.csv"), "forces_500mm_min.csv");
+  ASSERT_EQ(t11.size(), 12u);
+  ASSERT_EQ(t10.size(), t11.size());
+  EXPECT_EQ(t11[0].texture, "sandy loam");
+  EXPECT_DOUBLE_EQ(t11[0].compressive_n, 35.011);
+  EXPECT_DOUBLE_EQ(t11[11].adhesive_n, 2.216);  // loam 25 %: §3.1's 2.22 N at 50 mm/min
+  double ratio_min = HUGE_VAL, ratio_max = 0;
+  for (std::size_t i = 0; i < t11.size(); ++i) {
+    EXPECT_EQ(t11[i].texture, t10[i].texture) << i;
+    EXPECT_DOUBLE_EQ(t11[i].water_content_pct, t10[i].water_content_pct) << i;
+    EXPECT_DOUBLE_EQ(t11[i].penetration_speed_mm_min, 50.0);
+    EXPECT_DOUBLE_EQ(t11[i].extraction_speed_mm_min, 5.0);
+    const double ratio = t10[i].compressive_n / t11[i].compressive_n;
+    ratio_min = std::min(ratio_min, ratio);
+    ratio_max = std::max(ratio_max, ratio);
+  }
+  EXPECT_NEAR(ratio_min, 1.20, 0.005);
+  EXPECT_NEAR(ratio_max, 2.61, 0.005);
 }
 
 TEST(Reference, SpecimensJoinTables1And8AndValidate) {
