@@ -19,7 +19,11 @@ std::size_t import_reference(db::Store& store, const std::vector<std::string>& e
   struct Source {
     std::string name, text;
   };
-  std::vector<Source> sources{{"paper Table 10", std::string(common::reference_csv("forces_500mm_min.csv"))}};
+  // The paper's two measured tables (common/reference/README.md): Table 10 at 500 mm/min,
+  // the calibration's speed, and Table 11 at 50 mm/min, the held-out set `rig validate`
+  // compares with. The calibration selects series by speed, so Table 11 never enters it.
+  std::vector<Source> sources{{"paper Table 10", std::string(common::reference_csv("forces_500mm_min.csv"))},
+                              {"paper Table 11", std::string(common::reference_csv("forces_50mm_min.csv"))}};
   for (const auto& path : extra) {
     std::ifstream f(path);
     if (!f) throw std::runtime_error("import-reference: cannot open '" + path + "'");
@@ -43,7 +47,7 @@ std::size_t import_reference(db::Store& store, const std::vector<std::string>& e
       rs.adhesive_n = r.adhesive_n;
       if (r.compressive_sd_n >= 0) rs.compressive_sd_n = r.compressive_sd_n;
       if (r.adhesive_sd_n >= 0) rs.adhesive_sd_n = r.adhesive_sd_n;
-      // Table 10 gives no n; the paper ran ten replicates per condition (§2.3).
+      // Tables 10 and 11 give no n; the paper ran ten replicates per condition (§2.3).
       rs.n = r.n > 0 ? r.n : 10;
       rs.source = s.name;
       rs.kind = "reference";

@@ -1,7 +1,7 @@
 #!/bin/sh
 # `rig import-reference --forces FILE...` is all or nothing: every file is checked before
 # anything is stored, so a file whose 3rd row is bad leaves the database without any
-# reference series (not even the shipped Table 10), and the error names the file, the line
+# reference series (not even the shipped Tables 10 and 11), and the error names the file, the line
 # and the column; a row the store refuses in the second file leaves nothing of the first. Usage: rig_import_reference_test.sh RIG_BINARY
 set -u
 rig="$1"
@@ -26,7 +26,7 @@ echo "$out" | grep -qF "$tmp/comma.csv line 2, column 'compressive_force_N'" || 
 
 # Both files parse, but the second holds one condition twice with different values (the
 # store refuses the second row: reference data is immutable): the whole import is one
-# transaction, so nothing of the first file (nor Table 10) is stored either.
+# transaction, so nothing of the first file (nor Tables 10 and 11) is stored either.
 printf '%s\nclay,10,250,5,40,1\nclay,15,250,5,50,1.2\n' "$header" > "$tmp/first.csv"
 printf '%s\nsilt,10,250,5,40,1\nsilt,10,250,5,41,1\n' "$header" > "$tmp/second.csv"
 out=$("$rig" --db "$tmp/t.db" import-reference --forces "$tmp/first.csv" --forces "$tmp/second.csv" 2>&1); rc=$?
@@ -40,5 +40,8 @@ fi
 printf '%s\nloam,10,250,5,40,1\nloam,15,250,5,50,1.2\nloam,20,250,5,60,1.4\n' "$header" > "$tmp/good.csv"
 out=$("$rig" --db "$tmp/r.db" import-reference --forces "$tmp/good.csv" 2>&1) || fail "good file refused: $out"
 n=$(sqlite3 "$tmp/r.db" 'SELECT count(*) FROM reference_series')
-[ "$n" = "15" ] || fail "want 12 (Table 10) + 3 series, got $n: $out"
+[ "$n" = "27" ] || fail "want 12 (Table 10) + 12 (Table 11) + 3 series, got $n: $out"
+n=$(sqlite3 "$tmp/r.db" "SELECT count(*) FROM reference_series WHERE source = 'paper Table 11' AND penetration_speed_mm_min = 50")
+[ "$n" = "12" ] || fail "want Table 11's 12 series at 50 mm/min, got $n: $out"
+echo "$out" | grep -qF "12 series from paper Table 11" || fail "the output does not name Table 11: $out"
 echo ok

@@ -15,8 +15,10 @@ db="$tmp/v.db"
   --allow-unvalidated-speedup --extraction-window-mm 1 --threads 1 --name quick >"$tmp/cal.log" 2>&1 \
   || fail "calibrate: $(tail -5 "$tmp/cal.log")"
 
-"$rig" --db "$db" validate --seeds 1 --csv "$tmp/file.csv" >"$tmp/report.txt" 2>&1 || fail "validate --csv FILE"
-"$rig" --db "$db" validate --seeds 1 --csv - >"$tmp/stdout.csv" 2>"$tmp/stderr.txt" || fail "validate --csv -"
+# --speed 500: the calibration's own series (in-sample), so the twin runs no beds for
+# Table 11's 50 mm/min series (held out by default): this test is about where the CSV goes.
+"$rig" --db "$db" validate --speed 500 --seeds 1 --csv "$tmp/file.csv" >"$tmp/report.txt" 2>&1 || fail "validate --csv FILE"
+"$rig" --db "$db" validate --speed 500 --seeds 1 --csv - >"$tmp/stdout.csv" 2>"$tmp/stderr.txt" || fail "validate --csv -"
 head -n 1 "$tmp/stdout.csv" | grep -q '^texture,water_content_pct,' || fail "stdout is not the CSV: $(head -n 3 "$tmp/stdout.csv")"
 cmp -s "$tmp/stdout.csv" "$tmp/file.csv" || fail "--csv - and --csv FILE differ"
 grep -q "^validate 'quick'" "$tmp/stderr.txt" || fail "the report is not on stderr: $(head -n 3 "$tmp/stderr.txt")"

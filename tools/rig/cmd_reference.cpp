@@ -15,18 +15,18 @@ namespace {
 
 void add_reference_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   auto* cmd = app.add_subcommand("import-reference",
-                                 "Load the paper's Table 10 (shipped) and optional further force tables as reference "
-                                 "series (peak values, no curves)");
+                                 "Load the paper's Tables 10 (500 mm/min) and 11 (50 mm/min), shipped, and optional "
+                                 "further force tables as reference series (peak values, no curves)");
   auto files = std::make_shared<std::vector<std::string>>();
   cmd->add_option("--forces", *files,
                   "more CSV tables shaped like forces_500mm_min.csv (texture,water_content_pct,"
                   "penetration_speed_mm_min,extraction_speed_mm_min,compressive_force_N,adhesive_force_N"
-                  "[,compressive_sd_N,adhesive_sd_N,n]), e.g. held-out measurements at another speed")
+                  "[,compressive_sd_N,adhesive_sd_N,n]), e.g. measurements at another speed")
       ->check(CLI::ExistingFile);
   cmd->callback([files, &global] {
     // All rows or none: every file is parsed and checked before the store is opened, so a
     // bad row anywhere (the error names file, line and column) stores nothing, not even
-    // the shipped Table 10. import_reference parses them again when it stores them.
+    // the shipped Tables 10 and 11. import_reference parses them again when it stores them.
     for (const auto& path : *files) {
       std::ifstream in(path);
       if (!in) throw std::runtime_error("import-reference: cannot open '" + path + "'");

@@ -52,7 +52,10 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
       " --extraction-speedup " + speedup + (std::stod(speedup) > rig::sim::kQuasiStaticSpeedupMax ? " --allow-unvalidated-speedup" : "");
   ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " calibrate --speed 500 --seeds " + seeds + " --tolerance " + tolerance + speed_opts + " --name e2e", log), 0) << read_file(log);
-  ASSERT_EQ(run_logged(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);
+  // --speed 500: the calibration's own series (in-sample figures). Without it `rig validate`
+  // takes Table 11 (50 mm/min, imported beside Table 10) as held out and runs ten new beds
+  // per condition at 50 mm/min, a cost this test of the calibration bar does not pay.
+  ASSERT_EQ(run_logged(rig + " validate --speed 500 --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " report --out " + (dir / "report").string(), log), 0) << read_file(log);
   std::cout << read_file(log);
 
@@ -98,6 +101,6 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
     EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
   const std::string t13 = read_file(dir / "report" / "table13_pull_off_force.csv");
   EXPECT_NE(t13.find("sandy clay loam,20,"), std::string::npos);
-  EXPECT_NE(read_file(log).find("in-sample"), std::string::npos);  // no held-out series on a fresh database
+  EXPECT_NE(read_file(log).find("in-sample"), std::string::npos);  // 500 mm/min: Table 10, the calibration's own
   fs::remove_all(dir);
 }

@@ -1,5 +1,5 @@
 // rig validate on series held out of the calibration (the path a lab takes with new
-// measurements, e.g. the paper's 50 and 250 mm/min sets): a stored calibration with known
+// measurements, e.g. a 250 mm/min set): a stored calibration with known
 // values, held-out series imported as `rig import-reference --forces FILE.csv` does, new
 // seeds simulated at the held-out speed. Checks the plumbing - which series are taken,
 // which are left out and why, the interpolated parameters and specimen, what is stored -
@@ -43,12 +43,13 @@ TEST(EndToEnd, ValidateSimulatesHeldOutSeriesAtTheirSpeedAndNamesWhatItLeavesOut
                          "sandy loam,15,250,5,70.0,1.2\n"
                          "loam,30,250,5,50.0,2.0\n";
   std::ostringstream ilog;
-  ASSERT_EQ(calibration::import_reference(store, {held.string()}, ilog), 12u + 4u) << ilog.str();
+  ASSERT_EQ(calibration::import_reference(store, {held.string()}, ilog), 24u + 4u) << ilog.str();  // Tables 10, 11
 
   // A calibration of loam at 500 mm/min from Table 10's 10 and 25 % (values fixed here).
   rig::test::store_fixed_loam_calibration(store);
 
   calibration::ValidateOptions o;
+  o.speeds = {250};  // not Table 11's loam at 50 mm/min, held out too: this test is about 250
   o.seeds = 2;
   o.twin.allow_unvalidated_speedup = true;  // x100: plumbing test, see the header comment
   o.csv_out = (dir / "validate.csv").string();

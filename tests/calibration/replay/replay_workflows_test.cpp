@@ -31,39 +31,60 @@ struct TempDb {
 
 }  // namespace
 
-TEST(ImportReference, RoundTripsTable10AndIsIdempotent) {
+namespace {
+// Every row of a shipped force table is one stored series of `source` with its values.
+void expect_table_stored(const std::vector<rig::db::ReferenceSeries>& stored, const char* file, const char* source,
+                         double speed_mm_min) {
+  const auto table = rig::common::parse_force_table(rig::common::reference_csv(file), file);
+  ASSERT_EQ(table.size(), 12u);
+  for (const auto& row : table) {
+    std::size_t found = 0;
+    for (const auto& r : stored)
+      if (r.source == source && r.texture == row.texture && r.water_content_pct == row.water_content_pct) {
+        ++found;
+        EXPECT_DOUBLE_EQ(r.adhesive_n, row.adhesive_n);
+        EXPECT_DOUBLE_EQ(r.compressive_n, row.compressive_n);
+        EXPECT_DOUBLE_EQ(r.penetration_speed_mm_min, speed_mm_min);
+        EXPECT_DOUBLE_EQ(r.extraction_speed_mm_min, 5.0);
+        EXPECT_EQ(r.kind, "reference");
+        EXPECT_FALSE(r.adhesive_sd_n.has_value());
+        EXPECT_EQ(r.n.value_or(-1), 10);
+      }
+    EXPECT_EQ(found, 1u) << source << ": " << row.texture << " " << row.water_content_pct;
+  }
+}
+}  // namespace
+
+// import-reference stores the paper's Table 10 (500 mm/min) and Table 11 (50 mm/min), each
+// as 12 series of its own source; the measured conditions at one speed are that speed's
+// table only (what `rig calibrate --speed 500` and `rig validate --speed 50` select).
+TEST(ImportReference, RoundTripsTables10And11AndIsIdempotent) {
   TempDb t;
   auto store = rig::db::Store::open(t.db());
   std::ostringstream log;
-  EXPECT_EQ(import_reference(store, {}, log), 12u);
-  EXPECT_EQ(import_reference(store, {}, log), 12u);  // same values: no duplicates, no error
+  EXPECT_EQ(import_reference(store, {}, log), 24u);
+  EXPECT_EQ(import_reference(store, {}, log), 24u);  // same values: no duplicates, no error
+  EXPECT_NE(log.str().find("12 series from paper Table 10"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("12 series from paper Table 11"), std::string::npos) << log.str();
   const auto rs = store.list_reference_series();
-  ASSERT_EQ(rs.size(), 12u);
-  const auto table = rig::common::parse_force_table(rig::common::reference_csv("forces_500mm_min.csv"), "t10");
-  for (const auto& row : table) {
-    bool found = false;
-    for (const auto& r : rs)
-      if (r.texture == row.texture && r.water_content_pct == row.water_content_pct) {
-        found = true;
-        EXPECT_DOUBLE_EQ(r.adhesive_n, row.adhesive_n);
-        EXPECT_DOUBLE_EQ(r.compressive_n, row.compressive_n);
-        EXPECT_DOUBLE_EQ(r.penetration_speed_mm_min, 500);
-        EXPECT_EQ(r.kind, "reference");
-        EXPECT_EQ(r.source, "paper Table 10");
-        EXPECT_FALSE(r.adhesive_sd_n.has_value());
-      }
-    EXPECT_TRUE(found) << row.texture << " " << row.water_content_pct;
-  }
+  ASSERT_EQ(rs.size(), 24u);
+  expect_table_stored(rs, "forces_500mm_min.csv", "paper Table 10", 500);
+  expect_table_stored(rs, "forces_50mm_min.csv", "paper Table 11", 50);
+  EXPECT_EQ(store.list_reference_series("paper Table 11").size(), 12u);
   // Nothing else was created: reference data are not trials.
   EXPECT_TRUE(store.list_trials().empty());
-  const auto m = measured_conditions(store, 500.0);
-  ASSERT_EQ(m.size(), 12u);
-  for (const auto& c : m) {
-    EXPECT_FALSE(c.from_trials);
-    EXPECT_EQ(c.specimen.texture, c.texture);
-    EXPECT_DOUBLE_EQ(c.specimen.water_content_pct, c.water_content_pct);
+  for (const auto& [speed, source] : {std::pair{500.0, "paper Table 10"}, std::pair{50.0, "paper Table 11"}}) {
+    const auto m = measured_conditions(store, speed);
+    ASSERT_EQ(m.size(), 12u) << speed;
+    for (const auto& c : m) {
+      EXPECT_FALSE(c.from_trials);
+      EXPECT_EQ(c.source, source);
+      EXPECT_DOUBLE_EQ(c.penetration_speed_mm_min, speed);
+      EXPECT_EQ(c.specimen.texture, c.texture);
+      EXPECT_DOUBLE_EQ(c.specimen.water_content_pct, c.water_content_pct);
+    }
   }
-  EXPECT_TRUE(measured_conditions(store, 50.0).empty());
+  EXPECT_TRUE(measured_conditions(store, 250.0).empty());
 }
 
 TEST(ImportReference, LoadsHeldOutTablesAndReportsBadOnes) {
@@ -71,11 +92,11 @@ TEST(ImportReference, LoadsHeldOutTablesAndReportsBadOnes) {
   const auto held = t.dir / "held.csv";
   std::ofstream(held) << "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,"
                          "compressive_force_N,adhesive_force_N,adhesive_sd_N,n\n"
-                         "loam,20,50,5,30.5,1.70,0.12,10\n";
+                         "loam,20,250,5,30.5,1.70,0.12,10\n";
   auto store = rig::db::Store::open(t.db());
   std::ostringstream log;
-  EXPECT_EQ(import_reference(store, {held.string()}, log), 13u);
-  const auto m = measured_conditions(store, 50.0);
+  EXPECT_EQ(import_reference(store, {held.string()}, log), 25u);  // Tables 10 and 11 + 1
+  const auto m = measured_conditions(store, 250.0);
   ASSERT_EQ(m.size(), 1u);
   EXPECT_DOUBLE_EQ(m[0].adhesive_n.sd, 0.12);
   EXPECT_EQ(m[0].adhesive_n.n, 10u);
@@ -89,12 +110,12 @@ TEST(MeasuredConditions, ASeriesWithNoSpecimenForTheTwinSaysWhyAndKeepsItsMeasur
   const auto held = t.dir / "held.csv";
   std::ofstream(held) << "texture,water_content_pct,penetration_speed_mm_min,extraction_speed_mm_min,"
                          "compressive_force_N,adhesive_force_N\n"
-                         "loam,30,50,5,30.5,1.70\n"
-                         "loam,17.5,50,5,31.0,1.60\n";
+                         "loam,30,250,5,30.5,1.70\n"
+                         "loam,17.5,250,5,31.0,1.60\n";
   auto store = rig::db::Store::open(t.db());
   std::ostringstream log;
-  ASSERT_EQ(import_reference(store, {held.string()}, log), 14u);
-  const auto m = measured_conditions(store, 50.0);
+  ASSERT_EQ(import_reference(store, {held.string()}, log), 26u);  // Tables 10 and 11 + 2
+  const auto m = measured_conditions(store, 250.0);
   ASSERT_EQ(m.size(), 2u);
   EXPECT_DOUBLE_EQ(m[0].water_content_pct, 17.5);
   EXPECT_TRUE(m[0].specimen_error.empty()) << m[0].specimen_error;
@@ -265,6 +286,42 @@ TEST(Calibrate, TakesThePaperProtocolsSeriesAndNamesTheOneLeftOut) {
   const auto stored = load_calibration(store, "two-methods");
   ASSERT_EQ(stored.notes.size(), 1u);
   EXPECT_NE(stored.notes[0].find(left_out), std::string::npos) << stored.notes[0];
+}
+
+// After import-reference (Tables 10 and 11), a calibration at 500 mm/min (`rig calibrate
+// --speed 500 --speed 50`) is fitted to Table 10's series only and names Table 11's twelve
+// as offered but not fitted. Kept cheap: loam only, one seed, one evaluation, 1 mm of
+// extraction, no compression fit.
+TEST(Calibrate, At500MmMinTakesTable10OnlyAfterImportingTable11) {
+  TempDb t;
+  auto store = rig::db::Store::open(t.db());
+  std::ostringstream log;
+  ASSERT_EQ(import_reference(store, {}, log), 24u);
+  CalibrateOptions o;
+  o.name = "t10-only";
+  o.speed_mm_min = 500;
+  o.other_speeds_mm_min = {50};
+  o.textures = {"loam"};
+  o.seeds = 1;
+  o.search.max_evaluations_per_condition = 1;
+  o.fit_compression = false;
+  o.twin.extraction_window_mm = 1;
+  std::ostringstream out;
+  const auto c = run_calibration(store, o, out);
+  const auto t10 = rig::common::parse_force_table(rig::common::reference_csv("forces_500mm_min.csv"), "t10");
+  ASSERT_EQ(c.conditions.size(), 4u) << out.str();
+  for (const auto& k : c.conditions) {
+    EXPECT_EQ(k.source, "paper Table 10");
+    bool found = false;
+    for (const auto& row : t10)
+      if (row.texture == k.texture && row.water_content_pct == k.water_content_pct) {
+        found = true;
+        EXPECT_DOUBLE_EQ(k.adhesive_exp_n, row.adhesive_n);
+        EXPECT_DOUBLE_EQ(k.compressive_exp_n, row.compressive_n);
+      }
+    EXPECT_TRUE(found) << k.texture << " " << k.water_content_pct;
+  }
+  EXPECT_NE(out.str().find("12 series at 50 mm/min"), std::string::npos) << out.str();
 }
 
 TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {

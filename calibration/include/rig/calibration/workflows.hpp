@@ -27,9 +27,10 @@
 namespace rig::calibration {
 
 // ---- import-reference ----
-// Loads the shipped Table 10 (forces_500mm_min.csv) and, if given, further tables of the
-// same shape (held-out measurements) as reference series: peak values only, no curves,
-// kind "reference". Idempotent. Returns how many series are now stored from these files.
+// Loads the shipped Tables 10 and 11 (forces_500mm_min.csv, forces_50mm_min.csv; sources
+// "paper Table 10" / "paper Table 11") and, if given, further tables of the same shape as
+// reference series, in one transaction: peak values only, no curves, kind "reference".
+// Idempotent. Returns how many series are now stored from these files.
 std::size_t import_reference(db::Store& store, const std::vector<std::string>& extra_force_files, std::ostream& out);
 
 // ---- measured conditions ----
