@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <utility>
@@ -174,7 +175,11 @@ TEST(Config, SoilSpecimenKeysSetTheLawFromTable10) {
   EXPECT_DOUBLE_EQ(c.specimen->water_pct, 15.0);
   EXPECT_DOUBLE_EQ(c.soil.compressive_n_at_ref, 74.337);
   EXPECT_DOUBLE_EQ(c.soil.adhesive_n, 0.883);
-  EXPECT_DOUBLE_EQ(c.soil.rate_exponent, re::kPaperRateExponent);
+  // The rate terms through Table 11's loam 15 %: 49.133 N and 1.147 N at 50 mm/min.
+  EXPECT_DOUBLE_EQ(c.specimen->compressive_50_n, 49.133);
+  EXPECT_DOUBLE_EQ(c.specimen->adhesive_50_n, 1.147);
+  EXPECT_NEAR(c.soil.rate_exponent, std::log10(74.337 / 49.133), 1e-12);
+  EXPECT_NEAR(c.soil.adhesion_rate_per_decade, (0.883 - 1.147) / 0.883, 1e-12);
   EXPECT_NO_THROW(c.validate());
 
   // Without a specimen the law is the built-in one, with no rate term.
@@ -183,6 +188,7 @@ TEST(Config, SoilSpecimenKeysSetTheLawFromTable10) {
   EXPECT_DOUBLE_EQ(plain.soil.compressive_n_at_ref, 60.0);
   EXPECT_DOUBLE_EQ(plain.soil.adhesive_n, 1.5);
   EXPECT_EQ(plain.soil.rate_exponent, 0.0);
+  EXPECT_EQ(plain.soil.adhesion_rate_per_decade, 0.0);
 }
 
 TEST(Config, ExplicitSoilKeysWinOverTheSpecimen) {
@@ -194,7 +200,13 @@ TEST(Config, ExplicitSoilKeysWinOverTheSpecimen) {
   const auto a = resolved("[soil]\ntexture = \"sandy loam\"\nwater-pct = 20\nadhesive-n = 3\n");
   EXPECT_DOUBLE_EQ(a.soil.compressive_n_at_ref, 74.141);
   EXPECT_DOUBLE_EQ(a.soil.adhesive_n, 3.0);
-  EXPECT_DOUBLE_EQ(a.soil.rate_exponent, re::kPaperRateExponent);
+  EXPECT_NEAR(a.soil.rate_exponent, std::log10(74.141 / 45.112), 1e-12);  // Tables 10 / 11
+  // An explicit adhesion-rate-per-decade wins over the specimen's too; rate-exponent alone
+  // leaves the specimen's adhesion rate.
+  const auto d = resolved("[soil]\ntexture = \"sandy loam\"\nwater-pct = 20\nadhesion-rate-per-decade = 0\n");
+  EXPECT_EQ(d.soil.adhesion_rate_per_decade, 0.0);
+  EXPECT_NEAR(d.soil.rate_exponent, std::log10(74.141 / 45.112), 1e-12);
+  EXPECT_NEAR(c.soil.adhesion_rate_per_decade, (1.765 - 1.785) / 1.765, 1e-12);
   // A flag given after the file (main.cpp sets the value and the *_given mark) wins too.
   re::EmulatorConfig f;
   f.specimen_request = {"loam", "--texture", 20.0, "--water"};
@@ -219,6 +231,12 @@ TEST(Config, SpecimenErrorsNameTheKeyAndTheAllowedValues) {
   e = error_of("[soil]\nrate-exponent = -1\n");
   EXPECT_EQ(e, "no exception");  // apply + resolve do not validate; validate() does:
   EXPECT_THROW(resolved("[soil]\nrate-exponent = -1\n").validate(), std::invalid_argument);
+  try {
+    resolved("[soil]\nadhesion-rate-per-decade = 1.5\n").validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& x) {
+    EXPECT_NE(std::string(x.what()).find("'adhesion-rate-per-decade' must be -1 to 1"), std::string::npos) << x.what();
+  }
   // A flag's name, when the water content came from a flag.
   re::EmulatorConfig f;
   f.specimen_request = {"loam", "--texture", 26.0, "--water"};

@@ -1,6 +1,6 @@
 // The real rig-emulate told the specimen: the flags, their precedence, the `specimen`
-// control command, and what `status` reports (specimen, law parameters, the rate term
-// at the speed the crosshead really penetrated at).
+// control command, and what `status` reports (specimen with both tables' values, law
+// parameters, the rate term at the speed the crosshead really penetrated at).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,10 +24,13 @@ TEST(EmulatorSpecimen, FlagsSetTheLawAndExplicitForcesOverrideIt) {
   EXPECT_DOUBLE_EQ(soil["specimen"]["table10_adhesive_n"].get<double>(), 1.765);
   EXPECT_DOUBLE_EQ(soil["compressive-n"].get<double>(), 74.141);
   EXPECT_DOUBLE_EQ(soil["adhesive-n"].get<double>(), 2.5);  // the flag wins
-  EXPECT_DOUBLE_EQ(soil["rate-exponent"].get<double>(), rig::emulate::kPaperRateExponent);
-  // The stand's programmed speed is 100 mm/min: (100/500)^log10(3) of the 500 mm/min value.
-  EXPECT_NEAR(soil["compressive_n_at_ref_depth_and_current_speed"].get<double>(),
-              74.141 * std::pow(0.2, rig::emulate::kPaperRateExponent), 1e-9);
+  EXPECT_DOUBLE_EQ(soil["specimen"]["table11_compressive_n"].get<double>(), 45.112);
+  EXPECT_DOUBLE_EQ(soil["specimen"]["table11_adhesive_n"].get<double>(), 1.785);
+  // The power law through Tables 10 and 11 (74.141 N at 500, 45.112 N at 50 mm/min).
+  const double b = std::log10(74.141 / 45.112);
+  EXPECT_NEAR(soil["rate-exponent"].get<double>(), b, 1e-12);
+  // The stand's programmed speed is 100 mm/min: (100/500)^b of the 500 mm/min value.
+  EXPECT_NEAR(soil["compressive_n_at_ref_depth_and_current_speed"].get<double>(), 74.141 * std::pow(0.2, b), 1e-9);
 }
 
 TEST(EmulatorSpecimen, ControlCommandSetsTheSpecimenAndStatusReportsIt) {
@@ -43,7 +46,9 @@ TEST(EmulatorSpecimen, ControlCommandSetsTheSpecimenAndStatusReportsIt) {
   EXPECT_TRUE(soil["specimen"]["interpolated"].get<bool>());
   EXPECT_NEAR(soil["compressive-n"].get<double>(), (76.691 + 65.119) / 2, 1e-9);
   EXPECT_NEAR(soil["adhesive-n"].get<double>(), (0.785 + 1.765) / 2, 1e-9);
-  EXPECT_DOUBLE_EQ(soil["rate-exponent"].get<double>(), rig::emulate::kPaperRateExponent);
+  // Interpolated at 17.5 %: b from the interpolated peaks of both tables.
+  const double b_scl = std::log10(((76.691 + 65.119) / 2) / ((42.660 + 25.890) / 2));
+  EXPECT_NEAR(soil["rate-exponent"].get<double>(), b_scl, 1e-12);
 
   const std::string bad = control_request(emu.control, "specimen clay 15");
   EXPECT_EQ(bad.rfind("error specimen: unknown texture 'clay'", 0), 0u) << bad;
@@ -65,10 +70,11 @@ TEST(EmulatorSpecimen, ControlCommandSetsTheSpecimenAndStatusReportsIt) {
   EXPECT_DOUBLE_EQ(st["soil"]["replicate-sd-pct"].get<double>(), rig::emulate::kSpecimenReplicateSdPct);
   rig::emulate::SoilLawParams law;
   law.compressive_n_at_ref = (76.691 + 65.119) / 2 * factors.compressive;
-  law.rate_exponent = rig::emulate::kPaperRateExponent;
+  law.rate_exponent = b_scl;
   EXPECT_NEAR(st["cycle"]["law_compressive_peak_n"].get<double>(), rig::emulate::loading_force_n(law, zmax, 50.0),
               1e-9);
-  EXPECT_NEAR(rig::emulate::rate_factor(law, 50.0), 1.0 / 3.0, 1e-9);
+  // At 50 mm/min the rate factor is Table 11 / Table 10 (interpolated).
+  EXPECT_NEAR(rig::emulate::rate_factor(law, 50.0), ((42.660 + 25.890) / 2) / ((76.691 + 65.119) / 2), 1e-9);
 
   // `set rate-exponent` is explicit: a later specimen keeps it.
   EXPECT_EQ(control_request(emu.control, "set rate-exponent 0"), "ok");

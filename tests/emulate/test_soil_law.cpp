@@ -79,7 +79,7 @@ TEST(SoilLaw, ShallowCycleHasTheDocumentedSmallerPeak) {
   re::SoilContact c(p);
   const CycleExtremes e = run_cycle(c, -1.0, 0.0001);  // 1 mm < unload + 2 rise
   EXPECT_NEAR(e.min_n, -1.5 * (1.0 - 0.3) / 2.0, 1e-6);
-  EXPECT_NEAR(re::adhesive_peak_force_n(p, 1.0), -1.5 * 0.7 / 2.0, 1e-12);
+  EXPECT_NEAR(re::adhesive_peak_force_n(p, 1.0, 500.0), -1.5 * 0.7 / 2.0, 1e-12);
   EXPECT_LT(e.max_jump_n, 0.01);
 }
 

@@ -57,10 +57,11 @@ void Emulator::print_ports() {
               cfg_.mode == OutputMode::stream ? 1.0 / indicator_.stream_period_s() : 0.0);
   const SoilLawParams& soil = world_.contact().params();
   std::printf("stand %s speed=%.1f lower-limit-mm=%.2f upper-limit-mm=%.2f surface-mm=%.2f %s compressive-n=%.3f "
-              "adhesive-n=%.3f rate-exponent=%.4f replicate-sd-pct=%.1f\n",
+              "adhesive-n=%.3f rate-exponent=%.4f adhesion-rate-per-decade=%.4f replicate-sd-pct=%.1f\n",
               describe(stand_.port(), cfg_.stand_absent_s).c_str(), cfg_.stand.programmed_speed_mm_min,
               cfg_.stand.lower_limit_mm, cfg_.stand.upper_limit_mm, soil.surface_mm, specimen_label().c_str(),
-              soil.compressive_n_at_ref, soil.adhesive_n, soil.rate_exponent, soil.replicate_sd_pct);
+              soil.compressive_n_at_ref, soil.adhesive_n, soil.rate_exponent, soil.adhesion_rate_per_decade,
+              soil.replicate_sd_pct);
   std::printf("READY indicator=%s stand=%s control=%s\n", indicator_.port().client_path().c_str(),
               stand_.port().client_path().c_str(), cfg_.control_path.c_str());
   std::fflush(stdout);
@@ -193,6 +194,7 @@ std::string Emulator::on_control(const std::string& line) {
         return std::string("error ") + e.what();
       }
       if (r.key == "rate-exponent") cfg_.rate_exponent_given = true;
+      if (r.key == "adhesion-rate-per-decade") cfg_.adhesion_rate_given = true;
       if (r.key == "replicate-sd-pct") cfg_.replicate_sd_given = true;
       break;
     }
@@ -234,7 +236,8 @@ std::optional<std::string> Emulator::set_specimen(const std::string& texture, do
   SoilLawParams p = world_.contact().params();
   p.compressive_n_at_ref = spec.compressive_n;
   p.adhesive_n = spec.adhesive_n;
-  if (!cfg_.rate_exponent_given) p.rate_exponent = kPaperRateExponent;
+  if (!cfg_.rate_exponent_given) p.rate_exponent = specimen_rate_exponent(spec);
+  if (!cfg_.adhesion_rate_given) p.adhesion_rate_per_decade = specimen_adhesion_rate_per_decade(spec);
   if (!cfg_.replicate_sd_given) p.replicate_sd_pct = kSpecimenReplicateSdPct;
   world_.contact().set_params(p);
   cfg_.specimen = spec;
@@ -247,7 +250,9 @@ nlohmann::json Emulator::soil_json() {
   if (cfg_.specimen) {
     spec = {{"texture", cfg_.specimen->texture}, {"water_pct", cfg_.specimen->water_pct},
             {"table10_compressive_n", cfg_.specimen->compressive_n},
-            {"table10_adhesive_n", cfg_.specimen->adhesive_n}, {"interpolated", cfg_.specimen->interpolated}};
+            {"table10_adhesive_n", cfg_.specimen->adhesive_n},
+            {"table11_compressive_n", cfg_.specimen->compressive_50_n},
+            {"table11_adhesive_n", cfg_.specimen->adhesive_50_n}, {"interpolated", cfg_.specimen->interpolated}};
   }
   // The law's compressive force at the reference depth at the speed the crosshead is set
   // to now (what a penetration started now would reach there).
@@ -256,7 +261,8 @@ nlohmann::json Emulator::soil_json() {
           {"surface-mm", soil.surface_mm}, {"compressive-n", soil.compressive_n_at_ref},
           {"ref-depth-mm", soil.ref_depth_mm}, {"exponent", soil.exponent},
           {"rate-exponent", soil.rate_exponent}, {"unload-mm", soil.unload_mm},
-          {"adhesive-n", soil.adhesive_n}, {"adhesion-rise-mm", soil.adhesion_rise_mm},
+          {"adhesive-n", soil.adhesive_n}, {"adhesion-rate-per-decade", soil.adhesion_rate_per_decade},
+          {"adhesion-rise-mm", soil.adhesion_rise_mm},
           {"replicate-sd-pct", soil.replicate_sd_pct},
           {"compressive_n_at_ref_depth_and_current_speed", loading_force_n(soil, soil.ref_depth_mm, v)}};
 }
@@ -294,7 +300,7 @@ std::string Emulator::status_json() {
       {"cycle", {{"max_depth_mm", zmax},
                  {"penetration_speed_mm_min", world_.cycle_penetration_speed_mm_min()},
                  {"law_compressive_peak_n", loading_force_n(cycle, zmax, world_.cycle_penetration_speed_mm_min())},
-                 {"law_adhesive_peak_n", adhesive_peak_force_n(cycle, zmax)},
+                 {"law_adhesive_peak_n", adhesive_peak_force_n(cycle, zmax, world_.cycle_penetration_speed_mm_min())},
                  {"replicate", world_.contact().penetrations() ? world_.contact().penetrations() - 1 : 0},
                  {"replicate_compressive_factor", world_.contact().replicate().compressive},
                  {"replicate_adhesive_factor", world_.contact().replicate().adhesive}}},

@@ -87,8 +87,9 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
   app.add_option_function<double>("--water", [&c](double v) {
         c.specimen_request.water_pct = v;
         c.specimen_request.water_from = "--water";
-      }, "specimen water content, % (10-25; linear between Table 10's 10, 15, 20, 25 %); needs --texture. "
-         "Sets --compressive-n and --adhesive-n from Table 10 and --rate-exponent to log10 3");
+      }, "specimen water content, % (10-25; linear between the tables' 10, 15, 20, 25 %); needs --texture. "
+         "Sets --compressive-n and --adhesive-n from Table 10 (500 mm/min) and --rate-exponent and "
+         "--adhesion-rate-per-decade so that 50 mm/min gives Table 11");
   app.add_option("--surface-mm", c.soil.surface_mm, "travel at which the tip touches the soil (default -10)");
   app.add_option_function<double>("--compressive-n", [&c](double v) {
         c.soil.compressive_n_at_ref = v;
@@ -100,14 +101,19 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
   app.add_option_function<double>("--rate-exponent", [&c](double v) {
         c.soil.rate_exponent = v;
         c.rate_exponent_given = true;
-      }, "compressive force x (speed / 500 mm/min)^this (default log10 3 = 0.477 with a specimen: three-fold "
-         "from 50 to 500 mm/min, paper §3.1; 0 without one; 0 = no rate dependence)");
+      }, "compressive force x (speed / 500 mm/min)^this (default with a specimen ln(F500/F50)/ln 10 of its "
+         "Tables 10 and 11 peaks, 0.08-0.42; 0 without one; 0 = no rate dependence)");
   app.add_option("--unload-mm", c.soil.unload_mm, "elastic unloading travel, mm (default 0.3)");
   app.add_option_function<double>("--adhesive-n", [&c](double v) {
         c.soil.adhesive_n = v;
         c.adhesive_n_given = true;
-      }, "peak adhesive (tensile) force, N, speed-independent (default 1.5, or the specimen's Table 10 value; "
+      }, "peak adhesive (tensile) force at 500 mm/min, N (default 1.5, or the specimen's Table 10 value; "
          "given, it overrides the specimen's)");
+  app.add_option_function<double>("--adhesion-rate-per-decade", [&c](double v) {
+        c.soil.adhesion_rate_per_decade = v;
+        c.adhesion_rate_given = true;
+      }, "adhesion x (1 + this x log10(speed / 500 mm/min)), -1 to 1 (default with a specimen "
+         "(A500 - A50) / A500 of its Tables 10 and 11 peaks; 0 without one; 0 = speed-independent)");
   app.add_option("--adhesion-rise-mm", c.soil.adhesion_rise_mm, "travel over which the tension builds, mm (default 1.0)");
   app.add_option_function<double>("--replicate-sd-pct", [&c](double v) {
         c.soil.replicate_sd_pct = v;

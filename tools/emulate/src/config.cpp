@@ -47,7 +47,10 @@ void EmulatorConfig::resolve_specimen() {
   }
   if (!compressive_n_given) soil.compressive_n_at_ref = specimen->compressive_n;
   if (!adhesive_n_given) soil.adhesive_n = specimen->adhesive_n;
-  if (!rate_exponent_given) soil.rate_exponent = kPaperRateExponent;
+  // The specimen's rate terms go through Tables 10 and 11 (soil_law.hpp); an explicit
+  // rate-exponent or adhesion-rate-per-decade wins.
+  if (!rate_exponent_given) soil.rate_exponent = specimen_rate_exponent(*specimen);
+  if (!adhesion_rate_given) soil.adhesion_rate_per_decade = specimen_adhesion_rate_per_decade(*specimen);
   if (!replicate_sd_given) soil.replicate_sd_pct = kSpecimenReplicateSdPct;
 }
 
@@ -164,6 +167,10 @@ Table soil_table(EmulatorConfig& c) {
          c.specimen_request.water_from = w.origin();
        }},
       {"adhesion-rise-mm", [&p](auto& n, auto& w) { p.adhesion_rise_mm = as_double(n, w); }},
+      {"adhesion-rate-per-decade", [&c](auto& n, auto& w) {
+         c.soil.adhesion_rate_per_decade = as_double(n, w);
+         c.adhesion_rate_given = true;
+       }},
   };
 }
 

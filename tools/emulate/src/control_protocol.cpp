@@ -15,7 +15,7 @@ std::string_view control_help() {
   return "commands: garbage RATE | truncate RATE | drop RATE | burst N | overload on|off | "
          "silence on|off | stand-mute on|off | unplug indicator|stand | replug indicator|stand | "
          "set KEY VALUE (surface-mm compressive-n ref-depth-mm exponent rate-exponent unload-mm adhesive-n "
-         "adhesion-rise-mm replicate-sd-pct noise-steps) | specimen TEXTURE WATER (e.g. specimen \"sandy loam\" 15) | move up|down|stop | ignore-stops N | status | help";
+         "adhesion-rate-per-decade adhesion-rise-mm replicate-sd-pct noise-steps) | specimen TEXTURE WATER (e.g. specimen \"sandy loam\" 15) | move up|down|stop | ignore-stops N | status | help";
 }
 
 bool set_soil_parameter(SoilLawParams& p, std::string_view key, double value) {
@@ -26,6 +26,7 @@ bool set_soil_parameter(SoilLawParams& p, std::string_view key, double value) {
   else if (key == "rate-exponent") p.rate_exponent = value;
   else if (key == "unload-mm") p.unload_mm = value;
   else if (key == "adhesive-n") p.adhesive_n = value;
+  else if (key == "adhesion-rate-per-decade") p.adhesion_rate_per_decade = value;
   else if (key == "adhesion-rise-mm") p.adhesion_rise_mm = value;
   else if (key == "replicate-sd-pct") p.replicate_sd_pct = value;
   else return false;

@@ -23,6 +23,8 @@ void SoilLawParams::validate() const {
           "must be >= 0 (0 = no dependence on the penetration speed)");
   require(std::isfinite(unload_mm) && unload_mm > 0.0, "unload-mm", "must be > 0 mm");
   require(std::isfinite(adhesive_n) && adhesive_n >= 0.0, "adhesive-n", "must be >= 0 N");
+  require(std::isfinite(adhesion_rate_per_decade) && std::abs(adhesion_rate_per_decade) <= 1.0,
+          "adhesion-rate-per-decade", "must be -1 to 1 (a fraction of adhesive-n; 0 = no dependence on the speed)");
   require(std::isfinite(adhesion_rise_mm) && adhesion_rise_mm > 0.0, "adhesion-rise-mm",
           "must be > 0 mm");
   require(std::isfinite(replicate_sd_pct) && replicate_sd_pct >= 0.0 && replicate_sd_pct <= 30.0, "replicate-sd-pct",
@@ -32,6 +34,12 @@ void SoilLawParams::validate() const {
 double rate_factor(const SoilLawParams& p, double penetration_speed_mm_min) {
   if (p.rate_exponent == 0.0) return 1.0;
   return std::pow(penetration_speed_mm_min / SoilLawParams::kRateRefSpeed_mm_min, p.rate_exponent);
+}
+
+double adhesive_force_at_speed_n(const SoilLawParams& p, double penetration_speed_mm_min) {
+  if (p.adhesion_rate_per_decade == 0.0) return p.adhesive_n;
+  const double decades = std::log10(penetration_speed_mm_min / SoilLawParams::kRateRefSpeed_mm_min);
+  return p.adhesive_n * std::max(0.0, 1.0 + p.adhesion_rate_per_decade * decades);
 }
 
 double loading_force_n(const SoilLawParams& p, double depth_mm, double penetration_speed_mm_min) {
@@ -53,12 +61,13 @@ double adhesive_peak_depth_mm(const SoilLawParams& p, double max_depth_mm) {
   return max_depth_mm - effective_unload_mm(p, max_depth_mm) - p.adhesion_rise_mm;
 }
 
-double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm) {
+double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm, double penetration_speed_mm_min) {
   const double ue = effective_unload_mm(p, max_depth_mm);
   if (max_depth_mm - ue <= 0.0) return 0.0;
-  if (adhesive_peak_depth_mm(p, max_depth_mm) >= p.adhesion_rise_mm) return -p.adhesive_n;
+  const double a = adhesive_force_at_speed_n(p, penetration_speed_mm_min);
+  if (adhesive_peak_depth_mm(p, max_depth_mm) >= p.adhesion_rise_mm) return -a;
   // Shallow cycle: the rise and the decay lines cross at z = (z_max - ue) / 2.
-  return -p.adhesive_n * (max_depth_mm - ue) / (2.0 * p.adhesion_rise_mm);
+  return -a * (max_depth_mm - ue) / (2.0 * p.adhesion_rise_mm);
 }
 
 double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm, double penetration_speed_mm_min) {
@@ -69,7 +78,7 @@ double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm
   if (u <= ue) return loading_force_n(p, max_depth_mm, penetration_speed_mm_min) * (1.0 - u / ue);
   const double rise = (u - ue) / p.adhesion_rise_mm;
   const double decay = depth_mm / decay_length_mm(p, max_depth_mm);
-  return -p.adhesive_n * std::min({1.0, rise, decay});
+  return -adhesive_force_at_speed_n(p, penetration_speed_mm_min) * std::min({1.0, rise, decay});
 }
 
 SoilContact::SoilContact(const SoilLawParams& params, std::uint64_t seed) : params_(params), seed_(seed) {

@@ -59,10 +59,12 @@ struct EmulatorConfig {
   // Set by resolve_specimen() when a specimen was given.
   std::optional<SoilSpecimen> specimen;
   // Soil-law keys given explicitly (in the file or as a flag): they win over the values a
-  // specimen brings (compressive-n, adhesive-n from Table 10; rate-exponent log10 3).
+  // specimen brings (compressive-n, adhesive-n from Table 10; rate-exponent and
+  // adhesion-rate-per-decade through Tables 10 and 11, soil_specimen.hpp).
   bool compressive_n_given = false;
   bool adhesive_n_given = false;
   bool rate_exponent_given = false;
+  bool adhesion_rate_given = false;
   bool replicate_sd_given = false;  // replicate-sd-pct (5 % with a specimen, 0 without)
   FaultSettings faults;
 

@@ -21,26 +21,33 @@
 //                                           r(v) = (v / 500 mm/min)^rate_exponent
 //   u = z_max - z upward travel since the deepest point, ue = min(unload_mm, z_max):
 //   0 <= u <= ue (elastic unloading)        F = Fc(z_max, v) * (1 - u / ue)
-//   ue < u (adhesion)                       F = -adhesive_n * min(1, (u - ue) / adhesion_rise_mm,
-//                                                                 z / max(z_peak, adhesion_rise_mm))
+//   ue < u (adhesion)                       F = -A(v) * min(1, (u - ue) / adhesion_rise_mm,
+//                                                           z / max(z_peak, adhesion_rise_mm))
+//                                           A(v) = adhesive_n * max(0, 1 + adhesion_rate_per_decade
+//                                                                      * log10(v / 500 mm/min))
 //                                           with z_peak = z_max - ue - adhesion_rise_mm, the
 //                                           depth at which the tension peaks: it rises
 //                                           linearly over adhesion_rise_mm, then decays
 //                                           linearly to 0 as the tip comes back to the surface.
 // Moving down again before leaving the soil retraces the same curve (elastic reload) and
 // rejoins the loading law once z passes z_max. The force is continuous in travel at one
-// speed; a change of speed while loading steps it by the rate term r(v).
+// speed; a change of speed while loading steps it by the rate term r(v). The adhesion
+// depends on the penetration speed v too (the paper varies the penetration speed and keeps
+// the extraction at 5 mm/min, §2.3), not on the extraction speed.
 //
-// Rate term r(v). The paper reports the compressive resistance about three-fold higher at
-// 500 than at 50 mm/min and the adhesion changing by less than 5 % (§3.1 and Discussion);
-// rate_exponent = log10(3) reproduces that ratio as a power law through 500 mm/min, the
-// speed of Table 10. It is the emulator's stand-in for the real soil, built from that
-// statement, not a measured law. Adhesion does not depend on the speed.
+// Rate terms. The paper measured every condition at 500 mm/min (Table 10) and 50 mm/min
+// (Table 11). With a specimen (soil_specimen.hpp) the law goes through both tables: rate_exponent
+// b = ln(F_500 / F_50) / ln 10 per condition (0.08-0.42), so r(50) = F_50 / F_500 exactly,
+// and adhesion_rate_per_decade = (A_500 - A_50) / A_500, so A(50) = A_50 exactly. Between
+// the two speeds and outside them (the stand runs 0.5-1100 mm/min) the same power law and
+// the same line in log speed hold: an extrapolation, not a measurement. (The paper's
+// Discussion speaks of a "three-fold" compressive increase; its tables give 1.2-2.6,
+// common/reference/README.md.) Without a specimen both are 0: no dependence on the speed.
 //
 // Peaks of one full penetration-extraction cycle to depth z_max: the compressive peak is
 // exactly Fc(z_max, v) and, whenever z_max >= unload_mm + 2 * adhesion_rise_mm (2.3 mm with
-// the defaults), the adhesive peak is exactly -adhesive_n, reached at depth z_peak. For
-// shallower cycles the adhesive peak is smaller: adhesive_n * (z_max - ue) / (2 * rise).
+// the defaults), the adhesive peak is exactly -A(v), reached at depth z_peak. For
+// shallower cycles the adhesive peak is smaller: A(v) * (z_max - ue) / (2 * rise).
 
 #include <cstdint>
 
@@ -63,14 +70,20 @@ struct SoilLawParams {
   double exponent = 1.2;
   // r(v) = (v / 500 mm/min)^rate_exponent. 0 (no rate dependence) keeps the law of a run
   // without a specimen as it always was; with a specimen the configuration defaults it to
-  // kPaperRateExponent (config.hpp).
+  // the specimen's b = ln(F_500 / F_50) / ln 10 (specimen_rate_exponent, Tables 10 and 11).
   double rate_exponent = 0.0;
   static constexpr double kRateRefSpeed_mm_min = 500.0;
   // Elastic unloading: upward travel over which the compressive force falls to zero.
   double unload_mm = 0.3;
-  // Adhesive pull-off: the peak tension (positive number; displayed as -adhesive_n).
-  // Default 1.5 N, inside the 0.1-2.2 N range of the paper's Table 10. Speed-independent.
+  // Adhesive pull-off: the peak tension at 500 mm/min penetration (positive number;
+  // displayed as -adhesive_n). Default 1.5 N, inside the 0.1-2.2 N range of the paper's
+  // Table 10.
   double adhesive_n = 1.5;
+  // A(v) = adhesive_n * max(0, 1 + adhesion_rate_per_decade * log10(v / 500 mm/min)): the
+  // adhesion's change per decade of penetration speed, a fraction of adhesive_n, in
+  // [-1, 1]. 0 (the default without a specimen): speed-independent; with a specimen the
+  // configuration defaults it to specimen_adhesion_rate_per_decade (Tables 10 and 11).
+  double adhesion_rate_per_decade = 0.0;
   // Upward travel (after the elastic unloading) over which the tension builds to its peak.
   double adhesion_rise_mm = 1.0;
   // Replicate scatter (soil_replicate.hpp): SD, % of the peak, of each penetration's
@@ -81,9 +94,6 @@ struct SoilLawParams {
   // Throws std::invalid_argument naming the offending parameter (its CLI/TOML key).
   void validate() const;
 };
-
-// log10(3): three-fold compressive force from 50 to 500 mm/min (paper §3.1, Discussion).
-inline constexpr double kPaperRateExponent = 0.47712125471966244;
 
 // r(v) = (v / 500 mm/min)^rate_exponent; exactly 1 when rate_exponent is 0.
 // Precondition: penetration_speed_mm_min > 0 (the stand's range is 0.5-1100 mm/min).
@@ -100,10 +110,15 @@ inline double depth_mm(const SoilLawParams& p, double travel_mm) { return p.surf
 // caller keeps the running maximum).
 double soil_force_n(const SoilLawParams& p, double max_depth_mm, double depth_mm, double penetration_speed_mm_min);
 
-// Depth at which the adhesive peak of a cycle to max_depth_mm is reached, and its value
-// (negative; independent of the speeds). Used by tests and by `status`.
+// A(v): the adhesion of a penetration at penetration_speed_mm_min (a magnitude, >= 0);
+// exactly adhesive_n when adhesion_rate_per_decade is 0. Precondition: speed > 0.
+double adhesive_force_at_speed_n(const SoilLawParams& p, double penetration_speed_mm_min);
+
+// Depth at which the adhesive peak of a cycle to max_depth_mm is reached (independent of
+// the speeds), and its value (negative) after a penetration at penetration_speed_mm_min.
+// Used by tests and by `status`.
 double adhesive_peak_depth_mm(const SoilLawParams& p, double max_depth_mm);
-double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm);
+double adhesive_peak_force_n(const SoilLawParams& p, double max_depth_mm, double penetration_speed_mm_min);
 
 // The history the law needs: the running maximum depth and the speed it was reached at.
 // Feed it the travel at every point where the motion may change (each command that changes
