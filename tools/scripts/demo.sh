@@ -32,8 +32,10 @@ DEMO_EMULATE_SEED="${DEMO_EMULATE_SEED:-1}"
 
 # 1. The emulated CI-600A and stand (no hardware configured), over the soil law of the
 #    demo specimen: its peaks at 500 mm/min are the paper's Table 10 values (74.1 N
-#    compressive, 1.765 N adhesive for sandy loam at 20 %) times the replicate scatter of
-#    the seed's first penetration (5 % SD; seed 1: 0.987 and 1.080, tools/emulate/README.md).
+#    compressive, 1.765 N adhesive for sandy loam at 20 %), at 50 mm/min (DEMO_METHOD=paper-50)
+#    its Table 11 values (45.1 N, 1.785 N), a power law between (paper-250), times the
+#    replicate scatter of the seed's first penetration (5 % SD; seed 1: 0.987 and 1.080,
+#    tools/emulate/README.md).
 cat > "$RIG_HOME/emulate.toml" <<TOML
 indicator-link = "$RIG_HOME/dev/indicator"
 stand-link = "$RIG_HOME/dev/stand"
@@ -70,6 +72,7 @@ for _ in $(seq 50); do "$RIG" status --json 2>/dev/null | grep -q '"frame_rate_h
 "$RIG" status || echo "demo: an instrument is not answering yet (rig status above); the trial will say what is missing"
 
 # 3. The demo specimen: sandy loam at 20 % water content (paper Tables 1 and 8).
+#    (DEMO_METHOD: paper-500, paper-250 or paper-50, the paper's protocol at that speed.)
 spec=$("$RIG" specimen add --from-reference "$DEMO_TEXTURE" --water "$DEMO_WATER" --label demo | sed -n 's/^specimen \([0-9]*\).*/\1/p' | head -1)
 [ -n "$spec" ] || { echo "demo: could not add the demo specimen"; exit 1; }
 
