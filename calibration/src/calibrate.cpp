@@ -177,7 +177,7 @@ struct TwinEvaluator {
     std::optional<StiffnessAtEvaluation> stiffness;
     if (o.fit_compression) stiffness = fit_stiffness(t, dg, f0);
     const auto t1 = std::chrono::steady_clock::now();
-    ToolParameters tool{dg, f0, false, std::nullopt, std::nullopt};
+    ToolParameters tool{dg, f0, false, std::nullopt, std::nullopt, std::nullopt, 0.0};
     if (stiffness) tool.bed_shear_modulus_pa = stiffness->shear_modulus_pa;
     const auto params = twin_params_for(t.texture, o.twin, tool);
     const auto batch = run_condition(t.texture, m.specimen, method, o.twin, tool, seeds, &b);
@@ -222,7 +222,8 @@ CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const Calibratio
   const auto t1 = std::chrono::steady_clock::now();
   TwinOptions opt = twin.o.twin;
   opt.extraction_window_mm = twin.o.compression_extraction_window_mm;
-  const ToolParameters tool{surface_energy_j_m2, pull_off_force_n, false, shear_modulus_pa, std::nullopt};
+  const ToolParameters tool{surface_energy_j_m2, pull_off_force_n, false, shear_modulus_pa, std::nullopt, std::nullopt,
+                            0.0};
   const auto batch = run_condition(t.texture, m.specimen, twin.method, opt, tool, twin.seeds, &beds);
   CompressionEvaluation e;
   e.seeds = batch.runs.size();
@@ -399,7 +400,8 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     std::erase_if(other_measured.back(), [](const MeasuredCondition& m) { return !m.specimen_error.empty(); });
     other_series.push_back(other_measured.back().size());
   }
-  TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}, {}, {}};
+  TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}, {}, {},
+                     {}, {}};
   for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;
   for (const auto& list : other_measured)
     for (const auto& m : list)

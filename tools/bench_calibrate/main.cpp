@@ -36,8 +36,7 @@ double standard_error(const std::vector<double>& v) {
 // The penetration of every calibrated condition at each slower speed, replayed at that speed
 // with the calibration's G and β (penetration and hold, 0.1 mm of the extraction), on the
 // calibration's seeds: compression against the measured, and the ratios.
-void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calibration::CalibrateOptions& o,
-                        const std::vector<double>& speeds) {
+void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calibration::CalibrateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   rig::calibration::TwinOptions twin = o.twin;
   twin.extraction_window_mm = 0.1;
@@ -170,7 +169,7 @@ int main(int argc, char** argv) {
                   k.compressive_sim_mean_n > 0 ? 100.0 * k.compressive_sim_sd_n / k.compressive_sim_mean_n : 0.0);
     std::printf("\n");
     print_fit_per_speed(c);
-    if (check_speeds && speeds.size() > 1) check_at_own_speed(c, o, speeds);
+    if (check_speeds && speeds.size() > 1) check_at_own_speed(c, o);
     if (temp && !keep) {
       std::filesystem::remove(db);
       std::filesystem::remove(db + "-wal");

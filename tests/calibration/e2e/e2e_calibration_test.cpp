@@ -54,6 +54,8 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
       " --extraction-speedup " + speedup + (std::stod(speedup) > rig::sim::kQuasiStaticSpeedupMax ? " --allow-unvalidated-speedup" : "");
   ASSERT_EQ(run_logged(rig + " import-reference", log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " calibrate --speed 50 --speed 500 --seeds " + seeds + " --tolerance " + tolerance + speed_opts + " --name e2e", log), 0) << read_file(log);
+  // Both tables are the calibration's own series: `rig validate` gives the in-sample figures
+  // (no held-out series on a fresh database).
   ASSERT_EQ(run_logged(rig + " validate --csv " + (dir / "validate.csv").string(), log), 0) << read_file(log);
   ASSERT_EQ(run_logged(rig + " report --out " + (dir / "report").string(), log), 0) << read_file(log);
   std::cout << read_file(log);
@@ -118,6 +120,6 @@ TEST(EndToEnd, ImportCalibrateValidateReportMeetsTheBar) {
     EXPECT_TRUE(fs::exists(dir / "report" / f)) << f;
   const std::string t13 = read_file(dir / "report" / "table13_pull_off_force.csv");
   EXPECT_NE(t13.find("sandy clay loam,20,"), std::string::npos);
-  EXPECT_NE(read_file(log).find("in-sample"), std::string::npos);  // no held-out series on a fresh database
+  EXPECT_NE(read_file(log).find("in-sample"), std::string::npos);  // 500 mm/min: Table 10, the calibration's own
   fs::remove_all(dir);
 }

@@ -45,9 +45,7 @@ calibration::TwinOptions quick_twin() {
 // The truth: the calibrated parameter set of sandy loam with known G, Δγ, f0 (soil and tool)
 // and β, replayed at `speed` on seeds 1-4.
 db::ReferenceSeries truth_at(double speed, const std::vector<std::uint64_t>& seeds) {
-  calibration::ToolParameters tool{kDgamma, kF0, false, kTrueG, std::nullopt};
-  tool.rate_exponent = kTrueBeta;
-  tool.rate_reference_strain_rate_per_s = 500.0 / 60.0 / 32.0;
+  const calibration::ToolParameters tool{kDgamma, kF0, false, kTrueG, std::nullopt, kTrueBeta, 500.0 / 60.0 / 32.0};
   const auto spec = common::reference_specimen("sandy loam", 15);
   // As the calibration runs the twin: beds settled with the texture's set, replays with the
   // tool parameters on them.
