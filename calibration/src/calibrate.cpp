@@ -365,9 +365,15 @@ std::string rate_identifiability_note(const CalibrateOptions& o, const sim::Twin
     return s + "one speed: the rate law's exponent beta cannot be identified from it and stays 0 (the twin predicts "
                "the same compression at every speed); the physical rate parameters keep the twin's values (" + kt +
            ")\n";
-  char ref[96];
-  std::snprintf(ref, sizeof ref, "beta fitted per condition from the compression at %g mm/min (the reference) and ",
-                o.speed_mm_min);
+  char ref[160];
+  if (o.fit_compression)
+    std::snprintf(ref, sizeof ref, "beta fitted per condition from the compression at %g mm/min (the reference) and ",
+                  o.speed_mm_min);
+  else
+    std::snprintf(ref, sizeof ref,
+                  "--no-fit-compression: beta needs the compression fit and stays 0; adhesion at %g mm/min (the "
+                  "reference) and ",
+                  o.speed_mm_min);
   s += ref;
   for (std::size_t i = 0; i < o.other_speeds_mm_min.size(); ++i) {
     char b[96];

@@ -288,17 +288,17 @@ TEST(Calibrate, TakesThePaperProtocolsSeriesAndNamesTheOneLeftOut) {
   EXPECT_NE(stored.notes[0].find(left_out), std::string::npos) << stored.notes[0];
 }
 
-// After import-reference (Tables 10 and 11), a calibration at 500 mm/min (`rig calibrate
-// --speed 500 --speed 50`) is fitted to Table 10's series only and names Table 11's twelve
-// as offered but not fitted. Kept cheap: loam only, one seed, one evaluation, 1 mm of
-// extraction, no compression fit.
-TEST(Calibrate, At500MmMinTakesTable10OnlyAfterImportingTable11) {
+// After import-reference (Tables 10 and 11), `rig calibrate --speed 500 --speed 50` takes
+// Table 10 as the reference speed's series (its compression, its source) and fits Δγ, f0 to
+// the mean of both tables' adhesion. Without the compression fit β cannot be fitted, and the
+// header says so. Kept cheap: loam only, one seed, one evaluation, 1 mm of extraction.
+TEST(Calibrate, AtTwoSpeedsTable10IsTheReferenceAndTheAdhesionTargetIsBothTables) {
   TempDb t;
   auto store = rig::db::Store::open(t.db());
   std::ostringstream log;
   ASSERT_EQ(import_reference(store, {}, log), 24u);
   CalibrateOptions o;
-  o.name = "t10-only";
+  o.name = "t10-t11";
   o.speed_mm_min = 500;
   o.other_speeds_mm_min = {50};
   o.textures = {"loam"};
@@ -309,19 +309,25 @@ TEST(Calibrate, At500MmMinTakesTable10OnlyAfterImportingTable11) {
   std::ostringstream out;
   const auto c = run_calibration(store, o, out);
   const auto t10 = rig::common::parse_force_table(rig::common::reference_csv("forces_500mm_min.csv"), "t10");
+  const auto t11 = rig::common::parse_force_table(rig::common::reference_csv("forces_50mm_min.csv"), "t11");
   ASSERT_EQ(c.conditions.size(), 4u) << out.str();
   for (const auto& k : c.conditions) {
     EXPECT_EQ(k.source, "paper Table 10");
-    bool found = false;
+    EXPECT_FALSE(k.rate) << "beta without a compression fit";
+    int found = 0;
     for (const auto& row : t10)
-      if (row.texture == k.texture && row.water_content_pct == k.water_content_pct) {
-        found = true;
-        EXPECT_DOUBLE_EQ(k.adhesive_exp_n, row.adhesive_n);
-        EXPECT_DOUBLE_EQ(k.compressive_exp_n, row.compressive_n);
-      }
-    EXPECT_TRUE(found) << k.texture << " " << k.water_content_pct;
+      for (const auto& slow : t11)
+        if (row.texture == k.texture && row.water_content_pct == k.water_content_pct &&
+            slow.texture == k.texture && slow.water_content_pct == k.water_content_pct) {
+          ++found;
+          EXPECT_DOUBLE_EQ(k.adhesive_exp_n, (row.adhesive_n + slow.adhesive_n) / 2);
+          EXPECT_DOUBLE_EQ(k.compressive_exp_n, row.compressive_n);
+        }
+    EXPECT_EQ(found, 1) << k.texture << " " << k.water_content_pct;
   }
-  EXPECT_NE(out.str().find("12 series at 50 mm/min"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("50 mm/min (12 series)"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("needs the compression fit"), std::string::npos) << out.str();
+  EXPECT_EQ(c.speeds_mm_min, (std::vector<double>{50, 500}));
 }
 
 TEST(TwinSetup, AppliesCalibratedValuesToTheChosenContacts) {
