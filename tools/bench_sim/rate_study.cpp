@@ -1,6 +1,7 @@
 // bench_rate — the twin's rate behaviour: compressive and adhesive peaks against the
-// penetration speed (paper §3.1: measured compression about three-fold higher at 500 than at
-// 50 mm/min, adhesion within 5 %), on the same settled beds at every speed (common random
+// penetration speed (Tables 10 and 11: measured compression 1.20-2.61 times higher at 500 than
+// at 50 mm/min, adhesion in total within 5 %; with --set rate.exponent=B the twin's rate law),
+// on the same settled beds at every speed (common random
 // numbers), the extraction over the first --window-mm at the method's 5 mm/min times
 // replay.extraction_speedup (--set replay.extraction_speedup=10: quasi-static, sim/README.md).
 //

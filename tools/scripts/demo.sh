@@ -84,16 +84,18 @@ csv="$RIG_HOME/exports/trial-$trial.csv"
 "$RIG" export "$trial" --csv "$csv"
 
 # 5. Its replay in the twin and the comparison report. The twin's Δγ and f0
-#    come from the active calibration; a fresh database has none, so the demo calibrates
-#    the demo specimen's texture against the shipped Table 10 first - cheaply: 2 seeds
-#    instead of 10, the first 10 mm of the extraction at x10, which is quasi-static in the
-#    twin (rig calibrate's default; sim/README.md "Extraction window and speed-up").
+#    (and G and the rate law's beta) come from the active calibration; a fresh database has
+#    none, so the demo calibrates the demo specimen's texture against the shipped Tables 10
+#    and 11 (500 and 50 mm/min) first - cheaply: 2 seeds instead of 10, the first 10 mm of the
+#    extraction at x10, which is quasi-static in the twin (rig calibrate's default;
+#    sim/README.md "Extraction window and speed-up"). The replay then runs the trial's own
+#    speed with the stiffness the rate law gives there (sim/README.md "Rate law").
 replay_note=""
 "$RIG" import-reference > "$RIG_HOME/logs/import.txt" 2>&1 || true
 ncal=$(sqlite3 "$RIG_HOME/soilrig.db" "SELECT count(*) FROM calibrations" 2>/dev/null || echo 0)
 if [ "${ncal:-0}" = "0" ]; then
-  echo "demo: no calibration yet: calibrating $DEMO_TEXTURE on the paper's Table 10 (2 seeds, about 4 minutes on 2 cores)"
-  "$RIG" calibrate --texture "$DEMO_TEXTURE" --seeds 2 --name "demo-${DEMO_TEXTURE// /-}" > "$RIG_HOME/logs/calibrate.txt" 2>&1 || echo "demo: calibration failed (see $RIG_HOME/logs/calibrate.txt)"
+  echo "demo: no calibration yet: calibrating $DEMO_TEXTURE on the paper's Tables 10 and 11 (2 seeds, about 4 minutes on 2 cores)"
+  "$RIG" calibrate --texture "$DEMO_TEXTURE" --speed 50 --speed 500 --seeds 2 --name "demo-${DEMO_TEXTURE// /-}" > "$RIG_HOME/logs/calibrate.txt" 2>&1 || echo "demo: calibration failed (see $RIG_HOME/logs/calibrate.txt)"
 fi
 if "$RIG" replay "$trial" --seeds "$SEEDS" --out "$RIG_HOME/reports/trial-$trial" > "$RIG_HOME/logs/replay.txt" 2>&1; then
   cat "$RIG_HOME/logs/replay.txt"
