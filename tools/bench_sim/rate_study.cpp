@@ -30,6 +30,7 @@ namespace {
 struct SpeedRow {
   double speed_mm_min = 0;
   common::Summary compressive, adhesive;
+  std::vector<double> adhesive_per_seed;  // in bed order: paired comparisons across speeds
   common::Summary pore_force, pore_pressure;  // at the compressive peak (pore field only)
   double wall_s = 0;
 };
@@ -42,7 +43,7 @@ SpeedRow run_speed(const std::vector<sim::Bed>& beds, const sim::TwinParams& p, 
     c.push_back(r.peaks.compressive_n), a.push_back(r.peaks.adhesive_n);
     pf.push_back(r.pore_force_at_compressive_peak_n), pu.push_back(r.pore_pressure_at_compressive_peak_pa);
   }
-  return {speed, common::summarize(c), common::summarize(a), common::summarize(pf), common::summarize(pu),
+  return {speed, common::summarize(c), common::summarize(a), a, common::summarize(pf), common::summarize(pu),
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
@@ -57,10 +58,32 @@ void write_csv(const std::vector<SpeedRow>& rows, const std::string& path) {
   if (!f) throw std::runtime_error("cannot write " + path);
 }
 
-void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, const std::string& note,
-               const std::string& path) {
-  report::Series c, a;
+// The measured peaks of the specimen's condition in the shipped tables (Table 10 at 500, Table
+// 11 at 50 mm/min), if it has rows there.
+struct MeasuredPoint {
+  double speed_mm_min, compressive_n, adhesive_n;
+};
+std::vector<MeasuredPoint> measured_points(const std::string& texture, double water) {
+  std::vector<MeasuredPoint> out;
+  for (const char* file : {"forces_50mm_min.csv", "forces_500mm_min.csv"})
+    for (const auto& r : common::parse_force_table(common::reference_csv(file), file))
+      if (r.texture == common::normalize_texture(texture) && std::abs(r.water_content_pct - water) < 1e-6)
+        out.push_back({r.penetration_speed_mm_min, r.compressive_n, r.adhesive_n});
+  return out;
+}
+
+void write_svg(const std::vector<SpeedRow>& rows, const std::vector<MeasuredPoint>& measured, const std::string& title,
+               const std::string& note, const std::string& path) {
+  report::Series c, a, mc, ma;
   c.label = a.label = "twin, mean ± SD";
+  mc.label = ma.label = "measured (Tables 10, 11)";
+  for (const auto& m : measured) {
+    mc.x.push_back(m.speed_mm_min), mc.y.push_back(m.compressive_n);
+    ma.x.push_back(m.speed_mm_min), ma.y.push_back(m.adhesive_n);
+  }
+  mc.line_width_px = ma.line_width_px = 0;
+  mc.marker = ma.marker = report::Marker::square;
+  mc.color = ma.color = "#000000";
   for (const auto& r : rows) {
     c.x.push_back(r.speed_mm_min), c.y.push_back(r.compressive.mean), c.y_err.push_back(r.compressive.sd);
     a.x.push_back(r.speed_mm_min), a.y.push_back(r.adhesive.mean), a.y_err.push_back(r.adhesive.sd);
@@ -72,16 +95,17 @@ void write_svg(const std::vector<SpeedRow>& rows, const std::string& title, cons
   fig.columns = 2;
   fig.panel_width_px = 480;
   fig.panel_height_px = 360;
-  auto panel = [&note](const std::string& title, const report::Series& s) {
+  auto panel = [&note](const std::string& title, const report::Series& s, const report::Series& m) {
     report::Plot p;
     p.title = title;
     p.x = {"Penetration speed", "mm/min", 0.0, std::nullopt};
     p.y = {"Force", "N", 0.0, std::nullopt};
     p.series = {s};
+    if (!m.x.empty()) p.series.push_back(m);
     p.notes = {note};
     return p;
   };
-  fig.panels = {panel("Compressive peak", c), panel("Adhesive peak", a)};
+  fig.panels = {panel("Compressive peak", c, mc), panel("Adhesive peak", a, ma)};
   std::ofstream(path) << report::render_svg(fig);
 }
 
@@ -138,6 +162,25 @@ int main(int argc, char** argv) {
                   r.compressive.mean / ref.compressive.mean, r.adhesive.mean, r.adhesive.sd,
                   r.adhesive.mean > 0 ? 100 * r.adhesive.sd / r.adhesive.mean : 0.0,
                   ref.adhesive.mean > 0 ? r.adhesive.mean / ref.adhesive.mean : 0.0, r.wall_s);
+    // The adhesion at each speed against the fastest's on the same beds: the mean of the
+    // per-bed differences and its standard error (the beds' own spread cancels).
+    std::printf("\nadhesion against %g mm/min, paired on the beds: mean difference (SE)\n", ref.speed_mm_min);
+    for (const auto& r : rows) {
+      std::vector<double> d;
+      for (std::size_t i = 0; i < r.adhesive_per_seed.size() && i < ref.adhesive_per_seed.size(); ++i)
+        d.push_back(r.adhesive_per_seed[i] - ref.adhesive_per_seed[i]);
+      const auto sd = common::summarize(d);
+      const double se = d.size() > 1 ? sd.sd / std::sqrt(static_cast<double>(d.size())) : 0.0;
+      std::printf("%12g  %+8.4f N (%6.4f)  %+6.1f %% (%4.1f %%)\n", r.speed_mm_min, sd.mean, se,
+                  ref.adhesive.mean > 0 ? 100 * sd.mean / ref.adhesive.mean : 0.0,
+                  ref.adhesive.mean > 0 ? 100 * se / ref.adhesive.mean : 0.0);
+    }
+    const auto measured = measured_points(texture, water);
+    if (!measured.empty()) {
+      std::printf("\nmeasured (Tables 11, 10): speed mm/min  compressive N  adhesive N\n");
+      for (const auto& m : measured)
+        std::printf("%12g  %8.2f  %7.4f\n", m.speed_mm_min, m.compressive_n, m.adhesive_n);
+    }
     if (p.pore.enabled()) {
       std::printf("\nat the compressive peak (pore field M = %g Pa, c_v = %g m^2/s): the water's part of the force "
                   "and the bed's mean excess pressure\nspeed mm/min  pore force N (SD)   mean excess pressure kPa (SD)\n",
@@ -150,7 +193,7 @@ int main(int argc, char** argv) {
     if (!svg.empty()) {
       char note[96];
       std::snprintf(note, sizeof note, "%d seeds; extraction at %g mm/min at every speed", n_seeds, extraction_mm_min);
-      write_svg(rows, "Twin: peaks against penetration speed, " + texture + " " + std::to_string(int(water)) + " %",
+      write_svg(rows, measured, "Twin: peaks against penetration speed, " + texture + " " + std::to_string(int(water)) + " %",
                 note, svg);
     }
   } catch (const std::exception& e) {
