@@ -138,15 +138,25 @@ struct TwinEvaluator {
         {t}, c, [&](const CalibrationTarget& ct, double g) { return evaluate_compression(*this, ct, g, dg, f0); },
         on_compression).front();
     bed_shear_modulus[key] = last_shear_modulus_pa = f.best.shear_modulus_pa;
-    StiffnessAtEvaluation s{f.best.shear_modulus_pa, f.rel_error, f.converged, static_cast<int>(f.history.size()),
-                            f.note, f.best.compressive_n, {}};
-    if (auto it = other_series.find(key); it != other_series.end())
-      for (const MeasuredCondition* m : it->second) s.other_speeds.push_back(fit_stiffness_at_speed(t, *m, s, dg, f0));
-    return s;
+    return {f.best.shear_modulus_pa, f.rel_error, f.converged, static_cast<int>(f.history.size()),
+            f.note, f.best.compressive_n, {}};
+  }
+
+  // The further speeds' stiffness at the condition's chosen point (Δγ, f0 and the reference's
+  // G, once the adhesion search has ended): the search itself replays the reference speed
+  // only, so G_k does not steer it, and one compression fit per speed at the end is enough.
+  void fit_other_speeds(ConditionFit& f) {
+    if (!f.best.stiffness) return;
+    const auto it = other_series.find({f.target.texture, f.target.water_content_pct});
+    if (it == other_series.end()) return;
+    for (const MeasuredCondition* m : it->second)
+      f.best.stiffness->other_speeds.push_back(fit_stiffness_at_speed(
+          f.target, *m, *f.best.stiffness, f.best.surface_energy_j_m2, f.best.pull_off_force_n));
   }
 
   // The stiffness G_k at a further speed: the same compression search to that speed's
-  // measured peak, replayed at the reference speed on the same beds. The twin's skeleton is
+  // measured peak, at the chosen point's Δγ and f0, replayed at the reference speed on the same
+  // beds. The twin's skeleton is
   // rate-independent (sim/README.md "Rate law": 3 % between 50 and 500 mm/min on the same
   // beds), so the compression at v_k with G_k is the compression at the reference speed with
   // G_k, at a tenth of the cost for 50 mm/min. The first step follows F ∝ G^p from the
@@ -381,7 +391,10 @@ std::string rate_identifiability_note(const CalibrateOptions& o, const sim::Twin
     std::snprintf(b, sizeof b, "%s%g mm/min (%zu series)", i ? ", " : "", o.other_speeds_mm_min[i], n);
     s += b;
   }
-  return s + "; the adhesion target is the mean of the speeds' measured adhesion. The physical rate parameters are "
+  s += o.adhesion_target == CalibrateOptions::AdhesionTarget::mean_of_speeds
+           ? "; the adhesion target is the mean of the speeds' measured adhesion"
+           : "; the adhesion target is the reference speed's measured adhesion (--adhesion-target mean: all speeds')";
+  return s + ". The physical rate parameters are "
              "not fitted: none gives the measured rate effect in this twin, and two speeds do not identify the pore "
              "field's c_v (sim/README.md \"Rate behaviour\"); they keep the twin's values (" + kt + ")\n";
 }
@@ -415,12 +428,13 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
         twin.other_series[{m.texture, m.water_content_pct}].push_back(&m);
   std::vector<CalibrationTarget> targets;
   for (const auto& m : measured) {
-    // Δγ and f0 fit the adhesion at every speed together: the twin's extraction is the same
-    // after any penetration speed (the law acts in the penetration only), so the target is the
-    // mean of the speeds' measured adhesion (Tables 10 and 11 differ by less than 5 %).
+    // With --adhesion-target mean: Δγ and f0 fit the adhesion at every speed together: the
+    // twin's extraction is the same after any penetration speed (the law acts in the
+    // penetration only), so the target is the mean of the speeds' measured adhesion.
     double adhesion = m.adhesive_n.mean;
     std::size_t speeds = 1;
-    if (auto it = twin.other_series.find({m.texture, m.water_content_pct}); it != twin.other_series.end())
+    if (auto it = twin.other_series.find({m.texture, m.water_content_pct});
+        o.adhesion_target == CalibrateOptions::AdhesionTarget::mean_of_speeds && it != twin.other_series.end())
       for (const MeasuredCondition* k : it->second) {
         adhesion += k->adhesive_n.mean;
         ++speeds;
@@ -433,9 +447,13 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   twin.on_compression = [&](const CompressionFit& f, const CompressionEvaluation& e) {
     print_compression_evaluation(++done, f, e, seconds_since(t_start), out);
   };
-  const SearchResult sr = calibrate_search(
+  SearchResult sr = calibrate_search(
       targets, o.search, [&](const CalibrationTarget& t, double dg, double f0) { return twin(t, dg, f0); },
       [&](const ConditionFit& f, const Evaluation& e) { print_evaluation(++done, f, e, seconds_since(t_start), out); });
+  if (o.fit_compression && !o.other_speeds_mm_min.empty()) {
+    out << "  the further speeds' stiffness at each condition's chosen point:\n";
+    for (auto& f : sr.fits) twin.fit_other_speeds(f);
+  }
 
   Calibration c = calibration_record(name, o, method, sr, measured, twin,
                                      twin_params_for(targets.front().texture, o.twin).cone.base_diameter_mm);

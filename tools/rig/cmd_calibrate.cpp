@@ -1,6 +1,7 @@
 // rig calibrate: Δγ and f0 per texture x water content (paper eq. 6), stored as a named,
 // immutable calibration that becomes the active one.
 #include <algorithm>
+#include <map>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -30,6 +31,14 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
                   "the reference at which G is fitted and the others fit the rate law's exponent beta per condition "
                   "(sim/README.md \"Rate law\")")
       ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--adhesion-target", o->adhesion_target,
+                  "with two or more speeds, what dgamma and f0 fit: reference (the fastest speed's adhesion, the "
+                  "default) or mean (every speed's)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, rig::calibration::CalibrateOptions::AdhesionTarget>{
+              {"reference", rig::calibration::CalibrateOptions::AdhesionTarget::reference},
+              {"mean", rig::calibration::CalibrateOptions::AdhesionTarget::mean_of_speeds}},
+          CLI::ignore_case));
   cmd->add_option("--seeds", o->seeds, "beds (seeds) per condition, settled once and reused (paper: 10)")->capture_default_str()
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", o->first_seed, "first seed")->capture_default_str();

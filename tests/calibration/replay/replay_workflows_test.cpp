@@ -288,9 +288,9 @@ TEST(Calibrate, TakesThePaperProtocolsSeriesAndNamesTheOneLeftOut) {
   EXPECT_NE(stored.notes[0].find(left_out), std::string::npos) << stored.notes[0];
 }
 
-// After import-reference (Tables 10 and 11), `rig calibrate --speed 500 --speed 50` takes
-// Table 10 as the reference speed's series (its compression, its source) and fits Δγ, f0 to
-// the mean of both tables' adhesion. Without the compression fit β cannot be fitted, and the
+// After import-reference (Tables 10 and 11), `rig calibrate --speed 500 --speed 50
+// --adhesion-target mean` takes Table 10 as the reference speed's series (its compression, its
+// source) and fits Δγ, f0 to the mean of both tables' adhesion. Without the compression fit β cannot be fitted, and the
 // header says so. Kept cheap: loam only, one seed, one evaluation, 1 mm of extraction.
 TEST(Calibrate, AtTwoSpeedsTable10IsTheReferenceAndTheAdhesionTargetIsBothTables) {
   TempDb t;
@@ -301,6 +301,7 @@ TEST(Calibrate, AtTwoSpeedsTable10IsTheReferenceAndTheAdhesionTargetIsBothTables
   o.name = "t10-t11";
   o.speed_mm_min = 500;
   o.other_speeds_mm_min = {50};
+  o.adhesion_target = CalibrateOptions::AdhesionTarget::mean_of_speeds;
   o.textures = {"loam"};
   o.seeds = 1;
   o.search.max_evaluations_per_condition = 1;

@@ -29,7 +29,9 @@ TEST(RateNote, FurtherSpeedsFitBetaAndThePhysicalRateParametersKeepTheTwins) {
                    "series), 250 mm/min (0 series)"),
             std::string::npos)
       << s;
-  EXPECT_NE(s.find("mean of the speeds' measured adhesion"), std::string::npos) << s;
+  EXPECT_NE(s.find("the reference speed's measured adhesion"), std::string::npos) << s;
+  o.adhesion_target = CalibrateOptions::AdhesionTarget::mean_of_speeds;
+  EXPECT_NE(rate_identifiability_note(o, p, {12, 0}).find("mean of the speeds' measured adhesion"), std::string::npos);
   EXPECT_NE(s.find("overstress_ratio 2, overstress_relaxation_s 0.3 s"), std::string::npos) << s;
   EXPECT_EQ(s.find("rate-independent"), std::string::npos) << s;
   EXPECT_NE(s.find("pore.storage_modulus_pa 300000, pore.consolidation_m2_s"), std::string::npos) << s;

@@ -121,6 +121,14 @@ struct CalibrateOptions {
   // identify none of the twin's rate parameters (rate_identifiability_note); they are named
   // and left to `rig validate`.
   std::vector<double> other_speeds_mm_min;
+  // With further speeds: what Δγ and f0 fit. `reference` (the default): the reference speed's
+  // measured adhesion. `mean_of_speeds`: the mean of every speed's (the twin's extraction is
+  // the same after any penetration speed, so this is the joint least-squares target). At two
+  // seeds the joint target's search misses the bar test's RMSE of 0.1 N (0.129 N: the seed
+  // mean's SE is ~0.8 N at sandy loam 15 and 25 %, so the search fits noise), which is why the
+  // default stays on the reference until the twin's adhesion is more precise.
+  enum class AdhesionTarget { reference, mean_of_speeds };
+  AdhesionTarget adhesion_target = AdhesionTarget::reference;
   std::size_t seeds = 10;            // paper §2.6: ten beds per condition
   std::uint64_t first_seed = 1;
   std::string source = "auto";
