@@ -246,11 +246,6 @@ CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const Calibratio
   return e;
 }
 
-double standard_error(const std::vector<double>& v) {
-  const auto s = common::summarize(v);
-  return v.size() > 1 ? s.sd / std::sqrt(static_cast<double>(v.size())) : 0.0;
-}
-
 // The condition's rate law from the stiffness at each speed of the chosen point (rate_fit.hpp).
 std::optional<CalibratedCondition::Rate> rate_of(const ConditionFit& f, double reference_speed_mm_min,
                                                  double force_exponent,
@@ -266,8 +261,9 @@ std::optional<CalibratedCondition::Rate> rate_of(const ConditionFit& f, double r
     out.speeds_mm_min.push_back(a.speed_mm_min);
     out.shear_modulus_pa.push_back(a.shear_modulus_pa);
     out.compressive_exp_n.push_back(a.measured_n);
-    out.compressive_sim_mean_n.push_back(common::summarize(a.compressive_n).mean);
-    out.compressive_sim_se_n.push_back(standard_error(a.compressive_n));
+    const auto s = common::summarize(a.compressive_n);
+    out.compressive_sim_mean_n.push_back(s.mean);
+    out.compressive_sim_se_n.push_back(common::standard_error(s));
   }
   out.adhesive_exp_n.push_back(reference.adhesive_n.mean);
   out.sources.push_back(reference.source);
@@ -397,6 +393,14 @@ std::string rate_identifiability_note(const CalibrateOptions& o, const sim::Twin
   return s + ". The physical rate parameters are "
              "not fitted: none gives the measured rate effect in this twin, and two speeds do not identify the pore "
              "field's c_v (sim/README.md \"Rate behaviour\"); they keep the twin's values (" + kt + ")\n";
+}
+
+void CalibrateOptions::set_speeds(std::vector<double> speeds) {
+  if (speeds.empty()) throw std::invalid_argument("calibrate: at least one --speed");
+  std::sort(speeds.begin(), speeds.end(), std::greater<>());
+  speeds.erase(std::unique(speeds.begin(), speeds.end()), speeds.end());
+  speed_mm_min = speeds.front();
+  other_speeds_mm_min.assign(speeds.begin() + 1, speeds.end());
 }
 
 Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std::ostream& out) {

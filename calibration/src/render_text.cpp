@@ -47,13 +47,13 @@ void print_validation_row(const ValidationRow& r, double wall_s, std::ostream& o
   const auto& m = r.measured;
   char buf[320];
   // The prediction is the seed mean: its standard error says how well the twin knows it.
-  auto se = [](const common::Summary& s) { return s.n > 1 ? s.sd / std::sqrt(static_cast<double>(s.n)) : 0.0; };
+  using common::standard_error;
   std::snprintf(buf, sizeof buf,
                 "  %-16s %4g %% @ %g mm/min: adhesion %.3f vs %.3f +- %.3f N (SE; SD %.3f), compression %.2f vs "
                 "%.2f +- %.2f N (SE; SD %.2f), beta %.3f (%.0f s)\n",
                 m.texture.c_str(), m.water_content_pct, m.penetration_speed_mm_min, m.adhesive_n.mean,
-                r.adhesive_sim.mean, se(r.adhesive_sim), r.adhesive_sim.sd, m.compressive_n.mean, r.compressive_sim.mean,
-                se(r.compressive_sim), r.compressive_sim.sd, r.tool.rate_exponent.value_or(0.0), wall_s);
+                r.adhesive_sim.mean, standard_error(r.adhesive_sim), r.adhesive_sim.sd, m.compressive_n.mean, r.compressive_sim.mean,
+                standard_error(r.compressive_sim), r.compressive_sim.sd, r.tool.rate_exponent.value_or(0.0), wall_s);
   out << buf << std::flush;
 }
 

@@ -5,6 +5,10 @@
 
 namespace rig::common {
 
+double standard_error(const Summary& s) {
+  return s.n > 1 ? s.sd / std::sqrt(static_cast<double>(s.n)) : 0.0;
+}
+
 Summary summarize(std::span<const double> x) {
   Summary s;
   s.n = x.size();

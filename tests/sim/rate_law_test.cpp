@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 
 #include <nlohmann/json.hpp>
 
@@ -81,37 +82,25 @@ TEST(RateLaw, SoilStiffnessFactorActsOnEveryContactAsTheClosedFormSays) {
   // Pair contact, one force evaluation at a fixed overlap (no gravity, no base).
   // Undamped (e = 1: a damping force would go as √k1) and so heavy that the one step moves
   // nothing: the force at the initial overlap.
-  auto pair_force = [&](double s) {
+  // The factors are set in order before the particles are added ({}: none).
+  auto pair_force = [&](std::initializer_list<double> factors) {
     SimConfig cc = c;
     cc.base = false;
     cc.gravity_m_s2 = 0;
     cc.particle_particle.restitution = 1.0;
     Simulation sim(cc);
     sim.set_density(1e18);
-    if (s != 1.0) sim.set_soil_stiffness_factor(s);
+    for (double s : factors) sim.set_soil_stiffness_factor(s);
     sim.add_particle(-kR + 5e-5, 0, 0, kR);
     sim.add_particle(kR - 5e-5, 0, 0, kR);
     sim.step();
     return sim.particles().fx[1];
   };
-  const double f1 = pair_force(1.0);
+  const double f1 = pair_force({});
   ASSERT_GT(f1, 0.0);
-  EXPECT_NEAR(pair_force(3.0) / f1, 3.0, 1e-9);  // E*_pp = G (1 + ν) / (1 − ν²): linear in G
+  EXPECT_NEAR(pair_force({3.0}) / f1, 3.0, 1e-9);  // E*_pp = G (1 + ν) / (1 − ν²): linear in G
   // Back to 1: the configured moduli, bit for bit.
-  const double back = [&] {
-    SimConfig cc = c;
-    cc.base = false;
-    cc.gravity_m_s2 = 0;
-    cc.particle_particle.restitution = 1.0;
-    Simulation sim(cc);
-    sim.set_density(1e18);
-    sim.set_soil_stiffness_factor(7.0);
-    sim.set_soil_stiffness_factor(1.0);
-    sim.add_particle(-kR + 5e-5, 0, 0, kR);
-    sim.add_particle(kR - 5e-5, 0, 0, kR);
-    sim.step();
-    return sim.particles().fx[1];
-  }();
+  const double back = pair_force({7.0, 1.0});
   EXPECT_EQ(std::memcmp(&back, &f1, sizeof f1), 0);
   Simulation sim(c);
   EXPECT_THROW(sim.set_soil_stiffness_factor(0.0), std::invalid_argument);

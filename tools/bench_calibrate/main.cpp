@@ -28,11 +28,6 @@
 
 namespace {
 
-double standard_error(const std::vector<double>& v) {
-  const auto s = rig::common::summarize(v);
-  return v.size() > 1 ? s.sd / std::sqrt(static_cast<double>(v.size())) : 0.0;
-}
-
 // The penetration of every calibrated condition at each slower speed, replayed at that speed
 // with the calibration's G and β (penetration and hold, 0.1 mm of the extraction), on the
 // calibration's seeds: compression against the measured, and the ratios.
@@ -56,7 +51,8 @@ void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calib
                                                          tool, seeds);
       std::vector<double> comp;
       for (const auto& r : batch.runs) comp.push_back(r.peaks.compressive_n);
-      const double mean = rig::common::summarize(comp).mean, se = standard_error(comp);
+      const auto sc = rig::common::summarize(comp);
+      const double mean = sc.mean, se = rig::common::standard_error(sc);
       const double exp = k.rate->compressive_exp_n[i];
       const double ratio_exp = k.rate->compressive_exp_n[0] / exp;
       const double ref = k.compressive_sim_mean_n;
@@ -144,10 +140,7 @@ int main(int argc, char** argv) {
     auto store = rig::db::Store::open(db);
     rig::calibration::import_reference(store, {}, std::cout);
     o.name = "bench";
-    std::sort(speeds.begin(), speeds.end(), std::greater<>());
-    speeds.erase(std::unique(speeds.begin(), speeds.end()), speeds.end());
-    o.speed_mm_min = speeds.front();
-    o.other_speeds_mm_min.assign(speeds.begin() + 1, speeds.end());
+    o.set_speeds(speeds);
     const auto t0 = std::chrono::steady_clock::now();
     const auto c = rig::calibration::run_calibration(store, o, std::cout);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -169,7 +162,7 @@ int main(int argc, char** argv) {
                   k.compressive_sim_mean_n > 0 ? 100.0 * k.compressive_sim_sd_n / k.compressive_sim_mean_n : 0.0);
     std::printf("\n");
     print_fit_per_speed(c);
-    if (check_speeds && speeds.size() > 1) check_at_own_speed(c, o);
+    if (check_speeds && !o.other_speeds_mm_min.empty()) check_at_own_speed(c, o);
     if (temp && !keep) {
       std::filesystem::remove(db);
       std::filesystem::remove(db + "-wal");

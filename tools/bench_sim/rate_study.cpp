@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < r.adhesive_per_seed.size() && i < ref.adhesive_per_seed.size(); ++i)
         d.push_back(r.adhesive_per_seed[i] - ref.adhesive_per_seed[i]);
       const auto sd = common::summarize(d);
-      const double se = d.size() > 1 ? sd.sd / std::sqrt(static_cast<double>(d.size())) : 0.0;
+      const double se = common::standard_error(sd);
       std::printf("%12g  %+8.4f N (%6.4f)  %+6.1f %% (%4.1f %%)\n", r.speed_mm_min, sd.mean, se,
                   ref.adhesive.mean > 0 ? 100 * sd.mean / ref.adhesive.mean : 0.0,
                   ref.adhesive.mean > 0 ? 100 * se / ref.adhesive.mean : 0.0);

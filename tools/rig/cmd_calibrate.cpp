@@ -95,13 +95,7 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
           },
           "soil|tool"));
   cmd->callback([o, no_activate, speeds, &global, exec] {
-    // The fastest speed is the reference (the rate law's G; the slower speeds soften it, so the
-    // time step of G holds for all of them); each speed once.
-    std::vector<double> v = *speeds;
-    std::sort(v.begin(), v.end(), std::greater<>());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-    o->speed_mm_min = v.front();
-    o->other_speeds_mm_min.assign(v.begin() + 1, v.end());
+    o->set_speeds(*speeds);
     o->twin.executor = exec->make();
     o->activate = !*no_activate;
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global));

@@ -144,6 +144,10 @@ struct CalibrateOptions {
   TwinOptions twin = default_calibration_twin();
   bool activate = true;
   bool store_runs = true;
+  // The speeds of `--speed` (any order, repeats allowed): the fastest becomes speed_mm_min, the
+  // reference (the rate law's G; the slower speeds soften it, so G's time step holds for all of
+  // them), the others other_speeds_mm_min, fastest first. Throws std::invalid_argument if empty.
+  void set_speeds(std::vector<double> speeds);
 };
 Calibration run_calibration(db::Store& store, const CalibrateOptions& o, std::ostream& out);
 

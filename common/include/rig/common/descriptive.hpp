@@ -16,4 +16,7 @@ struct Summary {
 
 Summary summarize(std::span<const double> x);
 
+// The standard error of the mean, sd / √n; 0 for n < 2.
+double standard_error(const Summary& s);
+
 }  // namespace rig::common
