@@ -274,6 +274,7 @@ void SampleWriter::run() {
 
     std::optional<WriteError> error;
     bool ok = true;
+    const auto began = clock::now();
     {
       std::lock_guard wl(write_mutex_);
       {
@@ -309,7 +310,14 @@ void SampleWriter::run() {
       stmts_.reset();  // finalized on the writer thread, before db_ closes
       return;
     }
-    next = clock::now() + (ok ? interval : opt_.retry_interval);
+    // The other connections' turn: SQLite's busy handler is not fair (a waiting BEGIN
+    // IMMEDIATE is retried about 60 times in its 5 s timeout, and a retry that lands inside
+    // our next transaction fails again), so a writer whose commits outlast the interval
+    // would hold the lock back to back and starve rigd's Store and the rig commands into
+    // "database is locked". The lock stays free for at least a quarter of the time the
+    // commit held it: a waiting writer's retries then all miss with a chance below 0.8^60.
+    const auto held = clock::now() - began;
+    next = clock::now() + std::max<clock::duration>(ok ? interval : opt_.retry_interval, held / 4);
   }
 }
 
@@ -327,10 +335,8 @@ bool SampleWriter::make_durable() {
   return false;
 }
 
-// One function on purpose (~100 lines): insert, failure handling and commit bookkeeping of one
-// batch. A split by those jobs made WriterTest.StoreWritesAndReadersAlongsideTheWriter end in
-// std::terminate under ASan (a store transaction's BEGIN IMMEDIATE failed; cause not found),
-// so the acquisition path keeps the code CI has passed until that is understood.
+// One batch in one transaction: insert_batch, then note_committed, or on any SQLite error
+// (full disk, read-only, I/O, busy) a rollback and note_commit_failure, the batch kept.
 bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>& error) {
   auto& db = db_->sql();
   // seq continues per trial from what the database holds; the maps are only updated once
@@ -338,58 +344,11 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
   auto f_seq = next_force_seq_;
   auto p_seq = next_pos_seq_;
   auto e_seq = next_phase_seq_;
-  std::uint64_t rejected = 0, n_force = 0, n_pos = 0, n_phase = 0;
+  BatchCounts n;
   try {
     if (durable) db.exec("PRAGMA synchronous = FULL");  // this commit fsyncs the WAL
     SQLite::Transaction tx(db, SQLite::TransactionBehavior::IMMEDIATE);
-    if (!stmts_) stmts_ = std::make_unique<Statements>(db);
-    stmts_->reset();
-    std::map<Id, bool> known;
-    auto exists = [&](Id trial) {
-      auto it = known.find(trial);
-      if (it != known.end()) return it->second;
-      auto& q = stmts_->trial_exists;
-      q.bind(1, trial);
-      const bool e = q.executeStep();
-      q.reset();
-      if (!e) spdlog::error("sample writer: records for unknown trial {} rejected", trial);
-      known[trial] = e;
-      return e;
-    };
-    auto seq = [&](std::map<Id, std::int64_t>& m, detail::RawTable t, Id trial) -> std::int64_t& {
-      auto it = m.find(trial);
-      if (it == m.end()) it = m.emplace(trial, detail::next_seq(db, t, trial)).first;
-      return it->second;
-    };
-    auto& ins = stmts_->insert;
-    for (const auto& r : b.force) {
-      if (!exists(r.trial)) { ++rejected; continue; }
-      ins.force(r.trial, seq(f_seq, detail::RawTable::force, r.trial)++, r.s);
-      ++n_force;
-    }
-    for (const auto& r : b.position) {
-      if (!exists(r.trial)) { ++rejected; continue; }
-      ins.position(r.trial, seq(p_seq, detail::RawTable::position, r.trial)++, r.s);
-      ++n_pos;
-    }
-    for (const auto& r : b.phase) {
-      if (!exists(r.trial)) { ++rejected; continue; }
-      ins.phase(r.trial, seq(e_seq, detail::RawTable::phase, r.trial)++, r.e);
-      ++n_phase;
-    }
-    for (const auto& c : b.contact) {
-      if (!exists(c.trial)) { ++rejected; continue; }
-      detail::set_contact(db, c.trial, c.travel_mm, c.t0_mono_ns);
-    }
-    for (const auto& f : b.finish) {
-      if (!exists(f.trial)) { ++rejected; continue; }
-      try {
-        detail::finish_trial(db, f.operator_name, f.caller, f.trial, f.status, f.reason, f.ended_wall_ns);
-      } catch (const StoreError& e) {  // a logic error (already finished), not a storage fault
-        spdlog::error("sample writer: trial {}: {}", f.trial, e.what());
-        ++rejected;
-      }
-    }
+    n = insert_batch(db, b, f_seq, p_seq, e_seq);
     tx.commit();
     if (durable) db.exec("PRAGMA synchronous = NORMAL");
   } catch (const SQLite::Exception& e) {
@@ -399,25 +358,89 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
       } catch (const SQLite::Exception&) {
       }
     }
-    const std::size_t pend = b.size();
-    std::string msg = std::string("committing ") + std::to_string(pend) + " records to " + db_->path() + ": " + e.what();
-    {
-      std::lock_guard lk(stats_mutex_);
-      ++stats_.failed_commits;
-      stats_.last_error = msg;
-    }
-    if (!failing_.exchange(true)) {
-      spdlog::error("sample writer: {} (keeping them in memory, retrying every {} ms)", msg,
-                    opt_.retry_interval.count());
-      std::size_t queued = 0;
-      {
-        std::lock_guard lk(queue_mutex_);
-        queued = pending_.size();
-      }
-      error = WriteError{e.getExtendedErrorCode(), msg, pend + queued};
-    }
+    note_commit_failure(b.size(), e.getExtendedErrorCode(), e.what(), error);
     return false;
   }
+  note_committed(b, n, std::move(f_seq), std::move(p_seq), std::move(e_seq));
+  return true;
+}
+
+SampleWriter::BatchCounts SampleWriter::insert_batch(SQLite::Database& db, const Batch& b, SeqMap& f_seq,
+                                                     SeqMap& p_seq, SeqMap& e_seq) {
+  if (!stmts_) stmts_ = std::make_unique<Statements>(db);
+  stmts_->reset();
+  BatchCounts n;
+  std::map<Id, bool> known;
+  auto exists = [&](Id trial) {
+    auto it = known.find(trial);
+    if (it != known.end()) return it->second;
+    auto& q = stmts_->trial_exists;
+    q.bind(1, trial);
+    const bool e = q.executeStep();
+    q.reset();
+    if (!e) spdlog::error("sample writer: records for unknown trial {} rejected", trial);
+    known[trial] = e;
+    return e;
+  };
+  auto seq = [&](SeqMap& m, detail::RawTable t, Id trial) -> std::int64_t& {
+    auto it = m.find(trial);
+    if (it == m.end()) it = m.emplace(trial, detail::next_seq(db, t, trial)).first;
+    return it->second;
+  };
+  auto& ins = stmts_->insert;
+  for (const auto& r : b.force) {
+    if (!exists(r.trial)) { ++n.rejected; continue; }
+    ins.force(r.trial, seq(f_seq, detail::RawTable::force, r.trial)++, r.s);
+    ++n.force;
+  }
+  for (const auto& r : b.position) {
+    if (!exists(r.trial)) { ++n.rejected; continue; }
+    ins.position(r.trial, seq(p_seq, detail::RawTable::position, r.trial)++, r.s);
+    ++n.position;
+  }
+  for (const auto& r : b.phase) {
+    if (!exists(r.trial)) { ++n.rejected; continue; }
+    ins.phase(r.trial, seq(e_seq, detail::RawTable::phase, r.trial)++, r.e);
+    ++n.phase;
+  }
+  for (const auto& c : b.contact) {
+    if (!exists(c.trial)) { ++n.rejected; continue; }
+    detail::set_contact(db, c.trial, c.travel_mm, c.t0_mono_ns);
+  }
+  for (const auto& f : b.finish) {
+    if (!exists(f.trial)) { ++n.rejected; continue; }
+    try {
+      detail::finish_trial(db, f.operator_name, f.caller, f.trial, f.status, f.reason, f.ended_wall_ns);
+    } catch (const StoreError& e) {  // a logic error (already finished), not a storage fault
+      spdlog::error("sample writer: trial {}: {}", f.trial, e.what());
+      ++n.rejected;
+    }
+  }
+  return n;
+}
+
+void SampleWriter::note_commit_failure(std::size_t records, int extended_code, const std::string& what,
+                                       std::optional<WriteError>& error) {
+  std::string msg = "committing " + std::to_string(records) + " records to " + db_->path() + ": " + what;
+  {
+    std::lock_guard lk(stats_mutex_);
+    ++stats_.failed_commits;
+    stats_.last_error = msg;
+  }
+  if (!failing_.exchange(true)) {
+    spdlog::error("sample writer: {} (keeping them in memory, retrying every {} ms)", msg,
+                  opt_.retry_interval.count());
+    std::size_t queued = 0;
+    {
+      std::lock_guard lk(queue_mutex_);
+      queued = pending_.size();
+    }
+    error = WriteError{extended_code, msg, records + queued};
+  }
+}
+
+void SampleWriter::note_committed(const Batch& b, const BatchCounts& n, SeqMap&& f_seq, SeqMap&& p_seq,
+                                  SeqMap&& e_seq) {
   const std::int64_t committed_ns = common::monotonic_ns_now();
   last_commit_mono_ns_ = committed_ns;
   next_force_seq_ = std::move(f_seq);
@@ -427,12 +450,11 @@ bool SampleWriter::write_batch(Batch& b, bool durable, std::optional<WriteError>
   std::lock_guard lk(stats_mutex_);
   for (const auto& r : b.force) latency_.add(committed_ns - r.arrival_ns);
   for (const auto& r : b.position) latency_.add(committed_ns - r.arrival_ns);
-  stats_.committed_force += n_force;
-  stats_.committed_position += n_pos;
-  stats_.committed_phase += n_phase;
-  stats_.rejected += rejected;
+  stats_.committed_force += n.force;
+  stats_.committed_position += n.position;
+  stats_.committed_phase += n.phase;
+  stats_.rejected += n.rejected;
   ++stats_.batches;
-  return true;
 }
 
 }  // namespace rig::db

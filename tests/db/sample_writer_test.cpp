@@ -249,16 +249,31 @@ namespace {
 // The daemon's Store (specimens, trials) and rig commands write while the SampleWriter
 // commits on its own connection: no SQLITE_BUSY / BUSY_SNAPSHOT escapes, readers see a
 // consistent, growing count.
+// A producer thread that is stopped and joined however the test body ends: a failed
+// assertion or an exception (a Store call's SQLITE_BUSY) is then reported as such, where a
+// joinable std::thread destroyed by the unwinding ended the whole binary in std::terminate.
+class Producer {
+ public:
+  template <class Fn>
+  explicit Producer(Fn fn) : thread_([this, fn] { for (std::int64_t i = 0; !done_; ++i) fn(i); }) {}
+  ~Producer() { stop(); }
+  void stop() {
+    done_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
 TEST_F(WriterTest, StoreWritesAndReadersAlongsideTheWriter) {
   SampleWriterOptions o;
   o.max_latency = std::chrono::milliseconds(10);
   SampleWriter w(db_path_, o);
-  std::atomic<bool> done{false};
-  std::thread producer([&] {
-    for (std::int64_t i = 0; !done; ++i) {
-      w.enqueue(trial_, force(i));
-      if (i % 20 == 0) std::this_thread::sleep_for(1ms);
-    }
+  Producer producer([&](std::int64_t i) {
+    w.enqueue(trial_, force(i));
+    if (i % 20 == 0) std::this_thread::sleep_for(1ms);
   });
   auto reader = Store::open(db_path_, OpenMode::read_only);
   std::int64_t last = 0;
@@ -272,10 +287,57 @@ TEST_F(WriterTest, StoreWritesAndReadersAlongsideTheWriter) {
     EXPECT_GE(n, last);
     last = n;
   }
-  done = true;
-  producer.join();
+  producer.stop();
   EXPECT_TRUE(w.flush_durable());
   EXPECT_EQ(w.stats().failed_commits, 0u);
+  EXPECT_EQ(stored_force(), static_cast<std::int64_t>(w.stats().committed_force));
+}
+
+// A writer that cannot keep up (every insert slowed by a trigger to 200 us, fed about
+// 10 000 samples/s: 2 s of commits per second) holds the write lock back to back. SQLite's busy
+// handler is not fair: it retries a waiting BEGIN IMMEDIATE about 60 times in the 5 s busy
+// timeout, and a retry that lands inside the writer's next transaction fails again. Before,
+// the writer started its next transaction one commit interval after the last (5 ms here)
+// however long the commit took, so the Store's begin_trial met a held lock at nearly every
+// retry and failed with "database is locked" (the std::terminate once seen under ASan on a
+// loaded machine was that exception unwinding past a joinable thread in the test above).
+// Now the writer leaves the lock free for at least a quarter of each commit's duration.
+TEST_F(WriterTest, ASaturatedWriterLeavesOtherConnectionsTheirTurn) {
+  SampleWriterOptions o;
+  o.max_latency = std::chrono::milliseconds(10);
+  SampleWriter w(db_path_, o);
+  w.run_on_connection([](SQLite::Database& db) {
+    db.createFunction("slow_insert", 0, false, nullptr, [](sqlite3_context* ctx, int, sqlite3_value**) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      sqlite3_result_null(ctx);
+    });
+    db.exec("CREATE TEMP TRIGGER slow_force AFTER INSERT ON main.force_samples BEGIN SELECT slow_insert(); END");
+  });
+  Producer producer([&](std::int64_t i) {
+    w.enqueue(trial_, force(i));
+    if (i % 10 == 0) std::this_thread::sleep_for(1ms);  // ~10 000 samples/s: 2 s of commits a second
+  });
+  std::this_thread::sleep_for(300ms);  // the backlog builds: commits now take longer than the interval
+  // Each write of the Store's must get through within the busy timeout (it threw "database
+  // is locked" at the first, add_specimen, in 3 of 3 runs before).
+  auto timed = [](const char* what, auto&& fn) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_NO_THROW(fn()) << what;
+    std::printf("%s beside a saturated writer: %.0f ms\n", what,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  };
+  Id sp = 0, mid = 0, t = 0;
+  timed("add_specimen", [&] { sp = store_->add_specimen(common::reference_specimen("sandy loam", 15)); });
+  if (HasFatalFailure()) return;
+  timed("ensure_method", [&] { mid = store_->ensure_method(*common::find_builtin_method("paper-50")); });
+  for (int i = 0; i < 3 && !HasFatalFailure(); ++i) {
+    timed("begin_trial", [&] { t = store_->begin_trial(test::start(sp, mid)); });
+    if (!HasFatalFailure()) timed("abort_trial", [&] { store_->abort_trial(t, "test"); });
+  }
+  if (HasFatalFailure()) return;
+  producer.stop();
+  w.run_on_connection([](SQLite::Database& db) { db.exec("DROP TRIGGER slow_force"); });  // the backlog goes fast
+  EXPECT_TRUE(w.flush_durable());
   EXPECT_EQ(stored_force(), static_cast<std::int64_t>(w.stats().committed_force));
 }
 

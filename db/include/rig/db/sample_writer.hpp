@@ -5,7 +5,10 @@
 // in-memory vectors under a mutex that the writer thread only holds to swap them out.
 // The writer thread owns its own connection and commits everything pending in one
 // transaction (prepared statements) every commit_interval (= max_latency / 2, so a
-// sample waits at most one interval plus one commit: well inside max_latency).
+// sample waits at most one interval plus one commit: well inside max_latency). After a
+// commit the write lock stays free for at least a quarter of the time the commit held it,
+// so the other connections' writers (rigd's Store, rig commands) are never starved by a
+// writer that falls behind (README "Durability and failures").
 //
 // Samples keep their order per trial: seq is assigned by the writer, continuing from
 // what the database holds. Trial status changes (finish_trial) are queued behind the
@@ -146,8 +149,19 @@ class SampleWriter {
     void clear();
   };
 
+  // What one batch inserted (and rejected: records of a trial the database does not have).
+  struct BatchCounts { std::uint64_t force = 0, position = 0, phase = 0, rejected = 0; };
+  using SeqMap = std::map<Id, std::int64_t>;
+
   void run();
   bool write_batch(Batch& b, bool durable, std::optional<WriteError>& error);  // true on commit
+  // Inside write_batch's transaction: every record of b, numbered from the seq maps.
+  BatchCounts insert_batch(SQLite::Database& db, const Batch& b, SeqMap& f_seq, SeqMap& p_seq, SeqMap& e_seq);
+  // After a rollback: the stats, and the error reported once per run of failures.
+  void note_commit_failure(std::size_t records, int extended_code, const std::string& what,
+                           std::optional<WriteError>& error);
+  // After a commit: the seq maps, latencies and counts.
+  void note_committed(const Batch& b, const BatchCounts& n, SeqMap&& f_seq, SeqMap&& p_seq, SeqMap&& e_seq);
   bool make_durable();  // false if the checkpoint did not complete
   std::vector<std::string> recovery_lines(const Batch& b);  // under write_mutex_
 
