@@ -31,11 +31,12 @@ std::string wstr(double w) {
 
 // Held-out series: every series the calibration did not fit (at its speeds, the series of a
 // condition it did not use: other replicates; at other speeds, all), of the speeds asked for
-// if any.
+// if any. With own_series, the opposite: the series it did fit.
 std::vector<MeasuredCondition> held_out_series(db::Store& store, const Calibration& cal, const ValidateOptions& o) {
   std::vector<MeasuredCondition> held;
   for (auto& m : measured_conditions(store, std::nullopt, o.source)) {
-    bool take = !cal.used_series(m.texture, m.water_content_pct, m.penetration_speed_mm_min, m.source);
+    const bool used = cal.used_series(m.texture, m.water_content_pct, m.penetration_speed_mm_min, m.source);
+    bool take = o.own_series ? used : !used;
     if (!o.speeds.empty()) {
       bool asked = false;
       for (double s : o.speeds) asked = asked || std::abs(s - m.penetration_speed_mm_min) < 1e-6;
@@ -104,7 +105,8 @@ void leave_out_unpredictable(std::vector<MeasuredCondition>& held, const Calibra
 void add_in_sample_rows(db::Store& store, const Calibration& cal, ValidationReport& rep, TwinReplicates& seeds) {
   rep.in_sample = true;
   rep.notes.push_back("no held-out series in the database: these are the calibration's own (in-sample) fit "
-                      "figures; validation proper needs series at another speed or other replicates");
+                      "figures, on the seeds it was fitted to; --own-series replays its series on new seeds, and "
+                      "validation proper needs series at another speed or other replicates");
   for (const auto& k : cal.conditions) {
     ValidationRow r;
     r.measured.texture = k.texture;
@@ -268,6 +270,9 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
   keep_within_calibrated_speeds(held, cal, o, rep, out);
   TwinReplicates twin_seeds;
   if (held.empty()) {
+    if (o.own_series)
+      throw std::runtime_error("calibration '" + cal.name + "': none of the series it was fitted to is in the database" +
+                               (o.speeds.empty() ? std::string() : " at the speeds asked for"));
     if (!o.in_sample_if_none)
       throw std::runtime_error("no series held out from calibration '" + cal.name +
                                "': import or record series at another speed (e.g. `rig import-reference --forces "
@@ -275,8 +280,13 @@ ValidationReport validate_calibration(db::Store& store, const ValidateOptions& o
     add_in_sample_rows(store, cal, rep, twin_seeds);
     out << "validate '" << cal.name << "': " << rep.notes.back() << "\n";
   } else {
-    out << "validate '" << cal.name << "' on " << held.size() << " held-out series, " << o.seeds
-        << " new seeds each (from " << o.first_seed << "), " << describe_extraction(twin) << "\n";
+    if (o.own_series)
+      rep.notes.push_back("the calibration's own series on new seeds (" + std::to_string(o.seeds) + " from " +
+                          std::to_string(o.first_seed) +
+                          "): the beds are new, the measurements are those it was fitted to");
+    out << "validate '" << cal.name << "' on " << held.size()
+        << (o.own_series ? " of its own series" : " held-out series") << ", " << o.seeds << " new seeds each (from "
+        << o.first_seed << "), " << describe_extraction(twin) << "\n";
     const auto seeds = seed_list(o.seeds, o.first_seed);
     // All series' runs in one transaction: a validation killed part-way (its campaign resumed)
     // stores each run once.

@@ -14,7 +14,7 @@ endif()
 
 # bench_rate: compressive and adhesive peaks against the penetration speed on the same beds
 # (the twin's rate behaviour; sim/README.md "Rate behaviour").
-if(TARGET rig_sim)
+if(TARGET rig_sim AND TARGET rig_calibration)
   add_executable(bench_rate rate_study.cpp)
-  target_link_libraries(bench_rate PRIVATE rig::sim rig::common rig::report CLI11::CLI11)
+  target_link_libraries(bench_rate PRIVATE rig::calibration rig::db rig::sim rig::common rig::report CLI11::CLI11)
 endif()

@@ -10,6 +10,10 @@
 // 15 % with a bed cohesion and tool values of the size `rig calibrate` finds):
 //   bench_rate --texture "sandy loam" --water 15 --seeds 10 --speeds 50,100,250,500
 //     --set particle_particle.pull_off_force_n=-16 --csv rate.csv --svg rate.svg
+// With --db FILE --calibration NAME the twin is the one `rig validate` runs for the condition:
+// the texture's set with the calibration's overlay, its G, Δγ, f0 and β at the water content
+// (interpolated as for a replay) and its extraction speed-up; the beds are settled with the
+// base parameters, as the calibration settles them.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -17,9 +21,12 @@
 #include <fstream>
 #include <vector>
 
+#include "rig/calibration/twin_params.hpp"
+#include "rig/calibration/workflows.hpp"
 #include "rig/common/descriptive.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/reference.hpp"
+#include "rig/db/store.hpp"
 #include "rig/report/svg_plot.hpp"
 #include "rig/sim/twin.hpp"
 
@@ -113,7 +120,7 @@ void write_svg(const std::vector<SpeedRow>& rows, const std::vector<MeasuredPoin
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_rate: the twin's compressive and adhesive peaks against the penetration speed"};
-  std::string texture = "sandy loam", csv, svg;
+  std::string texture = "sandy loam", csv, svg, db_path, calibration_name;
   double water = 15, window_mm = 5;
   int n_seeds = 10, threads = 0;
   std::uint64_t first_seed = 1;
@@ -128,16 +135,39 @@ int main(int argc, char** argv) {
   app.add_option("--speeds", speeds, "penetration speeds, mm/min")->delimiter(',')->capture_default_str();
   app.add_option("--window-mm", window_mm, "extraction replayed over the first MM (0 = whole stroke)")
       ->capture_default_str();
+  app.add_option("--db", db_path, "database holding --calibration");
+  app.add_option("--calibration", calibration_name,
+                 "run the twin of this stored calibration at the condition (its G, dgamma, f0, beta and extraction "
+                 "speed-up; 'active' for the active one); --set goes on top")
+      ->needs("--db");
   app.add_option("--csv", csv, "write the table as CSV");
   app.add_option("--svg", svg, "write the figure as SVG");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto spec = common::reference_specimen(texture, water);
-    auto p = sim::TwinParams::named(common::normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive");
-    auto bed_params = p;  // beds are settled with the set's contacts, as rig calibrate does ...
-    for (const auto& kv : sets) p.assign(kv);
-    bed_params.bed = p.bed;  // ... but with the bed and container asked for
-    bed_params.container = p.container;
+    sim::TwinParams p, bed_params;
+    if (!calibration_name.empty()) {
+      auto store = db::Store::open(db_path, db::OpenMode::read_only);
+      const auto cal = calibration::load_calibration(store, calibration_name == "active" ? "" : calibration_name);
+      calibration::TwinOptions given;
+      given.set = sets;
+      given.extraction_window_mm = window_mm;
+      const auto twin = calibration::twin_options_with_calibration(cal, given, true);
+      const auto tool = cal.at(texture, water);
+      p = calibration::twin_params_for(texture, twin, tool);
+      bed_params = calibration::twin_params_for(texture, twin);
+      std::printf("calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f "
+                  "(reference %.4g 1/s), extraction sped up x%g\n",
+                  cal.name.c_str(), texture.c_str(), water, tool.clamped ? " (outside its water contents)" : "",
+                  p.soil.shear_modulus_pa / 1e6, p.particle_tool.surface_energy_j_m2, p.particle_tool.pull_off_force_n,
+                  p.rate.exponent, p.rate.reference_strain_rate_per_s, p.replay.extraction_speedup);
+    } else {
+      p = sim::TwinParams::named(common::normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive");
+      bed_params = p;  // beds are settled with the set's contacts, as rig calibrate does ...
+      for (const auto& kv : sets) p.assign(kv);
+      bed_params.bed = p.bed;  // ... but with the bed and container asked for
+      bed_params.container = p.container;
+    }
     p.replay.extraction_window_mm = window_mm;
     p.replay.progress_interval_s = 1e9;
     sim::validate(p);

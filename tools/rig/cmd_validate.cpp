@@ -33,6 +33,10 @@ void add_validate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
       ->check(CLI::IsMember({"auto", "trials", "reference"}));
   cmd->add_option("--csv", a->o.csv_out, "write the per-condition comparison as CSV (-: to stdout, the report to stderr)");
   cmd->add_flag("--held-out-only", a->strict, "fail if there is no held-out series (instead of in-sample figures)");
+  cmd->add_flag("--own-series", a->o.own_series,
+                "judge the calibration on the series it was fitted to, on new seeds (--seeds from --first-seed): "
+                "the beds are new, the measurements its own")
+      ->excludes("--held-out-only");
   rig::cli::add_twin_options(cmd, a->o.twin, false);
   auto exec = std::make_shared<rig::cli::ExecutorFlags>();
   exec->add(cmd, global);

@@ -116,5 +116,30 @@ TEST(EndToEnd, ValidateSimulatesHeldOutSeriesAtTheirSpeedAndNamesWhatItLeavesOut
   std::size_t lines = 0;
   while (std::getline(csv, line)) ++lines;
   EXPECT_EQ(lines, 3u);  // header + 2 rows
+
+  // --own-series: the calibration's own series (Table 10's loam 10 and 25 % at 500 mm/min),
+  // on new seeds, not its stored in-sample figures.
+  calibration::ValidateOptions own = o;
+  own.own_series = true;
+  own.speeds.clear();
+  own.extrapolate = false;
+  own.csv_out.clear();
+  std::ostringstream own_log;
+  const auto own_rep = calibration::validate_calibration(store, own, own_log);
+  EXPECT_FALSE(own_rep.in_sample);
+  EXPECT_TRUE(any_note_has(own_rep, "own series on new seeds")) << own_log.str();
+  ASSERT_EQ(own_rep.rows.size(), 2u) << own_log.str();
+  for (const auto& r : own_rep.rows) {
+    EXPECT_EQ(r.measured.source, "paper Table 10");
+    EXPECT_DOUBLE_EQ(r.measured.penetration_speed_mm_min, 500.0);
+    EXPECT_EQ(r.adhesive_sim.n, 2u);
+  }
+  std::size_t new_runs = 0;
+  for (const auto& run : store.list_simulation_runs())
+    if (run.purpose == "validate") {
+      ++new_runs;
+      EXPECT_GE(run.seed, o.first_seed);
+    }
+  EXPECT_EQ(new_runs, 8u);  // the four above and four of its own series
   fs::remove_all(dir);
 }

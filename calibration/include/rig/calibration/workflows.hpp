@@ -203,6 +203,11 @@ struct ValidateOptions {
   TwinOptions twin;
   bool speedup_from_calibration = true;
   bool in_sample_if_none = true;     // no held-out series: report the calibration fit, labelled
+  // Judge the calibration on the series it was fitted to, on new seeds (from first_seed)
+  // instead of the held-out series: the seeds are new, the measurements are its own. How a
+  // calibration is judged when no other series exist (a twin's figure on the seeds it was
+  // fitted on overstates it: the search fits their noise).
+  bool own_series = false;
   // Predict series outside the calibrated speeds too (the rate law extrapolated; one-speed
   // calibrations: β = 0 at any other speed). Without it such series are refused when their
   // speed is asked for, else left out, naming the range.
