@@ -216,8 +216,11 @@ void draw_error_bars(std::ostringstream& o, const Series& s, const PanelFrame& f
 // One series as one <path class="series">; a non-finite point lifts the pen.
 void draw_series(std::ostringstream& o, const Series& s, std::size_t k, const PanelFrame& f, int uid) {
   if (!s.y_err.empty()) draw_error_bars(o, s, f);
+  // A series of markers alone has no stroke, but a stroke width of 1: librsvg (rsvg-convert,
+  // GNOME's viewers) draws no markers on a path of stroke-width 0, so its points vanished.
   o << "<path class=\"series\" data-label=\"" << xml_escape(s.label) << "\" fill=\"none\" stroke=\""
-    << (s.line_width_px > 0 ? xml_escape(s.color) : "none") << "\" stroke-width=\"" << num(s.line_width_px)
+    << (s.line_width_px > 0 ? xml_escape(s.color) : "none") << "\" stroke-width=\""
+    << num(s.line_width_px > 0 ? s.line_width_px : 1.0)
     << "\" stroke-linejoin=\"round\"";
   if (s.opacity < 1.0) o << " opacity=\"" << num(s.opacity) << "\"";
   if (!s.dash.empty()) o << " stroke-dasharray=\"" << xml_escape(s.dash) << "\"";

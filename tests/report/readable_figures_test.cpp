@@ -380,3 +380,24 @@ TEST(ReadableFigures, ALegendWiderThanThePlotAreaGoesOutsideIt) {
   EXPECT_TRUE(inside || x0 >= areas[0].x1) << "legend " << x0 << ".." << x1 << " across the plot area's frame "
                                            << areas[0].x0 << ".." << areas[0].x1;
 }
+
+// Points alone (measured peaks beside a twin's line): the path has no stroke but a nonzero
+// stroke width, which librsvg needs to draw its markers (they vanished at stroke-width 0).
+TEST(ReadableFigures, MarkersWithoutALineAreDrawn) {
+  Plot p;
+  p.x = {"Penetration speed", "mm/min", {}, {}};
+  p.y = {"Force", "N", {}, {}};
+  Series s;
+  s.label = "measured";
+  s.x = {50, 500};
+  s.y = {49.3, 77.3};
+  s.marker = Marker::square;
+  s.line_width_px = 0;
+  p.series.push_back(s);
+  const std::string svg = render_svg(p, 420, 300);
+  const auto paths = elements(svg, "path class=\"series\"");
+  ASSERT_EQ(paths.size(), 1u);
+  EXPECT_EQ(paths[0].attr.at("stroke"), "none");
+  EXPECT_GT(num(paths[0], "stroke-width"), 0.0);
+  EXPECT_EQ(paths[0].attr.count("marker-mid"), 1u);
+}

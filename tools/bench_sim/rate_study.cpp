@@ -150,12 +150,12 @@ int main(int argc, char** argv) {
       auto store = db::Store::open(db_path, db::OpenMode::read_only);
       const auto cal = calibration::load_calibration(store, calibration_name == "active" ? "" : calibration_name);
       calibration::TwinOptions given;
-      given.set = sets;
       given.extraction_window_mm = window_mm;
       const auto twin = calibration::twin_options_with_calibration(cal, given, true);
       const auto tool = cal.at(texture, water);
       p = calibration::twin_params_for(texture, twin, tool);
       bed_params = calibration::twin_params_for(texture, twin);
+      for (const auto& kv : sets) p.assign(kv);  // on top of the calibrated values (e.g. rate.exponent=0)
       std::printf("calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f "
                   "(reference %.4g 1/s), extraction sped up x%g\n",
                   cal.name.c_str(), texture.c_str(), water, tool.clamped ? " (outside its water contents)" : "",
@@ -221,8 +221,9 @@ int main(int argc, char** argv) {
     }
     if (!csv.empty()) write_csv(rows, csv);
     if (!svg.empty()) {
-      char note[96];
-      std::snprintf(note, sizeof note, "%d seeds; extraction at %g mm/min at every speed", n_seeds, extraction_mm_min);
+      char note[128];
+      std::snprintf(note, sizeof note, "%d seeds from %llu; extraction at %g mm/min (5 mm/min x %g) at every speed",
+                    n_seeds, static_cast<unsigned long long>(first_seed), extraction_mm_min, p.replay.extraction_speedup);
       write_svg(rows, measured, "Twin: peaks against penetration speed, " + texture + " " + std::to_string(int(water)) + " %",
                 note, svg);
     }
