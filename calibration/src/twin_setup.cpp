@@ -65,6 +65,30 @@ TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions tw
   return twin;
 }
 
+CalibratedTwin calibrated_twin(const Calibration& cal, const std::string& texture, double water_content_pct,
+                               const TwinOptions& given, bool speedup_from_calibration) {
+  const auto twin = twin_options_with_calibration(cal, given, speedup_from_calibration);
+  CalibratedTwin t;
+  t.tool = cal.at(texture, water_content_pct);
+  t.params = twin_params_for(texture, twin, t.tool);
+  t.bed_params = twin_params_for(texture, twin);
+  return t;
+}
+
+std::string describe_calibrated_twin(const Calibration& cal, const std::string& texture, double water_content_pct,
+                                     const CalibratedTwin& t) {
+  const auto& p = t.params;
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f (reference %.4g "
+                "1/s)",
+                cal.name.c_str(), texture.c_str(), water_content_pct,
+                t.tool.clamped ? " (outside the calibrated water contents: nearest values)" : "",
+                p.soil.shear_modulus_pa / 1e6, p.particle_tool.surface_energy_j_m2, p.particle_tool.pull_off_force_n,
+                p.rate.exponent, p.rate.reference_strain_rate_per_s);
+  return b;
+}
+
 sim::BedRuns run_condition(const std::string& texture, const common::Specimen& specimen,
                            const common::TestMethod& method, const TwinOptions& o, const ToolParameters& tool,
                            const std::vector<std::uint64_t>& seeds, std::vector<sim::Bed>* cache) {

@@ -21,7 +21,7 @@
 #include <fstream>
 #include <vector>
 
-#include "rig/calibration/twin_params.hpp"
+#include "rig/calibration/twin_setup.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/common/descriptive.hpp"
 #include "rig/common/method.hpp"
@@ -151,16 +151,12 @@ int main(int argc, char** argv) {
       const auto cal = calibration::load_calibration(store, calibration_name == "active" ? "" : calibration_name);
       calibration::TwinOptions given;
       given.extraction_window_mm = window_mm;
-      const auto twin = calibration::twin_options_with_calibration(cal, given, true);
-      const auto tool = cal.at(texture, water);
-      p = calibration::twin_params_for(texture, twin, tool);
-      bed_params = calibration::twin_params_for(texture, twin);
-      for (const auto& kv : sets) p.assign(kv);  // on top of the calibrated values (e.g. rate.exponent=0)
-      std::printf("calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f "
-                  "(reference %.4g 1/s), extraction sped up x%g\n",
-                  cal.name.c_str(), texture.c_str(), water, tool.clamped ? " (outside its water contents)" : "",
-                  p.soil.shear_modulus_pa / 1e6, p.particle_tool.surface_energy_j_m2, p.particle_tool.pull_off_force_n,
-                  p.rate.exponent, p.rate.reference_strain_rate_per_s, p.replay.extraction_speedup);
+      auto t = calibration::calibrated_twin(cal, texture, water, given, true);
+      for (const auto& kv : sets) t.params.assign(kv);  // on top of the calibrated values (e.g. rate.exponent=0)
+      std::printf("%s, extraction sped up x%g\n", calibration::describe_calibrated_twin(cal, texture, water, t).c_str(),
+                  t.params.replay.extraction_speedup);
+      p = std::move(t.params);
+      bed_params = std::move(t.bed_params);
     } else {
       p = sim::TwinParams::named(common::normalize_texture(texture) == "sandy loam" ? "sandy-loam" : "cohesive");
       bed_params = p;  // beds are settled with the set's contacts, as rig calibrate does ...

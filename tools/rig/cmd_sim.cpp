@@ -238,17 +238,10 @@ rig::sim::TwinParams calibrated_params(const rig::cli::GlobalOptions& g, const s
   given.params_file = po.file;
   given.set = po.overrides;
   given.extraction_window_mm = 0;
-  const auto twin = rig::calibration::twin_options_with_calibration(cal, given, false);
-  const auto tool = cal.at(spec.texture, spec.water_content_pct);
-  auto p = rig::calibration::twin_params_for(spec.texture, twin, tool);
-  std::fprintf(stderr,
-               "calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f (reference %.4g "
-               "1/s)\n",
-               cal.name.c_str(), spec.texture.c_str(), spec.water_content_pct,
-               tool.clamped ? " (outside the calibrated water contents: nearest values)" : "",
-               p.soil.shear_modulus_pa / 1e6, p.particle_tool.surface_energy_j_m2, p.particle_tool.pull_off_force_n,
-               p.rate.exponent, p.rate.reference_strain_rate_per_s);
-  return p;
+  const auto t = rig::calibration::calibrated_twin(cal, spec.texture, spec.water_content_pct, given, false);
+  std::fprintf(stderr, "%s\n",
+               rig::calibration::describe_calibrated_twin(cal, spec.texture, spec.water_content_pct, t).c_str());
+  return t.params;
 }
 
 void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {

@@ -29,6 +29,20 @@ std::string describe_extraction(const TwinOptions& o);
 // `given` (the command line) says otherwise.
 TwinOptions twin_options_with_calibration(const Calibration& cal, TwinOptions given, bool speedup_from_calibration);
 
+// The twin a stored calibration gives one condition (rig sim run --calibration, bench_rate):
+// the options of twin_options_with_calibration, then the calibration's values at the texture
+// and water content (G, Δγ, f0, β; interpolated as for a replay); bed_params are the same
+// without those values, which is how run_condition settles the beds.
+struct CalibratedTwin {
+  ToolParameters tool;
+  sim::TwinParams params, bed_params;
+};
+CalibratedTwin calibrated_twin(const Calibration& cal, const std::string& texture, double water_content_pct,
+                               const TwinOptions& given, bool speedup_from_calibration);
+// "calibration 'NAME' at TEXTURE W %: G … MPa, dgamma … J/m^2, f0 … N, beta … (reference … 1/s)".
+std::string describe_calibrated_twin(const Calibration& cal, const std::string& texture, double water_content_pct,
+                                     const CalibratedTwin& t);
+
 // settle_beds with the base parameters (unless beds_cache already holds them), then
 // try_run_on_beds with the tool parameters applied (the twin's "bed parameters differ"
 // warning is expected with apply_to = soil and silenced). A seed whose replay fails (a
