@@ -84,10 +84,8 @@ struct TwinEvaluator {
   std::vector<std::uint64_t> seeds;
   std::ostream& out;
   std::map<std::pair<std::string, double>, const MeasuredCondition*> by_key;
-  // The condition's series at the further speeds (calibrations at two or more speeds), and the
-  // last G fitted at each (where its next fit starts).
+  // The condition's series at the further speeds (calibrations at two or more speeds).
   std::map<std::pair<std::string, double>, std::vector<const MeasuredCondition*>> other_series;
-  std::map<std::tuple<std::string, double, double>, double> other_shear_modulus;
   std::map<std::pair<std::string, double>, std::vector<sim::Bed>> beds;
   // The last fitted bed stiffness G per condition, and of any condition (where the next
   // compression fit starts; empty when compression is not fitted).
@@ -139,46 +137,7 @@ struct TwinEvaluator {
         on_compression).front();
     bed_shear_modulus[key] = last_shear_modulus_pa = f.best.shear_modulus_pa;
     return {f.best.shear_modulus_pa, f.rel_error, f.converged, static_cast<int>(f.history.size()),
-            f.note, f.best.compressive_n, {}};
-  }
-
-  // The further speeds' stiffness at the condition's chosen point (Δγ, f0 and the reference's
-  // G, once the adhesion search has ended): the search itself replays the reference speed
-  // only, so G_k does not steer it, and one compression fit per speed at the end is enough.
-  void fit_other_speeds(ConditionFit& f) {
-    if (!f.best.stiffness) return;
-    const auto it = other_series.find({f.target.texture, f.target.water_content_pct});
-    if (it == other_series.end()) return;
-    for (const MeasuredCondition* m : it->second)
-      f.best.stiffness->other_speeds.push_back(fit_stiffness_at_speed(
-          f.target, *m, *f.best.stiffness, f.best.surface_energy_j_m2, f.best.pull_off_force_n));
-  }
-
-  // The stiffness G_k at a further speed: the same compression search to that speed's
-  // measured peak, at the chosen point's Δγ and f0, replayed at the reference speed on the same
-  // beds. The twin's skeleton is
-  // rate-independent (sim/README.md "Rate law": 3 % between 50 and 500 mm/min on the same
-  // beds), so the compression at v_k with G_k is the compression at the reference speed with
-  // G_k, at a tenth of the cost for 50 mm/min. The first step follows F ∝ G^p from the
-  // reference's G.
-  StiffnessAtSpeed fit_stiffness_at_speed(const CalibrationTarget& t, const MeasuredCondition& m,
-                                          const StiffnessAtEvaluation& ref, double dg, double f0) {
-    const auto key = std::make_tuple(t.texture, t.water_content_pct, m.penetration_speed_mm_min);
-    CalibrationTarget tk = t;
-    tk.compressive_n = m.compressive_n.mean;
-    tk.speed_mm_min = m.penetration_speed_mm_min;
-    CompressionOptions c = o.compression;
-    if (auto it = other_shear_modulus.find(key); it != other_shear_modulus.end()) c.first_shear_modulus_pa = it->second;
-    else
-      c.first_shear_modulus_pa = std::clamp(
-          ref.shear_modulus_pa * std::pow(tk.compressive_n / t.compressive_n, 1.0 / c.force_exponent),
-          c.shear_modulus_min_pa, c.shear_modulus_max_pa);
-    const CompressionFit f = compression_search(
-        {tk}, c, [&](const CalibrationTarget& ct, double g) { return evaluate_compression(*this, ct, g, dg, f0); },
-        on_compression).front();
-    other_shear_modulus[key] = f.best.shear_modulus_pa;
-    return {m.penetration_speed_mm_min, tk.compressive_n, f.best.shear_modulus_pa, f.rel_error, f.converged,
-            static_cast<int>(f.history.size()), f.best.compressive_n};
+            f.note, f.best.compressive_n};
   }
 
   Evaluation operator()(const CalibrationTarget& t, double dg, double f0) {
@@ -246,31 +205,31 @@ CompressionEvaluation evaluate_compression(TwinEvaluator& twin, const Calibratio
   return e;
 }
 
-// The condition's rate law from the stiffness at each speed of the chosen point (rate_fit.hpp).
+// The condition's rate law on the compressive resistance (rate_fit.hpp): the factor each
+// further speed's measured compression asks of the chosen point's seed mean at the reference.
+// No further replays: the twin at G is the reference speed's at every speed.
 std::optional<CalibratedCondition::Rate> rate_of(const ConditionFit& f, double reference_speed_mm_min,
-                                                 double force_exponent,
                                                  const std::vector<const MeasuredCondition*>& others,
                                                  const MeasuredCondition& reference) {
-  if (!f.best.stiffness || f.best.stiffness->other_speeds.empty()) return std::nullopt;
+  if (!f.best.stiffness || others.empty() || f.best.stiffness->compressive_n.empty()) return std::nullopt;
   const StiffnessAtEvaluation& s = *f.best.stiffness;
-  std::vector<SpeedCompression> at{{reference_speed_mm_min, s.shear_modulus_pa, s.compressive_n, f.target.compressive_n}};
-  for (const auto& k : s.other_speeds) at.push_back({k.speed_mm_min, k.shear_modulus_pa, k.compressive_n, k.measured_n});
-  const RateFit r = fit_rate_exponent(at, force_exponent);
+  std::vector<MeasuredCompression> at;
+  for (const MeasuredCondition* m : others) at.push_back({m->penetration_speed_mm_min, m->compressive_n.mean});
+  const RateFit r = fit_rate_exponent(reference_speed_mm_min, s.compressive_n, at);
   CalibratedCondition::Rate out{r.exponent, r.se, r.ci_low, r.ci_high, r.raw_exponent, r.note, {}, {}, {}, {}, {}, {}, {}};
-  for (const auto& a : at) {
-    out.speeds_mm_min.push_back(a.speed_mm_min);
-    out.shear_modulus_pa.push_back(a.shear_modulus_pa);
-    out.compressive_exp_n.push_back(a.measured_n);
-    const auto s = common::summarize(a.compressive_n);
-    out.compressive_sim_mean_n.push_back(s.mean);
-    out.compressive_sim_se_n.push_back(common::standard_error(s));
-  }
-  out.adhesive_exp_n.push_back(reference.adhesive_n.mean);
-  out.sources.push_back(reference.source);
-  for (const MeasuredCondition* m : others) {
-    out.adhesive_exp_n.push_back(m->adhesive_n.mean);
-    out.sources.push_back(m->source);
-  }
+  const auto twin = common::summarize(s.compressive_n);
+  auto add = [&](double speed, double measured_n, const MeasuredCondition& m) {
+    const double factor = std::pow(speed / reference_speed_mm_min, r.exponent);
+    out.speeds_mm_min.push_back(speed);
+    out.shear_modulus_pa.push_back(s.shear_modulus_pa);
+    out.compressive_exp_n.push_back(measured_n);
+    out.compressive_sim_mean_n.push_back(factor * twin.mean);
+    out.compressive_sim_se_n.push_back(factor * common::standard_error(twin));
+    out.adhesive_exp_n.push_back(m.adhesive_n.mean);
+    out.sources.push_back(m.source);
+  };
+  add(reference_speed_mm_min, f.target.compressive_n, reference);
+  for (const MeasuredCondition* m : others) add(m->penetration_speed_mm_min, m->compressive_n.mean, *m);
   return out;
 }
 
@@ -342,7 +301,7 @@ Calibration calibration_record(const std::string& name, const CalibrateOptions& 
     const auto key = std::make_pair(measured[i].texture, measured[i].water_content_pct);
     const auto others = twin.other_series.count(key) ? twin.other_series.at(key) : std::vector<const MeasuredCondition*>{};
     c.conditions.back().rate =
-        rate_of(sr.fits[i], o.speed_mm_min, o.compression.force_exponent, others, measured[i]);
+        rate_of(sr.fits[i], o.speed_mm_min, others, measured[i]);
     if (!measured[i].selection_note.empty()) c.notes.push_back(measured[i].selection_note);
   }
   finish(c);
@@ -387,6 +346,8 @@ std::string rate_identifiability_note(const CalibrateOptions& o, const sim::Twin
     std::snprintf(b, sizeof b, "%s%g mm/min (%zu series)", i ? ", " : "", o.other_speeds_mm_min[i], n);
     s += b;
   }
+  s += "; the law multiplies the twin's compressive force by (v/v_ref)^beta and leaves its pull, so the twin at G "
+       "replays the reference speed only";
   s += o.adhesion_target == CalibrateOptions::AdhesionTarget::mean_of_speeds
            ? "; the adhesion target is the mean of the speeds' measured adhesion"
            : "; the adhesion target is the reference speed's measured adhesion (--adhesion-target mean: all speeds')";
@@ -423,7 +384,7 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
     std::erase_if(other_measured.back(), [](const MeasuredCondition& m) { return !m.specimen_error.empty(); });
     other_series.push_back(other_measured.back().size());
   }
-  TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}, {}, {},
+  TwinEvaluator twin{o, method, store.ensure_method(method), seed_list(o.seeds, o.first_seed), out, {}, {}, {}, {},
                      {}, {}};
   for (const auto& m : measured) twin.by_key[{m.texture, m.water_content_pct}] = &m;
   for (const auto& list : other_measured)
@@ -454,10 +415,6 @@ Calibration run_calibration(db::Store& store, const CalibrateOptions& o_in, std:
   SearchResult sr = calibrate_search(
       targets, o.search, [&](const CalibrationTarget& t, double dg, double f0) { return twin(t, dg, f0); },
       [&](const ConditionFit& f, const Evaluation& e) { print_evaluation(++done, f, e, seconds_since(t_start), out); });
-  if (o.fit_compression && !o.other_speeds_mm_min.empty()) {
-    out << "  the further speeds' stiffness at each condition's chosen point:\n";
-    for (auto& f : sr.fits) twin.fit_other_speeds(f);
-  }
 
   Calibration c = calibration_record(name, o, method, sr, measured, twin,
                                      twin_params_for(targets.front().texture, o.twin).cone.base_diameter_mm);

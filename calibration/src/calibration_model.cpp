@@ -150,6 +150,7 @@ ToolParameters Calibration::at(const std::string& texture, double w) const {
     if (!m->rate_exponent.empty()) {
       p.rate_exponent = interp(m->water_content_pct, m->rate_exponent, w, p.clamped);
       p.rate_reference_strain_rate_per_s = rate_reference_strain_rate_per_s;
+      p.rate_acts_on = rate_acts_on;
     }
     return p;
   }
@@ -278,8 +279,12 @@ std::string to_json(const Calibration& c) {
             {"rate_law",
              c.speeds_mm_min.size() < 2
                  ? json("one speed: beta not identified, 0")
-                 : json("G_pen = G (strain rate / reference)^beta in the penetration, strain rate = speed / cone "
-                        "base diameter; G at the reference")},
+                 : json(c.rate_acts_on == sim::RateLaw::soil_stiffness
+                            ? "G_pen = G (strain rate / reference)^beta in the penetration, strain rate = speed / "
+                              "cone base diameter; G at the reference"
+                            : "F = F_twin (strain rate / reference)^beta on the compressive force, strain rate = "
+                              "speed / cone base diameter; the twin at G, fitted at the reference")},
+            {"rate_acts_on", std::string(sim::to_string(c.rate_acts_on))},
             {"rate_reference_strain_rate_per_s", c.rate_reference_strain_rate_per_s},
             {"method", c.method_name},
             {"seeds", c.seeds},
@@ -333,6 +338,14 @@ Calibration calibration_from_json(const std::string& text) {
     c.speeds_mm_min = j.contains("speeds_mm_min") ? j["speeds_mm_min"].get<std::vector<double>>()
                                                   : std::vector<double>{c.penetration_speed_mm_min};
     c.rate_reference_strain_rate_per_s = j.value("rate_reference_strain_rate_per_s", 0.0);
+    key = "rate_acts_on";  // absent: a record of the stiffness law, the only one before it
+    const std::string acts_on = j.value("rate_acts_on", std::string(sim::to_string(sim::RateLaw::soil_stiffness)));
+    if (acts_on == sim::to_string(sim::RateLaw::soil_stiffness)) c.rate_acts_on = sim::RateLaw::soil_stiffness;
+    else if (acts_on == sim::to_string(sim::RateLaw::compressive_resistance))
+      c.rate_acts_on = sim::RateLaw::compressive_resistance;
+    else
+      throw std::runtime_error("calibration payload: bad 'rate_acts_on': expected \"compressive_resistance\" or "
+                               "\"soil_stiffness\", got \"" + acts_on + "\"");
     c.method_name = j.value("method", "");
     c.seeds = j.value("seeds", std::size_t{0});
     c.extraction_speedup = j.value("extraction_speedup", 1.0);

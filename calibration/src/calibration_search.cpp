@@ -1,5 +1,7 @@
 #include "rig/calibration/calibration_search.hpp"
 
+#include "rig/common/descriptive.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -14,8 +16,9 @@ using detail::already_tried;
 using detail::next_x;
 using detail::Point;
 
+// The seed mean's SE, as every twin figure states it (common::standard_error).
 double standard_error(const Evaluation& e) {
-  return e.seeds > 1 ? e.adhesive_sd_n / std::sqrt(static_cast<double>(e.seeds)) : 0.0;
+  return common::standard_error(common::Summary{e.seeds, e.adhesive_mean_n, e.adhesive_sd_n, 0, 0, 0});
 }
 
 bool close_enough(const Evaluation& e, double target, const SearchOptions& o) {

@@ -9,23 +9,10 @@
 namespace rig::calibration {
 namespace {
 
-double mean_of(const std::vector<double>& v, std::span<const std::size_t> idx) {
+double mean_of(std::span<const double> v, std::span<const std::size_t> idx) {
   double s = 0;
   for (std::size_t i : idx) s += v[i];
   return s / static_cast<double>(idx.size());
-}
-
-// Least-squares slope of y on x.
-double slope(std::span<const double> x, std::span<const double> y) {
-  const double n = static_cast<double>(x.size());
-  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
-  const double my = std::accumulate(y.begin(), y.end(), 0.0) / n;
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sxy += (x[i] - mx) * (y[i] - my);
-    sxx += (x[i] - mx) * (x[i] - mx);
-  }
-  return sxy / sxx;
 }
 
 double bounded(double b) { return std::clamp(b, 0.0, kMaxRateExponent); }
@@ -38,73 +25,59 @@ double quantile(std::vector<double> v, double q) {
   return k + 1 < v.size() ? v[k] * (1 - t) + v[k + 1] * t : v[k];
 }
 
+// β through the origin: Σ x y / Σ x², y_k = ln F_k − ln F̄.
+double slope_through_origin(std::span<const double> x, std::span<const double> ln_measured, double ln_twin_mean) {
+  double sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sxy += x[k] * (ln_measured[k] - ln_twin_mean);
+    sxx += x[k] * x[k];
+  }
+  return sxy / sxx;
+}
+
 }  // namespace
 
-RateFit fit_rate_exponent(std::span<const SpeedCompression> speeds, double force_exponent, std::uint64_t seed,
-                          int resamples) {
-  if (speeds.size() < 2) throw std::invalid_argument("rate fit: needs the compression at two speeds at least");
-  if (!(force_exponent > 0)) throw std::invalid_argument("rate fit: the force exponent p must be > 0");
-  const std::size_t n = speeds.front().compressive_n.size();
-  std::vector<double> lv, lg;
-  for (const auto& s : speeds) {
-    if (!(s.speed_mm_min > 0) || !(s.shear_modulus_pa > 0))
-      throw std::invalid_argument("rate fit: a speed and its fitted G must be > 0");
-    if (s.compressive_n.empty()) throw std::invalid_argument("rate fit: a speed has no compressive peaks");
-    lv.push_back(std::log(s.speed_mm_min));
-    lg.push_back(std::log(s.shear_modulus_pa));
+RateFit fit_rate_exponent(double reference_speed_mm_min, std::span<const double> twin_peaks_n,
+                          std::span<const MeasuredCompression> other_speeds, std::uint64_t seed, int resamples) {
+  if (other_speeds.empty()) throw std::invalid_argument("rate fit: needs the compression at two speeds at least");
+  if (!(reference_speed_mm_min > 0)) throw std::invalid_argument("rate fit: the reference speed must be > 0");
+  if (twin_peaks_n.empty()) throw std::invalid_argument("rate fit: the twin has no compressive peaks");
+  std::vector<double> x, ly;
+  for (const auto& s : other_speeds) {
+    if (!(s.speed_mm_min > 0) || !(s.measured_n > 0))
+      throw std::invalid_argument("rate fit: a speed and its measured compressive peak must be > 0");
+    if (std::abs(s.speed_mm_min - reference_speed_mm_min) < 1e-9 * reference_speed_mm_min)
+      throw std::invalid_argument("rate fit: the speeds must differ from the reference");
+    x.push_back(std::log(s.speed_mm_min / reference_speed_mm_min));
+    ly.push_back(std::log(s.measured_n));
   }
-  if (std::all_of(lv.begin(), lv.end(), [&](double x) { return x == lv.front(); }))
-    throw std::invalid_argument("rate fit: the speeds must differ");
-  // Beds are paired across speeds when every speed has all of them; a run that failed at one
-  // speed breaks the pairing, and each speed is then resampled on its own.
-  const bool paired = std::all_of(speeds.begin(), speeds.end(), [&](const auto& s) { return s.compressive_n.size() == n; });
-  std::vector<double> log_mean;
-  for (const auto& s : speeds) {
-    std::vector<std::size_t> all(s.compressive_n.size());
-    std::iota(all.begin(), all.end(), std::size_t{0});
-    const double m = mean_of(s.compressive_n, all);
-    if (!(m > 0)) throw std::invalid_argument("rate fit: a seed-mean compressive peak must be > 0");
-    log_mean.push_back(std::log(m));
-  }
+  std::vector<std::size_t> all(twin_peaks_n.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  const double mean = mean_of(twin_peaks_n, all);
+  if (!(mean > 0)) throw std::invalid_argument("rate fit: the twin's seed-mean compressive peak must be > 0");
+
   RateFit f;
-  f.seeds = n;
-  for (const auto& s : speeds) f.seeds = std::min(f.seeds, s.compressive_n.size());
-  f.raw_exponent = slope(lv, lg);
+  f.seeds = twin_peaks_n.size();
+  f.raw_exponent = slope_through_origin(x, ly, std::log(mean));
   f.exponent = bounded(f.raw_exponent);
   if (f.raw_exponent < 0)
-    f.note = "the fitted stiffness falls with speed (slope " + std::to_string(f.raw_exponent) + "): beta bounded at 0";
+    f.note = "the measured compression falls with speed (slope " + std::to_string(f.raw_exponent) + "): beta bounded at 0";
   else if (f.raw_exponent > kMaxRateExponent)
-    f.note = "the fitted stiffness rises faster than the speed allows (slope " + std::to_string(f.raw_exponent) +
+    f.note = "the measured compression rises faster than the speed allows (slope " + std::to_string(f.raw_exponent) +
              "): beta bounded at the maximum";
-
   if (f.seeds < 5) {
     if (!f.note.empty()) f.note += "; ";
     f.note += "fewer than 5 seeds: the bootstrap interval understates the seeds' noise";
   }
-  if (!paired) {
-    if (!f.note.empty()) f.note += "; ";
-    f.note += "runs failed at some speed: its beds resampled on their own (not paired)";
-  }
   std::mt19937_64 rng(seed);
   std::vector<double> betas;
   betas.reserve(static_cast<std::size_t>(std::max(resamples, 0)));
-  std::vector<std::size_t> idx;
-  std::vector<double> lg_b(speeds.size());
-  auto draw = [&](std::size_t size) {
-    idx.resize(size);
-    std::uniform_int_distribution<std::size_t> pick(0, size - 1);
-    for (auto& i : idx) i = pick(rng);
-  };
+  std::vector<std::size_t> idx(twin_peaks_n.size());
+  std::uniform_int_distribution<std::size_t> pick(0, twin_peaks_n.size() - 1);
   for (int b = 0; b < resamples && f.seeds > 1; ++b) {
-    if (paired) draw(n);
-    bool ok = true;
-    for (std::size_t k = 0; k < speeds.size(); ++k) {
-      if (!paired) draw(speeds[k].compressive_n.size());
-      const double m = mean_of(speeds[k].compressive_n, idx);
-      if (!(m > 0)) { ok = false; break; }
-      lg_b[k] = lg[k] - (std::log(m) - log_mean[k]) / force_exponent;
-    }
-    if (ok) betas.push_back(slope(lv, lg_b));
+    for (auto& i : idx) i = pick(rng);
+    const double m = mean_of(twin_peaks_n, idx);
+    if (m > 0) betas.push_back(slope_through_origin(x, ly, std::log(m)));
   }
   if (betas.size() >= 2) {
     const double mb = std::accumulate(betas.begin(), betas.end(), 0.0) / static_cast<double>(betas.size());

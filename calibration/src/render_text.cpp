@@ -189,6 +189,7 @@ std::string describe_rate(const Calibration& c, const ToolParameters& tool, doub
   sim::RateParams r;
   r.exponent = *tool.rate_exponent;
   r.reference_strain_rate_per_s = tool.rate_reference_strain_rate_per_s;
+  r.acts_on = tool.rate_acts_on;
   std::string speeds;
   for (double v : c.speeds_mm_min) {
     char s[32];
@@ -196,8 +197,10 @@ std::string describe_rate(const Calibration& c, const ToolParameters& tool, doub
     speeds += s;
   }
   const bool outside = speed_mm_min < c.min_speed_mm_min() - 1e-6 || speed_mm_min > c.max_speed_mm_min() + 1e-6;
-  std::snprintf(b, sizeof b, "rate law: calibrated at %s mm/min, beta = %.3f: G x %.3f in this penetration at %g mm/min%s",
-                speeds.c_str(), r.exponent, r.stiffness_factor(speed_mm_min, cone_diameter_mm), speed_mm_min,
+  std::snprintf(b, sizeof b, "rate law: calibrated at %s mm/min, beta = %.3f: %s x %.3f at %g mm/min%s",
+                speeds.c_str(), r.exponent,
+                r.acts_on == sim::RateLaw::soil_stiffness ? "G in the penetration" : "the compressive force",
+                r.factor(speed_mm_min, cone_diameter_mm), speed_mm_min,
                 outside ? " (outside the calibrated speeds: extrapolated)" : "");
   return b;
 }
@@ -205,9 +208,13 @@ std::string describe_rate(const Calibration& c, const ToolParameters& tool, doub
 void print_rate_summary(const Calibration& c, std::ostream& out) {
   if (c.speeds_mm_min.size() < 2) return;
   char buf[512];
-  out << "\n  rate law G_pen = G (v/v_ref)^beta in the penetration (v_ref " << c.penetration_speed_mm_min
-      << " mm/min); per condition, measured compression and the twin's at each speed's fitted G:\n"
-         "  texture          w %   speeds mm/min   C_exp N           C_sim N (SE)                 ratio exp   G MPa"
+  if (c.rate_acts_on == sim::RateLaw::soil_stiffness)
+    out << "\n  rate law G_pen = G (v/v_ref)^beta in the penetration (v_ref " << c.penetration_speed_mm_min
+        << " mm/min); per condition, measured compression and the twin's at each speed's fitted G:\n";
+  else
+    out << "\n  rate law F = F_twin (v/v_ref)^beta on the compressive force (v_ref " << c.penetration_speed_mm_min
+        << " mm/min); per condition, measured compression and the twin's at G times each speed's factor:\n";
+  out << "  texture          w %   speeds mm/min   C_exp N           C_sim N (SE)                 ratio exp   G MPa"
          "            beta   [95 % CI]\n";
   for (const auto& k : c.conditions) {
     if (!k.rate) continue;
@@ -252,15 +259,16 @@ void print_rate_summary(const Calibration& c, std::ostream& out) {
 void print_replay_summary(const ReplayReport& rep, std::size_t runs, double wall_s, std::ostream& out) {
   char buf[400];
   auto err = [](double sim, double exp) { return exp != 0 ? 100.0 * (sim - exp) / exp : 0.0; };
-  out << "\n                     measured      simulated (mean +- SD, n=" << runs << ")   error\n";
-  std::snprintf(buf, sizeof buf, "  compressive  N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
-                rep.measured.compressive_n, rep.compressive_sim.mean, rep.compressive_sim.sd,
-                rep.compressive_sim.mean - rep.measured.compressive_n,
+  out << "\n                     measured      twin: seed mean +- SE (SD), n=" << runs << "   error\n";
+  std::snprintf(buf, sizeof buf, "  compressive  N   %9.3f      %9.3f +- %-7.3f (%7.3f)     %+8.3f N (%+.1f %%)\n",
+                rep.measured.compressive_n, rep.compressive_sim.mean, common::standard_error(rep.compressive_sim),
+                rep.compressive_sim.sd, rep.compressive_sim.mean - rep.measured.compressive_n,
                 err(rep.compressive_sim.mean, rep.measured.compressive_n));
   out << buf;
-  std::snprintf(buf, sizeof buf, "  adhesive     N   %9.3f      %9.3f +- %-8.3f       %+8.3f N (%+.1f %%)\n",
-                rep.measured.adhesive_n, rep.adhesive_sim.mean, rep.adhesive_sim.sd,
-                rep.adhesive_sim.mean - rep.measured.adhesive_n, err(rep.adhesive_sim.mean, rep.measured.adhesive_n));
+  std::snprintf(buf, sizeof buf, "  adhesive     N   %9.3f      %9.3f +- %-7.3f (%7.3f)     %+8.3f N (%+.1f %%)\n",
+                rep.measured.adhesive_n, rep.adhesive_sim.mean, common::standard_error(rep.adhesive_sim),
+                rep.adhesive_sim.sd, rep.adhesive_sim.mean - rep.measured.adhesive_n,
+                err(rep.adhesive_sim.mean, rep.measured.adhesive_n));
   out << buf;
   std::snprintf(buf, sizeof buf, "  curve RMSE over displacement: %.3f +- %.3f N (per seed: force interpolated at each "
                 "measured displacement, phase by phase)\n  %zu simulations stored (runs %lld..%lld), wall %.1f s\n",

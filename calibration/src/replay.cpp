@@ -64,7 +64,7 @@ struct ReplaySubject {
 
 ReplaySubject load_subject(db::Store& store, db::Id trial_id) {
   const auto trial = store.trial(trial_id);
-  if (!trial) throw std::runtime_error("no trial " + std::to_string(trial_id) + " (see `rig trial list`)");
+  if (!trial) throw std::runtime_error("no trial " + std::to_string(trial_id) + " (see `rig trials`)");
   if (trial->status == db::TrialStatus::running)
     throw std::runtime_error("trial " + std::to_string(trial_id) + " is still running");
   const auto spec = store.specimen(trial->specimen_id);
@@ -96,6 +96,35 @@ std::vector<common::Curve> record_runs(db::Store& store, const RunContext& ctx, 
   rep.adhesive_sim = common::summarize(adh);
   rep.curve_rmse_n = common::summarize(rmse);
   return curves;
+}
+
+// The seeds asked for, then, with a precision goal, more until both peaks' seed means reach
+// it or the cap (precision.hpp): each round runs the seeds the last round's spread asks for.
+std::vector<sim::TwinRun> run_seeds_to_precision(const common::Specimen& spec, const common::TestMethod& method,
+                                                 const TwinOptions& twin, const ToolParameters& tool,
+                                                 const std::vector<std::uint64_t>& seeds, const ReplayOptions& o,
+                                                 std::ostream& out) {
+  auto batch = run_condition(spec.texture, spec, method, twin, tool, seeds);
+  print_failures(batch.failed, out, "  ");
+  std::vector<sim::TwinRun> runs = std::move(batch.runs);
+  std::size_t tried = seeds.size();
+  for (int round = 0; o.precision.active() && round < 8; ++round) {
+    std::vector<double> comp, adh;
+    for (const auto& r : runs) {
+      comp.push_back(r.peaks.compressive_n);
+      adh.push_back(r.peaks.adhesive_n);
+    }
+    const std::size_t want = seeds_wanted(common::summarize(comp), common::summarize(adh), o.precision);
+    if (want <= runs.size() || tried >= o.precision.max_seeds) break;
+    const std::size_t more = std::min(want - runs.size(), o.precision.max_seeds - tried);
+    out << "  " << describe_precision(common::summarize(comp), common::summarize(adh), o.precision)
+        << "\n    -> " << more << " more seeds\n";
+    auto extra = run_condition(spec.texture, spec, method, twin, tool, seed_list(more, o.first_seed + tried));
+    print_failures(extra.failed, out, "  ");
+    tried += more;
+    for (auto& r : extra.runs) runs.push_back(std::move(r));
+  }
+  return runs;
 }
 
 }  // namespace
@@ -151,9 +180,7 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
       << describe_rate(cal, rep.tool, meth.method.penetration_speed_mm_min, params.cone.base_diameter_mm) << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
-  const auto batch = run_condition(spec.specimen.texture, spec.specimen, meth.method, twin, rep.tool, seeds);
-  print_failures(batch.failed, out, "  ");
-  const auto& runs = batch.runs;
+  std::vector<sim::TwinRun> runs = run_seeds_to_precision(spec.specimen, meth.method, twin, rep.tool, seeds, o, out);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const common::Curve measured = common::align(store.load_raw(trial_id));
@@ -166,11 +193,15 @@ ReplayReport replay_trial(db::Store& store, db::Id trial_id, const ReplayOptions
   rep.envelope = twin_envelope(measured, curves);
 
   print_replay_summary(rep, runs.size(), wall, out);
+  out << "  " << describe_precision(rep.compressive_sim, rep.adhesive_sim, o.precision)
+      << "\n  the envelope is the twin's seed spread (its particle packings), not the soil's\n";
 
   const std::string title = "Trial " + std::to_string(trial_id) + ": " + spec.specimen.texture + ", " +
                             std::to_string(static_cast<int>(std::round(spec.specimen.water_content_pct))) +
                             " % water, " + meth.method.name;
-  write_overlay_files(rep, o.out_dir, title, measured, curves, seeds);
+  std::vector<std::uint64_t> ran;
+  for (const auto& r : runs) ran.push_back(r.seed);
+  write_overlay_files(rep, o.out_dir, title, measured, curves, ran);
   out << "  overlay:    " << rep.svg_path << "\n  curves:     " << rep.csv_path
       << "\n  comparison: " << rep.comparison_csv_path << "\n";
   return rep;

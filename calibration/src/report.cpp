@@ -318,8 +318,12 @@ void add_rate_table(ReportFiles& written, const Calibration& c) {
              "random-effects mean of " + std::to_string(m.pooled_rate_conditions) +
                  " conditions; between-condition SD " + csv_number(m.pooled_rate_between_sd)});
   written.add("rate_law.csv", t.str(),
-              "The rate law G_pen = G (v/v_ref)^beta per condition: compression measured and simulated at each "
-              "calibrated speed, beta with its bootstrap interval over the seeds, and pooled per texture");
+              c.rate_acts_on == sim::RateLaw::soil_stiffness
+                  ? "The rate law G_pen = G (v/v_ref)^beta per condition: compression measured and simulated at each "
+                    "calibrated speed, beta with its bootstrap interval over the seeds, and pooled per texture"
+                  : "The rate law F = F_twin (v/v_ref)^beta on the compressive force per condition: compression "
+                    "measured and predicted at each calibrated speed, beta with its bootstrap interval over the seeds, "
+                    "and pooled per texture");
 }
 
 // Figs. 7 and the compressive counterpart: measured vs calibrated DEM per texture.

@@ -50,9 +50,11 @@ sim::TwinParams twin_params_for(const std::string& texture, const TwinOptions& o
   if (tool) {
     // The fitted bed stiffness is the soil's modulus: every particle contact (compression_search.hpp).
     if (tool->bed_shear_modulus_pa) p.soil.shear_modulus_pa = *tool->bed_shear_modulus_pa;
-    // The rate law of a calibration at two or more speeds: G is the stiffness at its reference.
+    // The rate law of a calibration at two or more speeds (G is the stiffness at its reference),
+    // on what it was fitted on.
     if (tool->rate_exponent) {
       p.rate.exponent = *tool->rate_exponent;
+      p.rate.acts_on = tool->rate_acts_on;
       if (tool->rate_reference_strain_rate_per_s > 0)
         p.rate.reference_strain_rate_per_s = tool->rate_reference_strain_rate_per_s;
     }

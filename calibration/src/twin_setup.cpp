@@ -80,12 +80,14 @@ std::string describe_calibrated_twin(const Calibration& cal, const std::string& 
   const auto& p = t.params;
   char b[320];
   std::snprintf(b, sizeof b,
-                "calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f (reference %.4g "
-                "1/s)",
+                "calibration '%s' at %s %g %%%s: G %.4g MPa, dgamma %.4g J/m^2, f0 %.4g N, beta %.3f on the %s "
+                "(reference %.4g 1/s)",
                 cal.name.c_str(), texture.c_str(), water_content_pct,
                 t.tool.clamped ? " (outside the calibrated water contents: nearest values)" : "",
                 p.soil.shear_modulus_pa / 1e6, p.particle_tool.surface_energy_j_m2, p.particle_tool.pull_off_force_n,
-                p.rate.exponent, p.rate.reference_strain_rate_per_s);
+                p.rate.exponent,
+                p.rate.acts_on == sim::RateLaw::soil_stiffness ? "soil's stiffness" : "compressive force",
+                p.rate.reference_strain_rate_per_s);
   return b;
 }
 

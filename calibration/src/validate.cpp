@@ -118,7 +118,8 @@ void add_in_sample_rows(db::Store& store, const Calibration& cal, ValidationRepo
     r.adhesive_sim = {k.seeds, k.adhesive_sim_mean_n, k.adhesive_sim_sd_n, 0, 0, 0};
     r.compressive_sim = {k.seeds, k.compressive_sim_mean_n, k.compressive_sim_sd_n, 0, 0, 0};
     r.tool = {k.surface_energy_j_m2, k.pull_off_force_n, false, k.bed_shear_modulus_pa, k.bed_pull_off_force_n,
-              k.rate ? std::optional<double>(k.rate->exponent) : std::nullopt, cal.rate_reference_strain_rate_per_s};
+              k.rate ? std::optional<double>(k.rate->exponent) : std::nullopt, cal.rate_reference_strain_rate_per_s,
+              cal.rate_acts_on};
     rep.rows.push_back(std::move(r));
     for (auto id : k.run_ids)
       if (auto run = store.simulation_run(id, false)) {

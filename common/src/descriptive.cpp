@@ -2,11 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace rig::common {
 
 double standard_error(const Summary& s) {
   return s.n > 1 ? s.sd / std::sqrt(static_cast<double>(s.n)) : 0.0;
+}
+
+double relative_standard_error(const Summary& s) {
+  const double se = standard_error(s);
+  if (se == 0.0) return 0.0;
+  return s.mean != 0.0 ? se / std::abs(s.mean) : std::numeric_limits<double>::infinity();
+}
+
+std::size_t sample_size_for_relative_se(const Summary& s, double target) {
+  if (!(target > 0.0) || !std::isfinite(target))
+    throw std::invalid_argument("the target relative standard error must be a number > 0");
+  if (s.n < 2) return 2;
+  if (s.sd == 0.0) return s.n;
+  if (s.mean == 0.0) return std::numeric_limits<std::size_t>::max();
+  const double cv = s.sd / std::abs(s.mean);
+  const double n = std::ceil((cv / target) * (cv / target) - 1e-9);  // exact squares stay put
+  if (!(n < 1e15)) return std::numeric_limits<std::size_t>::max();
+  return std::max(s.n, static_cast<std::size_t>(n));
 }
 
 Summary summarize(std::span<const double> x) {

@@ -175,8 +175,17 @@ common::Specimen reference_specimen(std::string_view texture, double water_conte
   const std::string t = normalize_texture(texture);
   for (auto& s : reference_specimens())
     if (s.texture == t && std::abs(s.water_content_pct - water_content_pct) < 1e-6) return s;
-  throw std::invalid_argument("no reference specimen (Table 8) for '" + std::string(texture) + "' at " +
-                              std::to_string(water_content_pct) + " % water content");
+  std::string have;
+  for (auto& s : reference_specimens())
+    if (s.texture == t) {
+      char w[32];
+      std::snprintf(w, sizeof w, "%s%g", have.empty() ? "" : ", ", s.water_content_pct);
+      have += w;
+    }
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "no reference specimen (Table 8) for '%.60s' at %g %% water content (Table 8 has %s %%)",
+                std::string(texture).c_str(), water_content_pct, have.empty() ? "none for this texture" : have.c_str());
+  throw std::invalid_argument(buf);
 }
 
 common::Specimen reference_specimen_at(std::string_view texture, double water_content_pct) {

@@ -76,7 +76,7 @@ Plot replay_overlay(const std::string& title, const common::Curve& measured, con
     mean.line_width_px = 1.6;
     mean.dash = "6 3";
     if (first) {
-      band.label = "DEM min–max, " + std::to_string(e->curves) + " seeds";
+      band.label = "twin seed spread (min–max, " + std::to_string(e->curves) + " seeds)";
       mean.label = "DEM seed mean";
       first = false;
     }
@@ -246,7 +246,7 @@ Figure replay_figure(const std::string& title, const common::Curve& measured, co
   for (double f : extraction.min_n) adhesion = std::max(adhesion, -f);
   zoom.y = zoom_axis(adhesion);
   if (!extraction.depth_mm.empty()) {
-    Band band{"DEM min–max, " + std::to_string(extraction.curves) + " seeds", extraction.depth_mm, extraction.min_n,
+    Band band{"twin seed spread (min–max, " + std::to_string(extraction.curves) + " seeds)", extraction.depth_mm, extraction.min_n,
               extraction.max_n, palette(1), 0.3};
     zoom.bands.push_back(std::move(band));
   }

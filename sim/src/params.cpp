@@ -32,7 +32,11 @@ double rayleigh_time_step_s(double radius_m, double density_kg_m3, double shear_
          (0.1631 * poisson + 0.8766);
 }
 
-double RateParams::stiffness_factor(double speed_mm_min, double cone_diameter_mm) const {
+std::string_view to_string(RateLaw l) {
+  return l == RateLaw::compressive_resistance ? "compressive_resistance" : "soil_stiffness";
+}
+
+double RateParams::factor(double speed_mm_min, double cone_diameter_mm) const {
   if (exponent == 0.0) return 1.0;
   const double strain_rate_per_s = speed_mm_min / 60.0 / cone_diameter_mm;
   return std::pow(strain_rate_per_s / reference_strain_rate_per_s, exponent);
@@ -47,6 +51,7 @@ struct Writer {
   void operator()(const char* k, NormalModel& v) { j[k] = std::string(to_string(v)); }
   void operator()(const char* k, DampingMode& v) { j[k] = std::string(to_string(v)); }
   void operator()(const char* k, RollingModel& v) { j[k] = std::string(to_string(v)); }
+  void operator()(const char* k, RateLaw& v) { j[k] = std::string(to_string(v)); }
 };
 
 struct Reader {
@@ -97,6 +102,10 @@ struct Reader {
   }
   void operator()(const char* k, RollingModel& v) {
     read_enum(k, v, "elastic_plastic", RollingModel::elastic_plastic, "constant_torque", RollingModel::constant_torque);
+  }
+  void operator()(const char* k, RateLaw& v) {
+    read_enum(k, v, "compressive_resistance", RateLaw::compressive_resistance, "soil_stiffness",
+              RateLaw::soil_stiffness);
   }
 };
 
@@ -167,6 +176,7 @@ template <class V> void fields(PoreParams& p, V&& v) {
 template <class V> void fields(RateParams& r, V&& v) {
   v("exponent", r.exponent);
   v("reference_strain_rate_per_s", r.reference_strain_rate_per_s);
+  v("acts_on", r.acts_on);
 }
 template <class V> void fields(NumericsParams& n, V&& v) {
   v("rayleigh_fraction", n.rayleigh_fraction);

@@ -234,11 +234,12 @@ struct ReplayOutcome {
 };
 
 // The step loop: move the tool, step, record the averaged axial force per phase.
-// penetration_stiffness: the rate law's factor on the soil's stiffness in the approach and the
-// penetration (RateParams; 1: none); the hold and the extraction run at the soil's own G.
+// The rate law (RateParams): penetration_stiffness, its factor on the soil's stiffness in the
+// approach and the penetration (the hold and the extraction run at the soil's own G);
+// resistance, its factor on the compressive part of the axial force in every phase. 1: none.
 ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const ToolPath& path, double z_contact,
                            const detail::Geometry& g, std::uint64_t seed, const ProgressFn& progress,
-                           Clock::time_point t0, double penetration_stiffness) {
+                           Clock::time_point t0, double penetration_stiffness, double resistance) {
   const double dt = sim.dt_s();
   const double t_start = path.t_start_s, t_end = path.plan.t_end_s;
   const PhaseBuckets buckets(path, dt, params.replay.curve_max_points);
@@ -265,7 +266,8 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
         mp.phase != common::Phase::penetration)
       sim.set_soil_stiffness_factor(1.0);  // the law acts in the penetration only
     sim.step();
-    const double f = mean.push(sim.tool_force_z());
+    double f = mean.push(sim.tool_force_z());
+    if (f > 0.0 && resistance != 1.0) f *= resistance;  // the tension is left as it is
     if (const PoreField* field = sim.pore_field()) {
       const double fp = pore_mean.push(sim.tool_pore_force_z());
       if (mp.phase == common::Phase::penetration && f > push_peak_n) {
@@ -305,9 +307,10 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
   j["ended_when_free"] = run.ended_when_free;
   j["extraction_end_mm"] = run.extraction_end_mm;
   j["force_average_s"] = params.replay.force_average_s;
-  if (params.rate.active())
-    j["penetration_stiffness_factor"] =
-        params.rate.stiffness_factor(method.penetration_speed_mm_min, params.cone.base_diameter_mm);
+  if (params.rate.active()) {
+    const double s = params.rate.factor(method.penetration_speed_mm_min, params.cone.base_diameter_mm);
+    j[params.rate.acts_on == RateLaw::soil_stiffness ? "penetration_stiffness_factor" : "compressive_resistance_factor"] = s;
+  }
   j["dt_s"] = run.dt_s;
   j["steps"] = run.steps;
   j["neighbour_list_builds"] = list_builds;
@@ -363,7 +366,8 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
 
   const double v_pen = method.penetration_speed_mm_min / 60.0;  // mm/s
   const ToolPath path{profile, plan, v_pen, -params.replay.approach_gap_mm / v_pen};
-  ReplayOutcome o = replay_steps(sim, params, path, z_contact, g, bed.seed, progress, t0, penetration_stiffness);
+  ReplayOutcome o = replay_steps(sim, params, path, z_contact, g, bed.seed, progress, t0, penetration_stiffness,
+                                 params.rate.resistance_factor(method.penetration_speed_mm_min, params.cone.base_diameter_mm));
   check_contained(sim.particles(), g.diameter_mm * 0.5e-3, bed.seed);
 
   TwinRun run;

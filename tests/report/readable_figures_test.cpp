@@ -272,7 +272,7 @@ TEST(SeriesBand, ReplayOverlayDrawsTheSeedEnvelopeAsOneLabelledBandPerBranch) {
       render_svg(replay_overlay("Replay", measured, {s1, s2}, {"DEM seed 1", "DEM seed 2"}, {&pen, &ext}), 960, 600);
   EXPECT_EQ(elements(svg, "path class=\"band\"").size(), 2u);
   EXPECT_LT(svg.find("class=\"band\""), svg.find("class=\"series\""));  // under the curves
-  EXPECT_NE(svg.find(">DEM min–max, 2 seeds<"), std::string::npos);
+  EXPECT_NE(svg.find(">twin seed spread (min–max, 2 seeds)<"), std::string::npos);
   EXPECT_NE(svg.find(">DEM seed mean<"), std::string::npos);
   EXPECT_NE(svg.find(">measured<"), std::string::npos);
   expect_legends_clear_of_data(svg);

@@ -9,8 +9,9 @@ rig="$1"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
-run() { "$rig" sim run --texture "sandy loam" --water 15 --method paper-500 --seeds 1 --threads 1 \
+runs() { "$rig" sim run --texture "sandy loam" --water 15 --method paper-500 --threads 1 \
           --set replay.extraction_window_mm=0.3 "$@"; }
+run() { runs --seeds 1 "$@"; }
 
 run --out "$tmp/dry" >"$tmp/dry.txt" 2>"$tmp/dry.err" || fail "run without the field: $(tail -3 "$tmp/dry.err")"
 head -n 1 "$tmp/dry.txt" | grep -q '^seed,particles,bulk_density_g_cm3,compressive_n,compressive_at_mm,adhesive_n,adhesive_at_mm,wall_s$' \
@@ -36,4 +37,14 @@ assert abs(j["tool_force_n"] - float(sys.argv[2])) < 1e-4, (j, sys.argv[2])
 assert abs(j["mean_excess_pressure_pa"] / 1e3 - float(sys.argv[3])) < 1e-4, (j, sys.argv[3])
 assert j["mean_excess_pressure_pa"] > 0, j  # the cone's volume entering an undrained bed
 PY
+# --precision: more seeds until both peaks' seed means reach it, or the cap; the line says
+# which. A wide target is met by the seeds asked for; a narrow one stops at --max-seeds.
+runs --seeds 2 --precision 99% --out "$tmp/p" >"$tmp/p.txt" 2>"$tmp/p.err" || fail "--precision 99%: $(tail -3 "$tmp/p.err")"
+[ "$(wc -l <"$tmp/p.txt")" -eq 3 ] || fail "a met target ran more seeds: $(cat "$tmp/p.txt")"
+grep -q 'precision: compressive .* over 2 seeds; target 99 % reached' "$tmp/p.err" || fail "precision line: $(tail -2 "$tmp/p.err")"
+runs --seeds 2 --precision 0.1% --max-seeds 3 --out "$tmp/q" >"$tmp/q.txt" 2>"$tmp/q.err" || fail "--precision 0.1%: $(tail -3 "$tmp/q.err")"
+[ "$(wc -l <"$tmp/q.txt")" -eq 4 ] || fail "not capped at 3 seeds: $(cat "$tmp/q.txt")"
+grep -q 'NOT reached: stopped at the cap of 3 seeds' "$tmp/q.err" || fail "cap line: $(tail -2 "$tmp/q.err")"
+if run --precision lots --out "$tmp/r" >"$tmp/r.txt" 2>"$tmp/r.err"; then fail "--precision lots was taken"; fi
+grep -q "precision 'lots'" "$tmp/r.err" || fail "the refusal does not name the value: $(cat "$tmp/r.err")"
 echo ok

@@ -1,6 +1,8 @@
-// The soil's empirical rate law (RateParams, sim/README.md "Rate law"): the power law itself,
-// its action on every soil contact (a closed form), that it acts in the penetration only, and
-// that β = 0 — or the reference strain rate — is the rate-independent twin, bit for bit.
+// The soil's empirical rate law (RateParams, sim/README.md "Rate law"): the power law itself;
+// on the compressive resistance (the default), a factor on the push and none on the pull, so
+// the adhesion is the rate-independent twin's bit for bit; on the soil's stiffness (the law of
+// earlier calibrations), its action on every soil contact (a closed form) in the penetration
+// only; and that β = 0 — or the reference strain rate — is the rate-independent twin, bit for bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,15 +21,21 @@ using testing::small_method;
 using testing::small_params;
 using testing::small_specimen;
 
-TEST(RateLaw, StiffnessFactorIsThePowerLawOfTheConesStrainRate) {
+TEST(RateLaw, FactorIsThePowerLawOfTheConesStrainRateOnWhatTheLawActsOn) {
   RateParams r;
-  EXPECT_EQ(r.stiffness_factor(50, 32), 1.0);  // β = 0: exactly 1 at any speed
-  EXPECT_EQ(r.stiffness_factor(5000, 8), 1.0);
+  EXPECT_EQ(r.factor(50, 32), 1.0);  // β = 0: exactly 1 at any speed
+  EXPECT_EQ(r.factor(5000, 8), 1.0);
   r.exponent = 0.3;
-  EXPECT_EQ(r.stiffness_factor(500, 32), 1.0);  // at ε̇_ref (500 mm/min, Ø32 mm) exactly 1
-  EXPECT_NEAR(r.stiffness_factor(50, 32), std::pow(0.1, 0.3), 1e-12);
-  EXPECT_NEAR(r.stiffness_factor(250, 16), 1.0, 1e-12);  // the same strain rate on half the cone
-  EXPECT_NEAR(r.stiffness_factor(1000, 32), std::pow(2.0, 0.3), 1e-12);
+  EXPECT_EQ(r.factor(500, 32), 1.0);  // at ε̇_ref (500 mm/min, Ø32 mm) exactly 1
+  EXPECT_NEAR(r.factor(50, 32), std::pow(0.1, 0.3), 1e-12);
+  EXPECT_NEAR(r.factor(250, 16), 1.0, 1e-12);  // the same strain rate on half the cone
+  EXPECT_NEAR(r.factor(1000, 32), std::pow(2.0, 0.3), 1e-12);
+  EXPECT_EQ(r.acts_on, RateLaw::compressive_resistance);  // the default
+  EXPECT_EQ(r.resistance_factor(50, 32), r.factor(50, 32));
+  EXPECT_EQ(r.stiffness_factor(50, 32), 1.0);
+  r.acts_on = RateLaw::soil_stiffness;
+  EXPECT_EQ(r.resistance_factor(50, 32), 1.0);
+  EXPECT_EQ(r.stiffness_factor(50, 32), r.factor(50, 32));
 }
 
 TEST(RateLaw, ExponentOutsideZeroToOneIsRefusedNamingTheKey) {
@@ -47,12 +55,23 @@ TEST(RateLaw, ExponentOutsideZeroToOneIsRefusedNamingTheKey) {
   EXPECT_THROW(p.set("rate.exponnt", "0.2"), std::invalid_argument);  // unknown key
   p.set("rate.exponent", "0.25");
   EXPECT_EQ(p.rate.exponent, 0.25);
+  p.rate.reference_strain_rate_per_s = 0.26;
+  p.set("rate.acts_on", "soil_stiffness");
+  EXPECT_EQ(p.rate.acts_on, RateLaw::soil_stiffness);
+  EXPECT_EQ(TwinParams::from_json(p.to_json()).rate.acts_on, RateLaw::soil_stiffness);
+  try {
+    p.set("rate.acts_on", "stiffnes");
+    ADD_FAILURE() << "a misspelt law was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rate.acts_on"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("compressive_resistance"), std::string::npos) << e.what();
+  }
 }
 
 // A sphere resting on the base settles at the Hertz overlap δ = (m g / k1)^(2/3), k1 =
 // (4/3) E* √R with E* of the soil at s·G against steel: the factor reaches the wall family.
 // Two spheres pressed together with a fixed overlap push with (4/3) E*_pp √R* δ^1.5, E*_pp ∝ G.
-TEST(RateLaw, SoilStiffnessFactorActsOnEveryContactAsTheClosedFormSays) {
+TEST(RateLaw, OnTheStiffnessTheFactorActsOnEverySoilContactAsTheClosedFormSays) {
   constexpr double kR = 5e-3, kRho = 2700.0, kG = 1e7;
   SimConfig c;
   c.soil.shear_modulus_pa = kG;
@@ -118,7 +137,7 @@ bool same_curve(const TwinRun& a, const TwinRun& b) {
 // penetration is exactly that of a soil of G times the factor (with one fixed step for both
 // runs: byte for byte up to the end of the penetration); the hold and the extraction are not
 // (they run at G).
-TEST(RateLaw, AtTheReferenceRateItIsTodaysTwinAndItActsInThePenetrationOnly) {
+TEST(RateLaw, OnTheStiffnessAtTheReferenceRateItIsTodaysTwinAndItActsInThePenetrationOnly) {
   auto p = small_params();
   p.replay.extraction_speedup = 100;  // fast test (the speed-up is not what is tested here)
   p.replay.allow_unvalidated_speedup = true;
@@ -131,6 +150,7 @@ TEST(RateLaw, AtTheReferenceRateItIsTodaysTwinAndItActsInThePenetrationOnly) {
 
   auto law = p;
   law.rate.exponent = 0.4;
+  law.rate.acts_on = RateLaw::soil_stiffness;
   law.rate.reference_strain_rate_per_s = method.penetration_speed_mm_min / 60.0 / p.cone.base_diameter_mm;
   const TwinRun at_ref = run_on_bed(bed, law, method);
   EXPECT_TRUE(same_curve(base, at_ref)) << "the law changed the run at its reference strain rate";
@@ -172,6 +192,50 @@ TEST(RateLaw, AtTheReferenceRateItIsTodaysTwinAndItActsInThePenetrationOnly) {
   fast_method.penetration_speed_mm_min = 1000;
   const TwinRun fast_law = run_on_bed(bed, law, fast_method);
   EXPECT_NEAR(fast_law.dt_s, base.dt_s / std::sqrt(std::pow(2.0, 0.4)), 1e-15);
+}
+
+// On the compressive resistance (the default): at the reference rate the run is the rate-
+// independent twin's byte for byte. Slower, every compressive point of the curve is the
+// rate-independent run's at that speed times the factor, and every tensile point is that run's
+// own, bit for bit: the bed is the same, so the adhesion peak does not depend on the
+// penetration speed through the law. The step stays G's at any speed.
+TEST(RateLaw, OnTheResistanceItScalesThePushAndLeavesThePull) {
+  auto p = small_params();
+  p.replay.extraction_speedup = 100;  // fast test (the speed-up is not what is tested here)
+  p.replay.allow_unvalidated_speedup = true;
+  p.replay.extraction_window_mm = 1.0;
+  p.replay.end_when_free_mm = 0;
+  const Bed bed = settle_bed(p, small_specimen(), 5);
+  const auto method = small_method(3.0);  // 500 mm/min, Ø12 mm cone
+  auto law = p;
+  law.rate.exponent = 0.4;
+  law.rate.reference_strain_rate_per_s = method.penetration_speed_mm_min / 60.0 / p.cone.base_diameter_mm;
+  EXPECT_TRUE(same_curve(run_on_bed(bed, p, method), run_on_bed(bed, law, method)))
+      << "the law changed the run at its reference strain rate";
+
+  auto slow_method = method;
+  slow_method.penetration_speed_mm_min = 50;
+  const double factor = std::pow(0.1, 0.4);  // 0.398
+  const TwinRun plain = run_on_bed(bed, p, slow_method);
+  const TwinRun slow = run_on_bed(bed, law, slow_method);
+  const auto meta = nlohmann::json::parse(slow.metadata_json);
+  EXPECT_NEAR(meta.at("compressive_resistance_factor").get<double>(), factor, 1e-12);
+  EXPECT_FALSE(meta.contains("penetration_stiffness_factor"));
+  EXPECT_EQ(slow.dt_s, plain.dt_s);
+  ASSERT_EQ(slow.curve.size(), plain.curve.size());
+  std::size_t pushed = 0, pulled = 0;
+  for (std::size_t i = 0; i < slow.curve.size(); ++i) {
+    const double f = plain.curve[i].force_n;
+    const double want = f > 0 ? f * factor : f;
+    ASSERT_NEAR(slow.curve[i].force_n, want, 1e-12 * std::abs(f)) << "point " << i;
+    (f > 0 ? pushed : pulled) += 1;
+  }
+  EXPECT_GT(pushed, 10u);
+  EXPECT_GT(pulled, 10u);
+  EXPECT_NEAR(slow.peaks.compressive_n, factor * plain.peaks.compressive_n, 1e-12 * plain.peaks.compressive_n);
+  EXPECT_EQ(std::memcmp(&slow.peaks.adhesive_n, &plain.peaks.adhesive_n, sizeof(double)), 0)
+      << slow.peaks.adhesive_n << " vs " << plain.peaks.adhesive_n;
+  ASSERT_GT(plain.peaks.adhesive_n, 0.0) << "the small bed must pull on the cone for the test to mean anything";
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calib
               "calibration's):\n  texture          w %%   beta   v mm/min  C_exp N  C_twin N (SE)    err %%   "
               "ratio exp  ratio twin (SE)\n",
               seeds.size());
-  std::vector<double> errs;
+  std::vector<double> errs, measured, twin_mean;
   for (const auto& k : c.conditions) {
     if (!k.rate) continue;
     const auto tool = c.at(k.texture, k.water_content_pct);
@@ -61,6 +61,8 @@ void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calib
       const double ratio_se =
           ratio * std::hypot(k.rate->compressive_sim_se_n.empty() ? 0.0 : k.rate->compressive_sim_se_n[0] / ref, se / mean);
       errs.push_back(100.0 * (mean - exp) / exp);
+      measured.push_back(exp);
+      twin_mean.push_back(mean);
       std::printf("  %-16s %4.0f   %.3f  %6g   %7.2f  %7.2f (%5.2f)  %+6.1f   %5.2f      %5.2f (%4.2f)%s\n",
                   k.texture.c_str(), k.water_content_pct, k.rate->exponent, v, exp, mean, se, errs.back(), ratio_exp,
                   ratio, ratio_se, batch.failed.empty() ? "" : "  (runs failed)");
@@ -69,8 +71,9 @@ void check_at_own_speed(const rig::calibration::Calibration& c, const rig::calib
   double mape = 0;
   for (double e : errs) mape += std::abs(e);
   if (!errs.empty()) mape /= static_cast<double>(errs.size());
-  std::printf("  at their own speed: compressive MAPE %.2f %% over %zu conditions (%.0f s)\n", mape, errs.size(),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const double r2 = measured.size() >= 2 ? rig::common::fit_metrics(measured, twin_mean).r2 : 0.0;
+  std::printf("  at their own speed: compressive R^2 %.4f, MAPE %.2f %% over %zu conditions (%.0f s)\n", r2, mape,
+              errs.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 // The fit at each calibrated speed against its own table: compression at the speed's fitted
@@ -91,9 +94,13 @@ void print_fit_per_speed(const rig::calibration::Calibration& c) {
     }
     if (ce.size() < 2) continue;
     const auto fc = rig::common::fit_metrics(ce, cs), fa = rig::common::fit_metrics(ae, as);
-    std::printf("  at %g mm/min (%zu conditions): compression R^2 = %.4f, MAPE = %.2f %% (bar: >= 0.90, <= 8 %%); "
+    // On the compressive resistance, a slower speed's compression is β's own fit (exact with
+    // two speeds): its check is the replay at its own speed, below.
+    const bool by_beta = v != c.penetration_speed_mm_min && c.rate_acts_on == rig::sim::RateLaw::compressive_resistance;
+    std::printf("  at %g mm/min (%zu conditions): compression R^2 = %.4f, MAPE = %.2f %% (bar: >= 0.90, <= 8 %%%s); "
                 "adhesion R^2 = %.4f, RMSE = %.4f N (bar: >= 0.93, <= 0.10 N)\n",
-                v, ce.size(), fc.r2, fc.mape_pct, fa.r2, fa.rmse);
+                v, ce.size(), fc.r2, fc.mape_pct, by_beta ? "; beta's own fit, see its own speed below" : "", fa.r2,
+                fa.rmse);
   }
 }
 
@@ -112,6 +119,8 @@ int main(int argc, char** argv) {
                                     "reference)")->capture_default_str();
   app.add_flag("--check-speeds,!--no-check-speeds", check_speeds,
                "with two speeds, replay each condition's penetration at the slower speeds at their own speed (default)");
+  app.add_option("--adhesion-target", o.adhesion_target, "with two speeds, what dgamma and f0 fit: reference or mean")
+      ->transform(CLI::CheckedTransformer(rig::calibration::CalibrateOptions::adhesion_target_names(), CLI::ignore_case));
   app.add_option("--seeds", o.seeds, "seeds per evaluation")->capture_default_str();
   app.add_option("--extraction-speedup", o.twin.extraction_speedup, "quasi-static extraction speed-up (1 = real; default: calibrate's 10)")
       ->capture_default_str();

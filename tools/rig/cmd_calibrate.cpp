@@ -34,11 +34,7 @@ void add_calibrate_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
   cmd->add_option("--adhesion-target", o->adhesion_target,
                   "with two or more speeds, what dgamma and f0 fit: reference (the fastest speed's adhesion, the "
                   "default) or mean (every speed's)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, rig::calibration::CalibrateOptions::AdhesionTarget>{
-              {"reference", rig::calibration::CalibrateOptions::AdhesionTarget::reference},
-              {"mean", rig::calibration::CalibrateOptions::AdhesionTarget::mean_of_speeds}},
-          CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(rig::calibration::CalibrateOptions::adhesion_target_names(), CLI::ignore_case));
   cmd->add_option("--seeds", o->seeds, "beds (seeds) per condition, settled once and reused (paper: 10)")->capture_default_str()
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", o->first_seed, "first seed")->capture_default_str();

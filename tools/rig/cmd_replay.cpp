@@ -18,12 +18,13 @@ void add_replay_commands(CLI::App& app, rig::cli::GlobalOptions& global) {
     double speedup = 0;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("trial", a->trial, "trial id (see `rig trials list`)")->required();
+  cmd->add_option("trial", a->trial, "trial id (see `rig trials`)")->required();
   cmd->add_option("--seeds", a->o.seeds, "number of beds (seeds), run in parallel")->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", a->o.first_seed, "first seed (then +1, +2, ...)");
   cmd->add_option("--calibration", a->o.calibration, "calibration name (default: the active one)");
   cmd->add_option("--out", a->o.out_dir, "directory for the overlay SVG and curves CSV (default $RIG_HOME/exports/replay-ID)");
   rig::cli::add_twin_options(cmd, a->o.twin, false);
+  rig::cli::add_precision_options(cmd, a->o.precision);
   auto exec = std::make_shared<rig::cli::ExecutorFlags>();
   exec->add(cmd, global);
   cmd->add_option("--extraction-speedup", a->speedup,

@@ -22,8 +22,19 @@
 #include "rig/sim/simulation.hpp"
 #include "rig/sim/twin.hpp"
 #include "rig/sim/vtk.hpp"
+#include "twin_cli_options.hpp"
 
 namespace {
+
+// The compressive and adhesive peaks' summaries over the runs.
+std::pair<rig::common::Summary, rig::common::Summary> peak_summaries(const std::vector<rig::sim::TwinRun>& runs) {
+  std::vector<double> comp, adh;
+  for (const auto& r : runs) {
+    comp.push_back(r.peaks.compressive_n);
+    adh.push_back(r.peaks.adhesive_n);
+  }
+  return {rig::common::summarize(comp), rig::common::summarize(adh)};
+}
 
 // Parameters: a named set, then a file, then --set key=value overrides (in that order),
 // layered as for replay/calibrate/validate (rig::calibration::layered_twin_params).
@@ -227,18 +238,20 @@ void add_bed_command(CLI::App* sim) {
 }
 
 // rig sim run --calibration: the texture's parameter set with the calibration's overlay and
-// contacts, then its values at the specimen's water content (G, Δγ, f0, β; interpolated as
-// for a replay), then --params-file and --set on top. The whole stroke at the real extraction
-// speed unless --set says otherwise.
+// contacts (or --params-file instead of the overlay), then its values at the specimen's water
+// content (G, Δγ, f0, β; interpolated as for a replay), then --set on top of all of them (so
+// `--set rate.exponent=0` runs the calibrated twin without its rate law). The whole stroke at
+// the real extraction speed unless --set says otherwise.
 rig::sim::TwinParams calibrated_params(const rig::cli::GlobalOptions& g, const std::string& name,
                                        const ParamOptions& po, const rig::common::Specimen& spec) {
   auto store = rig::db::Store::open(rig::cli::resolve_db_path(g));
   const auto cal = rig::calibration::load_calibration(store, name == "active" ? "" : name);
   rig::calibration::TwinOptions given;
   given.params_file = po.file;
-  given.set = po.overrides;
   given.extraction_window_mm = 0;
-  const auto t = rig::calibration::calibrated_twin(cal, spec.texture, spec.water_content_pct, given, false);
+  auto t = rig::calibration::calibrated_twin(cal, spec.texture, spec.water_content_pct, given, false);
+  for (const auto& kv : po.overrides) t.params.assign(kv);
+  rig::sim::validate(t.params);
   std::fprintf(stderr, "%s\n",
                rig::calibration::describe_calibrated_twin(cal, spec.texture, spec.water_content_pct, t).c_str());
   return t.params;
@@ -256,6 +269,7 @@ void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {
     static std::string out = "twin";
     static double vtk_interval = 0;
     static std::string calibration;
+    static rig::calibration::PrecisionGoal precision;
     po.add(c);
     so.add(c);
     c->add_option("--calibration", calibration,
@@ -267,6 +281,7 @@ void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {
     c->add_option("--threads", threads, "threads (0: all cores)");
     c->add_option("--out", out, "output prefix: <out>-<seed>.csv, <out>-<seed>.json, <out>-<seed>-vtk/");
     c->add_option("--vtk-interval", vtk_interval, "VTK output every this many simulated seconds (0: none)");
+    rig::cli::add_precision_options(c, precision);
     c->callback([&global] {
       const auto spec = so.build();
       auto p = calibration.empty() ? po.build() : calibrated_params(global, calibration, po, spec);
@@ -283,6 +298,20 @@ void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {
         }
       } else {
         runs = rig::sim::run_seeds(p, m, spec, list, threads, print_progress);
+        // --precision: more seeds, after the last, until both peaks' seed means reach it.
+        for (int round = 0; precision.active() && round < 8 && list.size() < precision.max_seeds; ++round) {
+          const auto [comp, adh] = peak_summaries(runs);
+          const std::size_t want = rig::calibration::seeds_wanted(comp, adh, precision);
+          if (want <= runs.size()) break;
+          std::vector<std::uint64_t> more;
+          while (list.size() < precision.max_seeds && more.size() < want - runs.size()) {
+            more.push_back(list.back() + 1);
+            list.push_back(list.back() + 1);
+          }
+          std::fprintf(stderr, "\n%s\n  -> %zu more seeds\n",
+                       rig::calibration::describe_precision(comp, adh, precision).c_str(), more.size());
+          for (auto& r : rig::sim::run_seeds(p, m, spec, more, threads, print_progress)) runs.push_back(std::move(r));
+        }
       }
       std::fprintf(stderr, "\n");
       // With the pore field on, the water's part of the compressive peak and the bed's mean
@@ -300,6 +329,9 @@ void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {
           std::printf(",%.4f,%.4f", r.pore_force_at_compressive_peak_n, r.pore_pressure_at_compressive_peak_pa / 1e3);
         std::printf("\n");
       }
+      // The seed mean's precision, on stderr beside the progress (stdout stays one CSV).
+      const auto [comp, adh] = peak_summaries(runs);
+      std::fprintf(stderr, "%s\n", rig::calibration::describe_precision(comp, adh, precision).c_str());
     });
   }
 }

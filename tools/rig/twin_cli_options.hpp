@@ -2,6 +2,7 @@
 // Twin options shared by `rig replay | calibrate | validate` (calibration/include/rig/calibration/twin_setup.hpp).
 #include <CLI/CLI.hpp>
 
+#include "rig/calibration/precision.hpp"
 #include "rig/calibration/twin_setup.hpp"
 
 namespace rig::cli {
@@ -27,6 +28,26 @@ inline void add_twin_options(CLI::App* cmd, rig::calibration::TwinOptions& t, bo
   cmd->add_flag("--allow-unvalidated-speedup", t.allow_unvalidated_speedup,
                 "use an extraction speed-up that is not validated as quasi-static (above 10, or with the "
                 "constant-torque rolling)");
+}
+
+// --precision P% and --max-seeds N (rig replay, rig sim run): seeds are added until both peaks'
+// seed means have a standard error of at most P % of the mean, or N seeds have run.
+inline void add_precision_options(CLI::App* cmd, rig::calibration::PrecisionGoal& g) {
+  cmd->add_option_function<std::string>(
+         "--precision",
+         [&g](const std::string& v) {
+           try {
+             g.target = rig::calibration::parse_precision_pct(v);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError(e.what());
+           }
+         },
+         "add seeds until both peaks' seed means have a standard error of at most this share of the mean "
+         "(e.g. 3%), or --max-seeds have run")
+      ->type_name("PCT");
+  cmd->add_option("--max-seeds", g.max_seeds, "the most seeds --precision may run")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
 }
 
 }  // namespace rig::cli

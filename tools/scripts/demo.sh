@@ -89,7 +89,7 @@ csv="$RIG_HOME/exports/trial-$trial.csv"
 #    and 11 (500 and 50 mm/min) first - cheaply: 2 seeds instead of 10, the first 10 mm of the
 #    extraction at x10, which is quasi-static in the twin (rig calibrate's default;
 #    sim/README.md "Extraction window and speed-up"). The replay then runs the trial's own
-#    speed with the stiffness the rate law gives there (sim/README.md "Rate law").
+#    speed with the compression the rate law gives there (sim/README.md "Rate law").
 replay_note=""
 "$RIG" import-reference > "$RIG_HOME/logs/import.txt" 2>&1 || true
 ncal=$(sqlite3 "$RIG_HOME/soilrig.db" "SELECT count(*) FROM calibrations" 2>/dev/null || echo 0)

@@ -4,15 +4,15 @@
 // within what the calibration's own tolerances allow, and a calibration that ignored the slow
 // speed (β = 0) or took the wrong law would fail: the tolerance is far below the true β.
 //
-// The tolerance, stated: the compression search stops at 5 % of the seed mean at each speed.
-// The truth's own ratio, 77.1 / 49.1 N = 1.57 for a stiffness ratio 10^0.3, says F ∝ G^0.65 on
-// these beds, so 5 % of force moves ln G by up to ln(1.05)/0.65 = 0.075 per speed and β by up
-// to 2 · 0.075 / ln 10 = 0.065 (with Δγ and f0 at the truth's, below); the slower speed's G is
-// fitted on replays at the reference speed (the skeleton is rate-independent: 3 % between 50
-// and 500 mm/min on the same beds, sim/README.md "Rate law"), which adds up to
-// 0.03 / 0.65 / ln 10 = 0.02. The beds are the same in the truth and in the calibration
-// (seeds 1-4), so the seeds' spread does not enter. 0.085 in all; the true β
-// is 0.3. Cost: about 2 minutes on 2 cores (label slow).
+// The tolerance, stated: the compression search stops at 5 % of the seed mean at the reference
+// speed, and β is ln(F_50 / F̄_500) / ln(1/10) on the twin's seed mean F̄_500 there
+// (rate_fit.hpp), so 5 % of force moves β by up to ln(1.05) / ln 10 = 0.021. The truth's
+// slow series is replayed at its own speed and the calibration's law is applied to the
+// reference speed's replays: the skeleton's own rate dependence (3 % between 50 and
+// 500 mm/min on the same beds, sim/README.md "Rate law") adds up to ln(1.03) / ln 10 = 0.013.
+// The beds are the same in the truth and in the calibration (seeds 1-4), so the seeds'
+// spread does not enter. 0.035 in all; the true β is 0.3. Cost: about 1 minute on 2 cores
+// (label slow).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,7 +34,7 @@ using namespace rig;
 namespace {
 
 constexpr double kTrueBeta = 0.3, kTrueG = 2.5e6, kDgamma = 0.6, kF0 = -0.45;
-constexpr double kTolerance = 0.085;
+constexpr double kTolerance = 0.035;
 
 calibration::TwinOptions quick_twin() {
   calibration::TwinOptions t;
@@ -45,7 +45,7 @@ calibration::TwinOptions quick_twin() {
 }
 
 // The truth: the calibrated parameter set of sandy loam with known G, Δγ, f0 (soil and tool)
-// and β, replayed at `speed` on seeds 1-4.
+// and β on the compressive resistance, replayed at `speed` on seeds 1-4.
 db::ReferenceSeries truth_at(double speed, const std::vector<std::uint64_t>& seeds) {
   const calibration::ToolParameters tool{kDgamma, kF0, false, kTrueG, std::nullopt, kTrueBeta, 500.0 / 60.0 / 32.0};
   const auto spec = common::reference_specimen("sandy loam", 15);
@@ -82,8 +82,10 @@ TEST(EndToEnd, CalibrationAtTwoSpeedsRecoversTheTwinsOwnRateExponent) {
   auto store = db::Store::open((dir / "t.db").string());
   const std::vector<std::uint64_t> seeds{1, 2, 3, 4};
   const auto fast = truth_at(500, seeds), slow = truth_at(50, seeds);
-  // The law at work in the truth: compression at 50 mm/min well below 500's (G × 0.5 there).
+  // The law at work in the truth: compression at 50 mm/min well below 500's (× 0.5 there),
+  // the adhesion the same beds' at both speeds (the law leaves the pull).
   ASSERT_LT(slow.compressive_n, 0.8 * fast.compressive_n) << slow.compressive_n << " vs " << fast.compressive_n;
+  EXPECT_NEAR(slow.adhesive_n, fast.adhesive_n, 0.25 * fast.adhesive_n);
   store.add_reference_series({fast, slow});
 
   calibration::CalibrateOptions o;
@@ -94,10 +96,9 @@ TEST(EndToEnd, CalibrationAtTwoSpeedsRecoversTheTwinsOwnRateExponent) {
   o.source = "reference";
   o.twin = quick_twin();
   o.twin.set = {};
-  // Δγ and f0 pinned to the truth's. With them on the soil's contacts they carry part of the
-  // compression, so β depends on them: left free, the 4-seed adhesion search ended at
-  // (1.0 J/m², −0.40 N) and gave β = 0.218, at (1.0, −0.54) β = 0.258 (measured). This test is
-  // about the rate law's recovery; the adhesion's is the bar test's.
+  // Δγ and f0 pinned to the truth's, so one evaluation is enough: this test is about the rate
+  // law's recovery; the adhesion's is the bar test's. (β does not depend on them: it is the
+  // measured compression over the twin's at whatever G matches the reference speed.)
   o.search.bounds.surface_energy_min_j_m2 = o.search.bounds.surface_energy_max_j_m2 = kDgamma;
   o.search.bounds.pull_off_min_n = o.search.bounds.pull_off_max_n = kF0;
   o.search.max_evaluations_per_condition = 1;
@@ -111,10 +112,10 @@ TEST(EndToEnd, CalibrationAtTwoSpeedsRecoversTheTwinsOwnRateExponent) {
   const auto& k = cal.conditions.front();
   ASSERT_TRUE(k.rate) << log.str();
   EXPECT_NEAR(k.rate->exponent, kTrueBeta, kTolerance) << log.str();
-  // G itself is not compared with the truth: with Δγ and f0 on the soil's contacts too, another
-  // (Δγ, f0) of the same adhesion comes with another G. β is a ratio of stiffnesses at one
-  // (Δγ, f0) and does not depend on which.
+  // G is the truth's within the search's 5 % of force (F ∝ G^0.65: about 8 % of G).
   ASSERT_TRUE(k.bed_shear_modulus_pa);
+  EXPECT_NEAR(*k.bed_shear_modulus_pa, kTrueG, 0.1 * kTrueG);
+  EXPECT_EQ(cal.rate_acts_on, sim::RateLaw::compressive_resistance);
   ASSERT_EQ(cal.speeds_mm_min, (std::vector<double>{50, 500}));
   // The mapping and the replay's parameters carry it.
   const auto tool = cal.at("sandy loam", 15);

@@ -1,6 +1,8 @@
 // The stored calibration record: JSON round trip, mapping, fit figures.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -263,6 +265,23 @@ TEST(CalibrationModel, RateLawIsStoredMappedPooledAndAppliedToTheTwin) {
   const auto p = twin_params_for("sandy loam", TwinOptions{}, t);
   EXPECT_NEAR(p.rate.exponent, 0.35, 1e-12);
   EXPECT_DOUBLE_EQ(p.rate.reference_strain_rate_per_s, 500.0 / 60.0 / 32.0);
+  // On the compressive resistance, stored as such; a record without the key is one of the
+  // stiffness law (the only one before the choice was stored) and replays as it was fitted.
+  EXPECT_EQ(p.rate.acts_on, rig::sim::RateLaw::compressive_resistance);
+  auto j = nlohmann::json::parse(to_json(c));
+  EXPECT_EQ(j.at("rate_acts_on"), "compressive_resistance");
+  j.erase("rate_acts_on");
+  const Calibration older = calibration_from_json(j.dump());
+  EXPECT_EQ(older.rate_acts_on, rig::sim::RateLaw::soil_stiffness);
+  EXPECT_EQ(twin_params_for("sandy loam", TwinOptions{}, older.at("sandy loam", 17.5)).rate.acts_on,
+            rig::sim::RateLaw::soil_stiffness);
+  j["rate_acts_on"] = "viscosity";
+  try {
+    (void)calibration_from_json(j.dump());
+    ADD_FAILURE() << "an unknown law was taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("rate_acts_on"), std::string::npos) << e.what();
+  }
   // A one-speed calibration: no β anywhere, the twin rate-independent.
   const Calibration one = calibration_from_json(to_json(sample()));
   EXPECT_FALSE(one.at("sandy loam", 15).rate_exponent);

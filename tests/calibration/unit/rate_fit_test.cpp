@@ -1,5 +1,6 @@
-// fit_rate_exponent / pool_rate_exponents: β recovered from the compression fitted at two
-// speeds, its bootstrap interval covering the truth as often as it says, and the bounds.
+// fit_rate_exponent / pool_rate_exponents: β recovered from the compression measured at two
+// or more speeds against the twin's seed mean at the reference, its bootstrap interval
+// covering the truth as often as it says, and the bounds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,86 +11,86 @@
 namespace rig::calibration {
 namespace {
 
-// A synthetic twin: bed s has its own strength b_s (lognormal, CV ≈ 40 % as the 10 mm beds),
-// the same at every speed (common beds); its compressive peak at G is b_s (G / 1 MPa)^p. The
-// compression search at speed v finds the G whose seed mean matches the measured F(v) =
-// F_500 (v / 500)^(p β): the truth of the rate law on the stiffness, β.
+// A synthetic twin: bed s has its compressive peak b_s at the reference (lognormal, CV ≈ 40 %
+// as the 10 mm beds). The soil's truth: F(v) = μ (v / 500)^β, μ the twin's expected peak.
 struct SyntheticCondition {
-  double p = 0.9, beta = 0.3, f500 = 80.0;
-  std::vector<double> strength;
-  explicit SyntheticCondition(std::uint64_t seed, std::size_t beds = 10, double cv = 0.4) {
+  double beta = 0.3, mu = 80.0;
+  std::vector<double> peaks;
+  SyntheticCondition(std::uint64_t seed, std::size_t beds = 10, double cv = 0.4) {
     std::mt19937_64 rng(seed);
-    std::lognormal_distribution<double> ln(0.0, std::sqrt(std::log(1 + cv * cv)));
-    for (std::size_t i = 0; i < beds; ++i) strength.push_back(40.0 * ln(rng));
+    const double s = std::sqrt(std::log(1 + cv * cv));
+    std::lognormal_distribution<double> ln(std::log(mu) - 0.5 * s * s, s);  // mean μ
+    for (std::size_t i = 0; i < beds; ++i) peaks.push_back(ln(rng));
   }
-  SpeedCompression at(double v) const {
-    const double measured = f500 * std::pow(v / 500.0, p * beta);
-    double mean_b = 0;
-    for (double b : strength) mean_b += b;
-    mean_b /= static_cast<double>(strength.size());
-    const double g = 1e6 * std::pow(measured / mean_b, 1.0 / p);  // the search's exact answer
-    SpeedCompression s{v, g, {}, measured};
-    for (double b : strength) s.compressive_n.push_back(b * std::pow(g / 1e6, p));
-    return s;
+  double mean() const {
+    double m = 0;
+    for (double b : peaks) m += b;
+    return m / static_cast<double>(peaks.size());
   }
+  MeasuredCompression at(double v, double level) const { return {v, level * std::pow(v / 500.0, beta)}; }
 };
 
-TEST(RateFit, RecoversTheExponentOfTwoSpeedsExactlyOnCommonBeds) {
+TEST(RateFit, RecoversTheExponentExactlyWhenTheTwinMatchesTheReference) {
   for (double beta : {0.0, 0.15, 0.3, 0.6}) {
     SyntheticCondition c(7);
     c.beta = beta;
-    const SpeedCompression s[] = {c.at(50), c.at(500)};
-    const RateFit f = fit_rate_exponent(s, c.p);
-    EXPECT_NEAR(f.exponent, beta, 1e-9);
+    // Measured at the twin's own seed mean: β exactly, at one further speed or two.
+    const MeasuredCompression one[] = {c.at(50, c.mean())};
+    const RateFit f = fit_rate_exponent(500, c.peaks, one);
+    EXPECT_NEAR(f.exponent, beta, 1e-12);
     EXPECT_EQ(f.seeds, 10u);
-    // Common beds: a bed's strength cancels between the speeds, so β has no seed noise here.
-    EXPECT_LT(f.se, 1e-9) << beta;
+    const MeasuredCompression two[] = {c.at(50, c.mean()), c.at(150, c.mean())};
+    EXPECT_NEAR(fit_rate_exponent(500, c.peaks, two).exponent, beta, 1e-12);
+    // Its noise is the seed mean's: SE(ln F̄) / ln 10 at 50 against 500 mm/min.
+    double ss = 0;
+    for (double b : c.peaks) ss += (b - c.mean()) * (b - c.mean());
+    const double se_ln_mean = std::sqrt(ss / 9.0 / 10.0) / c.mean();
+    EXPECT_NEAR(f.se, se_ln_mean / std::log(10.0), 0.25 * se_ln_mean / std::log(10.0)) << beta;
   }
 }
 
-// With a bed whose response to the speed differs seed by seed (a seed-level interaction, the
-// real twin's case: the beds rearrange differently at another G), the bootstrap interval
-// covers the true β in about 95 % of conditions.
+// The measured peaks are the soil's truth; the twin's seed mean misses μ by its noise. The
+// bootstrap interval over the beds covers the true β in about 95 % of conditions.
 TEST(RateFit, BootstrapIntervalCoversTheTruthAtItsStatedRate) {
   int covered = 0, trials = 200;
   double se_sum = 0;
   for (int t = 0; t < trials; ++t) {
     SyntheticCondition c(100 + static_cast<std::uint64_t>(t));
-    std::mt19937_64 rng(9000 + static_cast<std::uint64_t>(t));
-    std::normal_distribution<double> jitter(0.0, 0.15);  // 15 % per bed, independent per speed
-    SpeedCompression slow = c.at(50), fast = c.at(500);
-    for (auto* s : {&slow, &fast}) {
-      double mean = 0;
-      for (double& f : s->compressive_n) { f *= std::exp(jitter(rng)); mean += f; }
-      mean /= static_cast<double>(s->compressive_n.size());
-      s->shear_modulus_pa *= std::pow(s->measured_n / mean, 1.0 / c.p);  // refit to the measured mean
-      for (double& f : s->compressive_n) f *= s->measured_n / mean;
-    }
-    const SpeedCompression s[] = {slow, fast};
-    const RateFit f = fit_rate_exponent(s, c.p, 1 + static_cast<std::uint64_t>(t), 1000);
+    const MeasuredCompression slow[] = {c.at(50, c.mu)};
+    const RateFit f = fit_rate_exponent(500, c.peaks, slow, 1 + static_cast<std::uint64_t>(t), 1000);
     se_sum += f.se;
     if (f.ci_low <= c.beta && c.beta <= f.ci_high) ++covered;
   }
-  // 95 % nominal; a percentile bootstrap of 10 seeds runs a little narrow: at least 85 %.
+  // 95 % nominal; a percentile bootstrap of 10 lognormal seeds runs a little narrow: at least 85 %.
   EXPECT_GE(covered, 170) << covered << " of " << trials;
   EXPECT_LE(covered, 199);  // the interval is not vacuous
-  // Its width says what the seeds' noise is: 15 % per bed and speed over 10 beds is ~4.7 %
-  // per seed mean, so SE(ln G) ≈ 0.047 / 0.9 per speed and SE(β) ≈ 0.074 / ln 10 ≈ 0.032.
-  EXPECT_NEAR(se_sum / trials, 0.032, 0.008);
+  // Its width says what the seeds' noise is: CV 40 % over 10 beds is ~12.6 % on the seed mean,
+  // so SE(β) ≈ 0.126 / ln 10 ≈ 0.055 (a bootstrap SD of 10 seeds is √(9/10) of that).
+  EXPECT_NEAR(se_sum / trials, 0.052, 0.010);
 }
 
 TEST(RateFit, ExponentIsBoundedAndTheNoteSaysWhy) {
   SyntheticCondition c(3);
   c.beta = -0.2;  // compression falling with speed
-  const SpeedCompression falling[] = {c.at(50), c.at(500)};
-  const RateFit f = fit_rate_exponent(falling, c.p);
+  const MeasuredCompression falling[] = {c.at(50, c.mean())};
+  const RateFit f = fit_rate_exponent(500, c.peaks, falling);
   EXPECT_EQ(f.exponent, 0.0);
   EXPECT_NEAR(f.raw_exponent, -0.2, 1e-9);
   EXPECT_NE(f.note.find("falls with speed"), std::string::npos);
-  const SpeedCompression one[] = {c.at(500)};
-  EXPECT_THROW(fit_rate_exponent(one, 0.9), std::invalid_argument);
-  const SpeedCompression same[] = {c.at(500), c.at(500)};
-  EXPECT_THROW(fit_rate_exponent(same, 0.9), std::invalid_argument);
+  c.beta = 1.4;
+  const MeasuredCompression steep[] = {c.at(50, c.mean())};
+  const RateFit g = fit_rate_exponent(500, c.peaks, steep);
+  EXPECT_EQ(g.exponent, kMaxRateExponent);
+  EXPECT_NE(g.note.find("faster than the speed"), std::string::npos);
+  // Few seeds are flagged.
+  const std::vector<double> three(c.peaks.begin(), c.peaks.begin() + 3);
+  EXPECT_NE(fit_rate_exponent(500, three, falling).note.find("fewer than 5 seeds"), std::string::npos);
+  EXPECT_THROW(fit_rate_exponent(500, c.peaks, {}), std::invalid_argument);
+  const MeasuredCompression same[] = {c.at(500, c.mean())};
+  EXPECT_THROW(fit_rate_exponent(500, c.peaks, same), std::invalid_argument);
+  const MeasuredCompression zero[] = {{50, 0.0}};
+  EXPECT_THROW(fit_rate_exponent(500, c.peaks, zero), std::invalid_argument);
+  EXPECT_THROW(fit_rate_exponent(500, {}, falling), std::invalid_argument);
 }
 
 TEST(RateFit, PoolingIsTheRandomEffectsMeanWithTheSpreadBetweenConditions) {

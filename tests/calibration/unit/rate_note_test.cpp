@@ -29,6 +29,8 @@ TEST(RateNote, FurtherSpeedsFitBetaAndThePhysicalRateParametersKeepTheTwins) {
                    "series), 250 mm/min (0 series)"),
             std::string::npos)
       << s;
+  EXPECT_NE(s.find("multiplies the twin's compressive force by (v/v_ref)^beta and leaves its pull"), std::string::npos)
+      << s;
   EXPECT_NE(s.find("the reference speed's measured adhesion"), std::string::npos) << s;
   o.adhesion_target = CalibrateOptions::AdhesionTarget::mean_of_speeds;
   EXPECT_NE(rate_identifiability_note(o, p, {12, 0}).find("mean of the speeds' measured adhesion"), std::string::npos);

@@ -10,6 +10,7 @@
 #include "rig/common/fit_metrics.hpp"
 #include "rig/common/regression.hpp"
 #include "rig/calibration/apply_to.hpp"
+#include "rig/sim/params.hpp"
 
 namespace rig::calibration {
 
@@ -81,6 +82,7 @@ struct ToolParameters {
   // strain rate at which G was fitted (the calibration's reference speed over the cone).
   std::optional<double> rate_exponent;
   double rate_reference_strain_rate_per_s = 0;
+  sim::RateLaw rate_acts_on = sim::RateLaw::compressive_resistance;
 };
 
 struct Calibration {
@@ -89,6 +91,9 @@ struct Calibration {
   // Every speed the calibration fitted (the reference among them); one speed: β not identified.
   std::vector<double> speeds_mm_min;
   double rate_reference_strain_rate_per_s = 0;  // the reference speed over the cone's base diameter
+  // What β acts on: the compressive resistance; records from before the choice was stored
+  // fitted the soil's stiffness (sim/README.md "Rate law").
+  sim::RateLaw rate_acts_on = sim::RateLaw::compressive_resistance;
   std::string method_name;             // the protocol the twin replayed ("paper-500")
   std::size_t seeds = 0;
   double extraction_speedup = 1.0;     // TwinParams::replay.extraction_speedup used

@@ -73,25 +73,13 @@ struct SearchOptions {
 
 // What an evaluator that also fits compression found inside one evaluation: the bed
 // stiffness at which the evaluation ran (compression_search.hpp; calibrate.cpp).
-// The stiffness fitted at a further penetration speed, for the rate law (rate_fit.hpp).
-struct StiffnessAtSpeed {
-  double speed_mm_min = 0;
-  double measured_n = 0;                // the measured compressive peak at that speed
-  double shear_modulus_pa = 0;          // G_k: the seed mean matches measured_n there
-  double rel_error = 0;
-  bool converged = false;
-  int evaluations = 0;
-  std::vector<double> compressive_n;    // the seeds' peaks at G_k, in bed order
-};
-
 struct StiffnessAtEvaluation {
   double shear_modulus_pa = 0;
   double rel_error = 0;   // (F̄_sim − F_exp) / F_exp of the compressive peak there
   bool converged = false;
   int evaluations = 0;    // penetration replays of that inner search
   std::string note;
-  std::vector<double> compressive_n;           // the seeds' peaks at shear_modulus_pa, in bed order
-  std::vector<StiffnessAtSpeed> other_speeds;  // calibrations at two or more speeds
+  std::vector<double> compressive_n;  // the seeds' peaks at shear_modulus_pa, in bed order
 };
 
 // The result of running the seeds of one condition at one parameter point.

@@ -1,17 +1,18 @@
 #pragma once
-// The rate law's exponent β (rig::sim::RateParams: G_pen = G (ε̇/ε̇_ref)^β) from the
-// compression fitted at two or more penetration speeds, and its uncertainty from the seeds.
+// The rate law's exponent β (rig::sim::RateParams, acting on the compressive resistance:
+// F(v) = F_twin (ε̇/ε̇_ref)^β) from the compression measured at two or more penetration speeds,
+// and its uncertainty from the seeds.
 //
-// Per condition the compression search finds, at each speed v_k, the soil stiffness G_k whose
-// seed-mean compressive peak matches the measured one there. The twin's skeleton is rate-
-// independent (sim/README.md "Rate law"), so G_k is the stiffness the law must give at v_k,
-// and β is the slope of ln G_k against ln v_k (least squares; exact with two speeds).
+// Per condition the compression search finds G at the reference speed, where the seed-mean
+// compressive peak F̄ of the twin matches the measured one. The twin's skeleton is rate-
+// independent (sim/README.md "Rate law": 3 % between 50 and 500 mm/min on the same beds), so
+// at a further speed v_k the law must give the factor F_k / F̄, and β is the least-squares
+// slope through the origin of y_k = ln(F_k / F̄) on x_k = ln(v_k / v_ref) (the factor is 1
+// at the reference by construction; exact with two speeds).
 //
-// Uncertainty: a bootstrap over the seeds. The speeds' runs share their beds (seed s at every
-// speed is one bed), so the resample draws bed indices once for all speeds. A resample's mean
-// F̄*_k moves G_k along the twin's power law F ∝ G^p (compression_search.hpp, p = 0.9):
-// ln G*_k = ln G_k − (ln F̄*_k − ln F̄_k) / p, which gives one β*; the standard error is their
-// SD, the interval their 2.5 and 97.5 % quantiles. Pure: no twin here.
+// Uncertainty: a bootstrap over the twin's beds (F̄ is a seed mean); the measured peaks are
+// taken as they are (the tables give means). The standard error is the resamples' SD, the
+// interval their 2.5 and 97.5 % quantiles. Pure: no twin here.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -19,12 +20,10 @@
 
 namespace rig::calibration {
 
-// One speed's compression fit at one condition.
-struct SpeedCompression {
+// One further speed's measured compressive peak at the condition.
+struct MeasuredCompression {
   double speed_mm_min = 0;
-  double shear_modulus_pa = 0;         // G_k fitted there
-  std::vector<double> compressive_n;   // the seeds' peaks at G_k, in bed order (all speeds alike)
-  double measured_n = 0;               // the measured compressive peak at that speed
+  double measured_n = 0;
 };
 
 struct RateFit {
@@ -32,18 +31,19 @@ struct RateFit {
   double raw_exponent = 0;             // the slope before the bounds
   double se = 0;                       // bootstrap SD of β
   double ci_low = 0, ci_high = 0;      // 95 % bootstrap percentile interval (bounded alike)
-  std::size_t seeds = 0;               // beds behind it (common to every speed)
+  std::size_t seeds = 0;               // beds behind F̄
   std::string note;                    // empty, or why β was bounded
 };
 
 // β's bounds: compression may not fall with speed, and must rise slower than it.
 inline constexpr double kMaxRateExponent = 0.95;
 
-// Throws std::invalid_argument with fewer than two distinct speeds, a non-positive G or mean,
-// or a speed without peaks. Seed lists of different lengths (a run failed at one speed) are
-// resampled speed by speed, unpaired, and the note says so. force_exponent is p above.
-RateFit fit_rate_exponent(std::span<const SpeedCompression> speeds, double force_exponent,
-                          std::uint64_t bootstrap_seed = 20261224, int resamples = 2000);
+// twin_peaks_n: the seeds' compressive peaks of the chosen point at the reference speed, in
+// bed order. Throws std::invalid_argument without a further speed, with one at the reference
+// speed, or with a non-positive speed, peak or seed mean.
+RateFit fit_rate_exponent(double reference_speed_mm_min, std::span<const double> twin_peaks_n,
+                          std::span<const MeasuredCompression> other_speeds, std::uint64_t bootstrap_seed = 20261224,
+                          int resamples = 2000);
 
 // The conditions of one texture pooled as a random-effects mean (DerSimonian–Laird): the
 // conditions' β differ by more than their seeds' noise (the soils differ with water content),

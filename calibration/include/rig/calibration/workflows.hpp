@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <ostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "rig/calibration/calibration_model.hpp"
 #include "rig/calibration/calibration_search.hpp"
 #include "rig/calibration/compression_search.hpp"
+#include "rig/calibration/precision.hpp"
 #include "rig/calibration/twin_setup.hpp"
 #include "rig/calibration/twin_envelope.hpp"
 #include "rig/sim/params.hpp"
@@ -129,6 +131,10 @@ struct CalibrateOptions {
   // default stays on the reference until the twin's adhesion is more precise.
   enum class AdhesionTarget { reference, mean_of_speeds };
   AdhesionTarget adhesion_target = AdhesionTarget::reference;
+  // The command line's names of the targets ("reference", "mean").
+  static std::map<std::string, AdhesionTarget> adhesion_target_names() {
+    return {{"reference", AdhesionTarget::reference}, {"mean", AdhesionTarget::mean_of_speeds}};
+  }
   std::size_t seeds = 10;            // paper §2.6: ten beds per condition
   std::uint64_t first_seed = 1;
   std::string source = "auto";
@@ -167,6 +173,7 @@ Calibration load_calibration(db::Store& store, const std::string& name = {});
 struct ReplayOptions {
   std::size_t seeds = 10;
   std::uint64_t first_seed = 1;
+  PrecisionGoal precision;           // --precision: more seeds until both peaks' SE reach it
   std::string calibration;           // empty: the active one
   std::string out_dir;               // overlay SVG and CSV go here ("" : $RIG_HOME/exports/replay-<id>)
   TwinOptions twin;                  // extraction_speedup defaults to the calibration's

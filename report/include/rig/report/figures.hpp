@@ -27,7 +27,7 @@ Plot force_displacement_overlay(const std::string& title, const common::Curve* m
                                 const std::vector<std::string>& sim_labels = {});
 
 // The overlay above plus, under the curves, each branch's envelope across the seeds as a
-// band (labelled once: "DEM min–max, n seeds") and its seed mean as a dashed line.
+// band (labelled once: "twin seed spread (min–max, n seeds)") and its seed mean as a dashed line.
 Plot replay_overlay(const std::string& title, const common::Curve& measured, const std::vector<common::Curve>& simulated,
                     const std::vector<std::string>& sim_labels, const std::vector<const DepthEnvelope*>& envelopes);
 

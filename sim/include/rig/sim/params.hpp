@@ -171,28 +171,48 @@ struct PoreParams {
   double cell_mm = 11.0;
 };
 
+// Where the empirical rate law acts (sim/README.md "Rate law").
+enum class RateLaw {
+  // The compressive part of the cone's axial reaction, in every phase: F_twin = s·F where
+  // F > 0, F where F ≤ 0. The bed is the reference speed's; the tension, and so the adhesion,
+  // is the rate-independent twin's at any speed. What `rig calibrate` fits.
+  compressive_resistance,
+  // The soil's shear modulus in the approach and the penetration (every spring of every soil
+  // contact). Measured to leave its mark on the pull-out (sim/README.md "Rate law"); kept for
+  // the calibrations that were fitted with it.
+  soil_stiffness,
+};
+std::string_view to_string(RateLaw l);
+
 // The soil's empirical rate law (sim/README.md "Rate law"). The twin's skeleton of elastic–
 // plastic spheres is rate-independent between 50 and 500 mm/min (measured: 3 % on the same
 // beds), where the specimens' compression rises with the speed (paper Tables 10 and 11:
 // 500/50 = 1.2–2.6 per condition). No physical mechanism built into the twin gives that
 // (contact overstress, pore field: sim/README.md "Rate behaviour"), so the rise is imposed,
 // and stated as empirical:
-//   G_pen = G (ε̇ / ε̇_ref)^β,  ε̇ = v_pen / D  (the cone's nominal strain rate),
-// on the soil's shear modulus — every spring of every soil contact: normal, tangential and
-// rolling — during the approach and the penetration only. The hold and the extraction (always
-// 5 mm/min) run at G, so the adhesion does not depend on the penetration speed through the
-// stiffness of the pull-out. G is the stiffness at ε̇_ref; β = 0 (the default) is the
-// rate-independent twin, bit for bit. Neither value is in the paper: `rig calibrate` fits β
-// per condition from trials at two or more speeds.
+//   s = (ε̇ / ε̇_ref)^β,  ε̇ = v_pen / D  (the cone's nominal strain rate),
+// a factor on the compressive resistance (RateLaw::compressive_resistance, the default) or on
+// the soil's G in the penetration (RateLaw::soil_stiffness). ε̇_ref is the speed the twin's G
+// is calibrated at; β = 0 (the default) is the rate-independent twin, bit for bit. Neither
+// value is in the paper: `rig calibrate` fits β per condition from trials at two or more speeds.
 struct RateParams {
   double exponent = 0.0;  // β in [0, 1): compression grows slower than the speed
   // ε̇_ref, 1/s: 500 mm/min over the Ø32 mm cone base (Table 3), the speed of Table 10 at
   // which the twin's G has been calibrated since it had one.
   double reference_strain_rate_per_s = 500.0 / 60.0 / 32.0;
+  RateLaw acts_on = RateLaw::compressive_resistance;
   bool active() const { return exponent != 0.0; }
   // (ε̇ / ε̇_ref)^β for a penetration at speed_mm_min with a cone of base diameter
   // cone_diameter_mm: exactly 1 when β = 0.
-  double stiffness_factor(double speed_mm_min, double cone_diameter_mm) const;
+  double factor(double speed_mm_min, double cone_diameter_mm) const;
+  // The law's factor on the soil's G, 1 unless it acts there.
+  double stiffness_factor(double speed_mm_min, double cone_diameter_mm) const {
+    return acts_on == RateLaw::soil_stiffness ? factor(speed_mm_min, cone_diameter_mm) : 1.0;
+  }
+  // The law's factor on the compressive resistance, 1 unless it acts there.
+  double resistance_factor(double speed_mm_min, double cone_diameter_mm) const {
+    return acts_on == RateLaw::compressive_resistance ? factor(speed_mm_min, cone_diameter_mm) : 1.0;
+  }
 };
 
 struct NumericsParams {

@@ -1,0 +1,52 @@
+// The precision goal of rig replay and rig sim run (precision.hpp): how many seeds it asks
+// for, the line the user reads, and what --precision accepts.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "rig/calibration/precision.hpp"
+
+namespace rig::calibration {
+namespace {
+
+common::Summary of(std::vector<double> v) { return common::summarize(v); }
+
+TEST(Precision, SeedsWantedIsTheWorsePeaksAtMostTheCap) {
+  const auto comp = of({8, 10, 12});        // CV 0.2: 16 seeds for 5 %
+  const auto adh = of({0.5, 1.0, 1.5});     // CV 0.5: 100 seeds for 5 %
+  EXPECT_EQ(seeds_wanted(comp, adh, {}), 3u);  // off: the seeds run
+  EXPECT_EQ(seeds_wanted(comp, adh, {0.05, 40}), 40u);   // the adhesion asks 100: the cap
+  EXPECT_EQ(seeds_wanted(comp, adh, {0.05, 200}), 100u);
+  EXPECT_EQ(seeds_wanted(comp, comp, {0.05, 200}), 16u);
+  EXPECT_EQ(seeds_wanted(comp, comp, {0.5, 200}), 3u);   // reached: never fewer than run
+}
+
+TEST(Precision, TheLineSaysMeanSeAndWhetherTheTargetWasReached) {
+  const auto comp = of({8, 10, 12}), adh = of({0.5, 1.0, 1.5});
+  const std::string off = describe_precision(comp, adh, {});
+  EXPECT_NE(off.find("compressive 10.000 +- 1.155 N (11.5 %)"), std::string::npos) << off;
+  EXPECT_NE(off.find("adhesive 1.000 +- 0.289 N (28.9 %)"), std::string::npos) << off;
+  EXPECT_NE(off.find("over 3 seeds"), std::string::npos) << off;
+  EXPECT_NE(describe_precision(comp, adh, {0.3, 40}).find("target 30 % reached"), std::string::npos);
+  const std::string capped = describe_precision(comp, adh, {0.05, 3});
+  EXPECT_NE(capped.find("target 5 % NOT reached: stopped at the cap of 3 seeds"), std::string::npos) << capped;
+  EXPECT_NE(describe_precision(of({10}), of({1}), {}).find("one seed: no SE"), std::string::npos);
+}
+
+TEST(Precision, PercentagesAreReadAndNonsenseIsRefusedNamingIt) {
+  EXPECT_DOUBLE_EQ(parse_precision_pct("3%"), 0.03);
+  EXPECT_DOUBLE_EQ(parse_precision_pct("3 %"), 0.03);
+  EXPECT_DOUBLE_EQ(parse_precision_pct("2.5"), 0.025);
+  for (const char* bad : {"", "%", "abc", "3x%", "0", "-1%", "100", "nan"}) {
+    try {
+      (void)parse_precision_pct(bad);
+      ADD_FAILURE() << "took '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rig::calibration
