@@ -11,6 +11,7 @@
 #include "rig/common/paths.hpp"
 #include "rig/report/figures.hpp"
 #include "rig/calibration/render.hpp"
+#include "rig/calibration/seeds_to_precision.hpp"
 #include "rig/calibration/stored_run.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/sim/twin.hpp"
@@ -99,32 +100,19 @@ std::vector<common::Curve> record_runs(db::Store& store, const RunContext& ctx, 
 }
 
 // The seeds asked for, then, with a precision goal, more until both peaks' seed means reach
-// it or the cap (precision.hpp): each round runs the seeds the last round's spread asks for.
+// it or the cap (seeds_to_precision.hpp).
 std::vector<sim::TwinRun> run_seeds_to_precision(const common::Specimen& spec, const common::TestMethod& method,
                                                  const TwinOptions& twin, const ToolParameters& tool,
-                                                 const std::vector<std::uint64_t>& seeds, const ReplayOptions& o,
+                                                 std::vector<std::uint64_t> seeds, const ReplayOptions& o,
                                                  std::ostream& out) {
-  auto batch = run_condition(spec.texture, spec, method, twin, tool, seeds);
-  print_failures(batch.failed, out, "  ");
-  std::vector<sim::TwinRun> runs = std::move(batch.runs);
-  std::size_t tried = seeds.size();
-  for (int round = 0; o.precision.active() && round < 8; ++round) {
-    std::vector<double> comp, adh;
-    for (const auto& r : runs) {
-      comp.push_back(r.peaks.compressive_n);
-      adh.push_back(r.peaks.adhesive_n);
-    }
-    const std::size_t want = seeds_wanted(common::summarize(comp), common::summarize(adh), o.precision);
-    if (want <= runs.size() || tried >= o.precision.max_seeds) break;
-    const std::size_t more = std::min(want - runs.size(), o.precision.max_seeds - tried);
-    out << "  " << describe_precision(common::summarize(comp), common::summarize(adh), o.precision)
-        << "\n    -> " << more << " more seeds\n";
-    auto extra = run_condition(spec.texture, spec, method, twin, tool, seed_list(more, o.first_seed + tried));
-    print_failures(extra.failed, out, "  ");
-    tried += more;
-    for (auto& r : extra.runs) runs.push_back(std::move(r));
-  }
-  return runs;
+  auto run = [&](const std::vector<std::uint64_t>& list) {
+    auto batch = run_condition(spec.texture, spec, method, twin, tool, list);
+    print_failures(batch.failed, out, "  ");
+    return std::move(batch.runs);
+  };
+  return add_seeds_to_precision(run(seeds), seeds, o.precision, run, [&](const std::string& line, std::size_t more) {
+    out << "  " << line << "\n    -> " << more << " more seeds\n";
+  });
 }
 
 }  // namespace

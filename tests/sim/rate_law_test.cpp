@@ -125,6 +125,16 @@ TEST(RateLaw, OnTheStiffnessTheFactorActsOnEverySoilContactAsTheClosedFormSays) 
   EXPECT_THROW(sim.set_soil_stiffness_factor(0.0), std::invalid_argument);
 }
 
+// The small bed with a short, fast extraction (the speed-up is not what these tests test).
+TwinParams quick_replay_params() {
+  auto p = small_params();
+  p.replay.extraction_speedup = 100;
+  p.replay.allow_unvalidated_speedup = true;
+  p.replay.extraction_window_mm = 1.0;
+  p.replay.end_when_free_mm = 0;
+  return p;
+}
+
 bool same_curve(const TwinRun& a, const TwinRun& b) {
   if (a.curve.size() != b.curve.size()) return false;
   for (std::size_t i = 0; i < a.curve.size(); ++i)
@@ -138,11 +148,7 @@ bool same_curve(const TwinRun& a, const TwinRun& b) {
 // runs: byte for byte up to the end of the penetration); the hold and the extraction are not
 // (they run at G).
 TEST(RateLaw, OnTheStiffnessAtTheReferenceRateItIsTodaysTwinAndItActsInThePenetrationOnly) {
-  auto p = small_params();
-  p.replay.extraction_speedup = 100;  // fast test (the speed-up is not what is tested here)
-  p.replay.allow_unvalidated_speedup = true;
-  p.replay.extraction_window_mm = 1.0;
-  p.replay.end_when_free_mm = 0;
+  const auto p = quick_replay_params();
   const auto spec = small_specimen();
   const Bed bed = settle_bed(p, spec, 5);
   const auto method = small_method(3.0);  // 500 mm/min, Ø12 mm cone
@@ -200,11 +206,7 @@ TEST(RateLaw, OnTheStiffnessAtTheReferenceRateItIsTodaysTwinAndItActsInThePenetr
 // own, bit for bit: the bed is the same, so the adhesion peak does not depend on the
 // penetration speed through the law. The step stays G's at any speed.
 TEST(RateLaw, OnTheResistanceItScalesThePushAndLeavesThePull) {
-  auto p = small_params();
-  p.replay.extraction_speedup = 100;  // fast test (the speed-up is not what is tested here)
-  p.replay.allow_unvalidated_speedup = true;
-  p.replay.extraction_window_mm = 1.0;
-  p.replay.end_when_free_mm = 0;
+  const auto p = quick_replay_params();
   const Bed bed = settle_bed(p, small_specimen(), 5);
   const auto method = small_method(3.0);  // 500 mm/min, Ø12 mm cone
   auto law = p;

@@ -11,6 +11,7 @@
 
 #include "command_registry.hpp"
 #include "rig/calibration/twin_params.hpp"
+#include "rig/calibration/seeds_to_precision.hpp"
 #include "rig/calibration/twin_setup.hpp"
 #include "rig/calibration/workflows.hpp"
 #include "rig/db/store.hpp"
@@ -26,15 +27,6 @@
 
 namespace {
 
-// The compressive and adhesive peaks' summaries over the runs.
-std::pair<rig::common::Summary, rig::common::Summary> peak_summaries(const std::vector<rig::sim::TwinRun>& runs) {
-  std::vector<double> comp, adh;
-  for (const auto& r : runs) {
-    comp.push_back(r.peaks.compressive_n);
-    adh.push_back(r.peaks.adhesive_n);
-  }
-  return {rig::common::summarize(comp), rig::common::summarize(adh)};
-}
 
 // Parameters: a named set, then a file, then --set key=value overrides (in that order),
 // layered as for replay/calibrate/validate (rig::calibration::layered_twin_params).
@@ -297,21 +289,13 @@ void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {
           runs.push_back(rig::sim::run_twin(q, m, spec, s, print_progress));
         }
       } else {
-        runs = rig::sim::run_seeds(p, m, spec, list, threads, print_progress);
         // --precision: more seeds, after the last, until both peaks' seed means reach it.
-        for (int round = 0; precision.active() && round < 8 && list.size() < precision.max_seeds; ++round) {
-          const auto [comp, adh] = peak_summaries(runs);
-          const std::size_t want = rig::calibration::seeds_wanted(comp, adh, precision);
-          if (want <= runs.size()) break;
-          std::vector<std::uint64_t> more;
-          while (list.size() < precision.max_seeds && more.size() < want - runs.size()) {
-            more.push_back(list.back() + 1);
-            list.push_back(list.back() + 1);
-          }
-          std::fprintf(stderr, "\n%s\n  -> %zu more seeds\n",
-                       rig::calibration::describe_precision(comp, adh, precision).c_str(), more.size());
-          for (auto& r : rig::sim::run_seeds(p, m, spec, more, threads, print_progress)) runs.push_back(std::move(r));
-        }
+        auto run = [&](const std::vector<std::uint64_t>& l) { return rig::sim::run_seeds(p, m, spec, l, threads, print_progress); };
+        runs = rig::calibration::add_seeds_to_precision(run(list), list, precision, run,
+                                                        [](const std::string& line, std::size_t more) {
+                                                          std::fprintf(stderr, "\n%s\n  -> %zu more seeds\n",
+                                                                       line.c_str(), more);
+                                                        });
       }
       std::fprintf(stderr, "\n");
       // With the pore field on, the water's part of the compressive peak and the bed's mean
@@ -330,7 +314,7 @@ void add_run_command(CLI::App* sim, rig::cli::GlobalOptions& global) {
         std::printf("\n");
       }
       // The seed mean's precision, on stderr beside the progress (stdout stays one CSV).
-      const auto [comp, adh] = peak_summaries(runs);
+      const auto [comp, adh] = rig::calibration::peak_summaries(runs);
       std::fprintf(stderr, "%s\n", rig::calibration::describe_precision(comp, adh, precision).c_str());
     });
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rig/calibration/precision.hpp"
+#include "rig/calibration/seeds_to_precision.hpp"
 
 namespace rig::calibration {
 namespace {
@@ -46,6 +47,45 @@ TEST(Precision, PercentagesAreReadAndNonsenseIsRefusedNamingIt) {
       EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos) << e.what();
     }
   }
+}
+
+// The rounds: a fake twin whose peaks alternate 8 / 12 N and 0.5 / 1.5 N (CVs about 0.2 and
+// 0.5). Seeds go on from the last tried, the cap counts every seed tried (a failed one too),
+// and each round is announced with its count.
+TEST(Precision, RoundsRunFurtherSeedsUntilTheCapAndNumberThemOn) {
+  auto fake = [](std::uint64_t seed) {
+    sim::TwinRun r;
+    r.seed = seed;
+    r.peaks.compressive_n = seed % 2 ? 8.0 : 12.0;
+    r.peaks.adhesive_n = seed % 2 ? 0.5 : 1.5;
+    return r;
+  };
+  std::vector<std::uint64_t> asked;
+  auto run = [&](const std::vector<std::uint64_t>& seeds) {
+    std::vector<sim::TwinRun> out;
+    for (auto s : seeds) {
+      asked.push_back(s);
+      if (s != 9) out.push_back(fake(s));  // seed 9 fails
+    }
+    return out;
+  };
+  std::vector<std::uint64_t> seeds{5, 6, 7};
+  std::vector<std::size_t> rounds;
+  const auto runs = add_seeds_to_precision(run(seeds), seeds, {0.05, 12}, run,
+                                           [&](const std::string& line, std::size_t more) {
+                                             EXPECT_NE(line.find("precision: "), std::string::npos) << line;
+                                             rounds.push_back(more);
+                                           });
+  EXPECT_EQ(seeds.size(), 12u);  // the cap: 12 tried
+  EXPECT_EQ(seeds.back(), 16u);
+  EXPECT_EQ(asked, (std::vector<std::uint64_t>{5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}));
+  EXPECT_EQ(runs.size(), 11u);  // all but the failed one
+  ASSERT_FALSE(rounds.empty());
+  EXPECT_EQ(rounds.front(), 9u);
+  // Off: the runs as they are, nothing more.
+  std::vector<std::uint64_t> two{1, 2};
+  EXPECT_EQ(add_seeds_to_precision(run(two), two, {}, run, [](const std::string&, std::size_t) { FAIL(); }).size(), 2u);
+  EXPECT_EQ(two.size(), 2u);
 }
 
 }  // namespace
