@@ -15,10 +15,12 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 #include "port_claim.hpp"
@@ -280,10 +282,25 @@ std::vector<PortInfo> list_ports() {
       info.manufacturer = str(sp_get_port_usb_manufacturer(p));
       info.product = str(sp_get_port_usb_product(p));
     }
+    info.by_id = serial_alias(info.path);
     out.push_back(std::move(info));
   }
   sp_free_port_list(ports);
   return out;
+}
+
+std::string serial_alias(const std::string& device, const std::string& dir) {
+  std::error_code ec;
+  const auto target = std::filesystem::canonical(device, ec);
+  if (ec) return {};
+  std::vector<std::string> names;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code ec2;
+    if (!it->is_symlink(ec2)) continue;
+    if (std::filesystem::canonical(it->path(), ec2) == target && !ec2) names.push_back(it->path().string());
+  }
+  if (names.empty()) return {};
+  return *std::min_element(names.begin(), names.end());
 }
 
 common::Result<std::string> resolve_port(const std::string& port) {

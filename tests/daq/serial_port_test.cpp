@@ -1,5 +1,6 @@
 // Serial transport: settings grammar, USB selectors, and both opening paths.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -77,6 +78,32 @@ TEST(SerialPort, ValuesThatCanNeverBeASerialPortAreNamedAsSuch) {
   EXPECT_NE(absent.error().message.find("does not exist"), std::string::npos) << absent.error().message;
   std::remove(file.c_str());
   ::rmdir(dir.c_str());
+}
+
+// rig ports shows each port's udev by-id link: the symlink of the folder that resolves to
+// the device, also through a relative link and a chain of them (udev's point at
+// ../../ttyUSB0); none for a device no link names, nor without the folder.
+TEST(SerialPort, ByIdAliasIsTheLinkThatResolvesToTheDevice) {
+  char dir_template[] = "/tmp/rig-by-id-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir_template), nullptr);
+  const std::string top = dir_template, dir = top + "/by-id", hop = top + "/hop";
+  ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
+  test::PtyPair a, b;
+  const std::string alias = dir + "/usb-FTDI_FT232R_USB_UART_A50285BI-if00-port0";
+  const std::string other = dir + "/usb-Prolific_USB-Serial_Controller-if00-port0";
+  const std::string dangling = dir + "/usb-dangling";
+  ASSERT_EQ(::symlink(a.slave_path().c_str(), hop.c_str()), 0);
+  ASSERT_EQ(::symlink("../hop", alias.c_str()), 0);
+  ASSERT_EQ(::symlink(b.slave_path().c_str(), other.c_str()), 0);
+  ASSERT_EQ(::symlink("/dev/ttyUSB-not-plugged-in", dangling.c_str()), 0);
+  EXPECT_EQ(serial_alias(a.slave_path(), dir), alias);
+  EXPECT_EQ(serial_alias(b.slave_path(), dir), other);
+  EXPECT_EQ(serial_alias("/dev/null", dir), "");
+  EXPECT_EQ(serial_alias("/dev/ttyUSB-not-plugged-in", dir), "");
+  EXPECT_EQ(serial_alias(a.slave_path(), top + "/absent"), "");
+  for (const auto& f : {alias, other, dangling, hop}) ::unlink(f.c_str());
+  ::rmdir(dir.c_str());
+  ::rmdir(top.c_str());
 }
 
 TEST(SerialPort, PseudoTerminalGetsRawTermios) {

@@ -1,12 +1,17 @@
-// rig ports: the serial ports libserialport sees (path, description, transport, USB
-// VID:PID, serial number), to find the indicator and the stand and to write the
-// usb:VVVV:PPPP[:SERIAL] form into rigd's config.
+// rig ports: the serial ports libserialport sees (path, transport, USB VID:PID, serial
+// number, manufacturer, product, udev's /dev/serial/by-id link), to find the indicator and
+// the stand and to write a stable name (the by-id link, or the usb:VVVV:PPPP[:SERIAL]
+// form) into rigd's config.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include "command_registry.hpp"
+#include "field_text.hpp"
 #include "rig/daq/serial_port.hpp"
 
 namespace {
@@ -36,6 +41,7 @@ void add_ports_commands(CLI::App& app, rig::cli::GlobalOptions&) {
           j["selector"] = "usb:" + hex4(p.usb_vid) + ":" + hex4(p.usb_pid) +
                           (p.serial_number.empty() ? "" : ":" + p.serial_number);
         }
+        if (!p.by_id.empty()) j["by_id"] = p.by_id;
         arr.push_back(std::move(j));
       }
       std::cout << arr.dump(2) << "\n";
@@ -45,11 +51,29 @@ void add_ports_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       std::cout << "no serial ports found (pseudo-terminals such as rig-emulate's are not listed)\n";
       return;
     }
-    std::printf("%-20s %-10s %-9s %-16s %s\n", "PATH", "TRANSPORT", "VID:PID", "SERIAL", "DESCRIPTION");
+    // One row a port; a value a port does not have (a native port has no USB ids, an
+    // adapter may have no serial number, a port no by-id link) is "-". Columns as wide as
+    // their widest value, the by-id link (the longest) last.
+    using Row = std::array<std::string, 7>;
+    std::vector<Row> rows{{"PATH", "TRANSPORT", "VID:PID", "SERIAL", "MANUFACTURER", "PRODUCT", "BY-ID"}};
+    // The adapter's own strings (serial, manufacturer, product) with control characters
+    // escaped: a device's descriptor cannot move the cursor.
+    const auto or_dash = [](const std::string& v) { return v.empty() ? std::string("-") : rig::cli::shown(v); };
     for (const auto& p : list) {
-      const std::string vidpid = p.usb_vid >= 0 ? hex4(p.usb_vid) + ":" + hex4(p.usb_pid) : "-";
-      std::printf("%-20s %-10s %-9s %-16s %s\n", p.path.c_str(), p.transport.c_str(), vidpid.c_str(),
-                  p.serial_number.empty() ? "-" : p.serial_number.c_str(), p.description.c_str());
+      const bool usb = p.usb_vid >= 0;
+      rows.push_back({p.path, or_dash(p.transport), usb ? hex4(p.usb_vid) + ":" + hex4(p.usb_pid) : "-",
+                      or_dash(p.serial_number), or_dash(p.manufacturer), or_dash(p.product), or_dash(p.by_id)});
+    }
+    std::array<std::size_t, 7> width{};
+    for (const auto& r : rows)
+      for (std::size_t c = 0; c < r.size(); ++c) width[c] = std::max(width[c], r[c].size());
+    for (const auto& r : rows) {
+      std::string line;
+      for (std::size_t c = 0; c < r.size(); ++c) {
+        line += r[c];
+        if (c + 1 < r.size()) line += std::string(width[c] - r[c].size() + 2, ' ');
+      }
+      std::cout << line << "\n";
     }
   });
 }

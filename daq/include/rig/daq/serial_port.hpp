@@ -49,8 +49,13 @@ struct PortInfo {
   std::string serial_number;  // USB serial number (may be empty)
   std::string manufacturer;
   std::string product;
+  std::string by_id;          // its /dev/serial/by-id/ link (udev's stable name), or empty
 };
 std::vector<PortInfo> list_ports();
+// The symlink in `dir` (udev's /dev/serial/by-id) that resolves to `device`, or empty
+// when none does (a native port, a pseudo-terminal, a system without udev). With several,
+// the first by name.
+std::string serial_alias(const std::string& device, const std::string& dir = "/dev/serial/by-id");
 // Why `port` can never be a serial port, or nothing if it may be one (now or once
 // plugged in): empty; a malformed usb: selector; a path that is a directory, a regular
 // file, a fifo, a socket or a block device; a character device the kernel files under
