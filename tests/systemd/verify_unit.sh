@@ -3,6 +3,8 @@
 # built here, since verify checks that they exist) with no message about them, and keep a
 # low exposure in `systemd-analyze security --offline`:
 #  - soilrig-rigd.service: Type=notify, SupplementaryGroups=dialout, no PrivateDevices=yes;
+#    AF_INET and AF_INET6 allowed and no PrivateNetwork=yes (the browser view's TCP
+#    listener), IP traffic on loopback only (IPAddressAllow=localhost);
 #  - soilrig-backup.timer with soilrig-backup.service (verify loads the service the timer
 #    starts from the same folder): a oneshot as soilrig, its folder and count from
 #    /etc/soilrig/backup.env (optional) with the defaults backup.env documents, daily and
@@ -33,6 +35,11 @@ verify "$rigd_unit"
 grep -q '^Type=notify' "$rigd_unit" || fail "no Type=notify in soilrig-rigd.service"
 grep -q '^SupplementaryGroups=dialout' "$rigd_unit" || fail "no SupplementaryGroups=dialout in soilrig-rigd.service"
 if grep -q '^PrivateDevices=yes' "$rigd_unit"; then fail "PrivateDevices=yes hides the serial ports"; fi
+# The browser view's TCP listener ([web] listen) must be possible under the unit.
+grep -Eq '^RestrictAddressFamilies=.*\bAF_INET\b' "$rigd_unit" && grep -Eq '^RestrictAddressFamilies=.*\bAF_INET6\b' "$rigd_unit" ||
+  fail "soilrig-rigd.service's RestrictAddressFamilies= lacks AF_INET or AF_INET6: the web view cannot listen on TCP"
+if grep -q '^PrivateNetwork=yes' "$rigd_unit"; then fail "PrivateNetwork=yes: the web view's TCP listener is unreachable"; fi
+grep -qx 'IPAddressAllow=localhost' "$rigd_unit" || fail "no IPAddressAllow=localhost in soilrig-rigd.service (the default listen is loopback)"
 exposure "$rigd_unit"
 
 backup_unit="$work/soilrig-backup.service"
