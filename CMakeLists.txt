@@ -77,3 +77,6 @@ add_subdirectory(systemd)
 if(RIG_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# The Debian package (cpack -G DEB; tools/scripts/package.sh).
+include(cmake/Packaging.cmake)

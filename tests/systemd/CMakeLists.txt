@@ -18,3 +18,8 @@ add_test(NAME systemd_unit_contract
                  ${CMAKE_SOURCE_DIR}/systemd $<TARGET_FILE:rigd> $<TARGET_FILE:rig>
                  ${CMAKE_CURRENT_BINARY_DIR}/contract)
 set_tests_properties(systemd_unit_contract PROPERTIES LABELS unit)
+
+# The udev rule (60-soilrig.rules) parses and gives group soilrig the four USB-serial
+# vendors' adapters (udev_rule.sh; the package test runs udevadm test on it installed).
+add_test(NAME systemd_udev_rule COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/udev_rule.sh ${CMAKE_SOURCE_DIR}/systemd)
+set_tests_properties(systemd_udev_rule PROPERTIES LABELS unit)

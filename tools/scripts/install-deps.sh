@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsystemd-dev systemd  # sd_notify; systemd-analyze verify in the tests
+  udev                    # udevadm test of the installed udev rule (the package test)
   libxml2-utils           # xmllint: the SVG well-formedness test
   librsvg2-bin            # rsvg-convert: `rig plot --out FILE.png`
   groff-base              # groff: the generated man pages are rendered by their test

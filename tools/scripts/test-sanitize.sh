@@ -5,13 +5,14 @@
 # "slow|fuzz|slurm": the long physics runs, which exercise no code the unit tests do not and
 # take ~10x longer sanitized, and the libFuzzer runs, which fuzz-smoke.sh does; the fuzz
 # corpora and regressions still run here as the *_replay tests), and the Slurm campaign test,
-# which needs the local cluster .ci/run starts around its own slurm step. Any sanitizer report
+# which needs the local cluster .ci/run starts around its own slurm step; also "package",
+# the .deb installed on the machine, which .ci/run runs in its own step. Any sanitizer report
 # aborts the process and fails its test. Extra arguments go to ctest.
 #   CXX=g++ tools/scripts/test-sanitize.sh      # gcc's sanitizers instead of clang's
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD_DIR=${RIG_ASAN_BUILD_DIR:-build-asan}
-EXCLUDE=${RIG_ASAN_EXCLUDE:-slow|fuzz|browser|slurm}  # browser, slurm: chromium and Slurm daemons, not our code; CI minutes
+EXCLUDE=${RIG_ASAN_EXCLUDE:-slow|fuzz|browser|slurm|package}  # browser, slurm: chromium and Slurm daemons, not our code; CI minutes
 extra=()
 [[ -n "${CXX:-}" ]] && extra+=("-DCMAKE_CXX_COMPILER=$CXX")
 cmake --preset asan -B "$BUILD_DIR" "${extra[@]}" >/dev/null
