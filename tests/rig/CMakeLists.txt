@@ -38,6 +38,12 @@ if(TARGET rig)
   set_tests_properties(RigCli.SystemConfigGivesTheDefaultPaths PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
+# rig ports: its table lines up and agrees with --json, by-id links included.
+if(TARGET rig)
+  add_test(NAME RigCli.PortsTableAndJson COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_ports_test.sh $<TARGET_FILE:rig>)
+  set_tests_properties(RigCli.PortsTableAndJson PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
 # The man pages and bash completion the build generates (tools/cli_docs, target cli_docs).
 if(TARGET cli_docs)
   add_test(NAME RigCli.ManPagesAndCompletionFromTheCommandLine
