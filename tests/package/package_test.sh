@@ -80,6 +80,8 @@ if command -v lintian >/dev/null; then
   lintian "$deb1" > "$work/lintian.txt" 2>&1 || true
   cat "$work/lintian.txt"
   if grep -q '^E: ' "$work/lintian.txt"; then fail "lintian reports errors"; fi
+elif [ "${RIG_REQUIRE_ALL:-0}" = 1 ]; then
+  fail "lintian is not installed (tools/scripts/install-deps.sh installs it)"
 else
   echo "(lintian not installed: not run; apt-get install lintian)"
 fi

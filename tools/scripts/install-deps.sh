@@ -13,6 +13,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsystemd-dev systemd  # sd_notify; systemd-analyze verify in the tests
   udev                    # udevadm test of the installed udev rule (the package test)
+  lintian                 # the package test checks the .deb has no lintian errors
   libxml2-utils           # xmllint: the SVG well-formedness test
   librsvg2-bin            # rsvg-convert: `rig plot --out FILE.png`
   groff-base              # groff: the generated man pages are rendered by their test
