@@ -203,7 +203,7 @@ double particle_volume_m3(const Particles& p) {
 }  // namespace detail
 
 Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::uint64_t seed,
-               ProgressFn progress) {
+               ProgressFn progress, int threads, std::size_t min_particles_per_thread) {
   using namespace detail;
   validate(params);
   common::validate(specimen);
@@ -226,6 +226,7 @@ Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::
   std::vector<std::string> log;
   for (int it = 0; it < (auto_count ? params.bed.count_iterations : 1); ++it) {
     sim = std::make_unique<Simulation>(settle_config(params, g, dt_settle));
+    sim->set_threads(threads, min_particles_per_thread);
     sim->set_density(params.soil.density_kg_m3);
     insert_particles(*sim, params, g, count, seed);
     peak = settle(*sim, params.bed, 0.0, seed, progress, params.bed.settle_min_s, t0);

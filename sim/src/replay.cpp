@@ -295,7 +295,7 @@ ReplayOutcome replay_steps(Simulation& sim, const TwinParams& params, const Tool
 }
 
 std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinParams& params,
-                              const common::TestMethod& method, std::uint64_t list_builds) {
+                              const common::TestMethod& method, std::uint64_t list_builds, int threads) {
   json j;
   j["kind"] = "dem_twin_run";
   j["seed"] = bed.seed;
@@ -314,6 +314,7 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
   j["dt_s"] = run.dt_s;
   j["steps"] = run.steps;
   j["neighbour_list_builds"] = list_builds;
+  j["threads"] = threads;  // this run's own loops (the result is the same at any count)
   j["contact_tip_z_mm"] = run.contact_z_mm;
   j["wall_s"] = run.wall_s;
   j["bed_wall_s"] = bed.wall_s;
@@ -332,7 +333,7 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
 }  // namespace
 
 TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestMethod& method,
-                   ProgressFn progress) {
+                   ProgressFn progress, int threads, std::size_t min_particles_per_thread) {
   validate(params);
   if (!bed.state) throw std::invalid_argument("run_on_bed: the bed has no state (use settle_bed)");
   check_bed_params(bed, params);
@@ -350,6 +351,7 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   double dt = detail::time_step_s(params, bed.particle_density_kg_m3, rmin);
   if (penetration_stiffness > 1.0 && params.numerics.fixed_dt_s <= 0) dt /= std::sqrt(penetration_stiffness);
   Simulation sim(detail::sim_config(params, g, dt, true));
+  sim.set_threads(threads, min_particles_per_thread);
   sim.load(*bed.state);
   const double z_contact = first_touch_tip_z(sim);
   if (params.pore.enabled()) {
@@ -384,24 +386,36 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   run.contact_z_mm = z_contact * 1e3;
   run.bed = bed;
   run.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  run.metadata_json = run_metadata_json(run, bed, params, method, sim.list_builds());
+  run.metadata_json = run_metadata_json(run, bed, params, method, sim.list_builds(), sim.threads());
   return run;
 }
 
 TwinRun run_twin(const TwinParams& params, const common::TestMethod& method, const common::Specimen& specimen,
-                 std::uint64_t seed, ProgressFn progress) {
+                 std::uint64_t seed, ProgressFn progress, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
-  Bed bed = settle_bed(params, specimen, seed, progress);
-  TwinRun r = run_on_bed(bed, params, method, progress);
+  Bed bed = settle_bed(params, specimen, seed, progress, threads);
+  TwinRun r = run_on_bed(bed, params, method, progress, threads);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
 namespace {
-// Runs job(k) for k in [0, n) on `threads` threads; each job writes only its own slot, so
-// the results do not depend on the thread count. The first exception is rethrown.
+int resolved_threads(int threads) {
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+}  // namespace
+
+int threads_per_run(std::size_t runs, int threads) {
+  const int t = resolved_threads(threads);
+  const int side_by_side = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(t), std::max<std::size_t>(runs, 1)));
+  return std::max(1, t / side_by_side);
+}
+
+namespace {
+// Runs job(k) for k in [0, n) on `threads` threads (at most n); each job writes only its own
+// slot, so the results do not depend on the thread count. The first exception is rethrown.
 template <class F> void parallel_for(std::size_t n, int threads, F&& job) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = resolved_threads(threads);
   threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n, 1)));
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
@@ -440,7 +454,8 @@ std::vector<TwinRun> run_seeds(const TwinParams& params, const common::TestMetho
   std::vector<TwinRun> out(seeds.size());
   std::mutex mu;
   auto pr = locked(progress, mu);
-  parallel_for(seeds.size(), threads, [&](std::size_t k) { out[k] = run_twin(params, method, specimen, seeds[k], pr); });
+  const int each = threads_per_run(seeds.size(), threads);
+  parallel_for(seeds.size(), threads, [&](std::size_t k) { out[k] = run_twin(params, method, specimen, seeds[k], pr, each); });
   return out;
 }
 
@@ -449,7 +464,8 @@ std::vector<Bed> settle_beds(const TwinParams& params, const common::Specimen& s
   std::vector<Bed> out(seeds.size());
   std::mutex mu;
   auto pr = locked(progress, mu);
-  parallel_for(seeds.size(), threads, [&](std::size_t k) { out[k] = settle_bed(params, specimen, seeds[k], pr); });
+  const int each = threads_per_run(seeds.size(), threads);
+  parallel_for(seeds.size(), threads, [&](std::size_t k) { out[k] = settle_bed(params, specimen, seeds[k], pr, each); });
   return out;
 }
 
@@ -458,7 +474,8 @@ std::vector<TwinRun> run_on_beds(std::span<const Bed> beds, const TwinParams& pa
   std::vector<TwinRun> out(beds.size());
   std::mutex mu;
   auto pr = locked(progress, mu);
-  parallel_for(beds.size(), threads, [&](std::size_t k) { out[k] = run_on_bed(beds[k], params, method, pr); });
+  const int each = threads_per_run(beds.size(), threads);
+  parallel_for(beds.size(), threads, [&](std::size_t k) { out[k] = run_on_bed(beds[k], params, method, pr, each); });
   return out;
 }
 
@@ -468,9 +485,10 @@ BedRuns try_run_on_beds(std::span<const Bed> beds, const TwinParams& params, con
   std::vector<std::string> why(beds.size());
   std::mutex mu;
   auto pr = locked(progress, mu);
+  const int each = threads_per_run(beds.size(), threads);
   parallel_for(beds.size(), threads, [&](std::size_t k) {
     try {
-      done[k] = run_on_bed(beds[k], params, method, pr);
+      done[k] = run_on_bed(beds[k], params, method, pr, each);
     } catch (const std::invalid_argument&) {
       throw;  // a parameter or method the twin refuses: every seed would fail the same way
     } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #include "rig/sim/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -10,7 +11,8 @@
 #include <variant>
 
 #include "cell_grid.hpp"
-#include "contact_kernel.hpp"
+#include "simulation_kernels.hpp"
+#include "step_pool.hpp"
 
 namespace rig::sim {
 
@@ -34,6 +36,21 @@ Simulation::Simulation(const SimConfig& cfg)
   if (!(cfg.skin_m >= 0.0)) throw std::invalid_argument("numerics.skin_m: must be >= 0");
   if (cfg.tool) tool_.emplace(*cfg.tool);
 }
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::set_threads(int threads, std::size_t min_particles_per_thread) {
+  if (threads < 1) throw std::invalid_argument("simulation: threads must be >= 1");
+  pool_min_particles_ = min_particles_per_thread * static_cast<std::size_t>(threads);
+  pair_index_valid_ = false;
+  if (threads == (pool_ ? pool_->threads() : 1)) return;
+  pool_.reset();
+  if (threads > 1) pool_ = std::make_unique<detail::StepPool>(threads);
+}
+
+int Simulation::threads() const { return pooled() ? pool_->threads() : 1; }
 
 void Simulation::set_soil_stiffness_factor(double factor) {
   if (!(factor > 0.0) || !std::isfinite(factor))
@@ -121,11 +138,9 @@ void Simulation::set_tool(double tip_z_m, double vz_m_s) {
   tool_vz_ = vz_m_s;
 }
 
-bool Simulation::need_rebuild() const {
-  if (!list_valid_) return true;
+bool Simulation::moved_half_skin(std::size_t begin, std::size_t end) const {
   const double lim2 = 0.25 * cfg_.skin_m * cfg_.skin_m;
-  const std::size_t n = p_.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
     if (fused::dot3(dx, dy, dz, dx, dy, dz) > lim2) return true;
   }
@@ -141,13 +156,31 @@ void Simulation::build_list() {
   x0_ = p_.x; y0_ = p_.y; z0_ = p_.z;
   list_valid_ = true;
   pairs_tmp_.clear();
+  pair_index_valid_ = false;
   if (n < 2) { pairs_.swap(pairs_tmp_); return; }
   const detail::CellGrid grid = detail::cell_grid_over(p_, cfg_.skin_m);
   std::vector<std::uint32_t> cell_of(n);
   fill_cells(grid, cell_of);
-  for (std::size_t i = 0; i < n; ++i) collect_pairs_of(i, grid, cell_of[i]);
+  if (pooled()) {
+    // Each range of i collects into its own vector; joined in range order, the list is the
+    // serial one.
+    const auto slots = static_cast<std::size_t>(pool_->threads());
+    slot_pairs_.resize(slots);
+    slot_cand_.resize(slots);
+    auto collect = [&](int slot, std::size_t b, std::size_t e) {
+      auto& out = slot_pairs_[static_cast<std::size_t>(slot)];
+      out.clear();
+      for (std::size_t i = b; i < e; ++i) collect_pairs_of(i, grid, cell_of[i], slot_cand_[static_cast<std::size_t>(slot)], out);
+    };
+    for (auto& v : slot_pairs_) v.clear();
+    pool_->for_slots(n, collect);
+    for (const auto& v : slot_pairs_) pairs_tmp_.insert(pairs_tmp_.end(), v.begin(), v.end());
+  } else {
+    for (std::size_t i = 0; i < n; ++i) collect_pairs_of(i, grid, cell_of[i], cand_, pairs_tmp_);
+  }
   carry_histories();
   pairs_.swap(pairs_tmp_);
+  pair_index_valid_ = false;
 }
 
 // cell_start_ (offsets per cell) and cell_items_ (particle indices, by cell, ascending).
@@ -165,13 +198,14 @@ void Simulation::fill_cells(const detail::CellGrid& grid, std::vector<std::uint3
   for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-// i's partners j > i within r_i + r_j + skin in the 27 cells around i's, appended to
-// pairs_tmp_ in increasing j.
-void Simulation::collect_pairs_of(std::size_t i, const detail::CellGrid& grid, long c) {
+// i's partners j > i within r_i + r_j + skin in the 27 cells around i's, appended to `out`
+// in increasing j (`cand` is scratch).
+void Simulation::collect_pairs_of(std::size_t i, const detail::CellGrid& grid, long c,
+                                  std::vector<std::uint32_t>& cand, std::vector<PairEntry>& out) const {
   const long nx = grid.nx, ny = grid.ny, nz = grid.nz;
   const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
   const double skin = cfg_.skin_m;
-  cand_.clear();
+  cand.clear();
   for (long dz = -1; dz <= 1; ++dz) {
     const long z = cz + dz;
     if (z < 0 || z >= nz) continue;
@@ -187,17 +221,17 @@ void Simulation::collect_pairs_of(std::size_t i, const detail::CellGrid& grid, l
           if (j <= i) continue;
           const double ddx = p_.x[i] - p_.x[j], ddy = p_.y[i] - p_.y[j], ddz = p_.z[i] - p_.z[j];
           const double cut = p_.r[i] + p_.r[j] + skin;
-          if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) cand_.push_back(j);
+          if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) cand.push_back(j);
         }
       }
     }
   }
-  std::sort(cand_.begin(), cand_.end());
-  for (std::uint32_t j : cand_) {
+  std::sort(cand.begin(), cand.end());
+  for (std::uint32_t j : cand) {
     PairEntry e;
     e.i = static_cast<std::uint32_t>(i);
     e.j = j;
-    pairs_tmp_.push_back(e);
+    out.push_back(e);
   }
 }
 
@@ -210,16 +244,22 @@ void Simulation::carry_histories() {
   }
 }
 
-void Simulation::compute_forces(double field_dt_s) {
-  clear_forces();
-  std::visit([&](const auto& pp) { pair_forces(pp); }, law_pp_);
-  std::visit([&](const auto& pc, const auto& pt) { surface_forces(pc, pt); }, law_pc_, law_pt_);
+void Simulation::compute_forces(double field_dt_s, bool kick_after) {
+  bool kicked = false;
+  if (pooled()) {
+    kicked = threaded_forces(kick_after && !pore_);
+  } else {
+    clear_forces();
+    std::visit([&](const auto& pp) { pair_forces(pp); }, law_pp_);
+    std::visit([&](const auto& pc, const auto& pt) { surface_forces(pc, pt); }, law_pc_, law_pt_);
+  }
   if (pore_) {
     const double tip = pore_tool_tip_z();
     pore_->advance(p_, tip, field_dt_s);
     tool_pore_fz_ = pore_->add_forces(p_, tip);
     tool_fz_ += tool_pore_fz_;
   }
+  if (kick_after && !kicked) for_particles([this](std::size_t b, std::size_t e) { half_kick(b, e); });
 }
 
 void Simulation::start_pore_field(const PoreFieldConfig& cfg) {
@@ -256,181 +296,95 @@ void Simulation::clear_forces() {
 // Particle–particle contacts of the pair list; a separated pair drops its history.
 template <class Model>
 void Simulation::pair_forces(const Model& model) {
-  const std::size_t n = p_.size();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict fz = p_.fz.data();
   double* __restrict tx = p_.tx.data();
   double* __restrict ty = p_.ty.data();
   double* __restrict tz = p_.tz.data();
-  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
-  const double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
-  const double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
-  const double* r = p_.r.data();
   detail::ContactInput c{};  // zeroed: every field used is set below (silences -Wmaybe-uninitialized)
-  detail::ContactOutput o;
-  c.dt = cfg_.dt_s;
-  c.e_star = estar_pp_;
-  c.g_star = gstar_pp_;
-  // Monodisperse beds (the default): the pair constants are the same for every contact.
+  pair_family_constants(model, c);  // monodisperse beds (the default): the same for every contact
   const bool mono = uniform_;
-  if (mono && n > 0) detail::pair_constants(c, model, 0.5 * r[0], 0.5 * p_.m[0]);
+  detail::PairForce f;
   for (auto& e : pairs_) {
+    if (!pair_force(model, e, c, mono, f)) continue;
     const std::uint32_t i = e.i, j = e.j;
-    const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-    const double rs = r[i] + r[j];
-    const double d2 = fused::dot3(dx, dy, dz, dx, dy, dz);
-    if (d2 >= rs * rs) {  // separated: history dropped
-      if (e.h.active) e.h.active = false;
-      continue;
-    }
-    const double d = std::sqrt(d2);
-    const double inv_d = 1.0 / d;
-    c.nx = dx * inv_d; c.ny = dy * inv_d; c.nz = dz * inv_d;
-    c.delta = rs - d;
-    const double li = r[i] - 0.5 * c.delta, lj = r[j] - 0.5 * c.delta;
-    // contact-point velocities: v + ω × l, with l = −li n for i, +lj n for j
-    using fused::mul_add, fused::mul_sub_mul;
-    const double ax = mul_sub_mul(wy[i], c.nz, wz[i], c.ny), ay = mul_sub_mul(wz[i], c.nx, wx[i], c.nz),
-                 az = mul_sub_mul(wx[i], c.ny, wy[i], c.nx);  // ω_i × n
-    const double bx = mul_sub_mul(wy[j], c.nz, wz[j], c.ny), by = mul_sub_mul(wz[j], c.nx, wx[j], c.nz),
-                 bz = mul_sub_mul(wx[j], c.ny, wy[j], c.nx);  // ω_j × n
-    c.vrx = mul_add(-lj, bx, mul_add(-li, ax, vx[i]) - vx[j]);
-    c.vry = mul_add(-lj, by, mul_add(-li, ay, vy[i]) - vy[j]);
-    c.vrz = mul_add(-lj, bz, mul_add(-li, az, vz[i]) - vz[j]);
-    c.wrx = wx[i] - wx[j]; c.wry = wy[i] - wy[j]; c.wrz = wz[i] - wz[j];
-    c.ri = r[i]; c.rj = r[j];
-    if (!mono) detail::pair_constants(c, model, r[i] * r[j] / rs, p_.m[i] * p_.m[j] / (p_.m[i] + p_.m[j]));
-    c.inv_ii = p_.inv_i[i]; c.inv_ij = p_.inv_i[j];
-    detail::evaluate_contact(model, c, e.h, o);
-    fx[i] += o.fx; fy[i] += o.fy; fz[i] += o.fz;
-    fx[j] -= o.fx; fy[j] -= o.fy; fz[j] -= o.fz;
-    // torque = l × Ft: i: (−li n) × Ft, j: (lj n) × (−Ft) = −lj n × Ft
-    const double nxf = mul_sub_mul(c.ny, o.tfz, c.nz, o.tfy), nyf = mul_sub_mul(c.nz, o.tfx, c.nx, o.tfz),
-                 nzf = mul_sub_mul(c.nx, o.tfy, c.ny, o.tfx);
-    tx[i] += mul_add(-li, nxf, o.roll.mrx); ty[i] += mul_add(-li, nyf, o.roll.mry); tz[i] += mul_add(-li, nzf, o.roll.mrz);
-    tx[j] += mul_add(-lj, nxf, o.roll.mjx); ty[j] += mul_add(-lj, nyf, o.roll.mjy); tz[j] += mul_add(-lj, nzf, o.roll.mjz);
+    fx[i] += f.fx; fy[i] += f.fy; fz[i] += f.fz;
+    fx[j] -= f.fx; fy[j] -= f.fy; fz[j] -= f.fz;
+    tx[i] += f.tix; ty[i] += f.tiy; tz[i] += f.tiz;
+    tx[j] += f.tjx; ty[j] += f.tjy; tz[j] += f.tjz;
   }
 }
 
-// One particle against a surface moving at (svx, svy, svz): R* = R, m* = m (constants `k`
-// when the bed is monodisperse), E*, G* of soil and steel already in `c`.
-template <class Model>
-[[gnu::always_inline]] inline void Simulation::surface_contact(std::size_t i, const Model& model,
-                                                               const detail::ContactInput& k, detail::ContactInput& c,
-                                                               ContactHistory& h, double nx, double ny, double nz,
-                                                               double delta, double svx, double svy, double svz) {
-  const double* r = p_.r.data();
-  const double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
-  c.nx = nx; c.ny = ny; c.nz = nz;
-  c.delta = delta;
-  const double li = r[i] - delta;
-  using fused::mul_add, fused::mul_sub_mul;
-  const double ax = mul_sub_mul(wy[i], nz, wz[i], ny), ay = mul_sub_mul(wz[i], nx, wx[i], nz),
-               az = mul_sub_mul(wx[i], ny, wy[i], nx);
-  c.vrx = mul_add(-li, ax, p_.vx[i]) - svx;
-  c.vry = mul_add(-li, ay, p_.vy[i]) - svy;
-  c.vrz = mul_add(-li, az, p_.vz[i]) - svz;
-  c.wrx = wx[i]; c.wry = wy[i]; c.wrz = wz[i];
-  c.ri = r[i];
-  if (uniform_) {
-    c.r_star = k.r_star; c.m_star = k.m_star; c.sqrt_r = k.sqrt_r; c.k1 = k.k1; c.kt0 = k.kt0;
-    c.sqrt_mk1 = k.sqrt_mk1; c.sqrt_mkt0 = k.sqrt_mkt0;
-  } else {
-    detail::pair_constants(c, model, r[i], p_.m[i]);
-  }
-  c.inv_ii = p_.inv_i[i];
-  detail::ContactOutput o;
-  detail::evaluate_contact(model, c, h, o);
-  p_.fx[i] += o.fx; p_.fy[i] += o.fy; p_.fz[i] += o.fz;
-  const double nxf = mul_sub_mul(ny, o.tfz, nz, o.tfy), nyf = mul_sub_mul(nz, o.tfx, nx, o.tfz),
-               nzf = mul_sub_mul(nx, o.tfy, ny, o.tfx);
-  p_.tx[i] += mul_add(-li, nxf, o.roll.mrx); p_.ty[i] += mul_add(-li, nyf, o.roll.mry);
-  p_.tz[i] += mul_add(-li, nzf, o.roll.mrz);
-}
-
-// Base, wall (family particle_container) and tool (particle_tool), particle by particle;
-// the tool's axial reaction and contact count are summed on the way.
+// Base, wall and tool, particle by particle; the tool's axial reaction and contact count
+// are summed on the way.
 template <class ContainerModel, class ToolModel>
 void Simulation::surface_forces(const ContainerModel& pc, const ToolModel& pt) {
-  const std::size_t n = p_.size();
-  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data(), *r = p_.r.data();
-  detail::ContactInput c{};  // zeroed: every field used is set below (silences -Wmaybe-uninitialized)
-  c.dt = cfg_.dt_s;
-  c.e_star = estar_pw_;
-  c.g_star = gstar_pw_;
-  c.rj = 0.0;
-  c.inv_ij = 0.0;
-  // Surface constants per family (R* = R, m* = m): cached for monodisperse beds.
-  detail::ContactInput kpc = c, kpt = c;
-  if (uniform_ && n > 0) {
-    detail::pair_constants(kpc, pc, r[0], p_.m[0]);
-    detail::pair_constants(kpt, pt, r[0], p_.m[0]);
-  }
-  const double rw = cfg_.wall_radius_m;
+  detail::ContactInput c, kpc, kpt;
+  surface_family_constants(pc, pt, c, kpc, kpt);
   tool_fz_ = 0.0;
   std::size_t tool_contacts = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (cfg_.base) {
-      if (z[i] < r[i]) surface_contact(i, pc, kpc, c, base_h_[i], 0.0, 0.0, 1.0, r[i] - z[i], 0.0, 0.0, 0.0);
-      else base_h_[i].active = false;
-    }
-    if (rw > 0.0) {
-      const double rho2 = fused::mul_add(x[i], x[i], y[i] * y[i]);
-      const double lim = rw - r[i];
-      if (rho2 > lim * lim && rho2 > 0.0) {
-        const double rho = std::sqrt(rho2);
-        const double inv = 1.0 / rho;
-        surface_contact(i, pc, kpc, c, wall_h_[i], -x[i] * inv, -y[i] * inv, 0.0, r[i] - (rw - rho), 0.0, 0.0, 0.0);
-      } else {
-        wall_h_[i].active = false;
-      }
-    }
-    if (tool_) {
-      bool touching = false;
-      if (tool_->may_touch(x[i], y[i], z[i], r[i])) {
-        const SurfacePoint s = tool_->closest(x[i], y[i], z[i]);
-        if (s.dist_m < r[i]) {
-          const double f0z = p_.fz[i];
-          surface_contact(i, pt, kpt, c, tool_h_[i], s.nx, s.ny, s.nz, r[i] - s.dist_m, 0.0, 0.0, tool_vz_);
-          tool_fz_ -= p_.fz[i] - f0z;  // reaction on the tool
-          touching = true;
-          ++tool_contacts;
-        }
-      }
-      if (!touching) tool_h_[i].active = false;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    double dfz = 0.0;
+    if (surfaces_of(i, pc, pt, kpc, kpt, c, dfz)) {
+      tool_fz_ -= dfz;  // reaction on the tool
+      ++tool_contacts;
     }
   }
   tool_contacts_ = tool_contacts;
 }
 
-void Simulation::step() {
-  const std::size_t n = p_.size();
-  const double dt = cfg_.dt_s, h = 0.5 * cfg_.dt_s;
-  if (!forces_valid_) {  // first step after adding particles: forces of the start state
-    build_list();
-    compute_forces(0.0);
-    forces_valid_ = true;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
+void Simulation::half_kick(std::size_t begin, std::size_t end) {
+  const double h = 0.5 * cfg_.dt_s;
+  for (std::size_t i = begin; i < end; ++i) {
     const double a = h * p_.inv_m[i], b = h * p_.inv_i[i];
     p_.vx[i] = fused::mul_add(a, p_.fx[i], p_.vx[i]); p_.vy[i] = fused::mul_add(a, p_.fy[i], p_.vy[i]);
     p_.vz[i] = fused::mul_add(a, p_.fz[i], p_.vz[i]);
     p_.wx[i] = fused::mul_add(b, p_.tx[i], p_.wx[i]); p_.wy[i] = fused::mul_add(b, p_.ty[i], p_.wy[i]);
     p_.wz[i] = fused::mul_add(b, p_.tz[i], p_.wz[i]);
+  }
+}
+
+void Simulation::drift(std::size_t begin, std::size_t end) {
+  const double dt = cfg_.dt_s;
+  for (std::size_t i = begin; i < end; ++i) {
     p_.x[i] = fused::mul_add(dt, p_.vx[i], p_.x[i]); p_.y[i] = fused::mul_add(dt, p_.vy[i], p_.y[i]);
     p_.z[i] = fused::mul_add(dt, p_.vz[i], p_.z[i]);
   }
-  if (need_rebuild()) build_list();
-  compute_forces(dt);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = h * p_.inv_m[i], b = h * p_.inv_i[i];
-    p_.vx[i] = fused::mul_add(a, p_.fx[i], p_.vx[i]); p_.vy[i] = fused::mul_add(a, p_.fy[i], p_.vy[i]);
-    p_.vz[i] = fused::mul_add(a, p_.fz[i], p_.vz[i]);
-    p_.wx[i] = fused::mul_add(b, p_.tx[i], p_.wx[i]); p_.wy[i] = fused::mul_add(b, p_.ty[i], p_.wy[i]);
-    p_.wz[i] = fused::mul_add(b, p_.tz[i], p_.wz[i]);
+}
+
+// f(begin, end) over the particles: on the pool's threads when there is one.
+template <class F> void Simulation::for_particles(F&& f) {
+  if (pooled()) pool_->for_ranges(p_.size(), f);
+  else f(std::size_t{0}, p_.size());
+}
+
+// Velocity Verlet: half kick, drift, forces, half kick. With the pool, the list's check
+// rides on the drift's pass and the last kick on the forces' (three calls a step).
+void Simulation::step() {
+  if (!forces_valid_) {  // first step after adding particles: forces of the start state
+    build_list();
+    compute_forces(0.0, false);
+    forces_valid_ = true;
   }
-  time_ += dt;
+  bool rebuild = !list_valid_;
+  if (pooled()) {
+    std::atomic<bool> moved{false};
+    auto first_half = [&](std::size_t b, std::size_t e) {
+      half_kick(b, e);
+      drift(b, e);
+      if (!rebuild && moved_half_skin(b, e)) moved.store(true, std::memory_order_relaxed);
+    };
+    pool_->for_ranges(p_.size(), first_half);
+    rebuild = rebuild || moved.load(std::memory_order_relaxed);
+  } else {
+    half_kick(0, p_.size());
+    drift(0, p_.size());
+    rebuild = rebuild || moved_half_skin(0, p_.size());
+  }
+  if (rebuild) build_list();
+  compute_forces(cfg_.dt_s, true);
+  time_ += cfg_.dt_s;
   ++steps_;
 }
 

@@ -1,6 +1,7 @@
 // bench_sim — particle-steps per second of the DEM twin for settling and penetration on the
 // default bed (one thread), the wall time of a full replay, peak memory, and the scaling
-// check (10× larger bed ≤ 11× slower per step). Reference: LIGGGHTS 3.8.0, one
+// check (10× larger bed ≤ 11× slower per step), and the thread scaling of one run
+// (Simulation::set_threads: 1 and --threads threads, alternated). Reference: LIGGGHTS 3.8.0, one
 // core, G = 1e7 Pa, dt = 5.56e-5 s, 215 spheres: 4.5 M particle-steps/s in penetration.
 // The machine is shared: every rate is the median of --repeat runs.
 #include <sys/resource.h>
@@ -16,6 +17,8 @@
 #include "bed_internal.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
+#include "rig/sim/resolution_scaling.hpp"
+#include "rig/sim/simulation.hpp"
 #include "rig/sim/state.hpp"
 #include "rig/sim/twin.hpp"
 
@@ -60,10 +63,13 @@ Rate settling_rate(const sim::TwinParams& p, const common::Specimen& s, int coun
   return {steps * static_cast<double>(count) / w, steps * static_cast<double>(count) / c};
 }
 
-// Penetration rate: the tool moving down into the settled bed at the method's speed.
-Rate penetration_rate(const sim::Bed& bed, const sim::TwinParams& p, double speed_mm_min, int steps) {
+// Penetration rate: the tool moving down into the settled bed at the method's speed, on
+// `threads` threads (the CPU rate is then per CPU-second of the calling thread alone: use
+// the wall rate).
+Rate penetration_rate(const sim::Bed& bed, const sim::TwinParams& p, double speed_mm_min, int steps, int threads = 1) {
   sim::detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
   sim::Simulation simu(sim::detail::sim_config(p, g, bed.dt_s, true));
+  simu.set_threads(threads, 0);  // raw scaling, also below the product's 1,000 particles a thread
   simu.load(*bed.state);
   const auto& P = simu.particles();
   double zc = -std::numeric_limits<double>::infinity();
@@ -92,8 +98,9 @@ void print_rates(const char* what, const std::vector<Rate>& v, const char* goal)
 }
 
 struct BenchOptions {
-  int repeat = 3, steps = 20000;
-  bool full = true, scaling = true;
+  int repeat = 3, steps = 20000, threads = 2;
+  bool full = true, scaling = true, bed_only = false;
+  std::vector<std::string> sets;
   std::string texture = "sandy loam";
   double water = 10;
 };
@@ -109,6 +116,19 @@ void measure_bed(const sim::TwinParams& p, const common::Specimen& spec, const s
   std::printf("%s\n", label);
   print_rates("  settling:", rs, "");
   print_rates("  penetration:", rp, "  goal >= 13.5 (3 x LIGGGHTS 4.5)");
+}
+
+// One run on 1 and on o.threads threads, alternated (wall rates: the process's own threads
+// are the work), and the ratio of the medians.
+void measure_threads(const sim::TwinParams& p, const sim::Bed& b, const BenchOptions& o) {
+  std::vector<double> one, many;
+  for (int k = 0; k < o.repeat; ++k) {
+    one.push_back(penetration_rate(b, p, 500.0, o.steps, 1).wall);
+    many.push_back(penetration_rate(b, p, 500.0, o.steps, o.threads).wall);
+  }
+  std::printf("  threads:     one run, penetration, %.2f M particle-steps/s per wall-second on 1 thread, %.2f on %d "
+              "(medians of %d, alternated): %.2fx\n",
+              median(one) / 1e6, median(many) / 1e6, o.threads, o.repeat, median(many) / median(one));
 }
 
 // The LIGGGHTS reference configuration: 215 spheres, dt = 5.56e-5 s, G = 1e7 Pa.
@@ -169,9 +189,18 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-scaling", o.scaling, "skip the 10x bed");
   app.add_option("--texture", o.texture, "paper specimen texture");
   app.add_option("--water", o.water, "paper specimen water content, %");
+  app.add_option("--threads", o.threads, "threads of one run for the thread-scaling figure (1: skip it)")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--set", o.sets, "parameter override KEY=VALUE (repeatable)");
+  app.add_option_function<std::string>(
+         "--bed", [&](const std::string& v) { o.sets.insert(o.sets.begin(), sim::bed_preset_overlay(v)); },
+         "the bed's resolution: paper (Table 6's 10 mm spheres) or fine (5 mm)")
+      ->trigger_on_parse();
+  app.add_flag("--bed-only", o.bed_only, "only the default bed's rates and thread scaling");
   CLI11_PARSE(app, argc, argv);
 
   auto p = sim::TwinParams::named(o.texture == "sandy loam" ? "sandy-loam" : "cohesive");
+  for (const auto& kv : o.sets) p.assign(kv);
   const auto spec = common::reference_specimen(o.texture, o.water);
   std::printf("bench_sim: %s %g %% (height %.1f mm, dry bulk density %.3f g/cm3), G = %.3g Pa, params %s\n",
               o.texture.c_str(), o.water, spec.height_mm, spec.dry_bulk_density_g_cm3(), p.soil.shear_modulus_pa,
@@ -182,6 +211,11 @@ int main(int argc, char** argv) {
   std::printf("default bed: %zu particles, dt %.4g s, settled %.3f s simulated in %.2f s wall (count + density iterations)\n",
               bed.particle_count, bed.dt_s, bed.settle_time_s, settle_wall);
   measure_bed(p, spec, bed, "default bed, one thread:", o);
+  if (o.threads > 1) measure_threads(p, bed, o);
+  if (o.bed_only) {
+    std::printf("peak memory (max RSS): %.1f MB\n", peak_rss_mb());
+    return 0;
+  }
   measure_reference_bed(p, spec, o);
   if (o.scaling) measure_scaling(p, spec, bed, o);
   if (o.full) measure_full_replay(p, spec);

@@ -2,9 +2,11 @@
 // The DEM engine: spheres, a Verlet neighbour list built with linked cells (skin, rebuilt
 // when a particle has moved half the skin), per-contact history kept in a flat pair list
 // that survives rebuilds, the container's base and wall and the tool as analytic
-// surfaces, velocity-Verlet integration. One thread per simulation (seeds run in parallel).
+// surfaces, velocity-Verlet integration. One thread by default (seeds run in parallel);
+// set_threads spreads one run's loops over several, with the same result bit for bit.
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -19,6 +21,8 @@ namespace rig::sim {
 namespace detail {
 struct ContactInput;  // contact_kernel.hpp
 struct CellGrid;      // cell_grid.hpp
+struct PairForce;     // simulation_kernels.hpp
+class StepPool;       // step_pool.hpp
 }
 
 struct SimConfig {
@@ -35,6 +39,21 @@ struct SimConfig {
 class Simulation {
  public:
   explicit Simulation(const SimConfig& cfg);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  // Threads for this run's loops (>= 1; 1, the default, is the plain serial code). The
+  // contacts are evaluated in parallel into a buffer and each particle then sums its own in
+  // pair-list order, the order of the serial loop, so every bit of the state is the same at
+  // any count (tests/sim/golden_test.cpp runs the stored curves on more threads).
+  // The threads are used only while the bed has min_particles_per_thread per thread: a step
+  // of the paper's 270-particle bed lasts about 20 µs, too short for the hand-offs between
+  // threads (bench_sim: 2 threads ran it 0.7x as fast; the 2,000-particle fine bed 1.7x).
+  static constexpr std::size_t kMinParticlesPerThread = 1000;
+  void set_threads(int threads, std::size_t min_particles_per_thread = kMinParticlesPerThread);
+  // The threads the loops use now (1 below the particle count above).
+  int threads() const;
 
   // Particles: density applies to all (the bed's tuned density).
   void set_density(double rho_kg_m3);
@@ -91,19 +110,41 @@ class Simulation {
  private:
   void build_list();
   void fill_cells(const detail::CellGrid& grid, std::vector<std::uint32_t>& cell_of);
-  void collect_pairs_of(std::size_t i, const detail::CellGrid& grid, long cell);
+  void collect_pairs_of(std::size_t i, const detail::CellGrid& grid, long cell, std::vector<std::uint32_t>& cand,
+                        std::vector<PairEntry>& out) const;
   void carry_histories();
-  bool need_rebuild() const;
+  bool moved_half_skin(std::size_t begin, std::size_t end) const;
+  void half_kick(std::size_t begin, std::size_t end);
+  void drift(std::size_t begin, std::size_t end);
+  template <class F> void for_particles(F&& f);
   // Gravity plus every contact's force and torque, and the pore pressure's; one step's
   // force evaluation (the pore field advances by field_dt_s).
-  void compute_forces(double field_dt_s);
+  // kick_after: and the step's last half kick (simulation.cpp's step).
+  void compute_forces(double field_dt_s, bool kick_after);
   void clear_forces();
   template <class Model> void pair_forces(const Model& model);
   template <class ContainerModel, class ToolModel> void surface_forces(const ContainerModel& pc, const ToolModel& pt);
+  // simulation_kernels.hpp: one pair's force and torques (false: separated, history
+  // dropped); one particle's base, wall and tool contacts (true: it touches the tool, whose
+  // reaction gains −dfz_tool).
+  template <class Model>
+  bool pair_force(const Model& model, PairEntry& e, detail::ContactInput& c, bool mono, detail::PairForce& f);
+  template <class Model> void pair_family_constants(const Model& model, detail::ContactInput& c) const;
+  template <class ContainerModel, class ToolModel>
+  void surface_family_constants(const ContainerModel& pc, const ToolModel& pt, detail::ContactInput& c,
+                                detail::ContactInput& kpc, detail::ContactInput& kpt) const;
+  template <class ContainerModel, class ToolModel>
+  bool surfaces_of(std::size_t i, const ContainerModel& pc, const ToolModel& pt, const detail::ContactInput& kpc,
+                   const detail::ContactInput& kpt, detail::ContactInput& c, double& dfz_tool);
   template <class Model>
   void surface_contact(std::size_t i, const Model& model, const detail::ContactInput& k, detail::ContactInput& c,
                        ContactHistory& h, double nx, double ny, double nz, double delta, double svx, double svy,
                        double svz);
+  // simulation_threads.cpp: the same forces with the pool (set_threads > 1).
+  // kick: each particle's half kick right after its force (no pore field); returns kick.
+  bool threaded_forces(bool kick);
+  template <class PP, class PC, class PT> void threaded_forces(const PP& pp, const PC& pc, const PT& pt, bool kick);
+  void build_pair_index();
   void recompute_mass(std::size_t i);
   // The tip height the pore field sees: above everything when there is no tool.
   double pore_tool_tip_z() const { return tool_ ? tool_->tip_z() : std::numeric_limits<double>::infinity(); }
@@ -128,6 +169,18 @@ class Simulation {
   bool list_valid_ = false;
   bool forces_valid_ = false;
   bool uniform_ = true;  // all radii and masses equal: per-family contact constants
+  // Threads (set_threads > 1): the pool, each pair's result, and per particle its pairs in
+  // list order (k << 1 | 1 where it is the pair's j), rebuilt with the list.
+  std::unique_ptr<detail::StepPool> pool_;
+  std::size_t pool_min_particles_ = 0;
+  bool pooled() const { return pool_ && p_.size() >= pool_min_particles_; }
+  std::vector<detail::PairForce> pair_out_;
+  std::vector<std::uint8_t> pair_touching_, tool_touching_;
+  std::vector<double> tool_dfz_;
+  std::vector<std::uint32_t> pair_index_start_, pair_index_;
+  std::vector<std::vector<PairEntry>> slot_pairs_;  // the list's build, per range
+  std::vector<std::vector<std::uint32_t>> slot_cand_;
+  bool pair_index_valid_ = false;
 };
 
 }  // namespace rig::sim

@@ -13,6 +13,7 @@
 #include "rig/common/curve.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/specimen.hpp"
+#include "rig/sim/simulation.hpp"
 #include "rig/sim/params.hpp"
 
 namespace rig::sim {
@@ -81,21 +82,32 @@ struct TwinRun {
 // Random insertion from `seed`, gravity settling, count and density tuned to the specimen
 // (height, dry bulk density). Throws std::invalid_argument on bad parameters and
 // std::runtime_error if the bed does not settle within bed.settle_max_s.
+// `threads` (>= 1) spreads this one bed's loops over threads (Simulation::set_threads,
+// which uses them from min_particles_per_thread a thread on): the bed is the same bit for
+// bit at any count.
 Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::uint64_t seed,
-               ProgressFn progress = {});
+               ProgressFn progress = {}, int threads = 1,
+               std::size_t min_particles_per_thread = Simulation::kMinParticlesPerThread);
 
 // Replay the method on a settled bed (which is not modified): surface contact, penetration,
 // hold, extraction. `params` supplies everything; the bed supplies particles, their tuned
-// density and contact histories.
+// density and contact histories. `threads` as for settle_bed: the same run at any count.
 TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestMethod& method,
-                   ProgressFn progress = {});
+                   ProgressFn progress = {}, int threads = 1,
+                   std::size_t min_particles_per_thread = Simulation::kMinParticlesPerThread);
 
 // settle_bed + run_on_bed.
 TwinRun run_twin(const TwinParams& params, const common::TestMethod& method,
-                 const common::Specimen& specimen, std::uint64_t seed, ProgressFn progress = {});
+                 const common::Specimen& specimen, std::uint64_t seed, ProgressFn progress = {},
+                 int threads = 1);
 
-// One run per seed, `threads` at a time (<= 0: std::thread::hardware_concurrency()).
+// The batches below use `threads` (<= 0: std::thread::hardware_concurrency()) as runs side
+// by side, one thread each, and give what is left over to each run's own loops: 2 threads
+// and 1 seed is one run on 2 threads, 2 threads and 4 seeds two runs at a time on one each.
 // Results are in seed order and do not depend on the thread count.
+int threads_per_run(std::size_t runs, int threads);
+
+// One run per seed.
 std::vector<TwinRun> run_seeds(const TwinParams& params, const common::TestMethod& method,
                                const common::Specimen& specimen,
                                std::span<const std::uint64_t> seeds, int threads,
