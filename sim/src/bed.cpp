@@ -202,6 +202,25 @@ double particle_volume_m3(const Particles& p) {
 
 }  // namespace detail
 
+Simulation bed_simulation(const Bed& bed, const TwinParams& params) {
+  if (!bed.state) throw std::invalid_argument("bed_simulation: the bed has no state (use settle_bed)");
+  const detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
+  Simulation sim(detail::sim_config(params, g, bed.dt_s, true));
+  sim.load(*bed.state);
+  return sim;
+}
+
+Simulation insertion_simulation(const TwinParams& params, const common::Specimen& specimen, int count,
+                                std::uint64_t seed) {
+  validate(params);
+  const detail::Geometry g = detail::geometry_of(params, specimen);
+  const double rho = params.soil.density_kg_m3;
+  Simulation sim(detail::sim_config(params, g, detail::time_step_s(params, rho, params.bed.particle_radius_m), false));
+  sim.set_density(rho);
+  detail::insert_particles(sim, params, g, count, seed);
+  return sim;
+}
+
 Bed settle_bed(const TwinParams& params, const common::Specimen& specimen, std::uint64_t seed,
                ProgressFn progress, int threads, std::size_t min_particles_per_thread) {
   using namespace detail;

@@ -1,7 +1,6 @@
 # bench_sim: speed figures of the DEM twin. Prints, never asserts.
 if(TARGET rig_sim)
-  add_executable(bench_sim main.cpp)
-  target_include_directories(bench_sim PRIVATE ${CMAKE_SOURCE_DIR}/sim/src)
+  add_executable(bench_sim main.cpp)  # public headers only (rig/sim/twin.hpp's bed_simulation)
   target_link_libraries(bench_sim PRIVATE rig::sim rig::common CLI11::CLI11)
 endif()
 

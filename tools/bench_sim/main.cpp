@@ -14,7 +14,6 @@
 #include <limits>
 #include <numbers>
 
-#include "bed_internal.hpp"
 #include "rig/common/reference.hpp"
 #include "rig/common/method.hpp"
 #include "rig/sim/resolution_scaling.hpp"
@@ -52,10 +51,7 @@ double peak_rss_mb() {
 
 // Settling rate: fresh insertion, `steps` steps of free fall and impact.
 Rate settling_rate(const sim::TwinParams& p, const common::Specimen& s, int count, int steps) {
-  const auto g = sim::detail::geometry_of(p, s);
-  sim::Simulation simu(sim::detail::sim_config(p, g, sim::detail::time_step_s(p, p.soil.density_kg_m3, p.bed.particle_radius_m), false));
-  simu.set_density(p.soil.density_kg_m3);
-  sim::detail::insert_particles(simu, p, g, count, 99);
+  sim::Simulation simu = sim::insertion_simulation(p, s, count, 99);
   const auto t0 = Clock::now();
   const double c0 = thread_cpu_s();
   simu.run(steps);
@@ -67,10 +63,8 @@ Rate settling_rate(const sim::TwinParams& p, const common::Specimen& s, int coun
 // `threads` threads (the CPU rate is then per CPU-second of the calling thread alone: use
 // the wall rate).
 Rate penetration_rate(const sim::Bed& bed, const sim::TwinParams& p, double speed_mm_min, int steps, int threads = 1) {
-  sim::detail::Geometry g{bed.container_diameter_mm, bed.container_height_mm};
-  sim::Simulation simu(sim::detail::sim_config(p, g, bed.dt_s, true));
+  sim::Simulation simu = sim::bed_simulation(bed, p);
   simu.set_threads(threads, 0);  // raw scaling, also below the product's 1,000 particles a thread
-  simu.load(*bed.state);
   const auto& P = simu.particles();
   double zc = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < P.size(); ++i)

@@ -96,6 +96,14 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
                    ProgressFn progress = {}, int threads = 1,
                    std::size_t min_particles_per_thread = Simulation::kMinParticlesPerThread);
 
+// The engine as the twin sets it up, for benchmarks and studies that time or inspect it
+// without the protocol: the settled bed with the tool above it, at the bed's time step and
+// with its state loaded; and the specimen's container with `count` particles inserted from
+// `seed` as settle_bed inserts them, at the particles' Rayleigh step, before any settling.
+Simulation bed_simulation(const Bed& bed, const TwinParams& params);
+Simulation insertion_simulation(const TwinParams& params, const common::Specimen& specimen, int count,
+                                std::uint64_t seed);
+
 // settle_bed + run_on_bed.
 TwinRun run_twin(const TwinParams& params, const common::TestMethod& method,
                  const common::Specimen& specimen, std::uint64_t seed, ProgressFn progress = {},
