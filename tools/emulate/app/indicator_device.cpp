@@ -53,13 +53,19 @@ void IndicatorDevice::transmit_frames(double t_s) {
     bytes += one;
   }
   if (bytes.empty()) return;
+  // At the wrong rate the reader's UART samples the bits at the wrong instants: bytes
+  // that are not the ones sent, here all with bit 7 set (no CR, LF or digit survives).
+  if (!line_matches())
+    for (char& ch : bytes) ch = static_cast<char>(0x80 | ((static_cast<unsigned char>(ch) * 37u) & 0x7F));
   if (port_.write(bytes) > 0) frames_sent_ += static_cast<std::uint64_t>(frames);
   line_free_s_ = std::max(line_free_s_, t_s) + line_time_s(bytes.size(), cfg_.baud, cfg_.framing);
 }
 
+bool IndicatorDevice::line_matches() const { return !cfg_.line_check || port_.reader_baud() == cfg_.baud; }
+
 void IndicatorDevice::on_input(double t_s) {
   const std::string in = port_.read_available();
-  if (in.empty() || cfg_.mode != OutputMode::command || faults_.silence) return;
+  if (in.empty() || cfg_.mode != OutputMode::command || faults_.silence || !line_matches()) return;
   lines_.feed(in, [&](std::string_view line) {
     const IndicatorCommand c = parse_indicator_command(line, cfg_.indicator.device_id);
     spdlog::debug("indicator: command '{}'", c.text);

@@ -33,6 +33,8 @@ class IndicatorDevice {
 
  private:
   void transmit_frames(double t_s);
+  // False when line_check is on and the reader's rate is not the configured one.
+  bool line_matches() const;
 
   const EmulatorConfig& cfg_;
   World& world_;

@@ -44,7 +44,8 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
                                   "both ports appear only this many seconds after start");
   app.add_option("--indicator-absent-until", c.indicator_absent_s, "the indicator's port appears after this many s");
   app.add_option("--stand-absent-until", c.stand_absent_s, "the stand's port appears after this many s");
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off (logs go to stderr)")
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off (logs go to stderr; the last one given wins)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
   // Indicator (CI-600A menus in brackets).
@@ -61,6 +62,7 @@ void add_options(CLI::App& app, EmulatorConfig& c, std::string& config_path, std
   app.add_option("--interval", c.interval_10ms, "transmit interval in 10 ms, 0 = as fast as the A/D [2202]");
   app.add_option("--adc-rate", c.adc_rate, "A/D readings per second: 10|15|40|100|200 [2102]");
   app.add_option("--baud", c.baud, "line rate emulated on the pty, 1200-115200 [2203]");
+  app.add_flag("--line-check", c.line_check, "a reader at another --baud than this gets garbage, and is not heard");
   app.add_option_function<std::string>("--framing", [&c](const std::string& s) { c.framing = rig::emulate::parse_framing(s); },
                                        "8N1|7E1|7O1|7O2|8E1|8O1 (sets bits per character) [2204]");
   app.add_option("--noise-steps", ind.noise_steps, "load-cell noise SD in divisions (default 0.5)");

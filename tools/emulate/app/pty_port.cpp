@@ -110,4 +110,22 @@ std::string PtyPort::read_available() {
   return out;
 }
 
+int PtyPort::reader_baud() const {
+  if (!plugged()) return 0;
+  termios tio{};
+  // On Linux the master's TCGETS reports the slave's termios: the reader's settings.
+  if (::tcgetattr(master_fd_, &tio) != 0) return 0;
+  switch (::cfgetospeed(&tio)) {
+    case B1200: return 1200;
+    case B2400: return 2400;
+    case B4800: return 4800;
+    case B9600: return 9600;
+    case B19200: return 19200;
+    case B38400: return 38400;
+    case B57600: return 57600;
+    case B115200: return 115200;
+    default: return 0;
+  }
+}
+
 }  // namespace rig::emulate

@@ -35,6 +35,9 @@ class PtyPort {
   std::size_t write(std::string_view bytes);
   // Whatever the reader has sent, "" if nothing.
   std::string read_available();
+  // The output rate the reader set on the slave (termios, read through the master), in
+  // baud; 0 when not plugged or not one of the standard rates.
+  int reader_baud() const;
 
  private:
   void make_link();

@@ -7,6 +7,8 @@ namespace rig::emulate {
 void StandDevice::on_input(double t_s) {
   const std::string in = port_.read_available();
   if (in.empty()) return;
+  // Every byte received, for tests that check what a client sent (`rig probe` sends queries only).
+  spdlog::debug("stand: received {:?}", in);
   if (faults_.stand_mute) {
     spdlog::debug("stand: muted, ignoring {} bytes", in.size());
     return;

@@ -53,6 +53,11 @@ struct EmulatorConfig {
   int adc_rate = 100;          // menu 2102, readings/s
   int baud = 9600;             // the CI-605 manual states no factory rate: 9600 8N1 assumed
   Framing framing{};
+  // A pty has no line rate: whatever rate the reader sets, the bytes arrive. With
+  // line_check the indicator compares the rate its reader set on the pty (the slave's
+  // termios, read through the master) with `baud` and, when they differ, garbles what it
+  // sends and ignores what it receives, as a UART at the wrong rate would (framing errors).
+  bool line_check = false;
   CrossheadSettings stand;
   SoilLawParams soil;
   SpecimenRequest specimen_request;
