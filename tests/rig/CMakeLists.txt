@@ -89,3 +89,12 @@ if(Python3_FOUND AND TARGET rigd AND TARGET rig AND TARGET rig-emulate)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web_start_text_test.py ${CMAKE_BINARY_DIR}/tools)
   set_tests_properties(Web.StartRefusesControlCharactersInTheOperator PROPERTIES LABELS e2e TIMEOUT 120)
 endif()
+
+# rig probe on rig-emulate's pseudo-terminals and a silent one: the table, the TOML sections,
+# --json, --write (backup, other sections and comments kept, rigd loads it) and its refusal.
+if(TARGET rig AND TARGET rig-emulate AND TARGET rigd)
+  add_test(NAME RigCli.ProbeFindsTheEmulatedInstruments
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rig_probe_test.sh $<TARGET_FILE:rig> $<TARGET_FILE:rig-emulate>
+                   $<TARGET_FILE:rigd> ${CMAKE_SOURCE_DIR}/systemd/rigd.toml)
+  set_tests_properties(RigCli.ProbeFindsTheEmulatedInstruments PROPERTIES LABELS e2e TIMEOUT 60)
+endif()
