@@ -98,3 +98,9 @@ if(TARGET rig AND TARGET rig-emulate AND TARGET rigd)
                    $<TARGET_FILE:rigd> ${CMAKE_SOURCE_DIR}/systemd/rigd.toml)
   set_tests_properties(RigCli.ProbeFindsTheEmulatedInstruments PROPERTIES LABELS e2e TIMEOUT 60)
 endif()
+
+# rig probe --write's text edit of rigd's TOML, on its own (the source compiled again here).
+add_executable(test_probe_config_text probe_config_text_test.cpp ${CMAKE_SOURCE_DIR}/tools/rig/probe_config_text.cpp)
+target_include_directories(test_probe_config_text PRIVATE ${CMAKE_SOURCE_DIR}/tools/rig)
+target_link_libraries(test_probe_config_text PRIVATE GTest::gtest_main)
+gtest_discover_tests(test_probe_config_text PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
