@@ -24,6 +24,49 @@ TEST(Probe, QueryIsTheStatusRequestThenTheReadCommand) {
   EXPECT_TRUE(probe_query_is_stand_safe("x"));
 }
 
+// What a UART at `recv` baud assembles from 8N1 `bytes` sent at `send` baud: ideal edges,
+// the receiver idle before, a falling edge confirmed half a bit later, data sampled at the
+// bit centres, bytes with a framing error kept (a stand might act on them).
+std::vector<unsigned> heard_at(const std::string& bytes, long send, long recv) {
+  const long k = 115200L * 32, ts = k / send, tr = k / recv;  // ticks; every rate divides 115200
+  std::vector<int> bits;
+  for (unsigned char b : bytes) {
+    bits.push_back(0);
+    for (int i = 0; i < 8; ++i) bits.push_back((b >> i) & 1);
+    bits.push_back(1);
+  }
+  const auto level = [&](long t) { return t / ts >= static_cast<long>(bits.size()) ? 1 : bits[t / ts]; };
+  std::vector<unsigned> out;
+  int prev = 1;
+  for (long t = 0; t < static_cast<long>(bits.size()) * ts + 20 * tr;) {
+    const int l = level(t);
+    if (prev == 1 && l == 0 && level(t + tr / 2) == 0) {
+      unsigned v = 0;
+      for (int i = 0; i < 8; ++i) v |= static_cast<unsigned>(level(t + tr * 3 / 2 + i * tr)) << i;
+      out.push_back(v);
+      t += tr * 19 / 2;
+      prev = level(t);
+      continue;
+    }
+    prev = l;
+    t += tr / 16;
+  }
+  return out;
+}
+
+TEST(Probe, AStandAtAnotherRateHearsNoMotionLetter) {
+  // The query reaches the stand at the 7 rates that are not its own: what its UART makes of
+  // it must hold no ESM303 motion or setting letter either.
+  const std::string query = *probe_query(0);
+  EXPECT_EQ(heard_at(query, 9600, 9600), std::vector<unsigned>(query.begin(), query.end()));
+  for (int send : default_probe_bauds())
+    for (int recv : default_probe_bauds()) {
+      const auto heard = heard_at(query, send, recv);
+      EXPECT_TRUE(probe_query_is_stand_safe(std::string(heard.begin(), heard.end())))
+          << "sent at " << send << ", the stand at " << recv;
+    }
+}
+
 TEST(Probe, StreamFramesOfEachFormat) {
   const std::string w = "   12.34";
   const std::pair<FrameFormat, std::string> cases[] = {
