@@ -184,6 +184,8 @@ template <class V> void fields(NumericsParams& n, V&& v) {
   v("fixed_dt_s", n.fixed_dt_s);
   v("skin_m", n.skin_m);
   v("gravity_m_s2", n.gravity_m_s2);
+  v("density_scale", n.density_scale);
+  v("inertial_number_max", n.inertial_number_max);
 }
 
 // Group name -> visit the struct with a Writer/Reader.
@@ -473,6 +475,13 @@ void validate(const TwinParams& p) {
   req(p.numerics.fixed_dt_s >= 0 && p.numerics.fixed_dt_s < 1e-2, "numerics.fixed_dt_s", "must be in [0, 0.01) s (0: Rayleigh rule)");
   req(p.numerics.skin_m >= 0 && p.numerics.skin_m < p.bed.particle_radius_m * 2, "numerics.skin_m", "must be in [0, particle diameter) m");
   req(std::isfinite(p.numerics.gravity_m_s2) && p.numerics.gravity_m_s2 >= 0, "numerics.gravity_m_s2", "must be >= 0 m/s^2");
+  req(std::isfinite(p.numerics.density_scale) && p.numerics.density_scale >= 1 && p.numerics.density_scale <= 1e4,
+      "numerics.density_scale", "must be in [1, 10000] (1: no scaling)");
+  req(p.numerics.density_scale == 1 || !p.pore.enabled(), "numerics.density_scale",
+      "must be 1 with a pore field (its storage stiffness on a particle is checked against the unscaled step)");
+  req(std::isfinite(p.numerics.inertial_number_max) && p.numerics.inertial_number_max > 0 &&
+          p.numerics.inertial_number_max < 1,
+      "numerics.inertial_number_max", "must be in (0, 1)");
 }
 
 }  // namespace rig::sim

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -315,6 +316,10 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
   j["steps"] = run.steps;
   j["neighbour_list_builds"] = list_builds;
   j["threads"] = threads;  // this run's own loops (the result is the same at any count)
+  j["inertial_number"] = {{"compressive_peak", run.inertial_number_compressive},
+                          {"adhesive_peak", run.inertial_number_adhesive},
+                          {"density_scale", params.numerics.density_scale},
+                          {"max", params.numerics.inertial_number_max}};
   j["contact_tip_z_mm"] = run.contact_z_mm;
   j["wall_s"] = run.wall_s;
   j["bed_wall_s"] = bed.wall_s;
@@ -329,6 +334,35 @@ std::string run_metadata_json(const TwinRun& run, const Bed& bed, const TwinPara
   j["bed"].erase("params");
   j["params"] = json::parse(params.to_json());
   return j.dump();
+}
+}  // namespace
+
+namespace {
+// I = γ̇ d √(ρ/p) (GDR MiDi 2004): γ̇ = the tool's speed over the cone's diameter, d the
+// particles' diameter, ρ their (scaled) density, p the peak force over the cone's projected
+// area. 0 without a force (no stress to compare the inertia with).
+double inertial_number(const TwinParams& params, double density_kg_m3, double r_m, double speed_mm_s, double force_n) {
+  const double d_cone_m = params.cone.base_diameter_mm * 1e-3;
+  const double p_pa = std::abs(force_n) / (std::numbers::pi * 0.25 * d_cone_m * d_cone_m);
+  if (!(p_pa > 0.0)) return 0.0;
+  return std::abs(speed_mm_s) * 1e-3 / d_cone_m * 2.0 * r_m * std::sqrt(density_kg_m3 / p_pa);
+}
+
+// A density-scaled run must stay quasi-static at both peaks, or its forces carry inertia the
+// soil does not have: it fails (a failed seed), naming the figures and the keys.
+void check_quasi_static(const TwinRun& run, const TwinParams& params, std::uint64_t seed) {
+  const double bound = params.numerics.inertial_number_max;
+  if (params.numerics.density_scale == 1.0) return;
+  for (const auto& [what, value] : {std::pair{"compressive", run.inertial_number_compressive},
+                                    std::pair{"adhesive", run.inertial_number_adhesive}}) {
+    if (value <= bound) continue;
+    char why[300];
+    std::snprintf(why, sizeof why,
+                  "seed %llu: inertial number %.3g at the %s peak exceeds numerics.inertial_number_max %.3g with "
+                  "numerics.density_scale %g: the run is not quasi-static; lower the scale",
+                  static_cast<unsigned long long>(seed), value, what, bound, params.numerics.density_scale);
+    throw std::runtime_error(why);
+  }
 }
 }  // namespace
 
@@ -348,11 +382,18 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   // Rayleigh step shortened by the square root of the factor, a softer one keeps the step of G.
   const double penetration_stiffness =
       params.rate.stiffness_factor(method.penetration_speed_mm_min, params.cone.base_diameter_mm);
-  double dt = detail::time_step_s(params, bed.particle_density_kg_m3, rmin);
+  // Density scaling (NumericsParams::density_scale): inertia × s, weight kept, so the
+  // Rayleigh step of the scaled density.
+  const double mass_scale = params.numerics.density_scale;
+  double dt = detail::time_step_s(params, mass_scale * bed.particle_density_kg_m3, rmin);
   if (penetration_stiffness > 1.0 && params.numerics.fixed_dt_s <= 0) dt /= std::sqrt(penetration_stiffness);
   Simulation sim(detail::sim_config(params, g, dt, true));
   sim.set_threads(threads, min_particles_per_thread);
   sim.load(*bed.state);
+  if (mass_scale != 1.0) {
+    sim.set_density(mass_scale * bed.particle_density_kg_m3);
+    sim.set_gravity(params.numerics.gravity_m_s2 / mass_scale);
+  }
   const double z_contact = first_touch_tip_z(sim);
   if (params.pore.enabled()) {
     // The water table at the settled bed's surface; the settled bed is the field's
@@ -381,6 +422,11 @@ TwinRun run_on_bed(const Bed& bed, const TwinParams& params, const common::TestM
   run.pore_force_at_compressive_peak_n = o.pore_force_at_peak_n;
   run.pore_pressure_at_compressive_peak_pa = o.pore_pressure_at_peak_pa;
   run.extraction_window_mm = plan.window_mm;
+  run.inertial_number_compressive = inertial_number(params, mass_scale * bed.particle_density_kg_m3, rmin,
+                                                    v_pen, run.peaks.compressive_n);
+  run.inertial_number_adhesive = inertial_number(params, mass_scale * bed.particle_density_kg_m3, rmin,
+                                                 plan.v_mm_s, run.peaks.adhesive_n);
+  check_quasi_static(run, params, bed.seed);
   run.dt_s = dt;
   run.steps = sim.steps();
   run.contact_z_mm = z_contact * 1e3;

@@ -224,6 +224,14 @@ struct NumericsParams {
   double fixed_dt_s = 0.0;                 // > 0 overrides the Rayleigh rule
   double skin_m = 0.5e-3;                  // Verlet skin (list rebuilt when a particle moved skin/2)
   double gravity_m_s2 = 9.80665;           // standard gravity
+  // Density (mass) scaling of the replay (not of the settling): every particle's inertia ×
+  // this, its weight kept (gravity ÷ this), so the Rayleigh step grows by its square root
+  // and the run takes that many times fewer steps. Justified while the flow stays
+  // quasi-static: the run reports the inertial number I = γ̇ d √(ρ/p) at both peaks and a
+  // scaled run fails when one exceeds inertial_number_max (sim/README.md "Density scaling").
+  // 1: no scaling, the twin as before bit for bit.
+  double density_scale = 1.0;
+  double inertial_number_max = 1e-3;       // GDR MiDi (2004): the quasi-static regime, I < 1e-3
 };
 
 struct TwinParams {

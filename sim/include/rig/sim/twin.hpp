@@ -77,6 +77,11 @@ struct TwinRun {
   // volume-mean excess pore pressure (Pa). 0 without a field.
   double pore_force_at_compressive_peak_n = 0.0;
   double pore_pressure_at_compressive_peak_pa = 0.0;
+  // The inertial number I = γ̇ d √(ρ/p) at each peak (γ̇: the tool's speed over the cone's
+  // diameter; ρ the particles' density as run, scaled by numerics.density_scale; p the peak
+  // force over the cone's projected area); 0 where the peak is 0.
+  double inertial_number_compressive = 0.0;
+  double inertial_number_adhesive = 0.0;
 };
 
 // Random insertion from `seed`, gravity settling, count and density tuned to the specimen
