@@ -162,15 +162,15 @@ void Simulation::build_list() {
   std::vector<std::uint32_t> cell_of(n);
   fill_cells(grid, cell_of);
   if (pooled()) {
-    // Each range of i collects into its own vector; joined in range order, the list is the
+    // Each chunk of i collects into its own vector; joined in chunk order, the list is the
     // serial one.
-    const auto slots = static_cast<std::size_t>(pool_->threads());
+    const std::size_t slots = pool_->chunks(n);
     slot_pairs_.resize(slots);
     slot_cand_.resize(slots);
-    auto collect = [&](int slot, std::size_t b, std::size_t e) {
-      auto& out = slot_pairs_[static_cast<std::size_t>(slot)];
+    auto collect = [&](std::size_t slot, std::size_t b, std::size_t e) {
+      auto& out = slot_pairs_[slot];
       out.clear();
-      for (std::size_t i = b; i < e; ++i) collect_pairs_of(i, grid, cell_of[i], slot_cand_[static_cast<std::size_t>(slot)], out);
+      for (std::size_t i = b; i < e; ++i) collect_pairs_of(i, grid, cell_of[i], slot_cand_[slot], out);
     };
     for (auto& v : slot_pairs_) v.clear();
     pool_->for_slots(n, collect);

@@ -1,5 +1,6 @@
 #include "step_pool.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace rig::sim::detail {
@@ -8,6 +9,10 @@ namespace {
 // About 10–40 µs of polling (pause is 10–140 cycles) before a worker sleeps, or the
 // caller waits, on a futex: longer spins cost the most when a core is shared.
 constexpr int kSpins = 2000;
+// Chunks per thread: enough that the caller can take over a worker's share when it is not
+// running, few enough that a claim (one compare-exchange) stays negligible.
+constexpr std::size_t kChunksPerThread = 8;
+constexpr std::size_t kMaxChunks = 0xffff;  // 16 bits of claim_
 
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -17,34 +22,55 @@ inline void cpu_relax() {
 #endif
 }
 
+constexpr std::uint64_t pack(std::uint32_t generation, std::size_t chunks, std::size_t next) {
+  return (std::uint64_t{generation} << 32) | (std::uint64_t{chunks} << 16) | std::uint64_t{next};
+}
+
 }  // namespace
 
 StepPool::StepPool(int threads) {
   if (threads < 2) throw std::invalid_argument("StepPool: needs at least 2 threads");
   workers_.reserve(static_cast<std::size_t>(threads - 1));
-  for (int slot = 1; slot < threads; ++slot) workers_.emplace_back([this, slot] { work(slot); });
+  for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { work(); });
 }
 
 StepPool::~StepPool() {
-  stop_ = true;
+  stop_.store(true, std::memory_order_release);
   generation_.fetch_add(1, std::memory_order_release);
   generation_.notify_all();
   for (auto& t : workers_) t.join();
 }
 
-void StepPool::run_slot(int slot) noexcept {
-  const std::size_t t = static_cast<std::size_t>(threads()), s = static_cast<std::size_t>(slot);
-  const std::size_t b = n_ * s / t, e = n_ * (s + 1) / t;
-  if (b >= e) return;
+std::size_t StepPool::chunks(std::size_t n) const {
+  return std::min({n, kChunksPerThread * static_cast<std::size_t>(threads()), kMaxChunks});
+}
+
+bool StepPool::claim(std::uint32_t generation, std::size_t& chunk) {
+  std::uint64_t cur = claim_.load(std::memory_order_acquire);
+  for (;;) {
+    const std::size_t chunks = (cur >> 16) & 0xffff, next = cur & 0xffff;
+    if (static_cast<std::uint32_t>(cur >> 32) != generation || next >= chunks) return false;
+    if (claim_.compare_exchange_weak(cur, cur + 1, std::memory_order_acq_rel, std::memory_order_acquire)) {
+      chunk = next;
+      return true;
+    }
+  }
+}
+
+void StepPool::run_chunk(std::size_t chunk) noexcept {
+  // Read before done_ counts this chunk: after that the caller may set up its next call.
+  const std::size_t total = chunks_;
+  const std::size_t b = n_ * chunk / total, e = n_ * (chunk + 1) / total;
   try {
-    fn_(ctx_, slot, b, e);
+    if (b < e) fn_(ctx_, chunk, b, e);
   } catch (...) {
     std::lock_guard lock(error_mu_);
     if (!error_) error_ = std::current_exception();
   }
+  if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == total) done_.notify_one();
 }
 
-void StepPool::work(int slot) {
+void StepPool::work() {
   std::uint32_t seen = 0;
   for (;;) {
     std::uint32_t g = generation_.load(std::memory_order_acquire);
@@ -54,25 +80,31 @@ void StepPool::work(int slot) {
       g = generation_.load(std::memory_order_acquire);
     }
     seen = g;
-    if (stop_) return;
-    run_slot(slot);
-    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
+    if (stop_.load(std::memory_order_acquire)) return;
+    std::size_t chunk = 0;
+    while (claim(g, chunk)) run_chunk(chunk);
   }
 }
 
-void StepPool::run(std::size_t n, RangeFn fn, void* ctx) {
+void StepPool::run(std::size_t n, ChunkFn fn, void* ctx) {
+  const std::size_t chunks = this->chunks(n);
+  if (chunks == 0) return;
   fn_ = fn;
   ctx_ = ctx;
   n_ = n;
-  pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
-  generation_.fetch_add(1, std::memory_order_release);
+  chunks_ = chunks;
+  done_.store(0, std::memory_order_relaxed);
+  const std::uint32_t g = generation_.load(std::memory_order_relaxed) + 1;
+  claim_.store(pack(g, chunks, 0), std::memory_order_release);
+  generation_.store(g, std::memory_order_release);
   generation_.notify_all();
-  run_slot(0);
-  int left = pending_.load(std::memory_order_acquire);
-  for (int spin = 0; left != 0; ++spin) {
+  std::size_t chunk = 0;
+  while (claim(g, chunk)) run_chunk(chunk);
+  std::uint32_t done = done_.load(std::memory_order_acquire);
+  for (int spin = 0; done != chunks; ++spin) {
     if (spin < kSpins) cpu_relax();
-    else pending_.wait(left, std::memory_order_acquire);
-    left = pending_.load(std::memory_order_acquire);
+    else done_.wait(done, std::memory_order_acquire);
+    done = done_.load(std::memory_order_acquire);
   }
   if (error_) {
     std::exception_ptr e;

@@ -1,13 +1,19 @@
 #pragma once
 // A fork-join pool for the loops of one simulation step. `for_ranges(n, f)` cuts [0, n)
-// into one contiguous range per thread, by index alone, runs f(begin, end) on each (the
-// calling thread takes the first) and returns when all are done. Nothing depends on which
-// thread runs a range or when, so a loop whose iterations write only their own slots gives
-// the same bits at any thread count (Simulation::set_threads relies on that).
+// into chunks by index alone (chunks(n) of them), runs f(begin, end) on each and returns
+// when all are done. The caller works too: it takes chunks until none is left, and the
+// workers take what they can meanwhile. Nothing depends on which thread runs a chunk or when,
+// so a loop whose iterations write only their own slots gives the same bits at any thread
+// count (Simulation::set_threads relies on that).
 //
-// A step of a twin bed lasts 20–200 µs, so the workers spin for a few microseconds between
-// calls before they sleep on a futex (std::atomic::wait): a sleeping worker would cost a
-// wake-up per call, a spinning one a core that is not needed elsewhere.
+// Why chunks a thread takes rather than one range per thread: on a shared machine a worker
+// is often off its core when a call starts. With one range each, the caller would wait for
+// it to be scheduled, every call, three calls a step (a replay on 2 threads beside two
+// builds took 1.7 times as long as on one). Here the caller runs the chunks nobody has taken,
+// and waits only for chunks a worker has started.
+//
+// Between calls the workers spin for a few microseconds (a step lasts 20–200 µs), then sleep
+// on a futex (std::atomic::wait).
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -27,31 +33,39 @@ class StepPool {
   StepPool& operator=(const StepPool&) = delete;
 
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
+  // The chunks [0, n) is cut into: chunk c is [n c / k, n (c + 1) / k) with k = chunks(n).
+  std::size_t chunks(std::size_t n) const;
 
-  // f(begin, end) on every range; the first exception thrown by a range is rethrown here
-  // once all ranges have ended.
+  // f(begin, end) on every chunk; the first exception thrown by one is rethrown here once
+  // all have ended.
   template <class F> void for_ranges(std::size_t n, F& f) {
-    run(n, [](void* ctx, int, std::size_t b, std::size_t e) { (*static_cast<F*>(ctx))(b, e); }, &f);
+    run(n, [](void* ctx, std::size_t, std::size_t b, std::size_t e) { (*static_cast<F*>(ctx))(b, e); }, &f);
   }
-  // f(slot, begin, end), slot in [0, threads()): the range's place in index order, for
-  // per-range outputs that are joined in slot order afterwards.
+  // f(chunk, begin, end): the chunk's place in index order, for per-chunk outputs that are
+  // joined in chunk order afterwards (size them with chunks(n)).
   template <class F> void for_slots(std::size_t n, F& f) {
-    run(n, [](void* ctx, int slot, std::size_t b, std::size_t e) { (*static_cast<F*>(ctx))(slot, b, e); }, &f);
+    run(n, [](void* ctx, std::size_t c, std::size_t b, std::size_t e) { (*static_cast<F*>(ctx))(c, b, e); }, &f);
   }
 
  private:
-  using RangeFn = void (*)(void*, int, std::size_t, std::size_t);
-  void run(std::size_t n, RangeFn fn, void* ctx);
-  void work(int slot);
-  void run_slot(int slot) noexcept;
+  using ChunkFn = void (*)(void*, std::size_t, std::size_t, std::size_t);
+  void run(std::size_t n, ChunkFn fn, void* ctx);
+  void work();
+  // Takes the next chunk of call `generation`; false when it has none left (or has ended).
+  bool claim(std::uint32_t generation, std::size_t& chunk);
+  void run_chunk(std::size_t chunk) noexcept;
 
   std::vector<std::thread> workers_;
-  RangeFn fn_ = nullptr;  // the call's job, published by generation_
+  // The call's job: written before claim_ publishes it, stable until its last chunk is done.
+  ChunkFn fn_ = nullptr;
   void* ctx_ = nullptr;
-  std::size_t n_ = 0;
-  std::atomic<std::uint32_t> generation_{0};  // one per call; workers wait for it to change
-  std::atomic<int> pending_{0};               // workers not yet done with the call
-  bool stop_ = false;                         // published by generation_ too
+  std::size_t n_ = 0, chunks_ = 0;
+  // generation << 32 | chunks << 16 | next chunk: a chunk is claimed by one compare-exchange,
+  // for its own call only (a worker that wakes late cannot take a chunk of the next call).
+  std::atomic<std::uint64_t> claim_{0};
+  std::atomic<std::uint32_t> generation_{0};  // workers wait for it to change
+  std::atomic<std::uint32_t> done_{0};        // chunks of the call finished
+  std::atomic<bool> stop_{false};
   std::mutex error_mu_;
   std::exception_ptr error_;
 };

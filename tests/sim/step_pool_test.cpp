@@ -3,7 +3,10 @@
 // between runs (threads_per_run).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <stdexcept>
 #include <vector>
 
@@ -17,33 +20,66 @@
 namespace rig::sim {
 namespace {
 
-TEST(StepPool, EveryIndexRunsExactlyOnceInContiguousRanges) {
+TEST(StepPool, EveryIndexRunsExactlyOnce) {
   for (int threads : {2, 3, 5}) {
     detail::StepPool pool(threads);
     EXPECT_EQ(pool.threads(), threads);
-    for (std::size_t n : {0u, 1u, 2u, 7u, 1000u}) {
+    for (std::size_t n : {0u, 1u, 2u, 7u, 1000u, 100000u}) {
       std::vector<std::atomic<int>> hits(n);
-      std::atomic<int> calls{0};
+      std::atomic<std::size_t> calls{0};
       auto f = [&](std::size_t b, std::size_t e) {
         ++calls;
         for (std::size_t i = b; i < e; ++i) ++hits[i];
       };
       for (int round = 0; round < 50; ++round) pool.for_ranges(n, f);  // reused call after call
-      for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(hits[i].load(), 50) << "n " << n << " index " << i;
-      // An empty range is not called: at most one call per thread and round.
-      EXPECT_LE(calls.load(), 50 * std::min<int>(threads, static_cast<int>(n)));
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(hits[i].load(), 50) << "n " << n << " index " << i;
+      EXPECT_EQ(calls.load(), 50 * pool.chunks(n));  // an empty chunk is never made
     }
   }
 }
 
-TEST(StepPool, TheRangesDependOnTheIndexOnly) {
-  detail::StepPool pool(3);
-  std::vector<std::pair<std::size_t, std::size_t>> seen(3);
-  auto f = [&](std::size_t b, std::size_t e) { seen[b / 3] = {b, e}; };
-  pool.for_ranges(10, f);
-  EXPECT_EQ(seen[0], (std::pair<std::size_t, std::size_t>{0, 3}));
-  EXPECT_EQ(seen[1], (std::pair<std::size_t, std::size_t>{3, 6}));
-  EXPECT_EQ(seen[2], (std::pair<std::size_t, std::size_t>{6, 10}));
+TEST(StepPool, TheChunksDependOnTheIndexOnly) {
+  for (int threads : {2, 3}) {
+    detail::StepPool pool(threads);
+    for (std::size_t n : {5u, 10u, 2022u}) {
+      const std::size_t k = pool.chunks(n);
+      EXPECT_EQ(k, std::min<std::size_t>(n, 8u * static_cast<std::size_t>(threads)));
+      std::vector<std::pair<std::size_t, std::size_t>> seen(k);
+      auto f = [&](std::size_t c, std::size_t b, std::size_t e) { seen[c] = {b, e}; };
+      pool.for_slots(n, f);
+      for (std::size_t c = 0; c < k; ++c)
+        EXPECT_EQ(seen[c], (std::pair<std::size_t, std::size_t>{n * c / k, n * (c + 1) / k})) << n << " " << c;
+    }
+  }
+}
+
+// A worker that stops (descheduled on a shared machine; here it sleeps in its first chunk)
+// holds the call up only for the chunk it has started: the caller runs all the others. With
+// one range per thread the worker's whole half would have waited for it.
+TEST(StepPool, AStalledWorkerHoldsUpOnlyTheChunkItStarted) {
+  detail::StepPool pool(2);
+  const std::size_t n = 64, chunk = n / pool.chunks(n);
+  const auto caller = std::this_thread::get_id();
+  std::atomic<std::size_t> hits{0}, by_caller{0};
+  std::atomic<bool> stalled{false};
+  auto f = [&](std::size_t b, std::size_t e) {
+    if (std::this_thread::get_id() != caller && !stalled.exchange(true))
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(5 * (e - b));  // some work
+    while (std::chrono::steady_clock::now() < until) {
+    }
+    hits += e - b;
+    if (std::this_thread::get_id() == caller) by_caller += e - b;
+  };
+  // Until a worker has taken a chunk (the first calls may end before it wakes).
+  for (int round = 0; round < 20000 && !stalled; ++round) {
+    hits = 0;
+    by_caller = 0;
+    pool.for_ranges(n, f);
+    EXPECT_EQ(hits.load(), n);
+  }
+  ASSERT_TRUE(stalled) << "the worker never took a chunk";
+  EXPECT_GE(by_caller.load(), n - chunk);
 }
 
 TEST(StepPool, AWorkersExceptionReachesTheCallerAndThePoolGoesOn) {
