@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(SoilRig VERSION 0.1.0 LANGUAGES CXX)
 
 # SoilRig: acquisition daemon, DEM twin and technician tools for a soil-metal adhesion
-# rig. Dependency direction: common <- db, daq, sim, report <- campaign (sim) <- calibration <- tools
-# (README.md, Layout).
+# rig. Dependency direction: common <- db, daq, sim, report <- campaign (sim) <- calibration <- tools,
+# and common, db, daq <- control (rigd's and rig's shared parts) <- tools (README.md, Layout).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -72,6 +72,7 @@ add_subdirectory(sim)
 add_subdirectory(report)
 add_subdirectory(campaign)
 add_subdirectory(calibration)
+add_subdirectory(control)
 add_subdirectory(tools)
 add_subdirectory(systemd)
 if(RIG_BUILD_TESTS)

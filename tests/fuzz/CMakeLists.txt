@@ -7,10 +7,11 @@
 
 # Replays of the seed corpora and of regressions/<target>/ (inputs that once crashed a
 # target, kept forever) through replay_main.cpp: ordinary tests in every build (label
-# unit), so the sanitizer preset runs them too. The wire targets link rig::daq, the rigd
-# ones rigd_core, the method and force-table ones rig::common.
+# unit), so the sanitizer preset runs them too. The wire targets link rig::daq, the config
+# and control-request ones rig::control, the web routes one rigd_servers, the method and
+# force-table ones rig::common.
 set(RIG_FUZZ_REPLAY_WIRE fuzz_cas22 fuzz_cas10 fuzz_and18 fuzz_ci600_reply fuzz_indicator_framer fuzz_esm303_reply)
-set(RIG_FUZZ_REPLAY_RIGD fuzz_rigd_config fuzz_control_request fuzz_web_routes)
+set(RIG_FUZZ_REPLAY_CONTROL fuzz_rigd_config fuzz_control_request)
 set(RIG_FUZZ_REPLAY_COMMON fuzz_method_json fuzz_force_table)
 function(rig_fuzz_replay t lib)
   add_executable(${t}_replay ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
@@ -24,10 +25,11 @@ if(TARGET rig_daq)
     rig_fuzz_replay(${t} rig::daq)
   endforeach()
 endif()
-if(TARGET rigd_core)
-  foreach(t ${RIG_FUZZ_REPLAY_RIGD})
-    rig_fuzz_replay(${t} rigd_core)
-  endforeach()
+foreach(t ${RIG_FUZZ_REPLAY_CONTROL})
+  rig_fuzz_replay(${t} rig::control)
+endforeach()
+if(TARGET rigd_servers)
+  rig_fuzz_replay(fuzz_web_routes rigd_servers)
 endif()
 foreach(t ${RIG_FUZZ_REPLAY_COMMON})
   rig_fuzz_replay(${t} rig::common)
@@ -51,16 +53,18 @@ target_include_directories(rig_daq_wire_fuzz PUBLIC
   ${CMAKE_SOURCE_DIR}/daq/include $<TARGET_PROPERTY:rig_common,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(rig_daq_wire_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})
 
-# The rigd readers (config, control protocol) and the method JSON reader, likewise
-# instrumented (they are small: compiled again rather than instrumenting all of common).
+# The readers of rig::control (config, control protocol), rigd's web routes and the method
+# JSON reader, likewise instrumented (they are small: compiled again rather than
+# instrumenting all of common).
 add_library(rig_readers_fuzz STATIC
-  ${CMAKE_SOURCE_DIR}/tools/rigd/config.cpp ${CMAKE_SOURCE_DIR}/tools/rigd/control_protocol.cpp
+  ${CMAKE_SOURCE_DIR}/control/src/config.cpp ${CMAKE_SOURCE_DIR}/control/src/control_protocol.cpp
+  ${CMAKE_SOURCE_DIR}/control/src/web_access.cpp
   ${CMAKE_SOURCE_DIR}/tools/rigd/web_routes.cpp
-  ${CMAKE_SOURCE_DIR}/tools/rigd/web_access.cpp
   ${CMAKE_SOURCE_DIR}/common/src/method.cpp ${CMAKE_SOURCE_DIR}/common/src/method_io.cpp
   ${CMAKE_SOURCE_DIR}/common/src/paths.cpp
   ${CMAKE_SOURCE_DIR}/common/src/text.cpp)  # the operator/reason checks of the control requests and the config's numbers
-target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/tools/rigd ${CMAKE_SOURCE_DIR}/common/include)
+target_include_directories(rig_readers_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/control/include ${CMAKE_SOURCE_DIR}/tools/rigd
+                                                    ${CMAKE_SOURCE_DIR}/common/include)
 # The config parses the frame format and indicator mode with daq's wire functions.
 target_link_libraries(rig_readers_fuzz PUBLIC rig_daq_wire_fuzz tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_options(rig_readers_fuzz PRIVATE -fsanitize=fuzzer-no-link ${RIG_FUZZ_FLAGS})

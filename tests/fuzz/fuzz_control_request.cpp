@@ -1,5 +1,5 @@
-// Fuzzes the control-socket message parser (tools/rigd/control_protocol.cpp,
-// rig::rigd::parse_request): one line from a local client, who may be hostile or buggy.
+// Fuzzes the control-socket message parser (control/src/control_protocol.cpp,
+// rig::control::parse_request): one line from a local client, who may be hostile or buggy.
 // Input is split at newlines as the server does (ControlSession::read) and each line is
 // parsed. Invariants: nothing throws; a line over kMaxMessageBytes is refused; an error
 // has a message; a start request has a positive specimen id and an operator name and
@@ -11,11 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "control_protocol.hpp"
+#include "rig/control/control_protocol.hpp"
 #include "fuzz_check.hpp"
 #include "rig/common/text.hpp"
 
-using namespace rig::rigd;
+using namespace rig::control;
 
 namespace {
 bool dumps(const std::string& text) {

@@ -1,4 +1,4 @@
-// Fuzzes rigd's TOML configuration reader (tools/rigd/config.cpp, rig::rigd::parse_config).
+// Fuzzes rigd's TOML configuration reader (control/src/config.cpp, rig::control::parse_config).
 // Invariants: it either returns a configuration inside the documented ranges (every float
 // finite: TOML's nan/inf literals are refused; [campaign]'s executor one of two, its
 // sbatch options starting with '-') or throws a
@@ -9,13 +9,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "config.hpp"
+#include "rig/control/config.hpp"
 #include "fuzz_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const rig::rigd::Config c = rig::rigd::parse_config(text, "fuzz.toml");
+    const rig::control::Config c = rig::control::parse_config(text, "fuzz.toml");
     FUZZ_CHECK(c.source == "fuzz.toml");
     FUZZ_CHECK(c.commit_interval_ms >= 10 && c.commit_interval_ms <= 250);
     FUZZ_CHECK(c.socket_mode >= 0 && c.socket_mode <= 0777);

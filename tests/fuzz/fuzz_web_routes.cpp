@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool via_unix = !part[0].empty() && part[0][0] == 'U';
   rig::rigd::WebRequest r{part[0], part[1], part[3], part[2], via_unix, part[0].find('P') != std::string::npos ? part[2] : ""};
   const bool with_header = part[0].find('H') != std::string::npos;  // proxy_user_header configured
-  const rig::rigd::WebAccess access{{{"", "fuzz-token-0123456789"}, {"anna", "anna-token-0123456789"}},
+  const rig::control::WebAccess access{{{"", "fuzz-token-0123456789"}, {"anna", "anna-token-0123456789"}},
                                     with_header ? "X-Remote-User" : ""};
   bool controlled = false;
   std::string started_by;
@@ -53,6 +53,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(r.via_unix_socket || r.token == "fuzz-token-0123456789" || r.token == "anna-token-0123456789");
   const bool proxied = via_unix && with_header;
   if (!started_by.empty() && r.token == "anna-token-0123456789" && !proxied) FUZZ_CHECK(started_by == "anna");
-  if (!started_by.empty() && proxied) FUZZ_CHECK(started_by == r.proxy_user && rig::rigd::is_user_name(started_by));
+  if (!started_by.empty() && proxied) FUZZ_CHECK(started_by == r.proxy_user && rig::control::is_user_name(started_by));
   return 0;
 }

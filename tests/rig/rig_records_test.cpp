@@ -90,8 +90,10 @@ TEST_F(RigRecordsTest, AnExcludedTrialIsMarkedAndLeavesTheSeriesUntilIncludedAga
   EXPECT_EQ(line_of(r.out, std::to_string(t1) + " ").find("excluded"), std::string::npos) << r.out;
   r = rig("show " + id2);
   EXPECT_EQ(r.out.rfind("trial " + id2 + ": completed, excluded: cone not seated, by " + user + ", ", 0), 0u) << r.out;
-  EXPECT_EQ(rig_json("show " + id2 + " --json")["excluded"]["reason"], "cone not seated");
-  EXPECT_TRUE(rig_json("show " + std::to_string(t1) + " --json")["excluded"].is_null());
+  EXPECT_EQ(rig_json("show " + id2 + " --json")["exclusion"]["reason"], "cone not seated");
+  EXPECT_EQ(rig_json("show " + id2 + " --json")["excluded"], true);
+  EXPECT_TRUE(rig_json("show " + std::to_string(t1) + " --json")["exclusion"].is_null());
+  EXPECT_EQ(rig_json("show " + std::to_string(t1) + " --json")["excluded"], false);
 
   json series = rig_json("series --json");
   ASSERT_EQ(series.size(), 1u);
@@ -117,7 +119,8 @@ TEST_F(RigRecordsTest, AnExcludedTrialIsMarkedAndLeavesTheSeriesUntilIncludedAga
   EXPECT_EQ(r.out.rfind("trial " + id2 + " included again: seating fine on the video, by " + user, 0), 0u) << r.out;
   series = rig_json("series --json");
   EXPECT_EQ(series[0]["trials"], json({t1, t2, t3}));
-  EXPECT_TRUE(rig_json("show " + id2 + " --json")["excluded"].is_null());
+  EXPECT_EQ(rig_json("show " + id2 + " --json")["excluded"], false);
+  EXPECT_TRUE(rig_json("show " + id2 + " --json")["exclusion"].is_null());
   EXPECT_EQ(rig("trial include " + id2).rc, 1);  // not excluded
 
   // Both decisions are in the audit log with who asked and why.
@@ -200,7 +203,7 @@ TEST_F(RigRecordsTest, SpecimenEditInPlaceUntilATrialUsesItThenAsANewVersion) {
   EXPECT_EQ(v2["supersedes_id"], 1);
   EXPECT_EQ(v2["label"], "B-7");
   EXPECT_DOUBLE_EQ(v2["height_mm"].get<double>(), 40.0);
-  EXPECT_EQ(rig_json("show 1 --json")["specimen"], 1);  // the trial keeps the values it used
+  EXPECT_EQ(rig_json("show 1 --json")["specimen_id"], 1);  // the trial keeps the values it used
 
   // Refused: the superseded version (exit 1), a value validate() refuses, nothing to change (exit 2).
   r = rig("specimen edit 1 --height 41");
@@ -335,7 +338,8 @@ TEST_F(RigRecordsTest, FreeTextAndNumbersAreCheckedAtInput) {
     EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << args << ": " << test::read_file(path("err"));
   }
   EXPECT_NE(test::read_file(path("err")).find("--operator: contains the control character ESC"), std::string::npos);
-  EXPECT_TRUE(rig_json("show 1 --json")["excluded"].is_null());  // nothing stored
+  EXPECT_EQ(rig_json("show 1 --json")["excluded"], false);  // nothing stored
+  EXPECT_TRUE(rig_json("show 1 --json")["exclusion"].is_null());
   test::write_file(path("cmd.sh"), "'" + std::string(RIG_EXE) + "' --db '" + db() +
                                        "' method copy paper-500 mine --set $'description=a\\nb'\n");
   const int st = std::system(("bash '" + path("cmd.sh") + "' >'" + path("out") + "' 2>'" + path("err") + "'").c_str());

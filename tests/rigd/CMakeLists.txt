@@ -1,5 +1,7 @@
-add_executable(test_rigd config_test.cpp control_protocol_test.cpp web_routes_test.cpp log_throttle_test.cpp)
-target_link_libraries(test_rigd PRIVATE rigd_core GTest::gtest_main)
+# The browser view's routing (pure) and the log throttle; rigd's config and control protocol
+# are rig::control's (tests/control).
+add_executable(test_rigd web_routes_test.cpp log_throttle_test.cpp)
+target_link_libraries(test_rigd PRIVATE rigd_servers GTest::gtest_main)
 target_compile_definitions(test_rigd PRIVATE RIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(test_rigd PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

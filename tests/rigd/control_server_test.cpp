@@ -42,7 +42,7 @@ namespace {
 namespace asio = boost::asio;
 using rig::rigd::ControlServer;
 using rig::rigd::ControlSession;
-using rig::rigd::Request;
+using rig::control::Request;
 using namespace std::chrono_literals;
 
 std::string socket_path(const std::string& name) {

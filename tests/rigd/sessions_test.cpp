@@ -54,7 +54,7 @@ bool is(const json& e, const std::string& event, const std::string& key = "", co
 
 // The daemon's objects on the test's io_context, wired by the daemon's own wire_sessions.
 struct Rig {
-  explicit Rig(const rigd::Config& c)
+  explicit Rig(const control::Config& c)
       : cfg(c),
         ticker(io, rigd::sessions_active(trials, motion), rigd::sessions_tick(trials, motion)),
         instruments(io, cfg),
@@ -85,7 +85,7 @@ struct Rig {
     run_until([] { return false; }, d);
   }
 
-  rigd::Config cfg;
+  control::Config cfg;
   boost::asio::io_context io;
   Recorder recorder;
   rigd::Events events;
@@ -98,8 +98,8 @@ struct Rig {
 
 const db::Caller kAnna{1000, "anna"};
 
-rigd::StandRequest stand(rigd::StandRequest::Action a, double jog_mm = 0.0) {
-  rigd::StandRequest r;
+control::StandRequest stand(control::StandRequest::Action a, double jog_mm = 0.0) {
+  control::StandRequest r;
   r.action = a;
   r.jog_mm = jog_mm;
   return r;
@@ -112,7 +112,7 @@ class RigdSessions : public test::RigTest {
  protected:
   void bring_up() {
     start_emulator(test::kQuietLinearSoil);
-    rigd::Config c;
+    control::Config c;
     c.source = "sessions_test";
     c.database = db_path_;
     c.recovery_dir = recovery_dir_;
@@ -133,7 +133,7 @@ class RigdSessions : public test::RigTest {
   }
   // Starts the quick method; the trial id.
   db::Id start_trial() {
-    rigd::StartRequest r;
+    control::StartRequest r;
     r.specimen_id = spec_;
     r.method = "e2e-quick";
     r.operator_name = "anna";
@@ -158,14 +158,14 @@ TEST_F(RigdSessions, MotionRefusesAJogDuringATrialAndItsStopAbortsTheTrial) {
   ASSERT_TRUE(wait_for([](const json& e) { return is(e, "phase", "phase", "approach"); }));
   ASSERT_TRUE(rig_->trials.running());
 
-  const json jog = json::parse(rig_->motion.request(stand(rigd::StandRequest::Action::jog, 1.0), kAnna));
+  const json jog = json::parse(rig_->motion.request(stand(control::StandRequest::Action::jog, 1.0), kAnna));
   EXPECT_EQ(jog, json({{"ok", false},
                        {"error", "trial " + std::to_string(id) + " is running: use `rig abort` (or `rig stand stop`)"}}));
-  const json up = json::parse(rig_->motion.request(stand(rigd::StandRequest::Action::up), kAnna));
+  const json up = json::parse(rig_->motion.request(stand(control::StandRequest::Action::up), kAnna));
   EXPECT_FALSE(up.value("ok", true)) << up.dump();
   EXPECT_FALSE(rig_->motion.moving());
 
-  const json stop = json::parse(rig_->motion.request(stand(rigd::StandRequest::Action::stop), kAnna));
+  const json stop = json::parse(rig_->motion.request(stand(control::StandRequest::Action::stop), kAnna));
   EXPECT_EQ(stop, json({{"ok", true}, {"trial_id", id}, {"aborted", true}}));
   ASSERT_TRUE(wait_for([id](const json& e) { return is(e, "finished") && e.value("trial_id", db::Id{0}) == id; }));
   const json fin = event([](const json& e) { return is(e, "finished"); });
@@ -187,26 +187,26 @@ TEST_F(RigdSessions, MotionRefusesAJogDuringATrialAndItsStopAbortsTheTrial) {
 
 TEST_F(RigdSessions, MotionAcceptsAStopWhileIdleAndDuringAJog) {
   bring_up();
-  const json idle = json::parse(rig_->motion.request(stand(rigd::StandRequest::Action::stop), kAnna));
+  const json idle = json::parse(rig_->motion.request(stand(control::StandRequest::Action::stop), kAnna));
   EXPECT_EQ(idle, json({{"ok", true}, {"aborted", false}, {"stopped", true}}));
   EXPECT_TRUE(rig_->motion.idle_watch().armed());  // watched to rest
 
-  const json jog = json::parse(rig_->motion.request(stand(rigd::StandRequest::Action::jog, 2.0), kAnna));
+  const json jog = json::parse(rig_->motion.request(stand(control::StandRequest::Action::jog, 2.0), kAnna));
   ASSERT_TRUE(jog.value("ok", false)) << jog.dump();
   const auto motion_id = jog.value("motion_id", 0);
   EXPECT_EQ(jog.value("what", ""), "jog +2.00 mm");
   EXPECT_TRUE(rig_->motion.moving());
   // A second move is refused while one runs; a start too.
-  const json again = json::parse(rig_->motion.request(stand(rigd::StandRequest::Action::down), kAnna));
+  const json again = json::parse(rig_->motion.request(stand(control::StandRequest::Action::down), kAnna));
   EXPECT_NE(again.value("error", "").find("already moving (jog +2.00 mm)"), std::string::npos) << again.dump();
   rig_->run_for(300ms);
-  rigd::StartRequest sr;
+  control::StartRequest sr;
   sr.specimen_id = spec_;
   sr.method = "e2e-quick";
   const json start = json::parse(rig_->trials.start(sr, kAnna));
   EXPECT_NE(start.value("error", "").find("the stand is moving (jog +2.00 mm)"), std::string::npos) << start.dump();
 
-  const json stop = json::parse(rig_->motion.request(stand(rigd::StandRequest::Action::stop), kAnna));
+  const json stop = json::parse(rig_->motion.request(stand(control::StandRequest::Action::stop), kAnna));
   EXPECT_EQ(stop, json({{"ok", true}, {"stopped", true}, {"motion_id", motion_id}}));
   ASSERT_TRUE(wait_for([](const json& e) { return is(e, "stand"); }, 10s));
   const json end = event([](const json& e) { return is(e, "stand"); });
@@ -281,7 +281,7 @@ TEST_F(RigdSessions, FrontEndsTranslateRequestsIntoCallsOnTheSessions) {
   const rigd::WebApi api = web.api();
   const int uid = static_cast<int>(::getuid());
 
-  const json status = json::parse(control.handle(rigd::StatusRequest{}, uid));
+  const json status = json::parse(control.handle(control::StatusRequest{}, uid));
   EXPECT_EQ(status.value("state", ""), "idle") << status.dump();
   EXPECT_TRUE(status["indicator"].value("answering", false)) << status.dump();
   EXPECT_TRUE(status["stand"].value("answering", false)) << status.dump();
@@ -289,12 +289,12 @@ TEST_F(RigdSessions, FrontEndsTranslateRequestsIntoCallsOnTheSessions) {
   const json web_status = json::parse(api.status());
   EXPECT_EQ(web_status.value("state", ""), "idle") << web_status.dump();
   EXPECT_EQ(web_status["storage"], status["storage"]);
-  EXPECT_EQ(json::parse(control.handle(rigd::SubscribeRequest{}, uid)), json({{"ok", true}, {"subscribed", true}}));
-  EXPECT_EQ(json::parse(control.handle(rigd::InjectRequest{}, uid)),
+  EXPECT_EQ(json::parse(control.handle(control::SubscribeRequest{}, uid)), json({{"ok", true}, {"subscribed", true}}));
+  EXPECT_EQ(json::parse(control.handle(control::InjectRequest{}, uid)),
             json({{"ok", false}, {"error", "fault injection is off (start rigd with RIGD_FAULT_INJECTION=1)"}}));
   EXPECT_EQ(json::parse(api.abort("from the page", "anna (web)")), json({{"ok", true}, {"aborted", false}, {"stopped", true}}));
 
-  rigd::StartRequest start;
+  control::StartRequest start;
   start.specimen_id = spec_;
   start.method = "e2e-quick";
   start.operator_name = "kim";
@@ -303,12 +303,12 @@ TEST_F(RigdSessions, FrontEndsTranslateRequestsIntoCallsOnTheSessions) {
   const db::Id id = started.value("trial_id", db::Id{0});
   const json refused = json::parse(api.start(spec_, "e2e-quick", "kim", "anna (web)"));
   EXPECT_EQ(refused, json({{"ok", false}, {"error", "trial " + std::to_string(id) + " is running"}}));
-  EXPECT_EQ(json::parse(control.handle(rigd::StatusRequest{}, uid)).value("state", ""), "running");
-  rigd::StandRequest stop;
-  stop.action = rigd::StandRequest::Action::stop;
+  EXPECT_EQ(json::parse(control.handle(control::StatusRequest{}, uid)).value("state", ""), "running");
+  control::StandRequest stop;
+  stop.action = control::StandRequest::Action::stop;
   EXPECT_EQ(json::parse(control.handle(stop, uid)), json({{"ok", true}, {"trial_id", id}, {"aborted", true}}));
   ASSERT_TRUE(wait_for([](const json& e) { return is(e, "finished"); }));
-  const json after = json::parse(control.handle(rigd::StatusRequest{}, uid));
+  const json after = json::parse(control.handle(control::StatusRequest{}, uid));
   EXPECT_EQ(after["last_trial"].value("status", ""), "aborted") << after.dump();
   const auto doc = api.trial(id);
   ASSERT_TRUE(doc);
@@ -320,7 +320,7 @@ TEST_F(RigdSessions, FrontEndsTranslateRequestsIntoCallsOnTheSessions) {
 TEST(RigdMotionSession, StopIsWrittenBeforeTheRequestReturnsAndRefusedOnlyWithoutAStand) {
   rig::test::TempDir dir("rigd-sessions");
   rig::daq::test::PtyPair pty;
-  rigd::Config c;
+  control::Config c;
   c.database = (dir / "soilrig.db").string();
   c.recovery_dir = (dir / "recovery").string();
   c.indicator.port = (dir / "no-indicator").string();
@@ -330,7 +330,7 @@ TEST(RigdMotionSession, StopIsWrittenBeforeTheRequestReturnsAndRefusedOnlyWithou
   rig.storage.start_writer();
 
   // Not connected: the one refusal.
-  const json refused = json::parse(rig.motion.request(stand(rigd::StandRequest::Action::stop), kAnna));
+  const json refused = json::parse(rig.motion.request(stand(control::StandRequest::Action::stop), kAnna));
   EXPECT_EQ(refused, json({{"ok", false}, {"error", "no trial is running and the stand is not connected: stop not sent"}}));
 
   rig.instruments.open_stand_first();
@@ -338,13 +338,13 @@ TEST(RigdMotionSession, StopIsWrittenBeforeTheRequestReturnsAndRefusedOnlyWithou
   EXPECT_NE(pty.read_available(500ms).find('s'), std::string::npos);  // told to stop on connect
   rig.run_for(50ms);
   pty.read_available(20ms);  // the travel query
-  const json stop = json::parse(rig.motion.request(stand(rigd::StandRequest::Action::stop), kAnna));
+  const json stop = json::parse(rig.motion.request(stand(control::StandRequest::Action::stop), kAnna));
   EXPECT_EQ(stop, json({{"ok", true}, {"aborted", false}, {"stopped", true}}));
   EXPECT_EQ(pty.read_available(), "s");
   const json abort = json::parse(rig.motion.abort({"operator"}, kAnna));
   EXPECT_EQ(abort, json({{"ok", true}, {"aborted", false}, {"stopped", true}}));
   EXPECT_EQ(pty.read_available(), "s");
   // A jog needs the indicator (the force is watched while the stand moves).
-  const json jog = json::parse(rig.motion.request(stand(rigd::StandRequest::Action::jog, 1.0), kAnna));
+  const json jog = json::parse(rig.motion.request(stand(control::StandRequest::Action::jog, 1.0), kAnna));
   EXPECT_FALSE(jog.value("ok", true)) << jog.dump();
 }

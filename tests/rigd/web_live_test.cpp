@@ -58,7 +58,7 @@ TEST(WebLive, AClientThatStopsReadingIsDroppedAndAReadingOneGetsEveryMessage) {
   asio::io_context io;
   WebLimits limits;
   limits.max_queued_messages = 8;
-  WebServer server(io, WebApi{}, WebAccess{}, limits);
+  WebServer server(io, WebApi{}, control::WebAccess{}, limits);
   server.listen_tcp("127.0.0.1:0");
   const std::uint16_t port = server.tcp_port();
   ASSERT_NE(port, 0);
@@ -127,8 +127,8 @@ std::string pumped(asio::io_context& io, std::future<std::string> f) {
 
 constexpr const char* kToken = "live-test-token-0123456789";
 
-WebAccess token_access() {
-  WebAccess a;
+control::WebAccess token_access() {
+  control::WebAccess a;
   a.control_tokens = {{"", kToken}};
   return a;
 }
@@ -218,7 +218,7 @@ TEST(WebServerCap, WithEveryConnectionALiveViewAnAbortStillGetsThrough) {
 TEST(WebServerHost, OnlyLocalhostTheListenAddressAndAllowedNamesAreServed) {
   asio::io_context io;
   ApiCalls calls;
-  WebAccess access;
+  control::WebAccess access;
   access.allowed_hosts = {"rig.lab.example"};
   WebServer server(io, calls.api(), access);
   server.listen_tcp("127.0.0.1:0");
@@ -243,7 +243,7 @@ TEST(WebServerHost, OnlyLocalhostTheListenAddressAndAllowedNamesAreServed) {
 // cannot send a header).
 TEST(WebServerView, TheLiveStreamNeedsATokenWhenViewingDoes) {
   asio::io_context io;
-  WebAccess access = token_access();
+  control::WebAccess access = token_access();
   access.view_needs_token = true;
   WebServer server(io, WebApi{}, access);
   server.listen_tcp("127.0.0.1:0");

@@ -1,7 +1,7 @@
 // The browser view's routing (tools/rigd/web_routes.cpp) and its [web] configuration.
 #include <gtest/gtest.h>
 
-#include "config.hpp"
+#include "rig/control/config.hpp"
 #include "web_routes.hpp"
 
 namespace {
@@ -43,7 +43,7 @@ struct FakeDaemon {
   }
 };
 
-const rig::rigd::WebAccess kAccess{{{"", "lab-token-0123456789"}}, ""};
+const rig::control::WebAccess kAccess{{{"", "lab-token-0123456789"}}, ""};
 
 TEST(WebRoutes, ControlNeedsTheTokenOrTheUnixSocket) {
   FakeDaemon d;
@@ -103,7 +103,7 @@ TEST(WebRoutes, TrialsFiltersAndDownloads) {
 // anna's token stores anna, whatever the body's operator or a user header on TCP says;
 // behind the proxy (Unix socket, proxy_user_header set) the header names the user.
 TEST(WebRoutes, AStartIsStoredAsTheTokensOrTheProxysUser) {
-  const rig::rigd::WebAccess access{{{"anna", "anna-token-0123456789"}, {"", "lab-token-0123456789"}}, "X-Remote-User"};
+  const rig::control::WebAccess access{{{"anna", "anna-token-0123456789"}, {"", "lab-token-0123456789"}}, "X-Remote-User"};
   const std::string start = R"({"specimen_id":1,"method":"paper-500"})";
   FakeDaemon d;
   auto api = d.api();
@@ -145,7 +145,7 @@ TEST(WebRoutes, AStartIsStoredAsTheTokensOrTheProxysUser) {
 }
 
 TEST(WebConfig, TokensHaveUsersInTheTomlAndTheTokenFile) {
-  const auto c = rig::rigd::parse_config(
+  const auto c = rig::control::parse_config(
       "[web]\nproxy_user_header = \"X-Remote-User\"\n"
       "control_tokens = [\"0123456789abcdef\", {user = \"anna\", token = \"anna-0123456789ab\"}]\n", "rigd.toml");
   ASSERT_EQ(c.web.control_tokens.size(), 2u);
@@ -156,30 +156,30 @@ TEST(WebConfig, TokensHaveUsersInTheTomlAndTheTokenFile) {
   for (const char* bad : {"control_tokens = [{user = \"anna\"}]", "control_tokens = [{user = \"a b\", token = \"0123456789abcdef\"}]",
                           "control_tokens = [{user = \"anna\", token = \"0123456789abcdef\", role = 1}]",
                           "control_tokens = [1]", "proxy_user_header = \"X Remote\""})
-    EXPECT_THROW(rig::rigd::parse_config(std::string("[web]\n") + bad + "\n", "rigd.toml"), std::runtime_error) << bad;
-  const auto f = rig::rigd::parse_token_lines("# lab\n\nanna  anna-0123456789ab\n0123456789abcdef\n", "tokens");
+    EXPECT_THROW(rig::control::parse_config(std::string("[web]\n") + bad + "\n", "rigd.toml"), std::runtime_error) << bad;
+  const auto f = rig::control::parse_token_lines("# lab\n\nanna  anna-0123456789ab\n0123456789abcdef\n", "tokens");
   ASSERT_EQ(f.size(), 2u);
   EXPECT_EQ(f[0].user, "anna");
   EXPECT_EQ(f[0].token, "anna-0123456789ab");
   EXPECT_EQ(f[1].user, "");
-  EXPECT_THROW(rig::rigd::parse_token_lines("anna short\n", "tokens"), std::runtime_error);
-  EXPECT_THROW(rig::rigd::parse_token_lines("a b c\n", "tokens"), std::runtime_error);
-  EXPECT_THROW(rig::rigd::parse_token_lines("an\"na 0123456789abcdef\n", "tokens"), std::runtime_error);
+  EXPECT_THROW(rig::control::parse_token_lines("anna short\n", "tokens"), std::runtime_error);
+  EXPECT_THROW(rig::control::parse_token_lines("a b c\n", "tokens"), std::runtime_error);
+  EXPECT_THROW(rig::control::parse_token_lines("an\"na 0123456789abcdef\n", "tokens"), std::runtime_error);
 }
 
 TEST(WebConfig, OffByDefaultOnLoopbackAndTokensChecked) {
-  const auto d = rig::rigd::default_config();
+  const auto d = rig::control::default_config();
   EXPECT_FALSE(d.web.enabled);
   EXPECT_EQ(d.web.listen, "127.0.0.1:8080");
-  const auto c = rig::rigd::parse_config("[web]\nenabled = true\nunix = \"/run/soilrig/web.sock\"\n"
+  const auto c = rig::control::parse_config("[web]\nenabled = true\nunix = \"/run/soilrig/web.sock\"\n"
                                          "control_tokens = [\"0123456789abcdef\"]\n", "rigd.toml");
   EXPECT_TRUE(c.web.enabled);
   EXPECT_EQ(c.web.unix_socket, "/run/soilrig/web.sock");
   ASSERT_EQ(c.web.control_tokens.size(), 1u);
-  EXPECT_THROW(rig::rigd::parse_config("[web]\ncontrol_tokens = [\"short\"]\n", "rigd.toml"), std::runtime_error);
-  EXPECT_THROW(rig::rigd::parse_config("[web]\nenabled = 1\n", "rigd.toml"), std::runtime_error);
-  EXPECT_THROW(rig::rigd::parse_config("[web]\nport = 80\n", "rigd.toml"), std::runtime_error);
-  EXPECT_FALSE(rig::rigd::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml").web.enabled);
+  EXPECT_THROW(rig::control::parse_config("[web]\ncontrol_tokens = [\"short\"]\n", "rigd.toml"), std::runtime_error);
+  EXPECT_THROW(rig::control::parse_config("[web]\nenabled = 1\n", "rigd.toml"), std::runtime_error);
+  EXPECT_THROW(rig::control::parse_config("[web]\nport = 80\n", "rigd.toml"), std::runtime_error);
+  EXPECT_FALSE(rig::control::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml").web.enabled);
 }
 
 // [web] view_needs_token: the data (status, trials, the raw CSVs) needs a token as control
@@ -188,7 +188,7 @@ TEST(WebConfig, OffByDefaultOnLoopbackAndTokensChecked) {
 TEST(WebRoutes, ViewingNeedsATokenWhenTheConfigSaysSo) {
   FakeDaemon d;
   auto api = d.api();
-  rig::rigd::WebAccess closed;
+  rig::control::WebAccess closed;
   closed.control_tokens = {{"anna", "anna-token-0123456789"}};
   closed.view_needs_token = true;
   for (const char* data : {"/api/trials/7/csv", "/api/trials/7/meta.csv", "/api/trials", "/api/trials/7", "/api/status",
@@ -210,7 +210,7 @@ TEST(WebRoutes, ViewingNeedsATokenWhenTheConfigSaysSo) {
 }
 
 TEST(WebHost, LocalhostTheListenAddressAndTheAllowedNames) {
-  using rig::rigd::host_allowed;
+  using rig::control::host_allowed;
   const std::vector<std::string> names{"rig.lab.example"};
   EXPECT_TRUE(host_allowed("127.0.0.1:8080", "127.0.0.1", {}));
   EXPECT_TRUE(host_allowed("localhost:8080", "127.0.0.1", {}));
@@ -229,14 +229,14 @@ TEST(WebHost, LocalhostTheListenAddressAndTheAllowedNames) {
 }
 
 TEST(WebConfig, AllowedHostsAndViewNeedsTokenAreRead) {
-  const auto c = rig::rigd::parse_config("[web]\nallowed_hosts = [\"rig.lab.example\", \"rig\"]\nview_needs_token = true\n",
+  const auto c = rig::control::parse_config("[web]\nallowed_hosts = [\"rig.lab.example\", \"rig\"]\nview_needs_token = true\n",
                                          "rigd.toml");
   EXPECT_EQ(c.web.allowed_hosts, (std::vector<std::string>{"rig.lab.example", "rig"}));
   EXPECT_TRUE(c.web.view_needs_token);
-  EXPECT_FALSE(rig::rigd::default_config().web.view_needs_token);
+  EXPECT_FALSE(rig::control::default_config().web.view_needs_token);
   auto error_of = [](const std::string& toml) {
     try {
-      rig::rigd::parse_config(toml, "rigd.toml");
+      rig::control::parse_config(toml, "rigd.toml");
     } catch (const std::runtime_error& e) {
       return std::string(e.what());
     }
@@ -252,8 +252,8 @@ TEST(WebConfig, AllowedHostsAndViewNeedsTokenAreRead) {
 
 // Start-up warnings: a control socket others may open, tokens over plain HTTP off loopback.
 TEST(WebConfig, ExposureIsWarnedAbout) {
-  using rig::rigd::exposure_warnings;
-  auto warnings = [](const std::string& toml) { return exposure_warnings(rig::rigd::parse_config(toml, "rigd.toml")); };
+  using rig::control::exposure_warnings;
+  auto warnings = [](const std::string& toml) { return exposure_warnings(rig::control::parse_config(toml, "rigd.toml")); };
   EXPECT_TRUE(warnings("").empty());
   EXPECT_TRUE(warnings("[control]\nsocket_mode = \"0660\"\n").empty());
   EXPECT_TRUE(warnings("[control]\nsocket_mode = \"0600\"\n").empty());

@@ -12,6 +12,7 @@
 #include "input_checks.hpp"
 #include "rig/common/method.hpp"
 #include "rig/common/text.hpp"
+#include "rig/control/records_json.hpp"
 #include "rig/db/store.hpp"
 
 namespace {
@@ -159,7 +160,7 @@ void add_method_copy(CLI::App* method, rig::cli::GlobalOptions& global) {
 }
 
 nlohmann::ordered_json listed_json(const Listed& l) {
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(rig::common::to_json(l.method));
+  nlohmann::ordered_json j = rig::control::method_json(l.method);
   j["builtin"] = l.builtin;
   j["trials"] = l.trials;
   return j;
@@ -202,7 +203,7 @@ void add_method_show(CLI::App* method, rig::cli::GlobalOptions& global) {
   show->add_flag("--toml", a->toml, "TOML (the default)")->excludes(j);
   show->callback([a, &global] {
     const auto m = resolve(a->name, rig::cli::resolve_db_path(global));
-    if (a->json) std::cout << nlohmann::ordered_json::parse(rig::common::to_json(m)).dump(2) << "\n";
+    if (a->json) std::cout << rig::control::method_json(m).dump(2) << "\n";
     else std::cout << rig::common::to_toml(m);
   });
 }

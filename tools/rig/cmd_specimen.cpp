@@ -13,6 +13,7 @@
 #include "rig/common/reference.hpp"
 #include "rig/common/specimen.hpp"
 #include "rig/common/text.hpp"
+#include "rig/control/records_json.hpp"
 #include "rig/db/store.hpp"
 
 namespace {
@@ -77,31 +78,6 @@ Specimen from_reference(const std::string& texture, double water_pct) {
   std::ostringstream os;
   os << "--from-reference '" << texture << "': Table 8 has water contents 10, 15, 20 and 25 %, not " << water_pct;
   throw std::runtime_error(os.str());
-}
-
-nlohmann::ordered_json to_json(const rig::db::SpecimenRecord& r) {
-  const auto& s = r.specimen;
-  return {{"id", r.id},
-          {"label", s.label},
-          {"texture", s.texture},
-          {"sand_pct", s.sand_pct},
-          {"silt_pct", s.silt_pct},
-          {"clay_pct", s.clay_pct},
-          {"plastic_limit_pct", s.plastic_limit_pct},
-          {"liquid_limit_pct", s.liquid_limit_pct},
-          {"plasticity_index_pct", s.plasticity_index_pct()},
-          {"water_content_pct", s.water_content_pct},
-          {"dry_mass_g", s.dry_mass_g},
-          {"water_mass_g", s.water_mass_g},
-          {"container_diameter_mm", s.container.diameter_mm},
-          {"container_height_mm", s.container.height_mm},
-          {"height_mm", s.height_mm},
-          {"dry_bulk_density_g_cm3", r.dry_bulk_density_g_cm3()},
-          {"wet_bulk_density_g_cm3", r.wet_bulk_density_g_cm3()},
-          {"notes", s.notes},
-          {"created_at", r.created_at},
-          {"supersedes_id", r.supersedes_id ? nlohmann::ordered_json(*r.supersedes_id) : nullptr},
-          {"superseded_by_id", r.superseded_by_id ? nlohmann::ordered_json(*r.superseded_by_id) : nullptr}};
 }
 
 struct AddArgs {
@@ -204,7 +180,7 @@ void add_specimen_add(CLI::App* spec, rig::cli::GlobalOptions& global) {
 // "height_mm 39.5 -> 40, label '' -> B-7": what an edit changed, in the stored columns' names.
 std::string changes(const rig::db::SpecimenRecord& before, const rig::db::SpecimenRecord& after,
                     const std::vector<std::string>& changed) {
-  const auto b = to_json(before), a = to_json(after);
+  const auto b = rig::control::specimen_json(before), a = rig::control::specimen_json(after);
   std::string out;
   for (const auto& k : changed) out += (out.empty() ? "" : ", ") + k + " " + b[k].dump() + " -> " + a[k].dump();
   return out;
@@ -269,7 +245,7 @@ void add_specimen_list(CLI::App* spec, rig::cli::GlobalOptions& global) {
     const auto all = store.list_specimens();
     if (*list_json) {
       nlohmann::ordered_json j = nlohmann::ordered_json::array();
-      for (const auto& r : all) j.push_back(to_json(r));
+      for (const auto& r : all) j.push_back(rig::control::specimen_json(r));
       std::cout << j.dump(2) << "\n";
       return;
     }
@@ -344,7 +320,7 @@ void add_specimen_show(CLI::App* spec, rig::cli::GlobalOptions& global) {
     auto store = rig::db::Store::open(rig::cli::resolve_db_path(global), rig::db::OpenMode::read_only);
     const auto r = store.specimen(a->id);
     if (!r) throw std::runtime_error("no specimen " + std::to_string(a->id) + " (see `rig specimen list`)");
-    if (a->json) std::cout << to_json(*r).dump(2) << "\n";
+    if (a->json) std::cout << rig::control::specimen_json(*r).dump(2) << "\n";
     else print_specimen(*r);
   });
 }

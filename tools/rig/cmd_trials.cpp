@@ -10,6 +10,7 @@
 
 #include "command_registry.hpp"
 #include "field_text.hpp"
+#include "rig/control/records_json.hpp"
 #include "rig/db/export.hpp"
 #include "rig/db/store.hpp"
 
@@ -26,15 +27,6 @@ Store open_ro(const rig::cli::GlobalOptions& g) {
 
 json nullable(bool present, double v) { return present ? json(v) : json(nullptr); }
 
-// The exclusion in force, as `rig trials` and `rig show` mark it (null: the trial counts).
-json exclusion_json(const rig::db::TrialRecord& t) {
-  if (!t.exclusion) return nullptr;
-  const auto& x = *t.exclusion;
-  return {{"reason", x.reason}, {"by", x.caller.user},
-          {"caller_uid", x.caller.uid >= 0 ? json(x.caller.uid) : json(nullptr)}, {"operator", x.operator_name},
-          {"at", x.at}};
-}
-
 // Stored text, escaped: a reason typed before input was checked cannot forge a line.
 std::string exclusion_text(const json& x) {
   return "excluded: " + shown(x["reason"].get<std::string>()) + ", by " + shown(x["by"].get<std::string>()) + ", " +
@@ -47,46 +39,6 @@ std::string cell(const std::string& s, std::size_t width) {
   std::size_t chars = 0;
   for (unsigned char c : s) chars += (c & 0xC0) != 0x80;
   return chars >= width ? s : s + std::string(width - chars, ' ');
-}
-
-// Results shown next to a trial: stored ones if computed, else computed now from the raw
-// samples (not stored: these commands are read-only).
-json trial_json(Store& store, const rig::db::TrialRecord& t) {
-  const auto stored = store.results(t.id);
-  const auto r = stored ? stored->results : store.results_or_compute(t.id);
-  json j;
-  j["id"] = t.id;
-  j["status"] = std::string(rig::db::to_string(t.status));
-  j["specimen"] = t.specimen_id;
-  j["method"] = t.method_name;
-  j["sample_count"] = t.n_force;
-  j["samples"] = t.n_force;
-  j["compressive_n"] = nullable(r.has_penetration, r.compressive_n);
-  j["adhesive_n"] = nullable(r.has_extraction, r.adhesive_n);
-  j["compressive_at_mm"] = nullable(r.has_penetration, r.compressive_at_mm);
-  j["adhesive_at_mm"] = nullable(r.has_extraction, r.adhesive_at_mm);
-  j["penetration_work_j"] = nullable(r.has_penetration, r.penetration_work_j);
-  j["extraction_work_j"] = nullable(r.has_extraction, r.extraction_work_j);
-  j["results_stored"] = stored.has_value();
-  j["specimen_label"] = t.specimen_label;
-  j["texture"] = t.texture;
-  j["water_content_pct"] = t.water_content_pct;
-  j["method_version"] = t.method_version;
-  j["abort_reason"] = t.status == rig::db::TrialStatus::aborted ? json(t.abort_reason) : json(nullptr);
-  j["excluded"] = exclusion_json(t);
-  j["started_at"] = t.started_at;
-  j["ended_at"] = t.ended_at.empty() ? json(nullptr) : json(t.ended_at);
-  j["operator"] = t.operator_name;
-  j["os_user"] = t.os_user;
-  // Who started it as the kernel said (the control client's uid); operator is what was typed.
-  j["caller_uid"] = t.caller.uid >= 0 ? json(t.caller.uid) : json(nullptr);
-  j["caller_user"] = t.caller.user;
-  j["build_id"] = t.build_id;
-  j["contact_travel_mm"] = t.contact_travel_mm ? json(*t.contact_travel_mm) : json(nullptr);
-  j["force_samples"] = t.n_force;
-  j["position_samples"] = t.n_position;
-  j["phase_events"] = t.n_phase;
-  return j;
 }
 
 std::string fmt(const json& v, int precision = 3) {
@@ -119,7 +71,7 @@ void add_settings_fields(rig::cli::Fields& f, const std::string& settings_json) 
 void print_trial(const rig::db::TrialRecord& t, const json& j) {
   std::cout << "trial " << t.id << ": " << j["status"].get<std::string>();
   if (!t.abort_reason.empty()) std::cout << " (reason: " << shown(t.abort_reason) << ")";
-  if (!j["excluded"].is_null()) std::cout << ", " << exclusion_text(j["excluded"]);
+  if (j["excluded"].get<bool>()) std::cout << ", " << exclusion_text(j["exclusion"]);
   std::cout << "\n";
   std::ostringstream water;
   water << t.water_content_pct;
@@ -150,8 +102,7 @@ void add_trials_command(CLI::App& app, rig::cli::GlobalOptions& global) {
   trials->add_flag("--json", *trials_json, "JSON array, one object per trial");
   trials->callback([trials_json, &global] {
     auto store = open_ro(global);
-    json all = json::array();
-    for (const auto& t : store.list_trials()) all.push_back(trial_json(store, t));
+    const json all = rig::control::trials_json(store);
     if (*trials_json) {
       std::cout << all.dump(2) << "\n";
       return;
@@ -162,11 +113,11 @@ void add_trials_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     for (const auto& j : all) {
       std::ostringstream line;
       line << std::left << std::setw(6) << j["id"].get<Id>() << std::setw(11) << j["status"].get<std::string>()
-           << std::setw(10) << j["specimen"].get<Id>() << std::setw(18)
+           << std::setw(10) << j["specimen_id"].get<Id>() << std::setw(18)
            << (shown(j["method"].get<std::string>()) + " v" + std::to_string(j["method_version"].get<int>()))
            << std::setw(9) << j["sample_count"].get<std::int64_t>() << cell(fmt(j["compressive_n"]), 15)
            << cell(fmt(j["adhesive_n"]), 13) << shown(j["started_at"].get<std::string>());
-      if (!j["excluded"].is_null()) line << "  " << exclusion_text(j["excluded"]);
+      if (j["excluded"].get<bool>()) line << "  " << exclusion_text(j["exclusion"]);
       std::cout << line.str() << "\n";
     }
   });
@@ -186,19 +137,10 @@ void add_show_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     auto store = open_ro(global);
     const auto t = store.trial(sa->id);
     if (!t) throw std::runtime_error("no trial " + std::to_string(sa->id) + " (see `rig trials`)");
-    json j = trial_json(store, *t);
+    json j = rig::control::trial_json(store, *t);
     j["instrument_settings"] = json::parse(t->instrument_settings_json, nullptr, false);
-    if (auto sp = store.specimen(t->specimen_id)) {
-      const auto& s = sp->specimen;
-      j["specimen_detail"] = {{"label", s.label}, {"texture", s.texture}, {"sand_pct", s.sand_pct},
-                              {"silt_pct", s.silt_pct}, {"clay_pct", s.clay_pct},
-                              {"plastic_limit_pct", s.plastic_limit_pct}, {"liquid_limit_pct", s.liquid_limit_pct},
-                              {"water_content_pct", s.water_content_pct}, {"dry_mass_g", s.dry_mass_g},
-                              {"water_mass_g", s.water_mass_g}, {"height_mm", s.height_mm},
-                              {"dry_bulk_density_g_cm3", sp->dry_bulk_density_g_cm3()},
-                              {"wet_bulk_density_g_cm3", sp->wet_bulk_density_g_cm3()}};
-    }
-    if (auto m = store.method(t->method_id)) j["method_detail"] = json::parse(m->json);
+    if (auto sp = store.specimen(t->specimen_id)) j["specimen_detail"] = rig::control::specimen_json(*sp);
+    if (auto m = store.method(t->method_id)) j["method_detail"] = rig::control::method_json(m->method);
     if (sa->json) {
       std::cout << j.dump(2) << "\n";
       return;
@@ -291,7 +233,8 @@ void add_series_command(CLI::App& app, rig::cli::GlobalOptions& global) {
     for (const auto& t : store.list_trials())
       if (t.exclusion)
         std::cout << "trial " << t.id << " (" << shown(t.texture) << ", " << t.water_content_pct << " % water, "
-                  << shown(t.method_name) << " v" << t.method_version << ") " << exclusion_text(exclusion_json(t)) << "\n";
+                  << shown(t.method_name) << " v" << t.method_version << ") "
+                  << exclusion_text(rig::control::exclusion_json(t)) << "\n";
   });
 }
 

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "campaign_config.hpp"  // rigd's [campaign] section (tools/rigd, rigd_core)
+#include "rig/control/campaign_config.hpp"  // rigd's [campaign] section (rig::control)
 
 namespace rig::cli {
 
@@ -17,7 +17,7 @@ struct GlobalOptions {
   std::string config_path;   // --config: the daemon's TOML (to find db and socket)
   bool verbose = false;
   // [campaign] of that TOML (or of the system config): defaults of the executor flags.
-  rig::rigd::CampaignConfig campaign;
+  rig::control::CampaignConfig campaign;
 };
 
 using AddCommands = std::function<void(CLI::App& app, GlobalOptions& global)>;

@@ -61,7 +61,7 @@ struct ExecutorFlags {
 
   // The [campaign] value of every flag not on the command line.
   void take_config_defaults() {
-    const rigd::CampaignConfig& c = global_->campaign;
+    const control::CampaignConfig& c = global_->campaign;
     auto take = [this](const char* flag, const auto& from, auto& to) {
       if (from && cmd_->count(flag) == 0) to = static_cast<std::remove_reference_t<decltype(to)>>(*from);
     };

@@ -9,7 +9,7 @@
 
 #include "cli_docs.hpp"
 #include "command_registry.hpp"
-#include "config.hpp"  // rigd's configuration (tools/rigd, rigd_core)
+#include "rig/control/config.hpp"  // rigd's configuration (rig::control)
 #include "rig/common/build_info.hpp"
 
 namespace {
@@ -25,9 +25,9 @@ struct ConfigFileError : std::runtime_error {
 // added, before any command's); the executor flags win over [campaign] (executor_cli_options.hpp).
 void take_paths_from_rigd_config(const std::string& path, rig::cli::GlobalOptions& global) {
   global.config_path = path;
-  rig::rigd::Config cfg;
+  rig::control::Config cfg;
   try {
-    cfg = rig::rigd::load_config(path);
+    cfg = rig::control::load_config(path);
   } catch (const std::exception& e) {
     throw ConfigFileError(e.what());  // names the file (and line and key)
   }

@@ -1,25 +1,21 @@
-# rigd: the acquisition daemon. The pure parts (config, control protocol) are a library
-# so tests and fuzzers reach them, and so `rig --config` reads rigd's TOML with the
-# parser rigd uses (tools/rig links rigd_core). The config holds daq's enums (frame
-# format, indicator mode) and parses them with daq's functions: it links rig::daq.
-add_library(rigd_core STATIC config.cpp control_protocol.cpp web_access.cpp web_routes.cpp)
-target_include_directories(rigd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rigd_core PUBLIC rig::common rig::daq PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+# rigd: the acquisition daemon. Its configuration, the control protocol's messages and the
+# JSON form of the records are rig::control's (control/README.md), shared with `rig`.
 
-# The control socket's and the browser view's servers (Boost.Asio, Beast): their own library
-# because the tests drive them with real clients, and compiled once for rigd and the tests
-# (they are the slowest files of the build).
-add_library(rigd_servers STATIC control_server.cpp web_server.cpp)
+# The control socket's and the browser view's servers (Boost.Asio, Beast) and the browser
+# view's routing (pure, web_routes.hpp: the tests and the fuzzer drive it directly): their
+# own library because the tests drive them with real clients, and compiled once for rigd
+# and the tests (the servers are the slowest files of the build).
+add_library(rigd_servers STATIC control_server.cpp web_server.cpp web_routes.cpp)
 target_include_directories(rigd_servers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rigd_servers PUBLIC rigd_core spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(rigd_servers PUBLIC rig::control spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 
 # The daemon's objects (daemon.hpp lists them): a library so that tests/rigd drives the
 # sessions, the instruments and the storage on an io_context of its own, without sockets.
 add_library(rigd_daemon STATIC daemon.cpp instance_lock.cpp instruments.cpp session_wiring.cpp storage.cpp ticker.cpp idle_watch.cpp
-                               trial_session.cpp trial_start.cpp motion_session.cpp status.cpp control_front_end.cpp
+                               trial_session.cpp trial_start.cpp trial_end_event.cpp motion_session.cpp status.cpp control_front_end.cpp
                                web_front_end.cpp web_documents.cpp notify.cpp)
 target_include_directories(rigd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rigd_daemon PUBLIC rigd_servers rigd_core rig::daq rig::db spdlog::spdlog nlohmann_json::nlohmann_json
+target_link_libraries(rigd_daemon PUBLIC rigd_servers rig::control rig::daq rig::db spdlog::spdlog nlohmann_json::nlohmann_json
                       Threads::Threads PRIVATE rig::report PkgConfig::LIBSYSTEMD)
 
 add_executable(rigd main.cpp rigd_main.cpp)

@@ -8,14 +8,14 @@
 
 namespace rig::rigd {
 
-ControlFrontEnd::ControlFrontEnd(boost::asio::io_context& io, const Config& cfg, Instruments& instruments,
+ControlFrontEnd::ControlFrontEnd(boost::asio::io_context& io, const control::Config& cfg, Instruments& instruments,
                                  Storage& storage, TrialSession& trials, MotionSession& motion)
     : cfg_(cfg),
       instruments_(instruments),
       storage_(storage),
       trials_(trials),
       motion_(motion),
-      server_(io, [this](const Request& r, ControlSession& s) { return handle(r, s.peer_uid()); }) {}
+      server_(io, [this](const control::Request& r, ControlSession& s) { return handle(r, s.peer_uid()); }) {}
 
 void ControlFrontEnd::listen() { server_.listen(cfg_.socket, cfg_.socket_mode, cfg_.socket_group); }
 
@@ -23,14 +23,14 @@ void ControlFrontEnd::close() { server_.close(); }
 
 // A start or an abort is recorded with the client's uid (SO_PEERCRED, taken by the
 // control server at accept) and its passwd name; the operator name it sends is extra.
-std::string ControlFrontEnd::handle(const Request& req, int peer_uid) {
-  if (std::holds_alternative<StatusRequest>(req)) return status_json(instruments_, storage_, trials_);
-  if (std::holds_alternative<SubscribeRequest>(req)) return json_line({{"ok", true}, {"subscribed", true}});
+std::string ControlFrontEnd::handle(const control::Request& req, int peer_uid) {
+  if (std::holds_alternative<control::StatusRequest>(req)) return status_json(instruments_, storage_, trials_);
+  if (std::holds_alternative<control::SubscribeRequest>(req)) return json_line({{"ok", true}, {"subscribed", true}});
   const db::Caller caller = db::caller_of_uid(peer_uid);
-  if (const auto* a = std::get_if<AbortRequest>(&req)) return motion_.abort(*a, caller);
-  if (const auto* in = std::get_if<InjectRequest>(&req)) return storage_.inject(*in);
-  if (const auto* st = std::get_if<StandRequest>(&req)) return motion_.request(*st, caller);
-  return trials_.start(std::get<StartRequest>(req), caller);
+  if (const auto* a = std::get_if<control::AbortRequest>(&req)) return motion_.abort(*a, caller);
+  if (const auto* in = std::get_if<control::InjectRequest>(&req)) return storage_.inject(*in);
+  if (const auto* st = std::get_if<control::StandRequest>(&req)) return motion_.request(*st, caller);
+  return trials_.start(std::get<control::StartRequest>(req), caller);
 }
 
 }  // namespace rig::rigd

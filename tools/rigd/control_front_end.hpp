@@ -7,7 +7,7 @@
 #include <boost/asio/io_context.hpp>
 #include <string>
 
-#include "config.hpp"
+#include "rig/control/config.hpp"
 #include "control_server.hpp"
 #include "events.hpp"
 #include "instruments.hpp"
@@ -19,18 +19,18 @@ namespace rig::rigd {
 
 class ControlFrontEnd final : public EventListener {
  public:
-  ControlFrontEnd(boost::asio::io_context& io, const Config& cfg, Instruments& instruments, Storage& storage,
+  ControlFrontEnd(boost::asio::io_context& io, const control::Config& cfg, Instruments& instruments, Storage& storage,
                   TrialSession& trials, MotionSession& motion);
   void listen();  // [control] socket, socket_mode, socket_group; throws on failure
   void close();
   // The reply line to a request from a client with this uid (SO_PEERCRED).
-  std::string handle(const Request& r, int peer_uid);
+  std::string handle(const control::Request& r, int peer_uid);
 
   void event(const std::string& line) override { server_.broadcast(line); }
   bool wants_live() const override { return server_.subscriber_count() > 0; }
 
  private:
-  const Config& cfg_;
+  const control::Config& cfg_;
   Instruments& instruments_;
   Storage& storage_;
   TrialSession& trials_;

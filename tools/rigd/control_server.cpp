@@ -159,7 +159,7 @@ void ControlServer::forget(ControlSession* s) {
 
 ControlSession::ControlSession(stream_protocol::socket sock, ControlServer& server, bool reserved)
     : sock_(std::move(sock)), server_(server), idle_timer_(sock_.get_executor()), reserved_(reserved),
-      buf_(kMaxMessageBytes + 1) {}
+      buf_(control::kMaxMessageBytes + 1) {}
 
 void ControlSession::start() {
   ucred cred{};
@@ -200,7 +200,7 @@ void ControlSession::read() {
   asio::async_read_until(sock_, buf_, '\n', [this, self](boost::system::error_code ec, std::size_t n) {
     if (closed_) return;
     if (ec == asio::error::not_found) {  // the streambuf's max size: message too long
-      send(R"({"ok":false,"error":"message over )" + std::to_string(kMaxMessageBytes) + R"( bytes"})");
+      send(R"({"ok":false,"error":"message over )" + std::to_string(control::kMaxMessageBytes) + R"( bytes"})");
       closed_after_write_ = true;
       return;
     }
@@ -223,10 +223,10 @@ void ControlSession::read() {
 }
 
 namespace {
-bool stop_class(const Request& r) {
-  if (std::holds_alternative<AbortRequest>(r)) return true;
-  const auto* st = std::get_if<StandRequest>(&r);
-  return st && st->action == StandRequest::Action::stop;
+bool stop_class(const control::Request& r) {
+  if (std::holds_alternative<control::AbortRequest>(r)) return true;
+  const auto* st = std::get_if<control::StandRequest>(&r);
+  return st && st->action == control::StandRequest::Action::stop;
 }
 }  // namespace
 
@@ -239,12 +239,12 @@ void ControlSession::answer(const std::string& line) {
     send(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   };
   try {
-    auto req = parse_request(line);
+    auto req = control::parse_request(line);
     if (!req) return error(req.error().message);
     if (reserved_ && !stop_class(*req))
       return error("too many control clients (at most " + std::to_string(server_.limits().max_clients) +
                    "): only abort and stand stop are served now; try again later");
-    if (std::holds_alternative<SubscribeRequest>(*req)) {
+    if (std::holds_alternative<control::SubscribeRequest>(*req)) {
       subscriber_ = true;
       server_.subscribe(shared_from_this());
     }

@@ -25,7 +25,7 @@
 #include <set>
 #include <string>
 
-#include "control_protocol.hpp"
+#include "rig/control/control_protocol.hpp"
 
 namespace rig::rigd {
 
@@ -47,7 +47,7 @@ struct ControlLimits {
 class ControlServer {
  public:
   // handler returns the JSON reply line for a request (without newline).
-  using Handler = std::function<std::string(const Request&, ControlSession&)>;
+  using Handler = std::function<std::string(const control::Request&, ControlSession&)>;
 
   ControlServer(boost::asio::io_context& io, Handler handler, ControlLimits limits = {});
   ~ControlServer();
@@ -60,7 +60,7 @@ class ControlServer {
   // internal
   void subscribe(const std::shared_ptr<ControlSession>& s);
   void forget(ControlSession* s);
-  std::string handle(const Request& r, ControlSession& s) { return handler_(r, s); }
+  std::string handle(const control::Request& r, ControlSession& s) { return handler_(r, s); }
   const ControlLimits& limits() const { return limits_; }
 
  private:

@@ -16,7 +16,7 @@ namespace rig::rigd {
 namespace {
 // A port that can never be a serial port is a configuration error: refused, with the
 // reason. One that is only absent (an adapter not plugged in) is a warning: rigd keeps trying.
-void refuse_impossible_port(const Config& cfg, const char* section, const std::string& port) {
+void refuse_impossible_port(const control::Config& cfg, const char* section, const std::string& port) {
   if (auto why = daq::never_a_serial_port(port))
     throw std::runtime_error(cfg.source + ": [" + section + "] port '" + port + "': " + *why);
 }
@@ -24,7 +24,7 @@ void refuse_impossible_port(const Config& cfg, const char* section, const std::s
 
 // The wiring: the sessions' to the instruments, the tick and the storage (session_wiring.hpp);
 // the sessions' events to the control socket, then the browser.
-Daemon::Daemon(Config cfg)
+Daemon::Daemon(control::Config cfg)
     : cfg_(std::move(cfg)),
       signals_(io_, SIGINT, SIGTERM, SIGHUP),
       watchdog_(io_),

@@ -24,7 +24,7 @@
 #include <boost/asio.hpp>
 #include <memory>
 
-#include "config.hpp"
+#include "rig/control/config.hpp"
 #include "control_front_end.hpp"
 #include "events.hpp"
 #include "instance_lock.hpp"
@@ -41,7 +41,7 @@ namespace rig::rigd {
 // 19 members: 6 methods (with the constructor and destructor), 13 fields.
 class Daemon {
  public:
-  explicit Daemon(Config cfg);  // the objects and their wiring; nothing opened yet
+  explicit Daemon(control::Config cfg);  // the objects and their wiring; nothing opened yet
   ~Daemon();
   int run();  // returns the process exit code
 
@@ -50,7 +50,7 @@ class Daemon {
   void wait_signal();
   void on_signal(int sig);
 
-  Config cfg_;
+  control::Config cfg_;
   std::unique_ptr<InstanceLock> lock_;  // held from start-up to exit
   boost::asio::io_context io_;          // before everything that holds a handler on it
   boost::asio::signal_set signals_;

@@ -14,7 +14,7 @@ namespace rig::rigd {
 using common::monotonic_ns_now;
 using json = nlohmann::json;
 
-Instruments::Instruments(boost::asio::io_context& io, const Config& cfg)
+Instruments::Instruments(boost::asio::io_context& io, const control::Config& cfg)
     : cfg_(cfg), reconnect_timer_(io), shutdown_timer_(io) {
   daq::IndicatorSettings is;
   is.serial = {cfg_.indicator.port, cfg_.indicator.baud, cfg_.indicator.framing};

@@ -16,7 +16,7 @@
 #include <optional>
 #include <string>
 
-#include "config.hpp"
+#include "rig/control/config.hpp"
 #include "log_throttle.hpp"
 #include "rig/daq/indicator.hpp"
 #include "rig/daq/stand.hpp"
@@ -37,7 +37,7 @@ class Instruments {
   };
 
   // The drivers, not yet open.
-  Instruments(boost::asio::io_context& io, const Config& cfg);
+  Instruments(boost::asio::io_context& io, const control::Config& cfg);
   void set_listener(Listener l) { listener_ = std::move(l); }
 
   // Start-up: opens the stand's port and sends the stop. Throws when another process holds
@@ -82,7 +82,7 @@ class Instruments {
   void confirm_rest(std::int64_t deadline_ns, const std::function<void()>& done);
   void close_stand(const std::function<void()>& done);
 
-  const Config& cfg_;
+  const control::Config& cfg_;
   Listener listener_;
   std::unique_ptr<daq::Indicator> indicator_;
   std::unique_ptr<daq::Stand> stand_;

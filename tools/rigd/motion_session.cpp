@@ -41,7 +41,7 @@ const char* end_name(daq::MotionEnd e) {
 }
 }  // namespace
 
-MotionSession::MotionSession(const Config& cfg, Instruments& instruments, Storage& storage, TrialSession& trials,
+MotionSession::MotionSession(const control::Config& cfg, Instruments& instruments, Storage& storage, TrialSession& trials,
                              Events& events, Ticker& ticker)
     : cfg_(cfg), instruments_(instruments), storage_(storage), trials_(trials), events_(events), ticker_(ticker) {}
 
@@ -85,29 +85,29 @@ daq::MotionWatch MotionSession::watch(double tension_limit_n) const {
 
 // The order for a `rig stand` action; nullopt with `why` when there is nothing to do or it
 // cannot be done (`why` empty: already there).
-std::optional<daq::MotionOrder> MotionSession::order_for(const StandRequest& r, std::string& why,
+std::optional<daq::MotionOrder> MotionSession::order_for(const control::StandRequest& r, std::string& why,
                                                          std::string& what) const {
   const double travel_mm = instruments_.travel_mm();
   daq::MotionOrder o;
   o.speed_mm_min = kManualSpeedMmMin;
   char buf[120];
   switch (r.action) {
-    case StandRequest::Action::up:
+    case control::StandRequest::Action::up:
       o.up = true;
       if (std::abs(instruments_.force_n()) <= cfg_.safety.zero_preload_limit_n) o.speed_mm_min = kFreeUpSpeedMmMin;
       what = "up";
       break;
-    case StandRequest::Action::down:
+    case control::StandRequest::Action::down:
       o.up = false;
       what = "down";
       break;
-    case StandRequest::Action::jog:
+    case control::StandRequest::Action::jog:
       o.up = r.jog_mm > 0;
       o.target_mm = travel_mm + r.jog_mm;
       std::snprintf(buf, sizeof buf, "jog %+.2f mm", r.jog_mm);
       what = buf;
       break;
-    case StandRequest::Action::go_return: {
+    case control::StandRequest::Action::go_return: {
       const auto& contact = trials_.last_contact();
       if (!contact) {
         why = "no contact point known (no trial in this database found the soil): move the cone with "
@@ -123,15 +123,15 @@ std::optional<daq::MotionOrder> MotionSession::order_for(const StandRequest& r, 
       what = buf;
       break;
     }
-    case StandRequest::Action::stop:
+    case control::StandRequest::Action::stop:
       break;
   }
   if (r.speed_mm_min) o.speed_mm_min = *r.speed_mm_min;
   return o;
 }
 
-std::string MotionSession::request(const StandRequest& r, const db::Caller& caller) {
-  if (r.action == StandRequest::Action::stop) return stand_stop(caller);
+std::string MotionSession::request(const control::StandRequest& r, const db::Caller& caller) {
+  if (r.action == control::StandRequest::Action::stop) return stand_stop(caller);
   if (auto why = not_ready_to_move()) return refusal(*why);
   std::string why, what;
   const auto order = order_for(r, why, what);
@@ -160,11 +160,11 @@ std::string MotionSession::stand_stop(const db::Caller& caller) {
     feed([](daq::StandMotion& m) { m.stop("rig stand stop", monotonic_ns_now()); });
     return json_line({{"ok", true}, {"stopped", true}, {"motion_id", id}});
   }
-  return abort(AbortRequest{"rig stand stop"}, caller);
+  return abort(control::AbortRequest{"rig stand stop"}, caller);
 }
 
-std::string MotionSession::abort(const AbortRequest& request, const db::Caller& caller) {
-  const AbortRequest a{common::escape_controls(request.reason)};
+std::string MotionSession::abort(const control::AbortRequest& request, const db::Caller& caller) {
+  const control::AbortRequest a{common::escape_controls(request.reason)};
   if (trials_.running()) return trials_.abort(a, caller);
   // A motion outside a trial (`rig stand`, a retreat) is stopped and watched to rest.
   if (motion_) {

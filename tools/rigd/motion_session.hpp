@@ -12,8 +12,8 @@
 #include <optional>
 #include <string>
 
-#include "config.hpp"
-#include "control_protocol.hpp"
+#include "rig/control/config.hpp"
+#include "rig/control/control_protocol.hpp"
 #include "events.hpp"
 #include "idle_watch.hpp"
 #include "instruments.hpp"
@@ -32,16 +32,16 @@ inline constexpr double kAtTargetMm = 0.01;
 class MotionSession {
  public:
   // References to the daemon's other objects, which outlive it.
-  MotionSession(const Config& cfg, Instruments& instruments, Storage& storage, TrialSession& trials, Events& events,
+  MotionSession(const control::Config& cfg, Instruments& instruments, Storage& storage, TrialSession& trials, Events& events,
                 Ticker& ticker);
 
   // `{"cmd":"stand",...}`: the reply line. A stop is never refused (see abort()).
-  std::string request(const StandRequest& r, const db::Caller& caller);
+  std::string request(const control::StandRequest& r, const db::Caller& caller);
   // `{"cmd":"abort",...}` (and the browser's abort): the running trial is aborted; with
   // none, the motion is stopped, or the stand is told to stop anyway (refused only when the
   // stand is not connected or the stop could not be written). Never refused for its reason:
   // control characters in it are escaped, as it is logged, stored and printed.
-  std::string abort(const AbortRequest& request, const db::Caller& caller);
+  std::string abort(const control::AbortRequest& request, const db::Caller& caller);
 
   // Starts a move (a `rig stand` order, or the trial session's retreat with its trial's
   // zero offset and id): the stand's limits around it, then the motion. The reply line.
@@ -75,12 +75,12 @@ class MotionSession {
   };
   std::string stand_stop(const db::Caller& caller);
   std::optional<std::string> not_ready_to_move() const;
-  std::optional<daq::MotionOrder> order_for(const StandRequest& r, std::string& why, std::string& what) const;
+  std::optional<daq::MotionOrder> order_for(const control::StandRequest& r, std::string& why, std::string& what) const;
   void feed(const std::function<void(daq::StandMotion&)>& event);
   void finish_if_done();
   void audit(const db::Caller& caller, const nlohmann::json& details);
 
-  const Config& cfg_;
+  const control::Config& cfg_;
   Instruments& instruments_;
   Storage& storage_;
   TrialSession& trials_;

@@ -32,9 +32,9 @@ int rigd_main(int argc, char** argv) {
   // Logs go to stderr (journald under systemd); stdout stays free for --check-config.
   spdlog::set_default_logger(spdlog::stderr_color_mt("rigd"));
   if (verbose) spdlog::set_level(spdlog::level::debug);
-  Config cfg;
+  control::Config cfg;
   try {
-    cfg = config_path.empty() ? default_config() : load_config(config_path);
+    cfg = config_path.empty() ? control::default_config() : control::load_config(config_path);
   } catch (const std::exception& e) {
     std::cerr << "rigd: configuration error: " << e.what() << "\n";
     return 2;

@@ -24,7 +24,7 @@ namespace {
 constexpr auto kRecoveryRetry = std::chrono::seconds(1);
 }  // namespace
 
-Storage::Storage(boost::asio::io_context& io, const Config& cfg) : io_(io), cfg_(cfg), recovery_timer_(io) {}
+Storage::Storage(boost::asio::io_context& io, const control::Config& cfg) : io_(io), cfg_(cfg), recovery_timer_(io) {}
 
 Storage::~Storage() = default;
 
@@ -154,15 +154,15 @@ void Storage::shut_down() { recovery_timer_.cancel(); }
 // SQLITE_READONLY, PRAGMA max_page_count (lowered to the current size) every growth with
 // SQLITE_FULL - what a read-only remount or a full disk do, without root. Off unless the
 // daemon was started with RIGD_FAULT_INJECTION=1 in its environment.
-std::string Storage::inject(const InjectRequest& in) {
+std::string Storage::inject(const control::InjectRequest& in) {
   const char* on = std::getenv("RIGD_FAULT_INJECTION");
   if (!on || std::string(on) != "1")
     return refusal("fault injection is off (start rigd with RIGD_FAULT_INJECTION=1)");
   std::string sql;
   switch (in.storage) {
-    case InjectRequest::Storage::readonly: sql = "PRAGMA query_only = 1"; break;
-    case InjectRequest::Storage::full: sql = "PRAGMA max_page_count = 1"; break;
-    case InjectRequest::Storage::clear: sql = "PRAGMA query_only = 0; PRAGMA max_page_count = 1073741823"; break;
+    case control::InjectRequest::Storage::readonly: sql = "PRAGMA query_only = 1"; break;
+    case control::InjectRequest::Storage::full: sql = "PRAGMA max_page_count = 1"; break;
+    case control::InjectRequest::Storage::clear: sql = "PRAGMA query_only = 0; PRAGMA max_page_count = 1073741823"; break;
   }
   std::string error;
   writer_->run_on_connection([&](SQLite::Database& db) {

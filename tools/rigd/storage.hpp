@@ -16,8 +16,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "config.hpp"
-#include "control_protocol.hpp"
+#include "rig/control/config.hpp"
+#include "rig/control/control_protocol.hpp"
 #include "rig/db/sample_writer.hpp"
 #include "rig/db/store.hpp"
 
@@ -25,7 +25,7 @@ namespace rig::rigd {
 
 class Storage {
  public:
-  Storage(boost::asio::io_context& io, const Config& cfg);
+  Storage(boost::asio::io_context& io, const control::Config& cfg);
   ~Storage();
 
   // Start-up, in this order (the daemon reads the last contact point between them). Opens
@@ -46,7 +46,7 @@ class Storage {
   // `status`'s "storage".
   void describe(nlohmann::json& status) const;
   // `{"cmd":"inject","storage":...}` (tests/reliability): the reply line.
-  std::string inject(const InjectRequest& in);
+  std::string inject(const control::InjectRequest& in);
   // Shutdown: commit durably; what cannot be committed within 5 s goes to a recovery file.
   void flush_before_exit();
   void shut_down();  // no more recovery checks
@@ -58,7 +58,7 @@ class Storage {
   void import_recovery_files();
 
   boost::asio::io_context& io_;
-  const Config& cfg_;
+  const control::Config& cfg_;
   std::unique_ptr<db::Store> store_;         // declared before the writer: it outlives it, as before
   std::unique_ptr<db::SampleWriter> writer_;
   boost::asio::steady_timer recovery_timer_;

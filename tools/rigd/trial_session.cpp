@@ -11,6 +11,7 @@
 #include "motion_session.hpp"
 #include "rig/common/time.hpp"
 #include "stand_limits.hpp"
+#include "trial_end_event.hpp"
 #include "trial_session.hpp"
 
 namespace rig::rigd {
@@ -19,7 +20,7 @@ using common::monotonic_ns_now;
 using common::unix_ns_now;
 using json = nlohmann::json;
 
-TrialSession::TrialSession(const Config& cfg, Instruments& instruments, Storage& storage, MotionSession& motion,
+TrialSession::TrialSession(const control::Config& cfg, Instruments& instruments, Storage& storage, MotionSession& motion,
                            Events& events, Ticker& ticker)
     : cfg_(cfg), instruments_(instruments), storage_(storage), motion_(motion), events_(events), ticker_(ticker) {}
 
@@ -81,7 +82,7 @@ void TrialSession::on_tick(std::int64_t now_ns) {
   if (trial_) check_commit_stall();
 }
 
-std::string TrialSession::abort(const AbortRequest& a, const db::Caller& caller) {
+std::string TrialSession::abort(const control::AbortRequest& a, const db::Caller& caller) {
   const db::Id id = trial_->id;
   trial_->aborted_by = caller;
   feed([&a](daq::TrialRunner& r) { r.abort(a.reason, monotonic_ns_now()); });
@@ -175,9 +176,8 @@ void TrialSession::finish_if_done() {
   if (ok) spdlog::info("trial {} completed: compressive {:.3f} N, adhesive {:.3f} N", id, lt.compressive_n.value_or(0.0),
                        lt.adhesive_n.value_or(0.0));
   else spdlog::warn("trial {} aborted: {} ({} force samples kept)", id, lt.reason, trial_->n_force);
-  events_.publish(json_line({{"event", "finished"}, {"trial_id", id}, {"status", lt.status}, {"reason", lt.reason},
-                             {"compressive_n", nullable(lt.compressive_n)}, {"adhesive_n", nullable(lt.adhesive_n)},
-                             {"force_samples", trial_->n_force}, {"position_samples", trial_->n_position}}));
+  events_.publish(finished_event(storage_.store(), TrialEnd{id, lt.status, lt.reason, lt.compressive_n, lt.adhesive_n,
+                                                           trial_->n_force, trial_->n_position, lt.committed}));
   last_trial_ = lt;
   if (r.contact_found()) last_contact_ = LastContact{id, r.contact_travel_mm(), r.config().method.return_height_mm};
   const daq::TrialRunner runner = r;
@@ -200,6 +200,7 @@ TrialSession::LastTrial TrialSession::commit_end(const ActiveTrial& t) {
                       {}, t.aborted_by);
   LastTrial lt{t.id, ok ? "completed" : "aborted", r.abort_reason(), std::nullopt, std::nullopt};
   if (!writer.failing() && !storage_.stalled() && writer.flush_durable(std::chrono::seconds(3))) {
+    lt.committed = true;
     try {
       auto res = storage_.store().compute_results(t.id);
       if (res.has_penetration) lt.compressive_n = res.compressive_n;

@@ -14,8 +14,8 @@
 #include <optional>
 #include <string>
 
-#include "config.hpp"
-#include "control_protocol.hpp"
+#include "rig/control/config.hpp"
+#include "rig/control/control_protocol.hpp"
 #include "events.hpp"
 #include "instruments.hpp"
 #include "rig/daq/trial_runner.hpp"
@@ -38,15 +38,15 @@ class TrialSession {
  public:
   // References to the daemon's other objects, which outlive it (the motion session may not
   // be constructed yet: it is only used once the loop runs).
-  TrialSession(const Config& cfg, Instruments& instruments, Storage& storage, MotionSession& motion, Events& events,
+  TrialSession(const control::Config& cfg, Instruments& instruments, Storage& storage, MotionSession& motion, Events& events,
                Ticker& ticker);
 
   void load_last_contact();  // start-up, from the database (after the recovery import)
   // `start`: the reply line ({"ok":true,"trial_id":...} or the refusal).
-  std::string start(const StartRequest& r, const db::Caller& caller);
+  std::string start(const control::StartRequest& r, const db::Caller& caller);
   // A client's abort of the running trial (a trial runs: running()); its reason already
   // escaped (MotionSession::abort). Never refused.
-  std::string abort(const AbortRequest& a, const db::Caller& caller);
+  std::string abort(const control::AbortRequest& a, const db::Caller& caller);
   // rigd's own abort (a storage failure); nothing when no trial runs.
   void abort_by_rigd(const std::string& reason);
   // SIGTERM/SIGINT: no more starts or retreats; the running trial is aborted with `reason`.
@@ -87,6 +87,7 @@ class TrialSession {
     std::string status, reason;
     // Empty for a phase the trial did not reach (or results not computed): sent as null.
     std::optional<double> compressive_n, adhesive_n;
+    bool committed = false;  // the end is durably in the database
   };
 
   // The lifecycle (trial_session.cpp).
@@ -103,12 +104,12 @@ class TrialSession {
   // The start (trial_start.cpp).
   std::optional<std::string> not_ready_to_start() const;
   std::optional<std::string> start_problem(const common::TestMethod& method, double rate) const;
-  std::optional<common::TestMethod> method_for_start(const StartRequest& r, std::string& why);
+  std::optional<common::TestMethod> method_for_start(const control::StartRequest& r, std::string& why);
   daq::RunnerConfig runner_config(const common::TestMethod& method, double frame_rate_hz) const;
   std::string instrument_settings_json(const daq::RunnerConfig& rc, double frame_rate_hz) const;
   daq::StandLimits stand_limits_for(const common::TestMethod& method) const;
 
-  const Config& cfg_;
+  const control::Config& cfg_;
   Instruments& instruments_;
   Storage& storage_;
   MotionSession& motion_;

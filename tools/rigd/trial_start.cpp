@@ -40,7 +40,7 @@ std::optional<std::string> TrialSession::not_ready_to_start() const {
 // specimen exists; nullopt with `why` otherwise.
 // "NAME" runs the built-in of that name, else the latest stored version; "NAME@V" that
 // version (rig method add numbers them).
-std::optional<common::TestMethod> TrialSession::method_for_start(const StartRequest& r, std::string& why) {
+std::optional<common::TestMethod> TrialSession::method_for_start(const control::StartRequest& r, std::string& why) {
   common::MethodRef ref;
   try {
     ref = common::parse_method_ref(r.method);
@@ -147,7 +147,7 @@ std::string TrialSession::instrument_settings_json(const daq::RunnerConfig& rc, 
   return json_line(settings);
 }
 
-std::string TrialSession::start(const StartRequest& r, const db::Caller& caller) {
+std::string TrialSession::start(const control::StartRequest& r, const db::Caller& caller) {
   // Checked here for both transports (the control socket's parser checks it too, the web's
   // does not): the operator's name is stored and printed on terminals.
   if (auto p = common::text_problem(r.operator_name, common::kMaxNameChars)) return refusal("operator: " + *p);

@@ -11,6 +11,7 @@
 #include "json_line.hpp"
 #include "rig/common/alignment.hpp"
 #include "rig/common/method.hpp"
+#include "rig/control/records_json.hpp"
 #include "rig/db/export.hpp"
 #include "rig/report/svg_plot.hpp"
 
@@ -33,13 +34,6 @@ json curve_json(const common::Curve& c) {
   return {{"t_s", t}, {"displacement_mm", d}, {"force_n", f}};
 }
 
-json trial_summary(const db::TrialRecord& t) {
-  return {{"id", t.id}, {"specimen_id", t.specimen_id}, {"specimen", t.specimen_label}, {"texture", t.texture},
-          {"water_content_pct", t.water_content_pct}, {"method", t.method_name}, {"method_version", t.method_version},
-          {"status", db::to_string(t.status)}, {"abort_reason", t.abort_reason}, {"started_at", t.started_at},
-          {"ended_at", t.ended_at}, {"operator", t.operator_name}, {"excluded", t.exclusion.has_value()}};
-}
-
 }  // namespace
 
 std::optional<std::string> read_whole_file(const fs::path& p) {
@@ -56,8 +50,7 @@ std::string catalogue_json(db::Store& store) {
   json specs = json::array(), methods = json::array();
   for (const auto& s : store.list_specimens())
     if (!s.superseded_by_id)
-      specs.push_back({{"id", s.id}, {"label", s.specimen.label}, {"texture", s.specimen.texture},
-                       {"water_content_pct", s.specimen.water_content_pct}});
+      specs.push_back(json(control::specimen_json(s)));
   for (const auto& m : common::builtin_methods()) methods.push_back(m.name);
   for (const auto& m : store.list_methods())
     if (std::find(methods.begin(), methods.end(), m.method.name) == methods.end()) methods.push_back(m.method.name);
@@ -65,26 +58,24 @@ std::string catalogue_json(db::Store& store) {
 }
 
 std::string trials_json(db::Store& store, const std::map<std::string, std::string>& f) {
-  json out = json::array();
   auto want = [&f](const char* k, const std::string& v) {
     auto it = f.find(k);
     return it == f.end() || it->second.empty() || it->second == v;
   };
-  for (const auto& t : store.list_trials()) {
+  const auto keep = [&want](const db::TrialRecord& t) {
     std::ostringstream w;
     w << t.water_content_pct;
-    if (want("texture", t.texture) && want("method", t.method_name) && want("water", w.str()))
-      out.push_back(trial_summary(t));
-  }
-  return json_line({{"ok", true}, {"trials", out}});
+    return want("texture", t.texture) && want("method", t.method_name) && want("water", w.str());
+  };
+  return json_line({{"ok", true}, {"trials", json(control::trials_json(store, keep))}});
 }
 
 std::string calibration_json(db::Store& store) {
   json list = json::array();
   json active;
   for (const auto& c : store.list_calibrations()) {
-    list.push_back({{"name", c.name}, {"created_at", c.created_at}, {"active", c.active}});
-    if (c.active) active = {{"name", c.name}, {"payload", json::parse(c.payload_json, nullptr, false)}};
+    list.push_back(json(control::calibration_json(c)));
+    if (c.active) active = json(control::calibration_json(c, true));
   }
   return json_line({{"ok", true}, {"active", active}, {"calibrations", list}});
 }
@@ -94,7 +85,7 @@ std::string calibration_json(db::Store& store) {
 std::optional<std::string> trial_document(db::Store& store, std::int64_t id) {
   const auto t = store.trial(id);
   if (!t) return std::nullopt;
-  json j{{"ok", true}, {"trial", trial_summary(*t)}};
+  json j{{"ok", true}, {"trial", json(control::trial_json(store, *t))}};
   if (t->status != db::TrialStatus::running) {
     const auto res = store.results_or_compute(id);
     j["results"] = {{"compressive_n", res.has_penetration ? json(res.compressive_n) : json()},

@@ -17,7 +17,7 @@ namespace rig::rigd {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-WebFrontEnd::WebFrontEnd(boost::asio::io_context& io, const Config& cfg, Instruments& instruments, Storage& storage,
+WebFrontEnd::WebFrontEnd(boost::asio::io_context& io, const control::Config& cfg, Instruments& instruments, Storage& storage,
                          TrialSession& trials, MotionSession& motion)
     : io_(io), cfg_(cfg), instruments_(instruments), storage_(storage), trials_(trials), motion_(motion) {}
 
@@ -39,14 +39,14 @@ WebApi WebFrontEnd::api() {
   api.status = [this] { return status_json(instruments_, storage_, trials_); };
   api.start = [this, web_caller](std::int64_t specimen, const std::string& method, const std::string& op,
                                  const std::string& caller) {
-    StartRequest r;
+    control::StartRequest r;
     r.specimen_id = specimen;
     r.method = method;
     r.operator_name = op;
     return trials_.start(r, web_caller(caller));
   };
   api.abort = [this, web_caller](const std::string& reason, const std::string& caller) {
-    return motion_.abort(AbortRequest{reason}, web_caller(caller));
+    return motion_.abort(control::AbortRequest{reason}, web_caller(caller));
   };
   api.specimens_and_methods = [this] { return catalogue_json(storage_.store()); };
   api.trials = [this](const std::map<std::string, std::string>& f) { return trials_json(storage_.store(), f); };
@@ -58,9 +58,9 @@ WebApi WebFrontEnd::api() {
 }
 
 void WebFrontEnd::start() {
-  for (const auto& w : exposure_warnings(cfg_)) spdlog::warn("exposure: {}", w);
+  for (const auto& w : control::exposure_warnings(cfg_)) spdlog::warn("exposure: {}", w);
   if (!cfg_.web.enabled) return;
-  WebAccess access;
+  control::WebAccess access;
   access.control_tokens = cfg_.web.control_tokens;
   access.proxy_user_header = cfg_.web.proxy_user_header;
   access.allowed_hosts = cfg_.web.allowed_hosts;
@@ -70,7 +70,7 @@ void WebFrontEnd::start() {
     if (!in) throw std::runtime_error("web: token_file " + cfg_.web.token_file + ": cannot read it");
     std::stringstream text;
     text << in.rdbuf();
-    for (auto& t : parse_token_lines(text.str(), cfg_.web.token_file)) access.control_tokens.push_back(std::move(t));
+    for (auto& t : control::parse_token_lines(text.str(), cfg_.web.token_file)) access.control_tokens.push_back(std::move(t));
   }
   server_ = std::make_unique<WebServer>(io_, api(), access);
   if (!cfg_.web.listen.empty()) server_->listen_tcp(cfg_.web.listen);

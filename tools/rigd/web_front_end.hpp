@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
+#include "rig/control/config.hpp"
 #include "events.hpp"
 #include "instruments.hpp"
 #include "motion_session.hpp"
@@ -25,7 +25,7 @@ namespace rig::rigd {
 
 class WebFrontEnd final : public EventListener {
  public:
-  WebFrontEnd(boost::asio::io_context& io, const Config& cfg, Instruments& instruments, Storage& storage,
+  WebFrontEnd(boost::asio::io_context& io, const control::Config& cfg, Instruments& instruments, Storage& storage,
               TrialSession& trials, MotionSession& motion);
   ~WebFrontEnd() override;
   // After the control socket is up: logs the exposure warnings ([control] and [web]), then
@@ -46,7 +46,7 @@ class WebFrontEnd final : public EventListener {
   void flush_points(db::Id trial_id, common::Phase phase, std::size_t force_samples);
 
   boost::asio::io_context& io_;
-  const Config& cfg_;
+  const control::Config& cfg_;
   Instruments& instruments_;
   Storage& storage_;
   TrialSession& trials_;

@@ -51,7 +51,7 @@ std::vector<std::string> segments(const std::string& path) {
   return out;
 }
 
-WebReply control(const WebRequest& r, const WebApi& api, const WebAccess& access, const std::string& what) {
+WebReply control(const WebRequest& r, const WebApi& api, const control::WebAccess& access, const std::string& what) {
   if (r.method != "POST") return error_reply(405, what + " takes POST");
   const auto grant = control_grant(r, access);
   if (!grant.allowed) return error_reply(403, grant.refusal);
@@ -187,29 +187,29 @@ std::string content_type_for(const std::string& file) {
   return "application/octet-stream";
 }
 
-ControlGrant control_grant(const WebRequest& r, const WebAccess& access) {
+ControlGrant control_grant(const WebRequest& r, const control::WebAccess& access) {
   const std::string& header = access.proxy_user_header;
   if (r.via_unix_socket && !header.empty()) {  // the reverse proxy in front logs users in
-    if (is_user_name(r.proxy_user)) return {true, true, r.proxy_user, {}};
+    if (control::is_user_name(r.proxy_user)) return {true, true, r.proxy_user, {}};
     return {false, false, {}, r.proxy_user.empty() ? "control through the Unix socket needs the proxy's " + header + " header"
                                                    : "the proxy's " + header + " is not a user name"};
   }
-  const ControlToken* match = nullptr;
+  const control::ControlToken* match = nullptr;
   if (!r.token.empty())
     for (const auto& t : access.control_tokens)  // every token compared: the time does not say which matched
       if (same_secret(t.token, r.token) && !match) match = &t;
   if (match && !match->user.empty()) return {true, true, match->user, {}};
-  if (match || r.via_unix_socket) return {true, false, std::string(kUnnamedWebUser), {}};
+  if (match || r.via_unix_socket) return {true, false, std::string(control::kUnnamedWebUser), {}};
   return {false, false, {},
           "control needs a token: send 'Authorization: Bearer TOKEN' with a token from [web] control_tokens or "
           "token_file, or come through the Unix socket [web] unix"};
 }
 
-bool may_view(const WebRequest& r, const WebAccess& access) {
+bool may_view(const WebRequest& r, const control::WebAccess& access) {
   return !access.view_needs_token || control_grant(r, access).allowed;
 }
 
-WebReply route(const WebRequest& request, const WebApi& api, const WebAccess& access) {
+WebReply route(const WebRequest& request, const WebApi& api, const control::WebAccess& access) {
   const auto t = parse_target(request.target);
   if (!t) return error_reply(400, "malformed request target");
   WebRequest r = request;

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "web_access.hpp"
+#include "rig/control/web_access.hpp"
 
 namespace rig::rigd {
 
@@ -82,14 +82,14 @@ struct ControlGrant {
   // The caller a start or abort is stored as (the trial's and the audit log's caller_user;
   // no uid: over TCP the kernel names nobody): the user with the transport, "anna (web)";
   // unnamed, "web". The operator field stays what was typed.
-  std::string caller() const { return named ? user + " (web)" : std::string(kUnnamedWebUser); }
+  std::string caller() const { return named ? user + " (web)" : std::string(control::kUnnamedWebUser); }
 };
-ControlGrant control_grant(const WebRequest& r, const WebAccess& access);
+ControlGrant control_grant(const WebRequest& r, const control::WebAccess& access);
 // Whether the request may read data: always, or with view_needs_token what control_grant allows.
-bool may_view(const WebRequest& r, const WebAccess& access);
+bool may_view(const WebRequest& r, const control::WebAccess& access);
 inline constexpr const char* kViewNeedsToken =
     "viewing needs a token ([web] view_needs_token): send 'Authorization: Bearer TOKEN' or ?token=TOKEN with a "
     "token from [web] control_tokens or token_file, or come through the Unix socket [web] unix";
-WebReply route(const WebRequest& r, const WebApi& api, const WebAccess& access);
+WebReply route(const WebRequest& r, const WebApi& api, const control::WebAccess& access);
 
 }  // namespace rig::rigd

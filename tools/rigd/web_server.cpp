@@ -12,7 +12,7 @@ namespace asio = boost::asio;
 using asio::ip::tcp;
 using asio::local::stream_protocol;
 
-WebServer::WebServer(asio::io_context& io, WebApi api, WebAccess access, WebLimits limits)
+WebServer::WebServer(asio::io_context& io, WebApi api, control::WebAccess access, WebLimits limits)
     : io_(io), api_(std::move(api)), access_(std::move(access)), limits_(limits) {}
 WebServer::~WebServer() { close(); }
 
@@ -51,7 +51,7 @@ void WebServer::listen_unix(const std::string& path) {
 }
 
 bool WebServer::host_allowed(std::string_view host) const {
-  return rig::rigd::host_allowed(host, listen_host_, access_.allowed_hosts);
+  return control::host_allowed(host, listen_host_, access_.allowed_hosts);
 }
 
 std::uint16_t WebServer::tcp_port() const {

@@ -66,7 +66,7 @@ struct WebConnections {
 
 class WebServer {
  public:
-  WebServer(boost::asio::io_context& io, WebApi api, WebAccess access, WebLimits limits = {});
+  WebServer(boost::asio::io_context& io, WebApi api, control::WebAccess access, WebLimits limits = {});
   ~WebServer();
   void listen_tcp(const std::string& host_port);  // "127.0.0.1:8080"; throws on failure
   void listen_unix(const std::string& path);      // throws on failure
@@ -75,12 +75,12 @@ class WebServer {
   std::size_t live_clients() const { return live_.size(); }
   std::uint16_t tcp_port() const;                 // the bound port (0 = none)
   // A TCP request's Host header against the listen address and [web] allowed_hosts
-  // (web_access.hpp host_allowed: the DNS-rebinding guard).
+  // (rig::control::host_allowed, web_access.hpp: the DNS-rebinding guard).
   bool host_allowed(std::string_view host) const;
 
   // internal (web_session.hpp)
   const WebApi& api() const { return api_; }
-  const WebAccess& access() const { return access_; }
+  const control::WebAccess& access() const { return access_; }
   const WebLimits& limits() const { return limits_; }
   void add_live(const std::shared_ptr<LiveClient>& c) { live_.insert(c); }
   void forget_live(LiveClient* c);
@@ -93,7 +93,7 @@ class WebServer {
   bool evict_longest_idle(bool reserved);
   boost::asio::io_context& io_;
   WebApi api_;
-  WebAccess access_;
+  control::WebAccess access_;
   WebLimits limits_;
   std::unique_ptr<boost::asio::ip::tcp::acceptor> tcp_;
   std::string listen_host_;  // the address part of listen_tcp's HOST:PORT

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "config.hpp"
+#include "rig/control/config.hpp"
 
-using rig::rigd::parse_config;
+using rig::control::parse_config;
 
 namespace {
 std::string error_of(const std::string& toml) {
@@ -16,7 +16,7 @@ std::string error_of(const std::string& toml) {
 }  // namespace
 
 TEST(Config, ShippedReferenceConfigParses) {
-  auto c = rig::rigd::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml");
+  auto c = rig::control::load_config(std::string(RIG_SOURCE_DIR) + "/systemd/rigd.toml");
   EXPECT_EQ(c.indicator.format, rig::daq::FrameFormat::cas22);
   EXPECT_EQ(c.indicator.baud, 115200);
   EXPECT_EQ(c.socket, "/run/soilrig/rigd.sock");
@@ -51,12 +51,12 @@ TEST(Config, ErrorsNameTheKeyAndTheLine) {
   EXPECT_NE(e.find("storage.commit_interval_ms"), std::string::npos) << e;
   e = error_of("[storage]\ncommit_stall_ms = 100\n");  // at least 500 ms
   EXPECT_NE(e.find("storage.commit_stall_ms"), std::string::npos) << e;
-  EXPECT_EQ(rig::rigd::parse_config("[storage]\ncommit_stall_ms = 1500\n", "t.toml").commit_stall_ms, 1500);
+  EXPECT_EQ(rig::control::parse_config("[storage]\ncommit_stall_ms = 1500\n", "t.toml").commit_stall_ms, 1500);
 
   e = error_of("[indicator]\nread_hold_ms = 80\n");  // at most 50 ms
   EXPECT_NE(e.find("indicator.read_hold_ms"), std::string::npos) << e;
-  EXPECT_EQ(rig::rigd::parse_config("[indicator]\nread_hold_ms = 0\n", "t.toml").indicator.read_hold_ms, 0);
-  EXPECT_EQ(rig::rigd::parse_config("", "t.toml").indicator.read_hold_ms, 20);
+  EXPECT_EQ(rig::control::parse_config("[indicator]\nread_hold_ms = 0\n", "t.toml").indicator.read_hold_ms, 0);
+  EXPECT_EQ(rig::control::parse_config("", "t.toml").indicator.read_hold_ms, 20);
 
   e = error_of("[indicator]\nbaud = \"fast\"\n");
   EXPECT_NE(e.find("must be an integer"), std::string::npos) << e;
@@ -99,7 +99,7 @@ TEST(Config, WrongIndicatorModeOrFormatIsAnErrorWithFileLineKey) {
 
 TEST(Config, MissingFileIsAClearError) {
   try {
-    rig::rigd::load_config("/nonexistent/rigd.toml");
+    rig::control::load_config("/nonexistent/rigd.toml");
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/rigd.toml"), std::string::npos);

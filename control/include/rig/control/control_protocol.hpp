@@ -19,7 +19,7 @@
 
 #include "rig/common/result.hpp"
 
-namespace rig::rigd {
+namespace rig::control {
 
 inline constexpr std::size_t kMaxMessageBytes = 4096;
 
@@ -47,4 +47,4 @@ using Request = std::variant<StatusRequest, StartRequest, AbortRequest, Subscrib
 // Errors name what is wrong ("missing key 'method'", "message over 4096 bytes", ...).
 common::Result<Request> parse_request(std::string_view line);
 
-}  // namespace rig::rigd
+}  // namespace rig::control

@@ -1,4 +1,4 @@
-#include "config.hpp"
+#include "rig/control/config.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -13,7 +13,7 @@
 #include "rig/common/text.hpp"  // shortest_number
 #include "rig/daq/indicator.hpp"  // kMaxReadHoldMs
 
-namespace rig::rigd {
+namespace rig::control {
 
 Config default_config() {
   Config c;
@@ -347,4 +347,4 @@ Config load_config(const std::string& path) {
   return parse_config(ss.str(), path);
 }
 
-}  // namespace rig::rigd
+}  // namespace rig::control

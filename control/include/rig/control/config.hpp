@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "campaign_config.hpp"
 #include "rig/common/units.hpp"        // kLoadCellSafeLimit_n
-#include "rig/daq/ci600_command.hpp"  // IndicatorMode
-#include "rig/daq/ci600_frame.hpp"    // FrameFormat
-#include "web_access.hpp"              // ControlToken
+#include "rig/control/campaign_config.hpp"
+#include "rig/control/web_access.hpp"  // ControlToken
+#include "rig/daq/ci600_command.hpp"   // IndicatorMode
+#include "rig/daq/ci600_frame.hpp"     // FrameFormat
 
-namespace rig::rigd {
+namespace rig::control {
 
 struct PortConfig {
   std::string port;            // path (/dev/ttyUSB0, a pty link) or usb:VVVV:PPPP[:SERIAL]; empty = none
@@ -51,7 +51,7 @@ struct SafetyConfig {
   double force_limit_n = common::kLoadCellSafeLimit_n;
 };
 
-// The browser view (web_server.hpp). Off unless enabled; TCP on loopback only by default.
+// The browser view (rigd's web_server.hpp). Off unless enabled; TCP on loopback only by default.
 struct WebConfig {
   bool enabled = false;
   std::string listen = "127.0.0.1:8080";  // HOST:PORT; "" = no TCP listener
@@ -98,4 +98,4 @@ Config parse_config(const std::string& toml_text, const std::string& source_name
 // (rigd speaks plain HTTP: the tokens cross the network in clear).
 std::vector<std::string> exposure_warnings(const Config& c);
 
-}  // namespace rig::rigd
+}  // namespace rig::control

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace rig::rigd {
+namespace rig::control {
 
 struct CampaignConfig {
   std::optional<std::string> executor;       // "local" | "slurm"
@@ -19,4 +19,4 @@ struct CampaignConfig {
   std::optional<std::string> rig_binary;     // the rig executable on the compute nodes
 };
 
-}  // namespace rig::rigd
+}  // namespace rig::control

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "control_protocol.hpp"
+#include "rig/control/control_protocol.hpp"
 
-using namespace rig::rigd;
+using namespace rig::control;
 
 TEST(ControlProtocol, ParsesEachCommand) {
   EXPECT_TRUE(std::holds_alternative<StatusRequest>(*parse_request(R"({"cmd":"status"})")));

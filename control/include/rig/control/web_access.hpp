@@ -1,5 +1,5 @@
 #pragma once
-// Who may start and abort from the browser view, and as whom (web_routes.cpp decides per
+// Who may start and abort from the browser view, and as whom (rigd's web_routes.cpp decides per
 // request): named control tokens from [web] control_tokens or token_file, and, on the Unix
 // socket behind a reverse proxy, the user the proxy names in a configured header. Pure:
 // config.cpp and the tests use it without a daemon.
@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace rig::rigd {
+namespace rig::control {
 
 // The operator stored with a start when nobody is named: a plain token, or the Unix
 // socket without [web] proxy_user_header.
@@ -46,4 +46,4 @@ bool is_header_name(std::string_view s);
 // starting with '#' skipped. Throws std::runtime_error("SOURCE:LINE: ...") on a bad line.
 std::vector<ControlToken> parse_token_lines(const std::string& text, const std::string& source);
 
-}  // namespace rig::rigd
+}  // namespace rig::control

@@ -1,11 +1,11 @@
-#include "control_protocol.hpp"
+#include "rig/control/control_protocol.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "rig/common/text.hpp"
 
-namespace rig::rigd {
+namespace rig::control {
 
 namespace {
 common::Error bad(const std::string& why) {
@@ -102,4 +102,4 @@ common::Result<Request> parse_request(std::string_view line) {
   return bad("unknown command '" + common::escape_controls(utf8_prefix(c, 40)) + "' (status, start, abort, subscribe, stand)");
 }
 
-}  // namespace rig::rigd
+}  // namespace rig::control

@@ -1,11 +1,11 @@
-#include "web_access.hpp"
+#include "rig/control/web_access.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <sstream>
 #include <stdexcept>
 
-namespace rig::rigd {
+namespace rig::control {
 
 namespace {
 // A short token is guessable from a lab network: 16 characters at least.
@@ -102,4 +102,4 @@ std::vector<ControlToken> parse_token_lines(const std::string& text, const std::
   return out;
 }
 
-}  // namespace rig::rigd
+}  // namespace rig::control
