@@ -1,7 +1,9 @@
 """The browser view in a real browser: headless Debian chromium driven over WebDriver
 (HTTP JSON to chromedriver) against rigd on the emulated instruments. A trial started
 from the rig page runs to completion with the live plot receiving every point (count and
-last point checked against the database), a user without the token is refused, an abort
+last point checked against the database; the end's event carries the trial as `rig trials
+--json` lists it, the trial page and the trials list show its specimen), a user without
+the token is refused, an abort
 from the page stops the emulated stand within 1 s even with the web flooded to its
 connection limit (64 idle connections), screenshots of the rig page mid-trial and of the
 trial page are saved under the build dir, and the frame-arrival -> point-drawn latency
@@ -121,6 +123,9 @@ def main():
         live = wd.js("return {trial: rigLive.trial, points: rigLive.points, last: rigLive.last,"
                      " finished: rigLive.finished, latencies: rigLive.latencies}")
         assert live["finished"]["status"] == "completed", live["finished"]
+        # The end's event carries the trial's record in the form `rig trials --json` writes.
+        listed = {t["id"]: t for t in json.loads(rig.rig("trials", "--json"))}
+        assert live["finished"]["trial"] == listed[live["trial"]], (live["finished"]["trial"], listed[live["trial"]])
         n, last_force = rig.stored_force(live["trial"])
         print(f"trial {live['trial']}: {live['points']} points drawn, {n} force samples stored")
         assert live["points"] == n, (live["points"], n)
@@ -136,6 +141,16 @@ def main():
         time.sleep(0.3)
         size = wd.screenshot(out_dir + "/trial-page.png")
         assert size > 20000, f"trial page screenshot only {size} bytes"
+        meta = wd.js("return Object.fromEntries([...document.querySelectorAll('#meta tr')]"
+                     ".map(r => [r.cells[0].textContent, r.cells[1].textContent]))")
+        assert meta["specimen_id"] == str(rig.specimen) and meta["excluded"] == "false", meta
+        # The trials page names the trial's specimen by its label.
+        label = json.loads(rig.rig("specimen", "show", str(rig.specimen), "--json"))["label"]
+        wd.go(f"{rig.url}/trials.html")
+        wait(lambda: wd.js("return document.querySelectorAll('#list tr').length") > 1, 10, "the trial list")
+        row = wd.js("return [...document.querySelectorAll('#list tr')].map(r => [...r.cells].map(c => c.textContent))"
+                    ".find(c => c[0] === arguments[0])", str(live["trial"]))
+        assert row and row[1] == label, (row, label)
 
         # An abort from the page stops the emulated stand (during the approach: no retreat;
         # the soil put 30 mm below the cone, 6 s of approach, so the flood below fits in it).
