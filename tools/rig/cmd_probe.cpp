@@ -17,7 +17,7 @@
 #include <stdexcept>
 
 #include "command_registry.hpp"
-#include "config.hpp"  // rigd's parser: the written file must load in rigd
+#include "rig/control/config.hpp"  // rigd's parser: the written file must load in rigd
 #include "field_text.hpp"
 #include "probe_config_text.hpp"
 #include "rig/daq/errors.hpp"
@@ -88,7 +88,7 @@ void print_table(const std::vector<Probed>& probed) {
   }
 }
 
-// The keys of rigd's [indicator] and [stand] (tools/rigd/config.hpp) for what was found.
+// The keys of rigd's [indicator] and [stand] (rig/control/config.hpp) for what was found.
 TomlKeys indicator_keys(const Probed& p) {
   const auto& i = *p.result.indicator;
   return {{"port", rig::cli::toml_string(p.name)},
@@ -190,7 +190,7 @@ void write_config(const std::string& file, const Found& f) {
   std::string text = existed ? read_text(file) : std::string();
   text = rig::cli::splice_section(text, "indicator", indicator_keys(*f.indicator));
   text = rig::cli::splice_section(text, "stand", stand_keys(*f.stand));
-  const auto cfg = rig::rigd::parse_config(text, file);  // throws naming the key and line
+  const auto cfg = rig::control::parse_config(text, file);  // throws naming the key and line
   if (cfg.indicator.port != f.indicator->name || cfg.stand.port != f.stand->name)
     throw std::runtime_error("probe: " + file + " has another [indicator] or [stand] table rigd would read; not written");
   std::string backup;
