@@ -6,11 +6,14 @@
 // so a loop whose iterations write only their own slots gives the same bits at any thread
 // count (Simulation::set_threads relies on that).
 //
-// Why chunks a thread takes rather than one range per thread: on a shared machine a worker
-// is often off its core when a call starts. With one range each, the caller would wait for
-// it to be scheduled, every call, three calls a step (a replay on 2 threads beside two
-// builds took 1.7 times as long as on one). Here the caller runs the chunks nobody has taken,
-// and waits only for chunks a worker has started.
+// Each thread owns a block of chunks, the same block call after call, and takes its own
+// first: its particles stay in its core's cache (chunks handed out first come, first served
+// ran the fine bed 0.7 times as fast on 2 threads as on one; owned blocks, 1.3 times). When it
+// is done it takes what is left of the others' blocks. On a shared machine a worker is often
+// off its core when a call starts; with a fixed range each, the caller would wait for it to
+// be scheduled, every call, three calls a step (a replay on 2 threads beside two builds took
+// 1.7 times as long as on one). Here the caller runs the chunks nobody has started, and waits
+// only for chunks a worker has.
 //
 // Between calls the workers spin for a few microseconds (a step lasts 20–200 µs), then sleep
 // on a futex (std::atomic::wait).
@@ -18,6 +21,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -50,9 +54,10 @@ class StepPool {
  private:
   using ChunkFn = void (*)(void*, std::size_t, std::size_t, std::size_t);
   void run(std::size_t n, ChunkFn fn, void* ctx);
-  void work();
-  // Takes the next chunk of call `generation`; false when it has none left (or has ended).
-  bool claim(std::uint32_t generation, std::size_t& chunk);
+  void work(std::size_t self);
+  // Takes the next chunk of call `generation`, from thread `self`'s block first, then from
+  // the others'; false when none is left (or the call has ended).
+  bool claim(std::uint32_t generation, std::size_t self, std::size_t& chunk);
   void run_chunk(std::size_t chunk) noexcept;
 
   std::vector<std::thread> workers_;
@@ -60,9 +65,13 @@ class StepPool {
   ChunkFn fn_ = nullptr;
   void* ctx_ = nullptr;
   std::size_t n_ = 0, chunks_ = 0;
-  // generation << 32 | chunks << 16 | next chunk: a chunk is claimed by one compare-exchange,
-  // for its own call only (a worker that wakes late cannot take a chunk of the next call).
-  std::atomic<std::uint64_t> claim_{0};
+  // Per thread's block: generation << 32 | end << 16 | next chunk. A chunk is claimed by one
+  // compare-exchange, for its own call only (a worker that wakes late cannot take a chunk
+  // of the next call). One cache line each.
+  struct alignas(64) Block {
+    std::atomic<std::uint64_t> claim{0};
+  };
+  std::unique_ptr<Block[]> blocks_;
   std::atomic<std::uint32_t> generation_{0};  // workers wait for it to change
   std::atomic<std::uint32_t> done_{0};        // chunks of the call finished
   std::atomic<bool> stop_{false};

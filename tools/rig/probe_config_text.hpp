@@ -1,6 +1,6 @@
 #pragma once
 // The [indicator] and [stand] sections `rig probe` found, as rigd's TOML (the keys of
-// tools/rigd/config.hpp: port baud framing format mode device_id / port baud framing
+// rig/control/config.hpp: port baud framing format mode device_id / port baud framing
 // protocol), and their splicing into an existing configuration file's text: only the
 // lines of those keys in those two sections change, so every other section, key and
 // comment of the file stays as it was.
