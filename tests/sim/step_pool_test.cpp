@@ -105,12 +105,13 @@ TEST(StepPool, ABatchGivesLeftOverThreadsToEachRun) {
   EXPECT_GE(threads_per_run(1, 0), 1);  // 0: the machine's cores
 }
 
-TEST(SimulationThreads, AreUsedFromAThousandParticlesAThread) {
+TEST(SimulationThreads, AreUsedFromTheRulesParticlesAThread) {
   Simulation s(SimConfig{});
   EXPECT_EQ(s.threads(), 1);
-  for (int k = 0; k < 1999; ++k) s.add_particle(0.01 * (k % 40), 0.01 * ((k / 40) % 40), 0.01 * (k / 1600), 0.004);
+  const int below = 2 * static_cast<int>(Simulation::kMinParticlesPerThread) - 1;
+  for (int k = 0; k < below; ++k) s.add_particle(0.01 * (k % 40), 0.01 * ((k / 40) % 40), 0.01 * (k / 1600), 0.004);
   s.set_threads(2);
-  EXPECT_EQ(s.threads(), 1);  // 1,999 particles: below 1,000 a thread
+  EXPECT_EQ(s.threads(), 1);  // one particle short of the rule's count for 2 threads
   s.add_particle(0.5, 0.5, 0.5, 0.004);
   EXPECT_EQ(s.threads(), 2);
   s.set_threads(3);

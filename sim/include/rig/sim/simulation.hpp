@@ -47,10 +47,12 @@ class Simulation {
   // contacts are evaluated in parallel into a buffer and each particle then sums its own in
   // pair-list order, the order of the serial loop, so every bit of the state is the same at
   // any count (tests/sim/golden_test.cpp runs the stored curves on more threads).
-  // The threads are used only while the bed has min_particles_per_thread per thread: a step
-  // of the paper's 270-particle bed lasts about 20 µs, too short for the hand-offs between
-  // threads (bench_sim: 2 threads ran it 0.7x as fast; the 2,000-particle fine bed 1.7x).
-  static constexpr std::size_t kMinParticlesPerThread = 1000;
+  // The threads are used only while the bed has min_particles_per_thread per thread. On
+  // this 2-core machine no bed of the presets gains: the paper's 273 particles ran 0.53x as
+  // fast on 2 threads (a 20 µs step does not pay for the hand-offs), the fine bed's 2,022 ran
+  // its penetration 1.17x as fast but a whole replay 0.63x (sim/README.md "Threads within a
+  // run"). So the rule keeps runs of up to 5,000 particles a thread serial.
+  static constexpr std::size_t kMinParticlesPerThread = 5000;
   void set_threads(int threads, std::size_t min_particles_per_thread = kMinParticlesPerThread);
   // The threads the loops use now (1 below the particle count above).
   int threads() const;
