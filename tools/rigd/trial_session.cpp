@@ -177,7 +177,8 @@ void TrialSession::finish_if_done() {
                        lt.adhesive_n.value_or(0.0));
   else spdlog::warn("trial {} aborted: {} ({} force samples kept)", id, lt.reason, trial_->n_force);
   events_.publish(finished_event(storage_.store(), TrialEnd{id, lt.status, lt.reason, lt.compressive_n, lt.adhesive_n,
-                                                           trial_->n_force, trial_->n_position, lt.committed}));
+                                                           static_cast<std::int64_t>(trial_->n_force),
+                                                           static_cast<std::int64_t>(trial_->n_position), lt.committed}));
   last_trial_ = lt;
   if (r.contact_found()) last_contact_ = LastContact{id, r.contact_travel_mm(), r.config().method.return_height_mm};
   const daq::TrialRunner runner = r;
