@@ -64,17 +64,7 @@ void add_ports_commands(CLI::App& app, rig::cli::GlobalOptions&) {
       rows.push_back({p.path, or_dash(p.transport), usb ? hex4(p.usb_vid) + ":" + hex4(p.usb_pid) : "-",
                       or_dash(p.serial_number), or_dash(p.manufacturer), or_dash(p.product), or_dash(p.by_id)});
     }
-    std::array<std::size_t, 7> width{};
-    for (const auto& r : rows)
-      for (std::size_t c = 0; c < r.size(); ++c) width[c] = std::max(width[c], r[c].size());
-    for (const auto& r : rows) {
-      std::string line;
-      for (std::size_t c = 0; c < r.size(); ++c) {
-        line += r[c];
-        if (c + 1 < r.size()) line += std::string(width[c] - r[c].size() + 2, ' ');
-      }
-      std::cout << line << "\n";
-    }
+    rig::cli::print_columns(std::cout, rows);
   });
 }
 

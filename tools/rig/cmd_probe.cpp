@@ -75,17 +75,7 @@ void print_table(const std::vector<Probed>& probed) {
   for (const auto& p : probed)
     rows.push_back({rig::cli::shown(p.result.port), answer_text(p.result), settings_text(p.result),
                     std::to_string(p.result.took.count()) + " ms"});
-  std::array<std::size_t, 4> width{};
-  for (const auto& r : rows)
-    for (std::size_t c = 0; c < r.size(); ++c) width[c] = std::max(width[c], r[c].size());
-  for (const auto& r : rows) {
-    std::string line;
-    for (std::size_t c = 0; c < r.size(); ++c) {
-      line += r[c];
-      if (c + 1 < r.size()) line += std::string(width[c] - r[c].size() + 2, ' ');
-    }
-    std::cout << line << "\n";
-  }
+  rig::cli::print_columns(std::cout, rows);
 }
 
 // The keys of rigd's [indicator] and [stand] (rig/control/config.hpp) for what was found.

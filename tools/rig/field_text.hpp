@@ -26,4 +26,22 @@ inline void print_fields(std::ostream& os, const Fields& fields, const std::stri
     os << indent << key << ":" << std::string(width - key.size() + 1, ' ') << value << "\n";
 }
 
+// Rows of cells in columns as wide as their widest cell, two spaces apart, the last column
+// unpadded (`rig ports`, `rig probe`). Cells are printed as given (escape with shown()).
+template <class Row> void print_columns(std::ostream& os, const std::vector<Row>& rows) {
+  std::vector<std::size_t> width;
+  for (const auto& r : rows) {
+    width.resize(std::max(width.size(), r.size()), 0);
+    for (std::size_t c = 0; c < r.size(); ++c) width[c] = std::max(width[c], r[c].size());
+  }
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      line += r[c];
+      if (c + 1 < r.size()) line += std::string(width[c] - r[c].size() + 2, ' ');
+    }
+    os << line << "\n";
+  }
+}
+
 }  // namespace rig::cli
